@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.21)
+project(parallax VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only stereo image-based visual servoing on Eigen")
+
+option(PARALLAX_BUILD_TESTS "Build the Parallax test suite" ${PROJECT_IS_TOP_LEVEL})
+option(PARALLAX_BUILD_EXAMPLES "Build the Parallax examples" ${PROJECT_IS_TOP_LEVEL})
+option(PARALLAX_BUILD_BENCHMARKS "Build the Parallax Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(PARALLAX_INSTALL "Generate Parallax's install and export rules" ${PROJECT_IS_TOP_LEVEL})
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Eigen: reuse a parent project's target; otherwise find it. The request is unversioned on
+# purpose (a versioned request rejects Eigen 5's config); the 3.4 floor is checked by hand.
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 REQUIRED NO_MODULE)
+  if(DEFINED Eigen3_VERSION AND Eigen3_VERSION VERSION_LESS 3.4)
+    message(FATAL_ERROR "parallax needs Eigen >= 3.4, found ${Eigen3_VERSION}")
+  endif()
+endif()
+
+include(GNUInstallDirs)  # before the target: INSTALL_INTERFACE reads CMAKE_INSTALL_INCLUDEDIR
+add_library(parallax INTERFACE)
+add_library(parallax::parallax ALIAS parallax)
+target_include_directories(parallax INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(parallax INTERFACE Eigen3::Eigen)
+target_compile_features(parallax INTERFACE cxx_std_17)
+
+# Warnings for the project's own targets (never imposed on consumers).
+add_library(parallax_warnings INTERFACE)
+target_compile_options(parallax_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
+
+if(PARALLAX_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS parallax EXPORT parallaxTargets)
+  install(DIRECTORY include/parallax DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(PARALLAX_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/parallax)
+  install(EXPORT parallaxTargets NAMESPACE parallax:: DESTINATION ${PARALLAX_CMAKE_DIR})
+  configure_package_config_file(cmake/parallaxConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/parallaxConfig.cmake
+    INSTALL_DESTINATION ${PARALLAX_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/parallaxConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parallaxConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/parallaxConfigVersion.cmake
+          DESTINATION ${PARALLAX_CMAKE_DIR})
+  install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/parallax)
+endif()
+
+if(PARALLAX_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(PARALLAX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(PARALLAX_BUILD_BENCHMARKS)
+  if(NOT PARALLAX_BUILD_TESTS)
+    enable_testing()
+  endif()
+  add_subdirectory(benchmarks)
+endif()

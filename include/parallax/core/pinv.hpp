@@ -1,0 +1,259 @@
+/// @file
+/// Pseudo-inverse policies: `Svd`, `DampedLeastSquares`, `NormalEquations`. All fixed-size,
+/// allocation-free and `noexcept` in `compute`; on non-finite input they return
+/// `Status::non_finite_input` and a zero matrix, never a stale or non-finite one.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "parallax/core/types.hpp"
+
+namespace parallax::pinv {
+
+/// What a pseudo-inverse computed besides the matrix. Singular values are of the input.
+template <class S>
+struct Info {
+  Status status = Status::ok;  ///< ok; degenerate (rank loss, result still bounded); non_finite_input
+  int rank = 0;                ///< numerical rank under the policy's threshold
+  S condition = std::numeric_limits<S>::infinity();  ///< σ_max / σ_min (inf when σ_min = 0)
+  S sigma_min = S(0);                                ///< smallest singular value
+  S sigma_max = S(0);                                ///< largest singular value
+  S damping = S(0);  ///< damping μ actually applied (DampedLeastSquares), else 0
+};
+
+namespace detail {
+
+inline void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+template <class S, int R, int C>
+Info<S> reject_non_finite(Eigen::Matrix<S, C, R>& out) noexcept {
+  out.setZero();
+  Info<S> info;
+  info.status = Status::non_finite_input;
+  info.condition = std::numeric_limits<S>::infinity();
+  return info;
+}
+
+/// Finishes an Info from singular values sorted in any order.
+template <class S, class Vec>
+void fill_spectrum(const Vec& sigma, S relative_threshold, Info<S>& info) noexcept {
+  info.sigma_max = sigma.maxCoeff();
+  info.sigma_min = std::max(S(0), sigma.minCoeff());
+  info.condition = info.sigma_min > S(0) ? info.sigma_max / info.sigma_min
+                                         : std::numeric_limits<S>::infinity();
+  const S cut = relative_threshold * info.sigma_max;
+  info.rank = 0;
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+    if (sigma(i) > cut && sigma(i) > S(0)) ++info.rank;
+  }
+}
+
+}  // namespace detail
+
+/// Moore–Penrose pseudo-inverse by singular value decomposition (Jacobi, fixed size).
+/// Singular values below `threshold · σ_max` are treated as zero (ViSP's default 1e-6).
+/// The accurate, slowest policy; reports rank and condition number exactly.
+class Svd {
+ public:
+  /// @param threshold relative singular-value cut-off, in [0, 1) (ViSP default 1e-6). The cut
+  ///        actually used is at least `min(R, C) · ε` of the scalar type.
+  explicit Svd(double threshold = 1e-6) : threshold_(threshold) {
+    detail::require(std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
+                    "parallax::pinv::Svd: threshold must be finite and in [0, 1), relative to the "
+                    "largest singular value");
+  }
+  double threshold() const noexcept { return threshold_; }
+
+  template <class S, int R, int C>
+  Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
+    if (!a.allFinite()) return detail::reject_non_finite<S, R, C>(a_pinv);
+    constexpr int K = R < C ? R : C;
+    const Eigen::JacobiSVD<Eigen::Matrix<S, R, C>> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix<S, K, 1> sigma = svd.singularValues();
+    Info<S> info;
+    const S rel = std::max(static_cast<S>(threshold_), S(K) * std::numeric_limits<S>::epsilon());
+    detail::fill_spectrum(sigma, rel, info);
+    Eigen::Matrix<S, K, 1> inv_sigma;
+    for (int i = 0; i < K; ++i) {
+      inv_sigma(i) = (sigma(i) > rel * info.sigma_max && sigma(i) > S(0)) ? S(1) / sigma(i) : S(0);
+    }
+    a_pinv.noalias() = svd.matrixV().template leftCols<K>() * inv_sigma.asDiagonal() *
+                       svd.matrixU().template leftCols<K>().transpose();
+    info.status = info.rank < K ? Status::degenerate : Status::ok;
+    if (!a_pinv.allFinite()) {  // cannot happen for finite input; kept as the last guard
+      a_pinv.setZero();
+      info.status = Status::degenerate;
+    }
+    return info;
+  }
+
+ private:
+  double threshold_;
+};
+
+/// Damped least squares, `A⁺ = (AᵀA + μ² I)⁻¹ Aᵀ` (Nakamura; Chiaverini's singularity-robust
+/// inverse), by a self-adjoint eigen-decomposition of the small Gram matrix.
+///
+/// With `activation = ∞` (the default) the damping μ is constant: the classic DLS, always
+/// biased. With a finite `activation` ε the damping switches on only as the smallest singular
+/// value falls below ε: `μ² = μ_max² (1 − (σ_min/ε)²)` for σ_min < ε, else 0 — exact
+/// pseudo-inverse on well-conditioned tasks, bounded output at a singularity: every damped
+/// direction has gain σ/(σ² + μ²) ≤ 1/(2μ), and over the whole ramp
+/// ‖A⁺‖ ≤ max(1/ε, 1/(2 μ_max √(1 − μ_max²/ε²))) (for μ_max < ε).
+class DampedLeastSquares {
+ public:
+  /// @param damping μ_max ≥ 0, in the units of A's singular values
+  /// @param activation ε > 0, the σ_min below which damping ramps in; +inf: always on
+  /// @param threshold relative singular-value cut used for the reported rank, in [0, 1)
+  explicit DampedLeastSquares(double damping = 1e-2,
+                              double activation = std::numeric_limits<double>::infinity(),
+                              double threshold = 1e-6)
+      : damping_(damping), activation_(activation), threshold_(threshold) {
+    detail::require(std::isfinite(damping) && damping >= 0.0,
+                    "parallax::pinv::DampedLeastSquares: damping must be finite and >= 0");
+    detail::require(!std::isnan(activation) && activation > 0.0,
+                    "parallax::pinv::DampedLeastSquares: activation must be > 0 (or +inf for "
+                    "constant damping)");
+    detail::require(std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
+                    "parallax::pinv::DampedLeastSquares: threshold must be finite and in [0, 1)");
+  }
+  double damping() const noexcept { return damping_; }
+  double activation() const noexcept { return activation_; }
+  double threshold() const noexcept { return threshold_; }
+
+  template <class S, int R, int C>
+  Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
+    if (!a.allFinite()) return detail::reject_non_finite<S, R, C>(a_pinv);
+    constexpr bool kTall = R >= C;
+    constexpr int K = kTall ? C : R;
+    Eigen::Matrix<S, K, K> gram;
+    if constexpr (kTall) {
+      gram.noalias() = a.transpose() * a;
+    } else {
+      gram.noalias() = a * a.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, K, K>> eig(gram);
+    const Eigen::Matrix<S, K, 1> lambda = eig.eigenvalues().cwiseMax(S(0));  // σ² ascending
+    const Eigen::Matrix<S, K, 1> sigma = lambda.cwiseSqrt();
+    Info<S> info;
+    // σ from σ² is resolved only to about sqrt(ε)·σ_max, hence the floor on the rank cut.
+    const S rel =
+        std::max(static_cast<S>(threshold_), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+    detail::fill_spectrum(sigma, rel, info);
+    const S mu_max = static_cast<S>(damping_);
+    S mu2 = mu_max * mu_max;
+    if (std::isfinite(activation_)) {
+      const S eps = static_cast<S>(activation_);
+      const S ratio = info.sigma_min / eps;
+      mu2 = info.sigma_min < eps ? mu2 * (S(1) - ratio * ratio) : S(0);
+    }
+    info.damping = std::sqrt(mu2);
+    Eigen::Matrix<S, K, 1> w;
+    for (int i = 0; i < K; ++i) {
+      // Damped: every direction kept, bounded by 1/μ². Undamped: a truncated pseudo-inverse.
+      w(i) = mu2 > S(0) ? S(1) / (lambda(i) + mu2)
+                        : (sigma(i) > rel * info.sigma_max ? S(1) / lambda(i) : S(0));
+    }
+    const Eigen::Matrix<S, K, K>& v = eig.eigenvectors();
+    Eigen::Matrix<S, K, K> inner;
+    inner.noalias() = v * w.asDiagonal() * v.transpose();
+    if constexpr (kTall) {
+      a_pinv.noalias() = inner * a.transpose();
+    } else {
+      a_pinv.noalias() = a.transpose() * inner;
+    }
+    info.status = info.rank < K ? Status::degenerate : Status::ok;
+    if (!a_pinv.allFinite()) {
+      a_pinv.setZero();
+      info.status = Status::degenerate;
+    }
+    return info;
+  }
+
+ private:
+  double damping_;
+  double activation_;
+  double threshold_;
+};
+
+/// The fast path: `A⁺ = (AᵀA)⁻¹ Aᵀ` by a pivoted LDLᵀ factorization of the Gram matrix (tall A;
+/// `Aᵀ(AAᵀ)⁻¹` for a wide one). Exact for full-rank, well-conditioned A (error grows as the
+/// square of the condition number). Pivots below `threshold² · D_max` are dropped, so a
+/// rank-deficient A gives a bounded result and `Status::degenerate` — but not the minimum-norm
+/// pseudo-inverse; use `Svd` or `DampedLeastSquares` where rank loss is expected. The reported
+/// condition number is an estimate, `sqrt(D_max / D_min)` of the pivots.
+class NormalEquations {
+ public:
+  /// @param threshold relative singular-value cut, in [0, 1); pivots of the Gram matrix below
+  ///        `threshold² · D_max` count as zero
+  explicit NormalEquations(double threshold = 1e-6) : threshold_(threshold) {
+    detail::require(std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
+                    "parallax::pinv::NormalEquations: threshold must be finite and in [0, 1)");
+  }
+  double threshold() const noexcept { return threshold_; }
+
+  template <class S, int R, int C>
+  Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
+    if (!a.allFinite()) return detail::reject_non_finite<S, R, C>(a_pinv);
+    constexpr bool kTall = R >= C;
+    constexpr int K = kTall ? C : R;
+    Eigen::Matrix<S, K, K> gram;
+    Eigen::Matrix<S, K, kTall ? R : C> rhs;  // Aᵀ for tall A, A for wide A
+    if constexpr (kTall) {
+      gram.noalias() = a.transpose() * a;
+      rhs = a.transpose();
+    } else {
+      gram.noalias() = a * a.transpose();
+      rhs = a;
+    }
+    const Eigen::LDLT<Eigen::Matrix<S, K, K>> ldlt(gram);
+    const Eigen::Matrix<S, K, 1> d = ldlt.vectorD();
+    const S d_max = d.cwiseAbs().maxCoeff();
+    const S rel =
+        std::max(static_cast<S>(threshold_), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+    const S cut = rel * rel * d_max;
+    Info<S> info;
+    S d_min = std::numeric_limits<S>::infinity();
+    for (int i = 0; i < K; ++i) {
+      if (d(i) > cut && d(i) > S(0)) ++info.rank;
+      d_min = std::min(d_min, std::max(d(i), S(0)));
+    }
+    info.sigma_max = std::sqrt(d_max);
+    info.sigma_min = std::sqrt(d_min);
+    info.condition =
+        d_min > S(0) ? std::sqrt(d_max / d_min) : std::numeric_limits<S>::infinity();
+    // x = Pᵀ L⁻ᵀ D⁺ L⁻¹ P rhs, with the dropped pivots' rows zeroed.
+    rhs = ldlt.transpositionsP() * rhs;
+    ldlt.matrixL().solveInPlace(rhs);
+    for (int i = 0; i < K; ++i) {
+      rhs.row(i) *= (d(i) > cut && d(i) > S(0)) ? S(1) / d(i) : S(0);
+    }
+    ldlt.matrixU().solveInPlace(rhs);
+    rhs = ldlt.transpositionsP().transpose() * rhs;
+    if constexpr (kTall) {
+      a_pinv = rhs;  // (AᵀA)⁻¹ Aᵀ
+    } else {
+      a_pinv = rhs.transpose();  // ((AAᵀ)⁻¹ A)ᵀ = Aᵀ (AAᵀ)⁻¹
+    }
+    info.status = info.rank < K ? Status::degenerate : Status::ok;
+    if (!a_pinv.allFinite()) {
+      a_pinv.setZero();
+      info.status = Status::degenerate;
+    }
+    return info;
+  }
+
+ private:
+  double threshold_;
+};
+
+}  // namespace parallax::pinv

@@ -1,0 +1,96 @@
+/// @file
+/// Scalar-templated aliases of fixed-size Eigen types and the `Status` of the control path.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <limits>
+
+namespace parallax {
+
+template <class S>
+using Vec2 = Eigen::Matrix<S, 2, 1>;
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Vec4 = Eigen::Matrix<S, 4, 1>;
+template <class S>
+using Vec6 = Eigen::Matrix<S, 6, 1>;
+template <class S>
+using Mat2 = Eigen::Matrix<S, 2, 2>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+template <class S>
+using Mat6 = Eigen::Matrix<S, 6, 6>;
+
+/// Twist (v, ω) = (vx, vy, vz, ωx, ωy, ωz) [m/s, rad/s]; the frame it is expressed in is named
+/// by the variable holding it (design.md §1).
+template <class S>
+using Twist = Vec6<S>;
+
+/// Rigid transform `a_T_b`: maps coordinates in frame b to frame a, `p_a = a_T_b * p_b`.
+template <class S>
+using Pose = Eigen::Transform<S, 3, Eigen::Isometry>;
+
+/// Outcome of a call on the control path. Every `noexcept` function that can meet bad input
+/// returns one of these and, unless it is `ok`, leaves a safe (finite, usually zero) output.
+enum class Status : std::uint8_t {
+  ok = 0,
+  invalid_depth,     ///< depth ≤ 0, too small, or non-finite
+  degenerate,        ///< geometry without a unique answer (parallel rays, rank loss, ...)
+  non_finite_input,  ///< a NaN or an infinity in an input
+  saturated,         ///< the output was clipped to a limit (the output is still usable)
+  stale_input,       ///< the input is older than its timeout
+  outlier,           ///< a measurement failed the innovation gate
+  not_converged,     ///< an iteration did not reach its tolerance
+  behind_camera,     ///< a point is not in front of a camera
+  outside_image,     ///< a point projects outside the image
+  invalid_argument,  ///< a parameter out of its documented range
+};
+
+/// A short stable name of a status, for logs and error messages.
+constexpr const char* to_string(Status s) noexcept {
+  switch (s) {
+    case Status::ok:
+      return "ok";
+    case Status::invalid_depth:
+      return "invalid_depth";
+    case Status::degenerate:
+      return "degenerate";
+    case Status::non_finite_input:
+      return "non_finite_input";
+    case Status::saturated:
+      return "saturated";
+    case Status::stale_input:
+      return "stale_input";
+    case Status::outlier:
+      return "outlier";
+    case Status::not_converged:
+      return "not_converged";
+    case Status::behind_camera:
+      return "behind_camera";
+    case Status::outside_image:
+      return "outside_image";
+    case Status::invalid_argument:
+      return "invalid_argument";
+  }
+  return "unknown";
+}
+
+/// True for the statuses after which the output may be used as is.
+constexpr bool usable(Status s) noexcept { return s == Status::ok || s == Status::saturated; }
+
+/// True when every coefficient of `m` is finite.
+template <class Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
+  return m.allFinite();
+}
+
+/// True for a finite scalar.
+template <class S>
+constexpr bool is_finite(S v) noexcept {
+  return v - v == S(0);  // NaN and ±inf give NaN here; constexpr unlike std::isfinite
+}
+
+}  // namespace parallax

@@ -1,0 +1,67 @@
+/// @file
+/// The interaction matrix of an image point (thesis eq 2.21, from eqs 2.12–2.19 with
+/// erratum 1 applied to eq 2.15) and its fixed-size stacking for N points (eq 2.22,
+/// erratum 13: it stacks four points, not three).
+#pragma once
+
+#include "parallax/core/types.hpp"
+
+namespace parallax {
+
+/// Stacked normalized features of N mono points, `[x_1, y_1, …, x_N, y_N]`.
+template <class S, int N>
+using MonoFeatures = Eigen::Matrix<S, 2 * N, 1>;
+
+/// `L` of eq 2.21 written into `l` (see the value-returning overload below); returns
+/// invalid_depth (Z ≤ 0 or infinite) or non_finite_input (NaN or infinite x, y) with `l` zero.
+template <class S>
+Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
+  if (!is_finite(x) || !is_finite(y) || Z != Z) {
+    l.setZero();
+    return Status::non_finite_input;
+  }
+  if (!(Z > S(0)) || !is_finite(Z)) {
+    l.setZero();
+    return Status::invalid_depth;
+  }
+  const S iz = S(1) / Z;
+  l << -iz, S(0), x * iz, x * y, -(S(1) + x * x), y,  //
+      S(0), -iz, y * iz, S(1) + y * y, -x * y, -x;
+  if (!l.allFinite()) {  // Z so small that 1/Z overflows
+    l.setZero();
+    return Status::invalid_depth;
+  }
+  return Status::ok;
+}
+
+/// `L` with `[ẋ, ẏ] = L · (v, ω)`, the twist of the camera in its own frame, for a point at
+/// normalized (x, y) and depth Z [m] (eq 2.21):
+///   [ −1/Z   0    x/Z   xy      −(1+x²)   y ]
+///   [  0   −1/Z   y/Z   1+y²    −xy      −x ]
+/// Z must be finite and > 0; otherwise the result is zero. Use the overload that returns a
+/// `Status` to tell.
+template <class S>
+Eigen::Matrix<S, 2, 6> point_interaction(S x, S y, S Z) noexcept {
+  Eigen::Matrix<S, 2, 6> l;
+  point_interaction(x, y, Z, l);
+  return l;
+}
+
+/// Stacks the N point matrices (eq 2.22) into `l` (2N × 6). On the first bad point the whole
+/// matrix is zeroed and that point's status returned.
+template <class S, int N>
+Status point_interaction(const MonoFeatures<S, N>& s, const Eigen::Matrix<S, N, 1>& depths,
+                         Eigen::Matrix<S, 2 * N, 6>& l) noexcept {
+  Eigen::Matrix<S, 2, 6> block;
+  for (int i = 0; i < N; ++i) {
+    const Status st = point_interaction(s(2 * i), s(2 * i + 1), depths(i), block);
+    if (st != Status::ok) {
+      l.setZero();
+      return st;
+    }
+    l.template middleRows<2>(2 * i) = block;
+  }
+  return Status::ok;
+}
+
+}  // namespace parallax

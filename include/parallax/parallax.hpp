@@ -1,0 +1,15 @@
+/// @file
+/// Umbrella header: includes every public Parallax header.
+#pragma once
+
+#include "parallax/core/types.hpp"
+#include "parallax/core/twist.hpp"
+#include "parallax/core/pinv.hpp"
+#include "parallax/camera/distortion.hpp"
+#include "parallax/camera/pinhole.hpp"
+#include "parallax/camera/stereo_rig.hpp"
+#include "parallax/depth/fixed.hpp"
+#include "parallax/depth/triangulation.hpp"
+#include "parallax/interaction/point.hpp"
+#include "parallax/interaction/stereo.hpp"
+#include "parallax/interaction/choice.hpp"

@@ -1,0 +1,43 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per area keeps the build parallel and the link count low.
+function(parallax_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE parallax::parallax parallax_warnings GTest::gtest
+                        GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+parallax_add_test(test_core core/test_twist.cpp core/test_pinv.cpp)
+parallax_add_test(test_camera camera/test_pinhole.cpp camera/test_distortion.cpp
+                  camera/test_stereo_rig.cpp)
+parallax_add_test(test_interaction interaction/test_point.cpp interaction/test_stereo.cpp
+                  interaction/test_choice.cpp)
+parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
+
+# The allocation test defines EIGEN_RUNTIME_NO_MALLOC and needs Eigen's assertions on.
+parallax_add_test(test_allocation test_allocation.cpp)
+target_compile_options(test_allocation PRIVATE -UNDEBUG)
+
+# Every public header compiles on its own: one generated translation unit per header.
+file(GLOB_RECURSE PARALLAX_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/parallax/*.hpp)
+set(header_sources "")
+foreach(header IN LISTS PARALLAX_PUBLIC_HEADERS)
+  if(header MATCHES "/detail/")
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER "${header}" id)
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
+  file(CONFIGURE OUTPUT ${src} CONTENT "#include <${header}>\n#include <${header}>\n")
+  list(APPEND header_sources ${src})
+endforeach()
+add_library(parallax_header_check OBJECT ${header_sources})
+target_link_libraries(parallax_header_check PRIVATE parallax::parallax parallax_warnings)
+# Built with `all`; the test rebuilds it, so it fails if any header stops compiling alone.
+add_test(NAME header_self_containment
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target parallax_header_check)
+
+add_subdirectory(consumer)

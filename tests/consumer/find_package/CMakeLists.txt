@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(parallax_consumer_find_package LANGUAGES CXX)
+find_package(parallax 0.1 REQUIRED)
+add_executable(consumer ${CMAKE_CURRENT_SOURCE_DIR}/../common/consumer.cpp)
+target_link_libraries(consumer PRIVATE parallax::parallax)

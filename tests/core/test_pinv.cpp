@@ -1,0 +1,252 @@
+#include "parallax/core/pinv.hpp"
+
+#include <Eigen/QR>
+
+#include "parallax/interaction/point.hpp"
+#include "test_util.hpp"
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using parallax::Status;
+
+/// A = U diag(σ) Vᵀ with random orthogonal U, V: a matrix of known singular values.
+template <int R, int C>
+Eigen::Matrix<double, R, C> with_singular_values(const Eigen::Matrix<double, (R < C ? R : C), 1>& s) {
+  auto random_orthogonal = [](auto n_tag) {
+    constexpr int n = decltype(n_tag)::value;
+    Eigen::Matrix<double, n, n> m;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) m(i, j) = ptest::gaussian(1.0);
+    return Eigen::Matrix<double, n, n>(Eigen::HouseholderQR<Eigen::Matrix<double, n, n>>(m).householderQ());
+  };
+  const Eigen::Matrix<double, R, R> u = random_orthogonal(std::integral_constant<int, R>{});
+  const Eigen::Matrix<double, C, C> v = random_orthogonal(std::integral_constant<int, C>{});
+  Eigen::Matrix<double, R, C> d = Eigen::Matrix<double, R, C>::Zero();
+  for (int i = 0; i < s.size(); ++i) d(i, i) = s(i);
+  return u * d * v.transpose();
+}
+
+template <class A, class P>
+void expect_moore_penrose(const A& a, const P& p, double tol) {
+  const double na = a.norm(), np = p.norm();
+  EXPECT_LT((a * p * a - a).norm() / na, tol) << "A A+ A = A";
+  EXPECT_LT((p * a * p - p).norm() / np, tol) << "A+ A A+ = A+";
+  EXPECT_LT(((a * p).transpose() - a * p).norm(), tol) << "(A A+)^T = A A+";
+  EXPECT_LT(((p * a).transpose() - p * a).norm(), tol) << "(A+ A)^T = A+ A";
+}
+
+// The policies that must be an exact pseudo-inverse on a well-conditioned full-rank matrix.
+struct SvdCase {
+  static parallax::pinv::Svd make() { return parallax::pinv::Svd(); }
+};
+struct AdaptiveDlsCase {  // damping only below σ_min = 1e-2: none here
+  static parallax::pinv::DampedLeastSquares make() {
+    return parallax::pinv::DampedLeastSquares(0.05, 1e-2);
+  }
+};
+struct NormalEquationsCase {
+  static parallax::pinv::NormalEquations make() { return parallax::pinv::NormalEquations(); }
+};
+
+template <class T>
+class ExactPinv : public ::testing::Test {};
+using ExactCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase>;
+TYPED_TEST_SUITE(ExactPinv, ExactCases);
+
+TYPED_TEST(ExactPinv, SatisfiesTheFourMoorePenroseIdentities) {
+  const auto policy = TypeParam::make();
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Matrix<double, 6, 1> s;
+    for (int k = 0; k < 6; ++k) s(k) = ptest::uniform(0.1, 10.0);  // condition ≤ 100
+    const Eigen::Matrix<double, 16, 6> a = with_singular_values<16, 6>(s);
+    Eigen::Matrix<double, 6, 16> p;
+    const auto info = policy.compute(a, p);
+    ASSERT_EQ(info.status, Status::ok);
+    EXPECT_EQ(info.rank, 6);
+    // Normal equations square the condition number: 1e4 · ε · small factor.
+    expect_moore_penrose(a, p, 1e-11);
+    const double cond = s.maxCoeff() / s.minCoeff();
+    if constexpr (std::is_same_v<TypeParam, NormalEquationsCase>) {
+      // An estimate from LDLT pivots, which lie within [σ_min², σ_max²]: never above the truth.
+      EXPECT_GE(info.condition, 1.0);
+      EXPECT_LE(info.condition, cond * (1 + 1e-9));
+    } else {
+      EXPECT_NEAR(info.condition, cond, 1e-6 * cond);
+    }
+
+    Eigen::Matrix<double, 6, 1> s8 = s;
+    const Eigen::Matrix<double, 8, 6> a8 = with_singular_values<8, 6>(s8);
+    Eigen::Matrix<double, 6, 8> p8;
+    ASSERT_EQ(policy.compute(a8, p8).status, Status::ok);
+    expect_moore_penrose(a8, p8, 1e-11);
+
+    // A wide matrix (e.g. a 6 × 8 transposed task).
+    const Eigen::Matrix<double, 6, 8> w = a8.transpose();
+    Eigen::Matrix<double, 8, 6> pw;
+    ASSERT_EQ(policy.compute(w, pw).status, Status::ok);
+    expect_moore_penrose(w, pw, 1e-11);
+  }
+}
+
+TYPED_TEST(ExactPinv, FloatIsAPseudoInverseToo) {
+  const auto policy = TypeParam::make();
+  for (int i = 0; i < 100; ++i) {
+    Eigen::Matrix<double, 6, 1> s;
+    for (int k = 0; k < 6; ++k) s(k) = ptest::uniform(0.5, 5.0);  // condition ≤ 10
+    const Eigen::Matrix<float, 16, 6> a = with_singular_values<16, 6>(s).cast<float>();
+    Eigen::Matrix<float, 6, 16> p;
+    ASSERT_EQ(policy.compute(a, p).status, Status::ok);
+    // float: ε ≈ 1.2e-7; normal equations square the condition (100) → ~1e-5 with margin.
+    expect_moore_penrose(a, p, 1e-4);
+  }
+}
+
+TYPED_TEST(ExactPinv, RankDeficientGivesBoundedOutputAndTheRightRank) {
+  const auto policy = TypeParam::make();
+  for (const double tiny : {0.0, 1e-16, 1e-12, 1e-9}) {
+    for (int deficient = 1; deficient <= 3; ++deficient) {
+      Eigen::Matrix<double, 6, 1> s;
+      for (int k = 0; k < 6; ++k) s(k) = ptest::uniform(0.5, 2.0);
+      for (int k = 0; k < deficient; ++k) s(5 - k) = tiny * s(0);  // condition up to 1e16 / ∞
+      const Eigen::Matrix<double, 16, 6> a = with_singular_values<16, 6>(s);
+      Eigen::Matrix<double, 6, 16> p;
+      const auto info = policy.compute(a, p);
+      EXPECT_EQ(info.status, Status::degenerate) << tiny;
+      EXPECT_EQ(info.rank, 6 - deficient) << "tiny=" << tiny << " deficient=" << deficient;
+      ASSERT_TRUE(p.allFinite());
+      // Bounded: far below the 1/σ_min = 1/tiny that a plain inverse would give (the
+      // policies cut or damp below 1e-6 σ_max, so 1e7 is the loosest honest bound).
+      EXPECT_LT(p.norm(), 1e7) << tiny;
+    }
+  }
+}
+
+// Interaction matrices of degenerate point sets: coincident points and collinear points.
+TYPED_TEST(ExactPinv, DegenerateFeatureSetsHaveTheRankAnIndependentQrFinds) {
+  const auto policy = TypeParam::make();
+  auto stack = [](const Eigen::Matrix<double, 4, 3>& pts) {
+    Eigen::Matrix<double, 8, 6> l;
+    for (int i = 0; i < 4; ++i)
+      l.middleRows<2>(2 * i) = parallax::point_interaction(pts(i, 0) / pts(i, 2),
+                                                           pts(i, 1) / pts(i, 2), pts(i, 2));
+    return l;
+  };
+  Eigen::Matrix<double, 4, 3> same;  // four coincident points: rank 2
+  same << 0.1, 0.2, 1, 0.1, 0.2, 1, 0.1, 0.2, 1, 0.1, 0.2, 1;
+  Eigen::Matrix<double, 4, 3> two;  // two distinct points, each twice: rank 4
+  two << 0.1, 0.2, 1, 0.1, 0.2, 1, -0.1, 0.05, 1.2, -0.1, 0.05, 1.2;
+  Eigen::Matrix<double, 4, 3> line;  // four collinear 3-D points (hence collinear images)
+  for (int i = 0; i < 4; ++i) line.row(i) << -0.1 + 0.07 * i, 0.05 + 0.02 * i, 0.8 + 0.1 * i;
+  const int expected[] = {2, 4, -1};
+  int k = 0;
+  for (const auto* pts : {&same, &two, &line}) {
+    const Eigen::Matrix<double, 8, 6> l = stack(*pts);
+    Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 8, 6>> qr(l);
+    qr.setThreshold(1e-9);
+    const int reference = expected[k] >= 0 ? expected[k] : static_cast<int>(qr.rank());
+    EXPECT_EQ(qr.rank(), reference) << "case " << k;
+    Eigen::Matrix<double, 6, 8> p;
+    const auto info = policy.compute(l, p);
+    EXPECT_EQ(info.rank, reference) << "case " << k;
+    EXPECT_EQ(info.status, reference < 6 ? Status::degenerate : Status::ok) << "case " << k;
+    EXPECT_TRUE(p.allFinite());
+    EXPECT_LT(p.norm(), 1e7);
+    ++k;
+  }
+}
+
+TEST(DampedLeastSquares, ConstantDampingIsTheClassicFormula) {
+  const parallax::pinv::DampedLeastSquares dls(0.1);
+  for (int i = 0; i < 50; ++i) {
+    Eigen::Matrix<double, 16, 6> a;
+    for (int r = 0; r < 16; ++r)
+      for (int c = 0; c < 6; ++c) a(r, c) = ptest::gaussian(1.0);
+    Eigen::Matrix<double, 6, 16> p;
+    const auto info = dls.compute(a, p);
+    EXPECT_EQ(info.status, Status::ok);
+    EXPECT_DOUBLE_EQ(info.damping, 0.1);
+    const Eigen::Matrix<double, 6, 16> ref =
+        (a.transpose() * a + 0.01 * Eigen::Matrix<double, 6, 6>::Identity()).inverse() *
+        a.transpose();
+    EXPECT_LT((p - ref).norm() / ref.norm(), 1e-12);
+  }
+}
+
+TEST(DampedLeastSquares, AdaptiveDampingBoundsTheOutputAtASingularity) {
+  const double mu = 0.05, eps = 0.1;
+  const parallax::pinv::DampedLeastSquares dls(mu, eps);
+  // σ_min sweeping from comfortably above ε down to 0: never more than 1/(2μ) in norm-2 gain.
+  for (const double smin : {1.0, 0.2, 0.12, 0.09, 0.05, 0.0577, 1e-3, 1e-8, 0.0}) {
+    Eigen::Matrix<double, 6, 1> s;
+    s << 3, 2, 1.5, 1, 0.8, smin;
+    const Eigen::Matrix<double, 8, 6> a = with_singular_values<8, 6>(s);
+    Eigen::Matrix<double, 6, 8> p;
+    const auto info = dls.compute(a, p);
+    const double gain = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 8>>(p).singularValues()(0);
+    if (smin >= eps) {
+      EXPECT_EQ(info.damping, 0.0) << smin;
+      EXPECT_NEAR(gain, 1.0 / std::min(0.8, smin), 1e-9) << smin;  // exact pseudo-inverse
+    } else {
+      EXPECT_GT(info.damping, 0.0) << smin;
+      // σ/(σ² + μ²) ≤ 1/(2μ) for the μ applied, and over the whole ramp
+      // μ² = μ_max²(1 − σ²/ε²) the gain peaks at 1/(2 μ_max √(1 − μ_max²/ε²)) ≈ 11.55 here.
+      EXPECT_LE(gain, 1.0 / (2 * info.damping) + 1e-9) << smin;
+      EXPECT_LE(gain, 1.0 / (2 * mu * std::sqrt(1 - mu * mu / (eps * eps))) + 1e-9) << smin;
+    }
+  }
+}
+
+template <class T>
+class AnyPinv : public ::testing::Test {};
+struct ConstantDlsCase {
+  static parallax::pinv::DampedLeastSquares make() { return parallax::pinv::DampedLeastSquares(); }
+};
+using AllCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase, ConstantDlsCase>;
+TYPED_TEST_SUITE(AnyPinv, AllCases);
+
+TYPED_TEST(AnyPinv, NonFiniteInputGivesZeroNotAStaleResult) {
+  const auto policy = TypeParam::make();
+  for (const double bad : {std::nan(""), kInf, -kInf}) {
+    Eigen::Matrix<double, 16, 6> a = Eigen::Matrix<double, 16, 6>::Random();
+    a(3, 4) = bad;
+    Eigen::Matrix<double, 6, 16> p = Eigen::Matrix<double, 6, 16>::Constant(7.0);  // stale
+    const auto info = policy.compute(a, p);
+    EXPECT_EQ(info.status, Status::non_finite_input);
+    EXPECT_TRUE(p.isZero());
+    Eigen::Matrix<float, 8, 6> af = Eigen::Matrix<float, 8, 6>::Random();
+    af(0, 0) = static_cast<float>(bad);
+    Eigen::Matrix<float, 6, 8> pf = Eigen::Matrix<float, 6, 8>::Constant(7.0f);
+    EXPECT_EQ(policy.compute(af, pf).status, Status::non_finite_input);
+    EXPECT_TRUE(pf.isZero());
+  }
+}
+
+TYPED_TEST(AnyPinv, ZeroMatrixGivesZero) {
+  const auto policy = TypeParam::make();
+  const Eigen::Matrix<double, 8, 6> a = Eigen::Matrix<double, 8, 6>::Zero();
+  Eigen::Matrix<double, 6, 8> p = Eigen::Matrix<double, 6, 8>::Constant(7.0);
+  const auto info = policy.compute(a, p);
+  EXPECT_EQ(info.rank, 0);
+  EXPECT_EQ(info.status, Status::degenerate);
+  EXPECT_TRUE(p.allFinite());
+  EXPECT_TRUE(p.isZero());
+}
+
+TEST(PinvConfig, BadParametersThrowNamingThem) {
+  auto expect_message = [](auto make, const char* needle) {
+    try {
+      make();
+      ADD_FAILURE() << "no throw for " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_message([] { parallax::pinv::Svd(-1.0); }, "threshold");
+  expect_message([] { parallax::pinv::Svd(std::nan("")); }, "threshold");
+  expect_message([] { parallax::pinv::DampedLeastSquares(-0.1); }, "damping");
+  expect_message([] { parallax::pinv::DampedLeastSquares(0.1, 0.0); }, "activation");
+  expect_message([] { parallax::pinv::NormalEquations(1.5); }, "threshold");
+}
+
+}  // namespace

@@ -1,0 +1,123 @@
+#include "parallax/interaction/stereo.hpp"
+
+#include "test_util.hpp"
+
+namespace {
+
+using parallax::Status;
+using parallax::StereoRig;
+
+struct RigCase {
+  const char* name;
+  double b, theta;
+};
+const RigCase kRigs[] = {{"parallel 8 cm", 0.08, 0.0},
+                         {"verged 11 cm 30 deg", 0.11, 30 * M_PI / 180},
+                         {"verged 11 cm 45 deg", 0.11, 45 * M_PI / 180},
+                         {"verged 20 cm -10 deg", 0.20, -10 * M_PI / 180}};
+
+TEST(StereoInteraction, GeneralStackingEqualsFiniteDifferencesDouble) {
+  for (const RigCase& rc : kRigs) {
+    const auto rig = StereoRig<double>::verged(rc.b, rc.theta);
+    const auto hand = ptest::hand_rig(rc.b, rc.theta);
+    double worst = 0;
+    for (int i = 0; i < 1000; ++i) {
+      const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.1, 3.0);
+      const Eigen::Matrix<double, 4, 6> l = parallax::stereo_point_interaction(rig, p);
+      worst = std::max(worst, ptest::rel_err(l, ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p)));
+    }
+    // Central differences with h = 1e-6: O(h²) truncation, O(ε/h) ≈ 1e-10 rounding.
+    EXPECT_LT(worst, 1e-6) << rc.name;
+  }
+}
+
+TEST(StereoInteraction, GeneralStackingEqualsFiniteDifferencesFloat) {
+  for (const RigCase& rc : kRigs) {
+    const auto rig = StereoRig<float>::verged(static_cast<float>(rc.b), static_cast<float>(rc.theta));
+    const auto hand = ptest::hand_rig(rc.b, rc.theta);
+    double worst = 0;
+    for (int i = 0; i < 1000; ++i) {
+      const Eigen::Vector3f p = ptest::random_visible_point(hand, 0.1, 3.0).cast<float>();
+      const Eigen::Matrix<float, 4, 6> l = parallax::stereo_point_interaction(rig, p);
+      worst = std::max(worst, ptest::rel_err(l.cast<double>(),
+                                             ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p.cast<double>())));
+    }
+    // float: the rig's poses, the camera-frame point and the 2 × 6 · 6 × 6 product each add a
+    // few ε_f ≈ 1.2e-7 (relative); 1e-4 leaves a wide margin over the ~1e-6 observed.
+    EXPECT_LT(worst, 1e-4) << rc.name;
+  }
+}
+
+TEST(StereoInteraction, ParallelClosedFormEqualsFiniteDifferences) {
+  const double b = 0.08;
+  const auto hand = ptest::hand_rig(b, 0.0);
+  double worst = 0, worst_f = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.1, 3.0);
+    const Eigen::Vector4d s = ptest::stereo_features(hand.l_T_s, hand.r_T_s, p);
+    const Eigen::Matrix<double, 4, 6> fd = ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p);
+    worst = std::max(worst, ptest::rel_err(parallax::parallel_stereo_interaction(s(0), s(2), s(1), b), fd));
+    const Eigen::Vector4f sf = s.cast<float>();
+    worst_f = std::max(worst_f, ptest::rel_err(parallax::parallel_stereo_interaction(
+                                                   sf(0), sf(2), sf(1), static_cast<float>(b))
+                                                   .cast<double>(),
+                                               fd));
+  }
+  EXPECT_LT(worst, 1e-6);
+  // float: the disparity x_l − x_r cancels digits (down to 0.027 of x for Z = 3 m), so the
+  // 1/Z column carries ~ε_f/0.027 ≈ 5e-6 relative error; 1e-4 is the stated float bound.
+  EXPECT_LT(worst_f, 1e-4);
+}
+
+TEST(StereoInteraction, ParallelClosedFormEqualsGeneralStacking) {
+  const double b = 0.08;
+  const auto rig = StereoRig<double>::parallel(b);
+  const auto hand = ptest::hand_rig(b, 0.0);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.1, 3.0);
+    parallax::Vec4<double> s;
+    ASSERT_EQ(rig.project(p, s), Status::ok);
+    const Eigen::Matrix<double, 4, 6> closed = parallax::parallel_stereo_interaction(s(0), s(2), s(1), b);
+    const Eigen::Matrix<double, 4, 6> general = parallax::stereo_point_interaction(rig, p);
+    EXPECT_LT((closed - general).norm() / general.norm(), 1e-12) << i;
+  }
+}
+
+TEST(StereoInteraction, StacksNPoints) {
+  const auto rig = StereoRig<double>::verged(0.11, 0.5);
+  parallax::Points<double, 4> pts;
+  pts << -0.05, 0.05, 0.05, -0.05, -0.05, -0.05, 0.05, 0.05, 0.5, 0.5, 0.55, 0.55;
+  Eigen::Matrix<double, 16, 6> l;
+  ASSERT_EQ((parallax::stereo_point_interaction<double, 4>(rig, pts, l)), Status::ok);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_TRUE(l.middleRows<4>(4 * i).isApprox(
+        parallax::stereo_point_interaction(rig, Eigen::Vector3d(pts.col(i)))));
+}
+
+TEST(StereoInteraction, BadPointsGiveZeroAndAStatus) {
+  const auto rig = StereoRig<double>::verged(0.11, 0.5);
+  Eigen::Matrix<double, 4, 6> l;
+  l.setConstant(9);
+  EXPECT_EQ(parallax::stereo_point_interaction(rig, Eigen::Vector3d(0, 0, -1), l),
+            Status::behind_camera);
+  EXPECT_TRUE(l.isZero());
+  EXPECT_EQ(parallax::stereo_point_interaction(rig, Eigen::Vector3d(std::nan(""), 0, 1), l),
+            Status::non_finite_input);
+  EXPECT_EQ(parallax::stereo_point_interaction(rig, Eigen::Vector3d(0, 0, INFINITY), l),
+            Status::non_finite_input);
+  EXPECT_TRUE(parallax::stereo_point_interaction(rig, Eigen::Vector3d(1.0, 0, 0.05)).isZero());
+  // One bad point in a stack zeroes the whole matrix.
+  parallax::Points<double, 2> pts;
+  pts << 0, 0, 0, 0, 0.5, -0.5;
+  Eigen::Matrix<double, 8, 6> l8 = Eigen::Matrix<double, 8, 6>::Constant(1);
+  EXPECT_EQ((parallax::stereo_point_interaction<double, 2>(rig, pts, l8)), Status::behind_camera);
+  EXPECT_TRUE(l8.isZero());
+  // Closed form: zero and negative disparity, zero baseline, NaN.
+  EXPECT_TRUE(parallax::parallel_stereo_interaction(0.1, 0.1, 0.0, 0.08).isZero());
+  EXPECT_TRUE(parallax::parallel_stereo_interaction(0.1, 0.2, 0.0, 0.08).isZero());
+  EXPECT_TRUE(parallax::parallel_stereo_interaction(0.2, 0.1, 0.0, 0.0).isZero());
+  EXPECT_TRUE(parallax::parallel_stereo_interaction(std::nan(""), 0.1, 0.0, 0.08).isZero());
+  EXPECT_TRUE(parallax::parallel_stereo_interaction(0.2f, 0.1f, INFINITY, 0.08f).isZero());
+}
+
+}  // namespace

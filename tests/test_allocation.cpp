@@ -1,0 +1,120 @@
+// No heap allocation on the control path: every hot call runs with Eigen's runtime malloc
+// check armed (EIGEN_RUNTIME_NO_MALLOC, assertions on) and under a global operator new counter.
+#define EIGEN_RUNTIME_NO_MALLOC
+#ifdef NDEBUG
+#undef NDEBUG
+#endif
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "parallax/parallax.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+/// Runs `f` with allocation forbidden; returns how many operator-new calls it made.
+template <class F>
+long allocations_in(F&& f) {
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  f();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return g_allocations.load() - before;
+}
+
+TEST(AllocationCounter, CountsAnAllocation) {
+  // The counter itself works: a std::vector allocates through operator new.
+  const long n = allocations_in([] {
+    std::vector<int> v(100);
+    v[3] = 1;
+  });
+  EXPECT_GE(n, 1);
+}
+
+template <class S>
+class NoAllocation : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(NoAllocation, Scalars);
+
+TYPED_TEST(NoAllocation, GeometryInteractionTriangulationAndPinv) {
+  using S = TypeParam;
+  using namespace parallax;
+  // Everything constructed before the check (construction may validate and throw).
+  const StereoRig<S> rig = StereoRig<S>::verged(S(0.11), S(0.5));
+  const PinholeCamera<S> cam = PinholeCamera<S>::logitech_c270();
+  const pinv::Svd svd;
+  const pinv::DampedLeastSquares dls(S(0.05), S(0.01));
+  const pinv::NormalEquations ne;
+  Points<S, 4> pts;
+  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5),
+      S(0.5), S(0.55), S(0.55);
+  MonoFeatures<S, 4> mono;
+  mono << S(0.1), S(0.1), S(-0.1), S(0.1), S(0.1), S(-0.1), S(-0.1), S(-0.1);
+  Eigen::Matrix<S, 4, 1> depths = Eigen::Matrix<S, 4, 1>::Constant(S(1));
+  Eigen::Matrix<S, 16, 6> l16;
+  Eigen::Matrix<S, 6, 16> p16;
+  Eigen::Matrix<S, 8, 6> l8;
+  Eigen::Matrix<S, 6, 8> p8;
+  S sink = S(0);
+
+  const long n = allocations_in([&] {
+    for (int rep = 0; rep < 3; ++rep) {
+      sink += velocity_twist(rig.left_T_sensor)(0, 0);
+      sink += twist_exp(Twist<S>(Twist<S>::Constant(S(0.1))), S(0.01)).translation().x();
+      Vec4<S> s;
+      (void)rig.project(Vec3<S>(pts.col(0)), s);
+      sink += point_interaction(S(0.1), S(0.2), S(1))(0, 0);
+      (void)point_interaction<S, 4>(mono, depths, l8);
+      (void)stereo_point_interaction<S, 4>(rig, pts, l16);
+      sink += stereo_point_interaction(rig, Vec3<S>(pts.col(1)))(0, 0);
+      sink += parallel_stereo_interaction(S(0.2), S(0.1), S(0.05), S(0.08))(0, 0);
+      const auto t = triangulate(rig, Vec2<S>(s.template head<2>()), Vec2<S>(s.template tail<2>()));
+      sink += t.point.z();
+      sink += triangulation_covariance(rig, cam, cam, Vec2<S>(s.template head<2>()),
+                                       Vec2<S>(s.template tail<2>()), S(0.5))
+                  .covariance(2, 2);
+      sink += triangulate_disparity(Vec2<S>(S(0.2), S(0)), Vec2<S>(S(0.1), S(0)), S(0.08)).point.z();
+      sink += triangulate_verged_closed_form(Vec2<S>(s.template head<2>()),
+                                             Vec2<S>(s.template tail<2>()), S(0.11))
+                  .result.point.z();
+      sink += cam.project(Vec3<S>(S(0.01), S(0.02), S(0.5))).uv.x();
+      sink += cam.to_normalized(Vec2<S>(S(100), S(100))).x();
+      sink += static_cast<S>(svd.compute(l16, p16).rank);
+      sink += static_cast<S>(dls.compute(l16, p16).rank);
+      sink += static_cast<S>(ne.compute(l16, p16).rank);
+      sink += static_cast<S>(svd.compute(l8, p8).rank);
+      sink += static_cast<S>(dls.compute(l8, p8).rank);
+      sink += static_cast<S>(ne.compute(l8, p8).rank);
+      // The failure paths too.
+      l16(0, 0) = std::numeric_limits<S>::quiet_NaN();
+      sink += static_cast<S>(svd.compute(l16, p16).rank);
+      (void)stereo_point_interaction<S, 4>(rig, pts, l16);
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
+}  // namespace
