@@ -48,6 +48,8 @@ int main() {
                         {"verged, b = 11 cm, theta = 30 deg",
                          parallax::StereoRig<S>::verged(0.11, 30 * M_PI / 180)}};
 
+  S stereo_condition[2] = {0, 0};
+  int k = 0;
   for (const Named& n : rigs) {
     std::printf("=== %s ===\n", n.name);
     std::printf("point   left pixel [px]        right pixel [px]       true Z [m]  triangulated Z [m]\n");
@@ -63,7 +65,8 @@ int main() {
     Eigen::Matrix<S, 16, 6> l;
     const parallax::Status st = parallax::stereo_point_interaction<S, 4>(n.rig, target, l);
     print_matrix("stacked stereo interaction matrix (16 x 6), columns vx vy vz wx wy wz of {S}:", l);
-    std::printf("status %s, condition number %.2f\n\n", parallax::to_string(st), condition(l));
+    stereo_condition[k] = condition(l);
+    std::printf("status %s, condition number %.2f\n\n", parallax::to_string(st), stereo_condition[k++]);
   }
 
   std::printf("=== mono camera at the sensor origin ===\n");
@@ -76,10 +79,13 @@ int main() {
   Eigen::Matrix<S, 8, 6> lm;
   parallax::point_interaction<S, 4>(s, z_true, lm);
   print_matrix("mono interaction matrix (8 x 6) with the true depths:", lm);
-  std::printf("condition number %.2f\n", condition(lm));
+  const S mono_true = condition(lm);
+  std::printf("condition number %.2f\n", mono_true);
   parallax::point_interaction<S, 4>(s, z_fixed, lm);
-  std::printf("condition number with the thesis's fixed Z = 1 m: %.2f\n", condition(lm));
-  std::printf("\nStereo stacks twice the rows and knows each depth: its matrix is better "
-              "conditioned than the mono one.\n");
+  const S mono_fixed = condition(lm);
+  std::printf("condition number with the thesis's fixed Z = 1 m: %.2f\n", mono_fixed);
+  std::printf("\nsummary: condition number parallel %.2f, verged %.2f, mono (true Z) %.2f, "
+              "mono (Z = 1 m) %.2f\n",
+              stereo_condition[0], stereo_condition[1], mono_true, mono_fixed);
   return 0;
 }

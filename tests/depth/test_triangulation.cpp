@@ -78,6 +78,45 @@ TEST(Triangulate, NoiseMatchesTheFirstOrderCovariance) {
   }
 }
 
+// The docs claim the midpoint's depth noise is within a few per cent of the optimal (maximum-
+// likelihood, reprojection-error) triangulation on these rigs. Check it against a Gauss–Newton
+// ML estimate written here: their mean squared depth errors agree to 10 %.
+TEST(Triangulate, MidpointNoiseIsCloseToTheOptimalEstimate) {
+  const double sigma = 0.5 / 800;
+  for (const RigCase& rc : kRigs) {
+    const auto rig = StereoRig<double>::verged(rc.b, rc.theta);
+    const auto hand = ptest::hand_rig(rc.b, rc.theta);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.3, 2.0);
+      const Eigen::Vector4d s = ptest::stereo_features(hand.l_T_s, hand.r_T_s, p);
+      double mse_mid = 0, mse_ml = 0;
+      const int n = 4000;
+      for (int i = 0; i < n; ++i) {
+        Eigen::Vector4d noisy = s;
+        for (int j = 0; j < 4; ++j) noisy(j) += ptest::gaussian(sigma);
+        const auto t = parallax::triangulate(rig, left_of(noisy), right_of(noisy));
+        ASSERT_TRUE(t.valid);
+        Eigen::Vector3d q = t.point;
+        for (int it = 0; it < 10; ++it) {  // Gauss–Newton on the 4 reprojection residuals
+          Eigen::Vector4d r = ptest::stereo_features(hand.l_T_s, hand.r_T_s, q) - noisy;
+          Eigen::Matrix<double, 4, 3> j;
+          for (int c = 0; c < 3; ++c) {
+            Eigen::Vector3d dq = Eigen::Vector3d::Zero();
+            dq(c) = 1e-7;
+            j.col(c) = (ptest::stereo_features(hand.l_T_s, hand.r_T_s, q + dq) -
+                        ptest::stereo_features(hand.l_T_s, hand.r_T_s, q - dq)) / 2e-7;
+          }
+          q -= (j.transpose() * j).ldlt().solve(j.transpose() * r);
+        }
+        mse_mid += (t.point.z() - p.z()) * (t.point.z() - p.z()) / n;
+        mse_ml += (q.z() - p.z()) * (q.z() - p.z()) / n;
+      }
+      EXPECT_LT(mse_mid / mse_ml, 1.10) << "theta=" << rc.theta << " p=" << p.transpose();
+      RecordProperty("midpoint_over_ml", std::to_string(mse_mid / mse_ml));
+    }
+  }
+}
+
 TEST(Triangulate, CovarianceJacobianEqualsFiniteDifferences) {
   const auto rig = StereoRig<double>::verged(0.11, 0.4);
   const auto hand = ptest::hand_rig(0.11, 0.4);
