@@ -18,6 +18,7 @@ parallax_add_test(test_interaction interaction/test_point.cpp interaction/test_s
 parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
 
 # The allocation test defines EIGEN_RUNTIME_NO_MALLOC and needs Eigen's assertions on.
+parallax_add_test(test_nonfinite test_nonfinite.cpp)
 parallax_add_test(test_allocation test_allocation.cpp)
 target_compile_options(test_allocation PRIVATE -UNDEBUG)
 

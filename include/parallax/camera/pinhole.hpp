@@ -17,7 +17,7 @@ template <class S>
 struct Projection {
   Vec2<S> uv = Vec2<S>::Zero();  ///< pixel [px] (zero unless status is ok or outside_image)
   Vec2<S> xy = Vec2<S>::Zero();  ///< ideal normalized point X/Z, Y/Z (before distortion)
-  Status status = Status::ok;    ///< ok, behind_camera, outside_image, or non_finite_input
+  Status status = Status::ok;  ///< ok, behind_camera, outside_image, invalid_depth, non_finite_input
 };
 
 /// Pinhole intrinsics: `u = fx · x_d + cx`, `v = fy · y_d + cy` with (x_d, y_d) the distorted
@@ -80,7 +80,7 @@ struct PinholeCamera {
 
   /// A camera-frame point [m] → pixel. Points with Z ≤ `min_depth` [m] are `behind_camera`
   /// (no pixel); points that land outside [0, width) × [0, height) keep their pixel and are
-  /// flagged `outside_image`.
+  /// flagged `outside_image`; a finite point whose X/Z (or pixel) overflows is `invalid_depth`.
   Projection<S> project(const Vec3<S>& p_camera, S min_depth = S(1e-6)) const noexcept {
     Projection<S> out;
     if (!p_camera.allFinite()) {
@@ -93,9 +93,10 @@ struct PinholeCamera {
     }
     out.xy = p_camera.template head<2>() / p_camera.z();
     out.uv = to_pixel(out.xy);
-    if (!out.uv.allFinite()) {
+    if (!out.uv.allFinite() || !out.xy.allFinite()) {  // X/Z overflowed: depth too small
       out.uv.setZero();
-      out.status = Status::non_finite_input;
+      out.xy.setZero();
+      out.status = Status::invalid_depth;
       return out;
     }
     if (width > 0 && height > 0 &&

@@ -59,7 +59,7 @@ struct StereoRig {
 
   /// Ideal normalized stereo features `[x_l, y_l, x_r, y_r]` of a point given in {S} [m].
   /// Returns behind_camera (and zeros) unless the point is at depth > `min_depth` [m] in both
-  /// cameras; non_finite_input for a NaN or infinite point.
+  /// cameras; non_finite_input for a NaN or infinite point; invalid_depth when X/Z overflows.
   Status project(const Vec3<S>& p_sensor, Vec4<S>& s, S min_depth = S(1e-6)) const noexcept {
     s.setZero();
     if (!p_sensor.allFinite()) return Status::non_finite_input;
@@ -67,6 +67,10 @@ struct StereoRig {
     const Vec3<S> pr = right_T_sensor * p_sensor;
     if (!(pl.z() > min_depth) || !(pr.z() > min_depth)) return Status::behind_camera;
     s << pl.x() / pl.z(), pl.y() / pl.z(), pr.x() / pr.z(), pr.y() / pr.z();
+    if (!s.allFinite()) {  // a finite point whose X/Z overflows: depth too small for it
+      s.setZero();
+      return Status::invalid_depth;
+    }
     return Status::ok;
   }
 

@@ -212,6 +212,10 @@ S disparity_depth(S u_left, S u_right, S baseline, S fx, Status* status = nullpt
     st = Status::invalid_depth;
   } else {
     z = baseline * fx / (u_left - u_right);
+    if (!is_finite(z)) {  // overflow of b·f over a tiny disparity
+      z = S(0);
+      st = Status::invalid_depth;
+    }
   }
   if (status) *status = st;
   return z;
