@@ -4,3 +4,4 @@ function(parallax_add_example target source)
 endfunction()
 
 parallax_add_example(parallax_geometry 01_stereo_geometry.cpp)
+parallax_add_example(parallax_predictors 02_predictors.cpp)

@@ -1,0 +1,122 @@
+// 02 — predictors: a target's image point on the thesis's sinusoidal path (2 cm/s), on a
+// circle (a coordinated turn) and on a random smooth manoeuvre, seen at 30 Hz with 5 px noise
+// and one frame of latency. Each predictor forecasts one frame ahead of the measurement's
+// arrival; the table gives the RMS and maximum forecast error against the truth.
+//
+//   parallax_predictors [--out DIR] [--seed N] [--noise PX] [--rate HZ] [--latency FRAMES]
+//
+// With --out, writes DIR/prediction_errors.csv (trajectory,predictor,rms_px,max_px) and one
+// per-step trace per trajectory, DIR/prediction_trace_<trajectory>.csv.
+#include <parallax/sim/prediction_experiment.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <sys/stat.h>
+
+namespace {
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: parallax_predictors [--out DIR] [--seed N] [--noise PX] [--rate HZ] "
+               "[--latency FRAMES]\n");
+}
+
+bool parse_double(const char* s, double& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(s, &end);
+  return errno == 0 && end != s && *end == '\0' && std::isfinite(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace parallax::sim;
+  PredictionSetup setup;
+  std::string out_dir;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      usage();
+      return 2;
+    }
+    const char* v = argv[++i];
+    double d = 0;
+    if (a == "--out") {
+      out_dir = v;
+    } else if (a == "--seed" && parse_double(v, d) && d >= 0) {
+      setup.seed = static_cast<unsigned>(d);
+    } else if (a == "--noise" && parse_double(v, d) && d > 0) {
+      setup.noise_px = d;
+    } else if (a == "--rate" && parse_double(v, d) && d > 0 && d <= 1000) {
+      setup.frame_rate = d;
+    } else if (a == "--latency" && parse_double(v, d) && d >= 0 && d <= 100) {
+      setup.latency_frames = static_cast<int>(d);
+    } else {
+      std::fprintf(stderr, "parallax_predictors: bad option or value: %s %s\n", a.c_str(), v);
+      usage();
+      return 2;
+    }
+  }
+
+  const ImagePath paths[] = {sinusoid_path(), circle_path(), manoeuvre_path(setup.seed)};
+  std::printf("one-frame-ahead forecast error [px], %.0f Hz, %.1f px noise, %d frame(s) latency, "
+              "seed %u\n\n",
+              setup.frame_rate, setup.noise_px, setup.latency_frames, setup.seed);
+  std::printf("%-10s %-5s %10s %10s\n", "trajectory", "pred", "rms_px", "max_px");
+  FILE* summary = nullptr;
+  if (!out_dir.empty()) {
+    if (mkdir(out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
+      std::fprintf(stderr, "parallax_predictors: cannot create %s: %s\n", out_dir.c_str(),
+                   std::strerror(errno));
+      return 1;
+    }
+    summary = std::fopen((out_dir + "/prediction_errors.csv").c_str(), "w");
+    if (!summary) {
+      std::fprintf(stderr, "parallax_predictors: cannot write in %s\n", out_dir.c_str());
+      return 1;
+    }
+    std::fprintf(summary, "trajectory,predictor,rms_px,max_px\n");
+  }
+  for (const ImagePath& path : paths) {
+    const PredictionRun run = run_prediction(path, setup);
+    for (int p = 0; p < 5; ++p) {
+      const char* name = to_string(static_cast<Predictor>(p));
+      std::printf("%-10s %-5s %10.3f %10.3f\n", path.name.c_str(), name, run.score[p].rms,
+                  run.score[p].max);
+      if (summary)
+        std::fprintf(summary, "%s,%s,%.6f,%.6f\n", path.name.c_str(), name, run.score[p].rms,
+                     run.score[p].max);
+    }
+    std::printf("\n");
+    if (!out_dir.empty()) {
+      const std::string file = out_dir + "/prediction_trace_" + path.name + ".csv";
+      FILE* f = std::fopen(file.c_str(), "w");
+      if (!f) {
+        std::fprintf(stderr, "parallax_predictors: cannot write %s\n", file.c_str());
+        return 1;
+      }
+      std::fprintf(f, "t_arrival,t_target,true_x,true_y,meas_x,meas_y");
+      for (int p = 0; p < 5; ++p) {
+        const char* n = to_string(static_cast<Predictor>(p));
+        std::fprintf(f, ",%s_x,%s_y", n, n);
+      }
+      std::fprintf(f, "\n");
+      for (const PredictionSample& s : run.trace) {
+        std::fprintf(f, "%.6f,%.6f,%.4f,%.4f,%.4f,%.4f", s.t_arrival, s.t_target, s.truth.x(),
+                     s.truth.y(), s.measurement.x(), s.measurement.y());
+        for (int p = 0; p < 5; ++p) std::fprintf(f, ",%.4f,%.4f", s.forecast[p].x(), s.forecast[p].y());
+        std::fprintf(f, "\n");
+      }
+      std::fclose(f);
+    }
+  }
+  if (summary) {
+    std::fclose(summary);
+    std::printf("wrote %s/prediction_errors.csv and prediction_trace_*.csv\n", out_dir.c_str());
+  }
+  return 0;
+}

@@ -1,0 +1,138 @@
+/// @file
+/// A bank of identical per-point predictors for the N image points of a target (N points for
+/// mono, 2N for a stereo pair), updated at the camera rate with variable dt and queried at
+/// any time ahead — to compensate the vision latency and to run the controller faster than
+/// the camera. Points missing from a frame (occlusion) keep being predicted and are flagged.
+#pragma once
+
+#include <array>
+
+#include "parallax/predict/filter.hpp"
+
+namespace parallax::predict {
+
+/// N filters of type `F` (e.g. `KalmanFilter<ConstantVelocity<double>>`) on a shared clock.
+template <class F, int N>
+class FeatureBank {
+ public:
+  using Filter = F;
+  using Scalar = typename F::Scalar;
+  using S = Scalar;
+  static constexpr int kPoints = N;
+  using Points = Eigen::Matrix<S, 2, N>;
+  using Mask = std::array<bool, N>;
+
+  /// @param max_missing_frames a point unseen for more than this many frames is `lost`
+  ///        (still predicted, but no longer trusted)
+  explicit FeatureBank(const typename F::Model& model = typename F::Model(),
+                       const FilterConfig<S>& config = FilterConfig<S>(),
+                       int max_missing_frames = 15)
+      : max_missing_(max_missing_frames) {
+    if (max_missing_frames < 0)
+      throw std::invalid_argument(
+          "parallax::predict::FeatureBank: max_missing_frames must be >= 0");
+    for (int i = 0; i < N; ++i) filters_[i] = F(model, config);
+    missing_.fill(max_missing_ + 1);
+    status_.fill(Status::degenerate);
+  }
+
+  /// Starts every point at `z0` captured at time `t` [s]; points with `valid[i] = false`
+  /// start lost and begin at their first measurement.
+  Status reset(S t, const Points& z0, const Mask& valid) noexcept {
+    if (!is_finite(t)) return Status::invalid_argument;
+    time_ = t;
+    started_ = true;
+    for (int i = 0; i < N; ++i) {
+      const Vec2<S> z = z0.col(i);
+      if (valid[i] && filters_[i].reset(z) == Status::ok) {
+        missing_[i] = 0;
+        status_[i] = Status::ok;
+      } else {
+        missing_[i] = max_missing_ + 1;
+        status_[i] = Status::degenerate;
+      }
+    }
+    return Status::ok;
+  }
+
+  /// Incorporates the frame captured at `t` [s]: each filter is predicted from the bank's time
+  /// to t with its ego-motion image velocity `ego.col(i)` [units/s], then updated where
+  /// `valid[i]`. Frames must come in capture order: t earlier than the last frame gives
+  /// stale_input and changes nothing. Per-point outcomes are in `point_status(i)`.
+  Status observe(S t, const Points& z, const Mask& valid,
+                 const Points& ego = Points::Zero()) noexcept {
+    if (!is_finite(t)) return Status::invalid_argument;
+    if (!ego.allFinite()) return Status::non_finite_input;
+    if (!started_) {
+      reset(t, z, valid);
+      return Status::ok;
+    }
+    if (t < time_) return Status::stale_input;
+    const S dt = t - time_;
+    for (int i = 0; i < N; ++i) {
+      if (dt > S(0)) {
+        const Status ps = filters_[i].predict(dt, Vec2<S>(ego.col(i)));
+        if (ps != Status::ok) status_[i] = ps;
+      }
+      const Vec2<S> zi = z.col(i);
+      if (!valid[i] || !zi.allFinite()) {
+        if (missing_[i] <= max_missing_) ++missing_[i];
+        status_[i] = valid[i] ? Status::non_finite_input : Status::stale_input;
+        continue;
+      }
+      if (missing_[i] > max_missing_) {  // lost (or never seen): start again here
+        filters_[i].reset(zi);
+        status_[i] = Status::ok;
+      } else {
+        status_[i] = filters_[i].update(zi);
+      }
+      missing_[i] = status_[i] == Status::ok ? 0 : missing_[i] + (missing_[i] <= max_missing_);
+    }
+    time_ = t;
+    return Status::ok;
+  }
+
+  /// Predicted positions at time `t` [s] (≥ the last frame's time; earlier gives the filtered
+  /// positions), with the camera expected to keep causing `ego`. The bank is not changed.
+  Points positions_at(S t, const Points& ego = Points::Zero()) const noexcept {
+    Points out;
+    const S tau = t - time_;
+    for (int i = 0; i < N; ++i) out.col(i) = filters_[i].position_ahead(tau, Vec2<S>(ego.col(i)));
+    return out;
+  }
+
+  /// The targets' own image velocities [units/s].
+  Points velocities() const noexcept {
+    Points out;
+    for (int i = 0; i < N; ++i) out.col(i) = filters_[i].velocity();
+    return out;
+  }
+
+  /// Time of the last incorporated frame [s].
+  S time() const noexcept { return time_; }
+  /// Frames since point i was last measured (0: measured in the last frame).
+  int frames_missing(int i) const noexcept { return missing_[i]; }
+  /// True when point i was not measured in the last frame (occluded, invalid or an outlier).
+  bool missing(int i) const noexcept { return missing_[i] > 0; }
+  /// True when point i has been missing for more than `max_missing_frames`.
+  bool lost(int i) const noexcept { return missing_[i] > max_missing_; }
+  /// How many points are not lost.
+  int tracked_count() const noexcept {
+    int n = 0;
+    for (int i = 0; i < N; ++i) n += lost(i) ? 0 : 1;
+    return n;
+  }
+  /// The outcome of point i in the last frame.
+  Status point_status(int i) const noexcept { return status_[i]; }
+  const F& filter(int i) const noexcept { return filters_[i]; }
+
+ private:
+  std::array<F, N> filters_;
+  std::array<int, N> missing_;
+  std::array<Status, N> status_;
+  int max_missing_;
+  S time_ = S(0);
+  bool started_ = false;
+};
+
+}  // namespace parallax::predict

@@ -1,0 +1,332 @@
+/// @file
+/// The estimator shared by every image-point predictor (thesis Chapter 3): a Gaussian filter
+/// over a model type, run as a linear Kalman filter (eqs 3.12–3.17), recursive least squares
+/// (eqs 3.18–3.20 corrected, erratum 10), an extended Kalman filter (eqs 3.38–3.42) or an
+/// unscented Kalman filter. One implementation of the bookkeeping — variable dt, a known
+/// ego-motion input, Joseph-form updates, innovation gating, divergence detection, two-point
+/// initialization — serves all four; `kalman.hpp`, `rls.hpp`, `ekf.hpp` and `ukf.hpp` name them.
+///
+/// A model type `M` provides (all `noexcept`, fixed size):
+///   `Scalar`, `kStateDim`, `kLinear`; `State`, `Covariance` typedefs;
+///   `State propagate(const State&, S dt) const` — the motion f(x, dt) without the input;
+///   `Covariance jacobian(const State&, S dt) const` — ∂f/∂x;
+///   `Covariance process_noise(const State&, S dt) const` — Q;
+///   `Vec2 position(const State&)`, `Vec2 velocity(const State&)` — the image point and the
+///   target's own image velocity; `void add_position(State&, const Vec2&)` — applies the
+///   ego-motion displacement; `void normalize(State&)` — e.g. angle wrapping;
+///   `State difference(const State& a, const State& b)` — a − b with angles wrapped;
+///   `void from_position_velocity(z, v, C, prior, State& x, Covariance& P)` — a state from an
+///   image position and velocity with joint 4 × 4 covariance C (the two-point start), the
+///   other states at variance `prior`; `void bound_covariance(Covariance&)` — e.g. caps an
+///   unobservable angle's variance.
+/// The measurement is always the image position: h(x) = position(x), H = [I₂ 0].
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "parallax/core/types.hpp"
+
+namespace parallax::predict {
+
+/// χ² quantiles for 2 degrees of freedom (the innovation of an image point).
+inline constexpr double kChi2Dof2_p95 = 5.991464547107979;
+inline constexpr double kChi2Dof2_p99 = 9.210340371976184;
+inline constexpr double kChi2Dof2_p999 = 13.815510557964274;
+/// The two-sided 95 % band of a single 2-dof NIS sample: χ²₂(0.025), χ²₂(0.975).
+inline constexpr double kChi2Dof2_p025 = 0.050635615968579795;
+inline constexpr double kChi2Dof2_p975 = 7.377758908227871;
+
+/// The estimation method run by `Filter`.
+enum class Method { kalman, least_squares, extended, unscented };
+
+/// Settings shared by every filter. Units are those of the measurements (pixels in the
+/// thesis's tuning, or normalized coordinates) and seconds.
+template <class S>
+struct FilterConfig {
+  S measurement_sigma = S(5);      ///< σ of each image coordinate; R = σ² I (thesis R = 25 I)
+  S initial_variance = S(100);     ///< P0 = this · I on the states a measurement does not set
+  S gate = S(kChi2Dof2_p999);      ///< NIS above this is an outlier; +inf disables gating
+  int max_consecutive_outliers = 5;  ///< this many rejections in a row re-initialize the filter
+  S divergence_low = S(kChi2Dof2_p025);   ///< NIS band of a consistent filter …
+  S divergence_high = S(kChi2Dof2_p975);  ///< … out of which for
+  int divergence_steps = 10;              ///< this many consecutive updates sets `diverged()`
+  S forgetting = S(1);  ///< RLS forgetting factor λ_f ∈ (0, 1]; 1 is the thesis's eq 3.20
+  S max_dt = S(10);     ///< predict() rejects dt above this [s]
+  /// UKF sigma-point spread: α ∈ (0, 1], β ≥ 0 (2 is optimal for Gaussians), κ ≥ 0.
+  S ukf_alpha = S(1), ukf_beta = S(2), ukf_kappa = S(0);
+
+  /// Throws `std::invalid_argument` naming the first bad parameter and its range.
+  void validate() const {
+    auto fail = [](const char* what) {
+      throw std::invalid_argument(std::string("parallax::predict::FilterConfig: ") + what);
+    };
+    if (!(is_finite(measurement_sigma) && measurement_sigma > S(0)))
+      fail("measurement_sigma must be finite and > 0");
+    if (!(is_finite(initial_variance) && initial_variance > S(0)))
+      fail("initial_variance must be finite and > 0");
+    if (!(gate > S(0))) fail("gate must be > 0 (or +inf to disable gating)");
+    if (max_consecutive_outliers < 1) fail("max_consecutive_outliers must be >= 1");
+    if (!(is_finite(divergence_low) && is_finite(divergence_high) && divergence_low >= S(0) &&
+          divergence_low < divergence_high))
+      fail("divergence band must satisfy 0 <= divergence_low < divergence_high, finite");
+    if (divergence_steps < 1) fail("divergence_steps must be >= 1");
+    if (!(is_finite(forgetting) && forgetting > S(0) && forgetting <= S(1)))
+      fail("forgetting must be in (0, 1]");
+    if (!(is_finite(max_dt) && max_dt > S(0))) fail("max_dt must be finite and > 0 [s]");
+    if (!(is_finite(ukf_alpha) && ukf_alpha > S(0) && ukf_alpha <= S(1)))
+      fail("ukf_alpha must be in (0, 1]");
+    if (!(is_finite(ukf_beta) && ukf_beta >= S(0))) fail("ukf_beta must be finite and >= 0");
+    if (!(is_finite(ukf_kappa) && ukf_kappa >= S(0))) fail("ukf_kappa must be finite and >= 0");
+  }
+};
+
+/// A Gaussian filter of one image point under model `M`, run by `method`.
+/// Every call after construction is `noexcept` and allocation-free. On a rejected call the
+/// state is left exactly as it was.
+template <class M, Method method>
+class Filter {
+ public:
+  using Model = M;
+  using Scalar = typename M::Scalar;
+  using S = Scalar;
+  static constexpr int kStateDim = M::kStateDim;
+  static constexpr int kMeasurementDim = 2;
+  using State = Eigen::Matrix<S, kStateDim, 1>;
+  using Covariance = Eigen::Matrix<S, kStateDim, kStateDim>;
+  using Measurement = Vec2<S>;
+  using Gain = Eigen::Matrix<S, kStateDim, 2>;
+  static_assert(method != Method::kalman || M::kLinear,
+                "parallax::predict::KalmanFilter needs a linear model; use the EKF or UKF");
+  static_assert(method != Method::least_squares || M::kLinear,
+                "parallax::predict::RecursiveLeastSquares needs a linear model");
+
+  explicit Filter(const M& model = M(), const FilterConfig<S>& config = FilterConfig<S>())
+      : model_(model), config_(config) {
+    config_.validate();
+    r_ = Mat2<S>::Identity() * (config_.measurement_sigma * config_.measurement_sigma);
+    reset(Measurement::Zero());
+  }
+
+  /// Starts from one measurement [units of z]: position z0, the rest zero with variance
+  /// `initial_variance`. The next accepted `update` re-initializes from two points (the
+  /// velocity from their difference), unless `reset(x0, P0)` is used instead.
+  Status reset(const Measurement& z0) noexcept {
+    if (!z0.allFinite()) return Status::non_finite_input;
+    x_.setZero();
+    x_.template head<2>() = z0;
+    p_ = Covariance::Identity() * config_.initial_variance;  // thesis eq 4.8: P0 = 100 I
+    first_z_ = z0;
+    awaiting_second_ = true;
+    clear_counters();
+    return Status::ok;
+  }
+
+  /// Starts from a full state and covariance (e.g. a known prior in a consistency test).
+  Status reset(const State& x0, const Covariance& p0) noexcept {
+    if (!x0.allFinite() || !p0.allFinite()) return Status::non_finite_input;
+    x_ = x0;
+    model_.normalize(x_);
+    p_ = S(0.5) * (p0 + p0.transpose());
+    awaiting_second_ = false;
+    clear_counters();
+    return Status::ok;
+  }
+
+  /// Propagates by `dt` [s] with the known image velocity `ego` that the camera's own motion
+  /// causes (L·v, [units of z per s]); with `ego` zero this is the thesis's filter. Rejects
+  /// dt ≤ 0, dt > max_dt or non-finite (invalid_argument), a non-finite `ego`
+  /// (non_finite_input), and a step that would make the state non-finite (degenerate).
+  Status predict(S dt, const Vec2<S>& ego = Vec2<S>::Zero()) noexcept {
+    if (!(is_finite(dt) && dt > S(0) && dt <= config_.max_dt)) return Status::invalid_argument;
+    if (!ego.allFinite()) return Status::non_finite_input;
+    State x = x_;
+    Covariance p = p_;
+    if constexpr (method == Method::unscented) {
+      if (!unscented_predict(dt, x, p)) return Status::degenerate;
+    } else {
+      const Covariance f = model_.jacobian(x_, dt);
+      if constexpr (method == Method::kalman) {
+        x = f * x_;  // linear model: f(x) = F x (eq 3.9)
+      } else {
+        x = model_.propagate(x_, dt);
+      }
+      p = f * p_ * f.transpose();
+      if constexpr (method == Method::least_squares) {
+        p /= config_.forgetting;  // L_k⁻¹ = λ_f Φ⁻ᵀ L_{k−1}⁻¹ Φ⁻¹ + HᵀH  (eq 3.20, erratum 10)
+      } else {
+        p += model_.process_noise(x_, dt);  // eq 3.12 / 3.39
+      }
+    }
+    model_.add_position(x, ego * dt);
+    model_.normalize(x);
+    p = S(0.5) * (p + p.transpose());
+    if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
+    x_ = x;
+    p_ = p;
+    model_.bound_covariance(p_);
+    since_reset_ += dt;
+    ego_since_reset_ += ego * dt;
+    return Status::ok;
+  }
+
+  /// Corrects with a measured image position. Returns ok; outlier (NIS above the gate: the
+  /// filter keeps its prediction, and re-initializes at `z` after `max_consecutive_outliers`
+  /// in a row); non_finite_input; or degenerate (a singular innovation covariance).
+  Status update(const Measurement& z) noexcept {
+    if (!z.allFinite()) return Status::non_finite_input;
+    if (awaiting_second_) {
+      if (!(since_reset_ > S(0))) {  // a second measurement at the same instant: average
+        first_z_ = S(0.5) * (first_z_ + z);
+        x_.template head<2>() = first_z_;
+        return Status::ok;
+      }
+      // Two-point start: position z, velocity (z − z0 − ego displacement)/T, with the
+      // covariance of that difference quotient: Var v = 2R/T², Cov(z, v) = R/T.
+      const S t = since_reset_;
+      const Vec2<S> v = (z - first_z_ - ego_since_reset_) / t;
+      Eigen::Matrix<S, 4, 4> c;
+      c << r_, r_ / t, r_ / t, S(2) * r_ / (t * t);
+      State x;
+      Covariance p;
+      model_.from_position_velocity(z, v, c, config_.initial_variance, x, p);
+      if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
+      x_ = x;
+      p_ = p;
+      awaiting_second_ = false;
+      return Status::ok;
+    }
+    const Vec2<S> nu = z - model_.position(x_);
+    Mat2<S> s = p_.template topLeftCorner<2, 2>() + r_;  // H P Hᵀ + R with H = [I 0]
+    const Eigen::LLT<Mat2<S>> llt(s);
+    if (llt.info() != Eigen::Success) return Status::degenerate;
+    const S nis = nu.dot(llt.solve(nu));
+    if (!is_finite(nis)) return Status::degenerate;
+    last_nis_ = nis;
+    track_divergence(nis);
+    if (nis > config_.gate) {
+      if (++consecutive_outliers_ >= config_.max_consecutive_outliers) {
+        ++reinitializations_;
+        const int keep = reinitializations_;
+        reset(z);
+        reinitializations_ = keep;
+      }
+      return Status::outlier;
+    }
+    consecutive_outliers_ = 0;
+    // K = P Hᵀ S⁻¹ (eq 3.14 / 3.41); Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ.
+    const Eigen::Matrix<S, kStateDim, 2> pht = p_.template leftCols<2>();
+    const Gain k = llt.solve(pht.transpose()).transpose();
+    State x = x_ + k * nu;
+    model_.normalize(x);
+    Covariance ikh = Covariance::Identity();
+    ikh.template leftCols<2>() -= k;
+    Covariance p = ikh * p_ * ikh.transpose() + k * r_ * k.transpose();
+    p = S(0.5) * (p + p.transpose());
+    if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
+    x_ = x;
+    p_ = p;
+    return Status::ok;
+  }
+
+  /// The filtered image position [units of z].
+  Vec2<S> position() const noexcept { return model_.position(x_); }
+  /// The target's own image velocity [units of z per s] (ego-motion excluded).
+  Vec2<S> velocity() const noexcept { return model_.velocity(x_); }
+  /// Where the point will be `tau` [s] ahead if the camera keeps causing `ego`; the state is
+  /// untouched. tau ≤ 0 or non-finite input gives the current position.
+  Vec2<S> position_ahead(S tau, const Vec2<S>& ego = Vec2<S>::Zero()) const noexcept {
+    if (!(is_finite(tau) && tau > S(0)) || !ego.allFinite()) return position();
+    State x = model_.propagate(x_, tau);
+    model_.add_position(x, ego * tau);
+    const Vec2<S> p = model_.position(x);
+    return p.allFinite() ? p : position();
+  }
+
+  const State& state() const noexcept { return x_; }
+  const Covariance& covariance() const noexcept { return p_; }
+  const M& model() const noexcept { return model_; }
+  const FilterConfig<S>& config() const noexcept { return config_; }
+  /// Normalized innovation squared of the last update (0 before any).
+  S nis() const noexcept { return last_nis_; }
+  /// True while the NIS has been outside its band for `divergence_steps` updates in a row.
+  bool diverged() const noexcept { return out_of_band_ >= config_.divergence_steps; }
+  /// How many times gating re-initialized the filter since the last reset.
+  int reinitializations() const noexcept { return reinitializations_; }
+  /// True until the second measurement after `reset(z0)` has set the velocity.
+  bool initializing() const noexcept { return awaiting_second_; }
+
+ private:
+  void clear_counters() noexcept {
+    since_reset_ = S(0);
+    ego_since_reset_.setZero();
+    last_nis_ = S(0);
+    out_of_band_ = 0;
+    consecutive_outliers_ = 0;
+    reinitializations_ = 0;
+  }
+
+  void track_divergence(S nis) noexcept {
+    if (nis < config_.divergence_low || nis > config_.divergence_high) {
+      if (out_of_band_ < config_.divergence_steps) ++out_of_band_;
+    } else {
+      out_of_band_ = 0;
+    }
+  }
+
+  /// Unscented transform of the motion (Julier–Uhlmann, scaled; Wan–van der Merwe weights).
+  bool unscented_predict(S dt, State& x, Covariance& p) const noexcept {
+    constexpr int n = kStateDim;
+    const S alpha = config_.ukf_alpha, beta = config_.ukf_beta, kappa = config_.ukf_kappa;
+    const S lambda = alpha * alpha * (S(n) + kappa) - S(n);
+    const S spread = S(n) + lambda;
+    const Eigen::LLT<Covariance> llt(p_ * spread);
+    if (llt.info() != Eigen::Success) return false;
+    const Covariance root = llt.matrixL();
+    Eigen::Matrix<S, n, 2 * n + 1> sigma;
+    sigma.col(0) = model_.propagate(x_, dt);
+    for (int i = 0; i < n; ++i) {
+      State plus = x_ + root.col(i), minus = x_ - root.col(i);
+      model_.normalize(plus);
+      model_.normalize(minus);
+      sigma.col(1 + i) = model_.propagate(plus, dt);
+      sigma.col(1 + n + i) = model_.propagate(minus, dt);
+    }
+    const S w0m = lambda / spread;
+    const S w0c = w0m + (S(1) - alpha * alpha + beta);
+    const S wi = S(1) / (S(2) * spread);
+    // Mean as the reference sigma point plus the weighted mean of wrapped differences.
+    const State ref = sigma.col(0);
+    State mean_diff = State::Zero();
+    for (int i = 1; i < 2 * n + 1; ++i) mean_diff += wi * model_.difference(sigma.col(i), ref);
+    x = ref + mean_diff;
+    model_.normalize(x);
+    p = model_.process_noise(x_, dt);
+    const State d0 = model_.difference(ref, x);
+    p += w0c * d0 * d0.transpose();
+    for (int i = 1; i < 2 * n + 1; ++i) {
+      const State d = model_.difference(sigma.col(i), x);
+      p += wi * d * d.transpose();
+    }
+    return x.allFinite() && p.allFinite();
+  }
+
+  M model_;
+  FilterConfig<S> config_;
+  Mat2<S> r_;
+  State x_;
+  Covariance p_;
+  Vec2<S> first_z_ = Vec2<S>::Zero();
+  Vec2<S> ego_since_reset_ = Vec2<S>::Zero();
+  S since_reset_ = S(0);
+  S last_nis_ = S(0);
+  bool awaiting_second_ = true;
+  int out_of_band_ = 0;
+  int consecutive_outliers_ = 0;
+  int reinitializations_ = 0;
+};
+
+}  // namespace parallax::predict

@@ -1,0 +1,209 @@
+/// @file
+/// The image-plane prediction experiment of `parallax_predictors` (and its tests): a point on
+/// the thesis's sinusoidal path, on a circle, or on a random smooth manoeuvre, seen at a frame
+/// rate with pixel noise and latency; each predictor forecasts where it will be a horizon
+/// after the measurement arrives. Not on the control path: it allocates freely.
+#pragma once
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "parallax/predict/ekf.hpp"
+#include "parallax/predict/kalman.hpp"
+#include "parallax/predict/rls.hpp"
+#include "parallax/predict/ukf.hpp"
+
+namespace parallax::sim {
+
+/// A true image trajectory [px] as a function of time [s].
+struct ImagePath {
+  std::string name;
+  std::vector<double> t;           ///< sample times, a fine grid [s]
+  std::vector<Vec2<double>> p;     ///< true positions at those times [px]
+  double dt = 1e-3;                ///< grid step [s]
+  Vec2<double> at(double time) const {
+    const double k = time / dt;
+    const std::size_t i = static_cast<std::size_t>(std::floor(k));
+    if (i + 1 >= p.size()) return p.back();
+    const double w = k - static_cast<double>(i);
+    return (1 - w) * p[i] + w * p[i + 1];
+  }
+  double duration() const { return t.back(); }
+};
+
+/// The thesis's sinusoidal path (§4.2.2) at constant linear speed, seen by the simulation
+/// camera (f = 800 px) at depth `depth` [m]: y = A sin(2π x / λ) in the target plane,
+/// A = 4 cm, λ = 20 cm, speed 2 cm/s along the curve.
+inline ImagePath sinusoid_path(double duration = 20, double speed = 0.02, double depth = 0.5,
+                               double f = 800) {
+  ImagePath path;
+  path.name = "sinusoid";
+  const double amp = 0.04, wavelength = 0.20, scale = f / depth;
+  double x = -0.16;  // [m] in the target plane, starting left of the optical axis
+  for (double t = 0; t <= duration + 1e-9; t += path.dt) {
+    const double y = amp * std::sin(2 * M_PI * x / wavelength);
+    path.t.push_back(t);
+    path.p.emplace_back(512 + scale * x, 512 + scale * y);
+    const double slope = amp * 2 * M_PI / wavelength * std::cos(2 * M_PI * x / wavelength);
+    x += speed * path.dt / std::sqrt(1 + slope * slope);  // constant speed along the curve
+  }
+  return path;
+}
+
+/// A coordinated turn: a circle of radius `radius` [px] at `speed` [px/s].
+inline ImagePath circle_path(double duration = 20, double radius = 120, double speed = 120) {
+  ImagePath path;
+  path.name = "circle";
+  const double w = speed / radius;
+  for (double t = 0; t <= duration + 1e-9; t += path.dt) {
+    path.t.push_back(t);
+    path.p.emplace_back(512 + radius * std::cos(w * t), 512 + radius * std::sin(w * t));
+  }
+  return path;
+}
+
+/// A random smooth manoeuvre: each velocity component a sum of three sinusoids of random
+/// frequency (0.05–0.4 Hz), amplitude and phase, ~60 px/s typical, like the thesis's
+/// hand-moved targets (§5.6.2). Seeded.
+inline ImagePath manoeuvre_path(unsigned seed, double duration = 20) {
+  ImagePath path;
+  path.name = "manoeuvre";
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> freq(0.05, 0.4), amp(15, 45), phase(0, 2 * M_PI);
+  double fq[2][3], am[2][3], ph[2][3];
+  for (int a = 0; a < 2; ++a)
+    for (int k = 0; k < 3; ++k) {
+      fq[a][k] = freq(gen);
+      am[a][k] = amp(gen);
+      ph[a][k] = phase(gen);
+    }
+  Vec2<double> p(512, 512);
+  for (double t = 0; t <= duration + 1e-9; t += path.dt) {
+    path.t.push_back(t);
+    path.p.push_back(p);
+    for (int a = 0; a < 2; ++a) {
+      double v = 0;
+      for (int k = 0; k < 3; ++k) v += am[a][k] * std::sin(2 * M_PI * fq[a][k] * t + ph[a][k]);
+      p(a) += v * path.dt;
+    }
+  }
+  return path;
+}
+
+/// The predictors compared, each with its tuning (documented in docs/estimation.md).
+enum class Predictor { raw, kf, rls, ekf, ukf };
+inline const char* to_string(Predictor p) {
+  switch (p) {
+    case Predictor::raw: return "raw";
+    case Predictor::kf: return "kf";
+    case Predictor::rls: return "rls";
+    case Predictor::ekf: return "ekf";
+    case Predictor::ukf: return "ukf";
+  }
+  return "?";
+}
+
+/// Settings of one experiment.
+struct PredictionSetup {
+  double frame_rate = 30;    ///< [Hz]
+  double noise_px = 5;       ///< σ of each pixel coordinate
+  int latency_frames = 1;    ///< a frame captured at t arrives at t + latency
+  int horizon_frames = 1;    ///< forecast this far beyond the arrival time
+  double warmup_s = 1.0;     ///< errors are not counted before this [s]
+  unsigned seed = 1;
+  // Tuning [px, s]:
+  double kf_acceleration = 100;    ///< CV white-acceleration σ [px/s²]
+  double rls_forgetting = 0.85;    ///< λ_f
+  double ct_linear_accel = 50;     ///< CT σ_a [px/s²]
+  double ct_angular_accel = 2.0;   ///< CT σ_α [rad/s²]
+  double gate = predict::kChi2Dof2_p999;  ///< innovation gate (NIS); +inf disables
+};
+
+/// One step of a trace: arrival time, truth at the forecast time, the measurement used, and
+/// each predictor's forecast.
+struct PredictionSample {
+  double t_arrival, t_target;
+  Vec2<double> truth, measurement;
+  Vec2<double> forecast[5];
+};
+
+/// Errors of one predictor on one path [px].
+struct PredictionScore {
+  double rms = 0, max = 0;
+  int count = 0;
+};
+
+struct PredictionRun {
+  std::vector<PredictionSample> trace;
+  PredictionScore score[5];  ///< indexed by Predictor
+};
+
+/// Runs all five predictors on `path`. The measurement of frame k is the truth at t_k plus
+/// Gaussian noise; it arrives at t_k + latency, when each filter (which has seen frames
+/// 0…k) forecasts the position at arrival + horizon.
+inline PredictionRun run_prediction(const ImagePath& path, const PredictionSetup& setup) {
+  using namespace parallax::predict;
+  std::mt19937_64 gen(setup.seed);
+  std::normal_distribution<double> noise(0.0, setup.noise_px);
+  FilterConfig<double> cfg = thesis_config<double>();
+  cfg.measurement_sigma = setup.noise_px;
+  cfg.gate = setup.gate;
+  KalmanFilter<ConstantVelocity<double>> kf(ConstantVelocity<double>(setup.kf_acceleration), cfg);
+  FilterConfig<double> rls_cfg = cfg;
+  rls_cfg.forgetting = setup.rls_forgetting;
+  RecursiveLeastSquares<ConstantVelocity<double>> rls(ConstantVelocity<double>(1.0), rls_cfg);
+  const CoordinatedTurn<double> ct(setup.ct_linear_accel, setup.ct_angular_accel);
+  ExtendedKalmanFilter<CoordinatedTurn<double>> ekf(ct, cfg);
+  UnscentedKalmanFilter<CoordinatedTurn<double>> ukf(ct, cfg);
+
+  const double frame = 1.0 / setup.frame_rate;
+  const double lookahead = (setup.latency_frames + setup.horizon_frames) * frame;
+  PredictionRun run;
+  double sq[5] = {0, 0, 0, 0, 0};
+  for (int k = 0;; ++k) {
+    const double tk = k * frame;
+    if (tk + lookahead > path.duration()) break;
+    const Vec2<double> z = path.at(tk) + Vec2<double>(noise(gen), noise(gen));
+    if (k == 0) {
+      kf.reset(z);
+      rls.reset(z);
+      ekf.reset(z);
+      ukf.reset(z);
+    } else {
+      kf.predict(frame);
+      rls.predict(frame);
+      ekf.predict(frame);
+      ukf.predict(frame);
+      kf.update(z);
+      rls.update(z);
+      ekf.update(z);
+      ukf.update(z);
+    }
+    PredictionSample s;
+    s.t_arrival = tk + setup.latency_frames * frame;
+    s.t_target = tk + lookahead;
+    s.truth = path.at(s.t_target);
+    s.measurement = z;
+    s.forecast[0] = z;
+    s.forecast[1] = kf.position_ahead(lookahead);
+    s.forecast[2] = rls.position_ahead(lookahead);
+    s.forecast[3] = ekf.position_ahead(lookahead);
+    s.forecast[4] = ukf.position_ahead(lookahead);
+    if (tk >= setup.warmup_s) {
+      for (int i = 0; i < 5; ++i) {
+        const double e = (s.forecast[i] - s.truth).norm();
+        sq[i] += e * e;
+        run.score[i].max = std::max(run.score[i].max, e);
+        ++run.score[i].count;
+      }
+    }
+    run.trace.push_back(s);
+  }
+  for (int i = 0; i < 5; ++i)
+    run.score[i].rms = run.score[i].count ? std::sqrt(sq[i] / run.score[i].count) : 0.0;
+  return run;
+}
+
+}  // namespace parallax::sim
