@@ -42,3 +42,5 @@ add_test(NAME header_self_containment
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target parallax_header_check)
 
 add_subdirectory(consumer)
+
+parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp)

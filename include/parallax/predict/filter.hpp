@@ -130,7 +130,7 @@ class Filter {
     if (!x0.allFinite() || !p0.allFinite()) return Status::non_finite_input;
     x_ = x0;
     model_.normalize(x_);
-    p_ = S(0.5) * (p0 + p0.transpose());
+    p_ = S(0.5) * (p0 + p0.transpose());  // p0 is not p_: no aliasing
     awaiting_second_ = false;
     clear_counters();
     return Status::ok;
@@ -163,7 +163,7 @@ class Filter {
     }
     model_.add_position(x, ego * dt);
     model_.normalize(x);
-    p = S(0.5) * (p + p.transpose());
+    p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
     if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
     x_ = x;
     p_ = p;
@@ -200,11 +200,13 @@ class Filter {
       return Status::ok;
     }
     const Vec2<S> nu = z - model_.position(x_);
-    Mat2<S> s = p_.template topLeftCorner<2, 2>() + r_;  // H P Hᵀ + R with H = [I 0]
-    const Eigen::LLT<Mat2<S>> llt(s);
-    if (llt.info() != Eigen::Success) return Status::degenerate;
-    const S nis = nu.dot(llt.solve(nu));
-    if (!is_finite(nis)) return Status::degenerate;
+    const Mat2<S> s = p_.template topLeftCorner<2, 2>() + r_;  // H P Hᵀ + R with H = [I 0]
+    const S det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+    if (!(s(0, 0) > S(0) && det > S(0))) return Status::degenerate;  // not positive definite
+    Mat2<S> s_inv;  // closed-form 2 × 2 inverse: no factorization, no blocking workspace
+    s_inv << s(1, 1) / det, -s(0, 1) / det, -s(1, 0) / det, s(0, 0) / det;
+    const S nis = nu.dot(s_inv * nu);
+    if (!is_finite(nis) || !s_inv.allFinite()) return Status::degenerate;
     last_nis_ = nis;
     track_divergence(nis);
     if (nis > config_.gate) {
@@ -218,14 +220,13 @@ class Filter {
     }
     consecutive_outliers_ = 0;
     // K = P Hᵀ S⁻¹ (eq 3.14 / 3.41); Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ.
-    const Eigen::Matrix<S, kStateDim, 2> pht = p_.template leftCols<2>();
-    const Gain k = llt.solve(pht.transpose()).transpose();
+    const Gain k = p_.template leftCols<2>() * s_inv;
     State x = x_ + k * nu;
     model_.normalize(x);
     Covariance ikh = Covariance::Identity();
     ikh.template leftCols<2>() -= k;
     Covariance p = ikh * p_ * ikh.transpose() + k * r_ * k.transpose();
-    p = S(0.5) * (p + p.transpose());
+    p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
     if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
     x_ = x;
     p_ = p;
