@@ -9,3 +9,4 @@ function(parallax_add_benchmark name)
 endfunction()
 
 parallax_add_benchmark(bench_geometry)
+parallax_add_benchmark(bench_predict)

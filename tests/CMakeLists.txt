@@ -43,4 +43,5 @@ add_test(NAME header_self_containment
 
 add_subdirectory(consumer)
 
-parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp)
+parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
+                  predict/test_feature_bank.cpp predict/test_prediction_experiment.cpp)

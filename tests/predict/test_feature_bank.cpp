@@ -1,0 +1,118 @@
+#include "parallax/predict/feature_bank.hpp"
+#include "parallax/predict/kalman.hpp"
+#include "predict_util.hpp"
+
+namespace {
+
+using namespace parallax::predict;
+using parallax::Status;
+using Bank = FeatureBank<KalmanFilter<ConstantVelocity<double>>, 8>;  // a 4-point stereo target
+
+Bank::Points truth(double t) {
+  Bank::Points p;
+  for (int i = 0; i < 8; ++i) p.col(i) << 100 + 40 * i + 30 * t, 200 + 10 * i - 20 * t;
+  return p;
+}
+
+Bank::Points noisy(const Bank::Points& p, double sigma) {
+  Bank::Points z = p;
+  for (int i = 0; i < 8; ++i) z.col(i) += Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma));
+  return z;
+}
+
+Bank make_bank(int max_missing = 10) {
+  FilterConfig<double> cfg;
+  cfg.measurement_sigma = 1;
+  return Bank(ConstantVelocity<double>(5), cfg, max_missing);
+}
+
+TEST(FeatureBank, PredictsAheadToCompensateLatencyAtVariableRate) {
+  Bank bank = make_bank();
+  Bank::Mask all;
+  all.fill(true);
+  double t = 0;
+  ASSERT_EQ(bank.observe(t, noisy(truth(t), 1), all), Status::ok);
+  for (int k = 0; k < 90; ++k) {
+    t += ptest::uniform(0.025, 0.045);  // jittery camera
+    ASSERT_EQ(bank.observe(t, noisy(truth(t), 1), all), Status::ok);
+  }
+  // Vision latency 70 ms, controller 4 ms after that: forecast to "now".
+  const double now = t + 0.074;
+  const Bank::Points ahead = bank.positions_at(now);
+  EXPECT_LT((ahead - truth(now)).colwise().norm().maxCoeff(), 1.5);  // ~filtered noise
+  // Doing nothing (the last frame as is) is off by the 74 ms of motion, ≈ 2.7 px.
+  EXPECT_GT((bank.positions_at(t) - truth(now)).colwise().norm().minCoeff(), 1.5);
+  EXPECT_NEAR(bank.velocities()(0, 3), 30.0, 2.0);
+  EXPECT_EQ(bank.time(), t);
+}
+
+TEST(FeatureBank, OccludedPointsKeepBeingPredictedAndAreFlagged) {
+  Bank bank = make_bank(10);
+  Bank::Mask all, some;
+  all.fill(true);
+  some.fill(true);
+  some[2] = some[5] = false;  // two points occluded
+  double t = 0;
+  auto step = [&](const Bank::Mask& mask) {
+    t += 1.0 / 30;
+    bank.observe(t, noisy(truth(t), 1), mask);
+  };
+  bank.observe(t, noisy(truth(t), 1), all);
+  for (int k = 0; k < 60; ++k) step(all);
+  for (int k = 0; k < 8; ++k) {
+    step(some);
+    EXPECT_TRUE(bank.missing(2));
+    EXPECT_FALSE(bank.missing(1));
+    EXPECT_EQ(bank.frames_missing(5), k + 1);
+    EXPECT_FALSE(bank.lost(5));
+  }
+  // Predicted through the occlusion: still on the truth.
+  const Bank::Points p = bank.positions_at(t);
+  EXPECT_LT((p.col(2) - truth(t).col(2)).norm(), 2.0);
+  EXPECT_EQ(bank.tracked_count(), 8);
+  for (int k = 0; k < 5; ++k) step(some);
+  EXPECT_TRUE(bank.lost(2));  // 13 frames > 10
+  EXPECT_EQ(bank.tracked_count(), 6);
+  // It comes back: restarted at its new measurement, then tracked again.
+  for (int k = 0; k < 30; ++k) step(all);
+  EXPECT_FALSE(bank.lost(2));
+  EXPECT_EQ(bank.frames_missing(2), 0);
+  EXPECT_LT((bank.positions_at(t).col(2) - truth(t).col(2)).norm(), 2.0);
+}
+
+TEST(FeatureBank, RejectsFramesOutOfOrderAndNonFiniteInput) {
+  Bank bank = make_bank();
+  Bank::Mask all;
+  all.fill(true);
+  bank.observe(1.0, truth(1.0), all);
+  bank.observe(1.1, truth(1.1), all);
+  const Bank::Points before = bank.positions_at(1.1);
+  EXPECT_EQ(bank.observe(1.05, truth(1.05), all), Status::stale_input);
+  EXPECT_EQ(bank.observe(std::nan(""), truth(1.2), all), Status::invalid_argument);
+  Bank::Points ego = Bank::Points::Zero();
+  ego(0, 0) = std::nan("");
+  EXPECT_EQ(bank.observe(1.2, truth(1.2), all, ego), Status::non_finite_input);
+  EXPECT_EQ(bank.positions_at(1.1), before);  // nothing changed
+  // A NaN pixel is a missing point, reported, never a corrupted filter.
+  Bank::Points z = truth(1.2);
+  z(1, 4) = std::nan("");
+  EXPECT_EQ(bank.observe(1.2, z, all), Status::ok);
+  EXPECT_EQ(bank.point_status(4), Status::non_finite_input);
+  EXPECT_TRUE(bank.missing(4));
+  EXPECT_TRUE(bank.positions_at(1.3).allFinite());
+  EXPECT_THROW(Bank(ConstantVelocity<double>(), FilterConfig<double>(), -1), std::invalid_argument);
+}
+
+TEST(FeatureBank, FloatBankWorks) {
+  FeatureBank<KalmanFilter<ConstantVelocity<float>>, 4> bank;
+  FeatureBank<KalmanFilter<ConstantVelocity<float>>, 4>::Mask all;
+  all.fill(true);
+  Eigen::Matrix<float, 2, 4> z = Eigen::Matrix<float, 2, 4>::Constant(100.0f);
+  for (int k = 0; k < 30; ++k) {
+    z.row(0).array() += 1.0f;
+    ASSERT_EQ(bank.observe(k / 30.0f, z, all), Status::ok);
+  }
+  EXPECT_NEAR(bank.velocities()(0, 0), 30.0f, 3.0f);
+}
+
+}  // namespace
