@@ -5,3 +5,13 @@ endfunction()
 
 parallax_add_example(parallax_geometry 01_stereo_geometry.cpp)
 parallax_add_example(parallax_predictors 02_predictors.cpp)
+
+if(PARALLAX_BUILD_TESTS)
+  # The examples must run; the predictor example's CSV must have the documented shape.
+  add_test(NAME example_geometry_runs COMMAND parallax_geometry)
+  set_tests_properties(example_geometry_runs PROPERTIES PASS_REGULAR_EXPRESSION "summary: condition number")
+  add_test(NAME example_predictors_csv
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_predictors>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/predictors_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_predictors_csv.cmake)
+endif()
