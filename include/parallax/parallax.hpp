@@ -19,3 +19,5 @@
 #include "parallax/predict/ekf.hpp"
 #include "parallax/predict/ukf.hpp"
 #include "parallax/predict/feature_bank.hpp"
+#include "parallax/robot/serial_chain.hpp"
+#include "parallax/robot/denso_vp6242.hpp"
