@@ -21,3 +21,5 @@
 #include "parallax/predict/feature_bank.hpp"
 #include "parallax/robot/serial_chain.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/control/law.hpp"
+#include "parallax/control/servo.hpp"

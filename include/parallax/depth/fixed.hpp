@@ -37,4 +37,10 @@ struct FixedDepth {
   S z_;
 };
 
+/// Servo depth policy: every point at the a priori depth `z` [m] (mono; the thesis's 1 m).
+struct Fixed {
+  double z = 1.0;
+  void validate() const { FixedDepth<double> check(z); (void)check; }
+};
+
 }  // namespace parallax::depth

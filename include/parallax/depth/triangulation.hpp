@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
@@ -284,5 +285,18 @@ VergedClosedForm<S> triangulate_verged_closed_form(const Vec2<S>& xy_left,
   out.result.status = Status::ok;
   return out;
 }
+
+namespace depth {
+/// Servo depth policy: each point's depth from stereo triangulation with the rig's known
+/// extrinsics (`parallax::triangulate`), every cycle; points nearer than `min_depth` [m] in
+/// either camera are invalid.
+struct Triangulated {
+  double min_depth = 0.01;
+  void validate() const {
+    if (!(std::isfinite(min_depth) && min_depth > 0))
+      throw std::invalid_argument("parallax::depth::Triangulated: min_depth must be finite and > 0 [m]");
+  }
+};
+}  // namespace depth
 
 }  // namespace parallax

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "parallax/predict/filter.hpp"
 
@@ -133,6 +134,60 @@ class FeatureBank {
   int max_missing_;
   S time_ = S(0);
   bool started_ = false;
+};
+
+/// Servo predictor policy: no prediction — the servo uses the last measured features as they
+/// are (the thesis's fixed-target runs).
+struct None {
+  template <class S, int P>
+  class Runtime {
+   public:
+    using Points = Eigen::Matrix<S, 2, P>;
+    using Mask = std::array<bool, P>;
+    explicit Runtime(const None& = None()) { valid_.fill(false); }
+    Status observe(S t, const Points& z, const Mask& valid,
+                   const Points& = Points::Zero()) noexcept {
+      if (!is_finite(t)) return Status::invalid_argument;
+      if (started_ && t < time_) return Status::stale_input;
+      for (int i = 0; i < P; ++i) {
+        valid_[i] = valid[i] && z.col(i).allFinite();
+        if (valid_[i]) last_.col(i) = z.col(i);
+      }
+      time_ = t;
+      started_ = true;
+      return Status::ok;
+    }
+    Points positions_at(S, const Points& = Points::Zero()) const noexcept { return last_; }
+    Points velocities() const noexcept { return Points::Zero(); }
+    bool lost(int i) const noexcept { return !valid_[i]; }
+    int tracked_count() const noexcept {
+      int n = 0;
+      for (bool v : valid_) n += v ? 1 : 0;
+      return n;
+    }
+    S time() const noexcept { return time_; }
+
+   private:
+    Points last_ = Points::Zero();
+    Mask valid_;
+    S time_ = S(0);
+    bool started_ = false;
+  };
+};
+
+/// Servo predictor policy: a `FeatureBank` of filters `F`, one per image point, fed the
+/// ego-motion input L·v of the servo's last command.
+template <class F>
+struct Bank {
+  typename F::Model model = typename F::Model();
+  FilterConfig<typename F::Scalar> config = FilterConfig<typename F::Scalar>();
+  int max_missing_frames = 15;
+  template <class S, int P>
+  struct Runtime : FeatureBank<F, P> {
+    static_assert(std::is_same_v<S, typename F::Scalar>,
+                  "parallax::predict::Bank: the filter's Scalar must be the servo's Scalar");
+    explicit Runtime(const Bank& b) : FeatureBank<F, P>(b.model, b.config, b.max_missing_frames) {}
+  };
 };
 
 }  // namespace parallax::predict

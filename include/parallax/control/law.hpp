@@ -1,0 +1,163 @@
+/// @file
+/// Control laws of image-based visual servoing (thesis §2.1): proportional (eq 2.4), with an
+/// integral estimate of the target motion (eqs 2.7 + 2.8), with a feed-forward estimate
+/// (eqs 2.7 + 2.9, erratum 3), and with the predictors' estimate of the target's own image
+/// velocity (beyond the thesis). All gains are positive (erratum 4): with e = s − s*, the
+/// stable law is v = −λ L̂⁺ e.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "parallax/core/types.hpp"
+
+namespace parallax::control {
+
+namespace detail {
+inline void require(bool ok, const char* law, const char* what, double value) {
+  if (!ok) {
+    std::ostringstream m;
+    m << "parallax::control::" << law << ": " << what << ", got " << value;
+    throw std::invalid_argument(m.str());
+  }
+}
+}  // namespace detail
+
+/// λ(‖e‖) = (λ0 − λ∞) exp(−λ'0 ‖e‖ / (λ0 − λ∞)) + λ∞: λ0 at zero error, λ∞ for a large one,
+/// slope λ'0 at zero (the adaptive gain of ViSP's vpAdaptiveGain). λ0 = λ∞ is a constant gain.
+struct Gain {
+  double at_zero = 0.5;      ///< λ0 > 0 [1/s]
+  double at_infinity = 0.5;  ///< λ∞ > 0 [1/s]
+  double slope = 0.0;        ///< λ'0 ≥ 0 [1/s per unit of ‖e‖]
+
+  static Gain constant(double lambda) { return Gain{lambda, lambda, 0.0}; }
+  static Gain adaptive(double l0, double linf, double slope0) { return Gain{l0, linf, slope0}; }
+
+  void validate(const char* law) const {
+    detail::require(std::isfinite(at_zero) && at_zero > 0, law,
+                    "gain at zero error must be finite and > 0 (erratum 4: positive gains)", at_zero);
+    detail::require(std::isfinite(at_infinity) && at_infinity > 0, law,
+                    "gain at infinity must be finite and > 0", at_infinity);
+    detail::require(std::isfinite(slope) && slope >= 0, law, "gain slope must be finite and >= 0",
+                    slope);
+  }
+
+  template <class S>
+  S operator()(S error_norm) const noexcept {
+    const S d = static_cast<S>(at_zero - at_infinity);
+    if (d == S(0) || !(error_norm > S(0))) return static_cast<S>(error_norm > S(0) ? at_infinity : at_zero);
+    return d * std::exp(-static_cast<S>(slope) * error_norm / d) + static_cast<S>(at_infinity);
+  }
+};
+
+/// What a law sees each cycle. M is the feature dimension.
+template <class S, int M>
+struct LawInput {
+  const Eigen::Matrix<S, M, 1>& error;            ///< e = s − s*
+  const Eigen::Matrix<S, M, 6>& interaction;      ///< L̂
+  const Eigen::Matrix<S, 6, M>& pseudo_inverse;   ///< L̂⁺
+  S dt;                                           ///< time since the last cycle [s]
+  const Twist<S>& last_twist;                     ///< the command of the last cycle
+  const Eigen::Matrix<S, M, 1>& target_velocity;  ///< ṡ of the target alone (predictors), or 0
+};
+
+/// v = −λ L̂⁺ e (eq 2.4).
+struct Proportional {
+  Gain gain = Gain::constant(0.5);
+  void validate() const { gain.validate("Proportional"); }
+  template <class S, int M>
+  struct Memory {
+    void reset() noexcept {}
+  };
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
+    return -(gain(in.error.norm()) * (in.pseudo_inverse * in.error));
+  }
+};
+
+/// v = L̂⁺ (−λ e − μ_I Σ e_i Δt_i) (eqs 2.7 + 2.8). The thesis's sum has no Δt; with it the
+/// integral gain μ_I [1/s²] does not depend on the control rate (μ_I,thesis = μ_I Δt). The
+/// integral is clamped to `max_integral` in norm (anti-windup) and reset with the memory.
+struct ProportionalIntegral {
+  Gain gain = Gain::constant(0.5);
+  double integral_gain = 0.1;  ///< μ_I ≥ 0 [1/s²]
+  double max_integral = 1.0;   ///< bound on ‖Σ e Δt‖ [feature units · s]
+  void validate() const {
+    gain.validate("ProportionalIntegral");
+    detail::require(std::isfinite(integral_gain) && integral_gain >= 0, "ProportionalIntegral",
+                    "integral_gain must be finite and >= 0 (erratum 4)", integral_gain);
+    detail::require(std::isfinite(max_integral) && max_integral > 0, "ProportionalIntegral",
+                    "max_integral must be finite and > 0", max_integral);
+  }
+  template <class S, int M>
+  struct Memory {
+    Eigen::Matrix<S, M, 1> sum = Eigen::Matrix<S, M, 1>::Zero();
+    void reset() noexcept { sum.setZero(); }
+  };
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+    // Eq 2.8 sums e_0 … e_{k−1}: the integral used now excludes the current error.
+    const Eigen::Matrix<S, M, 1> integral = mem.sum;
+    mem.sum += in.error * in.dt;
+    const S n = mem.sum.norm();
+    if (n > static_cast<S>(max_integral)) mem.sum *= static_cast<S>(max_integral) / n;
+    return in.pseudo_inverse * (-(gain(in.error.norm()) * in.error) -
+                                static_cast<S>(integral_gain) * integral);
+  }
+};
+
+/// v = L̂⁺ (−λ e − ∂ê/∂t) with ∂ê/∂t = (e_k − e_{k−1})/Δt − L̂ v_{k−1} (eqs 2.7 + 2.9; erratum 3:
+/// eq 2.9 prints L̂⁺, which has the wrong shape). The estimate is smoothed by an exponential
+/// filter of time constant `smoothing` [s] (0: none), since differencing amplifies noise.
+struct FeedForward {
+  Gain gain = Gain::constant(0.5);
+  double smoothing = 0.1;  ///< time constant of the ∂e/∂t smoothing [s], ≥ 0
+  void validate() const {
+    gain.validate("FeedForward");
+    detail::require(std::isfinite(smoothing) && smoothing >= 0, "FeedForward",
+                    "smoothing must be finite and >= 0 [s]", smoothing);
+  }
+  template <class S, int M>
+  struct Memory {
+    Eigen::Matrix<S, M, 1> last_error = Eigen::Matrix<S, M, 1>::Zero();
+    Eigen::Matrix<S, M, 1> estimate = Eigen::Matrix<S, M, 1>::Zero();
+    bool primed = false;
+    void reset() noexcept {
+      last_error.setZero();
+      estimate.setZero();
+      primed = false;
+    }
+  };
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+    if (mem.primed && in.dt > S(0)) {
+      const Eigen::Matrix<S, M, 1> raw =
+          (in.error - mem.last_error) / in.dt - in.interaction * in.last_twist;
+      const S tau = static_cast<S>(smoothing);
+      const S w = tau > S(0) ? in.dt / (tau + in.dt) : S(1);
+      mem.estimate += w * (raw - mem.estimate);
+    }
+    mem.last_error = in.error;
+    mem.primed = true;
+    return in.pseudo_inverse * (-(gain(in.error.norm()) * in.error) - mem.estimate);
+  }
+};
+
+/// v = L̂⁺ (−λ e − ṡ_target) with ṡ_target the target's own image velocity from the predictor
+/// bank (its velocity state, which excludes the camera-induced part L·v when the bank is fed
+/// the ego-motion input). Beyond the thesis.
+struct PredictorFeedForward {
+  Gain gain = Gain::constant(0.5);
+  void validate() const { gain.validate("PredictorFeedForward"); }
+  template <class S, int M>
+  struct Memory {
+    void reset() noexcept {}
+  };
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
+    return in.pseudo_inverse * (-(gain(in.error.norm()) * in.error) - in.target_velocity);
+  }
+};
+
+}  // namespace parallax::control
