@@ -45,5 +45,5 @@ add_subdirectory(consumer)
 
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
                   predict/test_feature_bank.cpp predict/test_prediction_experiment.cpp)
-parallax_add_test(test_robot robot/test_serial_chain.cpp)
-parallax_add_test(test_control control/test_servo.cpp)
+parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.cpp)
+parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp)

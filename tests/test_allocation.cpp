@@ -156,4 +156,63 @@ TYPED_TEST(NoAllocation, PredictorsAndTheFeatureBank) {
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 
+TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
+  using S = TypeParam;
+  using namespace parallax;
+  using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<S>>>;
+  using StereoServo = Servo<StereoPoints<S, 4>, depth::Triangulated, interaction::Mean, Bank,
+                            control::PredictorFeedForward>;
+  using MonoServo = Servo<MonoPoints<S, 4>, depth::Fixed, interaction::Current, predict::None,
+                          control::ProportionalIntegral, pinv::Svd>;
+  typename StereoServo::Config sc;
+  sc.features.rig = StereoRig<S>::parallel(S(0.08));
+  Points<S, 4> pts;
+  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5),
+      S(0.5), S(0.5), S(0.5);
+  Eigen::Matrix<S, 16, 1> s16;
+  for (int i = 0; i < 4; ++i) {
+    Vec4<S> f;
+    (void)sc.features.rig.project(Vec3<S>(pts.col(i)), f);
+    s16.template segment<4>(4 * i) = f;
+  }
+  sc.desired = s16 * S(1.2);
+  StereoServo stereo(sc);
+  typename MonoServo::Config mc;
+  Eigen::Matrix<S, 8, 1> s8;
+  for (int i = 0; i < 4; ++i) s8.template segment<2>(2 * i) = pts.col(i).template head<2>() / pts(2, i);
+  mc.desired = s8 * S(1.1);
+  MonoServo mono(mc);
+  const auto arm = robot::denso_vp6242<S>();
+  const Pose<S> f_T_s = robot::thesis_flange_T_sensor<S>();
+  control::JointLimits<S, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
+                                 Eigen::Matrix<S, 6, 1>::Constant(S(4))};
+  const pinv::DampedLeastSquares dls(1e-3, 1e-3);
+  Eigen::Matrix<S, 6, 1> q;
+  q << S(0.1), S(0.3), S(1.6), S(0.05), S(1.1), S(0.2);
+  Eigen::Matrix<S, 6, 1> qd = Eigen::Matrix<S, 6, 1>::Zero(), out = qd;
+  static_assert(noexcept(stereo.update(S(0), std::declval<Twist<S>&>())));
+  static_assert(noexcept(stereo.observe(S(0), s16)));
+  static_assert(noexcept(mono.update(S(0), std::declval<Twist<S>&>())));
+  S sink = S(0);
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 100; ++k) {
+      const S t = S(k) * S(0.01);
+      Twist<S> v;
+      (void)stereo.observe(t, s16);
+      (void)stereo.update(t, v);
+      sink += v.sum();
+      (void)mono.observe(t, s8);
+      (void)mono.update(t, v);
+      sink += v.sum();
+      (void)robot::joint_space_law(stereo.state().interaction, stereo.state().error, arm, q, f_T_s,
+                                   S(1), dls, qd);
+      (void)robot::twist_to_joints(arm, q, f_T_s, v, dls, qd);
+      (void)lim.limit(q, qd, out, S(0.01), out);
+      sink += out.sum();
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
 }  // namespace

@@ -23,3 +23,5 @@
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/control/law.hpp"
 #include "parallax/control/servo.hpp"
+#include "parallax/control/limits.hpp"
+#include "parallax/robot/joint_space.hpp"
