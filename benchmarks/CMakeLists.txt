@@ -10,3 +10,4 @@ endfunction()
 
 parallax_add_benchmark(bench_geometry)
 parallax_add_benchmark(bench_predict)
+parallax_add_benchmark(bench_servo)

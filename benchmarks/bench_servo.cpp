@@ -1,0 +1,102 @@
+// Servo microbenchmarks: one full 4-point mono step (features → L → L⁺ → law), one full stereo
+// step (triangulation, 16 × 6 stacking, pseudo-inverse, law), with and without a predictor
+// bank, and the joint-space step on the DENSO arm; float and double.
+#include <parallax/parallax.hpp>
+
+#include "bench_common.hpp"
+
+namespace {
+
+using namespace parallax;
+
+template <class S>
+Points<S, 4> target() {
+  Points<S, 4> p;
+  p << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.04), S(-0.05), S(0.05), S(0.06), S(0.5),
+      S(0.52), S(0.55), S(0.5);
+  return p;
+}
+
+template <class S>
+void BM_MonoStep(benchmark::State& state) {
+  using MonoServo = Servo<MonoPoints<S, 4>, depth::Fixed>;
+  typename MonoServo::Config c;
+  Eigen::Matrix<S, 8, 1> s;
+  const Points<S, 4> p = target<S>();
+  for (int i = 0; i < 4; ++i) s.template segment<2>(2 * i) = p.col(i).template head<2>() / p(2, i);
+  c.desired = s * S(1.3);
+  MonoServo servo(c);
+  S t = S(0);
+  pbench::run_with_worst_case(state, [&] {
+    t += S(0.001);
+    s(0) += S(1e-7);
+    Twist<S> v;
+    (void)servo.observe(t, s);
+    auto st = servo.update(t, v);
+    benchmark::DoNotOptimize(st);
+    benchmark::DoNotOptimize(v.data());
+  });
+}
+
+template <class S, class Predictor, class Law>
+void BM_StereoStep(benchmark::State& state) {
+  using StereoServo = Servo<StereoPoints<S, 4>, depth::Triangulated, interaction::Current, Predictor, Law>;
+  typename StereoServo::Config c;
+  c.features.rig = StereoRig<S>::verged(S(0.11), S(0.5236));
+  Eigen::Matrix<S, 16, 1> s;
+  const Points<S, 4> p = target<S>();
+  for (int i = 0; i < 4; ++i) {
+    Vec4<S> f;
+    (void)c.features.rig.project(Vec3<S>(p.col(i)), f);
+    s.template segment<4>(4 * i) = f;
+  }
+  c.desired = s * S(1.2);
+  StereoServo servo(c);
+  S t = S(0);
+  pbench::run_with_worst_case(state, [&] {
+    t += S(0.001);
+    s(0) += S(1e-7);
+    Twist<S> v;
+    (void)servo.observe(t, s);
+    auto st = servo.update(t, v);
+    benchmark::DoNotOptimize(st);
+    benchmark::DoNotOptimize(v.data());
+  });
+}
+
+template <class S>
+void BM_JointSpaceStep(benchmark::State& state) {
+  const auto arm = robot::denso_vp6242<S>();
+  const Pose<S> f_T_s = robot::thesis_flange_T_sensor<S>();
+  const auto rig = StereoRig<S>::verged(S(0.11), S(0.5236));
+  Eigen::Matrix<S, 16, 6> l;
+  (void)stereo_point_interaction<S, 4>(rig, target<S>(), l);
+  Eigen::Matrix<S, 16, 1> e = Eigen::Matrix<S, 16, 1>::Constant(S(0.01));
+  Eigen::Matrix<S, 6, 1> q;
+  q << S(0.1), S(0.3), S(1.6), S(0.05), S(1.1), S(0.2);
+  Eigen::Matrix<S, 6, 1> qd;
+  const pinv::DampedLeastSquares dls(1e-3, 1e-3);
+  pbench::run_with_worst_case(state, [&] {
+    q(0) += S(1e-7);
+    auto st = robot::joint_space_law(l, e, arm, q, f_T_s, S(1), dls, qd);
+    benchmark::DoNotOptimize(st);
+    benchmark::DoNotOptimize(qd.data());
+  });
+}
+
+using KfBank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>;
+using EkfBank = predict::Bank<predict::ExtendedKalmanFilter<predict::CoordinatedTurn<double>>>;
+
+BENCHMARK_TEMPLATE(BM_MonoStep, float);
+BENCHMARK_TEMPLATE(BM_MonoStep, double);
+BENCHMARK_TEMPLATE(BM_StereoStep, float, predict::None, control::Proportional);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::ProportionalIntegral);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, KfBank, control::PredictorFeedForward);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, EkfBank, control::PredictorFeedForward);
+BENCHMARK_TEMPLATE(BM_JointSpaceStep, float);
+BENCHMARK_TEMPLATE(BM_JointSpaceStep, double);
+
+}  // namespace
+
+BENCHMARK_MAIN();
