@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace ptest {
 
@@ -97,6 +99,17 @@ inline Vec3d random_visible_point(const HandRig& rig, double z_lo, double z_hi) 
     if (std::abs(pl.x()) > pl.z() || std::abs(pl.y()) > pl.z()) continue;
     if (std::abs(pr.x()) > pr.z() || std::abs(pr.y()) > pr.z()) continue;
     return p;
+  }
+}
+
+/// Expects `make()` to throw std::invalid_argument whose message contains `needle`.
+template <class F>
+void expect_invalid_argument(F make, const char* needle) {
+  try {
+    make();
+    ADD_FAILURE() << "no throw for " << needle;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
 

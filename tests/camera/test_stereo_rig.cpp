@@ -42,31 +42,23 @@ TEST(StereoRig, VergedCamerasToeIn) {
 }
 
 TEST(StereoRig, ValidationThrowsWithAClearMessage) {
-  auto expect_message = [](auto make, const char* needle) {
-    try {
-      make();
-      ADD_FAILURE() << "no throw for " << needle;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
-  expect_message([] { StereoRig<double>::parallel(0.0); }, "baseline");
-  expect_message([] { StereoRig<double>::parallel(-0.1); }, "baseline");
-  expect_message([] { StereoRig<double>::parallel(std::nan("")); }, "baseline");
-  expect_message([] { StereoRig<double>::verged(0.1, M_PI / 2); }, "theta");
-  expect_message([] { StereoRig<double>::verged(0.1, -2.0); }, "theta");
-  expect_message([] { StereoRig<float>::verged(0.1f, INFINITY); }, "theta");
+  ptest::expect_invalid_argument([] { StereoRig<double>::parallel(0.0); }, "baseline");
+  ptest::expect_invalid_argument([] { StereoRig<double>::parallel(-0.1); }, "baseline");
+  ptest::expect_invalid_argument([] { StereoRig<double>::parallel(std::nan("")); }, "baseline");
+  ptest::expect_invalid_argument([] { StereoRig<double>::verged(0.1, M_PI / 2); }, "theta");
+  ptest::expect_invalid_argument([] { StereoRig<double>::verged(0.1, -2.0); }, "theta");
+  ptest::expect_invalid_argument([] { StereoRig<float>::verged(0.1f, INFINITY); }, "theta");
   parallax::Pose<double> bad = parallax::Pose<double>::Identity();
   bad.linear()(0, 0) = 2.0;
-  expect_message([&] { StereoRig<double>::from_extrinsics(bad, parallax::Pose<double>::Identity()); },
+  ptest::expect_invalid_argument([&] { StereoRig<double>::from_extrinsics(bad, parallax::Pose<double>::Identity()); },
                  "orthonormal");
-  expect_message([] {
+  ptest::expect_invalid_argument([] {
     StereoRig<double>::from_extrinsics(parallax::Pose<double>::Identity(),
                                        parallax::Pose<double>::Identity());
   }, "baseline");
   parallax::Pose<double> nan_pose = parallax::Pose<double>::Identity();
   nan_pose.translation().x() = std::nan("");
-  expect_message([&] { StereoRig<double>::from_extrinsics(nan_pose, parallax::Pose<double>::Identity()); },
+  ptest::expect_invalid_argument([&] { StereoRig<double>::from_extrinsics(nan_pose, parallax::Pose<double>::Identity()); },
                  "finite");
 }
 

@@ -234,19 +234,11 @@ TYPED_TEST(AnyPinv, ZeroMatrixGivesZero) {
 }
 
 TEST(PinvConfig, BadParametersThrowNamingThem) {
-  auto expect_message = [](auto make, const char* needle) {
-    try {
-      make();
-      ADD_FAILURE() << "no throw for " << needle;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
-  expect_message([] { parallax::pinv::Svd(-1.0); }, "threshold");
-  expect_message([] { parallax::pinv::Svd(std::nan("")); }, "threshold");
-  expect_message([] { parallax::pinv::DampedLeastSquares(-0.1); }, "damping");
-  expect_message([] { parallax::pinv::DampedLeastSquares(0.1, 0.0); }, "activation");
-  expect_message([] { parallax::pinv::NormalEquations(1.5); }, "threshold");
+  ptest::expect_invalid_argument([] { parallax::pinv::Svd(-1.0); }, "threshold");
+  ptest::expect_invalid_argument([] { parallax::pinv::Svd(std::nan("")); }, "threshold");
+  ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(-0.1); }, "damping");
+  ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(0.1, 0.0); }, "activation");
+  ptest::expect_invalid_argument([] { parallax::pinv::NormalEquations(1.5); }, "threshold");
 }
 
 }  // namespace

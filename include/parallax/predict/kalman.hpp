@@ -27,6 +27,18 @@ void require_positive(S v, const char* what) {
     throw std::invalid_argument(m.str());
   }
 }
+/// What the linear image-point models share: the state starts [x, y, ẋ, ẏ, …], nothing wraps.
+template <class S, int N>
+struct LinearPointState {
+  using State = Eigen::Matrix<S, N, 1>;
+  using Covariance = Eigen::Matrix<S, N, N>;
+  static Vec2<S> position(const State& x) noexcept { return x.template head<2>(); }
+  static Vec2<S> velocity(const State& x) noexcept { return x.template segment<2>(2); }
+  static void add_position(State& x, const Vec2<S>& d) noexcept { x.template head<2>() += d; }
+  static void normalize(State&) noexcept {}
+  static State difference(const State& a, const State& b) noexcept { return a - b; }
+  static void bound_covariance(Covariance&) noexcept {}
+};
 }  // namespace detail
 
 /// Constant velocity of an image point: x_k = x_{k−1} + ẋ ΔT (eqs 3.1–3.4 with zero
@@ -34,7 +46,7 @@ void require_positive(S v, const char* what) {
 /// Q = a² diag(ΔT⁴/4, ΔT⁴/4, ΔT², ΔT²); full (erratum 11): per axis
 /// a² [[ΔT⁴/4, ΔT³/2], [ΔT³/2, ΔT²]].
 template <class S>
-struct ConstantVelocity {
+struct ConstantVelocity : detail::LinearPointState<S, 4> {
   using Scalar = S;
   static constexpr int kStateDim = 4;
   static constexpr bool kLinear = true;
@@ -64,12 +76,6 @@ struct ConstantVelocity {
     if (noise == NoiseForm::full) q(0, 2) = q(2, 0) = q(1, 3) = q(3, 1) = a2 * dt2 * dt / S(2);
     return q;
   }
-  static Vec2<S> position(const State& x) noexcept { return x.template head<2>(); }
-  static Vec2<S> velocity(const State& x) noexcept { return x.template segment<2>(2); }
-  static void add_position(State& x, const Vec2<S>& d) noexcept { x.template head<2>() += d; }
-  static void normalize(State&) noexcept {}
-  static State difference(const State& a, const State& b) noexcept { return a - b; }
-  static void bound_covariance(Covariance&) noexcept {}
   static void from_position_velocity(const Vec2<S>& z, const Vec2<S>& v,
                                      const Eigen::Matrix<S, 4, 4>& c, S, State& x,
                                      Covariance& p) noexcept {
@@ -82,7 +88,7 @@ struct ConstantVelocity {
 /// the jerk j being the process noise. Diagonal or full discrete white-jerk covariance:
 /// Q = j² Γ Γᵀ per axis with Γ = (ΔT³/6, ΔT²/2, ΔT).
 template <class S>
-struct ConstantAcceleration {
+struct ConstantAcceleration : detail::LinearPointState<S, 6> {
   using Scalar = S;
   static constexpr int kStateDim = 6;
   static constexpr bool kLinear = true;
@@ -116,12 +122,6 @@ struct ConstantAcceleration {
       for (int c = 0; c < 3; ++c) q(2 * r, 2 * c) = q(2 * r + 1, 2 * c + 1) = axis(r, c);
     return q;
   }
-  static Vec2<S> position(const State& x) noexcept { return x.template head<2>(); }
-  static Vec2<S> velocity(const State& x) noexcept { return x.template segment<2>(2); }
-  static void add_position(State& x, const Vec2<S>& d) noexcept { x.template head<2>() += d; }
-  static void normalize(State&) noexcept {}
-  static State difference(const State& a, const State& b) noexcept { return a - b; }
-  static void bound_covariance(Covariance&) noexcept {}
   static void from_position_velocity(const Vec2<S>& z, const Vec2<S>& v,
                                      const Eigen::Matrix<S, 4, 4>& c, S prior, State& x,
                                      Covariance& p) noexcept {
