@@ -105,6 +105,8 @@ class Servo {
  public:
   using Scalar = typename Features::Scalar;
   using S = Scalar;
+  using FeaturePolicy = Features;
+  static constexpr bool kStereo = detail::is_stereo<Features>::value;
   static constexpr int kDim = Features::kDim;
   static constexpr int kImagePoints = Features::kImagePoints;
   using FeatureVector = Eigen::Matrix<S, kDim, 1>;

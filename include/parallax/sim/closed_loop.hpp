@@ -1,0 +1,235 @@
+/// @file
+/// The closed-loop simulator: the DENSO arm carrying a mono camera or a stereo rig, a rigid
+/// 4-point target moving in the world, simulated cameras (pixel noise, quantization, frame
+/// rate, latency, field-of-view loss), the servo at its own rate, the sensor twist mapped to
+/// joint velocities (damped least squares) within the joint limits, and the metrics of thesis
+/// Table 4.1. Not on the control path: it may allocate (traces).
+#pragma once
+
+#include <cmath>
+#include <deque>
+#include <random>
+#include <vector>
+
+#include "parallax/camera/pinhole.hpp"
+#include "parallax/control/limits.hpp"
+#include "parallax/control/servo.hpp"
+#include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/robot/joint_space.hpp"
+#include "parallax/sim/target_motion.hpp"
+
+namespace parallax::sim {
+
+using Joints6 = Eigen::Matrix<double, 6, 1>;
+
+/// The simulated cameras (every camera of the rig is this one).
+struct CameraModel {
+  PinholeCamera<double> camera = PinholeCamera<double>::thesis_simulation();
+  double noise_px = 0.0;     ///< σ of Gaussian pixel noise
+  bool quantize = false;     ///< round pixels to integers
+  double frame_rate = 30.0;  ///< [Hz]
+  double latency = 0.0;      ///< capture → servo [s]
+  unsigned seed = 1;
+};
+
+/// The arm and what sits between the servo and it.
+struct ArmModel {
+  robot::SerialChain<double, 6> arm = robot::denso_vp6242<double>();
+  Pose<double> flange_T_sensor = robot::thesis_flange_T_sensor<double>();
+  Joints6 q0 = (Joints6() << 0.0, 0.0, 2.3, 0.0, 0.8, 0.0).finished();  ///< elbow clear of J3's limit
+  Joints6 max_acceleration = Joints6::Constant(8.0);  ///< [rad/s²]
+  pinv::DampedLeastSquares dls = pinv::DampedLeastSquares(1e-2, 2e-2);
+  control::TwistLimits<double> twist_limits{};
+};
+
+/// The task: target geometry and motion, where the sensor starts and where it should end.
+struct Scenario {
+  Points<double, 4> target_points;          ///< in the target frame [m]
+  Pose<double> sensor_T_target0;            ///< the target as the sensor sees it at t = 0
+  Pose<double> target_T_grasp;              ///< the sensor pose at the grasp, in the target frame
+  TargetMotion motion = TargetMotion::fixed(Vec3<double>::Zero());  ///< displacement of the target
+  double duration = 10.0;                   ///< [s]
+  double control_rate = 1000.0;             ///< [Hz]
+  double converged_px = 5.0;                ///< convergence: max feature error below this [px]
+  double grasp_tolerance_mm = 5.0;          ///< grasped: sensor within this of the grasp pose
+};
+
+/// Thesis Table 4.1's columns and ours.
+struct Metrics {
+  double convergence_time_s = INFINITY;
+  double angular_speed_t0_deg_s = 0, linear_speed_t0_cm_s = 0;
+  double max_tracking_error_px = 0, rms_tracking_error_px = 0;
+  double grasp_error_mm = INFINITY, grasp_time_s = INFINITY;
+  bool grasped = false;
+  int limit_events = 0;    ///< control cycles in which a joint limit acted
+  int stopped_cycles = 0;  ///< control cycles in which the servo answered other than ok
+  bool limits_respected = true;  ///< no joint ever outside its position limits
+};
+
+/// One row of a run's trace.
+struct TraceRow {
+  double t;
+  Joints6 q;
+  Vec3<double> sensor_position;  ///< in the robot base [m]
+  Twist<double> twist;           ///< sensor frame
+  Eigen::VectorXd features_px;   ///< true pixels now
+  Eigen::VectorXd predicted_px;  ///< what the servo used
+  Eigen::VectorXd error_px;      ///< e in pixels
+};
+
+namespace detail {
+
+/// Pixels of the target seen from the sensor pose, for a mono camera at the sensor origin or
+/// a stereo rig; `valid` per image point (in front and in the image).
+template <int M, bool kStereo, class RigOrNull>
+void view(const CameraModel& cam, const RigOrNull& rig, const Pose<double>& sensor_T_target,
+          const Points<double, 4>& pts, Eigen::Matrix<double, M, 1>& px,
+          std::array<bool, M / 2>& valid) {
+  for (int i = 0; i < 4; ++i) {
+    const Vec3<double> p = sensor_T_target * Vec3<double>(pts.col(i));
+    if constexpr (kStereo) {
+      const Projection<double> l = cam.camera.project(rig.left_T_sensor * p);
+      const Projection<double> r = cam.camera.project(rig.right_T_sensor * p);
+      px.template segment<2>(4 * i) = l.uv;
+      px.template segment<2>(4 * i + 2) = r.uv;
+      valid[2 * i] = l.status == Status::ok;
+      valid[2 * i + 1] = r.status == Status::ok;
+    } else {
+      const Projection<double> m = cam.camera.project(p);
+      px.template segment<2>(2 * i) = m.uv;
+      valid[i] = m.status == Status::ok;
+    }
+  }
+}
+
+template <int M>
+Eigen::Matrix<double, M, 1> to_normalized(const CameraModel& cam, const Eigen::Matrix<double, M, 1>& px) {
+  Eigen::Matrix<double, M, 1> s;
+  for (int i = 0; i < M / 2; ++i) s.template segment<2>(2 * i) = cam.camera.to_normalized(Vec2<double>(px.template segment<2>(2 * i)));
+  return s;
+}
+
+template <int M>
+Eigen::Matrix<double, M, 1> to_pixels(const CameraModel& cam, const Eigen::Matrix<double, M, 1>& s) {
+  Eigen::Matrix<double, M, 1> px;
+  for (int i = 0; i < M / 2; ++i) px.template segment<2>(2 * i) = cam.camera.to_pixel(Vec2<double>(s.template segment<2>(2 * i)));
+  return px;
+}
+
+}  // namespace detail
+
+/// The desired features s* (normalized) of a scenario for the servo's feature policy.
+template <class ServoT>
+typename ServoT::FeatureVector desired_features(const typename ServoT::Config& cfg,
+                                                const CameraModel& cam, const Scenario& sc) {
+  constexpr int M = ServoT::kDim;
+  Eigen::Matrix<double, M, 1> px;
+  std::array<bool, M / 2> valid;
+  const Pose<double> grasp_T_target = sc.target_T_grasp.inverse(Eigen::Isometry);
+  if constexpr (ServoT::kStereo) {
+    detail::view<M, true>(cam, cfg.features.rig, grasp_T_target, sc.target_points, px, valid);
+  } else {
+    detail::view<M, false>(cam, 0, grasp_T_target, sc.target_points, px, valid);
+  }
+  for (bool v : valid)
+    if (!v) throw std::invalid_argument("parallax::sim: a target point is out of view at the grasp pose");
+  return detail::to_normalized<M>(cam, px);
+}
+
+/// Runs one closed loop; fills `trace` (every `trace_every` cycles) if given.
+template <class ServoT>
+Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& arm_model,
+                        const Scenario& sc, std::vector<TraceRow>* trace = nullptr,
+                        int trace_every = 10) {
+  constexpr int M = ServoT::kDim;
+  using Vec = Eigen::Matrix<double, M, 1>;
+  const auto& arm = arm_model.arm;
+  const control::JointLimits<double, 6> limits{arm.lower(), arm.upper(), arm.max_velocity(),
+                                               arm_model.max_acceleration};
+  std::mt19937_64 gen(cam.seed);
+  std::normal_distribution<double> noise(0.0, cam.noise_px > 0 ? cam.noise_px : 1.0);
+  const double dt = 1.0 / sc.control_rate;
+  const Pose<double> w_T_target0 =
+      arm.forward(arm_model.q0) * arm_model.flange_T_sensor * sc.sensor_T_target0;
+  const Vec3<double> start = sc.motion.state(0).position;
+  const Vec desired_px = detail::to_pixels<M>(cam, servo.config().desired);
+  struct Frame {
+    double t_capture, release;
+    Vec s;
+    typename ServoT::Mask valid;
+  };
+  std::deque<Frame> pending;
+  Metrics m;
+  Joints6 q = arm_model.q0, qd = Joints6::Zero();
+  Twist<double> last_twist = Twist<double>::Zero();
+  double next_frame = 0, sq_sum = 0;
+  long tracked = 0;
+  bool first_command = true;
+  const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
+  for (long k = 0; k <= steps; ++k) {
+    const double t = k * dt;
+    const Pose<double> w_T_s = arm.forward(q) * arm_model.flange_T_sensor;
+    Pose<double> w_T_target = w_T_target0;
+    w_T_target.translation() += sc.motion.state(t).position - start;
+    const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * w_T_target;
+    Vec px_true;
+    typename ServoT::Mask visible;
+    if constexpr (ServoT::kStereo) {
+      detail::view<M, true>(cam, servo.config().features.rig, s_T_target, sc.target_points, px_true, visible);
+    } else {
+      detail::view<M, false>(cam, 0, s_T_target, sc.target_points, px_true, visible);
+    }
+    if (t + 1e-12 >= next_frame) {  // a camera frame
+      Vec px = px_true;
+      if (cam.noise_px > 0)
+        for (int i = 0; i < M; ++i) px(i) += noise(gen);
+      if (cam.quantize) px = px.array().round().matrix();
+      pending.push_back({t, t + cam.latency, detail::to_normalized<M>(cam, px), visible});
+      next_frame += 1.0 / cam.frame_rate;
+    }
+    while (!pending.empty() && pending.front().release <= t + 1e-12) {
+      servo.observe(pending.front().t_capture, pending.front().s, pending.front().valid);
+      pending.pop_front();
+    }
+    Twist<double> v;
+    const Status st = servo.update(t, v);
+    if (st != Status::ok) ++m.stopped_cycles;
+    if (st == Status::ok) {
+      if (first_command) {
+        m.angular_speed_t0_deg_s = v.tail<3>().norm() * 180 / M_PI;
+        m.linear_speed_t0_cm_s = v.head<3>().norm() * 100;
+        first_command = false;
+      }
+      const Vec predicted_px = detail::to_pixels<M>(cam, Vec(servo.state().features));
+      const double track = (predicted_px - px_true).cwiseAbs().maxCoeff();
+      m.max_tracking_error_px = std::max(m.max_tracking_error_px, track);
+      sq_sum += (predicted_px - px_true).squaredNorm() / (M / 2);
+      ++tracked;
+      const double err = (px_true - desired_px).cwiseAbs().maxCoeff();
+      if (err < sc.converged_px && !std::isfinite(m.convergence_time_s)) m.convergence_time_s = t;
+    }
+    const double grasp_mm =
+        (s_T_target.inverse(Eigen::Isometry).translation() - sc.target_T_grasp.translation()).norm() * 1000;
+    m.grasp_error_mm = grasp_mm;
+    if (grasp_mm < sc.grasp_tolerance_mm && !std::isfinite(m.grasp_time_s)) m.grasp_time_s = t;
+    (void)arm_model.twist_limits.limit(v, last_twist, dt);
+    last_twist = v;
+    Joints6 qd_cmd;
+    (void)robot::twist_to_joints(arm, q, arm_model.flange_T_sensor, v, arm_model.dls, qd_cmd);
+    Joints6 qd_out;
+    if (limits.limit(q, qd_cmd, qd, dt, qd_out) != Status::ok) ++m.limit_events;
+    qd = qd_out;
+    q += qd * dt;
+    if (!limits.within(q)) m.limits_respected = false;
+    if (trace && k % trace_every == 0) {
+      trace->push_back({t, q, w_T_s.translation(), v, px_true,
+                        detail::to_pixels<M>(cam, Vec(servo.state().features)),
+                        detail::to_pixels<M>(cam, Vec(servo.state().features)) - desired_px});
+    }
+  }
+  m.rms_tracking_error_px = tracked ? std::sqrt(sq_sum / tracked) : 0;
+  m.grasped = m.grasp_error_mm < sc.grasp_tolerance_mm;
+  return m;
+}
+
+}  // namespace parallax::sim
