@@ -44,12 +44,7 @@ void BM_StereoStep(benchmark::State& state) {
   typename StereoServo::Config c;
   c.features.rig = StereoRig<S>::verged(S(0.11), S(0.5236));
   Eigen::Matrix<S, 16, 1> s;
-  const Points<S, 4> p = target<S>();
-  for (int i = 0; i < 4; ++i) {
-    Vec4<S> f;
-    (void)c.features.rig.project(Vec3<S>(p.col(i)), f);
-    s.template segment<4>(4 * i) = f;
-  }
+  (void)c.features.rig.project(target<S>(), s);
   c.desired = s * S(1.2);
   StereoServo servo(c);
   S t = S(0);

@@ -85,6 +85,9 @@ TYPED_TEST(NoAllocation, GeometryInteractionTriangulationAndPinv) {
       sink += twist_exp(Twist<S>(Twist<S>::Constant(S(0.1))), S(0.01)).translation().x();
       Vec4<S> s;
       (void)rig.project(Vec3<S>(pts.col(0)), s);
+      Eigen::Matrix<S, 16, 1> s_all;
+      (void)rig.project(pts, s_all);
+      sink += s_all(0);
       sink += point_interaction(S(0.1), S(0.2), S(1))(0, 0);
       (void)point_interaction<S, 4>(mono, depths, l8);
       (void)stereo_point_interaction<S, 4>(rig, pts, l16);
@@ -170,11 +173,7 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
   pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5),
       S(0.5), S(0.5), S(0.5);
   Eigen::Matrix<S, 16, 1> s16;
-  for (int i = 0; i < 4; ++i) {
-    Vec4<S> f;
-    (void)sc.features.rig.project(Vec3<S>(pts.col(i)), f);
-    s16.template segment<4>(4 * i) = f;
-  }
+  (void)sc.features.rig.project(pts, s16);
   sc.desired = s16 * S(1.2);
   StereoServo stereo(sc);
   typename MonoServo::Config mc;

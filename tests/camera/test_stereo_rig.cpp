@@ -79,6 +79,16 @@ TEST(StereoRig, ProjectRejectsPointsBehindEitherCamera) {
   // Far to the right and close: in front of the toed-in left camera, behind the right one.
   EXPECT_EQ(rig.project(Vec3<double>(1.0, 0, 0.05), s), parallax::Status::behind_camera);
   EXPECT_EQ(rig.project(Vec3<double>(std::nan(""), 0, 0.5), s), parallax::Status::non_finite_input);
+  // The N-point overload stacks the same features, and one bad point zeroes them all.
+  Eigen::Matrix<double, 3, 2> two;
+  two << 0.01, 0.02, -0.03, 0.01, 0.5, 0.6;
+  Eigen::Matrix<double, 8, 1> stacked;
+  ASSERT_EQ(rig.project(two, stacked), parallax::Status::ok);
+  ASSERT_EQ(rig.project(Vec3<double>(two.col(1)), s), parallax::Status::ok);
+  EXPECT_EQ(stacked.tail<4>(), s);
+  two(2, 1) = -0.5;
+  EXPECT_EQ(rig.project(two, stacked), parallax::Status::behind_camera);
+  EXPECT_TRUE(stacked.isZero());
 }
 
 }  // namespace

@@ -40,12 +40,9 @@ inline Eigen::Matrix<double, 8, 1> mono_features(const parallax::Pose<double>& w
 inline Eigen::Matrix<double, 16, 1> stereo_features(const parallax::StereoRig<double>& rig,
                                                     const parallax::Pose<double>& w_T_s,
                                                     const parallax::Points<double, 4>& pts) {
+  const parallax::Points<double, 4> p_s = w_T_s.inverse() * pts;
   Eigen::Matrix<double, 16, 1> s;
-  for (int i = 0; i < 4; ++i) {
-    parallax::Vec4<double> f;
-    rig.project(w_T_s.inverse() * Eigen::Vector3d(pts.col(i)), f);
-    s.segment<4>(4 * i) = f;
-  }
+  rig.project(p_s, s);
   return s;
 }
 

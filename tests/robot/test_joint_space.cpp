@@ -14,12 +14,9 @@ Eigen::Matrix<double, 16, 1> features(const robot::SerialChain<double, 6>& arm, 
                                       const Pose<double>& f_T_s, const StereoRig<double>& rig,
                                       const Points<double, 4>& world) {
   const Pose<double> w_T_s = arm.forward(q) * f_T_s;
+  const Points<double, 4> p_s = w_T_s.inverse() * world;
   Eigen::Matrix<double, 16, 1> s;
-  for (int i = 0; i < 4; ++i) {
-    Vec4<double> f;
-    rig.project(w_T_s.inverse() * Eigen::Vector3d(world.col(i)), f);
-    s.segment<4>(4 * i) = f;
-  }
+  rig.project(p_s, s);
   return s;
 }
 

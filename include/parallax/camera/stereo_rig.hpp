@@ -74,6 +74,23 @@ struct StereoRig {
     return Status::ok;
   }
 
+  /// The stacked features `[x_l, y_l, x_r, y_r]` of N points given in {S} (one per column).
+  /// On the first point that is not ok the whole vector is zeroed and its status returned.
+  template <int N>
+  Status project(const Eigen::Matrix<S, 3, N>& p_sensor, Eigen::Matrix<S, 4 * N, 1>& s,
+                 S min_depth = S(1e-6)) const noexcept {
+    Vec4<S> f;
+    for (int i = 0; i < N; ++i) {
+      const Status st = project(Vec3<S>(p_sensor.col(i)), f, min_depth);
+      if (st != Status::ok) {
+        s.setZero();
+        return st;
+      }
+      s.template segment<4>(4 * i) = f;
+    }
+    return Status::ok;
+  }
+
  private:
   static StereoRig verged(S baseline, S theta, const char* name) {
     if (!(is_finite(baseline) && baseline > S(0))) {
