@@ -46,5 +46,6 @@ add_subdirectory(consumer)
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
                   predict/test_feature_bank.cpp predict/test_prediction_experiment.cpp)
 parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.cpp)
-parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp)
-parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp)
+parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp
+                  control/test_servo_partial.cpp)
+parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_thesis.cpp)

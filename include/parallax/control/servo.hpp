@@ -6,6 +6,7 @@
 /// frame {S} (stereo), expressed in that frame [m/s, rad/s].
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <type_traits>
 
@@ -50,19 +51,36 @@ template <class S, int N>
 struct is_stereo<StereoPoints<S, N>> : std::true_type {};
 
 /// L of mono points at a fixed depth (eq 2.21 stacked, eq 2.22).
+/// `used[i]` false leaves the rows of point i zero (a lost point; design.md §4).
 template <class S, int N>
 Status interaction_of(const MonoPoints<S, N>&, const depth::Fixed& d,
-                      const Eigen::Matrix<S, 2 * N, 1>& s, Eigen::Matrix<S, 2 * N, 6>& l) noexcept {
-  const Eigen::Matrix<S, N, 1> z = Eigen::Matrix<S, N, 1>::Constant(static_cast<S>(d.z));
-  return point_interaction<S, N>(s, z, l);
+                      const Eigen::Matrix<S, 2 * N, 1>& s, const std::array<bool, static_cast<std::size_t>(N)>& used,
+                      Eigen::Matrix<S, 2 * N, 6>& l) noexcept {
+  l.setZero();
+  for (int i = 0; i < N; ++i) {
+    if (!used[i]) continue;
+    Eigen::Matrix<S, 2, 6> li;
+    const Status st = point_interaction<S>(s(2 * i), s(2 * i + 1), static_cast<S>(d.z), li);
+    if (st != Status::ok) {
+      l.setZero();
+      return st;
+    }
+    l.template block<2, 6>(2 * i, 0) = li;
+  }
+  return Status::ok;
 }
 
 /// L of stereo points with triangulated depth (eqs 2.47–2.50, 2.78–2.82).
 template <class S, int N>
 Status interaction_of(const StereoPoints<S, N>& f, const depth::Triangulated& d,
-                      const Eigen::Matrix<S, 4 * N, 1>& s, Eigen::Matrix<S, 4 * N, 6>& l) noexcept {
+                      const Eigen::Matrix<S, 4 * N, 1>& s, const std::array<bool, static_cast<std::size_t>(N)>& used,
+                      Eigen::Matrix<S, 4 * N, 6>& l) noexcept {
   Points<S, N> p;
   for (int i = 0; i < N; ++i) {
+    if (!used[i]) {
+      p.col(i) = Vec3<S>(S(0), S(0), S(1));  // any valid point: its rows are zeroed below
+      continue;
+    }
     const Triangulation<S> t =
         triangulate(f.rig, Vec2<S>(s.template segment<2>(4 * i)),
                     Vec2<S>(s.template segment<2>(4 * i + 2)), static_cast<S>(d.min_depth));
@@ -72,7 +90,17 @@ Status interaction_of(const StereoPoints<S, N>& f, const depth::Triangulated& d,
     }
     p.col(i) = t.point;
   }
-  return stereo_point_interaction<S, N>(f.rig, p, l);
+  const Status st = stereo_point_interaction<S, N>(f.rig, p, l);
+  for (int i = 0; i < N; ++i)
+    if (!used[i]) l.template middleRows<4>(4 * i).setZero();
+  return st;
+}
+
+template <class Features>
+std::array<bool, Features::kPoints> all_points() noexcept {
+  std::array<bool, Features::kPoints> a;
+  a.fill(true);
+  return a;
 }
 
 }  // namespace detail
@@ -109,6 +137,7 @@ class Servo {
   static constexpr bool kStereo = detail::is_stereo<Features>::value;
   static constexpr int kDim = Features::kDim;
   static constexpr int kImagePoints = Features::kImagePoints;
+  static constexpr int kPoints = Features::kPoints;
   using FeatureVector = Eigen::Matrix<S, kDim, 1>;
   using ImagePoints = Eigen::Matrix<S, 2, kImagePoints>;
   using Mask = std::array<bool, kImagePoints>;
@@ -128,6 +157,10 @@ class Servo {
     Pinv pinv{};
     FeatureVector desired = FeatureVector::Zero();  ///< s* (normalized)
     double stale_timeout = 0.25;  ///< features older than this [s] give a zero twist
+    /// The fewest points (stereo: seen by both cameras) the servo goes on with: the rows of
+    /// lost points are left out of e and L̂ (the thesis keeps "at least 3 feature points in
+    /// view", §4.2.2). In [min(3, N), N]; the default N stops as soon as any point is lost.
+    int min_points = Features::kPoints;
   };
 
   /// Validates the configuration (throws `std::invalid_argument`) and precomputes L* when the
@@ -139,9 +172,11 @@ class Servo {
       throw std::invalid_argument("parallax::Servo: desired features must be finite");
     if (!(std::isfinite(config_.stale_timeout) && config_.stale_timeout > 0))
       throw std::invalid_argument("parallax::Servo: stale_timeout must be finite and > 0 [s]");
+    if (config_.min_points < std::min(3, kPoints) || config_.min_points > kPoints)
+      throw std::invalid_argument("parallax::Servo: min_points must be in [min(3, N), N]");
     if constexpr (Choice::kNeedsDesired) {
-      if (detail::interaction_of(config_.features, config_.depth, config_.desired, desired_l_) !=
-          Status::ok)
+      if (detail::interaction_of(config_.features, config_.depth, config_.desired,
+                                 detail::all_points<Features>(), desired_l_) != Status::ok)
         throw std::invalid_argument(
             "parallax::Servo: no valid interaction matrix at the desired features (a point "
             "behind a camera, zero disparity, or no depth)");
@@ -170,7 +205,8 @@ class Servo {
 
   /// Computes the command at time `t_now` [s] into `twist`. Never non-finite: on anything but
   /// ok the twist is zero and the status says why (stale_input: no features, or older than
-  /// `stale_timeout`; degenerate: a point lost, or a rank-deficient undamped L̂;
+  /// `stale_timeout`; degenerate: fewer than `min_points` points tracked, or a rank-deficient
+  /// undamped L̂;
   /// invalid_depth / behind_camera / non_finite_input from the geometry).
   Status update(S t_now, Twist<S>& twist) noexcept {
     twist.setZero();
@@ -179,21 +215,37 @@ class Servo {
         t_now < last_capture_ - S(config_.stale_timeout)) {
       return fail(Status::stale_input, twist);
     }
-    if (predictor_.tracked_count() < kImagePoints) return fail(Status::degenerate, twist);
+    constexpr int kPer = kImagePoints / kPoints;  // image points per point: 1 mono, 2 stereo
+    int n_used = 0;
+    for (int i = 0; i < kPoints; ++i) {
+      used_[i] = true;
+      for (int j = 0; j < kPer; ++j) used_[i] = used_[i] && !predictor_.lost(kPer * i + j);
+      n_used += used_[i] ? 1 : 0;
+    }
+    if (n_used < config_.min_points) return fail(Status::degenerate, twist);
     const ImagePoints p = predictor_.positions_at(t_now, ego_);
     const ImagePoints v = predictor_.velocities();
     for (int i = 0; i < kImagePoints; ++i) {
       st.features.template segment<2>(2 * i) = p.col(i);
       st.target_velocity.template segment<2>(2 * i) = v.col(i);
     }
+    for (int i = 0; i < kPoints; ++i) {
+      if (used_[i]) continue;  // a lost point: no error, no velocity, no rows
+      st.features.template segment<2 * kPer>(2 * kPer * i) =
+          config_.desired.template segment<2 * kPer>(2 * kPer * i);
+      st.target_velocity.template segment<2 * kPer>(2 * kPer * i).setZero();
+    }
     if (!st.features.allFinite()) return fail(Status::non_finite_input, twist);
     st.error = st.features - config_.desired;
     Status geo = Status::ok;
     if constexpr (Choice::kNeedsCurrent) {
-      geo = detail::interaction_of(config_.features, config_.depth, st.features, current_l_);
+      geo = detail::interaction_of(config_.features, config_.depth, st.features, used_, current_l_);
       if (geo != Status::ok) return fail(geo, twist);
     }
     Choice::select(current_l_, desired_l_, st.interaction);
+    if (n_used < kPoints)
+      for (int i = 0; i < kPoints; ++i)
+        if (!used_[i]) st.interaction.template middleRows<2 * kPer>(2 * kPer * i).setZero();
     st.pinv = config_.pinv.compute(st.interaction, st.pseudo_inverse);
     if (st.pinv.status == Status::non_finite_input ||
         (st.pinv.status == Status::degenerate && !(st.pinv.damping > S(0)))) {
@@ -213,6 +265,20 @@ class Servo {
     return Status::ok;
   }
 
+  /// The twist the sensor actually executed since the last `update` (after twist and joint
+  /// limits, e.g. `V(sensor ← flange) · J_flange(q) · q̇` measured on the arm) [m/s, rad/s],
+  /// in the frame of `update`'s output. The predictors' ego-motion input is then `L̂ · v` of
+  /// this twist instead of the command's, so a saturated command does not bias the
+  /// predictions (design.md §4). Non-finite input is refused (non_finite_input) and leaves
+  /// the ego input as it was.
+  Status set_executed_twist(const Twist<S>& executed) noexcept {
+    if (!executed.allFinite()) return Status::non_finite_input;
+    if (!have_last_) return Status::stale_input;  // no L̂ yet: nothing to map the twist with
+    const FeatureVector sdot = (Choice::kNeedsCurrent ? current_l_ : state_.interaction) * executed;
+    for (int i = 0; i < kImagePoints; ++i) ego_.col(i) = sdot.template segment<2>(2 * i);
+    return Status::ok;
+  }
+
   /// Everything the last `update` computed.
   const ServoState<S, kDim>& state() const noexcept { return state_; }
   const Config& config() const noexcept { return config_; }
@@ -225,7 +291,8 @@ class Servo {
     if (!desired.allFinite()) return Status::non_finite_input;
     if constexpr (Choice::kNeedsDesired) {
       Eigen::Matrix<S, kDim, 6> l;
-      const Status st = detail::interaction_of(config_.features, config_.depth, desired, l);
+      const Status st =
+          detail::interaction_of(config_.features, config_.depth, desired, detail::all_points<Features>(), l);
       if (st != Status::ok) return st;
       desired_l_ = l;
     }
@@ -259,6 +326,7 @@ class Servo {
   Eigen::Matrix<S, kDim, 6> current_l_ = Eigen::Matrix<S, kDim, 6>::Zero();
   Eigen::Matrix<S, kDim, 6> desired_l_ = Eigen::Matrix<S, kDim, 6>::Zero();
   ImagePoints ego_ = ImagePoints::Zero();
+  std::array<bool, Features::kPoints> used_{};
   S last_capture_ = S(0);
   S last_update_ = S(0);
   bool observed_ = false;

@@ -1,0 +1,151 @@
+// The servo going on with a lost point (min_points) and taking the executed twist as the
+// predictors' ego-motion input.
+#include <gtest/gtest.h>
+
+#include "parallax/control/servo.hpp"
+#include "parallax/predict/kalman.hpp"
+#include "servo_util.hpp"
+
+namespace {
+
+using namespace parallax;
+
+using Mono4 = Servo<MonoPoints<double, 4>, depth::Fixed>;
+using Mono3 = Servo<MonoPoints<double, 3>, depth::Fixed>;
+using Stereo4 = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+using Stereo3 = Servo<StereoPoints<double, 3>, depth::Triangulated>;
+
+/// The features of the points `keep` (each `Per` rows) out of `s`.
+template <int Per, int N, int K>
+Eigen::Matrix<double, Per * K, 1> pick(const Eigen::Matrix<double, Per * N, 1>& s, const int (&keep)[K]) {
+  Eigen::Matrix<double, Per * K, 1> out;
+  for (int k = 0; k < K; ++k) out.template segment<Per>(Per * k) = s.template segment<Per>(Per * keep[k]);
+  return out;
+}
+
+// With point 2 lost, the 4-point servo's twist is the 3-point servo's on the other three: the
+// lost point's rows are out of e and L̂, and L̂⁺ of the stacked rows is that of the rest.
+TEST(ServoPartial, LostPointGivesTheTwistOfTheRemainingPoints) {
+  const Points<double, 4> pts = ptest::square_target();
+  const Pose<double> now = ptest::view(0.5, 0.3, 0.02, -0.01, 0.1);
+  const Pose<double> goal = ptest::view(0.3, 0.0, 0.0, 0.0);
+  const Eigen::Matrix<double, 8, 1> s = ptest::mono_features(now, pts);
+  const Eigen::Matrix<double, 8, 1> sd = ptest::mono_features(goal, pts);
+  Mono4::Config c4;
+  c4.depth.z = 0.4;
+  c4.desired = sd;
+  c4.min_points = 3;
+  c4.pinv = pinv::DampedLeastSquares(0.0);  // exact: the comparison is of pseudo-inverses
+  Mono4 servo4(c4);
+  std::array<bool, 4> valid = {true, true, false, true};
+  ASSERT_EQ(servo4.observe(0.0, s, valid), Status::ok);
+  Twist<double> v4;
+  ASSERT_EQ(servo4.update(0.0, v4), Status::ok);
+
+  Mono3::Config c3;
+  c3.depth.z = 0.4;
+  c3.pinv = c4.pinv;
+  const int keep[3] = {0, 1, 3};
+  c3.desired = pick<2, 4>(sd, keep);
+  Mono3 servo3(c3);
+  ASSERT_EQ(servo3.observe(0.0, pick<2, 4>(s, keep)), Status::ok);
+  Twist<double> v3;
+  ASSERT_EQ(servo3.update(0.0, v3), Status::ok);
+  EXPECT_GT(v3.norm(), 1e-3);
+  EXPECT_LT((v4 - v3).norm(), 1e-10 * v3.norm());
+  EXPECT_EQ(servo4.state().interaction.middleRows<2>(4).norm(), 0.0);
+  EXPECT_EQ(servo4.state().error.segment<2>(4).norm(), 0.0);
+}
+
+TEST(ServoPartial, StereoPointSeenByOneCameraOnlyIsLeftOut) {
+  const Points<double, 4> pts = ptest::square_target();
+  const StereoRig<double> rig = StereoRig<double>::parallel(0.1);
+  const Pose<double> now = ptest::view(0.6, -0.2, 0.01, 0.02, 0.05);
+  const Pose<double> goal = ptest::view(0.4, 0.0, 0.0, 0.0);
+  const auto s = ptest::stereo_features(rig, now, pts);
+  const auto sd = ptest::stereo_features(rig, goal, pts);
+  Stereo4::Config c4;
+  c4.features.rig = rig;
+  c4.desired = sd;
+  c4.min_points = 3;
+  c4.pinv = pinv::DampedLeastSquares(0.0);
+  Stereo4 servo4(c4);
+  std::array<bool, 8> valid;
+  valid.fill(true);
+  valid[2 * 1 + 1] = false;  // point 1 missing in the right image only
+  ASSERT_EQ(servo4.observe(0.0, s, valid), Status::ok);
+  Twist<double> v4;
+  ASSERT_EQ(servo4.update(0.0, v4), Status::ok);
+
+  Stereo3::Config c3;
+  c3.features.rig = rig;
+  c3.pinv = c4.pinv;
+  const int keep[3] = {0, 2, 3};
+  c3.desired = pick<4, 4>(sd, keep);
+  Stereo3 servo3(c3);
+  ASSERT_EQ(servo3.observe(0.0, pick<4, 4>(s, keep)), Status::ok);
+  Twist<double> v3;
+  ASSERT_EQ(servo3.update(0.0, v3), Status::ok);
+  EXPECT_GT(v3.norm(), 1e-3);
+  EXPECT_LT((v4 - v3).norm(), 1e-10 * v3.norm());
+}
+
+TEST(ServoPartial, FewerThanMinPointsStopsAndTheDefaultStopsOnAnyLoss) {
+  const Points<double, 4> pts = ptest::square_target();
+  const auto s = ptest::mono_features(ptest::view(0.5, 0.1, 0, 0), pts);
+  Mono4::Config c;
+  c.depth.z = 0.5;
+  c.desired = ptest::mono_features(ptest::view(0.3, 0, 0, 0), pts);
+  Twist<double> v;
+  {
+    Mono4 servo(c);  // default min_points = 4
+    ASSERT_EQ(servo.observe(0.0, s, {true, true, true, false}), Status::ok);
+    EXPECT_EQ(servo.update(0.0, v), Status::degenerate);
+    EXPECT_EQ(v.norm(), 0.0);
+  }
+  c.min_points = 3;
+  Mono4 servo(c);
+  ASSERT_EQ(servo.observe(0.0, s, {true, false, true, false}), Status::ok);
+  EXPECT_EQ(servo.update(0.0, v), Status::degenerate);
+  EXPECT_EQ(v.norm(), 0.0);
+  ASSERT_EQ(servo.observe(0.01, s, {true, true, true, true}), Status::ok);
+  EXPECT_EQ(servo.update(0.01, v), Status::ok);  // resumes when the points come back
+  EXPECT_GT(v.norm(), 0.0);
+  c.min_points = 2;
+  EXPECT_THROW(Mono4{c}, std::invalid_argument);
+  c.min_points = 5;
+  EXPECT_THROW(Mono4{c}, std::invalid_argument);
+}
+
+// The bank extrapolates with the ego-motion it is given: after set_executed_twist(v) the
+// predicted features move by L̂ v Δt more than with v = 0 (KF bank, target at rest).
+TEST(ServoPartial, ExecutedTwistIsThePredictorsEgoInput) {
+  using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
+  using MonoKf = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::Bank<Kf>>;
+  const Points<double, 4> pts = ptest::square_target();
+  const auto s = ptest::mono_features(ptest::view(0.5, 0.1, 0.01, 0), pts);
+  MonoKf::Config c;
+  c.depth.z = 0.5;
+  c.desired = ptest::mono_features(ptest::view(0.3, 0, 0, 0), pts);
+  c.predictor.config.measurement_sigma = 1e-3;
+  MonoKf a(c), b(c);
+  Twist<double> v;
+  EXPECT_EQ(a.set_executed_twist(Twist<double>::Ones()), Status::stale_input);  // no L̂ yet
+  for (MonoKf* sv : {&a, &b}) {
+    ASSERT_EQ(sv->observe(0.0, s), Status::ok);
+    ASSERT_EQ(sv->update(0.0, v), Status::ok);
+  }
+  const Eigen::Matrix<double, 8, 6> l = a.state().interaction;
+  Twist<double> executed;
+  executed << 0.02, -0.01, 0.03, 0.1, -0.05, 0.2;
+  EXPECT_EQ(a.set_executed_twist(Twist<double>::Constant(NAN)), Status::non_finite_input);
+  ASSERT_EQ(a.set_executed_twist(executed), Status::ok);
+  ASSERT_EQ(b.set_executed_twist(Twist<double>::Zero()), Status::ok);
+  ASSERT_EQ(a.update(0.02, v), Status::ok);
+  ASSERT_EQ(b.update(0.02, v), Status::ok);
+  const Eigen::Matrix<double, 8, 1> moved = a.state().features - b.state().features;
+  EXPECT_LT((moved - l * executed * 0.02).norm(), 1e-12);
+  EXPECT_GT(moved.norm(), 1e-4);
+}
+
+}  // namespace
