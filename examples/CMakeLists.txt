@@ -5,6 +5,7 @@ endfunction()
 
 parallax_add_example(parallax_geometry 01_stereo_geometry.cpp)
 parallax_add_example(parallax_predictors 02_predictors.cpp)
+parallax_add_example(parallax_demo 03_thesis_demo.cpp)
 
 if(PARALLAX_BUILD_TESTS)
   # The examples must run; the predictor example's CSV must have the documented shape.

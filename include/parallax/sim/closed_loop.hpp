@@ -6,6 +6,7 @@
 /// Table 4.1. Not on the control path: it may allocate (traces).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <random>
@@ -56,7 +57,12 @@ struct Scenario {
 
 /// Thesis Table 4.1's columns and ours.
 struct Metrics {
+  /// The first time the max feature error |s − s*| (true pixels) is below `converged_px`.
   double convergence_time_s = INFINITY;
+  /// From then on it stays below (inf if it is above at the end, or the servo stopped).
+  double settling_time_s = INFINITY;
+  double final_error_px = INFINITY;   ///< max feature error at the end [px]
+  double steady_error_px = 0;         ///< max feature error over the last third of the run [px]
   double angular_speed_t0_deg_s = 0, linear_speed_t0_cm_s = 0;
   double max_tracking_error_px = 0, rms_tracking_error_px = 0;
   double grasp_error_mm = INFINITY, grasp_time_s = INFINITY;
@@ -75,6 +81,8 @@ struct TraceRow {
   Eigen::VectorXd features_px;   ///< true pixels now
   Eigen::VectorXd predicted_px;  ///< what the servo used
   Eigen::VectorXd error_px;      ///< e in pixels
+  Status status = Status::ok;    ///< the servo's answer this cycle
+  int visible = 0;               ///< image points in view
 };
 
 namespace detail {
@@ -162,7 +170,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& a
   Metrics m;
   Joints6 q = arm_model.q0, qd = Joints6::Zero();
   Twist<double> last_twist = Twist<double>::Zero();
-  double next_frame = 0, sq_sum = 0;
+  double next_frame = 0, sq_sum = 0, settled_since = INFINITY;
   long tracked = 0;
   bool first_command = true;
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
@@ -206,7 +214,16 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& a
       sq_sum += (predicted_px - px_true).squaredNorm() / (M / 2);
       ++tracked;
       const double err = (px_true - desired_px).cwiseAbs().maxCoeff();
-      if (err < sc.converged_px && !std::isfinite(m.convergence_time_s)) m.convergence_time_s = t;
+      m.final_error_px = err;
+      if (t >= sc.duration * 2 / 3) m.steady_error_px = std::max(m.steady_error_px, err);
+      if (err < sc.converged_px) {
+        if (!std::isfinite(m.convergence_time_s)) m.convergence_time_s = t;
+        if (!std::isfinite(settled_since)) settled_since = t;
+      } else {
+        settled_since = INFINITY;
+      }
+    } else {
+      settled_since = INFINITY;
     }
     const double grasp_mm =
         (s_T_target.inverse(Eigen::Isometry).translation() - sc.target_T_grasp.translation()).norm() * 1000;
@@ -219,15 +236,22 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& a
     Joints6 qd_out;
     if (limits.limit(q, qd_cmd, qd, dt, qd_out) != Status::ok) ++m.limit_events;
     qd = qd_out;
+    // What the sensor really does this cycle (after the twist and joint limits): the
+    // predictors' ego-motion input.
+    const Twist<double> executed = velocity_twist(arm_model.flange_T_sensor.inverse(Eigen::Isometry)) *
+                                   (arm.jacobian_flange(q) * qd);
+    (void)servo.set_executed_twist(executed);
     q += qd * dt;
     if (!limits.within(q)) m.limits_respected = false;
     if (trace && k % trace_every == 0) {
       trace->push_back({t, q, w_T_s.translation(), v, px_true,
                         detail::to_pixels<M>(cam, Vec(servo.state().features)),
-                        detail::to_pixels<M>(cam, Vec(servo.state().features)) - desired_px});
+                        detail::to_pixels<M>(cam, Vec(servo.state().features)) - desired_px, st,
+                        static_cast<int>(std::count(visible.begin(), visible.end(), true))});
     }
   }
   m.rms_tracking_error_px = tracked ? std::sqrt(sq_sum / tracked) : 0;
+  m.settling_time_s = settled_since;
   m.grasped = m.grasp_error_mm < sc.grasp_tolerance_mm;
   return m;
 }

@@ -1,0 +1,249 @@
+/// @file
+/// The thesis's simulated experiments (§4.2) as closed-loop scenarios: §4.2.1, a fixed target
+/// servoed from the initial to the desired pixels of the thesis with a mono camera, a parallel
+/// rig and a verged rig; §4.2.2, the same start with a target moving on a sinusoid at 2 cm/s
+/// and the grasp pixels of the thesis. The thesis gives pixels only; the poses come from
+/// fitting a square target to them (`fit_pose`), which reproduces the thesis's pixels to
+/// < 0.4 px: they are exact projections of a square (docs/simulation.md). Not on the control path.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "parallax/interaction/point.hpp"
+#include "parallax/sim/closed_loop.hpp"
+
+namespace parallax::sim {
+
+/// The three sensors compared in thesis §4.2.
+enum class Camera { mono, parallel, verged };
+
+inline const char* to_string(Camera c) {
+  switch (c) {
+    case Camera::mono: return "mono";
+    case Camera::parallel: return "parallel";
+    case Camera::verged: return "verged";
+  }
+  return "?";
+}
+
+/// Pixel sets of thesis §4.2: columns p1…p4 (top-left, top-right, bottom-left, bottom-right).
+struct ThesisPixels {
+  static Eigen::Matrix<double, 2, 4> initial() {  ///< s(t = 0), §4.2.1 (and §4.2.2's start)
+    return (Eigen::Matrix<double, 2, 4>() << 382, 641, 382, 641, 382, 382, 642, 642).finished();
+  }
+  static Eigen::Matrix<double, 2, 4> fixed_desired() {  ///< s*, §4.2.1
+    return (Eigen::Matrix<double, 2, 4>() << 517, 848, 578, 941, 532, 463, 867, 818).finished();
+  }
+  static Eigen::Matrix<double, 2, 4> grasp_desired() {  ///< s*, §4.2.2
+    return (Eigen::Matrix<double, 2, 4>() << 134, 936, 134, 936, 143, 58, 881, 966).finished();
+  }
+};
+
+/// Everything of §4.2 the thesis leaves open, with the values chosen here (docs/simulation.md
+/// says why each).
+struct ThesisSetup {
+  double target_side = 0.05;        ///< square target [m]: the size at which the verged rig sees the thesis's pixels
+  double parallel_baseline = 0.08;  ///< b [m], §4.2.2
+  double verged_baseline = 0.11;    ///< b [m], §4.2.1
+  double verged_angle = 30 * M_PI / 180;  ///< each camera toward the other [rad], §4.2.2
+  /// The mono servo's constant depth [m]; ≤ 0 means Z*, the depth at the grasp pose. The
+  /// thesis used 1 m (§4.2.1) for a scene whose scale it does not give; with this target
+  /// that is 6–20 × too far (docs/simulation.md).
+  double mono_depth = 0;
+  double view_margin_px = 20;       ///< §4.2.1: the grasp pose keeps every point this far inside every image [px]
+  double moving_view_margin_px = 100;  ///< §4.2.2: the same, with room for the tracking lag [px]
+  double fixed_gain = 0.4;          ///< λ, §4.2.1 (erratum 4: the thesis's −0.4 is λ = +0.4)
+  double moving_gain = 3.0;         ///< λ, §4.2.2
+  /// μ_I [1/s², on Σ e Δt]. The thesis's 0.5 (§4.2.2) multiplies a sum over samples of a
+  /// period it does not give; 2 is the per-second value chosen here (docs/simulation.md).
+  double integral_gain = 2.0;
+  double target_speed = 0.02;       ///< [m/s], §4.2.2
+  double fixed_converged_px = 5;    ///< §4.2.1 convergence: max feature error below this [px]
+  double moving_converged_px = 5;   ///< §4.2.2: the same [px]
+  double sinusoid_amplitude = 0.01; ///< [m] (not in the thesis)
+  double sinusoid_wavelength = 0.10;  ///< [m] (not in the thesis)
+  double fixed_duration = 20;       ///< [s]
+  double moving_duration = 15;      ///< [s]
+  double control_rate = 1000;       ///< [Hz]
+};
+
+namespace detail {
+
+/// RMS reprojection residual [px] of `target` at `c_T_t` against normalized `wanted`;
+/// +inf if a point is not in front.
+template <int N>
+double residual_px(const PinholeCamera<double>& camera, const Points<double, N>& target,
+                   const Eigen::Matrix<double, 2 * N, 1>& wanted, const Pose<double>& c_T_t) {
+  double sq = 0;
+  for (int i = 0; i < N; ++i) {
+    const Vec3<double> p = c_T_t * Vec3<double>(target.col(i));
+    if (!(p.z() > 1e-6)) return INFINITY;
+    sq += (p.template head<2>() / p.z() - wanted.template segment<2>(2 * i)).squaredNorm();
+  }
+  return camera.fx * std::sqrt(sq / N);
+}
+
+}  // namespace detail
+
+/// A pose fitted to pixels.
+struct PoseFit {
+  Pose<double> camera_T_target = Pose<double>::Identity();
+  double rms_px = INFINITY;  ///< residual of the fit
+  Status status = Status::not_converged;
+};
+
+/// The pose of a planar (or any) N-point target whose projection by `camera` best matches
+/// `px` (a 2 × N matrix of pixels), by Gauss–Newton on SE(3) (virtual visual servoing: the
+/// point interaction matrix eq 2.21 is the Jacobian of the projection w.r.t. the camera twist).
+/// Starts at `guess` (the target in front of the camera); status ok when the residual stops
+/// falling below 1e-9 px and every point stays in front.
+template <int N>
+PoseFit fit_pose(const PinholeCamera<double>& camera, const Points<double, N>& target,
+                 const Eigen::Matrix<double, 2, N>& px, const Pose<double>& guess) {
+  Eigen::Matrix<double, 2 * N, 1> wanted;
+  for (int i = 0; i < N; ++i) wanted.template segment<2>(2 * i) = camera.to_normalized(Vec2<double>(px.col(i)));
+  PoseFit fit;
+  fit.camera_T_target = guess;
+  double last = INFINITY;
+  for (int iter = 0; iter < 500; ++iter) {
+    Eigen::Matrix<double, 2 * N, 1> s;
+    Eigen::Matrix<double, 2 * N, 6> l;
+    for (int i = 0; i < N; ++i) {
+      const Vec3<double> p = fit.camera_T_target * Vec3<double>(target.col(i));
+      if (!(p.z() > 1e-6)) {
+        fit.status = Status::behind_camera;
+        return fit;
+      }
+      s.template segment<2>(2 * i) = p.template head<2>() / p.z();
+      Eigen::Matrix<double, 2, 6> li;
+      (void)point_interaction(s(2 * i), s(2 * i + 1), p.z(), li);
+      l.template block<2, 6>(2 * i, 0) = li;
+    }
+    const Eigen::Matrix<double, 2 * N, 1> r = s - wanted;
+    fit.rms_px = camera.fx * std::sqrt(r.squaredNorm() / N);
+    if (last - fit.rms_px < 1e-9 && iter > 3) {
+      fit.status = Status::ok;
+      return fit;
+    }
+    last = fit.rms_px;
+    // The camera moving with twist v changes s by L v; the step that cancels r is v = −L⁺ r.
+    // Halved until the residual falls and every point stays in front (a full step from far
+    // off can jump behind the camera).
+    const Twist<double> v = -l.completeOrthogonalDecomposition().solve(r);
+    for (double step = 1.0; step > 1e-3; step /= 2) {
+      const Pose<double> next = twist_exp(v, step).inverse(Eigen::Isometry) * fit.camera_T_target;
+      if (detail::residual_px(camera, target, wanted, next) < fit.rms_px || step < 2e-3) {
+        fit.camera_T_target = next;
+        break;
+      }
+    }
+  }
+  return fit;
+}
+
+/// The square target of side `side` [m], centred on its frame's origin in its z = 0 plane,
+/// corners in the thesis's order p1…p4.
+inline Points<double, 4> square_target(double side) {
+  if (!(side > 0 && std::isfinite(side)))
+    throw std::invalid_argument("parallax::sim::square_target: side must be finite and > 0 [m]");
+  const double h = side / 2;
+  Points<double, 4> p;
+  p << -h, h, -h, h, -h, -h, h, h, 0, 0, 0, 0;
+  return p;
+}
+
+/// The rig of one sensor (the mono camera has none; a parallel rig is returned for it unused).
+inline StereoRig<double> rig_for(Camera c, const ThesisSetup& setup) {
+  if (c == Camera::verged) return StereoRig<double>::verged(setup.verged_baseline, setup.verged_angle);
+  return StereoRig<double>::parallel(c == Camera::parallel ? setup.parallel_baseline
+                                                          : setup.verged_baseline);
+}
+
+/// Smallest margin [px] by which the target's points lie inside every image of sensor `c`
+/// at `sensor_T_target` (negative: some point is out, or behind a camera).
+inline double view_margin(Camera c, const ThesisSetup& setup, const CameraModel& cam,
+                          const Pose<double>& sensor_T_target, const Points<double, 4>& pts) {
+  const StereoRig<double> rig = rig_for(c, setup);
+  double margin = INFINITY;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3<double> p = sensor_T_target * Vec3<double>(pts.col(i));
+    const Vec3<double> in_cameras[2] = {c == Camera::mono ? p : rig.left_T_sensor * p,
+                                        c == Camera::mono ? p : rig.right_T_sensor * p};
+    for (int k = 0; k < (c == Camera::mono ? 1 : 2); ++k) {
+      const Projection<double> pr = cam.camera.project(in_cameras[k]);
+      if (pr.status != Status::ok && pr.status != Status::outside_image) return -INFINITY;
+      margin = std::min({margin, pr.uv.x(), pr.uv.y(), cam.camera.width - 1 - pr.uv.x(),
+                         cam.camera.height - 1 - pr.uv.y()});
+    }
+  }
+  return margin;
+}
+
+/// The sensor's grasp pose for sensor `c`: where the thesis's desired pixels put the mono
+/// camera, moved back along its optical axis (in 5 mm steps) until every point is at least
+/// `margin_px` inside every image of `c`. Returns the target in the sensor frame;
+/// `backoff` [m] says how far it moved. Throws if no such pose within 1 m.
+inline Pose<double> grasp_pose(Camera c, const ThesisSetup& setup, const CameraModel& cam,
+                               const Eigen::Matrix<double, 2, 4>& desired_px, double margin_px,
+                               double* backoff = nullptr) {
+  const Points<double, 4> pts = square_target(setup.target_side);
+  Pose<double> guess = Pose<double>::Identity();
+  guess.translation() = Vec3<double>(0, 0, 3 * setup.target_side);
+  const PoseFit fit = fit_pose<4>(cam.camera, pts, desired_px, guess);
+  if (fit.status != Status::ok || fit.rms_px > 1.0)
+    throw std::invalid_argument("parallax::sim::grasp_pose: the desired pixels are not the view of a square");
+  for (int k = 0; k <= 200; ++k) {
+    Pose<double> s_T_t = fit.camera_T_target;
+    s_T_t.translation().z() += 0.005 * k;
+    if (view_margin(c, setup, cam, s_T_t, pts) >= margin_px) {
+      if (backoff) *backoff = 0.005 * k;
+      return s_T_t;
+    }
+  }
+  throw std::invalid_argument(std::string("parallax::sim::grasp_pose: the ") + to_string(c) +
+                              " sensor cannot see the whole target near the desired pose");
+}
+
+/// Thesis §4.2.1 (fixed target) for sensor `c`: the target starts where the thesis's initial
+/// pixels put it (the same for every sensor: the sensor frame is the mono camera's frame) and
+/// the grasp pose is `grasp_pose(c, …, fixed_desired)`.
+inline Scenario thesis_fixed_scenario(Camera c, const ThesisSetup& setup = {},
+                                      const CameraModel& cam = {}) {
+  Scenario sc;
+  sc.target_points = square_target(setup.target_side);
+  Pose<double> guess = Pose<double>::Identity();
+  guess.translation() = Vec3<double>(0, 0, 3 * setup.target_side);
+  const PoseFit start = fit_pose<4>(cam.camera, sc.target_points, ThesisPixels::initial(), guess);
+  if (start.status != Status::ok)
+    throw std::logic_error("parallax::sim::thesis_fixed_scenario: no pose fits the initial pixels");
+  sc.sensor_T_target0 = start.camera_T_target;
+  if (view_margin(c, setup, cam, sc.sensor_T_target0, sc.target_points) < 0)
+    throw std::invalid_argument(std::string("parallax::sim::thesis_fixed_scenario: the ") +
+                                to_string(c) + " sensor does not see the whole target at the start");
+  sc.target_T_grasp = grasp_pose(c, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px).inverse(Eigen::Isometry);
+  sc.duration = setup.fixed_duration;
+  sc.control_rate = setup.control_rate;
+  sc.converged_px = setup.fixed_converged_px;
+  return sc;
+}
+
+/// Thesis §4.2.2 (moving target) for sensor `c`: the §4.2.1 start, the target on a sinusoid at
+/// `setup.target_speed` in the plane facing the sensor at t = 0 (along the sensor's x axis,
+/// waving along its y axis), and the grasp pose from the thesis's grasp pixels.
+inline Scenario thesis_moving_scenario(Camera c, const ThesisSetup& setup = {},
+                                       const CameraModel& cam = {}, const ArmModel& arm = {}) {
+  Scenario sc = thesis_fixed_scenario(c, setup, cam);
+  sc.target_T_grasp = grasp_pose(c, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px).inverse(Eigen::Isometry);
+  const Mat3<double> w_R_s = (arm.arm.forward(arm.q0) * arm.flange_T_sensor).linear();
+  sc.motion = TargetMotion::sinusoid(Vec3<double>::Zero(), setup.target_speed, w_R_s.col(0), w_R_s.col(1),
+                                     setup.sinusoid_amplitude, setup.sinusoid_wavelength,
+                                     setup.moving_duration + 1);
+  sc.duration = setup.moving_duration;
+  sc.control_rate = setup.control_rate;
+  sc.converged_px = setup.moving_converged_px;
+  return sc;
+}
+
+}  // namespace parallax::sim
