@@ -51,18 +51,19 @@ if(PARALLAX_INSTALL)
   install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/parallax)
 endif()
 
+# Before any add_test: the examples' and benchmarks' smoke tests register only once testing is on.
+if(PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
+  enable_testing()
+endif()
+
 if(PARALLAX_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
 if(PARALLAX_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 
 if(PARALLAX_BUILD_BENCHMARKS)
-  if(NOT PARALLAX_BUILD_TESTS)
-    enable_testing()
-  endif()
   add_subdirectory(benchmarks)
 endif()

@@ -15,4 +15,8 @@ if(PARALLAX_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_predictors>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/predictors_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_predictors_csv.cmake)
+  add_test(NAME example_demo_csv
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo_csv.cmake)
 endif()
