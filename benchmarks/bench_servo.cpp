@@ -2,6 +2,7 @@
 // step (triangulation, 16 × 6 stacking, pseudo-inverse, law), with and without a predictor
 // bank, and the joint-space step on the DENSO arm; float and double.
 #include <parallax/parallax.hpp>
+#include <parallax/sim/thesis_experiments.hpp>
 
 #include "bench_common.hpp"
 
@@ -91,6 +92,32 @@ BENCHMARK_TEMPLATE(BM_StereoStep, double, KfBank, control::PredictorFeedForward)
 BENCHMARK_TEMPLATE(BM_StereoStep, double, EkfBank, control::PredictorFeedForward);
 BENCHMARK_TEMPLATE(BM_JointSpaceStep, float);
 BENCHMARK_TEMPLATE(BM_JointSpaceStep, double);
+
+// A 10 s closed-loop simulation at 1 kHz (10 001 control cycles, 300 camera frames): the
+// thesis §4.2.2 grasp with a parallel rig and a KF bank (PI law), or a mono camera: servo,
+// DENSO kinematics, DLS twist-to-joints, limits, cameras and metrics. One iteration is one
+// whole run; the `s_per_cycle` counter is the wall time per simulated control cycle.
+void BM_ClosedLoop10s(benchmark::State& state) {
+  const auto camera = static_cast<sim::Camera>(state.range(0));
+  sim::ThesisSetup setup;
+  setup.moving_duration = 10;
+  sim::CameraModel cam;
+  cam.noise_px = 1;
+  cam.quantize = true;
+  double grasp = 0;
+  for (auto _ : state) {
+    const sim::ThesisRun r = sim::run_thesis_moving(camera, sim::Predictor::kf, sim::MovingLaw::integral, setup, {}, cam);
+    grasp += r.metrics.grasp_error_mm;
+    benchmark::DoNotOptimize(grasp);
+  }
+  const double cycles = setup.moving_duration * setup.control_rate + 1;
+  // Seconds of wall time per simulated control cycle (printed with an SI prefix, e.g. 12u).
+  state.counters["s_per_cycle"] = benchmark::Counter(static_cast<double>(state.iterations()) * cycles,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(to_string(camera));
+}
+BENCHMARK(BM_ClosedLoop10s)->Arg(static_cast<int>(sim::Camera::mono))
+    ->Arg(static_cast<int>(sim::Camera::parallel))->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

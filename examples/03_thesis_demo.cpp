@@ -228,8 +228,9 @@ int main(int argc, char** argv) {
     const std::string depth = fc.camera != Camera::mono
                                   ? "triangulated"
                                   : "fixed " + num(fc.mono_depth > 0 ? fc.mono_depth : sim::detail::desired_depth(sc), 3) + " m";
-    std::printf("  [%2d/%d] %-9s depth %-14s converged %6s s  v0 %6.1f cm/s  w0 %5.1f deg/s  grasp error %.2f mm%s\n",
+    std::printf("  [%2d/%d] %-9s depth %-14s within 5 px at %6s s, settled at %6s s  v0 %5.1f cm/s  w0 %5.1f deg/s  grasp error %.2f mm%s\n",
                 ++done, total, fc.name, depth.c_str(), num(m.convergence_time_s).c_str(),
+                num(m.settling_time_s).c_str(),
                 m.linear_speed_t0_cm_s, m.angular_speed_t0_deg_s, m.grasp_error_mm,
                 m.limits_respected ? "" : "  JOINT LIMIT CROSSED");
     fixed_csv << to_string(fc.camera) << "," << depth << ",p," << s.fixed_gain << ","

@@ -175,6 +175,7 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
   Eigen::Matrix<S, 16, 1> s16;
   (void)sc.features.rig.project(pts, s16);
   sc.desired = s16 * S(1.2);
+  sc.min_points = 3;  // the partial-visibility path runs below (point 3 unseen from k = 50, lost from 66)
   StereoServo stereo(sc);
   typename MonoServo::Config mc;
   Eigen::Matrix<S, 8, 1> s8;
@@ -192,13 +193,22 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
   static_assert(noexcept(stereo.update(S(0), std::declval<Twist<S>&>())));
   static_assert(noexcept(stereo.observe(S(0), s16)));
   static_assert(noexcept(mono.update(S(0), std::declval<Twist<S>&>())));
+  static_assert(noexcept(stereo.set_executed_twist(std::declval<Twist<S>&>())));
+  std::array<bool, 8> partial;
+  partial.fill(true);
+  partial[6] = false;
   S sink = S(0);
   const long n = allocations_in([&] {
     for (int k = 0; k < 100; ++k) {
       const S t = S(k) * S(0.01);
       Twist<S> v;
-      (void)stereo.observe(t, s16);
+      if (k >= 50) {
+        (void)stereo.observe(t, s16, partial);
+      } else {
+        (void)stereo.observe(t, s16);
+      }
       (void)stereo.update(t, v);
+      (void)stereo.set_executed_twist(v * S(0.9));
       sink += v.sum();
       (void)mono.observe(t, s8);
       (void)mono.update(t, v);
@@ -211,6 +221,8 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
     }
   });
   EXPECT_EQ(n, 0);
+  EXPECT_TRUE(stereo.predictor().lost(6));
+  EXPECT_EQ(stereo.state().status, Status::ok);  // still servoing on three points
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 

@@ -74,11 +74,13 @@ TEST(ThesisScenarios, GraspPoseKeepsTheTargetInEveryImage) {
   EXPECT_EQ(ver, 0.0);
 }
 
-// §4.2.1: every sensor reaches the grasp pose from the thesis's initial pixels at λ = 0.4.
-// Measured (seed 1): mono 9.78 s (depth Z*) / 9.36 s (thesis's 1 m), parallel 9.08 s, verged
-// 9.95 s to 5 px. The parallel rig is faster than mono at the same gain; the verged rig is
-// not: its initial error in pixels is larger (docs/results.md).
-TEST(ThesisExperiments, FixedTargetEverySensorConvergesAndParallelBeatsMono) {
+// §4.2.1: every sensor reaches the grasp pose from the thesis's initial pixels at λ = 0.4, and
+// both stereo rigs settle (max feature error below 5 px for good) sooner than the mono camera
+// with the thesis's constant 1 m depth, which overshoots. Measured (seed 1), settling: mono
+// 1 m 17.7 s, mono at Z* 9.78 s, parallel 9.08 s, verged 9.95 s. Against a mono camera given
+// the right depth at the goal the parallel rig is still faster, the verged one is not (its
+// initial error in pixels is larger): docs/results.md.
+TEST(ThesisExperiments, FixedTargetEverySensorConvergesAndStereoSettlesFirst) {
   const CameraModel cam = demo_camera();
   ThesisSetup setup;
   const ThesisRun mono = run_thesis_fixed(Camera::mono, setup, cam);
@@ -89,18 +91,18 @@ TEST(ThesisExperiments, FixedTargetEverySensorConvergesAndParallelBeatsMono) {
   const ThesisRun ver = run_thesis_fixed(Camera::verged, setup, cam);
   for (const ThesisRun* r : {&mono, &mono_1m, &par, &ver}) {
     const Metrics& m = r->metrics;
-    EXPECT_LT(m.convergence_time_s, setup.fixed_duration) << to_string(r->camera);
     EXPECT_LT(m.settling_time_s, setup.fixed_duration) << to_string(r->camera);
     EXPECT_LT(m.grasp_error_mm, 1.0) << to_string(r->camera);  // a fixed target: the exact pose
     EXPECT_TRUE(m.limits_respected);
     EXPECT_EQ(m.stopped_cycles, 0);
   }
-  EXPECT_LT(par.metrics.convergence_time_s, mono.metrics.convergence_time_s);
-  EXPECT_LT(par.metrics.convergence_time_s, mono_1m.metrics.convergence_time_s);
-  RecordProperty("mono_s", std::to_string(mono.metrics.convergence_time_s));
-  RecordProperty("mono_1m_s", std::to_string(mono_1m.metrics.convergence_time_s));
-  RecordProperty("parallel_s", std::to_string(par.metrics.convergence_time_s));
-  RecordProperty("verged_s", std::to_string(ver.metrics.convergence_time_s));
+  EXPECT_LT(par.metrics.settling_time_s, mono_1m.metrics.settling_time_s);
+  EXPECT_LT(ver.metrics.settling_time_s, mono_1m.metrics.settling_time_s);
+  EXPECT_LT(par.metrics.settling_time_s, mono.metrics.settling_time_s);
+  RecordProperty("mono_s", std::to_string(mono.metrics.settling_time_s));
+  RecordProperty("mono_1m_s", std::to_string(mono_1m.metrics.settling_time_s));
+  RecordProperty("parallel_s", std::to_string(par.metrics.settling_time_s));
+  RecordProperty("verged_s", std::to_string(ver.metrics.settling_time_s));
 }
 
 // §4.2.2 with each predictor: both stereo rigs track better than mono (max tracking error, the
