@@ -32,6 +32,7 @@ TYPED_TEST(NeverNonFinite, AnyGeometryCall) {
   const pinv::Svd svd;
   const pinv::DampedLeastSquares dls(0.05, 0.01);
   const pinv::NormalEquations ne;
+  const pinv::Guarded guarded;
   for (int i = 0; i < 100000; ++i) {
     const StereoRig<S>& rig = rigs[i % 2];
     const Vec3<S> p(nasty<S>(), nasty<S>(), nasty<S>());
@@ -65,6 +66,17 @@ TYPED_TEST(NeverNonFinite, AnyGeometryCall) {
       ASSERT_TRUE(pm.allFinite());
       (void)ne.compute(m, pm);
       ASSERT_TRUE(pm.allFinite());
+      (void)guarded.compute(m, pm);
+      ASSERT_TRUE(pm.allFinite());
+      // Without the nasty entries too, scaled over 60 decades: the fast path's finiteness
+      // argument (no check of its output) must hold at every magnitude.
+      const S scale = static_cast<S>(std::pow(10.0, ptest::uniform(-30, 30)));
+      Eigen::Matrix<S, 16, 6> big;
+      for (int r = 0; r < 16; ++r)
+        for (int c = 0; c < 6; ++c) big(r, c) = scale * static_cast<S>(ptest::uniform(-1, 1));
+      Eigen::Matrix<S, 6, 16> pb;
+      (void)guarded.compute(big, pb);
+      ASSERT_TRUE(pb.allFinite()) << "scale " << scale;
     }
   }
 }

@@ -10,10 +10,10 @@ namespace {
 
 using namespace parallax;
 
-using Mono4 = Servo<MonoPoints<double, 4>, depth::Fixed>;
-using Mono3 = Servo<MonoPoints<double, 3>, depth::Fixed>;
-using Stereo4 = Servo<StereoPoints<double, 4>, depth::Triangulated>;
-using Stereo3 = Servo<StereoPoints<double, 3>, depth::Triangulated>;
+using Mono4 = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Mono3 = Servo<MonoPoints<double, 3>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Stereo4 = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Stereo3 = Servo<StereoPoints<double, 3>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
 
 /// The features of the points `keep` (each `Per` rows) out of `s`.
 template <int Per, int N, int K>

@@ -48,10 +48,13 @@ struct AdaptiveDlsCase {  // damping only below σ_min = 1e-2: none here
 struct NormalEquationsCase {
   static parallax::pinv::NormalEquations make() { return parallax::pinv::NormalEquations(); }
 };
+struct GuardedCase {  // the servo's default
+  static parallax::pinv::Guarded make() { return parallax::pinv::Guarded(); }
+};
 
 template <class T>
 class ExactPinv : public ::testing::Test {};
-using ExactCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase>;
+using ExactCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase, GuardedCase>;
 TYPED_TEST_SUITE(ExactPinv, ExactCases);
 
 TYPED_TEST(ExactPinv, SatisfiesTheFourMoorePenroseIdentities) {
@@ -71,6 +74,12 @@ TYPED_TEST(ExactPinv, SatisfiesTheFourMoorePenroseIdentities) {
       // An estimate from LDLT pivots, which lie within [σ_min², σ_max²]: never above the truth.
       EXPECT_GE(info.condition, 1.0);
       EXPECT_LE(info.condition, cond * (1 + 1e-9));
+    } else if constexpr (std::is_same_v<TypeParam, GuardedCase>) {
+      // Bounds from trace(G) and trace(G⁻¹): never below the truth, at most K = 6 times it.
+      EXPECT_GE(info.condition, cond * (1 - 1e-9));
+      EXPECT_LE(info.condition, 6 * cond * (1 + 1e-9));
+      EXPECT_LE(info.sigma_min, s.minCoeff() * (1 + 1e-9));
+      EXPECT_GE(info.sigma_max, s.maxCoeff() * (1 - 1e-9));
     } else {
       EXPECT_NEAR(info.condition, cond, 1e-6 * cond);
     }
@@ -197,12 +206,61 @@ TEST(DampedLeastSquares, AdaptiveDampingBoundsTheOutputAtASingularity) {
   }
 }
 
+// Guarded is the adaptive DLS computed another way: the same matrix, to rounding, over a
+// sweep of σ_min from well-conditioned (fast path) through the damping ramp to rank loss.
+TEST(Guarded, EqualsTheAdaptiveDampedLeastSquaresAcrossTheSpectrum) {
+  const double mu = 0.01, eps = 0.02;
+  const parallax::pinv::Guarded guarded(mu, eps);
+  const parallax::pinv::DampedLeastSquares dls(mu, eps);
+  int fast = 0, slow = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Matrix<double, 6, 1> s;
+    for (int k = 0; k < 5; ++k) s(k) = ptest::uniform(0.2, 5.0);
+    // σ_min log-uniform in [1e-6, 1]: about a third below ε, some between ε and √6 ε (where
+    // the certificate may fail although σ_min ≥ ε), the rest certified.
+    s(5) = std::pow(10.0, ptest::uniform(-6.0, 0.0));
+    const Eigen::Matrix<double, 16, 6> a = with_singular_values<16, 6>(s);
+    Eigen::Matrix<double, 6, 16> pg, pd;
+    const auto ig = guarded.compute(a, pg);
+    const auto id = dls.compute(a, pd);
+    // Fast path: the exact pseudo-inverse from a Cholesky of AᵀA, whose error grows as κ² ε;
+    // κ ≤ 5/0.02 = 250 on that path, so 1e-10 relative is ≥ 10× the expected rounding.
+    EXPECT_LT((pg - pd).norm(), 1e-10 * pd.norm()) << "σ_min " << s(5);
+    EXPECT_EQ(ig.status, id.status) << s(5);
+    EXPECT_EQ(ig.rank, id.rank) << s(5);
+    EXPECT_DOUBLE_EQ(ig.damping, id.damping) << s(5);
+    // The fast path reports the bound 1/√trace(G⁻¹), strictly below the exact σ_min.
+    if (ig.sigma_min < id.sigma_min * (1 - 1e-12)) ++fast; else ++slow;
+    if (s(5) >= std::sqrt(6.0) * eps * (1 + 1e-9)) {
+      EXPECT_EQ(ig.damping, 0.0);  // certified: σ_min ≥ 1/√trace(G⁻¹) ≥ ε
+    }
+  }
+  EXPECT_GT(fast, 50);  // both paths were exercised
+  EXPECT_GT(slow, 50);
+}
+
+TEST(Guarded, OutputIsBoundedAtASingularity) {
+  const double mu = 0.01, eps = 0.02;
+  const parallax::pinv::Guarded guarded(mu, eps);
+  const double bound = std::max(1 / eps, 1 / (2 * mu * std::sqrt(1 - mu * mu / (eps * eps))));
+  for (const double smin : {0.0, 1e-12, 1e-6, 1e-3, 0.005, 0.01, 0.0199, 0.021, 0.05}) {
+    Eigen::Matrix<double, 6, 1> s;
+    s << 3, 2, 1.5, 1, 0.8, smin;
+    const Eigen::Matrix<double, 8, 6> a = with_singular_values<8, 6>(s);
+    Eigen::Matrix<double, 6, 8> p;
+    (void)guarded.compute(a, p);
+    ASSERT_TRUE(p.allFinite());
+    const double gain = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 8>>(p).singularValues()(0);
+    EXPECT_LE(gain, bound * (1 + 1e-9)) << smin;  // ≈ 57.7 for μ = 0.01, ε = 0.02
+  }
+}
+
 template <class T>
 class AnyPinv : public ::testing::Test {};
 struct ConstantDlsCase {
   static parallax::pinv::DampedLeastSquares make() { return parallax::pinv::DampedLeastSquares(); }
 };
-using AllCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase, ConstantDlsCase>;
+using AllCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase, ConstantDlsCase, GuardedCase>;
 TYPED_TEST_SUITE(AnyPinv, AllCases);
 
 TYPED_TEST(AnyPinv, NonFiniteInputGivesZeroNotAStaleResult) {
@@ -239,6 +297,9 @@ TEST(PinvConfig, BadParametersThrowNamingThem) {
   ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(-0.1); }, "damping");
   ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(0.1, 0.0); }, "activation");
   ptest::expect_invalid_argument([] { parallax::pinv::NormalEquations(1.5); }, "threshold");
+  ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.0); }, "damping");
+  ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.1, 0.05); }, "activation");
+  ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.01, 0.02, -1); }, "threshold");
 }
 
 }  // namespace

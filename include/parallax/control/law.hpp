@@ -43,6 +43,14 @@ struct Gain {
                     slope);
   }
 
+  /// λ(‖e‖) for the error vector `e`; a constant gain does not compute the norm.
+  template <class Derived>
+  typename Derived::Scalar at(const Eigen::MatrixBase<Derived>& e) const noexcept {
+    using S = typename Derived::Scalar;
+    if (at_zero == at_infinity) return static_cast<S>(at_zero);
+    return (*this)(e.norm());
+  }
+
   template <class S>
   S operator()(S error_norm) const noexcept {
     const S d = static_cast<S>(at_zero - at_infinity);
@@ -72,7 +80,7 @@ struct Proportional {
   };
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
-    return -(gain(in.error.norm()) * (in.pseudo_inverse * in.error));
+    return -(gain.at(in.error) * (in.pseudo_inverse * in.error));
   }
 };
 
@@ -102,7 +110,7 @@ struct ProportionalIntegral {
     mem.sum += in.error * in.dt;
     const S n = mem.sum.norm();
     if (n > static_cast<S>(max_integral)) mem.sum *= static_cast<S>(max_integral) / n;
-    return in.pseudo_inverse * (-(gain(in.error.norm()) * in.error) -
+    return in.pseudo_inverse * (-(gain.at(in.error) * in.error) -
                                 static_cast<S>(integral_gain) * integral);
   }
 };
@@ -140,7 +148,7 @@ struct FeedForward {
     }
     mem.last_error = in.error;
     mem.primed = true;
-    return in.pseudo_inverse * (-(gain(in.error.norm()) * in.error) - mem.estimate);
+    return in.pseudo_inverse * (-(gain.at(in.error) * in.error) - mem.estimate);
   }
 };
 
@@ -156,7 +164,7 @@ struct PredictorFeedForward {
   };
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
-    return in.pseudo_inverse * (-(gain(in.error.norm()) * in.error) - in.target_velocity);
+    return in.pseudo_inverse * (-(gain.at(in.error) * in.error) - in.target_velocity);
   }
 };
 

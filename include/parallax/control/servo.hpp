@@ -56,16 +56,21 @@ template <class S, int N>
 Status interaction_of(const MonoPoints<S, N>&, const depth::Fixed& d,
                       const Eigen::Matrix<S, 2 * N, 1>& s, const std::array<bool, static_cast<std::size_t>(N)>& used,
                       Eigen::Matrix<S, 2 * N, 6>& l) noexcept {
-  l.setZero();
+  // Eq 2.21 row by row, 1/Z once. The servo has checked s finite; a huge (finite) s that
+  // overflows here is caught by the pseudo-inverse as non-finite input.
+  const S iz = S(1) / static_cast<S>(d.z);
+  if (!(is_finite(iz) && iz > S(0))) {
+    l.setZero();
+    return Status::invalid_depth;
+  }
   for (int i = 0; i < N; ++i) {
-    if (!used[i]) continue;
-    Eigen::Matrix<S, 2, 6> li;
-    const Status st = point_interaction<S>(s(2 * i), s(2 * i + 1), static_cast<S>(d.z), li);
-    if (st != Status::ok) {
-      l.setZero();
-      return st;
+    if (!used[i]) {
+      l.template middleRows<2>(2 * i).setZero();
+      continue;
     }
-    l.template block<2, 6>(2 * i, 0) = li;
+    const S x = s(2 * i), y = s(2 * i + 1);
+    l.row(2 * i) << -iz, S(0), x * iz, x * y, -(S(1) + x * x), y;
+    l.row(2 * i + 1) << S(0), -iz, y * iz, S(1) + y * y, -x * y, -x;
   }
   return Status::ok;
 }
@@ -125,10 +130,10 @@ struct ServoState {
 /// - `Predictor`: `predict::None` or `predict::Bank<Filter>`;
 /// - `Law`: `control::Proportional`, `ProportionalIntegral`, `FeedForward`,
 ///   `PredictorFeedForward`;
-/// - `Pinv`: `pinv::Svd`, `DampedLeastSquares`, `NormalEquations`.
+/// - `Pinv`: `pinv::Guarded` (default), `Svd`, `DampedLeastSquares`, `NormalEquations`.
 template <class Features, class Depth, class Choice = interaction::Current,
           class Predictor = predict::None, class Law = control::Proportional,
-          class Pinv = pinv::DampedLeastSquares>
+          class Pinv = pinv::Guarded>
 class Servo {
  public:
   using Scalar = typename Features::Scalar;
@@ -176,7 +181,8 @@ class Servo {
       throw std::invalid_argument("parallax::Servo: min_points must be in [min(3, N), N]");
     if constexpr (Choice::kNeedsDesired) {
       if (detail::interaction_of(config_.features, config_.depth, config_.desired,
-                                 detail::all_points<Features>(), desired_l_) != Status::ok)
+                                 detail::all_points<Features>(), desired_l_) != Status::ok ||
+          !desired_l_.allFinite())
         throw std::invalid_argument(
             "parallax::Servo: no valid interaction matrix at the desired features (a point "
             "behind a camera, zero disparity, or no depth)");
@@ -274,6 +280,7 @@ class Servo {
   Status set_executed_twist(const Twist<S>& executed) noexcept {
     if (!executed.allFinite()) return Status::non_finite_input;
     if (!have_last_) return Status::stale_input;  // no L̂ yet: nothing to map the twist with
+    if constexpr (!PredictorRuntime::kUsesEgoMotion) return Status::ok;
     const FeatureVector sdot = (Choice::kNeedsCurrent ? current_l_ : state_.interaction) * executed;
     for (int i = 0; i < kImagePoints; ++i) ego_.col(i) = sdot.template segment<2>(2 * i);
     return Status::ok;
@@ -294,6 +301,7 @@ class Servo {
       const Status st =
           detail::interaction_of(config_.features, config_.depth, desired, detail::all_points<Features>(), l);
       if (st != Status::ok) return st;
+      if (!l.allFinite()) return Status::non_finite_input;
       desired_l_ = l;
     }
     config_.desired = desired;
@@ -314,6 +322,7 @@ class Servo {
   /// The image velocity the camera's own command causes, L·v, per image point: the known
   /// input of the predictors (design.md §4).
   void update_ego() noexcept {
+    if constexpr (!PredictorRuntime::kUsesEgoMotion) return;
     const FeatureVector sdot =
         (Choice::kNeedsCurrent ? current_l_ : state_.interaction) * state_.twist;
     for (int i = 0; i < kImagePoints; ++i) ego_.col(i) = sdot.template segment<2>(2 * i);

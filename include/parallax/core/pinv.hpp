@@ -1,5 +1,7 @@
 /// @file
-/// Pseudo-inverse policies: `Svd`, `DampedLeastSquares`, `NormalEquations`. All fixed-size,
+/// Pseudo-inverse policies: `Svd`, `DampedLeastSquares`, `NormalEquations`, and `Guarded`
+/// (the servo's default: exact and cheap on a well-conditioned task, damped near a
+/// singularity). All fixed-size,
 /// allocation-free and `noexcept` in `compute`; on non-finite input they return
 /// `Status::non_finite_input` and a zero matrix, never a stale or non-finite one.
 #pragma once
@@ -254,6 +256,102 @@ class NormalEquations {
 
  private:
   double threshold_;
+};
+
+/// The servo's default: `DampedLeastSquares(damping, activation)` computed cheaply.
+///
+/// The fast path forms the Gram matrix G = AᵀA (AAᵀ for a wide A), factors it by Cholesky and
+/// inverts it, A⁺ = G⁻¹Aᵀ — the exact Moore–Penrose pseudo-inverse of a full-rank A. It is
+/// taken only when a certificate proves σ_min ≥ `activation`: G⁻¹ is symmetric positive
+/// definite, so trace(G⁻¹) = Σ 1/σ_i² ≥ 1/σ_min², hence σ_min ≥ 1/√trace(G⁻¹) (and σ_min is at
+/// most √K times that bound). Where the certificate fails (near a singularity, a rank loss, a
+/// failed factorization) it hands over to `DampedLeastSquares(damping, activation, threshold)`,
+/// which finds σ_min exactly by an eigen-decomposition and ramps the damping in. So the output
+/// is, to rounding, always that of the adaptive DLS — exact where σ_min ≥ activation, bounded
+/// by max(1/ε, 1/(2 μ_max √(1 − μ_max²/ε²))) everywhere — at the cost of a Cholesky instead of an
+/// eigen-decomposition on well-conditioned tasks.
+///
+/// On the fast path `Info` carries bounds, never optimistic ones: `sigma_min` = 1/√trace(G⁻¹)
+/// ≤ σ_min, `sigma_max` = √trace(G) ≥ σ_max, `condition` = their ratio, within [κ, K κ].
+/// On the slow path they are exact (those of `DampedLeastSquares`).
+class Guarded {
+ public:
+  /// @param damping μ_max > 0 of the damped fallback, in the units of A's singular values
+  /// @param activation ε > μ_max: the fast, exact path needs a certified σ_min ≥ ε
+  /// @param threshold relative singular-value cut for the reported rank, in [0, 1)
+  explicit Guarded(double damping = 2.5e-3, double activation = 5e-3, double threshold = 1e-6)
+      : fallback_((check(damping, activation), damping), activation, threshold) {}
+  double damping() const noexcept { return fallback_.damping(); }
+  double activation() const noexcept { return fallback_.activation(); }
+  double threshold() const noexcept { return fallback_.threshold(); }
+
+  template <class S, int R, int C>
+  Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
+    // A NaN or inf in A reaches the diagonal of G, hence trace(G), which must be finite for
+    // the fast path; anything else goes to the fallback, which rejects non-finite input.
+    constexpr bool kTall = R >= C;
+    constexpr int K = kTall ? C : R;
+    // Coefficient-wise (lazy) products: at these sizes Eigen's blocked GEMM costs more than
+    // the arithmetic.
+    Eigen::Matrix<S, K, K> gram;
+    if constexpr (kTall) {
+      gram.noalias() = a.transpose().lazyProduct(a);
+    } else {
+      gram.noalias() = a.lazyProduct(a.transpose());
+    }
+    const Eigen::LLT<Eigen::Matrix<S, K, K>> llt(gram);
+    if (llt.info() == Eigen::Success) {
+      // G = C Cᵀ (C lower triangular): C⁻¹ by forward substitution, G⁻¹ = C⁻ᵀ C⁻¹ and
+      // trace(G⁻¹) = ‖C⁻¹‖²_F. By hand: Eigen's triangular solve with a matrix right-hand
+      // side takes its blocked path, several times slower at 6 × 6.
+      const Eigen::Matrix<S, K, K>& c = llt.matrixLLT();
+      Eigen::Matrix<S, K, K> ci = Eigen::Matrix<S, K, K>::Zero();
+      for (int j = 0; j < K; ++j) {
+        ci(j, j) = S(1) / c(j, j);
+        for (int i = j + 1; i < K; ++i) {
+          S sum = S(0);
+          for (int k = j; k < i; ++k) sum += c(i, k) * ci(k, j);
+          ci(i, j) = -sum / c(i, i);
+        }
+      }
+      Eigen::Matrix<S, K, K> inv;
+      inv.noalias() = ci.transpose().lazyProduct(ci);
+      const S tr_inv = ci.squaredNorm();
+      const S tr = gram.trace();
+      const S rel = std::max(static_cast<S>(fallback_.threshold()),
+                             S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+      if (tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr)) {
+        const S sigma_lb = S(1) / std::sqrt(tr_inv);
+        const S sigma_ub = std::sqrt(tr);
+        if (sigma_lb >= static_cast<S>(fallback_.activation()) && sigma_lb > rel * sigma_ub) {
+          if constexpr (kTall) {
+            a_pinv.noalias() = inv.lazyProduct(a.transpose());
+          } else {
+            a_pinv.noalias() = a.transpose().lazyProduct(inv);
+          }
+          // Finite by construction: |A_ij| ≤ σ_ub and |G⁻¹_ij| ≤ 1/σ_lb², so every entry of
+          // G⁻¹Aᵀ is at most K σ_ub/σ_lb² < K/(rel² σ_ub) — with σ_ub ≥ ε, no overflow.
+          Info<S> info;
+          info.rank = K;
+          info.sigma_min = sigma_lb;
+          info.sigma_max = sigma_ub;
+          info.condition = sigma_ub / sigma_lb;
+          return info;
+        }
+      }
+    }
+    return fallback_.compute(a, a_pinv);
+  }
+
+ private:
+  static void check(double damping, double activation) {
+    detail::require(std::isfinite(damping) && damping > 0.0,
+                    "parallax::pinv::Guarded: damping must be finite and > 0 (it bounds the "
+                    "output at a singularity)");
+    detail::require(std::isfinite(activation) && activation > damping,
+                    "parallax::pinv::Guarded: activation must be finite and > damping");
+  }
+  DampedLeastSquares fallback_;
 };
 
 }  // namespace parallax::pinv

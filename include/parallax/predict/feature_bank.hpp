@@ -144,6 +144,8 @@ struct None {
    public:
     using Points = Eigen::Matrix<S, 2, P>;
     using Mask = std::array<bool, P>;
+    /// The servo need not compute the ego-motion input L̂·v for this predictor: it has no use for it.
+    static constexpr bool kUsesEgoMotion = false;
     explicit Runtime(const None& = None()) { valid_.fill(false); }
     Status observe(S t, const Points& z, const Mask& valid,
                    const Points& = Points::Zero()) noexcept {
@@ -186,6 +188,7 @@ struct Bank {
   struct Runtime : FeatureBank<F, P> {
     static_assert(std::is_same_v<S, typename F::Scalar>,
                   "parallax::predict::Bank: the filter's Scalar must be the servo's Scalar");
+    static constexpr bool kUsesEgoMotion = true;
     explicit Runtime(const Bank& b) : FeatureBank<F, P>(b.model, b.config, b.max_missing_frames) {}
   };
 };

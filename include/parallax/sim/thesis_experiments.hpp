@@ -65,7 +65,8 @@ template <class Features, class Depth, class Pred, class Law>
 ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const Depth& depth,
                   const Pred& pred, const Law& law, const CameraModel& cam, const ArmModel& arm,
                   bool keep_trace, int trace_every) {
-  using ServoT = Servo<Features, Depth, interaction::Current, Pred, Law>;
+  // Constant-damping DLS (μ = 0.01), the policy docs/results.md was measured with.
+  using ServoT = Servo<Features, Depth, interaction::Current, Pred, Law, pinv::DampedLeastSquares>;
   typename ServoT::Config cfg;
   cfg.features = features;
   cfg.depth = depth;
