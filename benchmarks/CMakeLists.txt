@@ -11,3 +11,25 @@ endfunction()
 parallax_add_benchmark(bench_geometry)
 parallax_add_benchmark(bench_predict)
 parallax_add_benchmark(bench_servo)
+
+# Worst-case latency harness (steady clock, not Google Benchmark): ctest runs it briefly.
+add_executable(latency_stereo latency_stereo.cpp)
+target_link_libraries(latency_stereo PRIVATE parallax::parallax parallax_warnings)
+add_test(NAME latency_stereo_smoke COMMAND latency_stereo --cycles 20000)
+add_test(NAME latency_stereo_kf_smoke COMMAND latency_stereo --cycles 20000 --predictor kf)
+
+# The ViSP peer benchmark (issue 6), only where ViSP is installed (Debian: libvisp-dev).
+find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
+if(VISP_FOUND)
+  add_executable(bench_peer_visp bench_peer_visp.cpp)
+  target_include_directories(bench_peer_visp SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_include_directories(bench_peer_visp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(bench_peer_visp PRIVATE parallax::parallax parallax_warnings
+                        benchmark::benchmark ${VISP_LIBRARIES})
+  # Checks that ViSP and Parallax give the same twist (exit 1 if not), then runs briefly:
+  # a smoke test of equal outputs, never a speed assertion.
+  add_test(NAME bench_peer_visp_smoke COMMAND bench_peer_visp --benchmark_min_time=0.01)
+  message(STATUS "parallax: ViSP ${VISP_VERSION} found, building bench_peer_visp")
+else()
+  message(STATUS "parallax: ViSP not found (Debian: libvisp-dev), bench_peer_visp not built")
+endif()

@@ -66,6 +66,7 @@ void BM_Pinv16x6(benchmark::State& state) {
 }
 
 using parallax::pinv::DampedLeastSquares;
+using parallax::pinv::Guarded;
 using parallax::pinv::NormalEquations;
 using parallax::pinv::Svd;
 
@@ -79,6 +80,8 @@ BENCHMARK_TEMPLATE(BM_Pinv16x6, float, Svd);
 BENCHMARK_TEMPLATE(BM_Pinv16x6, double, Svd);
 BENCHMARK_TEMPLATE(BM_Pinv16x6, float, DampedLeastSquares);
 BENCHMARK_TEMPLATE(BM_Pinv16x6, double, DampedLeastSquares);
+BENCHMARK_TEMPLATE(BM_Pinv16x6, float, Guarded);
+BENCHMARK_TEMPLATE(BM_Pinv16x6, double, Guarded);
 BENCHMARK_TEMPLATE(BM_Pinv16x6, float, NormalEquations);
 BENCHMARK_TEMPLATE(BM_Pinv16x6, double, NormalEquations);
 

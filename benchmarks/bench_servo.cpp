@@ -1,6 +1,7 @@
 // Servo microbenchmarks: one full 4-point mono step (features → L → L⁺ → law), one full stereo
 // step (triangulation, 16 × 6 stacking, pseudo-inverse, law), with and without a predictor
-// bank, and the joint-space step on the DENSO arm; float and double.
+// bank and with each pseudo-inverse policy, the joint-space step on the DENSO arm, and a 10 s
+// closed-loop simulation; float and double. Default policies unless named.
 #include <parallax/parallax.hpp>
 #include <parallax/sim/thesis_experiments.hpp>
 
@@ -39,9 +40,9 @@ void BM_MonoStep(benchmark::State& state) {
   });
 }
 
-template <class S, class Predictor, class Law>
+template <class S, class Predictor, class Law, class Pinv = pinv::Guarded>
 void BM_StereoStep(benchmark::State& state) {
-  using StereoServo = Servo<StereoPoints<S, 4>, depth::Triangulated, interaction::Current, Predictor, Law>;
+  using StereoServo = Servo<StereoPoints<S, 4>, depth::Triangulated, interaction::Current, Predictor, Law, Pinv>;
   typename StereoServo::Config c;
   c.features.rig = StereoRig<S>::verged(S(0.11), S(0.5236));
   Eigen::Matrix<S, 16, 1> s;
@@ -88,6 +89,10 @@ BENCHMARK_TEMPLATE(BM_MonoStep, double);
 BENCHMARK_TEMPLATE(BM_StereoStep, float, predict::None, control::Proportional);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::ProportionalIntegral);
+// Each pseudo-inverse policy inside the same stereo step (the default is pinv::Guarded).
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional, pinv::Svd);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional, pinv::DampedLeastSquares);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional, pinv::NormalEquations);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, KfBank, control::PredictorFeedForward);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, EkfBank, control::PredictorFeedForward);
 BENCHMARK_TEMPLATE(BM_JointSpaceStep, float);

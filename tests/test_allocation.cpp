@@ -11,6 +11,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "parallax/io/bcap.hpp"
+#include "parallax/io/framed.hpp"
+#include "parallax/io/raw_doubles.hpp"
 #include "parallax/parallax.hpp"
 
 namespace {
@@ -27,6 +30,11 @@ void* operator new[](std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
+// GCC 12 reports these replacement pairs as mismatched when it inlines them into a caller
+// that allocates (a false positive: both sides are malloc/free here).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
@@ -67,6 +75,7 @@ TYPED_TEST(NoAllocation, GeometryInteractionTriangulationAndPinv) {
   const pinv::Svd svd;
   const pinv::DampedLeastSquares dls(S(0.05), S(0.01));
   const pinv::NormalEquations ne;
+  const pinv::Guarded guarded;  // the servo's default: both its fast path and its fallback run
   Points<S, 4> pts;
   pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5),
       S(0.5), S(0.55), S(0.55);
@@ -110,9 +119,13 @@ TYPED_TEST(NoAllocation, GeometryInteractionTriangulationAndPinv) {
       sink += static_cast<S>(svd.compute(l8, p8).rank);
       sink += static_cast<S>(dls.compute(l8, p8).rank);
       sink += static_cast<S>(ne.compute(l8, p8).rank);
+      sink += static_cast<S>(guarded.compute(l16, p16).rank);
+      sink += static_cast<S>(guarded.compute(l8, p8).rank);
+      sink += static_cast<S>(guarded.compute(Eigen::Matrix<S, 8, 6>(Eigen::Matrix<S, 8, 6>::Zero()), p8).rank);
       // The failure paths too.
       l16(0, 0) = std::numeric_limits<S>::quiet_NaN();
       sink += static_cast<S>(svd.compute(l16, p16).rank);
+      sink += static_cast<S>(guarded.compute(l16, p16).rank);
       (void)stereo_point_interaction<S, 4>(rig, pts, l16);
     }
   });
@@ -182,6 +195,18 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
   for (int i = 0; i < 4; ++i) s8.template segment<2>(2 * i) = pts.col(i).template head<2>() / pts(2, i);
   mc.desired = s8 * S(1.1);
   MonoServo mono(mc);
+  // The servos with every default policy (current L, no predictor, P law, pinv::Guarded).
+  using DefaultMono = Servo<MonoPoints<S, 4>, depth::Fixed>;
+  using DefaultStereo = Servo<StereoPoints<S, 4>, depth::Triangulated>;
+  typename DefaultMono::Config dmc;
+  dmc.desired = mc.desired;
+  DefaultMono default_mono(dmc);
+  typename DefaultStereo::Config dsc;
+  dsc.features.rig = sc.features.rig;
+  dsc.desired = sc.desired;
+  DefaultStereo default_stereo(dsc);
+  static_assert(noexcept(default_mono.update(S(0), std::declval<Twist<S>&>())));
+  static_assert(noexcept(default_stereo.update(S(0), std::declval<Twist<S>&>())));
   const auto arm = robot::denso_vp6242<S>();
   const Pose<S> f_T_s = robot::thesis_flange_T_sensor<S>();
   control::JointLimits<S, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
@@ -213,6 +238,12 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
       (void)mono.observe(t, s8);
       (void)mono.update(t, v);
       sink += v.sum();
+      (void)default_mono.observe(t, s8);
+      (void)default_mono.update(t, v);
+      sink += v.sum();
+      (void)default_stereo.observe(t, s16);
+      (void)default_stereo.update(t, v);
+      sink += v.sum();
       (void)robot::joint_space_law(stereo.state().interaction, stereo.state().error, arm, q, f_T_s,
                                    S(1), dls, qd);
       (void)robot::twist_to_joints(arm, q, f_T_s, v, dls, qd);
@@ -223,7 +254,42 @@ TYPED_TEST(NoAllocation, ServoLimitsAndJointSpace) {
   EXPECT_EQ(n, 0);
   EXPECT_TRUE(stereo.predictor().lost(6));
   EXPECT_EQ(stereo.state().status, Status::ok);  // still servoing on three points
+  EXPECT_EQ(default_mono.state().status, Status::ok);
+  EXPECT_EQ(default_stereo.state().status, Status::ok);
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
+// Encoding and decoding a packet allocates nothing (issue 5): every codec, valid and rejected.
+TEST(NoAllocationIo, EncodeAndDecodeEveryCodec) {
+  using namespace parallax::io;
+  std::uint8_t buf[framed::kMaxPacketSize];
+  const double q[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  double out[9];
+  framed::JointCommand jc, jo;
+  jc.count = 6;
+  framed::StereoFeatures fs, fo;
+  bcap::SlvMove sm;
+  bcap::Reply rep;
+  std::size_t n = 0;
+  long ok = 0;
+  const long allocs = allocations_in([&] {
+    for (int k = 0; k < 1000; ++k) {
+      ok += raw::encode(q, 6, buf, sizeof buf, &n) == WireStatus::ok;
+      ok += raw::decode(buf, n, out, 6) == WireStatus::ok;
+      ok += framed::encode(jc, buf, sizeof buf, &n) == WireStatus::ok;
+      ok += framed::decode(buf, n, jo) == WireStatus::ok;
+      ok += framed::decode(buf, n - 1, jo) == WireStatus::truncated;
+      ok += framed::encode(fs, buf, sizeof buf, &n) == WireStatus::ok;
+      ok += framed::decode(buf, n, fo) == WireStatus::ok;
+      ok += bcap::encode_slv_move(bcap::next_serial(static_cast<std::uint16_t>(k)), 1, q, 8, buf,
+                                  sizeof buf, &n) == WireStatus::ok;
+      ok += bcap::decode_slv_move(buf, n, sm) == WireStatus::ok;
+      ok += bcap::encode_reply(1, 0x900, q, 6, buf, sizeof buf, &n) == WireStatus::ok;
+      ok += bcap::decode_reply(buf, n, rep) == WireStatus::ok;
+    }
+  });
+  EXPECT_EQ(allocs, 0);
+  EXPECT_EQ(ok, 11 * 1000);
 }
 
 }  // namespace
