@@ -49,4 +49,4 @@ parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.
 parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp
                   control/test_servo_partial.cpp)
 parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_thesis.cpp)
-parallax_add_test(test_io io/test_codecs.cpp)
+parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)

@@ -14,6 +14,7 @@
 #include "parallax/io/bcap.hpp"
 #include "parallax/io/framed.hpp"
 #include "parallax/io/raw_doubles.hpp"
+#include "parallax/io/udp_socket.hpp"
 #include "parallax/parallax.hpp"
 
 namespace {
@@ -290,6 +291,26 @@ TEST(NoAllocationIo, EncodeAndDecodeEveryCodec) {
   });
   EXPECT_EQ(allocs, 0);
   EXPECT_EQ(ok, 11 * 1000);
+
+  // Sending and receiving on loopback: sockets made before, buffers the caller's.
+  UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
+  UdpSocket tx = UdpSocket::connect("127.0.0.1", rx.local_port());
+  UdpSocket tx_any = UdpSocket::bind("127.0.0.1", 0);  // unconnected: sends with send_to
+  const Endpoint to = Endpoint::resolve("127.0.0.1", rx.local_port());
+  std::uint8_t in[framed::kMaxPacketSize];
+  long delivered = 0;
+  const long io_allocs = allocations_in([&] {
+    for (int k = 0; k < 200; ++k) {
+      std::size_t size = 0, got = 0;
+      (void)framed::encode(jc, buf, sizeof buf, &size);
+      const IoStatus sent = (k % 2) ? tx.send(buf, size, 100) : tx_any.send_to(to, buf, size, 100);
+      Endpoint from;
+      delivered += sent == IoStatus::ok && rx.receive(in, sizeof in, &got, 1000, &from) == IoStatus::ok &&
+                   got == size;
+    }
+  });
+  EXPECT_EQ(io_allocs, 0);
+  EXPECT_EQ(delivered, 200);
 }
 
 }  // namespace

@@ -1,0 +1,168 @@
+// The joint-command writer (issue 5): every packet delivered in order at the configured rate
+// on loopback, the watchdog within one period of its timeout, limits, and no non-finite value
+// ever sent.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "parallax/io/joint_command_writer.hpp"
+#include "parallax/robot/denso_vp6242.hpp"
+
+namespace {
+
+using namespace parallax;
+using namespace parallax::io;
+using Joints = JointCommandWriter::Joints;
+
+JointCommandWriter::Config denso_config(Codec codec) {
+  JointCommandWriter::Config c;
+  c.codec = codec;
+  const auto arm = robot::denso_vp6242<double>();
+  c.limits = {arm.lower(), arm.upper(), arm.max_velocity(), Joints::Constant(4.0)};
+  return c;
+}
+
+Joints home() { return (Joints() << 0, 0, 2.3, 0, 0.8, 0).finished(); }
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// 100 ticks at 125 Hz in real time, each packet received and decoded: all arrive, in order,
+// with the positions the writer says it sent, and the mean interval is the period.
+TEST(JointCommandWriter, LoopbackDeliversEveryPacketInOrderAtTheRate) {
+  for (Codec codec : {Codec::raw, Codec::framed, Codec::bcap}) {
+    UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
+    JointCommandWriter w(denso_config(codec), home(), UdpSocket::connect("127.0.0.1", rx.local_port()));
+    const auto period = std::chrono::nanoseconds(8'000'000);
+    auto next = std::chrono::steady_clock::now();
+    std::int64_t first = 0, last = 0;
+    std::uint8_t b[framed::kMaxPacketSize];
+    for (int k = 1; k <= 100; ++k) {
+      next += period;
+      std::this_thread::sleep_until(next);
+      const std::int64_t t = now_ns();
+      w.command_velocity(Joints::Constant(0.1), t);
+      ASSERT_EQ(w.tick(t).io, IoStatus::ok);
+      std::size_t n = 0;
+      ASSERT_EQ(rx.receive(b, sizeof b, &n, 1000), IoStatus::ok);
+      const std::int64_t arrived = now_ns();
+      if (k == 1) first = arrived;
+      last = arrived;
+      double q[9];
+      if (codec == Codec::raw) {
+        ASSERT_EQ(raw::decode(b, n, q, 6), WireStatus::ok);
+      } else if (codec == Codec::framed) {
+        framed::JointCommand m;
+        ASSERT_EQ(framed::decode(b, n, m), WireStatus::ok);
+        ASSERT_EQ(m.sequence, static_cast<std::uint32_t>(k));  // in order, none missing
+        for (int i = 0; i < 6; ++i) q[i] = m.q[static_cast<std::size_t>(i)];
+      } else {
+        bcap::SlvMove m;
+        ASSERT_EQ(bcap::decode_slv_move(b, n, m), WireStatus::ok);
+        ASSERT_EQ(m.serial, k);
+        for (int i = 0; i < 6; ++i) q[i] = m.joints_deg[i] * M_PI / 180;  // b-CAP is in degrees
+      }
+      for (int i = 0; i < 6; ++i) ASSERT_NEAR(q[i], w.position()(i), 1e-12) << to_string(codec);
+    }
+    // sleep_until keeps the mean; 15 % allows a loaded CI machine's late wake-ups.
+    const double mean_ms = 1e-6 * static_cast<double>(last - first) / 99;
+    EXPECT_NEAR(mean_ms, 8.0, 1.2) << to_string(codec);
+  }
+}
+
+// Simulated time: a command at t0, ticks every 8 ms; the first tick that reports the watchdog
+// is after the 50 ms timeout and no more than one period after it; then the arm brakes to a
+// hold within the acceleration limit.
+TEST(JointCommandWriter, WatchdogFiresWithinOnePeriodOfItsTimeoutAndHolds) {
+  UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
+  const auto cfg = denso_config(Codec::framed);
+  JointCommandWriter w(cfg, home(), UdpSocket::connect("127.0.0.1", rx.local_port()));
+  const std::int64_t t0 = 1'000'000'000, period = 8'000'000, timeout = 50'000'000;
+  w.command_velocity(Joints::Constant(0.5), t0);
+  std::int64_t fired = -1;
+  Joints prev = Joints::Zero();
+  for (int k = 1; k <= 200; ++k) {
+    const std::int64_t t = t0 + k * period;
+    const TickResult r = w.tick(t);
+    if (r.motion == Status::stale_input && fired < 0) fired = t;
+    EXPECT_LE(((w.velocity() - prev) / cfg.period).cwiseAbs().maxCoeff(), 4.0 + 1e-9);
+    prev = w.velocity();
+  }
+  ASSERT_GT(fired, 0);
+  EXPECT_GT(fired - t0, timeout);
+  EXPECT_LE(fired - t0, timeout + period);
+  EXPECT_LT(w.velocity().norm(), 1e-12);  // held
+  EXPECT_GT(w.stats().watchdog_ticks, 100);
+}
+
+// 10⁴ random commands (huge, NaN, inf, position jumps): never a non-finite or out-of-range
+// position sent, never faster than the velocity limit.
+TEST(JointCommandWriter, LimitsHoldAndNothingNonFiniteIsEverSent) {
+  UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
+  const auto cfg = denso_config(Codec::raw);
+  JointCommandWriter w(cfg, home(), UdpSocket::connect("127.0.0.1", rx.local_port()));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double nasty[] = {std::nan(""), INFINITY, -INFINITY, 1e300, -1e300, 0.0};
+  std::uint8_t b[64];
+  Joints last = home();
+  int non_finite_reported = 0;
+  for (int k = 0; k < 10000; ++k) {
+    Joints c;
+    for (int i = 0; i < 6; ++i) c(i) = (k % 7 == 0) ? nasty[(k / 7 + i) % 6] : 20 * u(rng);
+    const std::int64_t t = 1'000'000'000LL + 8'000'000LL * k;
+    if (k % 2) w.command_velocity(c, t); else w.command_position(c, t);
+    const TickResult r = w.tick(t);
+    non_finite_reported += r.motion == Status::non_finite_input;
+    std::size_t n = 0;
+    ASSERT_EQ(rx.receive(b, sizeof b, &n, 1000), IoStatus::ok);
+    double q[6];
+    ASSERT_EQ(raw::decode(b, n, q, 6), WireStatus::ok) << "a non-finite value was sent";
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_GE(q[i], cfg.limits.lower(i));
+      ASSERT_LE(q[i], cfg.limits.upper(i));
+      ASSERT_LE(std::abs(q[i] - last(i)), cfg.limits.max_velocity(i) * cfg.period + 1e-12);
+      last(i) = q[i];
+    }
+  }
+  EXPECT_GT(non_finite_reported, 100);
+  EXPECT_GT(w.stats().non_finite_commands, 100);
+}
+
+TEST(JointCommandWriter, BadConfigurationThrowsNamingIt) {
+  auto make = [](JointCommandWriter::Config c, Joints q) {
+    UdpSocket s = UdpSocket::bind("127.0.0.1", 0);
+    JointCommandWriter w(c, q, std::move(s));
+  };
+  auto c = denso_config(Codec::bcap);
+  c.bcap_joints = 7;
+  try {
+    make(c, home());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bcap_joints"), std::string::npos);
+  }
+  c = denso_config(Codec::raw);
+  c.period = 0;
+  EXPECT_THROW(make(c, home()), std::invalid_argument);
+  c = denso_config(Codec::raw);
+  Joints out = home();
+  out(2) = 0.0;  // J3 below its 20° lower limit
+  try {
+    make(c, out);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("measured position"), std::string::npos);
+  }
+  Codec parsed;
+  EXPECT_TRUE(parse_codec("bcap", &parsed));
+  EXPECT_EQ(parsed, Codec::bcap);
+  EXPECT_FALSE(parse_codec("udp", &parsed));
+}
+
+}  // namespace
