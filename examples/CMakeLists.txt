@@ -6,6 +6,8 @@ endfunction()
 parallax_add_example(parallax_geometry 01_stereo_geometry.cpp)
 parallax_add_example(parallax_predictors 02_predictors.cpp)
 parallax_add_example(parallax_demo 03_thesis_demo.cpp)
+parallax_add_example(parallax_stream 04_stream.cpp)
+parallax_add_example(parallax_receive 05_receive.cpp)
 
 if(PARALLAX_BUILD_TESTS)
   # The examples must run; the predictor example's CSV must have the documented shape.
@@ -19,4 +21,10 @@ if(PARALLAX_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo_csv.cmake)
+  add_test(NAME example_stream_receive
+           COMMAND ${CMAKE_COMMAND} -DSTREAM=$<TARGET_FILE:parallax_stream>
+                   -DRECEIVE=$<TARGET_FILE:parallax_receive> -DPORT=47613
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stream_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stream.cmake)
+  set_tests_properties(example_stream_receive PROPERTIES RUN_SERIAL TRUE)
 endif()
