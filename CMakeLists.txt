@@ -6,6 +6,13 @@ option(PARALLAX_BUILD_TESTS "Build the Parallax test suite" ${PROJECT_IS_TOP_LEV
 option(PARALLAX_BUILD_EXAMPLES "Build the Parallax examples" ${PROJECT_IS_TOP_LEVEL})
 option(PARALLAX_BUILD_BENCHMARKS "Build the Parallax Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(PARALLAX_INSTALL "Generate Parallax's install and export rules" ${PROJECT_IS_TOP_LEVEL})
+option(PARALLAX_BUILD_FUZZERS "Build the libFuzzer targets of the decoders (clang only)" OFF)
+option(PARALLAX_SANITIZE "Build tests, examples and benchmarks with ASan + UBSan" OFF)
+if(PARALLAX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -66,4 +73,8 @@ endif()
 
 if(PARALLAX_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+if(PARALLAX_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

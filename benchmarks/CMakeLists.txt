@@ -19,8 +19,11 @@ add_test(NAME latency_stereo_smoke COMMAND latency_stereo --cycles 20000)
 add_test(NAME latency_stereo_kf_smoke COMMAND latency_stereo --cycles 20000 --predictor kf)
 
 # The ViSP peer benchmark (issue 6), only where ViSP is installed (Debian: libvisp-dev).
-find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
-if(VISP_FOUND)
+# Not under the sanitizers: it replaces malloc to count allocations, which ASan owns.
+if(NOT PARALLAX_SANITIZE)
+  find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)
+endif()
+if(VISP_FOUND AND NOT PARALLAX_SANITIZE)
   add_executable(bench_peer_visp bench_peer_visp.cpp)
   target_include_directories(bench_peer_visp SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   target_include_directories(bench_peer_visp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

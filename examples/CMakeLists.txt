@@ -8,6 +8,7 @@ parallax_add_example(parallax_predictors 02_predictors.cpp)
 parallax_add_example(parallax_demo 03_thesis_demo.cpp)
 parallax_add_example(parallax_stream 04_stream.cpp)
 parallax_add_example(parallax_receive 05_receive.cpp)
+parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
 
 if(PARALLAX_BUILD_TESTS)
   # The examples must run; the predictor example's CSV must have the documented shape.
@@ -27,4 +28,9 @@ if(PARALLAX_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stream_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stream.cmake)
   set_tests_properties(example_stream_receive PROPERTIES RUN_SERIAL TRUE)
+  add_test(NAME example_feature_loop
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_feature_loop>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/feature_loop_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_loop.cmake)
+  set_tests_properties(example_feature_loop PROPERTIES RUN_SERIAL TRUE)
 endif()
