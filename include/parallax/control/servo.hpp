@@ -68,9 +68,7 @@ Status interaction_of(const MonoPoints<S, N>&, const depth::Fixed& d,
       l.template middleRows<2>(2 * i).setZero();
       continue;
     }
-    const S x = s(2 * i), y = s(2 * i + 1);
-    l.row(2 * i) << -iz, S(0), x * iz, x * y, -(S(1) + x * x), y;
-    l.row(2 * i + 1) << S(0), -iz, y * iz, S(1) + y * y, -x * y, -x;
+    point_rows(s(2 * i), s(2 * i + 1), iz, l.template middleRows<2>(2 * i));
   }
   return Status::ok;
 }
@@ -267,7 +265,7 @@ class Servo {
     st.status = Status::ok;
     last_update_ = t_now;
     have_last_ = true;
-    update_ego();
+    set_ego(st.twist);
     return Status::ok;
   }
 
@@ -280,9 +278,7 @@ class Servo {
   Status set_executed_twist(const Twist<S>& executed) noexcept {
     if (!executed.allFinite()) return Status::non_finite_input;
     if (!have_last_) return Status::stale_input;  // no L̂ yet: nothing to map the twist with
-    if constexpr (!PredictorRuntime::kUsesEgoMotion) return Status::ok;
-    const FeatureVector sdot = (Choice::kNeedsCurrent ? current_l_ : state_.interaction) * executed;
-    for (int i = 0; i < kImagePoints; ++i) ego_.col(i) = sdot.template segment<2>(2 * i);
+    set_ego(executed);
     return Status::ok;
   }
 
@@ -319,12 +315,11 @@ class Servo {
     return why;
   }
 
-  /// The image velocity the camera's own command causes, L·v, per image point: the known
-  /// input of the predictors (design.md §4).
-  void update_ego() noexcept {
+  /// The image velocity the camera's twist `v` causes, L̂·v, per image point: the known input
+  /// of the predictors (design.md §4); skipped for a predictor that has no use for it.
+  void set_ego(const Twist<S>& v) noexcept {
     if constexpr (!PredictorRuntime::kUsesEgoMotion) return;
-    const FeatureVector sdot =
-        (Choice::kNeedsCurrent ? current_l_ : state_.interaction) * state_.twist;
+    const FeatureVector sdot = (Choice::kNeedsCurrent ? current_l_ : state_.interaction) * v;
     for (int i = 0; i < kImagePoints; ++i) ego_.col(i) = sdot.template segment<2>(2 * i);
   }
 

@@ -45,6 +45,13 @@ Info<S> reject_non_finite(Eigen::Matrix<S, C, R>& out) noexcept {
   return info;
 }
 
+/// The relative rank cut of the Gram-matrix policies: σ from σ² is resolved only to about
+/// √ε·σ_max, hence the floor under the caller's threshold.
+template <class S>
+S gram_rank_cut(double threshold) noexcept {
+  return std::max(static_cast<S>(threshold), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+}
+
 /// Finishes an Info from singular values sorted in any order.
 template <class S, class Vec>
 void fill_spectrum(const Vec& sigma, S relative_threshold, Info<S>& info) noexcept {
@@ -147,9 +154,7 @@ class DampedLeastSquares {
     const Eigen::Matrix<S, K, 1> lambda = eig.eigenvalues().cwiseMax(S(0));  // σ² ascending
     const Eigen::Matrix<S, K, 1> sigma = lambda.cwiseSqrt();
     Info<S> info;
-    // σ from σ² is resolved only to about sqrt(ε)·σ_max, hence the floor on the rank cut.
-    const S rel =
-        std::max(static_cast<S>(threshold_), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+    const S rel = detail::gram_rank_cut<S>(threshold_);
     detail::fill_spectrum(sigma, rel, info);
     const S mu_max = static_cast<S>(damping_);
     S mu2 = mu_max * mu_max;
@@ -220,8 +225,7 @@ class NormalEquations {
     const Eigen::LDLT<Eigen::Matrix<S, K, K>> ldlt(gram);
     const Eigen::Matrix<S, K, 1> d = ldlt.vectorD();
     const S d_max = d.cwiseAbs().maxCoeff();
-    const S rel =
-        std::max(static_cast<S>(threshold_), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+    const S rel = detail::gram_rank_cut<S>(threshold_);
     const S cut = rel * rel * d_max;
     Info<S> info;
     S d_min = std::numeric_limits<S>::infinity();
@@ -314,16 +318,15 @@ class Guarded {
           ci(i, j) = -sum / c(i, i);
         }
       }
-      Eigen::Matrix<S, K, K> inv;
-      inv.noalias() = ci.transpose().lazyProduct(ci);
       const S tr_inv = ci.squaredNorm();
       const S tr = gram.trace();
-      const S rel = std::max(static_cast<S>(fallback_.threshold()),
-                             S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
+      const S rel = detail::gram_rank_cut<S>(fallback_.threshold());
       if (tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr)) {
         const S sigma_lb = S(1) / std::sqrt(tr_inv);
         const S sigma_ub = std::sqrt(tr);
         if (sigma_lb >= static_cast<S>(fallback_.activation()) && sigma_lb > rel * sigma_ub) {
+          Eigen::Matrix<S, K, K> inv;
+          inv.noalias() = ci.transpose().lazyProduct(ci);
           if constexpr (kTall) {
             a_pinv.noalias() = inv.lazyProduct(a.transpose());
           } else {

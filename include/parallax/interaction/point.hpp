@@ -12,6 +12,17 @@ namespace parallax {
 template <class S, int N>
 using MonoFeatures = Eigen::Matrix<S, 2 * N, 1>;
 
+namespace detail {
+/// Eq 2.21 from 1/Z, without checks: for callers that validated x, y and Z once for many
+/// points (the servo's fixed-depth path).
+/// Writes into `l`, a 2 × 6 matrix or block (an rvalue block of a stacked L is fine).
+template <class S, class Dst>
+void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
+  l << -inverse_depth, S(0), x * inverse_depth, x * y, -(S(1) + x * x), y,  //
+      S(0), -inverse_depth, y * inverse_depth, S(1) + y * y, -x * y, -x;
+}
+}  // namespace detail
+
 /// `L` of eq 2.21 written into `l` (see the value-returning overload below); returns
 /// invalid_depth (Z ≤ 0 or infinite) or non_finite_input (NaN or infinite x, y) with `l` zero.
 template <class S>
@@ -24,9 +35,7 @@ Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
     l.setZero();
     return Status::invalid_depth;
   }
-  const S iz = S(1) / Z;
-  l << -iz, S(0), x * iz, x * y, -(S(1) + x * x), y,  //
-      S(0), -iz, y * iz, S(1) + y * y, -x * y, -x;
+  detail::point_rows(x, y, S(1) / Z, l);
   if (!l.allFinite()) {  // Z so small that 1/Z overflows
     l.setZero();
     return Status::invalid_depth;
