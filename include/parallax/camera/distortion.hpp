@@ -23,7 +23,7 @@ struct NoDistortion {
   Vec2<S> distort(const Vec2<S>& xy) const noexcept { return xy; }
   Undistorted<S> undistort(const Vec2<S>& xd) const noexcept {
     Undistorted<S> out;
-    if (!xd.allFinite()) {
+    if (!all_finite(xd)) {
       out.status = Status::non_finite_input;
       return out;
     }
@@ -70,14 +70,14 @@ struct BrownConrady {
   Undistorted<S> undistort(const Vec2<S>& xd, int max_iterations = 20,
                            S tolerance = default_tolerance()) const noexcept {
     Undistorted<S> out;
-    if (!xd.allFinite()) {
+    if (!all_finite(xd)) {
       out.status = Status::non_finite_input;
       return out;
     }
     Vec2<S> x = xd;
     for (int it = 0; it <= max_iterations; ++it) {
       const Vec2<S> residual = distort(x) - xd;
-      if (!residual.allFinite()) break;
+      if (!all_finite(residual)) break;
       if (residual.norm() <= tolerance) {
         if (!physical(x)) break;  // a preimage beyond the fold: not the lens's point
         out.xy = x;

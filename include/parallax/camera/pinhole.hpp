@@ -58,7 +58,7 @@ struct PinholeCamera {
 
   /// Pixel → ideal normalized point with the outcome (ok, non_finite_input, not_converged).
   Status to_normalized(const Vec2<S>& uv, Vec2<S>& xy) const noexcept {
-    if (!uv.allFinite()) {
+    if (!all_finite(uv)) {
       xy.setZero();
       return Status::non_finite_input;
     }
@@ -83,7 +83,7 @@ struct PinholeCamera {
   /// flagged `outside_image`; a finite point whose X/Z (or pixel) overflows is `invalid_depth`.
   Projection<S> project(const Vec3<S>& p_camera, S min_depth = S(1e-6)) const noexcept {
     Projection<S> out;
-    if (!p_camera.allFinite()) {
+    if (!all_finite(p_camera)) {
       out.status = Status::non_finite_input;
       return out;
     }
@@ -93,7 +93,7 @@ struct PinholeCamera {
     }
     out.xy = p_camera.template head<2>() / p_camera.z();
     out.uv = to_pixel(out.xy);
-    if (!out.uv.allFinite() || !out.xy.allFinite()) {  // X/Z overflowed: depth too small
+    if (!all_finite(out.uv) || !all_finite(out.xy)) {  // X/Z overflowed: depth too small
       out.uv.setZero();
       out.xy.setZero();
       out.status = Status::invalid_depth;
@@ -109,7 +109,7 @@ struct PinholeCamera {
 
   /// True when the pixel lies in the image (always true for an unbounded camera).
   bool contains(const Vec2<S>& uv) const noexcept {
-    if (width <= 0 || height <= 0) return uv.allFinite();
+    if (width <= 0 || height <= 0) return all_finite(uv);
     return uv.x() >= S(0) && uv.x() < S(width) && uv.y() >= S(0) && uv.y() < S(height);
   }
 

@@ -62,12 +62,12 @@ struct StereoRig {
   /// cameras; non_finite_input for a NaN or infinite point; invalid_depth when X/Z overflows.
   Status project(const Vec3<S>& p_sensor, Vec4<S>& s, S min_depth = S(1e-6)) const noexcept {
     s.setZero();
-    if (!p_sensor.allFinite()) return Status::non_finite_input;
+    if (!all_finite(p_sensor)) return Status::non_finite_input;
     const Vec3<S> pl = left_T_sensor * p_sensor;
     const Vec3<S> pr = right_T_sensor * p_sensor;
     if (!(pl.z() > min_depth) || !(pr.z() > min_depth)) return Status::behind_camera;
     s << pl.x() / pl.z(), pl.y() / pl.z(), pr.x() / pr.z(), pr.y() / pr.z();
-    if (!s.allFinite()) {  // a finite point whose X/Z overflows: depth too small for it
+    if (!all_finite(s)) {  // a finite point whose X/Z overflows: depth too small for it
       s.setZero();
       return Status::invalid_depth;
     }
@@ -120,7 +120,7 @@ struct StereoRig {
 
   static void check_pose(const Pose<S>& p, const char* name) {
     const S tol = sizeof(S) >= sizeof(double) ? S(1e-6) : S(1e-4);
-    if (!p.matrix().allFinite())
+    if (!all_finite(p.matrix()))
       throw std::invalid_argument(std::string("parallax::StereoRig: ") + name +
                                   " must be finite");
     const Mat3<S> r = p.linear();

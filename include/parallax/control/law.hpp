@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "parallax/core/types.hpp"
+#include "parallax/detail/small_matrix.hpp"
 
 namespace parallax::control {
 
@@ -21,6 +22,14 @@ inline void require(bool ok, const char* law, const char* what, double value) {
     m << "parallax::control::" << law << ": " << what << ", got " << value;
     throw std::invalid_argument(m.str());
   }
+}
+/// v = L̂⁺ r for a feature-space vector r. The laws build r and the twist with loops rather
+/// than expression templates (build cost, docs/performance.md).
+template <class S, int M>
+Twist<S> apply_pinv(const Eigen::Matrix<S, 6, M>& pinv, const Eigen::Matrix<S, M, 1>& r) noexcept {
+  Twist<S> v;
+  parallax::detail::mul(pinv, r, v);
+  return v;
 }
 }  // namespace detail
 
@@ -80,7 +89,10 @@ struct Proportional {
   };
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
-    return -(gain.at(in.error) * (in.pseudo_inverse * in.error));
+    const S g = gain.at(in.error);
+    Eigen::Matrix<S, M, 1> r;
+    for (int i = 0; i < M; ++i) r(i) = -g * in.error(i);
+    return detail::apply_pinv(in.pseudo_inverse, r);
   }
 };
 
@@ -106,12 +118,20 @@ struct ProportionalIntegral {
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
     // Eq 2.8 sums e_0 … e_{k−1}: the integral used now excludes the current error.
-    const Eigen::Matrix<S, M, 1> integral = mem.sum;
-    mem.sum += in.error * in.dt;
-    const S n = mem.sum.norm();
-    if (n > static_cast<S>(max_integral)) mem.sum *= static_cast<S>(max_integral) / n;
-    return in.pseudo_inverse * (-(gain.at(in.error) * in.error) -
-                                static_cast<S>(integral_gain) * integral);
+    const S g = gain.at(in.error), mu = static_cast<S>(integral_gain);
+    Eigen::Matrix<S, M, 1> r;
+    S n2 = S(0);
+    for (int i = 0; i < M; ++i) {
+      r(i) = -g * in.error(i) - mu * mem.sum(i);
+      mem.sum(i) += in.error(i) * in.dt;
+      n2 += mem.sum(i) * mem.sum(i);
+    }
+    const S n = std::sqrt(n2);
+    if (n > static_cast<S>(max_integral)) {
+      const S k = static_cast<S>(max_integral) / n;
+      for (int i = 0; i < M; ++i) mem.sum(i) *= k;
+    }
+    return detail::apply_pinv(in.pseudo_inverse, r);
   }
 };
 
@@ -140,15 +160,21 @@ struct FeedForward {
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
     if (mem.primed && in.dt > S(0)) {
-      const Eigen::Matrix<S, M, 1> raw =
-          (in.error - mem.last_error) / in.dt - in.interaction * in.last_twist;
+      Eigen::Matrix<S, M, 1> lv;  // L̂ v_{k−1}
+      parallax::detail::mul(in.interaction, in.last_twist, lv);
       const S tau = static_cast<S>(smoothing);
       const S w = tau > S(0) ? in.dt / (tau + in.dt) : S(1);
-      mem.estimate += w * (raw - mem.estimate);
+      for (int i = 0; i < M; ++i) {
+        const S raw = (in.error(i) - mem.last_error(i)) / in.dt - lv(i);
+        mem.estimate(i) += w * (raw - mem.estimate(i));
+      }
     }
     mem.last_error = in.error;
     mem.primed = true;
-    return in.pseudo_inverse * (-(gain.at(in.error) * in.error) - mem.estimate);
+    const S g = gain.at(in.error);
+    Eigen::Matrix<S, M, 1> r;
+    for (int i = 0; i < M; ++i) r(i) = -g * in.error(i) - mem.estimate(i);
+    return detail::apply_pinv(in.pseudo_inverse, r);
   }
 };
 
@@ -164,7 +190,10 @@ struct PredictorFeedForward {
   };
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
-    return in.pseudo_inverse * (-(gain.at(in.error) * in.error) - in.target_velocity);
+    const S g = gain.at(in.error);
+    Eigen::Matrix<S, M, 1> r;
+    for (int i = 0; i < M; ++i) r(i) = -g * in.error(i) - in.target_velocity(i);
+    return detail::apply_pinv(in.pseudo_inverse, r);
   }
 };
 

@@ -171,7 +171,7 @@ class Servo {
   explicit Servo(const Config& config) : config_(config), predictor_(config.predictor) {
     config_.law.validate();
     config_.depth.validate();
-    if (!config_.desired.allFinite())
+    if (!all_finite(config_.desired))
       throw std::invalid_argument("parallax::Servo: desired features must be finite");
     if (!(std::isfinite(config_.stale_timeout) && config_.stale_timeout > 0))
       throw std::invalid_argument("parallax::Servo: stale_timeout must be finite and > 0 [s]");
@@ -180,7 +180,7 @@ class Servo {
     if constexpr (Choice::kNeedsDesired) {
       if (detail::interaction_of(config_.features, config_.depth, config_.desired,
                                  detail::all_points<Features>(), desired_l_) != Status::ok ||
-          !desired_l_.allFinite())
+          !all_finite(desired_l_))
         throw std::invalid_argument(
             "parallax::Servo: no valid interaction matrix at the desired features (a point "
             "behind a camera, zero disparity, or no depth)");
@@ -239,7 +239,7 @@ class Servo {
           config_.desired.template segment<2 * kPer>(2 * kPer * i);
       st.target_velocity.template segment<2 * kPer>(2 * kPer * i).setZero();
     }
-    if (!st.features.allFinite()) return fail(Status::non_finite_input, twist);
+    if (!all_finite(st.features)) return fail(Status::non_finite_input, twist);
     st.error = st.features - config_.desired;
     Status geo = Status::ok;
     if constexpr (Choice::kNeedsCurrent) {
@@ -259,7 +259,7 @@ class Servo {
     const control::LawInput<S, kDim> in{st.error, st.interaction, st.pseudo_inverse, dt,
                                         st.twist, st.target_velocity};
     const Twist<S> cmd = config_.law.compute(in, memory_);
-    if (!cmd.allFinite()) return fail(Status::non_finite_input, twist);
+    if (!all_finite(cmd)) return fail(Status::non_finite_input, twist);
     twist = cmd;
     st.twist = cmd;
     st.status = Status::ok;
@@ -276,7 +276,7 @@ class Servo {
   /// predictions (design.md §4). Non-finite input is refused (non_finite_input) and leaves
   /// the ego input as it was.
   Status set_executed_twist(const Twist<S>& executed) noexcept {
-    if (!executed.allFinite()) return Status::non_finite_input;
+    if (!all_finite(executed)) return Status::non_finite_input;
     if (!have_last_) return Status::stale_input;  // no L̂ yet: nothing to map the twist with
     set_ego(executed);
     return Status::ok;
@@ -291,13 +291,13 @@ class Servo {
   /// Replaces s* (e.g. a new grasp pose); returns invalid_argument if non-finite, or the
   /// geometry status if L* cannot be computed there (s* then unchanged).
   Status set_desired(const FeatureVector& desired) noexcept {
-    if (!desired.allFinite()) return Status::non_finite_input;
+    if (!all_finite(desired)) return Status::non_finite_input;
     if constexpr (Choice::kNeedsDesired) {
       Eigen::Matrix<S, kDim, 6> l;
       const Status st =
           detail::interaction_of(config_.features, config_.depth, desired, detail::all_points<Features>(), l);
       if (st != Status::ok) return st;
-      if (!l.allFinite()) return Status::non_finite_input;
+      if (!all_finite(l)) return Status::non_finite_input;
       desired_l_ = l;
     }
     config_.desired = desired;

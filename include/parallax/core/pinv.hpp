@@ -7,7 +7,6 @@
 #pragma once
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include <string>
 
 #include "parallax/core/types.hpp"
+#include "parallax/detail/small_matrix.hpp"
 
 namespace parallax::pinv {
 
@@ -84,7 +84,7 @@ class Svd {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    if (!a.allFinite()) return detail::reject_non_finite<S, R, C>(a_pinv);
+    if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
     constexpr int K = R < C ? R : C;
     const Eigen::JacobiSVD<Eigen::Matrix<S, R, C>> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Matrix<S, K, 1> sigma = svd.singularValues();
@@ -98,7 +98,7 @@ class Svd {
     a_pinv.noalias() = svd.matrixV().template leftCols<K>() * inv_sigma.asDiagonal() *
                        svd.matrixU().template leftCols<K>().transpose();
     info.status = info.rank < K ? Status::degenerate : Status::ok;
-    if (!a_pinv.allFinite()) {  // cannot happen for finite input; kept as the last guard
+    if (!all_finite(a_pinv)) {  // cannot happen for finite input; kept as the last guard
       a_pinv.setZero();
       info.status = Status::degenerate;
     }
@@ -141,17 +141,21 @@ class DampedLeastSquares {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    if (!a.allFinite()) return detail::reject_non_finite<S, R, C>(a_pinv);
+    if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     Eigen::Matrix<S, K, K> gram;
     if constexpr (kTall) {
-      gram.noalias() = a.transpose() * a;
+      parallax::detail::gram_tn(a, gram);
     } else {
-      gram.noalias() = a * a.transpose();
+      parallax::detail::gram_nt(a, gram);
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, K, K>> eig(gram);
-    const Eigen::Matrix<S, K, 1> lambda = eig.eigenvalues().cwiseMax(S(0));  // σ² ascending
+    // Cyclic Jacobi (parallax::detail::symmetric_eigen): Eigen's SelfAdjointEigenSolver costs
+    // seconds of compile time per unit at 6 × 6 (docs/performance.md, "Build cost").
+    Eigen::Matrix<S, K, 1> lambda;
+    Eigen::Matrix<S, K, K> v;
+    parallax::detail::symmetric_eigen(gram, lambda, v);
+    lambda = lambda.cwiseMax(S(0));  // σ²
     const Eigen::Matrix<S, K, 1> sigma = lambda.cwiseSqrt();
     Info<S> info;
     const S rel = detail::gram_rank_cut<S>(threshold_);
@@ -170,16 +174,17 @@ class DampedLeastSquares {
       w(i) = mu2 > S(0) ? S(1) / (lambda(i) + mu2)
                         : (sigma(i) > rel * info.sigma_max ? S(1) / lambda(i) : S(0));
     }
-    const Eigen::Matrix<S, K, K>& v = eig.eigenvectors();
-    Eigen::Matrix<S, K, K> inner;
-    inner.noalias() = v * w.asDiagonal() * v.transpose();
+    Eigen::Matrix<S, K, K> vw, inner;
+    for (int j = 0; j < K; ++j)
+      for (int i = 0; i < K; ++i) vw(i, j) = v(i, j) * w(j);
+    parallax::detail::mul_nt(vw, v, inner);  // V diag(w) Vᵀ
     if constexpr (kTall) {
-      a_pinv.noalias() = inner * a.transpose();
+      parallax::detail::mul_nt(inner, a, a_pinv);
     } else {
-      a_pinv.noalias() = a.transpose() * inner;
+      parallax::detail::mul_tn(a, inner, a_pinv);
     }
     info.status = info.rank < K ? Status::degenerate : Status::ok;
-    if (!a_pinv.allFinite()) {
+    if (!all_finite(a_pinv)) {
       a_pinv.setZero();
       info.status = Status::degenerate;
     }
@@ -210,7 +215,7 @@ class NormalEquations {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    if (!a.allFinite()) return detail::reject_non_finite<S, R, C>(a_pinv);
+    if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     Eigen::Matrix<S, K, K> gram;
@@ -251,7 +256,7 @@ class NormalEquations {
       a_pinv = rhs.transpose();  // ((AAᵀ)⁻¹ A)ᵀ = Aᵀ (AAᵀ)⁻¹
     }
     info.status = info.rank < K ? Status::degenerate : Status::ok;
-    if (!a_pinv.allFinite()) {
+    if (!all_finite(a_pinv)) {
       a_pinv.setZero();
       info.status = Status::degenerate;
     }
@@ -295,42 +300,37 @@ class Guarded {
     // the fast path; anything else goes to the fallback, which rejects non-finite input.
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
-    // Coefficient-wise (lazy) products: at these sizes Eigen's blocked GEMM costs more than
-    // the arithmetic.
+    // Products as plain loops (parallax::detail): at these sizes Eigen's blocked GEMM costs
+    // more than the arithmetic, and its expression types cost compile time.
     Eigen::Matrix<S, K, K> gram;
     if constexpr (kTall) {
-      gram.noalias() = a.transpose().lazyProduct(a);
+      parallax::detail::gram_tn(a, gram);
     } else {
-      gram.noalias() = a.lazyProduct(a.transpose());
+      parallax::detail::gram_nt(a, gram);
     }
-    const Eigen::LLT<Eigen::Matrix<S, K, K>> llt(gram);
-    if (llt.info() == Eigen::Success) {
-      // G = C Cᵀ (C lower triangular): C⁻¹ by forward substitution, G⁻¹ = C⁻ᵀ C⁻¹ and
-      // trace(G⁻¹) = ‖C⁻¹‖²_F. By hand: Eigen's triangular solve with a matrix right-hand
-      // side takes its blocked path, several times slower at 6 × 6.
-      const Eigen::Matrix<S, K, K>& c = llt.matrixLLT();
-      Eigen::Matrix<S, K, K> ci = Eigen::Matrix<S, K, K>::Zero();
+    // G = C Cᵀ (C lower triangular), C⁻¹ by forward substitution, G⁻¹ = C⁻ᵀ C⁻¹ and
+    // trace(G⁻¹) = ‖C⁻¹‖²_F — by hand (parallax::detail): Eigen's LLT and its triangular
+    // solve take blocked paths that are slower at 6 × 6 and cost seconds to compile.
+    Eigen::Matrix<S, K, K> c = gram;
+    if (parallax::detail::cholesky_in_place(c)) {
+      Eigen::Matrix<S, K, K> ci;
+      parallax::detail::lower_inverse(c, ci);
+      S tr_inv = S(0), tr = S(0);
       for (int j = 0; j < K; ++j) {
-        ci(j, j) = S(1) / c(j, j);
-        for (int i = j + 1; i < K; ++i) {
-          S sum = S(0);
-          for (int k = j; k < i; ++k) sum += c(i, k) * ci(k, j);
-          ci(i, j) = -sum / c(i, i);
-        }
+        tr += gram(j, j);
+        for (int i = j; i < K; ++i) tr_inv += ci(i, j) * ci(i, j);
       }
-      const S tr_inv = ci.squaredNorm();
-      const S tr = gram.trace();
       const S rel = detail::gram_rank_cut<S>(fallback_.threshold());
       if (tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr)) {
         const S sigma_lb = S(1) / std::sqrt(tr_inv);
         const S sigma_ub = std::sqrt(tr);
         if (sigma_lb >= static_cast<S>(fallback_.activation()) && sigma_lb > rel * sigma_ub) {
           Eigen::Matrix<S, K, K> inv;
-          inv.noalias() = ci.transpose().lazyProduct(ci);
+          parallax::detail::gram_tn(ci, inv);  // G⁻¹ = C⁻ᵀ C⁻¹
           if constexpr (kTall) {
-            a_pinv.noalias() = inv.lazyProduct(a.transpose());
+            parallax::detail::mul_nt(inv, a, a_pinv);
           } else {
-            a_pinv.noalias() = a.transpose().lazyProduct(inv);
+            parallax::detail::mul_tn(a, inv, a_pinv);
           }
           // Finite by construction: |A_ij| ≤ σ_ub and |G⁻¹_ij| ≤ 1/σ_lb², so every entry of
           // G⁻¹Aᵀ is at most K σ_ub/σ_lb² < K/(rel² σ_ub) — with σ_ub ≥ ε, no overflow.

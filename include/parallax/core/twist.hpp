@@ -25,13 +25,19 @@ Mat3<S> skew(const Vec3<S>& w) noexcept {
 /// thesis's own eqs 2.78–2.79).
 template <class S>
 Mat6<S> velocity_twist(const Pose<S>& a_T_b) noexcept {
-  const Mat3<S> r = a_T_b.linear();
-  const Vec3<S> t = a_T_b.translation();
+  const Eigen::Matrix<S, 4, 4>& m = a_T_b.matrix();  // [R t; 0 1]; loops for build cost
+  const S t0 = m(0, 3), t1 = m(1, 3), t2 = m(2, 3);
   Mat6<S> v;
-  v.template topLeftCorner<3, 3>() = r;
-  v.template topRightCorner<3, 3>().noalias() = skew(t) * r;
-  v.template bottomLeftCorner<3, 3>().setZero();
-  v.template bottomRightCorner<3, 3>() = r;
+  for (int j = 0; j < 3; ++j) {
+    const S r0 = m(0, j), r1 = m(1, j), r2 = m(2, j);
+    for (int i = 0; i < 3; ++i) {
+      v(i, j) = v(i + 3, j + 3) = m(i, j);
+      v(i + 3, j) = S(0);
+    }
+    v(0, j + 3) = t1 * r2 - t2 * r1;  // column j of [t]× R is t × r_j
+    v(1, j + 3) = t2 * r0 - t0 * r2;
+    v(2, j + 3) = t0 * r1 - t1 * r0;
+  }
   return v;
 }
 

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace parallax {
 
@@ -81,16 +82,31 @@ constexpr const char* to_string(Status s) noexcept {
 /// True for the statuses after which the output may be used as is.
 constexpr bool usable(Status s) noexcept { return s == Status::ok || s == Status::saturated; }
 
-/// True when every coefficient of `m` is finite.
-template <class Derived>
-bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
-  return m.allFinite();
-}
-
 /// True for a finite scalar.
 template <class S>
 constexpr bool is_finite(S v) noexcept {
   return v - v == S(0);  // NaN and ±inf give NaN here; constexpr unlike std::isfinite
+}
+
+/// True when every coefficient of `m` is finite. A plain loop on purpose (build cost, see
+/// docs/performance.md): Eigen's `allFinite()` builds several expression types (difference,
+/// array wrapper, comparison, unrolled reduction) for every matrix type it is called on,
+/// and the library calls it on dozens of types.
+template <class Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
+  using S = typename Derived::Scalar;
+  bool ok = true;
+  if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<Derived>, Derived>) {
+    const S* p = m.derived().data();
+    for (Eigen::Index i = 0; i < m.size(); ++i) ok &= (p[i] - p[i] == S(0));
+  } else {
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      for (Eigen::Index i = 0; i < m.rows(); ++i) {
+        const S v = m.derived().coeff(i, j);
+        ok &= (v - v == S(0));
+      }
+  }
+  return ok;
 }
 
 }  // namespace parallax

@@ -55,24 +55,30 @@ template <class S>
 Midpoint<S> midpoint(const StereoRig<S>& rig, const Vec2<S>& xy_l, const Vec2<S>& xy_r,
                      S min_depth) noexcept {
   Midpoint<S> m;
-  if (!xy_l.allFinite() || !xy_r.allFinite() || !rig.left_T_sensor.matrix().allFinite() ||
-      !rig.right_T_sensor.matrix().allFinite()) {
+  if (!all_finite(xy_l) || !all_finite(xy_r) || !all_finite(rig.left_T_sensor.matrix()) ||
+      !all_finite(rig.right_T_sensor.matrix())) {
     m.status = Status::non_finite_input;
     return m;
   }
   // Ray of camera c in {S}: c_c + λ d_c with d_c = s_R_c (x, y, 1); λ is the depth in camera c.
-  const Mat3<S> s_R_l = rig.left_T_sensor.linear().transpose();
-  const Mat3<S> s_R_r = rig.right_T_sensor.linear().transpose();
-  m.cl = -(s_R_l * rig.left_T_sensor.translation());
-  m.cr = -(s_R_r * rig.right_T_sensor.translation());
-  m.dl = s_R_l * Vec3<S>(xy_l.x(), xy_l.y(), S(1));
-  m.dr = s_R_r * Vec3<S>(xy_r.x(), xy_r.y(), S(1));
-  m.w0 = m.cl - m.cr;
-  m.a = m.dl.dot(m.dl);
-  m.b = m.dl.dot(m.dr);
-  m.c = m.dr.dot(m.dr);
-  m.d = m.dl.dot(m.w0);
-  m.e = m.dr.dot(m.w0);
+  // With c_T_s = [R t]: s_R_c = Rᵀ and c_c = −Rᵀ t. Scalar loops (build cost).
+  const Eigen::Matrix<S, 4, 4>& ml = rig.left_T_sensor.matrix();
+  const Eigen::Matrix<S, 4, 4>& mr = rig.right_T_sensor.matrix();
+  for (int i = 0; i < 3; ++i) {
+    m.cl(i) = -(ml(0, i) * ml(0, 3) + ml(1, i) * ml(1, 3) + ml(2, i) * ml(2, 3));
+    m.cr(i) = -(mr(0, i) * mr(0, 3) + mr(1, i) * mr(1, 3) + mr(2, i) * mr(2, 3));
+    m.dl(i) = ml(0, i) * xy_l(0) + ml(1, i) * xy_l(1) + ml(2, i);
+    m.dr(i) = mr(0, i) * xy_r(0) + mr(1, i) * xy_r(1) + mr(2, i);
+    m.w0(i) = m.cl(i) - m.cr(i);
+  }
+  const auto dot = [](const Vec3<S>& u, const Vec3<S>& w) {
+    return u(0) * w(0) + u(1) * w(1) + u(2) * w(2);
+  };
+  m.a = dot(m.dl, m.dl);
+  m.b = dot(m.dl, m.dr);
+  m.c = dot(m.dr, m.dr);
+  m.d = dot(m.dl, m.w0);
+  m.e = dot(m.dr, m.w0);
   m.denom = m.a * m.c - m.b * m.b;  // |d_l|² |d_r|² sin²(angle)
   if (!(m.denom > parallel_ray_tolerance<S>() * m.a * m.c)) {
     m.status = Status::degenerate;
@@ -114,8 +120,9 @@ Triangulation<S> triangulate(const StereoRig<S>& rig, const Vec2<S>& xy_left,
   const detail::Midpoint<S> m = detail::midpoint(rig, xy_left, xy_right, min_depth);
   if (m.status != Status::ok) return detail::invalid<S>(m.status);
   Triangulation<S> out;
-  out.point = S(0.5) * (m.cl + m.s * m.dl + m.cr + m.t * m.dr);
-  if (!out.point.allFinite()) return detail::invalid<S>(Status::degenerate);
+  for (int i = 0; i < 3; ++i)
+    out.point(i) = S(0.5) * (m.cl(i) + m.s * m.dl(i) + m.cr(i) + m.t * m.dr(i));
+  if (!all_finite(out.point)) return detail::invalid<S>(Status::degenerate);
   out.valid = true;
   out.status = Status::ok;
   return out;
@@ -132,7 +139,7 @@ TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
                                                     S min_depth = S(1e-6)) noexcept {
   TriangulationCovariance<S> out;
   const detail::Midpoint<S> m = detail::midpoint(rig, xy_left, xy_right, min_depth);
-  if (m.status != Status::ok || !sigma_normalized.allFinite()) {
+  if (m.status != Status::ok || !all_finite(sigma_normalized)) {
     out.status = m.status != Status::ok ? m.status : Status::non_finite_input;
     return out;
   }
@@ -156,7 +163,7 @@ TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
   }
   out.covariance.noalias() =
       out.jacobian * sigma_normalized.cwiseAbs2().asDiagonal() * out.jacobian.transpose();
-  if (!out.covariance.allFinite()) {
+  if (!all_finite(out.covariance)) {
     out = TriangulationCovariance<S>{};
     return out;
   }
@@ -183,7 +190,7 @@ TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
 template <class S>
 Triangulation<S> triangulate_disparity(const Vec2<S>& xy_left, const Vec2<S>& xy_right,
                                        S baseline, S min_disparity = S(1e-9)) noexcept {
-  if (!xy_left.allFinite() || !xy_right.allFinite() || !is_finite(baseline))
+  if (!all_finite(xy_left) || !all_finite(xy_right) || !is_finite(baseline))
     return detail::invalid<S>(Status::non_finite_input);
   if (!(baseline > S(0))) return detail::invalid<S>(Status::invalid_argument);
   const S a = xy_left.x() - xy_right.x();
@@ -192,7 +199,7 @@ Triangulation<S> triangulate_disparity(const Vec2<S>& xy_left, const Vec2<S>& xy
   const S z = baseline / a;
   out.point = Vec3<S>(S(0.5) * (xy_left.x() + xy_right.x()) * z,
                       S(0.5) * (xy_left.y() + xy_right.y()) * z, z);
-  if (!out.point.allFinite()) return detail::invalid<S>(Status::invalid_depth);
+  if (!all_finite(out.point)) return detail::invalid<S>(Status::invalid_depth);
   out.valid = true;
   out.status = Status::ok;
   return out;
@@ -244,7 +251,7 @@ VergedClosedForm<S> triangulate_verged_closed_form(const Vec2<S>& xy_left,
                                                    const Vec2<S>& xy_right, S baseline,
                                                    S min_abs_y = S(1e-3)) noexcept {
   VergedClosedForm<S> out;
-  if (!xy_left.allFinite() || !xy_right.allFinite() || !is_finite(baseline)) {
+  if (!all_finite(xy_left) || !all_finite(xy_right) || !is_finite(baseline)) {
     out.result = detail::invalid<S>(Status::non_finite_input);
     return out;
   }
@@ -275,7 +282,7 @@ VergedClosedForm<S> triangulate_verged_closed_form(const Vec2<S>& xy_left,
   }
   Vec3<S> p(x_l * std::cos(theta) + z_l * sin_t - baseline / S(2), k * yr * yl,
             baseline * yr * yl * (xr + xl) / a);
-  if (!p.allFinite() || !(p.z() > S(0))) {
+  if (!all_finite(p) || !(p.z() > S(0))) {
     out.result = detail::invalid<S>(Status::degenerate);
     return out;
   }

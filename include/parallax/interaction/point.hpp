@@ -18,8 +18,18 @@ namespace detail {
 /// Writes into `l`, a 2 × 6 matrix or block (an rvalue block of a stacked L is fine).
 template <class S, class Dst>
 void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
-  l << -inverse_depth, S(0), x * inverse_depth, x * y, -(S(1) + x * x), y,  //
-      S(0), -inverse_depth, y * inverse_depth, S(1) + y * y, -x * y, -x;
+  l(0, 0) = -inverse_depth;  // coefficient writes: no comma-initializer type per destination
+  l(0, 1) = S(0);
+  l(0, 2) = x * inverse_depth;
+  l(0, 3) = x * y;
+  l(0, 4) = -(S(1) + x * x);
+  l(0, 5) = y;
+  l(1, 0) = S(0);
+  l(1, 1) = -inverse_depth;
+  l(1, 2) = y * inverse_depth;
+  l(1, 3) = S(1) + y * y;
+  l(1, 4) = -x * y;
+  l(1, 5) = -x;
 }
 }  // namespace detail
 
@@ -36,7 +46,7 @@ Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
     return Status::invalid_depth;
   }
   detail::point_rows(x, y, S(1) / Z, l);
-  if (!l.allFinite()) {  // Z so small that 1/Z overflows
+  if (!all_finite(l)) {  // Z so small that 1/Z overflows
     l.setZero();
     return Status::invalid_depth;
   }

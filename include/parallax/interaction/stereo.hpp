@@ -6,6 +6,7 @@
 
 #include "parallax/camera/stereo_rig.hpp"
 #include "parallax/core/twist.hpp"
+#include "parallax/detail/small_matrix.hpp"
 #include "parallax/interaction/point.hpp"
 
 namespace parallax {
@@ -24,7 +25,10 @@ namespace detail {
 template <class S>
 Status camera_rows(const Pose<S>& c_T_s, const Mat6<S>& c_V_s, const Vec3<S>& p_s,
                    Eigen::Matrix<S, 2, 6>& rows) noexcept {
-  const Vec3<S> p_c = c_T_s * p_s;
+  const Eigen::Matrix<S, 4, 4>& m = c_T_s.matrix();
+  Vec3<S> p_c;
+  for (int i = 0; i < 3; ++i)
+    p_c(i) = m(i, 0) * p_s(0) + m(i, 1) * p_s(1) + m(i, 2) * p_s(2) + m(i, 3);
   if (!(p_c.z() > S(0))) {
     rows.setZero();
     return Status::behind_camera;
@@ -35,7 +39,7 @@ Status camera_rows(const Pose<S>& c_T_s, const Mat6<S>& c_V_s, const Vec3<S>& p_
     rows.setZero();
     return st;
   }
-  rows.noalias() = l * c_V_s;
+  detail::mul(l, c_V_s, rows);
   return Status::ok;
 }
 
@@ -69,8 +73,8 @@ Status stereo_point_interaction(const StereoRig<S>& rig, const Vec3<S>& p_sensor
 template <class S, int N>
 Status stereo_point_interaction(const StereoRig<S>& rig, const Points<S, N>& p_sensor,
                                 Eigen::Matrix<S, 4 * N, 6>& l) noexcept {
-  if (!p_sensor.allFinite() || !rig.left_T_sensor.matrix().allFinite() ||
-      !rig.right_T_sensor.matrix().allFinite()) {
+  if (!all_finite(p_sensor) || !all_finite(rig.left_T_sensor.matrix()) ||
+      !all_finite(rig.right_T_sensor.matrix())) {
     l.setZero();
     return Status::non_finite_input;
   }
@@ -114,7 +118,7 @@ Eigen::Matrix<S, 4, 6> parallel_stereo_interaction(S x_l, S x_r, S y, S baseline
       S(0), -ab, y * ab, S(1) + y * y, -y * xm, -xm,         //
       -ab, S(0), x_r * ab, x_r * y, -(S(1) + x_r * xm), y,   //
       S(0), -ab, y * ab, S(1) + y * y, -y * xm, -xm;
-  if (!l.allFinite()) l.setZero();
+  if (!all_finite(l)) l.setZero();
   return l;
 }
 

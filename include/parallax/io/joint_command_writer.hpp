@@ -99,7 +99,7 @@ class JointCommandWriter {
     if (!fresh) {
       r.motion = Status::stale_input;
       ++stats_.watchdog_ticks;
-    } else if (!command_.allFinite()) {
+    } else if (!all_finite(command_)) {
       r.motion = Status::non_finite_input;
     } else {
       want = position_mode_ ? Joints((command_ - q_) / dt) : command_;
@@ -109,7 +109,7 @@ class JointCommandWriter {
     if (r.motion == Status::ok) r.motion = lim;
     if (lim == Status::saturated) ++stats_.limited_ticks;
     const Joints next = q_ + out * dt;
-    if (next.allFinite() && out.allFinite()) {
+    if (all_finite(next) && all_finite(out)) {
       q_ = next.cwiseMax(config_.limits.lower).cwiseMin(config_.limits.upper);
       qd_ = out;
     } else {  // cannot happen with finite limits; hold the last safe position
@@ -143,7 +143,7 @@ class JointCommandWriter {
     command_ns_ = now_ns;
     position_mode_ = position;
     have_command_ = true;
-    if (!v.allFinite()) ++stats_.non_finite_commands;
+    if (!all_finite(v)) ++stats_.non_finite_commands;
   }
 
   WireStatus encode(std::int64_t now_ns, std::size_t* n) noexcept {

@@ -63,7 +63,7 @@ class FeatureBank {
   Status observe(S t, const Points& z, const Mask& valid,
                  const Points& ego = Points::Zero()) noexcept {
     if (!is_finite(t)) return Status::invalid_argument;
-    if (!ego.allFinite()) return Status::non_finite_input;
+    if (!all_finite(ego)) return Status::non_finite_input;
     if (!started_) {
       reset(t, z, valid);
       return Status::ok;
@@ -76,7 +76,7 @@ class FeatureBank {
         if (ps != Status::ok) status_[i] = ps;
       }
       const Vec2<S> zi = z.col(i);
-      if (!valid[i] || !zi.allFinite()) {
+      if (!valid[i] || !all_finite(zi)) {
         if (missing_[i] <= max_missing_) ++missing_[i];
         status_[i] = valid[i] ? Status::non_finite_input : Status::stale_input;
         continue;
@@ -152,7 +152,7 @@ struct None {
       if (!is_finite(t)) return Status::invalid_argument;
       if (started_ && t < time_) return Status::stale_input;
       for (int i = 0; i < P; ++i) {
-        valid_[i] = valid[i] && z.col(i).allFinite();
+        valid_[i] = valid[i] && all_finite(z.col(i));
         if (valid_[i]) last_.col(i) = z.col(i);
       }
       time_ = t;

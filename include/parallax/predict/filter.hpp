@@ -115,7 +115,7 @@ class Filter {
   /// `initial_variance`. The next accepted `update` re-initializes from two points (the
   /// velocity from their difference), unless `reset(x0, P0)` is used instead.
   Status reset(const Measurement& z0) noexcept {
-    if (!z0.allFinite()) return Status::non_finite_input;
+    if (!all_finite(z0)) return Status::non_finite_input;
     x_.setZero();
     x_.template head<2>() = z0;
     p_ = Covariance::Identity() * config_.initial_variance;  // thesis eq 4.8: P0 = 100 I
@@ -127,7 +127,7 @@ class Filter {
 
   /// Starts from a full state and covariance (e.g. a known prior in a consistency test).
   Status reset(const State& x0, const Covariance& p0) noexcept {
-    if (!x0.allFinite() || !p0.allFinite()) return Status::non_finite_input;
+    if (!all_finite(x0) || !all_finite(p0)) return Status::non_finite_input;
     x_ = x0;
     model_.normalize(x_);
     p_ = S(0.5) * (p0 + p0.transpose());  // p0 is not p_: no aliasing
@@ -142,7 +142,7 @@ class Filter {
   /// (non_finite_input), and a step that would make the state non-finite (degenerate).
   Status predict(S dt, const Vec2<S>& ego = Vec2<S>::Zero()) noexcept {
     if (!(is_finite(dt) && dt > S(0) && dt <= config_.max_dt)) return Status::invalid_argument;
-    if (!ego.allFinite()) return Status::non_finite_input;
+    if (!all_finite(ego)) return Status::non_finite_input;
     State x = x_;
     Covariance p = p_;
     if constexpr (method == Method::unscented) {
@@ -164,7 +164,7 @@ class Filter {
     model_.add_position(x, ego * dt);
     model_.normalize(x);
     p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
-    if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
+    if (!all_finite(x) || !all_finite(p)) return Status::degenerate;
     x_ = x;
     p_ = p;
     model_.bound_covariance(p_);
@@ -177,7 +177,7 @@ class Filter {
   /// filter keeps its prediction, and re-initializes at `z` after `max_consecutive_outliers`
   /// in a row); non_finite_input; or degenerate (a singular innovation covariance).
   Status update(const Measurement& z) noexcept {
-    if (!z.allFinite()) return Status::non_finite_input;
+    if (!all_finite(z)) return Status::non_finite_input;
     if (awaiting_second_) {
       if (!(since_reset_ > S(0))) {  // a second measurement at the same instant: average
         first_z_ = S(0.5) * (first_z_ + z);
@@ -193,7 +193,7 @@ class Filter {
       State x;
       Covariance p;
       model_.from_position_velocity(z, v, c, config_.initial_variance, x, p);
-      if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
+      if (!all_finite(x) || !all_finite(p)) return Status::degenerate;
       x_ = x;
       p_ = p;
       awaiting_second_ = false;
@@ -206,7 +206,7 @@ class Filter {
     Mat2<S> s_inv;  // closed-form 2 × 2 inverse: no factorization, no blocking workspace
     s_inv << s(1, 1) / det, -s(0, 1) / det, -s(1, 0) / det, s(0, 0) / det;
     const S nis = nu.dot(s_inv * nu);
-    if (!is_finite(nis) || !s_inv.allFinite()) return Status::degenerate;
+    if (!is_finite(nis) || !all_finite(s_inv)) return Status::degenerate;
     last_nis_ = nis;
     track_divergence(nis);
     if (nis > config_.gate) {
@@ -227,7 +227,7 @@ class Filter {
     ikh.template leftCols<2>() -= k;
     Covariance p = ikh * p_ * ikh.transpose() + k * r_ * k.transpose();
     p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
-    if (!x.allFinite() || !p.allFinite()) return Status::degenerate;
+    if (!all_finite(x) || !all_finite(p)) return Status::degenerate;
     x_ = x;
     p_ = p;
     return Status::ok;
@@ -240,11 +240,11 @@ class Filter {
   /// Where the point will be `tau` [s] ahead if the camera keeps causing `ego`; the state is
   /// untouched. tau ≤ 0 or non-finite input gives the current position.
   Vec2<S> position_ahead(S tau, const Vec2<S>& ego = Vec2<S>::Zero()) const noexcept {
-    if (!(is_finite(tau) && tau > S(0)) || !ego.allFinite()) return position();
+    if (!(is_finite(tau) && tau > S(0)) || !all_finite(ego)) return position();
     State x = model_.propagate(x_, tau);
     model_.add_position(x, ego * tau);
     const Vec2<S> p = model_.position(x);
-    return p.allFinite() ? p : position();
+    return all_finite(p) ? p : position();
   }
 
   const State& state() const noexcept { return x_; }
@@ -312,7 +312,7 @@ class Filter {
       const State d = model_.difference(sigma.col(i), x);
       p += wi * d * d.transpose();
     }
-    return x.allFinite() && p.allFinite();
+    return all_finite(x) && all_finite(p);
   }
 
   M model_;

@@ -33,7 +33,7 @@ Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
                        const Eigen::Matrix<S, N, 1>& q, const Pose<S>& flange_T_sensor, S kappa,
                        const Pinv& pinv, Eigen::Matrix<S, N, 1>& qdot) noexcept {
   qdot.setZero();
-  if (!error.allFinite() || !q.allFinite() || !is_finite(kappa)) return Status::non_finite_input;
+  if (!all_finite(error) || !all_finite(q) || !is_finite(kappa)) return Status::non_finite_input;
   if (!(kappa > S(0))) return Status::invalid_argument;
   const Eigen::Matrix<S, M, N> jt = total_jacobian(interaction, robot, q, flange_T_sensor);
   Eigen::Matrix<S, N, M> jt_pinv;
@@ -42,7 +42,7 @@ Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
       (info.status == Status::degenerate && !(info.damping > S(0))))
     return info.status == Status::ok ? Status::degenerate : info.status;
   qdot.noalias() = -kappa * (jt_pinv * error);
-  if (!qdot.allFinite()) {
+  if (!all_finite(qdot)) {
     qdot.setZero();
     return Status::non_finite_input;
   }
@@ -58,14 +58,14 @@ Status twist_to_joints(const SerialChain<S, N>& robot, const Eigen::Matrix<S, N,
                        const pinv::DampedLeastSquares& dls,
                        Eigen::Matrix<S, N, 1>& qdot) noexcept {
   qdot.setZero();
-  if (!q.allFinite() || !twist_sensor.allFinite()) return Status::non_finite_input;
+  if (!all_finite(q) || !all_finite(twist_sensor)) return Status::non_finite_input;
   const Twist<S> twist_flange = velocity_twist(flange_T_sensor) * twist_sensor;
   const Eigen::Matrix<S, 6, N> jf = robot.jacobian_flange(q);
   Eigen::Matrix<S, N, 6> jf_pinv;
   const pinv::Info<S> info = dls.compute(jf, jf_pinv);
   if (info.status == Status::non_finite_input) return info.status;
   qdot.noalias() = jf_pinv * twist_flange;
-  if (!qdot.allFinite()) {
+  if (!all_finite(qdot)) {
     qdot.setZero();
     return Status::non_finite_input;
   }
