@@ -1,5 +1,14 @@
 cmake_minimum_required(VERSION 3.21)
-project(parallax VERSION 0.1.0 LANGUAGES CXX
+# The version has one source, include/parallax/version.hpp; project() takes it from there.
+file(STRINGS ${CMAKE_CURRENT_LIST_DIR}/include/parallax/version.hpp parallax_version_lines
+     REGEX "^#define PARALLAX_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX MATCH "PARALLAX_VERSION_${part} ([0-9]+)" _ "${parallax_version_lines}")
+  set(parallax_version_${part} ${CMAKE_MATCH_1})
+endforeach()
+project(parallax
+        VERSION ${parallax_version_MAJOR}.${parallax_version_MINOR}.${parallax_version_PATCH}
+        LANGUAGES CXX
         DESCRIPTION "Header-only stereo image-based visual servoing on Eigen")
 
 option(PARALLAX_BUILD_TESTS "Build the Parallax test suite" ${PROJECT_IS_TOP_LEVEL})
@@ -56,11 +65,24 @@ if(PARALLAX_INSTALL)
                 ${CMAKE_CURRENT_BINARY_DIR}/parallaxConfigVersion.cmake
           DESTINATION ${PARALLAX_CMAKE_DIR})
   install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/parallax)
+  # pkg-config (arch-independent: header-only), relocatable: the prefix is found from the
+  # .pc file's own place, so `cmake --install --prefix P` works for any P.
+  set(PARALLAX_PC_DIR ${CMAKE_INSTALL_DATADIR}/pkgconfig)
+  file(RELATIVE_PATH parallax_pc_up /${PARALLAX_PC_DIR} /)
+  set(PARALLAX_PC_PREFIX "\${pcfiledir}/${parallax_pc_up}")
+  string(REGEX REPLACE "/$" "" PARALLAX_PC_PREFIX "${PARALLAX_PC_PREFIX}")
+  configure_file(cmake/parallax.pc.in ${CMAKE_CURRENT_BINARY_DIR}/parallax.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parallax.pc DESTINATION ${PARALLAX_PC_DIR})
 endif()
 
 # Before any add_test: the examples' and benchmarks' smoke tests register only once testing is on.
 if(PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
   enable_testing()
+endif()
+
+# The thesis application (examples/thesis/), shared by the examples, tests and benchmarks.
+if(PARALLAX_BUILD_EXAMPLES OR PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
+  add_subdirectory(examples/thesis)
 endif()
 
 if(PARALLAX_BUILD_EXAMPLES)

@@ -3,7 +3,7 @@
 // bank and with each pseudo-inverse policy, the joint-space step on the DENSO arm, and a 10 s
 // closed-loop simulation; float and double. Default policies unless named.
 #include <parallax/parallax.hpp>
-#include <parallax/sim/thesis_experiments.hpp>
+#include "thesis/experiments.hpp"
 
 #include "bench_common.hpp"
 

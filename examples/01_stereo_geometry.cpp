@@ -2,6 +2,7 @@
 // (b = 11 cm, θ = 30°), both with the thesis's simulation camera (1024 × 1024, f = 800 px).
 // Prints the pixels, the triangulated against the true depths, the 16 × 6 stacked stereo
 // interaction matrix with its condition number, and the mono 8 × 6 one for comparison.
+#include "cli.hpp"
 #include <parallax/parallax.hpp>
 
 #include <cmath>
@@ -31,7 +32,12 @@ S condition(const Eigen::Matrix<S, R, C>& m) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  cli::Parser cli("parallax_geometry", "",
+                  "Stereo geometry of the thesis's rigs: projects a 10 cm square with a mono camera, a\n"
+                  "parallel and a verged rig, triangulates it back, and prints each interaction\n"
+                  "matrix with its condition number. Takes no arguments.");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   const auto cam = parallax::PinholeCamera<S>::thesis_simulation();
   // The target: a 10 cm square, 0.5 m ahead of the sensor, turned 20° about y and shifted.
   parallax::Points<S, 4> target;

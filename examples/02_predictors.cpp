@@ -7,60 +7,30 @@
 //
 // With --out, writes DIR/prediction_errors.csv (trajectory,predictor,rms_px,max_px) and one
 // per-step trace per trajectory, DIR/prediction_trace_<trajectory>.csv.
-#include <parallax/sim/prediction_experiment.hpp>
+#include "cli.hpp"
+#include "thesis/prediction_experiment.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <sys/stat.h>
-
-namespace {
-
-void usage() {
-  std::fprintf(stderr,
-               "usage: parallax_predictors [--out DIR] [--seed N] [--noise PX] [--rate HZ] "
-               "[--latency FRAMES]\n");
-}
-
-bool parse_double(const char* s, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(s, &end);
-  return errno == 0 && end != s && *end == '\0' && std::isfinite(out);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace parallax::sim;
   PredictionSetup setup;
   std::string out_dir;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      usage();
-      return 2;
-    }
-    const char* v = argv[++i];
-    double d = 0;
-    if (a == "--out") {
-      out_dir = v;
-    } else if (a == "--seed" && parse_double(v, d) && d >= 0) {
-      setup.seed = static_cast<unsigned>(d);
-    } else if (a == "--noise" && parse_double(v, d) && d > 0) {
-      setup.noise_px = d;
-    } else if (a == "--rate" && parse_double(v, d) && d > 0 && d <= 1000) {
-      setup.frame_rate = d;
-    } else if (a == "--latency" && parse_double(v, d) && d >= 0 && d <= 100) {
-      setup.latency_frames = static_cast<int>(d);
-    } else {
-      std::fprintf(stderr, "parallax_predictors: bad option or value: %s %s\n", a.c_str(), v);
-      usage();
-      return 2;
-    }
-  }
+  cli::Parser cli("parallax_predictors", "[--out DIR] [--seed N] [--noise PX] [--rate HZ] [--latency FRAMES]",
+                  "Forecasts a target's image point one frame ahead of the measurement's arrival with\n"
+                  "every predictor, on the thesis's sinusoid, a circle and a random manoeuvre, and\n"
+                  "prints the RMS and maximum forecast error against the truth.");
+  cli.text("--out", &out_dir, "DIR",
+           "write DIR/prediction_errors.csv and per-trajectory traces (parents created)");
+  cli.integer("--seed", &setup.seed, "[0, 4294967295]", "random seed (noise, manoeuvre)");
+  cli.number("--noise", &setup.noise_px, "(0, 1000]", "px", "sigma of the pixel noise");
+  cli.number("--rate", &setup.frame_rate, "(0, 1000]", "Hz", "camera frame rate");
+  cli.integer("--latency", &setup.latency_frames, "[0, 100]", "latency in frames");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
 
   const ImagePath paths[] = {sinusoid_path(), circle_path(), manoeuvre_path(setup.seed)};
   std::printf("one-frame-ahead forecast error [px], %.0f Hz, %.1f px noise, %d frame(s) latency, "
@@ -69,11 +39,7 @@ int main(int argc, char** argv) {
   std::printf("%-10s %-5s %10s %10s\n", "trajectory", "pred", "rms_px", "max_px");
   FILE* summary = nullptr;
   if (!out_dir.empty()) {
-    if (mkdir(out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
-      std::fprintf(stderr, "parallax_predictors: cannot create %s: %s\n", out_dir.c_str(),
-                   std::strerror(errno));
-      return 1;
-    }
+    if (!cli::make_dirs("parallax_predictors", out_dir)) return 1;
     summary = std::fopen((out_dir + "/prediction_errors.csv").c_str(), "w");
     if (!summary) {
       std::fprintf(stderr, "parallax_predictors: cannot write in %s\n", out_dir.c_str());

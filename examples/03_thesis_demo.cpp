@@ -10,7 +10,8 @@
 //   parallax_demo [--out DIR] [--duration S] [--fixed-duration S] [--noise PX] [--no-quantize]
 //                 [--latency S] [--frame-rate HZ] [--control-rate HZ] [--seed N]
 //                 [--mono-depth M] [--integral-gain MU]
-#include <parallax/sim/thesis_experiments.hpp>
+#include "cli.hpp"
+#include "thesis/experiments.hpp"
 
 #include <cerrno>
 #include <chrono>
@@ -20,7 +21,6 @@
 #include <cstring>
 #include <fstream>
 #include <string>
-#include <sys/stat.h>
 #include <vector>
 
 namespace {
@@ -34,91 +34,38 @@ struct Options {
   CameraModel cam;
 };
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: parallax_demo [--out DIR] [--duration S] [--fixed-duration S] [--noise PX]\n"
-               "                     [--no-quantize] [--latency S] [--frame-rate HZ]\n"
-               "                     [--control-rate HZ] [--seed N] [--mono-depth M]\n"
-               "                     [--integral-gain MU]\n");
-}
-
-bool parse_double(const char* s, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(s, &end);
-  return errno == 0 && end != s && *end == '\0' && std::isfinite(out);
-}
-
-/// Parses argv into `o`; false (after saying which option and why) on anything bad.
-bool parse(int argc, char** argv, Options& o) {
+/// Parses argv into `o`: -1 to go on, else the exit code (0 after --help, 2 on bad input).
+int parse(int argc, char** argv, Options& o) {
   o.cam.noise_px = 1.0;
   o.cam.quantize = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      usage();
-      std::exit(0);
-    }
-    if (a == "--no-quantize") {
-      o.cam.quantize = false;
-      continue;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "parallax_demo: %s needs a value\n", a.c_str());
-      return false;
-    }
-    const char* v = argv[++i];
-    double d = 0;
-    const bool num = parse_double(v, d);
-    auto bad = [&](const char* range) {
-      std::fprintf(stderr, "parallax_demo: %s %s: must be %s\n", a.c_str(), v, range);
-      return false;
-    };
-    if (a == "--out") {
-      o.out = v;
-    } else if (a == "--duration") {
-      if (!num || !(d > 1 && d <= 60)) return bad("a number of seconds in (1, 60]");
-      o.setup.moving_duration = d;
-    } else if (a == "--fixed-duration") {
-      if (!num || !(d > 1 && d <= 120)) return bad("a number of seconds in (1, 120]");
-      o.setup.fixed_duration = d;
-    } else if (a == "--noise") {
-      if (!num || !(d >= 0 && d <= 50)) return bad("a pixel σ in [0, 50]");
-      o.cam.noise_px = d;
-    } else if (a == "--latency") {
-      if (!num || !(d >= 0 && d <= 0.2)) return bad("a latency in [0, 0.2] s");
-      o.cam.latency = d;
-    } else if (a == "--frame-rate") {
-      if (!num || !(d >= 5 && d <= 1000)) return bad("a frame rate in [5, 1000] Hz");
-      o.cam.frame_rate = d;
-    } else if (a == "--control-rate") {
-      if (!num || !(d >= 30 && d <= 10000)) return bad("a control rate in [30, 10000] Hz");
-      o.setup.control_rate = d;
-    } else if (a == "--seed") {
-      if (!num || !(d >= 0 && d < 4294967296.0) || d != std::floor(d)) return bad("an integer in [0, 2^32)");
-      o.cam.seed = static_cast<unsigned>(d);
-    } else if (a == "--mono-depth") {
-      if (!num || !(d >= 0 && d <= 10)) return bad("a depth in [0, 10] m (0: Z* at the grasp pose)");
-      o.setup.mono_depth = d;
-    } else if (a == "--integral-gain") {
-      if (!num || !(d >= 0 && d <= 100)) return bad("μ_I in [0, 100] 1/s²");
-      o.setup.integral_gain = d;
-    } else {
-      std::fprintf(stderr, "parallax_demo: unknown option %s\n", a.c_str());
-      return false;
-    }
-  }
+  bool no_quantize = false;
+  cli::Parser cli("parallax_demo",
+                  "[--out DIR] [--duration S] [--fixed-duration S] [--noise PX] [--no-quantize] "
+                  "[--latency S] [--frame-rate HZ] [--control-rate HZ] [--seed N] [--mono-depth M] "
+                  "[--integral-gain MU]",
+                  "The thesis's 4.2 in closed loop on the simulated DENSO VP-6242: the fixed target\n"
+                  "(mono, parallel, verged) and the moving-target grasp (x KF, EKF, RLS, UKF, and the\n"
+                  "predictor feed-forward law). Prints a line per run and Table 4.1 beside the\n"
+                  "thesis's, and writes CSVs and traces to --out.");
+  cli.text("--out", &o.out, "DIR", "output directory (parents created)");
+  cli.number("--duration", &o.setup.moving_duration, "(1, 60]", "s", "moving-target run length");
+  cli.number("--fixed-duration", &o.setup.fixed_duration, "(1, 120]", "s", "fixed-target run length");
+  cli.number("--noise", &o.cam.noise_px, "[0, 50]", "px", "sigma of the pixel noise");
+  cli.flag("--no-quantize", &no_quantize, "do not round pixels to integers");
+  cli.number("--latency", &o.cam.latency, "[0, 0.2]", "s", "capture-to-servo latency");
+  cli.number("--frame-rate", &o.cam.frame_rate, "[5, 1000]", "Hz", "camera frame rate");
+  cli.number("--control-rate", &o.setup.control_rate, "[30, 10000]", "Hz", "servo rate");
+  cli.integer("--seed", &o.cam.seed, "[0, 4294967295]", "pixel-noise seed");
+  cli.number("--mono-depth", &o.setup.mono_depth, "[0, 10]", "m",
+             "the mono servo's constant depth (0: Z* at the grasp pose)");
+  cli.number("--integral-gain", &o.setup.integral_gain, "[0, 100]", "1/s^2", "PI law's mu_I");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  if (no_quantize) o.cam.quantize = false;
   if (o.setup.control_rate < o.cam.frame_rate) {
     std::fprintf(stderr, "parallax_demo: --control-rate must be >= --frame-rate\n");
-    return false;
+    return 2;
   }
-  return true;
-}
-
-bool make_dir(const std::string& d) {
-  if (mkdir(d.c_str(), 0755) == 0 || errno == EEXIST) return true;
-  std::fprintf(stderr, "parallax_demo: cannot create %s: %s\n", d.c_str(), std::strerror(errno));
-  return false;
+  return -1;
 }
 
 /// Image-point labels of a run: m1…m4 (mono) or l1, r1, …, l4, r4 (stereo).
@@ -189,11 +136,8 @@ std::string num(double v, int digits = 2) {
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) {
-    usage();
-    return 2;
-  }
-  if (!make_dir(o.out) || !make_dir(o.out + "/traces")) return 1;
+  if (const int rc = parse(argc, argv, o); rc >= 0) return rc;
+  if (!cli::make_dirs("parallax_demo", o.out + "/traces")) return 1;
   const auto t_start = std::chrono::steady_clock::now();
   const Camera cameras[] = {Camera::mono, Camera::parallel, Camera::verged};
   const int total = 4 + 3 * 5;

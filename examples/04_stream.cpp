@@ -12,7 +12,8 @@
 //   parallax_stream [--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S]
 //                   [--bcap-handle N]
 #include <parallax/io/joint_command_writer.hpp>
-#include <parallax/sim/thesis_experiments.hpp>
+#include "cli.hpp"
+#include "thesis/experiments.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -30,62 +31,32 @@ using namespace parallax;
 struct Options {
   std::string host = "127.0.0.1";
   int port = 5000;
-  io::Codec codec = io::Codec::framed;
+  std::string codec = "framed";
   double rate = 125;
   double duration = 5;
-  long handle = 0;
+  std::int32_t handle = 0;
 };
-
-bool number(const char* s, double lo, double hi, double* out) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !(v >= lo && v <= hi)) return false;
-  *out = v;
-  return true;
-}
-
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "parallax_stream: %s needs a value\n", a.c_str());
-      return false;
-    }
-    const char* v = argv[++i];
-    double d = 0;
-    if (a == "--host") {
-      o.host = v;
-    } else if (a == "--port") {
-      if (!number(v, 1, 65535, &d)) return std::fprintf(stderr, "parallax_stream: --port %s: must be 1…65535\n", v), false;
-      o.port = static_cast<int>(d);
-    } else if (a == "--codec") {
-      if (!io::parse_codec(v, &o.codec))
-        return std::fprintf(stderr, "parallax_stream: --codec %s: must be raw, framed or bcap\n", v), false;
-    } else if (a == "--rate") {
-      if (!number(v, 1, 2000, &o.rate)) return std::fprintf(stderr, "parallax_stream: --rate %s: must be 1…2000 Hz\n", v), false;
-    } else if (a == "--duration") {
-      if (!number(v, 0.1, 15, &o.duration))
-        return std::fprintf(stderr, "parallax_stream: --duration %s: must be 0.1…15 s (the simulated grasp)\n", v), false;
-    } else if (a == "--bcap-handle") {
-      if (!number(v, -2147483648.0, 2147483647.0, &d)) return std::fprintf(stderr, "parallax_stream: --bcap-handle %s: not an int32\n", v), false;
-      o.handle = static_cast<long>(d);
-    } else {
-      std::fprintf(stderr, "parallax_stream: unknown option %s\n", a.c_str());
-      return false;
-    }
-  }
-  return true;
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) {
-    std::fprintf(stderr, "usage: parallax_stream [--host H] [--port P] [--codec raw|framed|bcap] "
-                         "[--rate HZ] [--duration S] [--bcap-handle N]\n");
-    return 2;
-  }
+  cli::Parser cli("parallax_stream",
+                  "[--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S] [--bcap-handle N]",
+                  "Simulates the thesis's 4.2.2 grasp (parallel rig, KF bank, PI law) at 1 kHz, then plays\n"
+                  "its joint velocities in real time into a JointCommandWriter that sends a packet every\n"
+                  "period; prints the rate and the send-time jitter. 130/143 after SIGINT/SIGTERM.");
+  cli.text("--host", &o.host, "H", "controller address");
+  cli.integer("--port", &o.port, "[1, 65535]", "controller UDP port");
+  cli.choice("--codec", &o.codec, {"raw", "framed", "bcap"}, "wire format");
+  cli.number("--rate", &o.rate, "[1, 2000]", "Hz", "packets per second");
+  cli.number("--duration", &o.duration, "[0.1, 15]", "s", "how long to stream (the simulated grasp)");
+  cli.integer("--bcap-handle", &o.handle, "[-2147483648, 2147483647]",
+              "b-CAP robot handle (from Controller_GetRobot)");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  io::Codec codec = io::Codec::framed;
+  (void)io::parse_codec(o.codec.c_str(), &codec);
+  cli::install_stop_signals();
   // The simulated servo loop: every control cycle kept.
   sim::ThesisSetup setup;
   setup.moving_duration = std::max(1.0, o.duration);
@@ -104,16 +75,16 @@ int main(int argc, char** argv) {
     qdot.push_back((run.trace[k].q - run.trace[k - 1].q) / dt);
   }
   io::JointCommandWriter::Config cfg;
-  cfg.codec = o.codec;
+  cfg.codec = codec;
   cfg.period = 1.0 / o.rate;
   cfg.command_timeout = std::max(0.05, 2 * cfg.period);
-  cfg.bcap_handle = static_cast<std::int32_t>(o.handle);
+  cfg.bcap_handle = o.handle;
   cfg.limits = {arm.arm.lower(), arm.arm.upper(), arm.arm.max_velocity(), arm.max_acceleration};
   try {
     io::JointCommandWriter writer(cfg, arm.q0, io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.port)));
     std::printf("parallax_stream: %s to %s:%d at %.0f Hz for %.1f s (simulated grasp: parallel rig, "
                 "KF, PI; grasp error %.2f mm)\n",
-                io::to_string(o.codec), o.host.c_str(), o.port, o.rate, o.duration,
+                io::to_string(codec), o.host.c_str(), o.port, o.rate, o.duration,
                 run.metrics.grasp_error_mm);
     const auto period = std::chrono::duration<double>(cfg.period);
     const auto start = std::chrono::steady_clock::now();
@@ -121,7 +92,7 @@ int main(int argc, char** argv) {
     std::vector<double> late_us;
     late_us.reserve(static_cast<std::size_t>(ticks));
     std::size_t idx = 0;
-    for (long k = 0; k < ticks; ++k) {
+    for (long k = 0; k < ticks && !cli::stop_requested(); ++k) {
       const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * k);
       std::this_thread::sleep_until(due);
       const auto now = std::chrono::steady_clock::now();
@@ -136,6 +107,7 @@ int main(int argc, char** argv) {
                      writer.socket().last_errno(), std::strerror(writer.socket().last_errno()));
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (late_us.empty()) late_us.push_back(0);  // stopped before the first tick
     std::sort(late_us.begin(), late_us.end());
     const auto& s = writer.stats();
     const auto q = writer.position();
@@ -147,7 +119,8 @@ int main(int argc, char** argv) {
                 s.limited_ticks, s.watchdog_ticks);
     std::printf("parallax_stream: last joints [rad] %.4f %.4f %.4f %.4f %.4f %.4f\n", q(0), q(1), q(2),
                 q(3), q(4), q(5));
-    return s.send_failures == 0 ? 0 : 1;
+    if (cli::stop_requested()) std::printf("parallax_stream: stopped by signal\n");
+    return cli::exit_code(s.send_failures == 0 ? 0 : 1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

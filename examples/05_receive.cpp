@@ -6,6 +6,8 @@
 //                    [--big-endian]   (raw only)
 #include <parallax/io/joint_command_writer.hpp>
 
+#include "cli.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,55 +23,33 @@ using namespace parallax::io;
 struct Options {
   std::string host = "127.0.0.1";
   int port = 5000;
-  Codec codec = Codec::framed;
+  std::string codec = "framed";
   double duration = 10;
-  ByteOrder order = ByteOrder::little;
+  bool big_endian = false;
 };
-
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--big-endian") {
-      o.order = ByteOrder::big;
-      continue;
-    }
-    if (i + 1 >= argc) return std::fprintf(stderr, "parallax_receive: %s needs a value\n", a.c_str()), false;
-    const char* v = argv[++i];
-    char* end = nullptr;
-    const double d = std::strtod(v, &end);
-    const bool num = end != v && *end == '\0';
-    if (a == "--host") {
-      o.host = v;
-    } else if (a == "--port") {
-      if (!num || !(d >= 1 && d <= 65535)) return std::fprintf(stderr, "parallax_receive: --port %s: must be 1…65535\n", v), false;
-      o.port = static_cast<int>(d);
-    } else if (a == "--codec") {
-      if (!parse_codec(v, &o.codec))
-        return std::fprintf(stderr, "parallax_receive: --codec %s: must be raw, framed or bcap\n", v), false;
-    } else if (a == "--duration") {
-      if (!num || !(d > 0 && d <= 3600)) return std::fprintf(stderr, "parallax_receive: --duration %s: must be in (0, 3600] s\n", v), false;
-      o.duration = d;
-    } else {
-      return std::fprintf(stderr, "parallax_receive: unknown option %s\n", a.c_str()), false;
-    }
-  }
-  return true;
-}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) {
-    std::fprintf(stderr, "usage: parallax_receive [--host H] [--port P] [--codec raw|framed|bcap] "
-                         "[--duration S] [--big-endian]\n");
-    return 2;
-  }
+  cli::Parser cli("parallax_receive", "[--host H] [--port P] [--codec raw|framed|bcap] [--duration S] [--big-endian]",
+                  "Listens for joint commands, validates every datagram with the codec, prints each\n"
+                  "rejection with its reason, then the rate, the arrival jitter and the last joints.\n"
+                  "Exits 1 if no valid packet arrived; 130/143 after SIGINT/SIGTERM (summary first).");
+  cli.text("--host", &o.host, "H", "address to listen on");
+  cli.integer("--port", &o.port, "[1, 65535]", "UDP port");
+  cli.choice("--codec", &o.codec, {"raw", "framed", "bcap"}, "wire format to validate");
+  cli.number("--duration", &o.duration, "(0, 3600]", "s", "how long to listen");
+  cli.flag("--big-endian", &o.big_endian, "raw codec: big-endian doubles");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  Codec codec = Codec::framed;
+  (void)parse_codec(o.codec.c_str(), &codec);
+  const ByteOrder order = o.big_endian ? ByteOrder::big : ByteOrder::little;
+  cli::install_stop_signals();
   try {
     UdpSocket rx = UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.port));
-    std::printf("parallax_receive: %s on %s:%d for %.1f s\n", to_string(o.codec), o.host.c_str(),
+    std::printf("parallax_receive: %s on %s:%d for %.1f s\n", to_string(codec), o.host.c_str(),
                 o.port, o.duration);
-    std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
     const auto stop = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                   std::chrono::duration<double>(o.duration));
@@ -81,7 +61,7 @@ int main(int argc, char** argv) {
     std::uint32_t last_seq = 0;
     for (;;) {
       const auto now = std::chrono::steady_clock::now();
-      if (now >= stop) break;
+      if (now >= stop || cli::stop_requested()) break;
       const int wait_ms = static_cast<int>(std::chrono::duration<double, std::milli>(stop - now).count()) + 1;
       std::size_t n = 0;
       Endpoint from;
@@ -94,10 +74,10 @@ int main(int argc, char** argv) {
         continue;
       }
       WireStatus w = WireStatus::ok;
-      if (o.codec == Codec::raw) {
-        w = raw::decode(buf, n, joints, 6, o.order);
+      if (codec == Codec::raw) {
+        w = raw::decode(buf, n, joints, 6, order);
         count = 6;
-      } else if (o.codec == Codec::framed) {
+      } else if (codec == Codec::framed) {
         framed::JointCommand m;
         w = framed::decode(buf, n, m);
         if (w == WireStatus::ok) {
@@ -138,11 +118,12 @@ int main(int argc, char** argv) {
       std::printf("parallax_receive: rate %.1f Hz; interval mean %.3f ms, sd %.3f ms, min %.3f ms, "
                   "max %.3f ms\n",
                   1e3 / mean, mean, sd, *mm.first, *mm.second);
-      std::printf("parallax_receive: last joints [%s]", o.codec == Codec::bcap ? "deg" : "rad");
+      std::printf("parallax_receive: last joints [%s]", codec == Codec::bcap ? "deg" : "rad");
       for (std::size_t i = 0; i < count; ++i) std::printf(" %.4f", joints[i]);
       std::printf("\n");
     }
-    return 0;
+    if (cli::stop_requested()) std::printf("parallax_receive: stopped by signal\n");
+    return cli::exit_code(arrivals.empty() ? 1 : 0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

@@ -16,7 +16,8 @@
 // 0 when the servo converged (every feature within 5 px of s*).
 #include <parallax/io/feature_channel.hpp>
 #include <parallax/io/joint_command_writer.hpp>
-#include <parallax/sim/thesis_scenarios.hpp>
+#include "cli.hpp"
+#include "thesis/scenarios.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -67,7 +68,7 @@ int run_vision(const Options& o) {
   std::uint8_t buf[io::framed::kMaxPacketSize];
   for (long k = 0;; ++k) {
     const auto due = start + std::chrono::microseconds(static_cast<long>(1e6 * k / 30.0));
-    if (due - start > std::chrono::duration<double>(o.duration)) break;
+    if (due - start > std::chrono::duration<double>(o.duration) || cli::stop_requested()) break;
     std::this_thread::sleep_until(due);
     for (;;) {  // the newest joint positions
       std::size_t n = 0;
@@ -97,7 +98,7 @@ int run_vision(const Options& o) {
   }
   std::printf("parallax_feature_loop (vision): sent %ld feature sets, received %ld joint packets\n",
               frames, joint_packets);
-  return 0;
+  return cli::exit_code(0);
 }
 
 int run_robot(const Options& o) {
@@ -121,7 +122,7 @@ int run_robot(const Options& o) {
   const Eigen::Matrix<double, 16, 1> desired_px = sim::detail::to_pixels<16>(scene.cam, cfg.desired);
   for (long k = 0;; ++k) {
     const auto due = start + std::chrono::microseconds(8000 * k);
-    if (due - start > std::chrono::duration<double>(o.duration)) break;
+    if (due - start > std::chrono::duration<double>(o.duration) || cli::stop_requested()) break;
     std::this_thread::sleep_until(due);
     const std::int64_t t_ns = now_ns();
     const double t = 1e-9 * static_cast<double>(t_ns);
@@ -154,36 +155,30 @@ int run_robot(const Options& o) {
   const bool converged = error_px < 5.0;
   std::printf("parallax_feature_loop (robot): final max feature error %.2f px: %s\n", error_px,
               converged ? "converged" : "NOT converged");
-  return converged ? 0 : 1;
-}
-
-bool parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    char* end = nullptr;
-    const double d = std::strtod(v.c_str(), &end);
-    const bool num = end != v.c_str() && *end == '\0';
-    if (a == "--role" && (v == "vision" || v == "robot")) o.role = v;
-    else if (a == "--host") o.host = v;
-    else if (a == "--feature-port" && num && d >= 1 && d <= 65535) o.feature_port = static_cast<int>(d);
-    else if (a == "--joint-port" && num && d >= 1 && d <= 65535) o.joint_port = static_cast<int>(d);
-    else if (a == "--duration" && num && d > 0 && d <= 600) o.duration = d;
-    else return std::fprintf(stderr, "parallax_feature_loop: bad option %s %s\n", a.c_str(), v.c_str()), false;
-  }
-  if (argc % 2 == 0) return std::fprintf(stderr, "parallax_feature_loop: %s needs a value\n", argv[argc - 1]), false;
-  if (o.role.empty()) return std::fprintf(stderr, "parallax_feature_loop: --role vision|robot is required\n"), false;
-  return true;
+  return cli::exit_code(converged ? 0 : 1);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  if (!parse(argc, argv, o)) {
-    std::fprintf(stderr, "usage: parallax_feature_loop --role vision|robot [--host H] [--feature-port P] "
-                         "[--joint-port P] [--duration S]\n");
+  cli::Parser cli("parallax_feature_loop",
+                  "--role vision|robot [--host H] [--feature-port P] [--joint-port P] [--duration S]",
+                  "The thesis's two PCs as two processes on one machine: `vision` renders the scene at\n"
+                  "30 Hz and sends features over UDP; `robot` servos on them at 125 Hz and streams the\n"
+                  "joints back. Each prints a summary at the end, also after SIGINT/SIGTERM (exit\n"
+                  "130/143); the robot exits 1 if it did not converge.");
+  cli.choice("--role", &o.role, {"vision", "robot"}, "which process this is (required)");
+  cli.text("--host", &o.host, "H", "the other process's address");
+  cli.integer("--feature-port", &o.feature_port, "[1, 65535]", "UDP port of the features");
+  cli.integer("--joint-port", &o.joint_port, "[1, 65535]", "UDP port of the joint state");
+  cli.number("--duration", &o.duration, "(0, 600]", "s", "run length");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  if (o.role.empty()) {
+    std::fprintf(stderr, "parallax_feature_loop: --role vision|robot is required (--help for more)\n");
     return 2;
   }
+  cli::install_stop_signals();
   try {
     return o.role == "vision" ? run_vision(o) : run_robot(o);
   } catch (const std::exception& e) {

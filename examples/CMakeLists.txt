@@ -1,12 +1,17 @@
 function(parallax_add_example target source)
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE parallax::parallax parallax_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # thesis/, cli.hpp
 endfunction()
 
+parallax_add_example(parallax_servo 00_servo.cpp)
 parallax_add_example(parallax_geometry 01_stereo_geometry.cpp)
 parallax_add_example(parallax_predictors 02_predictors.cpp)
 parallax_add_example(parallax_demo 03_thesis_demo.cpp)
 parallax_add_example(parallax_stream 04_stream.cpp)
+target_link_libraries(parallax_predictors PRIVATE parallax_thesis)
+target_link_libraries(parallax_demo PRIVATE parallax_thesis)
+target_link_libraries(parallax_stream PRIVATE parallax_thesis)
 parallax_add_example(parallax_receive 05_receive.cpp)
 parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
 
@@ -33,4 +38,10 @@ if(PARALLAX_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/feature_loop_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_loop.cmake)
   set_tests_properties(example_feature_loop PROPERTIES RUN_SERIAL TRUE)
+  # Tool manners (issue 10): --help, unknown options, bad values, --out parents, signals.
+  add_test(NAME example_tool_manners
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh
+                   $<TARGET_FILE_DIR:parallax_demo> ${CMAKE_CURRENT_BINARY_DIR}/tool_manners 47640)
+  set_tests_properties(example_tool_manners PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "tool manners: all checks passed")
 endif()

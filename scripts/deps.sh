@@ -26,4 +26,4 @@ parallax_require_packages() {
 }
 
 # What building and testing Parallax needs.
-PARALLAX_BUILD_PACKAGES=(cmake make g++ libeigen3-dev libgtest-dev libbenchmark-dev)
+PARALLAX_BUILD_PACKAGES=(cmake make g++ pkg-config libeigen3-dev libgtest-dev libbenchmark-dev)

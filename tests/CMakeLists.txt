@@ -6,7 +6,8 @@ function(parallax_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE parallax::parallax parallax_warnings GTest::gtest
                         GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # examples/: the thesis application (examples/thesis/) that test_sim and test_predict check
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -41,6 +42,10 @@ target_link_libraries(parallax_header_check PRIVATE parallax::parallax parallax_
 add_test(NAME header_self_containment
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target parallax_header_check)
 
+add_test(NAME umbrella_headers_cover_all
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_umbrellas.cmake)
+
 add_subdirectory(consumer)
 
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
@@ -49,4 +54,6 @@ parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.
 parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp
                   control/test_servo_partial.cpp)
 parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_thesis.cpp)
+target_link_libraries(test_predict PRIVATE parallax_thesis)
+target_link_libraries(test_sim PRIVATE parallax_thesis)
 parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)

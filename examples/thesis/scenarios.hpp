@@ -1,4 +1,7 @@
 /// @file
+/// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
+/// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
+/// beside the programs that use them, not in the library (issue 10).
 /// The thesis's simulated experiments (§4.2) as closed-loop scenarios: §4.2.1, a fixed target
 /// servoed from the initial to the desired pixels of the thesis with a mono camera, a parallel
 /// rig and a verged rig; §4.2.2, the same start with a target moving on a sinusoid at 2 cm/s

@@ -1,13 +1,22 @@
 /// @file
-/// Umbrella header: includes every public Parallax header.
+/// Umbrella header of the library proper: every public header of core/, camera/, depth/,
+/// interaction/, predict/, control/ and robot/, and version.hpp. Two groups are left out on
+/// purpose and have umbrellas of their own:
+/// - `parallax/io.hpp` — the wire codecs and the UDP links (io/): POSIX sockets, not portable
+///   C++, and not needed by a program that only computes twists;
+/// - `parallax/sim.hpp` — the closed-loop simulator (sim/): allocates, pulls in <random> and
+///   <deque>, and is for offline runs, not for the control path.
+/// `tests/CMakeLists.txt` checks that every public header is reached by exactly these three.
 #pragma once
 
+#include "parallax/version.hpp"
 #include "parallax/core/types.hpp"
 #include "parallax/core/twist.hpp"
 #include "parallax/core/pinv.hpp"
 #include "parallax/camera/distortion.hpp"
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
+#include "parallax/camera/features.hpp"
 #include "parallax/depth/fixed.hpp"
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/interaction/point.hpp"

@@ -9,6 +9,7 @@ add_test(NAME consumer_add_subdirectory
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/add_subdirectory
                  -DWORK_DIR=${consumer_work}/add_subdirectory
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DEXPECTED_VERSION=${PROJECT_VERSION}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 add_test(NAME consumer_find_package
          COMMAND ${CMAKE_COMMAND}
@@ -18,5 +19,6 @@ add_test(NAME consumer_find_package
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
                  -DWORK_DIR=${consumer_work}/find_package
                  -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DEXPECTED_VERSION=${PROJECT_VERSION}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES TIMEOUT 600)

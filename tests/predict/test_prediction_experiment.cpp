@@ -1,6 +1,6 @@
 // The claims of docs/estimation.md about the predictors, measured on the experiment that
 // parallax_predictors runs (30 Hz, 5 px noise, one frame of latency, one frame ahead).
-#include "parallax/sim/prediction_experiment.hpp"
+#include "thesis/prediction_experiment.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,6 +9,7 @@ using namespace parallax::sim;
 
 Scenario fixed_scenario() {
   Scenario sc;
+  sc.target_points.resize(3, 4);
   sc.target_points << -0.05, 0.05, 0.05, -0.05, -0.05, -0.05, 0.05, 0.05, 0, 0, 0, 0;
   sc.sensor_T_target0 = Pose<double>::Identity();
   // Start 0.4 m from a 10 cm square, yawed 0.2 rad and tilted 0.05 rad; grasp 0.25 m in front

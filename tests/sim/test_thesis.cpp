@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "parallax/sim/thesis_experiments.hpp"
+#include "thesis/experiments.hpp"
 
 namespace {
 

@@ -41,7 +41,7 @@ struct TwistLimits {
 
   /// Saturates `v` in place; returns ok, saturated (scaled), or non_finite_input (zeroed).
   Status saturate(Twist<S>& v) const noexcept {
-    if (!v.allFinite()) {
+    if (!all_finite(v)) {
       v.setZero();
       return Status::non_finite_input;
     }
@@ -63,7 +63,7 @@ struct TwistLimits {
   /// non_finite_input.
   Status limit(Twist<S>& v, const Twist<S>& previous, S dt) const noexcept {
     Status st = saturate(v);
-    if (!previous.allFinite() || !(is_finite(dt) && dt > S(0))) return st;
+    if (!all_finite(previous) || !(is_finite(dt) && dt > S(0))) return st;
     const Twist<S> d = v - previous;
     S k = S(1);
     const S dl = d.template head<3>().norm(), da = d.template tail<3>().norm();
@@ -84,22 +84,26 @@ struct TwistLimits {
 template <class S, int N>
 struct JointLimits {
   using Joints = Eigen::Matrix<S, N, 1>;
-  Joints lower, upper;          ///< position limits [rad]
-  Joints max_velocity;          ///< > 0 [rad/s]
-  Joints max_acceleration;      ///< > 0 [rad/s²]
+  // No limits are right for an unknown robot: the defaults are NaN, so a JointLimits that
+  // was never filled in is refused by validate() every time, never by chance.
+  Joints lower = nan_joints();             ///< position limits [rad]
+  Joints upper = nan_joints();             ///< position limits [rad]
+  Joints max_velocity = nan_joints();      ///< > 0 [rad/s]
+  Joints max_acceleration = nan_joints();  ///< > 0 [rad/s²]
+  static Joints nan_joints() noexcept { return Joints::Constant(std::numeric_limits<S>::quiet_NaN()); }
 
   void validate() const {
-    detail::require(lower.allFinite() && upper.allFinite() && (lower.array() < upper.array()).all(),
+    detail::require(all_finite(lower) && all_finite(upper) && (lower.array() < upper.array()).all(),
                     "JointLimits: position limits must be finite with lower < upper [rad]");
-    detail::require(max_velocity.allFinite() && (max_velocity.array() > S(0)).all(),
+    detail::require(all_finite(max_velocity) && (max_velocity.array() > S(0)).all(),
                     "JointLimits: max_velocity must be finite and > 0 [rad/s]");
-    detail::require(max_acceleration.allFinite() && (max_acceleration.array() > S(0)).all(),
+    detail::require(all_finite(max_acceleration) && (max_acceleration.array() > S(0)).all(),
                     "JointLimits: max_acceleration must be finite and > 0 [rad/s²]");
   }
 
   /// True when q is within [lower, upper] for every joint.
   bool within(const Joints& q) const noexcept {
-    return q.allFinite() && (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
+    return all_finite(q) && (q.array() >= lower.array()).all() && (q.array() <= upper.array()).all();
   }
 
   /// The velocity to send, from the commanded `qdot`, the measured position `q` and the last
@@ -110,7 +114,7 @@ struct JointLimits {
                Joints& out) const noexcept {
     Status st = Status::ok;
     Joints prev = previous;
-    if (!prev.allFinite()) {
+    if (!all_finite(prev)) {
       prev.setZero();
       st = Status::non_finite_input;
     }
@@ -120,8 +124,8 @@ struct JointLimits {
       return Status::invalid_argument;
     }
     Joints want = qdot;
-    const bool state_ok = q.allFinite();
-    if (!want.allFinite() || !state_ok) {
+    const bool state_ok = all_finite(q);
+    if (!all_finite(want) || !state_ok) {
       want.setZero();  // safe stop
       st = Status::non_finite_input;
     }
@@ -166,7 +170,7 @@ struct JointLimits {
       }
     }
     out = want.cwiseMax(-max_velocity).cwiseMin(max_velocity);
-    if (!out.allFinite()) {  // unreachable for finite limits; kept as the final guarantee
+    if (!all_finite(out)) {  // unreachable for finite limits; kept as the final guarantee
       out.setZero();
       st = Status::non_finite_input;
     }

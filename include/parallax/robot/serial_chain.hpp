@@ -17,7 +17,7 @@ namespace parallax::robot {
 /// One standard-DH row: T = Rz(q + offset) · Tz(d) · Tx(a) · Rx(alpha) [rad, m, m, rad].
 template <class S>
 struct DhRow {
-  S offset, d, a, alpha;
+  S offset = S(0), d = S(0), a = S(0), alpha = S(0);
 };
 
 /// A revolute serial chain. `forward(q)` is the flange pose in the base frame.
@@ -93,7 +93,7 @@ class SerialChain {
   }
   /// True when every joint is within its position limits.
   bool within_limits(const Joints& q) const noexcept {
-    return q.allFinite() && (q.array() >= lower_.array()).all() &&
+    return all_finite(q) && (q.array() >= lower_.array()).all() &&
            (q.array() <= upper_.array()).all();
   }
 

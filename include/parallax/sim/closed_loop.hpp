@@ -1,6 +1,6 @@
 /// @file
 /// The closed-loop simulator: the DENSO arm carrying a mono camera or a stereo rig, a rigid
-/// 4-point target moving in the world, simulated cameras (pixel noise, quantization, frame
+/// N-point target moving in the world (N = the servo's point count), simulated cameras (pixel noise, quantization, frame
 /// rate, latency, field-of-view loss), the servo at its own rate, the sensor twist mapped to
 /// joint velocities (damped least squares) within the joint limits, and the metrics of thesis
 /// Table 4.1. Not on the control path: it may allocate (traces).
@@ -10,6 +10,8 @@
 #include <cmath>
 #include <deque>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "parallax/camera/pinhole.hpp"
@@ -45,9 +47,11 @@ struct ArmModel {
 
 /// The task: target geometry and motion, where the sensor starts and where it should end.
 struct Scenario {
-  Points<double, 4> target_points;          ///< in the target frame [m]
-  Pose<double> sensor_T_target0;            ///< the target as the sensor sees it at t = 0
-  Pose<double> target_T_grasp;              ///< the sensor pose at the grasp, in the target frame
+  /// The target's points in its own frame [m], one per column, in the servo's feature order;
+  /// as many as the servo has points (checked by `run_closed_loop`).
+  Eigen::Matrix3Xd target_points;
+  Pose<double> sensor_T_target0 = Pose<double>::Identity();  ///< the target as the sensor sees it at t = 0
+  Pose<double> target_T_grasp = Pose<double>::Identity();    ///< the sensor pose at the grasp, in the target frame
   TargetMotion motion = TargetMotion::fixed(Vec3<double>::Zero());  ///< displacement of the target
   double duration = 10.0;                   ///< [s]
   double control_rate = 1000.0;             ///< [Hz]
@@ -91,9 +95,13 @@ namespace detail {
 /// a stereo rig; `valid` per image point (in front and in the image).
 template <int M, bool kStereo, class RigOrNull>
 void view(const CameraModel& cam, const RigOrNull& rig, const Pose<double>& sensor_T_target,
-          const Points<double, 4>& pts, Eigen::Matrix<double, M, 1>& px,
+          const Eigen::Matrix3Xd& pts, Eigen::Matrix<double, M, 1>& px,
           std::array<bool, M / 2>& valid) {
-  for (int i = 0; i < 4; ++i) {
+  constexpr int kPoints = kStereo ? M / 4 : M / 2;
+  if (pts.cols() != kPoints)
+    throw std::invalid_argument("parallax::sim: the scenario has " + std::to_string(pts.cols()) +
+                                " target points, the servo " + std::to_string(kPoints));
+  for (int i = 0; i < kPoints; ++i) {
     const Vec3<double> p = sensor_T_target * Vec3<double>(pts.col(i));
     if constexpr (kStereo) {
       const Projection<double> l = cam.camera.project(rig.left_T_sensor * p);

@@ -9,3 +9,5 @@ foreach(target parallax_predictors parallax_demo bench_geometry test_core parall
 endforeach()
 add_executable(consumer ${CMAKE_CURRENT_SOURCE_DIR}/../common/consumer.cpp)
 target_link_libraries(consumer PRIVATE parallax::parallax)
+# The version macros must say what the build says (include/parallax/version.hpp is the source).
+target_compile_definitions(consumer PRIVATE EXPECTED_VERSION="${EXPECTED_VERSION}")

@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.21)
 project(parallax_consumer_find_package LANGUAGES CXX)
 find_package(parallax 0.1 REQUIRED)
+if(NOT parallax_VERSION STREQUAL EXPECTED_VERSION)
+  message(FATAL_ERROR "find_package found parallax ${parallax_VERSION}, expected ${EXPECTED_VERSION}")
+endif()
 add_executable(consumer ${CMAKE_CURRENT_SOURCE_DIR}/../common/consumer.cpp)
 target_link_libraries(consumer PRIVATE parallax::parallax)
+# The version macros must say what the build says (include/parallax/version.hpp is the source).
+target_compile_definitions(consumer PRIVATE EXPECTED_VERSION="${EXPECTED_VERSION}")

@@ -1,0 +1,20 @@
+// The thesis's §4.2.2 moving-target runs with the coordinated-turn EKF bank (libparallax_thesis; one
+// predictor per unit, issue 10).
+#include "thesis/experiments_impl.hpp"
+
+namespace parallax::sim {
+
+namespace {
+predict::CoordinatedTurn<double> turn_model(const detail::MovingArgs& a) {
+  const double f = a.cam.camera.fx;
+  return predict::CoordinatedTurn<double>(a.tuning.ct_linear_accel_px / f, a.tuning.ct_angular_accel);
+}
+}  // namespace
+
+ThesisRun detail::moving_ekf(const MovingArgs& a) {
+  using namespace parallax::predict;
+  const double f = a.cam.camera.fx;
+  return moving_with(a, make_bank<ExtendedKalmanFilter<CoordinatedTurn<double>>>(turn_model(a), a.tuning, f));
+}
+
+}  // namespace parallax::sim

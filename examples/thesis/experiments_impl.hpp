@@ -1,0 +1,107 @@
+/// @file
+/// Internal to libparallax_thesis: the templates behind `run_thesis_fixed` and
+/// `run_thesis_moving`. Each experiments_<predictor>.cpp instantiates them for one predictor.
+#pragma once
+
+#include "parallax/predict/ekf.hpp"
+#include "parallax/predict/kalman.hpp"
+#include "parallax/predict/rls.hpp"
+#include "parallax/predict/ukf.hpp"
+#include "thesis/experiments.hpp"
+
+namespace parallax::sim {
+
+namespace detail {
+
+template <class F>
+predict::Bank<F> make_bank(const typename F::Model& model, const PredictorTuning& t, double f,
+                           double forgetting = 1.0) {
+  predict::Bank<F> b;
+  b.model = model;
+  b.config.measurement_sigma = t.measurement_sigma_px / f;
+  b.config.initial_variance = t.initial_variance_px2 / (f * f);
+  b.config.forgetting = forgetting;
+  return b;
+}
+
+template <class Features, class Depth, class Pred, class Law>
+ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const Depth& depth,
+                  const Pred& pred, const Law& law, const CameraModel& cam, const ArmModel& arm,
+                  bool keep_trace, int trace_every) {
+  // Constant-damping DLS (μ = 0.01), the policy docs/results.md was measured with.
+  using ServoT = Servo<Features, Depth, interaction::Current, Pred, Law, pinv::DampedLeastSquares>;
+  typename ServoT::Config cfg;
+  cfg.features = features;
+  cfg.depth = depth;
+  cfg.predictor = pred;
+  cfg.law = law;
+  cfg.desired = desired_features<ServoT>(cfg, cam, sc);
+  cfg.min_points = 3;  // the thesis goes on with "at least 3 feature points in view" (§4.2.2)
+  ServoT servo(cfg);
+  ThesisRun run;
+  run.camera = c;
+  run.image_points = ServoT::kImagePoints;
+  run.metrics = run_closed_loop(servo, cam, arm, sc, keep_trace ? &run.trace : nullptr, trace_every);
+  run.grasp_distance_m = sc.target_T_grasp.translation().norm();
+  return run;
+}
+
+
+/// Runs `sc` with sensor `c`: mono at the constant depth of the setup (Z* if that is ≤ 0),
+/// stereo triangulated.
+template <class Pred, class Law>
+ThesisRun run_with(Camera c, const Scenario& sc, const Pred& pred, const Law& law,
+                   const ThesisSetup& setup, const CameraModel& cam, const ArmModel& arm,
+                   bool keep_trace, int trace_every) {
+  if (c == Camera::mono) {
+    depth::Fixed d;
+    d.z = setup.mono_depth > 0 ? setup.mono_depth : desired_depth(sc);
+    return run_one(c, sc, MonoPoints<double, 4>{}, d, pred, law, cam, arm, keep_trace, trace_every);
+  }
+  StereoPoints<double, 4> f;
+  f.rig = rig_for(c, setup);
+  return run_one(c, sc, f, depth::Triangulated{}, pred, law, cam, arm, keep_trace, trace_every);
+}
+
+}  // namespace detail
+
+
+namespace detail {
+/// What every moving-target run takes, bundled for the per-predictor units.
+struct MovingArgs {
+  Camera camera;
+  MovingLaw law;
+  const Scenario& scenario;
+  const ThesisSetup& setup;
+  const PredictorTuning& tuning;
+  const CameraModel& cam;
+  const ArmModel& arm;
+  bool keep_trace;
+  int trace_every;
+};
+
+/// The moving-target run with predictor `pred` under either law.
+template <class Pred>
+ThesisRun moving_with(const MovingArgs& a, const Pred& pred) {
+  if (a.law == MovingLaw::integral) {
+    control::ProportionalIntegral law;
+    law.gain = control::Gain::constant(a.setup.moving_gain);
+    law.integral_gain = a.setup.integral_gain;
+    return run_with(a.camera, a.scenario, pred, law, a.setup, a.cam, a.arm, a.keep_trace,
+                    a.trace_every);
+  }
+  control::PredictorFeedForward law;
+  law.gain = control::Gain::constant(a.setup.moving_gain);
+  return run_with(a.camera, a.scenario, pred, law, a.setup, a.cam, a.arm, a.keep_trace,
+                  a.trace_every);
+}
+
+// One per predictor, each defined in its own unit (experiments_<name>.cpp).
+ThesisRun moving_raw(const MovingArgs& a);
+ThesisRun moving_kf(const MovingArgs& a);
+ThesisRun moving_rls(const MovingArgs& a);
+ThesisRun moving_ekf(const MovingArgs& a);
+ThesisRun moving_ukf(const MovingArgs& a);
+}  // namespace detail
+
+}  // namespace parallax::sim

@@ -1,0 +1,13 @@
+// The thesis's §4.2.2 moving-target runs with the constant-velocity KF bank (libparallax_thesis; one
+// predictor per unit, issue 10).
+#include "thesis/experiments_impl.hpp"
+
+namespace parallax::sim {
+
+ThesisRun detail::moving_kf(const MovingArgs& a) {
+  using namespace parallax::predict;
+  const double f = a.cam.camera.fx;
+  return moving_with(a, make_bank<KalmanFilter<ConstantVelocity<double>>>(ConstantVelocity<double>(a.tuning.kf_acceleration_px / f), a.tuning, f));
+}
+
+}  // namespace parallax::sim

@@ -1,0 +1,14 @@
+/// @file
+/// Umbrella header of io/: the wire codecs (raw doubles, framed, DENSO b-CAP), the POSIX UDP
+/// socket, the feature channel and the joint-command writer. Separate from
+/// `parallax/parallax.hpp` because it needs POSIX sockets.
+#pragma once
+
+#include "parallax/parallax.hpp"
+#include "parallax/io/wire.hpp"
+#include "parallax/io/raw_doubles.hpp"
+#include "parallax/io/framed.hpp"
+#include "parallax/io/bcap.hpp"
+#include "parallax/io/udp_socket.hpp"
+#include "parallax/io/feature_channel.hpp"
+#include "parallax/io/joint_command_writer.hpp"
