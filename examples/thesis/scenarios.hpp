@@ -134,7 +134,12 @@ PoseFit fit_pose(const PinholeCamera<double>& camera, const Points<double, N>& t
     // The camera moving with twist v changes s by L v; the step that cancels r is v = −L⁺ r.
     // Halved until the residual falls and every point stays in front (a full step from far
     // off can jump behind the camera).
-    const Twist<double> v = -l.completeOrthogonalDecomposition().solve(r);
+    // L⁺ by the library's default policy (exact for this full-rank fit): Eigen's
+    // CompleteOrthogonalDecomposition here cost every unit including this header ~10 s of
+    // compile time (issue 10).
+    Eigen::Matrix<double, 6, 2 * N> l_pinv;
+    (void)pinv::Guarded().compute(l, l_pinv);
+    const Twist<double> v = -(l_pinv * r);
     for (double step = 1.0; step > 1e-3; step /= 2) {
       const Pose<double> next = twist_exp(v, step).inverse(Eigen::Isometry) * fit.camera_T_target;
       if (detail::residual_px(camera, target, wanted, next) < fit.rms_px || step < 2e-3) {
