@@ -108,7 +108,7 @@ class Parser {
               const std::string& help) {
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
-    add(name, list, help, *out, [out, choices, list](const char* v) {
+    add(name, list, help, out->empty() ? "none" : *out, [out, choices, list](const char* v) {
       for (const auto& c : choices)
         if (c == v) {
           *out = v;
@@ -118,11 +118,9 @@ class Parser {
     });
   }
 
-  /// Accept positional arguments (collected in order) instead of refusing them.
-  void positionals(std::vector<std::string>* out, const std::string& metavar) {
-    positionals_ = out;
-    positional_name_ = metavar;
-  }
+  /// Accept positional arguments (collected in order) instead of refusing them; the usage
+  /// string given to the constructor names them.
+  void positionals(std::vector<std::string>* out) { positionals_ = out; }
 
   /// Parses argv. Returns -1 to go on, or the exit code to return now (0 after --help, 2 on a
   /// usage error, whose message is on stderr). Makes stdout line-buffered.
@@ -195,7 +193,6 @@ class Parser {
   std::string program_, usage_, summary_;
   std::vector<Option> options_;
   std::vector<std::string>* positionals_ = nullptr;
-  std::string positional_name_;
 };
 
 /// Creates `dir` and its missing parents; false (with a message naming it) if it cannot.

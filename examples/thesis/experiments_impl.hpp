@@ -96,6 +96,13 @@ ThesisRun moving_with(const MovingArgs& a, const Pred& pred) {
                   a.trace_every);
 }
 
+/// The coordinated-turn model of the EKF and UKF runs, its noise converted from pixels.
+inline predict::CoordinatedTurn<double> turn_model(const MovingArgs& a) {
+  const double f = a.cam.camera.fx;
+  return predict::CoordinatedTurn<double>(a.tuning.ct_linear_accel_px / f,
+                                          a.tuning.ct_angular_accel);
+}
+
 // One per predictor, each defined in its own unit (experiments_<name>.cpp).
 ThesisRun moving_raw(const MovingArgs& a);
 ThesisRun moving_kf(const MovingArgs& a);

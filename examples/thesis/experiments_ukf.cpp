@@ -4,13 +4,6 @@
 
 namespace parallax::sim {
 
-namespace {
-predict::CoordinatedTurn<double> turn_model(const detail::MovingArgs& a) {
-  const double f = a.cam.camera.fx;
-  return predict::CoordinatedTurn<double>(a.tuning.ct_linear_accel_px / f, a.tuning.ct_angular_accel);
-}
-}  // namespace
-
 ThesisRun detail::moving_ukf(const MovingArgs& a) {
   using namespace parallax::predict;
   const double f = a.cam.camera.fx;
