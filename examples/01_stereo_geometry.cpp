@@ -27,9 +27,7 @@ void print_matrix(const char* title, const Eigen::Matrix<S, R, C>& m) {
 template <int R, int C>
 S condition(const Eigen::Matrix<S, R, C>& m) {
   Eigen::Matrix<S, C, R> p;
-  // The exact spectrum of the Gram matrix (undamped DLS): the same condition number as an
-  // SVD to ~1e-12 at these κ, without JacobiSVD's compile cost (issue 10).
-  return parallax::pinv::DampedLeastSquares(0.0).compute(m, p).condition;
+  return parallax::pinv::Svd().compute(m, p).condition;
 }
 
 }  // namespace

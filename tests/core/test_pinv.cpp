@@ -1,6 +1,7 @@
 #include "parallax/core/pinv.hpp"
 
 #include <Eigen/QR>
+#include <Eigen/SVD>  // an independent reference for the gain checks
 
 #include "parallax/interaction/point.hpp"
 #include "test_util.hpp"
@@ -13,12 +14,24 @@ using parallax::Status;
 /// A = U diag(σ) Vᵀ with random orthogonal U, V: a matrix of known singular values.
 template <int R, int C>
 Eigen::Matrix<double, R, C> with_singular_values(const Eigen::Matrix<double, (R < C ? R : C), 1>& s) {
+  // A random orthogonal matrix as a product of Givens rotations with random angles (three
+  // passes over every plane): as random as a QR of a Gaussian matrix for these tests, and
+  // without instantiating HouseholderQR at each size (issue 10, build cost).
   auto random_orthogonal = [](auto n_tag) {
     constexpr int n = decltype(n_tag)::value;
-    Eigen::Matrix<double, n, n> m;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) m(i, j) = ptest::gaussian(1.0);
-    return Eigen::Matrix<double, n, n>(Eigen::HouseholderQR<Eigen::Matrix<double, n, n>>(m).householderQ());
+    Eigen::Matrix<double, n, n> m = Eigen::Matrix<double, n, n>::Identity();
+    for (int pass = 0; pass < 3; ++pass)
+      for (int p = 0; p < n; ++p)
+        for (int q = p + 1; q < n; ++q) {
+          const double phi = ptest::uniform(-3.14159265358979, 3.14159265358979);
+          const double c = std::cos(phi), s = std::sin(phi);
+          for (int k = 0; k < n; ++k) {
+            const double a = m(k, p), b = m(k, q);
+            m(k, p) = c * a - s * b;
+            m(k, q) = s * a + c * b;
+          }
+        }
+    return m;
   };
   const Eigen::Matrix<double, R, R> u = random_orthogonal(std::integral_constant<int, R>{});
   const Eigen::Matrix<double, C, C> v = random_orthogonal(std::integral_constant<int, C>{});

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -68,7 +67,8 @@ void fill_spectrum(const Vec& sigma, S relative_threshold, Info<S>& info) noexce
 
 }  // namespace detail
 
-/// Moore–Penrose pseudo-inverse by singular value decomposition (Jacobi, fixed size).
+/// Moore–Penrose pseudo-inverse by singular value decomposition (one-sided Jacobi,
+/// `parallax::detail::thin_svd`, fixed size; a wide A is decomposed through Aᵀ).
 /// Singular values below `threshold · σ_max` are treated as zero (ViSP's default 1e-6).
 /// The accurate, slowest policy; reports rank and condition number exactly.
 class Svd {
@@ -85,18 +85,32 @@ class Svd {
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
-    constexpr int K = R < C ? R : C;
-    const Eigen::JacobiSVD<Eigen::Matrix<S, R, C>> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Eigen::Matrix<S, K, 1> sigma = svd.singularValues();
+    constexpr bool kTall = R >= C;
+    constexpr int K = kTall ? C : R;
+    constexpr int L = kTall ? R : C;
+    // Tall: A = U Σ Vᵀ, A⁺ = V Σ⁺ Uᵀ. Wide: Aᵀ = U Σ Vᵀ, A⁺ = (Aᵀ⁺)ᵀ = U Σ⁺ Vᵀ.
+    Eigen::Matrix<S, L, K> tall, u;
+    if constexpr (kTall) {
+      tall = a;
+    } else {
+      tall = a.transpose();
+    }
+    Eigen::Matrix<S, K, 1> sigma;
+    Eigen::Matrix<S, K, K> v;
+    parallax::detail::thin_svd(tall, u, sigma, v);
     Info<S> info;
     const S rel = std::max(static_cast<S>(threshold_), S(K) * std::numeric_limits<S>::epsilon());
     detail::fill_spectrum(sigma, rel, info);
-    Eigen::Matrix<S, K, 1> inv_sigma;
-    for (int i = 0; i < K; ++i) {
-      inv_sigma(i) = (sigma(i) > rel * info.sigma_max && sigma(i) > S(0)) ? S(1) / sigma(i) : S(0);
+    Eigen::Matrix<S, K, K> vs;  // V Σ⁺
+    for (int j = 0; j < K; ++j) {
+      const S inv = (sigma(j) > rel * info.sigma_max && sigma(j) > S(0)) ? S(1) / sigma(j) : S(0);
+      for (int i = 0; i < K; ++i) vs(i, j) = v(i, j) * inv;
     }
-    a_pinv.noalias() = svd.matrixV().template leftCols<K>() * inv_sigma.asDiagonal() *
-                       svd.matrixU().template leftCols<K>().transpose();
+    if constexpr (kTall) {
+      parallax::detail::mul_nt(vs, u, a_pinv);  // V Σ⁺ Uᵀ
+    } else {
+      parallax::detail::mul_nt(u, vs, a_pinv);  // U Σ⁺ Vᵀ = U (V Σ⁺)ᵀ
+    }
     info.status = info.rank < K ? Status::degenerate : Status::ok;
     if (!all_finite(a_pinv)) {  // cannot happen for finite input; kept as the last guard
       a_pinv.setZero();

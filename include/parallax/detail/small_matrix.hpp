@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "parallax/core/types.hpp"
 
@@ -53,19 +54,28 @@ void lower_inverse(const Eigen::Matrix<S, K, K>& c, Eigen::Matrix<S, K, K>& ci) 
 }
 
 /// Eigen-decomposition of a finite symmetric matrix `a` (both triangles read; only the lower
-/// one is trusted) by the cyclic Jacobi method with the classic threshold test (Golub & Van
-/// Loan §8.5; Rutishauser): `a = V diag(λ) Vᵀ`, V orthogonal. Eigenvalues in no particular
-/// order. Jacobi is accurate to a small multiple of ε‖a‖ and converges quadratically; at
-/// K = 6 it needs 4–7 sweeps. Returns the number of sweeps used, or −1 if `max_sweeps` were
-/// not enough (λ and V are then the last iterate, still an orthogonal similarity).
+/// one is trusted) by the Jacobi method (Golub & Van Loan §8.5) with the classic threshold
+/// test (Rutishauser): `a = V diag(λ) Vᵀ`, V orthogonal. Eigenvalues in no particular order.
+/// Accurate to a small multiple of ε‖a‖; converges quadratically (4–7 sweeps at K = 6).
+///
+/// Pairs are visited in round-robin ("parallel", Brent–Luk) order: each round rotates K/2
+/// disjoint index pairs, whose rotations commute and whose angles depend only on entries the
+/// other rotations of the round do not touch, so all angles of a round are computed first
+/// and their square roots and divisions overlap instead of forming one serial chain (about
+/// 2× faster than the cyclic-by-rows order at K = 6). Each sweep visits every pair once.
+/// Returns the number of sweeps used, or −1 if `max_sweeps` were not enough (λ and V are then
+/// the last iterate, still an orthogonal similarity).
 template <class S, int K>
 int symmetric_eigen(const Eigen::Matrix<S, K, K>& a, Eigen::Matrix<S, K, 1>& lambda,
                     Eigen::Matrix<S, K, K>& v, int max_sweeps = 32) noexcept {
+  constexpr int P = K + (K % 2);  // even: an odd K gets a dummy index that pairs with nothing
   Eigen::Matrix<S, K, K> m;
   for (int j = 0; j < K; ++j)
     for (int i = j; i < K; ++i) m(i, j) = m(j, i) = a(i, j);  // symmetrize from the lower part
   v.setIdentity();
   const S eps = std::numeric_limits<S>::epsilon();
+  int order[P];
+  for (int i = 0; i < P; ++i) order[i] = i;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     S off = S(0), diag = S(0);
     for (int j = 0; j < K; ++j) {
@@ -76,13 +86,20 @@ int symmetric_eigen(const Eigen::Matrix<S, K, K>& a, Eigen::Matrix<S, K, 1>& lam
       for (int i = 0; i < K; ++i) lambda(i) = m(i, i);
       return sweep;
     }
-    for (int p = 0; p < K - 1; ++p) {
-      for (int q = p + 1; q < K; ++q) {
+    for (int round = 0; round < P - 1; ++round) {
+      int ps[P / 2] = {}, qs[P / 2] = {};
+      S cs[P / 2] = {}, ss[P / 2] = {};
+      int n = 0;
+      for (int r = 0; r < P / 2; ++r) {  // the round's angles, from one state of m
+        int p = order[r], q = order[P - 1 - r];
+        if (p >= K || q >= K) continue;  // the dummy of an odd K
+        if (p > q) std::swap(p, q);
         const S apq = m(q, p);
         if (apq == S(0)) continue;
         const S app = m(p, p), aqq = m(q, q);
-        // Negligible against both diagonal entries: set to zero (the threshold test).
-        if (std::abs(apq) <= eps * S(0.5) * std::sqrt(std::abs(app) * std::abs(aqq))) {
+        // Negligible against both diagonal entries: set to zero (the threshold test
+        // |a_pq| ≤ ε/2 √|a_pp a_qq|, compared squared: no square root on this path).
+        if (apq * apq <= eps * eps * S(0.25) * std::abs(app * aqq)) {
           m(p, q) = m(q, p) = S(0);
           continue;
         }
@@ -91,10 +108,18 @@ int symmetric_eigen(const Eigen::Matrix<S, K, K>& a, Eigen::Matrix<S, K, 1>& lam
         const S t = (theta >= S(0) ? S(1) : S(-1)) /
                     (std::abs(theta) + std::sqrt(theta * theta + S(1)));
         const S c = S(1) / std::sqrt(t * t + S(1));
-        const S s = t * c;
         m(p, p) = app - t * apq;
         m(q, q) = aqq + t * apq;
         m(p, q) = m(q, p) = S(0);
+        ps[n] = p;
+        qs[n] = q;
+        cs[n] = c;
+        ss[n] = t * c;
+        ++n;
+      }
+      for (int r = 0; r < n; ++r) {  // apply them; disjoint pairs commute
+        const int p = ps[r], q = qs[r];
+        const S c = cs[r], s = ss[r];
         for (int k = 0; k < K; ++k) {
           if (k == p || k == q) continue;
           const S mkp = m(k, p), mkq = m(k, q);
@@ -107,10 +132,76 @@ int symmetric_eigen(const Eigen::Matrix<S, K, K>& a, Eigen::Matrix<S, K, 1>& lam
           v(k, q) = s * vkp + c * vkq;
         }
       }
+      // Next round (circle method): order[0] stays, the others rotate by one place.
+      const int last = order[P - 1];
+      for (int i = P - 1; i > 1; --i) order[i] = order[i - 1];
+      order[1] = last;
     }
   }
   for (int i = 0; i < K; ++i) lambda(i) = m(i, i);
   return -1;
+}
+
+/// Thin SVD of a tall (R ≥ C) finite matrix by one-sided Jacobi (Hestenes; Golub & Van Loan
+/// §8.6.3): column pairs of W = A·V are rotated until every pair is orthogonal to
+/// |w_pᵀw_q| ≤ ε ‖w_p‖ ‖w_q‖; then σ_j = ‖w_j‖, u_j = w_j / σ_j (zero for σ_j = 0) and
+/// A = U diag(σ) Vᵀ, V orthogonal. The same family as Eigen's JacobiSVD, accurate to a small
+/// multiple of ε‖A‖, at a fraction of its compile cost. Singular values in no particular
+/// order. Returns the sweeps used, or −1 if `max_sweeps` were not enough.
+template <class S, int R, int C>
+int thin_svd(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, R, C>& u,
+             Eigen::Matrix<S, C, 1>& sigma, Eigen::Matrix<S, C, C>& v,
+             int max_sweeps = 60) noexcept {
+  static_assert(R >= C, "parallax::detail::thin_svd: needs a tall matrix (pass Aᵀ for a wide one)");
+  const S eps = std::numeric_limits<S>::epsilon();
+  u = a;  // W, rotated in place
+  v.setIdentity();
+  int sweeps = -1;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    bool rotated = false;
+    for (int p = 0; p < C - 1; ++p) {
+      for (int q = p + 1; q < C; ++q) {
+        S alpha = S(0), beta = S(0), gamma = S(0);
+        for (int k = 0; k < R; ++k) {
+          alpha += u(k, p) * u(k, p);
+          beta += u(k, q) * u(k, q);
+          gamma += u(k, p) * u(k, q);
+        }
+        // Orthogonal to working precision (compared squared: no square root here).
+        if (gamma * gamma <= eps * eps * alpha * beta) continue;
+        rotated = true;
+        // The rotation that makes columns p and q orthogonal: t = tan φ, the smaller root of
+        // t² + 2ζt − 1 = 0 with ζ = (β − α)/(2γ).
+        const S zeta = (beta - alpha) / (S(2) * gamma);
+        const S t = (zeta >= S(0) ? S(1) : S(-1)) /
+                    (std::abs(zeta) + std::sqrt(zeta * zeta + S(1)));
+        const S c = S(1) / std::sqrt(t * t + S(1));
+        const S s = t * c;
+        for (int k = 0; k < R; ++k) {
+          const S wp = u(k, p), wq = u(k, q);
+          u(k, p) = c * wp - s * wq;
+          u(k, q) = s * wp + c * wq;
+        }
+        for (int k = 0; k < C; ++k) {
+          const S vp = v(k, p), vq = v(k, q);
+          v(k, p) = c * vp - s * vq;
+          v(k, q) = s * vp + c * vq;
+        }
+      }
+    }
+    if (!rotated) {
+      sweeps = sweep;
+      break;
+    }
+  }
+  for (int j = 0; j < C; ++j) {
+    S n2 = S(0);
+    for (int k = 0; k < R; ++k) n2 += u(k, j) * u(k, j);
+    sigma(j) = std::sqrt(n2);
+    const S inv = sigma(j) > S(0) ? S(1) / sigma(j) : S(0);
+    for (int k = 0; k < R; ++k) u(k, j) *= inv;
+  }
+  return sweeps;
 }
 
 /// `out = a · b` for plain fixed-size matrices, as a loop (no expression types). `out` must
