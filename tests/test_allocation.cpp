@@ -67,6 +67,28 @@ class NoAllocation : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(NoAllocation, Scalars);
 
+TYPED_TEST(NoAllocation, PixelsToFeatures) {
+  using S = TypeParam;
+  using namespace parallax;
+  const auto cam = PinholeCamera<S>::thesis_simulation();
+  PixelPoints<S, 4> l, r;
+  l << S(100), S(200), S(300), S(400), S(110), S(120), S(130), S(140);
+  r = l;
+  r(0, 2) = std::numeric_limits<S>::quiet_NaN();  // a bad pixel takes the failure path too
+  Eigen::Matrix<S, 8, 1> mono;
+  Eigen::Matrix<S, 16, 1> stereo;
+  std::array<bool, 4> mv{};
+  std::array<bool, 8> sv{};
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 1000; ++k) {
+      (void)mono_features(cam, l, mono, mv);
+      (void)stereo_features(cam, cam, l, r, stereo, sv);
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(mono.allFinite() && stereo.allFinite());
+}
+
 TYPED_TEST(NoAllocation, GeometryInteractionTriangulationAndPinv) {
   using S = TypeParam;
   using namespace parallax;
