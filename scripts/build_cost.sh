@@ -6,7 +6,8 @@
 # table and the targets.
 #
 # Usage: bash scripts/build_cost.sh [--repeat N] [--check] [--units LIST]
-#   --repeat N   compile each unit N times and keep the smallest CPU time (default 1)
+#   --repeat N   compile every unit N times, interleaved, keeping each one's smallest CPU
+#                time (default 1)
 #   --check      exit 1 if a target is missed (it is a benchmark: CI does not run it)
 #   --units LIST comma-separated subset: reference,umbrella,mono,stereo,kf_pi,examples
 # Environment: CXX (default g++), CXXFLAGS (default "-std=c++17 -O2").
@@ -14,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/deps.sh
 
-usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
 repeat=1
 check=0
 units="reference,umbrella,mono,stereo,kf_pi,examples"
@@ -49,32 +50,40 @@ if [[ ",$units," == *",examples,"* ]]; then
   for f in examples/*.cpp; do list+=("$(basename "$f")|$f|2|1000"); done
 fi
 
-measure() {  # source -> "cpu_s rss_mb" (smallest CPU time of $repeat runs, its RSS)
-  local src="$1" best_cpu="" best_rss="" out cpu rss i
-  for ((i = 0; i < repeat; i++)); do
-    out=$( { /usr/bin/time -f "%U %M" "$cxx" "${flags[@]}" "${inc[@]}" -c "$src" -o /dev/null; } 2>&1 >/dev/null | tail -n 1)
-    cpu="${out% *}"
-    rss="${out#* }"
-    if [ -z "$best_cpu" ] || awk -v a="$cpu" -v b="$best_cpu" 'BEGIN{exit !(a<b)}'; then
-      best_cpu="$cpu"
-      best_rss="$rss"
-    fi
-  done
-  awk -v c="$best_cpu" -v r="$best_rss" 'BEGIN{printf "%.2f %.0f", c, r/1024}'
+measure() {  # source -> "cpu_s rss_mb" of one compile
+  local out
+  out=$( { /usr/bin/time -f "%U %M" "$cxx" "${flags[@]}" "${inc[@]}" -c "$1" -o /dev/null; } 2>&1 >/dev/null | tail -n 1)
+  awk -v c="${out% *}" -v r="${out#* }" 'BEGIN{printf "%.2f %.0f", c, r/1024}'
 }
 
 echo "parallax build cost: $("$cxx" --version | head -n 1), flags: ${flags[*]}, best of $repeat"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2 | sed 's/^ //')"
-ref_cpu=""
-if [[ ",$units," != *",reference,"* ]]; then
-  read -r ref_cpu _ <<< "$(measure benchmarks/build_cost/reference_svd.cpp)"
-fi
+# The reference is always measured. Repetitions are interleaved (every repetition compiles
+# every unit once, the reference first), so that this VM's speed drift over minutes falls on
+# all units alike; each unit keeps its smallest CPU time.
+ref_src=benchmarks/build_cost/reference_svd.cpp
+srcs=("$ref_src")
+for entry in "${list[@]}"; do
+  IFS='|' read -r _ src _ _ <<< "$entry"
+  [ "$src" = "$ref_src" ] || srcs+=("$src")
+done
+declare -A best_cpu best_rss
+for ((r = 0; r < repeat; r++)); do
+  for src in "${srcs[@]}"; do
+    read -r cpu rss <<< "$(measure "$src")"
+    if [ -z "${best_cpu[$src]:-}" ] || awk -v a="$cpu" -v b="${best_cpu[$src]}" 'BEGIN{exit !(a<b)}'; then
+      best_cpu[$src]="$cpu"
+      best_rss[$src]="$rss"
+    fi
+  done
+done
+ref_cpu="${best_cpu[$ref_src]}"
 printf '| unit | CPU [s] | × reference | peak RSS [MB] | target | |\n|---|---|---|---|---|---|\n'
 missed=0
 for entry in "${list[@]}"; do
   IFS='|' read -r name src cpu_target mem_target <<< "$entry"
-  read -r cpu rss <<< "$(measure "$src")"
-  [ "$name" = reference ] && ref_cpu="$cpu"
+  cpu="${best_cpu[$src]}"
+  rss="${best_rss[$src]}"
   ratio=$(awk -v c="$cpu" -v r="$ref_cpu" 'BEGIN{printf "%.2f", c / r}')
   target=""
   verdict=""
