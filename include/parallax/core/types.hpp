@@ -88,25 +88,27 @@ constexpr bool is_finite(S v) noexcept {
   return v - v == S(0);  // NaN and ±inf give NaN here; constexpr unlike std::isfinite
 }
 
-/// True when every coefficient of `m` is finite. A plain loop on purpose (build cost, see
-/// docs/performance.md): Eigen's `allFinite()` builds several expression types (difference,
-/// array wrapper, comparison, unrolled reduction) for every matrix type it is called on,
-/// and the library calls it on dozens of types.
+/// True when every coefficient of `m` is finite. Build cost (docs/performance.md): Eigen's
+/// `allFinite()` builds several expression types (difference, array wrapper, comparison,
+/// unrolled reduction) for every matrix type it is called on, and the library calls it on
+/// dozens of types. A plain matrix is therefore checked through one dynamic-size array map
+/// per scalar type — Eigen's vectorized loop, instantiated once — and any other expression
+/// by a coefficient loop.
 template <class Derived>
 bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
   using S = typename Derived::Scalar;
-  bool ok = true;
   if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<Derived>, Derived>) {
-    const S* p = m.derived().data();
-    for (Eigen::Index i = 0; i < m.size(); ++i) ok &= (p[i] - p[i] == S(0));
+    return Eigen::Map<const Eigen::Array<S, Eigen::Dynamic, 1>>(m.derived().data(), m.size())
+        .allFinite();
   } else {
+    bool ok = true;
     for (Eigen::Index j = 0; j < m.cols(); ++j)
       for (Eigen::Index i = 0; i < m.rows(); ++i) {
         const S v = m.derived().coeff(i, j);
         ok &= (v - v == S(0));
       }
+    return ok;
   }
-  return ok;
 }
 
 }  // namespace parallax
