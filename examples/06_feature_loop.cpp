@@ -14,6 +14,7 @@
 //   parallax_feature_loop --role vision --feature-port 47620 --joint-port 47621 --duration 12
 // The robot side prints what it received and rejected and the final feature error; it exits
 // 0 when the servo converged (every feature within 5 px of s*).
+#include <parallax/camera/features.hpp>
 #include <parallax/io/feature_channel.hpp>
 #include <parallax/io/joint_command_writer.hpp>
 #include "cli.hpp"
@@ -128,14 +129,24 @@ int run_robot(const Options& o) {
     const double t = 1e-9 * static_cast<double>(t_ns);
     if (in.poll(0, t_ns) > 0) {
       const io::framed::StereoFeatures& f = in.latest();
-      Eigen::Matrix<double, 16, 1> px;
-      StereoServo::Mask valid;
+      Eigen::Matrix<double, 16, 1> px;  // [u_l, v_l, u_r, v_r] per point, for the error report
+      PixelPoints<double, 4> left_px, right_px;
       for (int i = 0; i < 4; ++i) {
-        for (int c = 0; c < 4; ++c) px(4 * i + c) = f.px[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)];
-        valid[static_cast<std::size_t>(2 * i)] = f.left_valid[static_cast<std::size_t>(i)];
-        valid[static_cast<std::size_t>(2 * i + 1)] = f.right_valid[static_cast<std::size_t>(i)];
+        const auto& p = f.px[static_cast<std::size_t>(i)];
+        for (int c = 0; c < 4; ++c) px(4 * i + c) = p[static_cast<std::size_t>(c)];
+        left_px.col(i) << p[0], p[1];
+        right_px.col(i) << p[2], p[3];
       }
-      (void)servo.observe(1e-9 * static_cast<double>(f.capture_ns), sim::detail::to_normalized<16>(scene.cam, px), valid);
+      // Pixels → the servo's features and mask through the camera models; an image point
+      // counts only if the vision PC saw it and it converts.
+      StereoServo::FeatureVector s;
+      StereoServo::Mask valid;
+      (void)parallax::stereo_features(scene.cam.camera, scene.cam.camera, left_px, right_px, s, valid);
+      for (int i = 0; i < 4; ++i) {
+        valid[static_cast<std::size_t>(2 * i)] = valid[static_cast<std::size_t>(2 * i)] && f.left_valid[static_cast<std::size_t>(i)];
+        valid[static_cast<std::size_t>(2 * i + 1)] = valid[static_cast<std::size_t>(2 * i + 1)] && f.right_valid[static_cast<std::size_t>(i)];
+      }
+      (void)servo.observe(1e-9 * static_cast<double>(f.capture_ns), s, valid);
       error_px = (px - desired_px).cwiseAbs().maxCoeff();
     }
     Twist<double> v;
