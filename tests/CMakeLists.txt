@@ -20,8 +20,10 @@ parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
 
 # The allocation test defines EIGEN_RUNTIME_NO_MALLOC and needs Eigen's assertions on.
 parallax_add_test(test_nonfinite test_nonfinite.cpp)
-parallax_add_test(test_allocation test_allocation.cpp)
+parallax_add_test(test_allocation test_allocation.cpp allocation/test_alloc_geometry.cpp
+                  allocation/test_alloc_predict.cpp allocation/test_alloc_servo.cpp)
 target_compile_options(test_allocation PRIVATE -UNDEBUG)
+target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE PARALLAX_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include

@@ -1,0 +1,36 @@
+// The allocation tests' shared part (test_allocation, issue 10: split into units that build
+// in parallel). Every unit of the target is compiled with EIGEN_RUNTIME_NO_MALLOC and
+// without NDEBUG (tests/CMakeLists.txt), so Eigen's runtime malloc check is armed in all of
+// them alike; the global operator new counter is defined once, in test_allocation.cpp.
+#pragma once
+
+#if !defined(EIGEN_RUNTIME_NO_MALLOC) || defined(NDEBUG)
+#error "the allocation tests need EIGEN_RUNTIME_NO_MALLOC and assertions (see tests/CMakeLists.txt)"
+#endif
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include <Eigen/Core>
+
+namespace ptest_alloc {
+
+/// operator new / new[] calls of the process so far.
+std::atomic<long>& allocation_count();
+
+/// Runs `f` with Eigen's allocation forbidden; returns how many operator-new calls it made.
+template <class F>
+long allocations_in(F&& f) {
+  const long before = allocation_count().load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  f();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return allocation_count().load() - before;
+}
+
+template <class S>
+class NoAllocation : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+
+}  // namespace ptest_alloc
