@@ -25,30 +25,35 @@ parallax_add_test(test_allocation test_allocation.cpp allocation/test_alloc_geom
 target_compile_options(test_allocation PRIVATE -UNDEBUG)
 target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
-# Every public header compiles on its own: one generated translation unit per header.
-file(GLOB_RECURSE PARALLAX_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
-     CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/parallax/*.hpp)
-set(header_sources "")
-foreach(header IN LISTS PARALLAX_PUBLIC_HEADERS)
-  if(header MATCHES "/detail/")
-    continue()
-  endif()
-  string(MAKE_C_IDENTIFIER "${header}" id)
-  set(src ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
-  file(CONFIGURE OUTPUT ${src} CONTENT "#include <${header}>\n#include <${header}>\n")
-  list(APPEND header_sources ${src})
-endforeach()
-add_library(parallax_header_check OBJECT ${header_sources})
-target_link_libraries(parallax_header_check PRIVATE parallax::parallax parallax_warnings)
-# Built with `all`; the test rebuilds it, so it fails if any header stops compiling alone.
-add_test(NAME header_self_containment
-         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target parallax_header_check)
+# Compile-only and packaging checks: the header self-containment check and the consumer
+# projects (their own, unsanitized builds). They prove nothing more under the sanitizers, so
+# the sanitizer pass (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (issue 10).
+if(NOT PARALLAX_SANITIZE)
+  # Every public header compiles on its own: one generated translation unit per header.
+  file(GLOB_RECURSE PARALLAX_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+       CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/parallax/*.hpp)
+  set(header_sources "")
+  foreach(header IN LISTS PARALLAX_PUBLIC_HEADERS)
+    if(header MATCHES "/detail/")
+      continue()
+    endif()
+    string(MAKE_C_IDENTIFIER "${header}" id)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
+    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${header}>\n#include <${header}>\n")
+    list(APPEND header_sources ${src})
+  endforeach()
+  add_library(parallax_header_check OBJECT ${header_sources})
+  target_link_libraries(parallax_header_check PRIVATE parallax::parallax parallax_warnings)
+  # Built with `all`; the test rebuilds it, so it fails if any header stops compiling alone.
+  add_test(NAME header_self_containment
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target parallax_header_check)
 
-add_test(NAME umbrella_headers_cover_all
-         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_umbrellas.cmake)
+  add_test(NAME umbrella_headers_cover_all
+           COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_umbrellas.cmake)
 
-add_subdirectory(consumer)
+  add_subdirectory(consumer)
+endif()
 
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
                   predict/test_feature_bank.cpp predict/test_prediction_experiment.cpp)
