@@ -11,6 +11,7 @@
 
 #include "parallax/version.hpp"
 #include "parallax/core/types.hpp"
+#include "parallax/core/clock.hpp"
 #include "parallax/core/twist.hpp"
 #include "parallax/core/pinv.hpp"
 #include "parallax/camera/distortion.hpp"

@@ -6,7 +6,16 @@
 /// within the joint position, velocity and acceleration limits (`control::JointLimits`). It
 /// never sends a non-finite value: a NaN/inf command brakes to a hold and is reported. A
 /// watchdog brakes to a hold (within the acceleration limit) and reports when no fresh command
-/// came within `command_timeout`. Codecs: raw doubles (positions in rad), framed (positions in
+/// came within `command_timeout`.
+///
+/// Time (docs/conventions.md, "Time"; issue 15): the writer's clock is its `tick`. The age of a
+/// command is the larger of (ticks begun since it arrived) × `period` and the tick time now
+/// minus the tick time before it arrived, so neither the stamp a command carries nor a tick
+/// time can keep a command fresh for more than `command_timeout`. The stamp is used only to
+/// refuse a command: one stamped more than `max_clock_skew` after the tick that checks it
+/// (a future or a foreign clock), older than `command_timeout`, or older than the last
+/// accepted command. A tick time earlier than the last one (the clock went back) drops the
+/// command. All time arithmetic saturates (`parallax/core/clock.hpp`). Codecs: raw doubles (positions in rad), framed (positions in
 /// rad, sequence number, timestamp), b-CAP slvMove (positions in degrees, serial 1…65535).
 /// `command_*` and `tick` are noexcept and allocation-free; construction validates and throws.
 #pragma once
@@ -16,6 +25,7 @@
 #include <string>
 
 #include "parallax/control/limits.hpp"
+#include "parallax/core/clock.hpp"
 #include "parallax/io/bcap.hpp"
 #include "parallax/io/framed.hpp"
 #include "parallax/io/raw_doubles.hpp"
@@ -48,6 +58,10 @@ struct TickResult {
 struct WriterStats {
   long ticks = 0, sent = 0, send_failures = 0;
   long watchdog_ticks = 0, non_finite_commands = 0, limited_ticks = 0;
+  long future_commands = 0;     ///< refused: stamped beyond `max_clock_skew` after the tick
+  long old_commands = 0;        ///< refused: stamped more than `command_timeout` before the tick
+  long reordered_commands = 0;  ///< refused: stamped before the last accepted command
+  long clock_faults = 0;        ///< ticks whose time was earlier than the previous tick's
 };
 
 class JointCommandWriter {
@@ -58,6 +72,7 @@ class JointCommandWriter {
     Codec codec = Codec::framed;
     double period = 0.008;           ///< [s], the controller's cycle (RC8 slave mode: 8 ms)
     double command_timeout = 0.05;   ///< [s] without a fresh command → hold
+    double max_clock_skew = 0.001;   ///< [s] a command stamp may lead the tick that checks it
     control::JointLimits<double, 6> limits{};  ///< position, velocity, acceleration limits
     ByteOrder raw_order = ByteOrder::little;
     std::int32_t bcap_handle = 0;    ///< from the controller's Controller_GetRobot
@@ -73,6 +88,15 @@ class JointCommandWriter {
     if (!(std::isfinite(config_.command_timeout) && config_.command_timeout >= config_.period))
       throw std::invalid_argument(
           "parallax::io::JointCommandWriter: command_timeout must be finite and >= period [s]");
+    if (!(std::isfinite(config_.command_timeout) && config_.command_timeout <= 3600))
+      throw std::invalid_argument(
+          "parallax::io::JointCommandWriter: command_timeout must be <= 3600 s");
+    if (!(std::isfinite(config_.max_clock_skew) && config_.max_clock_skew >= 0 &&
+          config_.max_clock_skew <= 1))
+      throw std::invalid_argument(
+          "parallax::io::JointCommandWriter: max_clock_skew must be finite and in [0, 1] s");
+    timeout_ns_ = seconds_to_ns(config_.command_timeout);
+    skew_ns_ = seconds_to_ns(config_.max_clock_skew);
     if (!bcap::valid_joint_count(static_cast<std::size_t>(config_.bcap_joints)))
       throw std::invalid_argument("parallax::io::JointCommandWriter: bcap_joints must be 6, 8 or 9");
     if (!config_.limits.within(measured_q))
@@ -82,20 +106,23 @@ class JointCommandWriter {
     qd_.setZero();
   }
 
-  /// A joint-velocity command [rad/s] at `now_ns` (the caller's monotonic clock).
+  /// A joint-velocity command [rad/s] stamped `now_ns` on the clock the ticks run on. The next
+  /// tick checks the stamp (see the file comment); a command stamped before the last accepted
+  /// one is dropped at once (the previous command stays). Any other command replaces the previous
+  /// one, even if the tick then refuses it: a sender that misbehaves gets a hold.
   void command_velocity(const Joints& qdot, std::int64_t now_ns) noexcept { set(qdot, now_ns, false); }
 
   /// A joint-position command [rad]: the writer moves toward it within the limits.
   void command_position(const Joints& q, std::int64_t now_ns) noexcept { set(q, now_ns, true); }
 
-  /// One period: limits, integration, encoding, sending. Call it every `period`.
+  /// One period: limits, integration, encoding, sending. Call it every `period` with the
+  /// time of the caller's monotonic clock.
   TickResult tick(std::int64_t now_ns) noexcept {
     TickResult r;
     ++stats_.ticks;
     const double dt = config_.period;
     Joints want = Joints::Zero();
-    const bool fresh =
-        have_command_ && 1e-9 * static_cast<double>(now_ns - command_ns_) <= config_.command_timeout;
+    const bool fresh = check_clock_and_command(now_ns);
     if (!fresh) {
       r.motion = Status::stale_input;
       ++stats_.watchdog_ticks;
@@ -138,12 +165,56 @@ class JointCommandWriter {
   UdpSocket& socket() noexcept { return socket_; }
 
  private:
-  void set(const Joints& v, std::int64_t now_ns, bool position) noexcept {
+  void set(const Joints& v, std::int64_t stamp_ns, bool position) noexcept {
+    if (have_accepted_ && stamp_ns < accepted_stamp_ns_) {  // ordering only
+      ++stats_.reordered_commands;
+      return;
+    }
     command_ = v;
-    command_ns_ = now_ns;
+    pending_stamp_ns_ = stamp_ns;
     position_mode_ = position;
-    have_command_ = true;
+    pending_ = true;
+    have_command_ = false;  // usable once the next tick has checked its stamp
+    arrived_after_tick_ = stats_.ticks;
+    arrived_clock_ns_ = clock_ns_;
+    arrived_before_first_tick_ = !clock_started_;
     if (!all_finite(v)) ++stats_.non_finite_commands;
+  }
+
+  /// Advances the writer's clock to `now_ns`, checks a command that arrived since the last
+  /// tick, and tells whether the current command is fresh (docs/conventions.md, "Time").
+  bool check_clock_and_command(std::int64_t now_ns) noexcept {
+    if (clock_started_ && now_ns < clock_ns_) {  // the clock went back: trust no age
+      ++stats_.clock_faults;
+      have_command_ = pending_ = false;
+      have_accepted_ = false;  // stamps from before the jump order nothing after it
+      clock_ns_ = now_ns;
+      return false;
+    }
+    const std::int64_t before = clock_started_ ? clock_ns_ : now_ns;
+    clock_ns_ = now_ns;
+    clock_started_ = true;
+    if (pending_) {
+      pending_ = false;
+      const std::int64_t lead = elapsed_ns(now_ns, pending_stamp_ns_);  // stamp − now
+      if (lead > skew_ns_) {
+        ++stats_.future_commands;
+      } else if (elapsed_ns(pending_stamp_ns_, now_ns) > timeout_ns_) {
+        ++stats_.old_commands;
+      } else {
+        have_command_ = true;
+        have_accepted_ = true;
+        accepted_stamp_ns_ = pending_stamp_ns_;
+        command_ticks_ = arrived_after_tick_;
+        command_clock_ns_ = arrived_before_first_tick_ ? before : arrived_clock_ns_;
+      }
+    }
+    if (!have_command_) return false;
+    // Age on the writer's own clocks: ticks begun since arrival, and tick time since the last
+    // tick before arrival. Both only grow; the larger one counts.
+    const double by_ticks = static_cast<double>(stats_.ticks - command_ticks_) * config_.period;
+    const double by_clock = 1e-9 * static_cast<double>(elapsed_ns(command_clock_ns_, now_ns));
+    return by_ticks <= config_.command_timeout && by_clock <= config_.command_timeout;
   }
 
   WireStatus encode(std::int64_t now_ns, std::size_t* n) noexcept {
@@ -174,8 +245,19 @@ class JointCommandWriter {
   UdpSocket socket_;
   Joints q_, qd_;
   Joints command_ = Joints::Zero();
-  std::int64_t command_ns_ = 0;
-  bool have_command_ = false;
+  std::int64_t timeout_ns_ = 0, skew_ns_ = 0;
+  std::int64_t clock_ns_ = 0;            // the last tick's time: the writer's clock
+  bool clock_started_ = false;
+  std::int64_t pending_stamp_ns_ = 0;    // a command not yet checked by a tick
+  bool pending_ = false;
+  long arrived_after_tick_ = 0;
+  std::int64_t arrived_clock_ns_ = 0;
+  bool arrived_before_first_tick_ = false;
+  bool have_command_ = false;            // a checked command, fresh or not
+  bool have_accepted_ = false;
+  std::int64_t accepted_stamp_ns_ = 0;
+  long command_ticks_ = 0;               // stats_.ticks when it arrived
+  std::int64_t command_clock_ns_ = 0;    // the writer's clock when it arrived
   bool position_mode_ = false;
   std::uint32_t sequence_ = 0;
   std::uint16_t serial_ = 0;  // next_serial(0) = 1: the first b-CAP serial is 1

@@ -6,12 +6,17 @@
 /// order; validation is the size (8 N bytes exactly) and finiteness. Allocation-free, noexcept.
 #pragma once
 
+#include <cstdint>
+
 #include "parallax/io/wire.hpp"
 
 namespace parallax::io::raw {
 
-/// Bytes of a packet of `n` doubles.
-constexpr std::size_t packet_size(std::size_t n) noexcept { return 8 * n; }
+/// Bytes of a packet of `n` doubles; SIZE_MAX when 8·n does not fit in a size_t (no buffer
+/// or datagram is that large, so such an n is refused as buffer_too_small / truncated).
+constexpr std::size_t packet_size(std::size_t n) noexcept {
+  return n > SIZE_MAX / 8 ? SIZE_MAX : 8 * n;
+}
 
 /// Writes `n` doubles into `out` (capacity `cap` bytes); `*written` gets the size. Refuses
 /// (non_finite, nothing meaningful written) a NaN or infinity: a raw packet has no way to
