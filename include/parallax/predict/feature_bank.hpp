@@ -70,10 +70,16 @@ class FeatureBank {
     }
     if (t < time_) return Status::stale_input;
     const S dt = t - time_;
+    // A frame closer than min_dt to the last counts as simultaneous with it (issue 15): no
+    // prediction over a vanishing interval, and the bank's clock stays where the filters are.
+    const bool advance = dt >= filters_[0].config().min_dt && dt > S(0);
     for (int i = 0; i < N; ++i) {
-      if (dt > S(0)) {
+      if (advance) {
         const Status ps = filters_[i].predict(dt, Vec2<S>(ego.col(i)));
         if (ps != Status::ok) status_[i] = ps;
+        // Not propagated (a gap beyond max_dt, a step that would overflow): what it holds is
+        // of another time, so the point starts again at its next measurement.
+        if (ps != Status::ok && ps != Status::stale_input) missing_[i] = max_missing_ + 1;
       }
       const Vec2<S> zi = z.col(i);
       if (!valid[i] || !all_finite(zi)) {
@@ -89,7 +95,7 @@ class FeatureBank {
       }
       missing_[i] = status_[i] == Status::ok ? 0 : missing_[i] + (missing_[i] <= max_missing_);
     }
-    time_ = t;
+    if (advance) time_ = t;
     return Status::ok;
   }
 

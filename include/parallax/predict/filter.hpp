@@ -29,6 +29,7 @@
 #include <stdexcept>
 
 #include "parallax/core/types.hpp"
+#include "parallax/detail/small_matrix.hpp"
 
 namespace parallax::predict {
 
@@ -56,6 +57,14 @@ struct FilterConfig {
   int divergence_steps = 10;              ///< this many consecutive updates sets `diverged()`
   S forgetting = S(1);  ///< RLS forgetting factor λ_f ∈ (0, 1]; 1 is the thesis's eq 3.20
   S max_dt = S(10);     ///< predict() rejects dt above this [s]
+  /// predict() rejects 0 < dt below this [s] (invalid_argument): a velocity from two points
+  /// closer in time than this is noise over a vanishing interval (issue 15). A `FeatureBank`
+  /// treats such a frame as simultaneous with the last one.
+  S min_dt = S(1e-4);
+  /// Largest variance [units²] of any state before the filter counts as lost: predict()
+  /// without updates (coasting) stops there with stale_input, and the next update starts
+  /// the filter again from its measurement (a re-initialization). Keeps P finite forever.
+  S max_variance = S(1e12);
   /// UKF sigma-point spread: α ∈ (0, 1], β ≥ 0 (2 is optimal for Gaussians), κ ≥ 0.
   S ukf_alpha = S(1), ukf_beta = S(2), ukf_kappa = S(0);
 
@@ -77,6 +86,11 @@ struct FilterConfig {
     if (!(is_finite(forgetting) && forgetting > S(0) && forgetting <= S(1)))
       fail("forgetting must be in (0, 1]");
     if (!(is_finite(max_dt) && max_dt > S(0))) fail("max_dt must be finite and > 0 [s]");
+    if (!(is_finite(min_dt) && min_dt >= S(0) && min_dt < max_dt))
+      fail("min_dt must be finite and in [0, max_dt) [s]");
+    if (!(is_finite(max_variance) && max_variance > initial_variance &&
+          max_variance > measurement_sigma * measurement_sigma))
+      fail("max_variance must be finite and above initial_variance and measurement_sigma^2");
     if (!(is_finite(ukf_alpha) && ukf_alpha > S(0) && ukf_alpha <= S(1)))
       fail("ukf_alpha must be in (0, 1]");
     if (!(is_finite(ukf_beta) && ukf_beta >= S(0))) fail("ukf_beta must be finite and >= 0");
@@ -126,8 +140,12 @@ class Filter {
   }
 
   /// Starts from a full state and covariance (e.g. a known prior in a consistency test).
+  /// Refuses (invalid_argument, filter unchanged) a P₀ that is not symmetric positive
+  /// semi-definite — asymmetric beyond rounding, an eigenvalue below −√ε·‖P₀‖, or a
+  /// variance above `max_variance`.
   Status reset(const State& x0, const Covariance& p0) noexcept {
     if (!all_finite(x0) || !all_finite(p0)) return Status::non_finite_input;
+    if (!positive_semidefinite(p0)) return Status::invalid_argument;
     x_ = x0;
     model_.normalize(x_);
     p_ = S(0.5) * (p0 + p0.transpose());  // p0 is not p_: no aliasing
@@ -138,11 +156,14 @@ class Filter {
 
   /// Propagates by `dt` [s] with the known image velocity `ego` that the camera's own motion
   /// causes (L·v, [units of z per s]); with `ego` zero this is the thesis's filter. Rejects
-  /// dt ≤ 0, dt > max_dt or non-finite (invalid_argument), a non-finite `ego`
-  /// (non_finite_input), and a step that would make the state non-finite (degenerate).
+  /// dt ≤ 0, dt < min_dt, dt > max_dt or non-finite (invalid_argument), a non-finite `ego`
+  /// (non_finite_input), and a step that would make the state non-finite (degenerate). A
+  /// filter that has coasted past `max_variance` returns stale_input and is not propagated.
   Status predict(S dt, const Vec2<S>& ego = Vec2<S>::Zero()) noexcept {
-    if (!(is_finite(dt) && dt > S(0) && dt <= config_.max_dt)) return Status::invalid_argument;
+    if (!(is_finite(dt) && dt > S(0) && dt >= config_.min_dt && dt <= config_.max_dt))
+      return Status::invalid_argument;
     if (!all_finite(ego)) return Status::non_finite_input;
+    if (coasted_out_) return Status::stale_input;
     State x = x_;
     Covariance p = p_;
     if constexpr (method == Method::unscented) {
@@ -165,9 +186,13 @@ class Filter {
     model_.normalize(x);
     p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
     if (!all_finite(x) || !all_finite(p)) return Status::degenerate;
+    model_.bound_covariance(p);
+    if (p.diagonal().maxCoeff() > config_.max_variance) {  // coasted too long: lost
+      coasted_out_ = true;
+      return Status::stale_input;
+    }
     x_ = x;
     p_ = p;
-    model_.bound_covariance(p_);
     since_reset_ += dt;
     ego_since_reset_ += ego * dt;
     return Status::ok;
@@ -178,9 +203,15 @@ class Filter {
   /// in a row); non_finite_input; or degenerate (a singular innovation covariance).
   Status update(const Measurement& z) noexcept {
     if (!all_finite(z)) return Status::non_finite_input;
+    if (coasted_out_) {  // lost by coasting: start again here
+      const int keep = reinitializations_ + 1;
+      reset(z);
+      reinitializations_ = keep;
+      return Status::ok;
+    }
     if (awaiting_second_) {
       if (!(since_reset_ > S(0))) {  // a second measurement at the same instant: average
-        first_z_ = S(0.5) * (first_z_ + z);
+        first_z_ = S(0.5) * first_z_ + S(0.5) * z;  // halves first: no overflow of the sum
         x_.template head<2>() = first_z_;
         return Status::ok;
       }
@@ -205,11 +236,19 @@ class Filter {
     if (!(s(0, 0) > S(0) && det > S(0))) return Status::degenerate;  // not positive definite
     Mat2<S> s_inv;  // closed-form 2 × 2 inverse: no factorization, no blocking workspace
     s_inv << s(1, 1) / det, -s(0, 1) / det, -s(1, 0) / det, s(0, 0) / det;
-    const S nis = nu.dot(s_inv * nu);
-    if (!is_finite(nis) || !all_finite(s_inv)) return Status::degenerate;
-    last_nis_ = nis;
+    if (!all_finite(s_inv)) return Status::degenerate;
+    // NIS without overflow: ν scaled by its largest component m, NIS = m² · ν̂ᵀ S⁻¹ ν̂. A jump
+    // so large that ν or the NIS overflows is an outlier (issue 15), never a degenerate filter.
+    S nis = std::numeric_limits<S>::infinity();
+    const S m = std::max(std::abs(nu(0)), std::abs(nu(1)));
+    if (is_finite(m)) {
+      const Vec2<S> u = m > S(0) ? Vec2<S>(nu / m) : Vec2<S>::Zero();
+      nis = (m * m) * u.dot(s_inv * u);
+      if (!is_finite(nis)) nis = std::numeric_limits<S>::infinity();
+    }
+    last_nis_ = is_finite(nis) ? nis : std::numeric_limits<S>::max();
     track_divergence(nis);
-    if (nis > config_.gate) {
+    if (nis > config_.gate || !is_finite(nis)) {
       if (++consecutive_outliers_ >= config_.max_consecutive_outliers) {
         ++reinitializations_;
         const int keep = reinitializations_;
@@ -259,9 +298,27 @@ class Filter {
   int reinitializations() const noexcept { return reinitializations_; }
   /// True until the second measurement after `reset(z0)` has set the velocity.
   bool initializing() const noexcept { return awaiting_second_; }
+  /// True after predict() coasted past `max_variance`; the next update restarts the filter.
+  bool coasted_out() const noexcept { return coasted_out_; }
 
  private:
+  /// Symmetric to rounding, smallest eigenvalue ≥ −√ε ‖P‖ (‖·‖ the largest |entry| times the
+  /// dimension, which bounds every eigenvalue), and no variance above max_variance.
+  bool positive_semidefinite(const Covariance& p0) const noexcept {
+    const S scale = p0.cwiseAbs().maxCoeff();
+    if (scale == S(0)) return true;
+    const S tol = std::sqrt(std::numeric_limits<S>::epsilon());
+    if (!((p0 - p0.transpose()).cwiseAbs().maxCoeff() <= tol * scale)) return false;
+    if (!(p0.diagonal().maxCoeff() <= config_.max_variance)) return false;
+    const Covariance sym = S(0.5) * (p0 + p0.transpose()) / scale;  // unit scale: no overflow
+    State lambda;
+    Covariance v;
+    parallax::detail::symmetric_eigen(sym, lambda, v);
+    return lambda.minCoeff() >= -tol * S(kStateDim);
+  }
+
   void clear_counters() noexcept {
+    coasted_out_ = false;
     since_reset_ = S(0);
     ego_since_reset_.setZero();
     last_nis_ = S(0);
@@ -325,6 +382,7 @@ class Filter {
   S since_reset_ = S(0);
   S last_nis_ = S(0);
   bool awaiting_second_ = true;
+  bool coasted_out_ = false;
   int out_of_band_ = 0;
   int consecutive_outliers_ = 0;
   int reinitializations_ = 0;

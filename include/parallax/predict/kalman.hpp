@@ -79,7 +79,12 @@ struct ConstantVelocity : detail::LinearPointState<S, 4> {
   static void from_position_velocity(const Vec2<S>& z, const Vec2<S>& v,
                                      const Eigen::Matrix<S, 4, 4>& c, S, State& x,
                                      Covariance& p) noexcept {
-    x << z, v;
+    // Coefficient writes: the comma initializer's packet load of a Vec2<float> trips g++ 12's
+    // -Warray-bounds once inlined into Filter::update (a false positive).
+    x(0) = z(0);
+    x(1) = z(1);
+    x(2) = v(0);
+    x(3) = v(1);
     p = c;
   }
 };
