@@ -74,7 +74,7 @@ struct LawInput {
   const Eigen::Matrix<S, M, 1>& error;            ///< e = s − s*
   const Eigen::Matrix<S, M, 6>& interaction;      ///< L̂
   const Eigen::Matrix<S, 6, M>& pseudo_inverse;   ///< L̂⁺
-  S dt;                                           ///< time since the last cycle [s]
+  S dt;  ///< time since the last cycle [s]; laws use only dt > 0 (0 before the first cycle)
   const Twist<S>& last_twist;                     ///< the command of the last cycle
   const Eigen::Matrix<S, M, 1>& target_velocity;  ///< ṡ of the target alone (predictors), or 0
 };
@@ -117,13 +117,15 @@ struct ProportionalIntegral {
   };
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
-    // Eq 2.8 sums e_0 … e_{k−1}: the integral used now excludes the current error.
+    // Eq 2.8 sums e_0 … e_{k−1}: the integral used now excludes the current error. A dt that
+    // is negative, zero or non-finite adds nothing: time going back never runs it in reverse.
     const S g = gain.at(in.error), mu = static_cast<S>(integral_gain);
+    const S dt = (is_finite(in.dt) && in.dt > S(0)) ? in.dt : S(0);
     Eigen::Matrix<S, M, 1> r;
     S n2 = S(0);
     for (int i = 0; i < M; ++i) {
       r(i) = -g * in.error(i) - mu * mem.sum(i);
-      mem.sum(i) += in.error(i) * in.dt;
+      mem.sum(i) += in.error(i) * dt;
       n2 += mem.sum(i) * mem.sum(i);
     }
     const S n = std::sqrt(n2);
@@ -159,7 +161,7 @@ struct FeedForward {
   };
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
-    if (mem.primed && in.dt > S(0)) {
+    if (mem.primed && is_finite(in.dt) && in.dt > S(0)) {  // no difference over dt ≤ 0
       Eigen::Matrix<S, M, 1> lv;  // L̂ v_{k−1}
       parallax::detail::mul(in.interaction, in.last_twist, lv);
       const S tau = static_cast<S>(smoothing);

@@ -19,6 +19,17 @@ namespace detail {
 inline void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("parallax::control::" + what);
 }
+
+/// The factor k ≤ 1 with ‖k·(a, b, c)‖ ≤ limit, computed without overflow for any finite
+/// input (the norm of (1e200, 1e200, 0) overflows; its direction must still be kept).
+template <class S>
+S norm_scale(S limit, S a, S b, S c) noexcept {
+  const S m = std::max(std::abs(a), std::max(std::abs(b), std::abs(c)));
+  if (!(m > S(0))) return S(1);
+  const S r = std::sqrt((a / m) * (a / m) + (b / m) * (b / m) + (c / m) * (c / m));  // [1, √3]
+  if (m <= limit / r) return S(1);
+  return (limit / m) / r;
+}
 }  // namespace detail
 
 /// Camera / sensor twist limits [m/s, rad/s, m/s², rad/s²]. Saturation scales the whole twist
@@ -39,16 +50,15 @@ struct TwistLimits {
                     "TwistLimits: accelerations must be > 0 (+inf: unlimited)");
   }
 
-  /// Saturates `v` in place; returns ok, saturated (scaled), or non_finite_input (zeroed).
+  /// Saturates `v` in place; returns ok, saturated (scaled: the direction is kept for every
+  /// finite input, however large), or non_finite_input (zeroed).
   Status saturate(Twist<S>& v) const noexcept {
     if (!all_finite(v)) {
       v.setZero();
       return Status::non_finite_input;
     }
-    S k = S(1);
-    const S nl = v.template head<3>().norm(), na = v.template tail<3>().norm();
-    if (nl > max_linear) k = std::min(k, max_linear / nl);
-    if (na > max_angular) k = std::min(k, max_angular / na);
+    S k = std::min(detail::norm_scale(max_linear, v(0), v(1), v(2)),
+                   detail::norm_scale(max_angular, v(3), v(4), v(5)));
     for (int i = 0; i < 6; ++i)
       if (std::abs(v(i)) > max_axis(i)) k = std::min(k, max_axis(i) / std::abs(v(i)));
     if (k < S(1)) {
@@ -58,19 +68,31 @@ struct TwistLimits {
     return Status::ok;
   }
 
-  /// Saturates `v` and limits its change from `previous` over `dt` [s]; a non-finite command
-  /// becomes a stop that still respects the acceleration limit. Returns ok, saturated, or
-  /// non_finite_input.
+  /// Saturates `v` and limits its change from `previous` (itself saturated first) over `dt`
+  /// [s]; a non-finite command becomes a stop that still respects the acceleration limit.
+  /// Never skips the acceleration limit: a non-finite `previous` counts as zero
+  /// (non_finite_input); a non-finite or non-positive dt holds the previous twist
+  /// (invalid_argument) — no change, so no acceleration. Returns ok, saturated,
+  /// non_finite_input or invalid_argument.
   Status limit(Twist<S>& v, const Twist<S>& previous, S dt) const noexcept {
     Status st = saturate(v);
-    if (!all_finite(previous) || !(is_finite(dt) && dt > S(0))) return st;
-    const Twist<S> d = v - previous;
-    S k = S(1);
-    const S dl = d.template head<3>().norm(), da = d.template tail<3>().norm();
-    if (dl > max_linear_acceleration * dt) k = std::min(k, max_linear_acceleration * dt / dl);
-    if (da > max_angular_acceleration * dt) k = std::min(k, max_angular_acceleration * dt / da);
+    Twist<S> prev = previous;
+    if (saturate(prev) == Status::non_finite_input) st = Status::non_finite_input;
+    if (!(is_finite(dt) && dt > S(0))) {
+      v = prev;
+      return Status::invalid_argument;
+    }
+    const Twist<S> d = v - prev;  // both saturated: finite
+    if (!(max_linear_acceleration * dt >= std::numeric_limits<S>::min() &&
+          max_angular_acceleration * dt >= std::numeric_limits<S>::min())) {
+      v = prev;  // a change below the smallest normal number: none (dt is subnormal)
+      return st == Status::ok ? Status::saturated : st;
+    }
+    const S k = std::min(
+        detail::norm_scale(max_linear_acceleration * dt, d(0), d(1), d(2)),
+        detail::norm_scale(max_angular_acceleration * dt, d(3), d(4), d(5)));
     if (k < S(1)) {
-      v = previous + k * d;
+      v = prev + k * d;
       if (st == Status::ok) st = Status::saturated;
     }
     return st;
@@ -78,9 +100,10 @@ struct TwistLimits {
 };
 
 /// Joint velocity, acceleration and position limits for N joints [rad, rad/s, rad/s²].
-/// Toward a position limit a joint may move at most at sqrt(2 a d) (a braking curve that
-/// stops it at the limit with its acceleration a, d the distance left) and never farther
-/// than the limit in one step; away from it, freely.
+/// Toward a position limit a joint may move at most at the discrete braking speed
+/// (`braking_speed`, ≈ √(2 a d): a braking curve that stops it at the limit with its
+/// acceleration a, d the distance left) and never farther than the limit in one step; away
+/// from it, freely.
 template <class S, int N>
 struct JointLimits {
   using Joints = Eigen::Matrix<S, N, 1>;
@@ -99,6 +122,19 @@ struct JointLimits {
                     "JointLimits: max_velocity must be finite and > 0 [rad/s]");
     detail::require(all_finite(max_acceleration) && (max_acceleration.array() > S(0)).all(),
                     "JointLimits: max_acceleration must be finite and > 0 [rad/s²]");
+  }
+
+  /// The fastest speed v [rad/s] from which braking at `a` in steps of `dt` (v, v − a dt,
+  /// …, 0, each held for dt) covers at most `distance`. With c = a dt² and n = ⌊v/(a dt)⌋
+  /// that distance is dt (n + 1) v − c n (n + 1)/2, piecewise linear in v, so
+  /// n = ⌊(√(1 + 8 d/c) − 1)/2⌋ and v = (d + c n (n + 1)/2) / (dt (n + 1)). It is the exact
+  /// discrete form of √(2 a d), which overshoots: issue 15's property test found a joint then
+  /// stopped at its limit faster than `a` allows. Following it never needs more than a·dt.
+  static S braking_speed(S a, S distance, S dt) noexcept {
+    const S c = a * dt * dt;
+    if (!(distance > S(0)) || !(c > S(0))) return S(0);
+    const S n = std::floor((std::sqrt(S(1) + S(8) * distance / c) - S(1)) / S(2));
+    return (distance + c * n * (n + S(1)) / S(2)) / (dt * (n + S(1)));
   }
 
   /// True when q is within [lower, upper] for every joint.
@@ -142,8 +178,8 @@ struct JointLimits {
       for (int i = 0; i < N; ++i) {
         const S to_upper = std::max(S(0), upper(i) - q(i));
         const S to_lower = std::max(S(0), q(i) - lower(i));
-        const S cap_up = std::min(std::sqrt(S(2) * max_acceleration(i) * to_upper), to_upper / dt);
-        const S cap_down = std::min(std::sqrt(S(2) * max_acceleration(i) * to_lower), to_lower / dt);
+        const S cap_up = std::min(braking_speed(max_acceleration(i), to_upper, dt), to_upper / dt);
+        const S cap_down = std::min(braking_speed(max_acceleration(i), to_lower, dt), to_lower / dt);
         if (want(i) > cap_up) {
           want(i) = cap_up;
           if (st == Status::ok) st = Status::saturated;
@@ -192,16 +228,20 @@ class ConditionGuard {
                     "ConditionGuard: resume must be in (0, halt] (the hysteresis)");
   }
 
-  /// The factor to multiply the command by for condition number `kappa` (inf or NaN halts).
-  /// `status` (optional) gets ok, saturated (slowing down) or degenerate (halted).
+  /// The factor to multiply the command by for condition number `kappa`. A condition number
+  /// is ≥ 1: +inf halts (degenerate), NaN halts (non_finite_input), anything below 1 halts
+  /// (invalid_argument); after any halt, motion resumes only at a valid κ below `resume`.
+  /// `status` (optional) gets ok, saturated (slowing down) or the halt's reason.
   S scale(S kappa, Status* status = nullptr) noexcept {
     Status st = Status::ok;
     S k = S(1);
-    if (!is_finite(kappa) || kappa >= halt_) halted_ = true;
-    if (halted_ && is_finite(kappa) && kappa < resume_) halted_ = false;
+    const bool valid = kappa >= S(1);  // false for NaN
+    if (!valid || kappa >= halt_) halted_ = true;
+    if (halted_ && valid && kappa < resume_) halted_ = false;
     if (halted_) {
       k = S(0);
-      st = Status::degenerate;
+      st = kappa != kappa ? Status::non_finite_input
+                          : !valid ? Status::invalid_argument : Status::degenerate;
     } else if (kappa > slow_) {
       k = std::max(S(0), (halt_ - kappa) / (halt_ - slow_));
       st = Status::saturated;
@@ -216,22 +256,33 @@ class ConditionGuard {
   bool halted_ = false;
 };
 
-/// Fires when no fresh input came within `timeout` [s].
+/// Fires when no fresh input came within `timeout` [s]. Times are of the caller's monotonic
+/// clock, the one `kick` is given when the input arrives (never a timestamp the input
+/// carries: docs/conventions.md, "Time"). A time before the last kick means the clock went
+/// back or was kicked from another clock: the watchdog then counts as expired, age +inf, so
+/// no time value can keep it quiet.
 template <class S>
 class Watchdog {
  public:
   explicit Watchdog(S timeout) : timeout_(timeout) {
     detail::require(is_finite(timeout) && timeout > S(0), "Watchdog: timeout must be finite and > 0 [s]");
   }
+  /// Fresh input at `t`; a non-finite t is ignored.
   void kick(S t) noexcept {
     if (is_finite(t)) {
       last_ = t;
       armed_ = true;
     }
   }
-  /// True when never kicked, or last kicked more than `timeout` before `t`.
-  bool expired(S t) const noexcept { return !armed_ || !is_finite(t) || t - last_ > timeout_; }
-  S age(S t) const noexcept { return armed_ ? t - last_ : std::numeric_limits<S>::infinity(); }
+  /// True when never kicked, `t` is non-finite or before the last kick, or the last kick is
+  /// more than `timeout` before `t`.
+  bool expired(S t) const noexcept { return !(age(t) <= timeout_); }
+  /// t − last kick [s]; +inf when never kicked, `t` non-finite or before the last kick.
+  S age(S t) const noexcept {
+    if (!armed_ || !is_finite(t) || t < last_) return std::numeric_limits<S>::infinity();
+    const S a = t - last_;
+    return is_finite(a) ? a : std::numeric_limits<S>::infinity();
+  }
 
  private:
   S timeout_;

@@ -86,10 +86,13 @@ Status interaction_of(const StereoPoints<S, N>& f, const depth::Triangulated& d,
     }
     const Triangulation<S> t =
         triangulate(f.rig, Vec2<S>(s.template segment<2>(4 * i)),
-                    Vec2<S>(s.template segment<2>(4 * i + 2)), static_cast<S>(d.min_depth));
+                    Vec2<S>(s.template segment<2>(4 * i + 2)), static_cast<S>(d.min_depth),
+                    static_cast<S>(d.max_residual));
     if (!t.valid) {
       l.setZero();
-      return t.status == Status::non_finite_input ? t.status : Status::invalid_depth;
+      return t.status == Status::non_finite_input || t.status == Status::outlier
+                 ? t.status
+                 : Status::invalid_depth;
     }
     p.col(i) = t.point;
   }
@@ -164,6 +167,10 @@ class Servo {
     /// lost points are left out of e and L̂ (the thesis keeps "at least 3 feature points in
     /// view", §4.2.2). In [min(3, N), N]; the default N stops as soon as any point is lost.
     int min_points = Features::kPoints;
+    /// The largest |normalized coordinate| of a feature the servo acts on (100: 89.4° off the
+    /// optical axis, beyond any lens). A larger one — e.g. x = 1e100, finite, whose L̂ spans
+    /// 200 decades — gives outside_image and a zero twist instead of a meaningless one.
+    double max_feature = 100.0;
   };
 
   /// Validates the configuration (throws `std::invalid_argument`) and precomputes L* when the
@@ -171,12 +178,17 @@ class Servo {
   explicit Servo(const Config& config) : config_(config), predictor_(config.predictor) {
     config_.law.validate();
     config_.depth.validate();
+    if constexpr (kStereo) config_.features.rig.validate();  // a stored rig is checked once
     if (!all_finite(config_.desired))
       throw std::invalid_argument("parallax::Servo: desired features must be finite");
     if (!(std::isfinite(config_.stale_timeout) && config_.stale_timeout > 0))
       throw std::invalid_argument("parallax::Servo: stale_timeout must be finite and > 0 [s]");
     if (config_.min_points < std::min(3, kPoints) || config_.min_points > kPoints)
       throw std::invalid_argument("parallax::Servo: min_points must be in [min(3, N), N]");
+    if (!(std::isfinite(config_.max_feature) && config_.max_feature > 0))
+      throw std::invalid_argument("parallax::Servo: max_feature must be finite and > 0");
+    if (!(config_.desired.cwiseAbs().maxCoeff() <= config_.max_feature))
+      throw std::invalid_argument("parallax::Servo: desired features must be within max_feature");
     if constexpr (Choice::kNeedsDesired) {
       if (detail::interaction_of(config_.features, config_.depth, config_.desired,
                                  detail::all_points<Features>(), desired_l_) != Status::ok ||
@@ -210,11 +222,15 @@ class Servo {
   /// Computes the command at time `t_now` [s] into `twist`. Never non-finite: on anything but
   /// ok the twist is zero and the status says why (stale_input: no features, or older than
   /// `stale_timeout`; degenerate: fewer than `min_points` points tracked, or a rank-deficient
-  /// undamped L̂;
+  /// undamped L̂; invalid_argument: `t_now` before the last update's — time went back;
+  /// outside_image: a feature beyond `max_feature`; outlier: a stereo pair whose rays miss
+  /// by more than the depth policy's `max_residual`;
   /// invalid_depth / behind_camera / non_finite_input from the geometry).
   Status update(S t_now, Twist<S>& twist) noexcept {
     twist.setZero();
     ServoState<S, kDim>& st = state_;
+    if (have_last_ && is_finite(t_now) && t_now < last_update_)
+      return fail(Status::invalid_argument, twist);
     if (!observed_ || !is_finite(t_now) || t_now - last_capture_ > S(config_.stale_timeout) ||
         t_now < last_capture_ - S(config_.stale_timeout)) {
       return fail(Status::stale_input, twist);
@@ -240,6 +256,8 @@ class Servo {
       st.target_velocity.template segment<2 * kPer>(2 * kPer * i).setZero();
     }
     if (!all_finite(st.features)) return fail(Status::non_finite_input, twist);
+    if (!(st.features.cwiseAbs().maxCoeff() <= S(config_.max_feature)))
+      return fail(Status::outside_image, twist);
     st.error = st.features - config_.desired;
     Status geo = Status::ok;
     if constexpr (Choice::kNeedsCurrent) {

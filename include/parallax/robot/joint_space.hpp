@@ -26,7 +26,9 @@ Eigen::Matrix<S, M, N> total_jacobian(const Eigen::Matrix<S, M, 6>& interaction,
 }
 
 /// q̇ = −κ J_T⁺ e (eq 2.25), κ > 0. Returns the pseudo-inverse's status; q̇ is zero unless it
-/// is usable (ok, or a damped degenerate result) and finite.
+/// is usable (ok, or a damped degenerate result) and finite. A q outside the robot's position
+/// limits gives invalid_argument and q̇ = 0 (issue 15: the chain's kinematics are not the
+/// robot's there, e.g. q = 1e300).
 template <class S, int M, int N, class Pinv>
 Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
                        const Eigen::Matrix<S, M, 1>& error, const SerialChain<S, N>& robot,
@@ -34,7 +36,7 @@ Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
                        const Pinv& pinv, Eigen::Matrix<S, N, 1>& qdot) noexcept {
   qdot.setZero();
   if (!all_finite(error) || !all_finite(q) || !is_finite(kappa)) return Status::non_finite_input;
-  if (!(kappa > S(0))) return Status::invalid_argument;
+  if (!(kappa > S(0)) || !robot.within_limits(q)) return Status::invalid_argument;
   const Eigen::Matrix<S, M, N> jt = total_jacobian(interaction, robot, q, flange_T_sensor);
   Eigen::Matrix<S, N, M> jt_pinv;
   const pinv::Info<S> info = pinv.compute(jt, jt_pinv);
@@ -51,7 +53,8 @@ Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
 
 /// The alternative: q̇ = J_flange⁺ · V(flange ← sensor) · v_sensor with a damped least-squares
 /// inverse (`damping` μ [units of J's singular values], with an activation threshold so it is
-/// exact away from singularities).
+/// exact away from singularities). A q outside the position limits gives invalid_argument and
+/// q̇ = 0.
 template <class S, int N>
 Status twist_to_joints(const SerialChain<S, N>& robot, const Eigen::Matrix<S, N, 1>& q,
                        const Pose<S>& flange_T_sensor, const Twist<S>& twist_sensor,
@@ -59,6 +62,7 @@ Status twist_to_joints(const SerialChain<S, N>& robot, const Eigen::Matrix<S, N,
                        Eigen::Matrix<S, N, 1>& qdot) noexcept {
   qdot.setZero();
   if (!all_finite(q) || !all_finite(twist_sensor)) return Status::non_finite_input;
+  if (!robot.within_limits(q)) return Status::invalid_argument;
   const Twist<S> twist_flange = velocity_twist(flange_T_sensor) * twist_sensor;
   const Eigen::Matrix<S, 6, N> jf = robot.jacobian_flange(q);
   Eigen::Matrix<S, N, 6> jf_pinv;

@@ -44,7 +44,41 @@ class SerialChain {
     }
   }
 
-  /// Flange pose in the base frame for joint angles q [rad].
+  /// With a status (issue 15): non_finite_input for a NaN or infinite joint, invalid_argument
+  /// for q outside the position limits; `pose` is then the identity, never non-finite.
+  Status forward(const Joints& q, Pose<S>& pose) const noexcept {
+    pose = Pose<S>::Identity();
+    const Status st = check(q);
+    if (st != Status::ok) return st;
+    pose = forward(q);
+    return Status::ok;
+  }
+
+  /// As `jacobian_base` / `jacobian_flange` with the status of `forward(q, pose)`; `j` is zero
+  /// unless ok.
+  Status jacobian_base(const Joints& q, Jacobian& j) const noexcept {
+    j.setZero();
+    const Status st = check(q);
+    if (st != Status::ok) return st;
+    j = jacobian_base(q);
+    return Status::ok;
+  }
+  Status jacobian_flange(const Joints& q, Jacobian& j) const noexcept {
+    j.setZero();
+    const Status st = check(q);
+    if (st != Status::ok) return st;
+    j = jacobian_flange(q);
+    return Status::ok;
+  }
+
+  /// ok, non_finite_input (a NaN or infinite joint) or invalid_argument (outside the limits).
+  Status check(const Joints& q) const noexcept {
+    if (!all_finite(q)) return Status::non_finite_input;
+    return within_limits(q) ? Status::ok : Status::invalid_argument;
+  }
+
+  /// Flange pose in the base frame for joint angles q [rad]. Unchecked: a NaN joint gives a
+  /// non-finite pose; use the overload with a status when q comes from outside.
   Pose<S> forward(const Joints& q) const noexcept {
     Pose<S> t = Pose<S>::Identity();
     for (int i = 0; i < N; ++i) t = t * link(i, q(i));
