@@ -94,13 +94,40 @@ struct BrownConrady {
     return out;
   }
 
-  /// True where the model is locally one-to-one and orientation-preserving (positive radial
-  /// factor and Jacobian determinant): the region a real lens maps. A root of `distort(x) = x_d`
-  /// outside it is a fold-over artefact of the polynomial, rejected by `undistort`.
+  /// True inside the model's monotonic range: the radial map r ↦ r·κ(r) is strictly
+  /// increasing on [0, r] (r = ‖xy‖), and at the point the radial factor and the Jacobian
+  /// determinant are positive — the region a real lens maps one-to-one. Beyond the first fold
+  /// (e.g. r > 1/√(3|k1|) for k1 < 0 alone) the polynomial turns back, so `project` refuses
+  /// such a point and `undistort` rejects such a preimage (issue 15).
   bool physical(const Vec2<S>& xy) const noexcept {
     const S r2 = xy.squaredNorm();
+    if (!is_finite(r2)) return false;
     const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
-    return radial > S(0) && jacobian(xy).determinant() > S(0);
+    return radial > S(0) && monotonic_to(r2) && jacobian(xy).determinant() > S(0);
+  }
+
+  /// True when d(r κ(r))/dr = g(u) = 1 + 3 k1 u + 5 k2 u² + 7 k3 u³ (u = r²) is positive on
+  /// [0, r2]: g(0) = 1, so it is checked at r2 and at the roots of g′ inside (0, r2).
+  bool monotonic_to(S r2) const noexcept {
+    const auto g = [this](S u) { return S(1) + u * (S(3) * k1 + u * (S(5) * k2 + u * S(7) * k3)); };
+    if (!(g(r2) > S(0))) return false;
+    // g′(u) = 3 k1 + 10 k2 u + 21 k3 u²
+    const S a = S(21) * k3, b = S(10) * k2, c = S(3) * k1;
+    S roots[2];
+    int n = 0;
+    if (a == S(0)) {
+      if (b != S(0)) roots[n++] = -c / b;
+    } else {
+      const S disc = b * b - S(4) * a * c;
+      if (disc >= S(0)) {
+        const S sq = std::sqrt(disc);
+        roots[n++] = (-b - sq) / (S(2) * a);
+        roots[n++] = (-b + sq) / (S(2) * a);
+      }
+    }
+    for (int i = 0; i < n; ++i)
+      if (roots[i] > S(0) && roots[i] < r2 && !(g(roots[i]) > S(0))) return false;
+    return true;
   }
 
   /// 1e-12 for double, 1e-6 for float (a few ε of the normalized coordinates).

@@ -32,8 +32,10 @@ struct PinholeCamera {
 
   /// Throws `std::invalid_argument` naming the bad parameter.
   void validate() const {
-    if (!(is_finite(fx) && fx > S(0)) || !(is_finite(fy) && fy > S(0)))
-      throw std::invalid_argument("parallax::PinholeCamera: fx and fy must be finite and > 0 [px]");
+    if (!(is_finite(fx) && fx > S(0)) || !(is_finite(fy) && fy > S(0)) ||
+        !is_finite(S(1) / fx) || !is_finite(S(1) / fy))
+      throw std::invalid_argument(
+          "parallax::PinholeCamera: fx and fy must be finite and > 0 [px] (and not denormal)");
     if (!is_finite(cx) || !is_finite(cy))
       throw std::invalid_argument("parallax::PinholeCamera: cx and cy must be finite [px]");
     if (width < 0 || height < 0)
@@ -56,13 +58,30 @@ struct PinholeCamera {
     return xy;
   }
 
-  /// Pixel → ideal normalized point with the outcome (ok, non_finite_input, not_converged).
+  /// True when the intrinsics are usable: fx, fy finite and > 0, cx, cy finite (what
+  /// `validate()` checks, without throwing). Every conversion checks it (issue 15), so a camera
+  /// whose `validate()` was never called gives invalid_argument, never ±inf.
+  bool usable() const noexcept {
+    return is_finite(fx) && fx > S(0) && is_finite(fy) && fy > S(0) && is_finite(cx) &&
+           is_finite(cy) && is_finite(S(1) / fx) && is_finite(S(1) / fy);  // not denormal
+  }
+
+  /// Pixel → ideal normalized point with the outcome (ok, non_finite_input, not_converged,
+  /// invalid_argument for unusable intrinsics).
   Status to_normalized(const Vec2<S>& uv, Vec2<S>& xy) const noexcept {
+    if (!usable()) {
+      xy.setZero();
+      return Status::invalid_argument;
+    }
     if (!all_finite(uv)) {
       xy.setZero();
       return Status::non_finite_input;
     }
     const Vec2<S> xd((uv.x() - cx) / fx, (uv.y() - cy) / fy);
+    if (!all_finite(xd)) {  // a finite pixel whose offset or quotient overflows
+      xy.setZero();
+      return Status::non_finite_input;
+    }
     if (!distortion) {
       xy = xd;
       return Status::ok;
@@ -80,9 +99,16 @@ struct PinholeCamera {
 
   /// A camera-frame point [m] → pixel. Points with Z ≤ `min_depth` [m] are `behind_camera`
   /// (no pixel); points that land outside [0, width) × [0, height) keep their pixel and are
-  /// flagged `outside_image`; a finite point whose X/Z (or pixel) overflows is `invalid_depth`.
+  /// flagged `outside_image`; a finite point whose X/Z (or pixel) overflows is `invalid_depth`;
+  /// a point beyond the distortion model's monotonic range (`BrownConrady::physical`: past
+  /// the fold, where the polynomial turns back) is `degenerate`, with no pixel; unusable
+  /// intrinsics give `invalid_argument`.
   Projection<S> project(const Vec3<S>& p_camera, S min_depth = S(1e-6)) const noexcept {
     Projection<S> out;
+    if (!usable()) {
+      out.status = Status::invalid_argument;
+      return out;
+    }
     if (!all_finite(p_camera)) {
       out.status = Status::non_finite_input;
       return out;
@@ -92,6 +118,11 @@ struct PinholeCamera {
       return out;
     }
     out.xy = p_camera.template head<2>() / p_camera.z();
+    if (distortion && all_finite(out.xy) && !distortion->physical(out.xy)) {
+      out.xy.setZero();
+      out.status = Status::degenerate;
+      return out;
+    }
     out.uv = to_pixel(out.xy);
     if (!all_finite(out.uv) || !all_finite(out.xy)) {  // X/Z overflowed: depth too small
       out.uv.setZero();

@@ -20,14 +20,19 @@ struct StereoRig {
   Pose<S> left_T_sensor = Pose<S>::Identity();
   Pose<S> right_T_sensor = Pose<S>::Identity();
 
+  /// The shortest baseline a rig may have [m]: 1 µm. Below it depth from disparity has no
+  /// meaning and b/disparity underflows (a denormal b was accepted before issue 15).
+  static constexpr S min_baseline() noexcept { return S(1e-6); }
+
   /// Parallel rig: cameras at (∓b/2, 0, 0) in {S}, both with the orientation of {S}.
-  /// @param baseline b > 0 [m]
+  /// @param baseline b ≥ `min_baseline()` [m]
   static StereoRig parallel(S baseline) { return verged(baseline, S(0), "parallel"); }
 
   /// Verged (toe-in) rig: cameras at (∓b/2, 0, 0) in {S}, each turned about its own y axis
   /// toward the other by θ, so the left optical axis is (sin θ, 0, cos θ) in {S} (eq 2.59) and
   /// the right one (−sin θ, 0, cos θ) (eq 2.57).
-  /// @param baseline b > 0 [m]; @param theta θ in (−π/2, π/2) [rad], θ > 0 converging
+  /// @param baseline b ≥ `min_baseline()` [m]; @param theta θ in (−π/2, π/2) [rad], θ > 0
+  /// converging
   static StereoRig verged(S baseline, S theta) { return verged(baseline, theta, "verged"); }
 
   /// A rig from any two extrinsics; checks that both are finite rigid transforms with distinct
@@ -45,9 +50,9 @@ struct StereoRig {
   void validate() const {
     check_pose(left_T_sensor, "left_T_sensor");
     check_pose(right_T_sensor, "right_T_sensor");
-    if (!(baseline() > S(0)))
+    if (!(baseline() >= min_baseline()))
       throw std::invalid_argument(
-          "parallax::StereoRig: the two optical centres coincide (baseline must be > 0 [m])");
+          "parallax::StereoRig: the two optical centres coincide (baseline must be >= 1e-6 m)");
   }
 
   /// Optical centre of the left camera in {S} [m].
@@ -93,9 +98,9 @@ struct StereoRig {
 
  private:
   static StereoRig verged(S baseline, S theta, const char* name) {
-    if (!(is_finite(baseline) && baseline > S(0))) {
+    if (!(is_finite(baseline) && baseline >= min_baseline())) {
       std::ostringstream m;
-      m << "parallax::StereoRig::" << name << ": baseline must be finite and > 0 [m], got "
+      m << "parallax::StereoRig::" << name << ": baseline must be finite and >= 1e-6 [m], got "
         << baseline;
       throw std::invalid_argument(m.str());
     }

@@ -51,6 +51,82 @@ S gram_rank_cut(double threshold) noexcept {
   return std::max(static_cast<S>(threshold), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
 }
 
+/// Scale invariance (issue 15, docs/conventions.md "Scale"). Every policy is computed on
+/// Â = 2^−e A with max|Â| in [½, 1) whenever max|A| lies outside 2^±(max_exponent/8) — there
+/// the Gram matrix AᵀA would overflow (a well-conditioned L scaled by 1e160) or underflow
+/// (1e−200, denormals) — with its absolute parameters (damping, activation) scaled alike,
+/// then A⁺ = 2^−e Â⁺ and the singular values 2^e σ̂. Scaling by a power of two is exact, so
+/// inside the safe range (e = 0) nothing changes. A pseudo-inverse beyond the floating-point
+/// range (an undamped A of denormal size) is reported degenerate with a zero matrix.
+template <class S, int R, int C>
+int scale_exponent(const Eigen::Matrix<S, R, C>& a, bool* finite) noexcept {
+  S m = S(0);
+  bool ok = true;
+  for (int j = 0; j < C; ++j)
+    for (int i = 0; i < R; ++i) {
+      const S v = std::abs(a(i, j));
+      ok = ok && is_finite(v);
+      m = v > m ? v : m;
+    }
+  *finite = ok;
+  if (!ok || !(m > S(0))) return 0;
+  int e = 0;
+  (void)std::frexp(m, &e);
+  // Safe when max|A| is within 2^±(max_exponent/8): the Gram matrix (~max²) and the squares
+  // its eigensolver forms (~max⁴) neither overflow nor underflow.
+  constexpr int kSafe = std::numeric_limits<S>::max_exponent / 8;
+  return (e > kSafe || e < -kSafe) ? e : 0;
+}
+
+/// The policy `impl(Â, e, out)` on the equilibrated matrix. `impl` writes A⁺ in the units of
+/// A (`unscale`, or its own scaled arithmetic) and reports σ of Â, which are brought back here.
+template <class S, int R, int C, class Impl>
+Info<S> equilibrated(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& out,
+                     const Impl& impl) noexcept {
+  bool finite = true;
+  const int e = scale_exponent(a, &finite);
+  if (!finite) return reject_non_finite<S, R, C>(out);
+  if (e == 0) return impl(a, 0, out);
+  Eigen::Matrix<S, R, C> scaled;
+  for (int j = 0; j < C; ++j)
+    for (int i = 0; i < R; ++i) scaled(i, j) = std::ldexp(a(i, j), -e);
+  Info<S> info = impl(scaled, e, out);
+  const S big = std::numeric_limits<S>::max();
+  info.sigma_min = std::min(big, std::ldexp(info.sigma_min, e));
+  info.sigma_max = std::min(big, std::ldexp(info.sigma_max, e));
+  return info;
+}
+
+/// Â⁺ → A⁺ = 2^−e Â⁺ in place; a result beyond the range (an undamped A of denormal size)
+/// becomes zero and degenerate.
+template <class S, int R, int C>
+void unscale(Eigen::Matrix<S, C, R>& out, int e, Info<S>& info) noexcept {
+  if (e == 0) return;
+  bool finite = true;
+  for (int j = 0; j < R; ++j)
+    for (int i = 0; i < C; ++i) {
+      out(i, j) = std::ldexp(out(i, j), -e);
+      finite = finite && is_finite(out(i, j));
+    }
+  if (!finite) {
+    out.setZero();
+    info.status = Status::degenerate;
+  }
+}
+
+/// `equilibrated` for a policy with no absolute parameter (its cuts are relative): `impl(Â,
+/// out)` computes Â⁺, brought back by `unscale`.
+template <class S, int R, int C, class Impl>
+Info<S> unscaled(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& out,
+                 const Impl& impl) noexcept {
+  return equilibrated(a, out, [&impl](const Eigen::Matrix<S, R, C>& m, int e,
+                                      Eigen::Matrix<S, C, R>& o) noexcept {
+    Info<S> info = impl(m, o);
+    unscale<S, R, C>(o, e, info);
+    return info;
+  });
+}
+
 /// Finishes an Info from singular values sorted in any order.
 template <class S, class Vec>
 void fill_spectrum(const Vec& sigma, S relative_threshold, Info<S>& info) noexcept {
@@ -84,7 +160,15 @@ class Svd {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
+    return detail::unscaled(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m,
+                                              Eigen::Matrix<S, C, R>& out) noexcept {
+      return impl(m, out);
+    });
+  }
+
+ private:
+  template <class S, int R, int C>
+  Info<S> impl(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     constexpr int L = kTall ? R : C;
@@ -119,7 +203,6 @@ class Svd {
     return info;
   }
 
- private:
   double threshold_;
 };
 
@@ -155,7 +238,15 @@ class DampedLeastSquares {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
+    return detail::equilibrated(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m, int e,
+                                                  Eigen::Matrix<S, C, R>& out) noexcept {
+      return impl(m, e, out);
+    });
+  }
+
+  /// The policy on A = 2^e · `a` (detail::equilibrated): μ and ε act as 2^−e μ, 2^−e ε on `a`.
+  template <class S, int R, int C>
+  Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     Eigen::Matrix<S, K, K> gram;
@@ -174,19 +265,24 @@ class DampedLeastSquares {
     Info<S> info;
     const S rel = detail::gram_rank_cut<S>(threshold_);
     detail::fill_spectrum(sigma, rel, info);
-    const S mu_max = static_cast<S>(damping_);
-    S mu2 = mu_max * mu_max;
+    // μ² = μ_max² · f with f = 1 (constant), 1 − (σ_min/ε)² on the ramp, 0 above it.
+    S f = S(1);
     if (std::isfinite(activation_)) {
-      const S eps = static_cast<S>(activation_);
+      const S eps = std::ldexp(static_cast<S>(activation_), -e);  // ε in the units of Â
       const S ratio = info.sigma_min / eps;
-      mu2 = info.sigma_min < eps ? mu2 * (S(1) - ratio * ratio) : S(0);
+      f = info.sigma_min < eps ? S(1) - ratio * ratio : S(0);
     }
-    info.damping = std::sqrt(mu2);
+    const S mu_max = static_cast<S>(damping_);
+    info.damping = f > S(0) ? mu_max * std::sqrt(f) : S(0);  // in the units of A
+    // A⁺ = V diag(w′) Vᵀ Âᵀ with w′ = 2^−e w in the units of A: with λ = 2^2e λ̂,
+    // w′ = 1/(2^e λ̂ + 2^−e μ²) damped, 1/(2^e λ̂) undamped — each term representable, so
+    // a tiny A under a large damping gives ≈ Aᵀ/μ², not 0 (issue 15).
+    const S mu2 = std::ldexp(mu_max * mu_max * f, -e);  // 2^−e μ²; +inf: w′ = 0
     Eigen::Matrix<S, K, 1> w;
     for (int i = 0; i < K; ++i) {
-      // Damped: every direction kept, bounded by 1/μ². Undamped: a truncated pseudo-inverse.
-      w(i) = mu2 > S(0) ? S(1) / (lambda(i) + mu2)
-                        : (sigma(i) > rel * info.sigma_max ? S(1) / lambda(i) : S(0));
+      const S lam = std::ldexp(lambda(i), e);
+      w(i) = f > S(0) ? S(1) / (lam + mu2)
+                      : (sigma(i) > rel * info.sigma_max ? S(1) / lam : S(0));
     }
     Eigen::Matrix<S, K, K> vw, inner;
     for (int j = 0; j < K; ++j)
@@ -198,7 +294,7 @@ class DampedLeastSquares {
       parallax::detail::mul_tn(a, inner, a_pinv);
     }
     info.status = info.rank < K ? Status::degenerate : Status::ok;
-    if (!all_finite(a_pinv)) {
+    if (!all_finite(a_pinv)) {  // an undamped A⁺ beyond the range
       a_pinv.setZero();
       info.status = Status::degenerate;
     }
@@ -229,7 +325,15 @@ class NormalEquations {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    if (!all_finite(a)) return detail::reject_non_finite<S, R, C>(a_pinv);
+    return detail::unscaled(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m,
+                                              Eigen::Matrix<S, C, R>& out) noexcept {
+      return impl(m, out);
+    });
+  }
+
+ private:
+  template <class S, int R, int C>
+  Info<S> impl(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     Eigen::Matrix<S, K, K> gram;
@@ -277,7 +381,6 @@ class NormalEquations {
     return info;
   }
 
- private:
   double threshold_;
 };
 
@@ -310,8 +413,15 @@ class Guarded {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    // A NaN or inf in A reaches the diagonal of G, hence trace(G), which must be finite for
-    // the fast path; anything else goes to the fallback, which rejects non-finite input.
+    return detail::equilibrated(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m, int e,
+                                                  Eigen::Matrix<S, C, R>& out) noexcept {
+      return impl(m, e, out);
+    });
+  }
+
+ private:
+  template <class S, int R, int C>
+  Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     // Products as plain loops (parallax::detail): at these sizes Eigen's blocked GEMM costs
@@ -338,7 +448,8 @@ class Guarded {
       if (tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr)) {
         const S sigma_lb = S(1) / std::sqrt(tr_inv);
         const S sigma_ub = std::sqrt(tr);
-        if (sigma_lb >= static_cast<S>(fallback_.activation()) && sigma_lb > rel * sigma_ub) {
+        if (sigma_lb >= std::ldexp(static_cast<S>(fallback_.activation()), -e) &&
+            sigma_lb > rel * sigma_ub) {
           Eigen::Matrix<S, K, K> inv;
           parallax::detail::gram_tn(ci, inv);  // G⁻¹ = C⁻ᵀ C⁻¹
           if constexpr (kTall) {
@@ -353,14 +464,14 @@ class Guarded {
           info.sigma_min = sigma_lb;
           info.sigma_max = sigma_ub;
           info.condition = sigma_ub / sigma_lb;
+          detail::unscale<S, R, C>(a_pinv, e, info);
           return info;
         }
       }
     }
-    return fallback_.compute(a, a_pinv);
+    return fallback_.impl(a, e, a_pinv);
   }
 
- private:
   static void check(double damping, double activation) {
     detail::require(std::isfinite(damping) && damping > 0.0,
                     "parallax::pinv::Guarded: damping must be finite and > 0 (it bounds the "

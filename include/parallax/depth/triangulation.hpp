@@ -22,7 +22,12 @@ template <class S>
 struct Triangulation {
   Vec3<S> point = Vec3<S>::Zero();
   bool valid = false;
-  Status status = Status::degenerate;  ///< ok, behind_camera, degenerate, non_finite_input
+  Status status = Status::degenerate;  ///< ok, behind_camera, degenerate, non_finite_input, outlier
+  /// How far the two rays miss each other: the length of their common perpendicular divided
+  /// by the mean depth of its ends — unitless, about the disagreement of the two images in
+  /// normalized coordinates (a pixel offset δ off the epipolar line gives ≈ δ/f). Set
+  /// whenever the rays could be intersected (also when refused as an outlier); 0 otherwise.
+  S residual = S(0);
 };
 
 /// First-order covariance of a triangulated point [m²] and the estimator's Jacobian with
@@ -113,16 +118,30 @@ Triangulation<S> invalid(Status st) noexcept {
 /// within a few per cent of the optimal (Hartley–Sturm) estimate. Invalid (see `status`) when
 /// the rays are parallel to `parallel_ray_tolerance` (zero disparity), when the closest points
 /// are not at depth > `min_depth` [m] in both cameras (negative disparity, behind a camera), or
-/// on non-finite input.
+/// on non-finite input; `outlier` (with `residual` set) when the rays miss each other by more
+/// than `max_residual` (see `Triangulation::residual`: the pair is not one point — off the
+/// epipolar line, a mismatched marker). The servo's `depth::Triangulated` passes 0.05.
 template <class S>
 Triangulation<S> triangulate(const StereoRig<S>& rig, const Vec2<S>& xy_left,
-                             const Vec2<S>& xy_right, S min_depth = S(1e-6)) noexcept {
+                             const Vec2<S>& xy_right, S min_depth = S(1e-6),
+                             S max_residual = std::numeric_limits<S>::infinity()) noexcept {
   const detail::Midpoint<S> m = detail::midpoint(rig, xy_left, xy_right, min_depth);
   if (m.status != Status::ok) return detail::invalid<S>(m.status);
   Triangulation<S> out;
-  for (int i = 0; i < 3; ++i)
-    out.point(i) = S(0.5) * (m.cl(i) + m.s * m.dl(i) + m.cr(i) + m.t * m.dr(i));
-  if (!all_finite(out.point)) return detail::invalid<S>(Status::degenerate);
+  S gap2 = S(0);
+  for (int i = 0; i < 3; ++i) {
+    const S pl = m.cl(i) + m.s * m.dl(i), pr = m.cr(i) + m.t * m.dr(i);
+    out.point(i) = S(0.5) * (pl + pr);
+    gap2 += (pl - pr) * (pl - pr);
+  }
+  if (!all_finite(out.point) || !is_finite(gap2)) return detail::invalid<S>(Status::degenerate);
+  const S residual = std::sqrt(gap2) / (S(0.5) * (m.s + m.t));
+  if (!(residual <= max_residual)) {  // also refuses a NaN max_residual
+    Triangulation<S> bad = detail::invalid<S>(Status::outlier);
+    bad.residual = is_finite(residual) ? residual : std::numeric_limits<S>::max();
+    return bad;
+  }
+  out.residual = residual;
   out.valid = true;
   out.status = Status::ok;
   return out;
@@ -186,14 +205,19 @@ TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
 /// The parallel rig's disparity shortcut (eqs 2.42–2.44): with a = x_l − x_r,
 /// `X = b/2 · (x_l + x_r)/a`, `Y = b · ȳ / a` (ȳ the mean of y_l and y_r, which eq 2.43 says
 /// are equal), `Z = b/a`. Only for a parallel rig of baseline b [m] (`StereoRig::parallel`).
-/// Invalid for a ≤ `min_disparity` (zero or negative disparity) or non-finite input.
+/// Invalid for a ≤ `min_disparity` (zero or negative disparity: invalid_depth), non-finite
+/// input or a disparity that overflows (non_finite_input), and a baseline below
+/// `StereoRig::min_baseline()` or a negative or NaN `min_disparity` (invalid_argument: it
+/// would accept points behind the rig).
 template <class S>
 Triangulation<S> triangulate_disparity(const Vec2<S>& xy_left, const Vec2<S>& xy_right,
                                        S baseline, S min_disparity = S(1e-9)) noexcept {
   if (!all_finite(xy_left) || !all_finite(xy_right) || !is_finite(baseline))
     return detail::invalid<S>(Status::non_finite_input);
-  if (!(baseline > S(0))) return detail::invalid<S>(Status::invalid_argument);
+  if (!(baseline >= StereoRig<S>::min_baseline()) || !(min_disparity >= S(0)))
+    return detail::invalid<S>(Status::invalid_argument);
   const S a = xy_left.x() - xy_right.x();
+  if (!is_finite(a)) return detail::invalid<S>(Status::non_finite_input);
   if (!(a > min_disparity)) return detail::invalid<S>(Status::invalid_depth);
   Triangulation<S> out;
   const S z = baseline / a;
@@ -206,21 +230,27 @@ Triangulation<S> triangulate_disparity(const Vec2<S>& xy_left, const Vec2<S>& xy
 }
 
 /// Depth from a pixel disparity (eq 2.51): `Z = b · f / (u_l − u_r)` [m] for a parallel rig,
-/// f = fx [px]. Returns 0 (and `status` invalid_depth) for a disparity ≤ `min_disparity_px`.
+/// f = fx [px]. Returns 0 and a status otherwise: invalid_depth for a disparity ≤
+/// `min_disparity_px` or a depth that over- or underflows; non_finite_input for non-finite
+/// input or a disparity that overflows (u_l − u_r beyond the double range); invalid_argument
+/// for b or fx not > 0, or a negative or NaN `min_disparity_px`.
 template <class S>
 S disparity_depth(S u_left, S u_right, S baseline, S fx, Status* status = nullptr,
                   S min_disparity_px = S(1e-6)) noexcept {
   Status st = Status::ok;
   S z = S(0);
+  const S disparity = u_left - u_right;
   if (!is_finite(u_left) || !is_finite(u_right) || !is_finite(baseline) || !is_finite(fx)) {
     st = Status::non_finite_input;
-  } else if (!(baseline > S(0)) || !(fx > S(0))) {
+  } else if (!(baseline > S(0)) || !(fx > S(0)) || !(min_disparity_px >= S(0))) {
     st = Status::invalid_argument;
-  } else if (!(u_left - u_right > min_disparity_px)) {
+  } else if (!is_finite(disparity)) {
+    st = Status::non_finite_input;
+  } else if (!(disparity > min_disparity_px)) {
     st = Status::invalid_depth;
   } else {
-    z = baseline * fx / (u_left - u_right);
-    if (!is_finite(z)) {  // overflow of b·f over a tiny disparity
+    z = baseline * fx / disparity;
+    if (!is_finite(z) || !(z > S(0))) {  // overflow of b·f over a tiny disparity, or underflow
       z = S(0);
       st = Status::invalid_depth;
     }
@@ -299,9 +329,18 @@ namespace depth {
 /// either camera are invalid.
 struct Triangulated {
   double min_depth = 0.01;
+  /// The largest `Triangulation::residual` accepted (≈ 40 px off the epipolar line at
+  /// f = 800 px); a point whose rays miss by more is refused (status outlier). The servo
+  /// triangulates *predicted* features, and independent per-image-point filters disagree by up
+  /// to ≈ 0.03 in the thesis's verged grasp with the EKF / UKF (test_thesis fails at 0.02), so
+  /// the bound sits above that; measured pairs can be held to a tighter one.
+  double max_residual = 0.05;
   void validate() const {
     if (!(std::isfinite(min_depth) && min_depth > 0))
       throw std::invalid_argument("parallax::depth::Triangulated: min_depth must be finite and > 0 [m]");
+    if (!(max_residual > 0))
+      throw std::invalid_argument(
+          "parallax::depth::Triangulated: max_residual must be > 0 (+inf: no check)");
   }
 };
 }  // namespace depth

@@ -33,22 +33,25 @@ void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
 }
 }  // namespace detail
 
-/// `L` of eq 2.21 written into `l` (see the value-returning overload below); returns
-/// invalid_depth (Z ≤ 0 or infinite) or non_finite_input (NaN or infinite x, y) with `l` zero.
+/// `L` of eq 2.21 written into `l` (see the value-returning overload below), with `l` zero
+/// unless ok. The status names the cause (issue 15): non_finite_input for a NaN or infinite
+/// x, y or Z = NaN, and for a finite x, y so large that a row overflows (x² beyond the range);
+/// invalid_depth for Z ≤ 0, Z = +inf, or Z so small (e.g. denormal) that 1/Z overflows.
 template <class S>
 Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
   if (!is_finite(x) || !is_finite(y) || Z != Z) {
     l.setZero();
     return Status::non_finite_input;
   }
-  if (!(Z > S(0)) || !is_finite(Z)) {
+  const S iz = S(1) / Z;
+  if (!(Z > S(0)) || !is_finite(Z) || !is_finite(iz)) {
     l.setZero();
     return Status::invalid_depth;
   }
-  detail::point_rows(x, y, S(1) / Z, l);
-  if (!all_finite(l)) {  // Z so small that 1/Z overflows
+  detail::point_rows(x, y, iz, l);
+  if (!all_finite(l)) {  // 1/Z is finite: x², xy or x/Z overflowed — the feature is too large
     l.setZero();
-    return Status::invalid_depth;
+    return Status::non_finite_input;
   }
   return Status::ok;
 }

@@ -160,8 +160,10 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& a
   constexpr int M = ServoT::kDim;
   using Vec = Eigen::Matrix<double, M, 1>;
   const auto& arm = arm_model.arm;
+  cam.camera.validate();  // the simulator stores and uses these: checked once (issue 15)
   const control::JointLimits<double, 6> limits{arm.lower(), arm.upper(), arm.max_velocity(),
                                                arm_model.max_acceleration};
+  limits.validate();
   std::mt19937_64 gen(cam.seed);
   std::normal_distribution<double> noise(0.0, cam.noise_px > 0 ? cam.noise_px : 1.0);
   const double dt = 1.0 / sc.control_rate;
