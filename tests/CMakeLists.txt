@@ -63,4 +63,8 @@ parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp
 parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_thesis.cpp)
 target_link_libraries(test_predict PRIVATE parallax_thesis)
 target_link_libraries(test_sim PRIVATE parallax_thesis)
+# Issue 15: every hostile case as a named test and a property test per module; in the
+# sanitizer pass like every other test.
+parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estimators.cpp
+                  hostile/test_geometry.cpp hostile/test_control.cpp)
 parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)
