@@ -366,7 +366,7 @@ TEST(HostileProperty, WriterUnderRandomCommandsAndClocks) {
     else if (what < 5) r.w.command_position(hostile::joints(gen), stamp);
     // The ticks' clock: mostly steady, sometimes frozen, jumping or hostile.
     const int clock = static_cast<int>(gen() % 20);
-    if (clock < 16) t += 8 * kMs;
+    if (clock < 16) t = advance_ns(t, 8 * kMs);
     else if (clock == 16) t = hostile::time_value(gen, t);
     const TickResult res = r.w.tick(t);
     ++tried;
@@ -407,7 +407,7 @@ TEST(HostileProperty, GateUnderRandomNumbersAndStamps) {
     if (k % 1000 == 999) {  // a clean, restarted stream: followed within resync_packets
       int accepted = 0;
       for (int j = 0; j < 10; ++j) {
-        now += 33 * kMs;
+        now = advance_ns(now, 33 * kMs);
         accepted += g.admit(static_cast<std::uint32_t>(j + 1), now, now, &why);
       }
       if (accepted < 10 - (g.config().resync_packets - 1)) ++violations;
