@@ -1,9 +1,10 @@
 // Parallax side by side with ViSP's vpServo on one 4-point eye-in-hand IBVS step (issue 6):
 // the same current features, the same depth (Z known, equal for the four points), the current
 // interaction matrix, λ = 0.5, an undamped pseudo-inverse (ViSP: PSEUDO_INVERSE by SVD;
-// Parallax: its default `pinv::Guarded`, exact on this well-conditioned task). Before timing,
-// the program checks that the three implementations give the same twist to 1e-9 and exits 1
-// if not. Every benchmark also reports `allocs_per_step`: heap allocations (malloc, calloc,
+// Parallax: its default `pinv::Guarded`, exact on this well-conditioned task, and `pinv::Svd`,
+// ViSP's algorithm), and the stereo step beside its hand-written floor (issue 11). Before
+// timing, the program checks that every implementation gives the same twist to 1e-9 (the
+// stereo floor against the stereo servo) and exits 1 if not. Every benchmark also reports `allocs_per_step`: heap allocations (malloc, calloc,
 // realloc, operator new — all of them end in malloc) per step, counted by interposing glibc's
 // allocator in this program.
 #include <parallax/parallax.hpp>
@@ -192,6 +193,24 @@ void BM_MonoStep_Parallax(benchmark::State& state) {
   time_servo(state, servo, t.s);
 }
 
+// The same servo with `pinv::Svd`: the algorithm ViSP uses (an SVD pseudo-inverse), so this
+// ratio compares implementations, where the default's compares algorithms as well.
+using MonoServoSvd = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current,
+                           predict::None, control::Proportional, pinv::Svd>;
+MonoServoSvd make_mono_svd(const Task& t) {
+  MonoServoSvd::Config c;
+  c.depth.z = kDepth;
+  c.law.gain = control::Gain::constant(kLambda);
+  c.desired = t.s_star;
+  return MonoServoSvd(c);
+}
+
+void BM_MonoStep_ParallaxSvd(benchmark::State& state) {
+  const Task t;
+  MonoServoSvd servo = make_mono_svd(t);
+  time_servo(state, servo, t.s);
+}
+
 void BM_MonoStep_EigenBaseline(benchmark::State& state) {
   const Task t;
   Eigen::Matrix<double, 8, 1> s = t.s;
@@ -208,28 +227,99 @@ void BM_MonoStep_EigenBaseline(benchmark::State& state) {
 
 // The full stereo 4-point step with the default policies: triangulation of the 4 points on
 // the thesis's verged rig (b = 11 cm, θ = 30°), the 16 × 6 stacked L, Guarded, P law.
-void BM_StereoStep_Parallax(benchmark::State& state) {
-  using StereoServo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+using StereoServo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+struct StereoTask {
   StereoServo::Config c;
-  c.features.rig = StereoRig<double>::verged(0.11, 30 * M_PI / 180);
-  c.law.gain = control::Gain::constant(kLambda);
-  Points<double, 4> target;  // a 5 cm square 0.12 m ahead, where both cameras see it
-  target << -0.025, 0.025, -0.025, 0.025, -0.025, -0.025, 0.025, 0.025, 0.12, 0.12, 0.12, 0.12;
   Eigen::Matrix<double, 16, 1> s;
-  (void)c.features.rig.project(target, s);
-  Points<double, 4> goal = target;
-  goal.row(2).array() = 0.1;
-  Eigen::Matrix<double, 16, 1> sd;
-  (void)c.features.rig.project(goal, sd);
-  c.desired = sd;
-  StereoServo servo(c);
-  time_servo(state, servo, s);
+  StereoTask() {
+    c.features.rig = StereoRig<double>::verged(0.11, 30 * M_PI / 180);
+    c.law.gain = control::Gain::constant(kLambda);
+    Points<double, 4> target;  // a 5 cm square 0.12 m ahead, where both cameras see it
+    target << -0.025, 0.025, -0.025, 0.025, -0.025, -0.025, 0.025, 0.025, 0.12, 0.12, 0.12, 0.12;
+    (void)c.features.rig.project(target, s);
+    Points<double, 4> goal = target;
+    goal.row(2).array() = 0.1;
+    Eigen::Matrix<double, 16, 1> sd;
+    (void)c.features.rig.project(goal, sd);
+    c.desired = sd;
+  }
+};
+
+void BM_StereoStep_Parallax(benchmark::State& state) {
+  const StereoTask t;
+  StereoServo servo(t.c);
+  time_servo(state, servo, t.s);
+}
+
+// ---- the stereo floor: the same step by hand in fixed-size Eigen, no library code ----
+// Per point: the midpoint of the two rays' common perpendicular (P in {S}), each camera's
+// eq 2.21 rows at P_c = c_T_S P times that camera's twist matrix [R, [t]×R; 0, R] (formed once,
+// as any hand-written servo would), stacked 16 × 6; L⁺ by Cholesky of LᵀL; v = −λ L⁺ e.
+struct StereoBaseline {
+  Eigen::Matrix3d r[2];
+  Eigen::Vector3d t[2], centre[2];
+  Eigen::Matrix<double, 6, 6> twist[2];
+  explicit StereoBaseline(const StereoRig<double>& rig) {
+    const Eigen::Isometry3d* poses[2] = {&rig.left_T_sensor, &rig.right_T_sensor};
+    for (int c = 0; c < 2; ++c) {
+      r[c] = poses[c]->linear();
+      t[c] = poses[c]->translation();
+      centre[c] = -r[c].transpose() * t[c];
+      Eigen::Matrix3d tx;
+      tx << 0, -t[c].z(), t[c].y(), t[c].z(), 0, -t[c].x(), -t[c].y(), t[c].x(), 0;
+      twist[c].setZero();
+      twist[c].topLeftCorner<3, 3>() = r[c];
+      twist[c].topRightCorner<3, 3>() = tx * r[c];
+      twist[c].bottomRightCorner<3, 3>() = r[c];
+    }
+  }
+  Eigen::Matrix<double, 6, 1> step(const Eigen::Matrix<double, 16, 1>& s,
+                                   const Eigen::Matrix<double, 16, 1>& s_star) const {
+    Eigen::Matrix<double, 16, 6> l;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d dl = r[0].transpose() * Eigen::Vector3d(s(4 * i), s(4 * i + 1), 1);
+      const Eigen::Vector3d dr = r[1].transpose() * Eigen::Vector3d(s(4 * i + 2), s(4 * i + 3), 1);
+      const Eigen::Vector3d w0 = centre[0] - centre[1];
+      const double a = dl.dot(dl), b = dl.dot(dr), c = dr.dot(dr), d = dl.dot(w0), e = dr.dot(w0);
+      const double den = a * c - b * b;
+      const double sl = (b * e - c * d) / den, sr = (a * e - b * d) / den;
+      const Eigen::Vector3d p = 0.5 * (centre[0] + sl * dl + centre[1] + sr * dr);
+      for (int cam = 0; cam < 2; ++cam) {
+        const Eigen::Vector3d pc = r[cam] * p + t[cam];
+        const double iz = 1.0 / pc.z(), x = pc.x() * iz, y = pc.y() * iz;
+        Eigen::Matrix<double, 2, 6> rows;
+        rows << -iz, 0, x * iz, x * y, -(1 + x * x), y, 0, -iz, y * iz, 1 + y * y, -x * y, -x;
+        l.middleRows<2>(4 * i + 2 * cam).noalias() = rows * twist[cam];
+      }
+    }
+    Eigen::Matrix<double, 6, 6> g;
+    g.noalias() = l.transpose().lazyProduct(l);
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(g);
+    return -kLambda * llt.solve(l.transpose() * (s - s_star));
+  }
+};
+
+void BM_StereoStep_EigenBaseline(benchmark::State& state) {
+  const StereoTask t;
+  const StereoBaseline base(t.c.features.rig);
+  Eigen::Matrix<double, 16, 1> s = t.s;
+  double sign = 1;
+  auto step = [&] {
+    s(0) += sign * 1e-7;
+    sign = -sign;
+    const Eigen::Matrix<double, 6, 1> v = base.step(s, t.c.desired);
+    benchmark::DoNotOptimize(v.data());
+  };
+  pbench::run_with_worst_case(state, step);
+  state.counters["allocs_per_step"] = allocations_per_step(step);
 }
 
 BENCHMARK(BM_MonoStep_ViSP);
 BENCHMARK(BM_MonoStep_Parallax);
+BENCHMARK(BM_MonoStep_ParallaxSvd);
 BENCHMARK(BM_MonoStep_EigenBaseline);
 BENCHMARK(BM_StereoStep_Parallax);
+BENCHMARK(BM_StereoStep_EigenBaseline);
 
 /// ViSP, Parallax and the baseline agree on the twist, or the figures mean nothing.
 bool same_outputs() {
@@ -252,8 +342,25 @@ bool same_outputs() {
               v_base(0), v_base(1), v_base(2), v_base(3), v_base(4), v_base(5), d_base);
   // 1e-9 absolute on twists of order 0.1–1: far above the ≈ 1e-14 rounding of either route,
   // far below any difference of method (a damping of 1e-3 would move them by ≈ 1e-3).
+  MonoServoSvd svd = make_mono_svd(t);
+  Twist<double> v_svd;
+  (void)svd.observe(0.0, t.s);
+  const Status st_svd = svd.update(0.0, v_svd);
+  const double d_svd = (v_svd - v_visp).cwiseAbs().maxCoeff();
+  std::printf("  Parallax Svd  max |diff| %.2e (status %s)\n", d_svd, to_string(st_svd));
+  // The stereo floor against the stereo servo.
+  const StereoTask stask;
+  StereoServo stereo(stask.c);
+  Twist<double> v_st;
+  (void)stereo.observe(0.0, stask.s);
+  const Status st_st = stereo.update(0.0, v_st);
+  const Eigen::Matrix<double, 6, 1> v_sb = StereoBaseline(stask.c.features.rig).step(stask.s, stask.c.desired);
+  const double d_st = (v_st - v_sb).cwiseAbs().maxCoeff();
+  std::printf("  stereo: Parallax vs hand-written floor max |diff| %.2e (status %s)\n", d_st,
+              to_string(st_st));
   const bool ok = st == Status::ok && v_visp.allFinite() && d_par <= 1e-9 && d_base <= 1e-9 &&
-                  servo.state().pinv.damping == 0.0;
+                  servo.state().pinv.damping == 0.0 && st_svd == Status::ok && d_svd <= 1e-9 &&
+                  st_st == Status::ok && stereo.state().pinv.damping == 0.0 && d_st <= 1e-9;
   if (!ok) std::fprintf(stderr, "bench_peer_visp: the twists differ by more than 1e-9; not timing\n");
   return ok;
 }
