@@ -105,12 +105,13 @@ struct VispStep {
 
 // ---- Parallax: the composed servo with its default policies ----
 using MonoServo = Servo<MonoPoints<double, 4>, depth::Fixed>;  // Current, None, P, Guarded
-MonoServo make_mono(const Task& t) {
-  MonoServo::Config c;
+template <class ServoT = MonoServo>
+ServoT make_mono(const Task& t) {
+  typename ServoT::Config c;
   c.depth.z = kDepth;
   c.law.gain = control::Gain::constant(kLambda);
   c.desired = t.s_star;
-  return MonoServo(c);
+  return ServoT(c);
 }
 
 // ---- the floor: the same step by hand, fixed-size Eigen, no library code ----
@@ -197,17 +198,10 @@ void BM_MonoStep_Parallax(benchmark::State& state) {
 // ratio compares implementations, where the default's compares algorithms as well.
 using MonoServoSvd = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current,
                            predict::None, control::Proportional, pinv::Svd>;
-MonoServoSvd make_mono_svd(const Task& t) {
-  MonoServoSvd::Config c;
-  c.depth.z = kDepth;
-  c.law.gain = control::Gain::constant(kLambda);
-  c.desired = t.s_star;
-  return MonoServoSvd(c);
-}
 
 void BM_MonoStep_ParallaxSvd(benchmark::State& state) {
   const Task t;
-  MonoServoSvd servo = make_mono_svd(t);
+  MonoServoSvd servo = make_mono<MonoServoSvd>(t);
   time_servo(state, servo, t.s);
 }
 
@@ -342,7 +336,7 @@ bool same_outputs() {
               v_base(0), v_base(1), v_base(2), v_base(3), v_base(4), v_base(5), d_base);
   // 1e-9 absolute on twists of order 0.1–1: far above the ≈ 1e-14 rounding of either route,
   // far below any difference of method (a damping of 1e-3 would move them by ≈ 1e-3).
-  MonoServoSvd svd = make_mono_svd(t);
+  MonoServoSvd svd = make_mono<MonoServoSvd>(t);
   Twist<double> v_svd;
   (void)svd.observe(0.0, t.s);
   const Status st_svd = svd.update(0.0, v_svd);
