@@ -170,10 +170,22 @@ void check_rejections(F filter) {
   EXPECT_EQ(filter.reset(Vec2<double>(kInf, 1)), Status::non_finite_input);
   EXPECT_EQ(filter.state(), x);  // untouched by every rejected call
   EXPECT_EQ(filter.covariance(), p);
-  // position_ahead leaves the state untouched and is the model's propagation.
+  // position_ahead leaves the state untouched and is the motion model's extrapolation, written
+  // here from the state in closed form rather than through the model's own propagate
+  // (issue 11: comparing the code with itself could not fail).
   const Vec2<double> ahead = filter.position_ahead(0.5);
   EXPECT_EQ(filter.state(), x);
-  EXPECT_LT((ahead - filter.model().position(filter.model().propagate(x, 0.5))).norm(), 1e-12);
+  const double tau = 0.5;
+  Vec2<double> expected;
+  if constexpr (F::kStateDim == 4) {  // constant velocity
+    expected << x(0) + tau * x(2), x(1) + tau * x(3);
+  } else if constexpr (F::kStateDim == 6) {  // constant acceleration
+    expected << x(0) + tau * x(2) + 0.5 * tau * tau * x(4), x(1) + tau * x(3) + 0.5 * tau * tau * x(5);
+  } else {  // coordinated turn, eqs 3.21–3.22: u τ along the mean heading θ + ωτ/2
+    expected << x(0) + x(3) * tau * std::cos(x(2) + 0.5 * x(4) * tau),
+        x(1) + x(3) * tau * std::sin(x(2) + 0.5 * x(4) * tau);
+  }
+  EXPECT_LT((ahead - expected).norm(), 1e-12);
   EXPECT_EQ(filter.position_ahead(std::nan("")), filter.position());
 }
 

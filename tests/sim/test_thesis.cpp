@@ -142,6 +142,9 @@ TEST(ThesisExperiments, PredictorFeedForwardConvergesSoonerThanThePiLaw) {
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged}) {
     const ThesisRun pi = run_thesis_moving(c, Predictor::kf, MovingLaw::integral, {}, {}, cam);
     const ThesisRun ff = run_thesis_moving(c, Predictor::kf, MovingLaw::predictor_feedforward, {}, {}, cam);
+    // Finite first: against a PI run that never converges (inf) the comparison alone could not
+    // fail (issue 11).
+    EXPECT_TRUE(std::isfinite(ff.metrics.convergence_time_s)) << to_string(c);
     EXPECT_LT(ff.metrics.convergence_time_s, pi.metrics.convergence_time_s) << to_string(c);
     EXPECT_TRUE(ff.metrics.grasped) << to_string(c);
   }
