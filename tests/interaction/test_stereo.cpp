@@ -31,6 +31,48 @@ TEST(StereoInteraction, GeneralStackingEqualsFiniteDifferencesDouble) {
   }
 }
 
+// Erratum 15: the verged rig's twist matrices as the thesis prints them (eqs 2.78–2.79),
+// stacked with eqs 2.80–2.82 (row 2, column 4 as 1 + y², erratum 2), are exact at θ = 0 and
+// wrong otherwise; the library does not use them (docs/theory.md §2).
+Eigen::Matrix<double, 4, 6> printed_2_78_to_2_82(double b, double th, const Eigen::Vector4d& s,
+                                                 double zl, double zr) {
+  const double c = std::cos(th), sn = std::sin(th), h = b / 2;
+  Eigen::Matrix<double, 6, 6> mr, ml;
+  mr << c, 0, -sn, 0, 0, 0, 0, 1, 0, h * sn, 0, h * c, sn, 0, c, 0, -h, 0,  //
+      0, 0, 0, c, 0, -sn, 0, 0, 0, 0, 1, 0, 0, 0, 0, sn, 0, c;            // eq 2.78
+  ml << c, 0, sn, 0, 0, 0, 0, 1, 0, h * sn, 0, -h * c, -sn, 0, c, 0, h, 0,  //
+      0, 0, 0, c, 0, sn, 0, 0, 0, 0, 1, 0, 0, 0, 0, -sn, 0, c;            // eq 2.79
+  auto rows = [](double x, double y, double z) {
+    Eigen::Matrix<double, 2, 6> j;
+    j << -1 / z, 0, x / z, x * y, -(1 + x * x), y, 0, -1 / z, y / z, 1 + y * y, -x * y, -x;
+    return j;
+  };
+  Eigen::Matrix<double, 4, 6> l;
+  l.topRows<2>() = rows(s(0), s(1), zl) * ml;
+  l.bottomRows<2>() = rows(s(2), s(3), zr) * mr;
+  return l;
+}
+
+TEST(StereoInteraction, Erratum15PrintedVergedTwistMatricesAreWrongOffZeroTheta) {
+  for (const double th : {0.0, 30 * M_PI / 180}) {
+    const auto hand = ptest::hand_rig(0.11, th);
+    double worst = 0;
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.1, 3.0);
+      const Eigen::Vector4d s = ptest::stereo_features(hand.l_T_s, hand.r_T_s, p);
+      const double zl = (hand.l_T_s * p).z(), zr = (hand.r_T_s * p).z();
+      worst = std::max(worst, ptest::rel_err(printed_2_78_to_2_82(0.11, th, s, zl, zr),
+                                             ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p)));
+    }
+    RecordProperty(th == 0.0 ? "printed_rel_err_theta0" : "printed_rel_err_theta30", std::to_string(worst));
+    if (th == 0.0) {
+      EXPECT_LT(worst, 1e-6);  // exact for a parallel rig
+    } else {
+      EXPECT_GT(worst, 0.3) << "eqs 2.78-2.79 as printed";  // erratum 15 reports 83 %
+    }
+  }
+}
+
 TEST(StereoInteraction, GeneralStackingEqualsFiniteDifferencesFloat) {
   for (const RigCase& rc : kRigs) {
     const auto rig = StereoRig<float>::verged(static_cast<float>(rc.b), static_cast<float>(rc.theta));
