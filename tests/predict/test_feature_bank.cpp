@@ -116,3 +116,34 @@ TEST(FeatureBank, FloatBankWorks) {
 }
 
 }  // namespace
+
+// predict::Bank::ego_motion (issue 11): on, the ego input L̂·v is the camera's part of the image
+// motion and the filters estimate the target's own (here 0); off (the thesis's filters), the
+// input is ignored and the filters estimate the whole image motion (here 30 px/s). Either way
+// the prediction at "now" follows the point.
+TEST(FeatureBank, BankPolicyEgoMotionSwitch) {
+  for (bool ego_on : {true, false}) {
+    parallax::predict::Bank<KalmanFilter<ConstantVelocity<double>>> policy;
+    policy.model = ConstantVelocity<double>(5);
+    policy.config.measurement_sigma = 1;
+    policy.ego_motion = ego_on;
+    using Runtime = decltype(policy)::Runtime<double, 8>;
+    Runtime bank(policy);
+    Runtime::Mask all;
+    all.fill(true);
+    Runtime::Points ego;  // all of the image motion of truth() is the camera's
+    ego.row(0).setConstant(30);
+    ego.row(1).setConstant(-20);
+    double t = 0;
+    for (int k = 0; k <= 90; ++k, t += 1.0 / 30)
+      ASSERT_EQ(bank.observe(t, noisy(truth(t), 1), all, ego), Status::ok);
+    t -= 1.0 / 30;
+    const double own = bank.velocities()(0, 3);
+    if (ego_on)
+      EXPECT_NEAR(own, 0.0, 3.0);
+    else
+      EXPECT_NEAR(own, 30.0, 3.0);
+    const double now = t + 0.1;
+    EXPECT_LT((bank.positions_at(now, ego) - truth(now)).colwise().norm().maxCoeff(), 2.0) << ego_on;
+  }
+}

@@ -184,18 +184,36 @@ struct None {
 };
 
 /// Servo predictor policy: a `FeatureBank` of filters `F`, one per image point, fed the
-/// ego-motion input L·v of the servo's last command.
+/// ego-motion input L·v of the servo's last command (or of `Servo::set_executed_twist`).
 template <class F>
 struct Bank {
   typename F::Model model = typename F::Model();
   FilterConfig<typename F::Scalar> config = FilterConfig<typename F::Scalar>();
   int max_missing_frames = 15;
+  /// false: the filters get no ego-motion input (zero), as the thesis's filters have none
+  /// (§3, eqs 3.1–3.36): they then estimate the features' whole image motion, the camera's
+  /// part included (docs/estimation.md, issue 11).
+  bool ego_motion = true;
   template <class S, int P>
   struct Runtime : FeatureBank<F, P> {
     static_assert(std::is_same_v<S, typename F::Scalar>,
                   "parallax::predict::Bank: the filter's Scalar must be the servo's Scalar");
+    using Base = FeatureBank<F, P>;
+    using Points = typename Base::Points;
+    using Mask = typename Base::Mask;
     static constexpr bool kUsesEgoMotion = true;
-    explicit Runtime(const Bank& b) : FeatureBank<F, P>(b.model, b.config, b.max_missing_frames) {}
+    explicit Runtime(const Bank& b)
+        : Base(b.model, b.config, b.max_missing_frames), ego_motion_(b.ego_motion) {}
+    Status observe(S t, const Points& z, const Mask& valid,
+                   const Points& ego = Points::Zero()) noexcept {
+      return Base::observe(t, z, valid, ego_motion_ ? ego : Points::Zero());
+    }
+    Points positions_at(S t, const Points& ego = Points::Zero()) const noexcept {
+      return Base::positions_at(t, ego_motion_ ? ego : Points::Zero());
+    }
+
+   private:
+    bool ego_motion_;
   };
 };
 

@@ -57,6 +57,9 @@ struct Scenario {
   double control_rate = 1000.0;             ///< [Hz]
   double converged_px = 5.0;                ///< convergence: max feature error below this [px]
   double grasp_tolerance_mm = 5.0;          ///< grasped: sensor within this of the grasp pose
+  /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
+  /// predictor's start-up (two frames for its first velocity, then its transient).
+  double tracking_start_s = 0.5;
 };
 
 /// Thesis Table 4.1's columns and ours.
@@ -69,10 +72,13 @@ struct Metrics {
   double steady_error_px = 0;         ///< max feature error over the last third of the run [px]
   double angular_speed_t0_deg_s = 0, linear_speed_t0_cm_s = 0;
   double max_tracking_error_px = 0, rms_tracking_error_px = 0;
+  /// The same max, over the cycles from `Scenario::tracking_start_s` on [px].
+  double max_tracking_error_after_start_px = 0;
   double grasp_error_mm = INFINITY, grasp_time_s = INFINITY;
   bool grasped = false;
   int limit_events = 0;    ///< control cycles in which a joint limit acted
   int stopped_cycles = 0;  ///< control cycles in which the servo answered other than ok
+  int lost_point_frames = 0;  ///< camera frames in which some image point was out of view
   bool limits_respected = true;  ///< no joint ever outside its position limits
 };
 
@@ -203,6 +209,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& a
         for (int i = 0; i < M; ++i) px(i) += noise(gen);
       if (cam.quantize) px = px.array().round().matrix();
       pending.push_back({t, t + cam.latency, detail::to_normalized<M>(cam, px), visible});
+      if (std::count(visible.begin(), visible.end(), false) > 0) ++m.lost_point_frames;
       next_frame += 1.0 / cam.frame_rate;
     }
     while (!pending.empty() && pending.front().release <= t + 1e-12) {
@@ -219,10 +226,27 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModel& a
         first_command = false;
       }
       const Vec predicted_px = detail::to_pixels<M>(cam, Vec(servo.state().features));
-      const double track = (predicted_px - px_true).cwiseAbs().maxCoeff();
+      // Over the image points the servo used: a lost point's feature is replaced by its s*
+      // (Servo::update), which is no prediction, and its true pixel is out of view.
+      constexpr int kPer = ServoT::kStereo ? 2 : 1;
+      double track = 0, sq = 0;
+      int used = 0;
+      for (int i = 0; i < M / (2 * kPer); ++i) {
+        bool in = true;
+        for (int j = 0; j < kPer; ++j) in = in && visible[kPer * i + j] && !servo.predictor().lost(kPer * i + j);
+        if (!in) continue;
+        const auto d = (predicted_px - px_true).template segment<2 * kPer>(2 * kPer * i);
+        track = std::max(track, d.cwiseAbs().maxCoeff());
+        sq += d.squaredNorm();
+        used += kPer;
+      }
       m.max_tracking_error_px = std::max(m.max_tracking_error_px, track);
-      sq_sum += (predicted_px - px_true).squaredNorm() / (M / 2);
-      ++tracked;
+      if (t >= sc.tracking_start_s)
+        m.max_tracking_error_after_start_px = std::max(m.max_tracking_error_after_start_px, track);
+      if (used > 0) {
+        sq_sum += sq / used;
+        ++tracked;
+      }
       const double err = (px_true - desired_px).cwiseAbs().maxCoeff();
       m.final_error_px = err;
       if (t >= sc.duration * 2 / 3) m.steady_error_px = std::max(m.steady_error_px, err);
