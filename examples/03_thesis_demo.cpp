@@ -1,26 +1,30 @@
-// 03 — the main demo: thesis §4.2 on the DENSO VP-6242, closed loop at 1 kHz with 30 Hz cameras.
-//   (a) §4.2.1: a fixed target, P law (eq 4.4, λ = 0.4), mono vs parallel vs verged stereo, from
-//       the thesis's initial to its desired pixels;
-//   (b) §4.2.2: a target on a sinusoid at 2 cm/s, PI law (eq 4.5, λ = 3), the 9 cases
-//       mono / parallel / verged × KF / EKF / RLS, then ours: a UKF bank, and the predictor
-//       feed-forward law with a KF bank.
-// Prints a progress line per run and Table 4.1 with the thesis's numbers beside ours; writes
-// CSVs (and per-run traces for scripts/plot_demo.py) to --out DIR (default ./parallax_out).
+// 03 — the main demo: thesis §4.2 on the DENSO VP-6242, closed loop at 1 kHz with 30 Hz cameras,
+// in two named settings on one scene (issue 11, docs/simulation.md "Two settings"):
+//   thesis:   the thesis's filters as written (no ego-motion input, eq 4.6's Q, RLS without
+//             forgetting, §4.2.2's EKF noises), mono at its constant 1 m, μ_I = 0.5;
+//   parallax: ours (ego-motion input, tuned noises, mono at Z*, μ_I = 2), with a UKF bank and
+//             the predictor feed-forward law beside the thesis's predictors.
+//   (a) §4.2.1: a fixed target, P law (eq 4.4, λ = 0.4), mono vs parallel vs verged stereo;
+//   (b) §4.2.2: a target on a sinusoid at 2 cm/s, PI law (eq 4.5, λ = 3), mono / parallel /
+//       verged × KF / EKF / RLS (and, in `parallax`, UKF and the feed-forward law).
+// One grasp pose per task for every sensor. Every case runs over --seeds seeds (pixel noise);
+// the CSVs have a row per run, summary.csv and the printed Table 4.1 the median [min, max].
 //
-//   parallax_demo [--out DIR] [--duration S] [--fixed-duration S] [--noise PX] [--no-quantize]
-//                 [--latency S] [--frame-rate HZ] [--control-rate HZ] [--seed N]
-//                 [--mono-depth M] [--integral-gain MU]
+//   parallax_demo [--out DIR] [--seeds N] [--seed N] [--setting thesis|parallax|both] [--jobs N]
+//                 [--duration S] [--fixed-duration S] [--noise PX] [--no-quantize] [--latency S]
+//                 [--frame-rate HZ] [--control-rate HZ] [--mono-depth M] [--integral-gain MU]
 #include "cli.hpp"
 #include "thesis/experiments.hpp"
 
-#include <cerrno>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -30,7 +34,12 @@ using namespace parallax::sim;
 
 struct Options {
   std::string out = "parallax_out";
-  ThesisSetup setup;
+  std::string setting = "both";
+  int seeds = 10;
+  unsigned first_seed = 1;
+  int jobs = 0;  // 0: one per hardware thread
+  ThesisSetup base;       // what the command line sets for both settings
+  ThesisSetup parallax;   // the parallax setting's --mono-depth, --integral-gain
   CameraModel cam;
 };
 
@@ -40,32 +49,77 @@ int parse(int argc, char** argv, Options& o) {
   o.cam.quantize = true;
   bool no_quantize = false;
   cli::Parser cli("parallax_demo",
-                  "[--out DIR] [--duration S] [--fixed-duration S] [--noise PX] [--no-quantize] "
-                  "[--latency S] [--frame-rate HZ] [--control-rate HZ] [--seed N] [--mono-depth M] "
-                  "[--integral-gain MU]",
-                  "The thesis's 4.2 in closed loop on the simulated DENSO VP-6242: the fixed target\n"
-                  "(mono, parallel, verged) and the moving-target grasp (x KF, EKF, RLS, UKF, and the\n"
-                  "predictor feed-forward law). Prints a line per run and Table 4.1 beside the\n"
-                  "thesis's, and writes CSVs and traces to --out.");
+                  "[--out DIR] [--seeds N] [--seed N] [--setting thesis|parallax|both] [--jobs N] "
+                  "[--duration S] [--fixed-duration S] [--noise PX] [--no-quantize] [--latency S] "
+                  "[--frame-rate HZ] [--control-rate HZ] [--mono-depth M] [--integral-gain MU]",
+                  "The thesis's 4.2 in closed loop on the simulated DENSO VP-6242, in the thesis's\n"
+                  "setting and in ours: the fixed target (mono, parallel, verged) and the\n"
+                  "moving-target grasp (x KF, EKF, RLS; ours adds UKF and the predictor\n"
+                  "feed-forward law), each over --seeds noise seeds. Prints Table 4.1 beside the\n"
+                  "thesis's (median [min, max]) and writes CSVs and the first seed's traces to --out.");
   cli.text("--out", &o.out, "DIR", "output directory (parents created)");
-  cli.number("--duration", &o.setup.moving_duration, "(1, 60]", "s", "moving-target run length");
-  cli.number("--fixed-duration", &o.setup.fixed_duration, "(1, 120]", "s", "fixed-target run length");
+  cli.integer("--seeds", &o.seeds, "[1, 1000]", "runs of every case, seeds --seed, --seed + 1, ...");
+  cli.integer("--seed", &o.first_seed, "[0, 4294966295]", "the first pixel-noise seed");
+  cli.choice("--setting", &o.setting, {"thesis", "parallax", "both"}, "which settings to run");
+  cli.integer("--jobs", &o.jobs, "[0, 256]", "runs in parallel (0: one per hardware thread)");
+  cli.number("--duration", &o.base.moving_duration, "(1, 60]", "s", "moving-target run length");
+  cli.number("--fixed-duration", &o.base.fixed_duration, "(1, 120]", "s", "fixed-target run length");
   cli.number("--noise", &o.cam.noise_px, "[0, 50]", "px", "sigma of the pixel noise");
   cli.flag("--no-quantize", &no_quantize, "do not round pixels to integers");
   cli.number("--latency", &o.cam.latency, "[0, 0.2]", "s", "capture-to-servo latency");
   cli.number("--frame-rate", &o.cam.frame_rate, "[5, 1000]", "Hz", "camera frame rate");
-  cli.number("--control-rate", &o.setup.control_rate, "[30, 10000]", "Hz", "servo rate");
-  cli.integer("--seed", &o.cam.seed, "[0, 4294967295]", "pixel-noise seed");
-  cli.number("--mono-depth", &o.setup.mono_depth, "[0, 10]", "m",
-             "the mono servo's constant depth (0: Z* at the grasp pose)");
-  cli.number("--integral-gain", &o.setup.integral_gain, "[0, 100]", "1/s^2", "PI law's mu_I");
+  cli.number("--control-rate", &o.base.control_rate, "[30, 10000]", "Hz", "servo rate");
+  cli.number("--mono-depth", &o.parallax.mono_depth, "[0, 10]", "m",
+             "the parallax setting's mono depth (0: Z* at the grasp pose; thesis: 1 m)");
+  cli.number("--integral-gain", &o.parallax.integral_gain, "[0, 100]", "1/s^2",
+             "the parallax setting's PI law mu_I (thesis: 0.5)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (no_quantize) o.cam.quantize = false;
-  if (o.setup.control_rate < o.cam.frame_rate) {
+  if (o.base.control_rate < o.cam.frame_rate) {
     std::fprintf(stderr, "parallax_demo: --control-rate must be >= --frame-rate\n");
     return 2;
   }
+  if (o.first_seed + static_cast<unsigned>(o.seeds) < o.first_seed) {
+    std::fprintf(stderr, "parallax_demo: --seed + --seeds overflows\n");
+    return 2;
+  }
   return -1;
+}
+
+/// The setup of setting `s` with the command line's changes.
+ThesisSetup setup_of(Setting s, const Options& o) {
+  ThesisSetup r = setup_for(s);
+  r.moving_duration = o.base.moving_duration;
+  r.fixed_duration = o.base.fixed_duration;
+  r.control_rate = o.base.control_rate;
+  if (s == Setting::parallax) {
+    r.mono_depth = o.parallax.mono_depth;
+    r.integral_gain = o.parallax.integral_gain;
+  }
+  return r;
+}
+
+/// One run to do.
+struct Job {
+  Setting setting;
+  Task task;
+  Camera camera;
+  Predictor predictor;  // raw for the fixed target
+  MovingLaw law;
+  unsigned seed;
+  bool trace;
+  ThesisRun run;
+  std::string error;
+};
+
+std::string law_name(const Job& j) { return j.task == Task::fixed ? "p" : to_string(j.law); }
+
+/// Trace and case names: <setting>_fixed_<camera>, <setting>_moving_<camera>_<predictor>_<law>.
+std::string case_stem(const Job& j) {
+  std::string s = std::string(to_string(j.setting)) + (j.task == Task::fixed ? "_fixed_" : "_moving_") +
+                  to_string(j.camera);
+  if (j.task == Task::moving) s += std::string("_") + to_string(j.predictor) + "_" + law_name(j);
+  return s;
 }
 
 /// Image-point labels of a run: m1…m4 (mono) or l1, r1, …, l4, r4 (stereo).
@@ -118,18 +172,73 @@ const ThesisRow kTable41[] = {
     {Camera::verged, Predictor::rls, 7, 12, 122, 188},
 };
 
-const ThesisRow* thesis_row(Camera c, Predictor p, const std::string& law) {
-  if (law != "pi") return nullptr;
+const ThesisRow* thesis_row(const Job& j) {
+  if (j.task != Task::moving || j.law != MovingLaw::integral) return nullptr;
   for (const ThesisRow& r : kTable41)
-    if (r.camera == c && r.predictor == p) return &r;
+    if (r.camera == j.camera && r.predictor == j.predictor) return &r;
   return nullptr;
 }
 
-std::string num(double v, int digits = 2) {
+std::string num(double v, int digits = 3) {
+  if (std::isnan(v)) return "nan";
   if (!std::isfinite(v)) return "inf";
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
   return b;
+}
+
+/// Median, min and max of `v` (inf counts as the largest value: a run that never converged).
+struct Stats {
+  double median = NAN, min = NAN, max = NAN;
+  int finite = 0, n = 0;
+};
+Stats stats(std::vector<double> v) {
+  Stats s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  s.median = n % 2 ? v[n / 2] : (std::isfinite(v[n / 2]) ? 0.5 * (v[n / 2 - 1] + v[n / 2]) : v[n / 2]);
+  s.min = v.front();
+  s.max = v.back();
+  for (double x : v) s.finite += std::isfinite(x) ? 1 : 0;
+  return s;
+}
+
+/// "median [min, max]" with "not reached" for inf.
+std::string cell(const Stats& s, int digits) {
+  auto f = [&](double x) { return std::isfinite(x) ? num(x, digits) : std::string("never"); };
+  if (s.n == 1) return f(s.median);
+  return f(s.median) + " [" + f(s.min) + ", " + f(s.max) + "]";
+}
+
+void run_all(std::vector<Job>& jobs, const Options& o) {
+  std::atomic<size_t> next{0};
+  auto worker = [&]() {
+    for (size_t k = next++; k < jobs.size(); k = next++) {
+      Job& j = jobs[k];
+      CameraModel cam = o.cam;
+      cam.seed = j.seed;
+      try {
+        const ThesisSetup setup = setup_of(j.setting, o);
+        if (j.task == Task::fixed) {
+          j.run = run_thesis_fixed(j.camera, setup, cam, ArmModel(), j.trace, 20);
+        } else {
+          j.run = run_thesis_moving(j.camera, j.predictor, j.law, setup, tuning_for(j.setting), cam,
+                                    ArmModel(), j.trace, 20);
+        }
+        j.run.setting = j.setting;
+      } catch (const std::exception& e) {
+        j.error = e.what();
+      }
+    }
+  };
+  int n = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  n = std::min<int>(n, static_cast<int>(jobs.size()));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < n; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
 }
 
 }  // namespace
@@ -139,134 +248,176 @@ int main(int argc, char** argv) {
   if (const int rc = parse(argc, argv, o); rc >= 0) return rc;
   if (!cli::make_dirs("parallax_demo", o.out + "/traces")) return 1;
   const auto t_start = std::chrono::steady_clock::now();
+  std::vector<Setting> settings;
+  if (o.setting != "parallax") settings.push_back(Setting::thesis);
+  if (o.setting != "thesis") settings.push_back(Setting::parallax);
   const Camera cameras[] = {Camera::mono, Camera::parallel, Camera::verged};
-  const int total = 4 + 3 * 5;
-  int done = 0;
-  std::printf("Parallax demo: thesis §4.2 on the DENSO VP-6242 (control %.0f Hz, cameras %.0f Hz, "
-              "noise %.1f px%s, latency %.0f ms, seed %u)\n\n",
-              o.setup.control_rate, o.cam.frame_rate, o.cam.noise_px,
-              o.cam.quantize ? " + quantization" : "", o.cam.latency * 1000, o.cam.seed);
 
-  // (a) §4.2.1, fixed target.
-  std::printf("(a) §4.2.1 fixed target, P law λ = %.2f, %.0f s\n", o.setup.fixed_gain, o.setup.fixed_duration);
-  std::ofstream fixed_csv(o.out + "/fixed_target.csv");
-  fixed_csv << "camera,depth,law,gain,convergence_time_s,angular_speed_t0_deg_s,linear_speed_t0_cm_s,"
-               "settling_time_s,final_error_px,grasp_error_mm,grasped,grasp_distance_m,grasp_backoff_m,"
-               "limit_events,stopped_cycles\n";
-  std::vector<ThesisRun> fixed_runs;
-  struct FixedCase {
-    Camera camera;
-    double mono_depth;
-    const char* name;
-  };
-  const FixedCase fixed_cases[] = {{Camera::mono, o.setup.mono_depth, "mono"},
-                                   {Camera::mono, 1.0, "mono_z1m"},
-                                   {Camera::parallel, 0, "parallel"},
-                                   {Camera::verged, 0, "verged"}};
-  for (const FixedCase& fc : fixed_cases) {
-    ThesisSetup s = o.setup;
-    s.mono_depth = fc.mono_depth;
-    const ThesisRun r = run_thesis_fixed(fc.camera, s, o.cam, ArmModel(), true, 20);
-    const Metrics& m = r.metrics;
-    const Scenario sc = thesis_fixed_scenario(fc.camera, s, o.cam);
-    const std::string depth = fc.camera != Camera::mono
-                                  ? "triangulated"
-                                  : "fixed " + num(fc.mono_depth > 0 ? fc.mono_depth : sim::detail::desired_depth(sc), 3) + " m";
-    std::printf("  [%2d/%d] %-9s depth %-14s within 5 px at %6s s, settled at %6s s  v0 %5.1f cm/s  w0 %5.1f deg/s  grasp error %.2f mm%s\n",
-                ++done, total, fc.name, depth.c_str(), num(m.convergence_time_s).c_str(),
-                num(m.settling_time_s).c_str(),
-                m.linear_speed_t0_cm_s, m.angular_speed_t0_deg_s, m.grasp_error_mm,
-                m.limits_respected ? "" : "  JOINT LIMIT CROSSED");
-    fixed_csv << to_string(fc.camera) << "," << depth << ",p," << s.fixed_gain << ","
-              << num(m.convergence_time_s, 3) << "," << num(m.angular_speed_t0_deg_s, 3) << ","
-              << num(m.linear_speed_t0_cm_s, 3) << "," << num(m.settling_time_s, 3) << ","
-              << num(m.final_error_px, 3) << "," << num(m.grasp_error_mm, 3) << ","
-              << (m.grasped ? 1 : 0) << "," << num(r.grasp_distance_m, 4) << ","
-              << num(r.grasp_backoff_m, 4) << "," << m.limit_events << "," << m.stopped_cycles << "\n";
-    write_trace(o.out + "/traces/fixed_" + fc.name + ".csv", r);
+  // Every case × every seed, in a fixed order (the CSVs' order).
+  std::vector<Job> jobs;
+  for (Setting s : settings) {
+    for (int k = 0; k < o.seeds; ++k) {
+      const unsigned seed = o.first_seed + static_cast<unsigned>(k);
+      for (Camera c : cameras) jobs.push_back({s, Task::fixed, c, Predictor::raw, MovingLaw::integral, seed, k == 0, {}, {}});
+      std::vector<std::pair<Predictor, MovingLaw>> cases = {
+          {Predictor::kf, MovingLaw::integral}, {Predictor::ekf, MovingLaw::integral}, {Predictor::rls, MovingLaw::integral}};
+      if (s == Setting::parallax) {
+        cases.push_back({Predictor::ukf, MovingLaw::integral});
+        cases.push_back({Predictor::kf, MovingLaw::predictor_feedforward});
+      }
+      for (const auto& [p, l] : cases)
+        for (Camera c : cameras) jobs.push_back({s, Task::moving, c, p, l, seed, k == 0, {}, {}});
+    }
   }
+  std::printf("Parallax demo: thesis §4.2 on the DENSO VP-6242 (control %.0f Hz, cameras %.0f Hz, "
+              "noise %.1f px%s, latency %.0f ms), %zu runs: %d seed(s) from %u\n",
+              o.base.control_rate, o.cam.frame_rate, o.cam.noise_px,
+              o.cam.quantize ? " + quantization" : "", o.cam.latency * 1000, jobs.size(), o.seeds,
+              o.first_seed);
+  run_all(jobs, o);
+  for (const Job& j : jobs)
+    if (!j.error.empty()) {
+      std::fprintf(stderr, "parallax_demo: %s seed %u: %s\n", case_stem(j).c_str(), j.seed, j.error.c_str());
+      return 1;
+    }
 
-  // (b) §4.2.2, moving target.
-  std::printf("\n(b) §4.2.2 moving target (sinusoid, %.0f cm/s), λ = %.1f, %.0f s\n",
-              o.setup.target_speed * 100, o.setup.moving_gain, o.setup.moving_duration);
+  // Per-run CSVs and the first seed's traces.
+  std::ofstream fixed_csv(o.out + "/fixed_target.csv");
+  fixed_csv << "setting,seed,camera,depth_m,law,gain,convergence_time_s,settling_time_s,"
+               "angular_speed_t0_deg_s,linear_speed_t0_cm_s,final_error_px,grasp_error_mm,grasped,"
+               "grasp_distance_m,grasp_backoff_m,lost_point_frames,limit_events,stopped_cycles\n";
   std::ofstream moving_csv(o.out + "/moving_target.csv");
-  moving_csv << "camera,predictor,law,convergence_time_s,angular_speed_t0_deg_s,linear_speed_t0_cm_s,"
-                "max_tracking_error_px,rms_tracking_error_px,grasp_error_mm,grasped,grasp_time_s,"
-                "settling_time_s,steady_error_px,final_error_px,"
-                "grasp_distance_m,grasp_backoff_m,limit_events,stopped_cycles,"
-                "thesis_convergence_time_s,thesis_angular_speed_t0_deg_s,thesis_linear_speed_t0_cm_s,"
-                "thesis_max_tracking_error_px\n";
-  struct MovingCase {
-    Predictor p;
-    MovingLaw l;
-  };
-  const MovingCase moving_cases[] = {{Predictor::kf, MovingLaw::integral},
-                                     {Predictor::ekf, MovingLaw::integral},
-                                     {Predictor::rls, MovingLaw::integral},
-                                     {Predictor::ukf, MovingLaw::integral},
-                                     {Predictor::kf, MovingLaw::predictor_feedforward}};
-  std::vector<ThesisRun> runs;
-  for (const MovingCase& mc : moving_cases) {
-    for (Camera c : cameras) {
-      ThesisRun r = run_thesis_moving(c, mc.p, mc.l, o.setup, PredictorTuning(), o.cam, ArmModel(), true, 20);
-      const Metrics& m = r.metrics;
-      std::printf("  [%2d/%d] %-8s %-3s %-12s within 5 px at %6s s  error late %5.1f px  max tracking %6.1f px  grasp %s (%.2f mm)\n",
-                  ++done, total, to_string(c), to_string(mc.p), r.law.c_str(),
-                  num(m.convergence_time_s).c_str(), m.steady_error_px, m.max_tracking_error_px,
-                  m.grasped ? "yes" : "NO ", m.grasp_error_mm);
-      const ThesisRow* t = thesis_row(c, mc.p, r.law);
-      moving_csv << to_string(c) << "," << to_string(mc.p) << "," << r.law << ","
-                 << num(m.convergence_time_s, 3) << "," << num(m.angular_speed_t0_deg_s, 3) << ","
-                 << num(m.linear_speed_t0_cm_s, 3) << "," << num(m.max_tracking_error_px, 3) << ","
-                 << num(m.rms_tracking_error_px, 3) << "," << num(m.grasp_error_mm, 3) << ","
-                 << (m.grasped ? 1 : 0) << "," << num(m.grasp_time_s, 3) << ","
-                 << num(m.settling_time_s, 3) << "," << num(m.steady_error_px, 3) << ","
-                 << num(m.final_error_px, 3) << "," << num(r.grasp_distance_m, 4) << "," << num(r.grasp_backoff_m, 4) << ","
-                 << m.limit_events << "," << m.stopped_cycles;
-      if (t)
+  moving_csv << "setting,seed,camera,predictor,law,depth_m,convergence_time_s,settling_time_s,"
+                "angular_speed_t0_deg_s,linear_speed_t0_cm_s,max_tracking_error_px,"
+                "max_tracking_error_after_start_px,rms_tracking_error_px,grasp_error_mm,grasped,"
+                "grasp_time_s,steady_error_px,final_error_px,grasp_distance_m,grasp_backoff_m,"
+                "lost_point_frames,limit_events,stopped_cycles,thesis_convergence_time_s,"
+                "thesis_angular_speed_t0_deg_s,thesis_linear_speed_t0_cm_s,thesis_max_tracking_error_px\n";
+  for (Job& j : jobs) {
+    const Metrics& m = j.run.metrics;
+    const ThesisSetup setup = setup_of(j.setting, o);
+    std::ostringstream common;
+    common << num(m.convergence_time_s) << "," << num(m.settling_time_s) << ","
+           << num(m.angular_speed_t0_deg_s) << "," << num(m.linear_speed_t0_cm_s);
+    if (j.task == Task::fixed) {
+      fixed_csv << to_string(j.setting) << "," << j.seed << "," << to_string(j.camera) << ","
+                << num(j.run.depth_m, 4) << ",p," << setup.fixed_gain << "," << common.str() << ","
+                << num(m.final_error_px) << "," << num(m.grasp_error_mm) << "," << (m.grasped ? 1 : 0)
+                << "," << num(j.run.grasp_distance_m, 4) << "," << num(j.run.grasp_backoff_m, 4) << ","
+                << m.lost_point_frames << "," << m.limit_events << "," << m.stopped_cycles << "\n";
+    } else {
+      moving_csv << to_string(j.setting) << "," << j.seed << "," << to_string(j.camera) << ","
+                 << to_string(j.predictor) << "," << law_name(j) << "," << num(j.run.depth_m, 4) << ","
+                 << common.str() << "," << num(m.max_tracking_error_px) << ","
+                 << num(m.max_tracking_error_after_start_px) << "," << num(m.rms_tracking_error_px) << ","
+                 << num(m.grasp_error_mm) << "," << (m.grasped ? 1 : 0) << "," << num(m.grasp_time_s) << ","
+                 << num(m.steady_error_px) << "," << num(m.final_error_px) << ","
+                 << num(j.run.grasp_distance_m, 4) << "," << num(j.run.grasp_backoff_m, 4) << ","
+                 << m.lost_point_frames << "," << m.limit_events << "," << m.stopped_cycles;
+      if (const ThesisRow* t = thesis_row(j))
         moving_csv << "," << t->conv << "," << t->w0 << "," << t->v0 << "," << t->track << "\n";
       else
         moving_csv << ",,,,\n";
-      write_trace(o.out + "/traces/moving_" + std::string(to_string(c)) + "_" + to_string(mc.p) +
-                      "_" + r.law + ".csv",
-                  r);
-      r.trace.clear();
-      runs.push_back(std::move(r));
     }
+    if (j.trace) write_trace(o.out + "/traces/" + case_stem(j) + ".csv", j.run);
+    j.run.trace.clear();
   }
 
-  // Table 4.1 beside ours.
-  std::printf("\nTable 4.1 (thesis | Parallax). conv: to 5 px [s]; w0, v0: sensor speed at t = 0 "
-              "[deg/s, cm/s]; track: max tracking error [px]; grasp [mm]\n");
-  std::printf("  %-26s %13s %13s %13s %15s %8s\n", "case", "conv", "w0", "v0", "track", "grasp");
-  std::vector<const ThesisRun*> ordered;  // the thesis's order: by sensor, then predictor
-  for (Camera c : cameras)
-    for (const ThesisRun& r : runs)
-      if (r.camera == c) ordered.push_back(&r);
-  for (const ThesisRun* rp : ordered) {
-    const ThesisRun& r = *rp;
-    const ThesisRow* t = thesis_row(r.camera, r.predictor, r.law);
-    const Metrics& m = r.metrics;
-    const std::string name = std::string(to_string(r.camera)) + "+" + to_string(r.predictor) +
-                             (r.law == "pi" ? "" : " (" + r.law + ")");
-    auto cell = [&](double thesis, double ours, int w, int digits) {
-      const std::string a = t ? num(thesis, digits) : "-";
-      const std::string b = num(ours, digits);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%*s | %-*s", w, a.c_str(), w, b.c_str());
-      return std::string(buf);
-    };
-    std::printf("  %-26s %s %s %s %s %8.2f\n", name.c_str(),
-                cell(t ? t->conv : 0, m.convergence_time_s, 5, 1).c_str(),
-                cell(t ? t->w0 : 0, m.angular_speed_t0_deg_s, 5, 0).c_str(),
-                cell(t ? t->v0 : 0, m.linear_speed_t0_cm_s, 5, 0).c_str(),
-                cell(t ? t->track : 0, m.max_tracking_error_px, 6, 0).c_str(), m.grasp_error_mm);
+  // The summary: per setting and case, median [min, max] over the seeds.
+  std::ofstream summary(o.out + "/summary.csv");
+  summary << "setting,task,camera,predictor,law,seeds";
+  const char* metric_names[] = {"convergence_time_s", "settling_time_s", "max_tracking_error_px",
+                                "max_tracking_error_after_start_px", "grasp_error_mm",
+                                "angular_speed_t0_deg_s", "linear_speed_t0_cm_s"};
+  for (const char* n : metric_names) summary << "," << n << "_median," << n << "_min," << n << "_max";
+  summary << ",converged_runs,settled_runs,grasped_runs,runs_with_lost_points\n";
+  for (Setting s : settings) {
+    for (Task task : {Task::fixed, Task::moving}) {
+      std::printf("\n%s setting, %s, %d seed(s): median [min, max]; 'never': not within 5 px by the end\n",
+                  to_string(s), task == Task::fixed ? "(a) §4.2.1 fixed target, P law λ = 0.4"
+                                                    : "(b) §4.2.2 moving target, PI law λ = 3 / predictor feed-forward",
+                  o.seeds);
+      if (task == Task::fixed)
+        std::printf("  %-24s %-26s %-26s %-22s %s\n", "case", "first within 5 px [s]", "settled within 5 px [s]",
+                    "grasp error [mm]", "grasped");
+      else
+        std::printf("  %-24s %-11s %-24s %-24s %-24s %-20s %s\n", "case", "thesis conv", "first within 5 px [s]",
+                    "max track [px] (thesis)", "track after 0.5 s [px]", "grasp error [mm]", "grasped");
+      std::vector<const Job*> heads;  // one job per case, the first seed's
+      for (const Job& j : jobs)
+        if (j.setting == s && j.task == task && j.seed == o.first_seed) heads.push_back(&j);
+      std::vector<std::pair<std::string, std::pair<double, double>>> speeds;
+      for (const Job* h : heads) {
+        std::vector<double> v[7];
+        int converged = 0, settled = 0, grasped = 0, lost = 0;
+        for (const Job& j : jobs) {
+          if (j.setting != s || j.task != task || j.camera != h->camera || j.predictor != h->predictor ||
+              j.law != h->law)
+            continue;
+          const Metrics& m = j.run.metrics;
+          const double vals[7] = {m.convergence_time_s, m.settling_time_s, m.max_tracking_error_px,
+                                  m.max_tracking_error_after_start_px, m.grasp_error_mm,
+                                  m.angular_speed_t0_deg_s, m.linear_speed_t0_cm_s};
+          for (int i = 0; i < 7; ++i) v[i].push_back(vals[i]);
+          converged += std::isfinite(m.convergence_time_s) ? 1 : 0;
+          settled += std::isfinite(m.settling_time_s) ? 1 : 0;
+          grasped += m.grasped ? 1 : 0;
+          lost += m.lost_point_frames > 0 ? 1 : 0;
+        }
+        Stats st[7];
+        summary << to_string(s) << "," << (task == Task::fixed ? "fixed" : "moving") << ","
+                << to_string(h->camera) << "," << (task == Task::fixed ? "none" : to_string(h->predictor))
+                << "," << law_name(*h) << "," << v[0].size();
+        for (int i = 0; i < 7; ++i) {
+          st[i] = stats(v[i]);
+          summary << "," << num(st[i].median) << "," << num(st[i].min) << "," << num(st[i].max);
+        }
+        summary << "," << converged << "," << settled << "," << grasped << "," << lost << "\n";
+        std::string name = to_string(h->camera);
+        if (task == Task::moving) name += std::string("+") + to_string(h->predictor);
+        if (h->law == MovingLaw::predictor_feedforward && task == Task::moving) name += " (ff)";
+        const std::string grasp_rate = std::to_string(grasped) + "/" + std::to_string(v[0].size());
+        if (task == Task::fixed) {
+          std::printf("  %-24s %-26s %-26s %-22s %s\n", name.c_str(), cell(st[0], 2).c_str(), cell(st[1], 2).c_str(),
+                      cell(st[4], 2).c_str(), grasp_rate.c_str());
+        } else {
+          const ThesisRow* t = thesis_row(*h);
+          std::printf("  %-24s %-11s %-24s %-24s %-24s %-20s %s\n", name.c_str(), t ? num(t->conv, 1).c_str() : "-",
+                      cell(st[0], 2).c_str(), (cell(st[2], 0) + (t ? " (" + num(t->track, 0) + ")" : "")).c_str(),
+                      cell(st[3], 0).c_str(), cell(st[4], 2).c_str(), grasp_rate.c_str());
+        }
+        // ω0, v0: the first command, before any prediction. Listed once per sensor when every
+        // predictor and every seed gives the same (to 1e-6), else per case.
+        speeds.push_back({name, {st[5].median, st[6].median}});
+      }
+      // ω0, v0 (Table 4.1's speeds at t = 0) come from the first command, before any
+      // prediction: one value per sensor unless a predictor or law changes them.
+      std::printf("  w0 [deg/s] / v0 [cm/s] at t = 0, median over seeds:");
+      for (Camera c : cameras) {
+        const std::string cam = to_string(c);
+        std::vector<std::pair<std::string, std::pair<double, double>>> mine;
+        for (const auto& e : speeds)
+          if (e.first.compare(0, cam.size(), cam) == 0) mine.push_back(e);
+        bool same = true;
+        for (const auto& e : mine)
+          same = same && std::abs(e.second.first - mine[0].second.first) < 1e-6 &&
+                 std::abs(e.second.second - mine[0].second.second) < 1e-6;
+        if (same && !mine.empty()) {
+          std::printf(" %s %.1f / %.1f%s;", cam.c_str(), mine[0].second.first, mine[0].second.second,
+                      mine.size() > 1 ? " (every predictor and law: equal by construction)" : "");
+        } else {
+          for (const auto& e : mine) std::printf(" %s %.1f / %.1f;", e.first.c_str(), e.second.first, e.second.second);
+        }
+      }
+      std::printf("\n");
+    }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  std::printf("\nwrote %s/fixed_target.csv, %s/moving_target.csv and %s/traces/ (%d runs in %.1f s)\n",
-              o.out.c_str(), o.out.c_str(), o.out.c_str(), done, secs);
+  std::printf("\nwrote %s/fixed_target.csv, moving_target.csv, summary.csv and traces/ (first seed) "
+              "(%zu runs in %.1f s)\n",
+              o.out.c_str(), jobs.size(), secs);
   int failed = 0;
-  for (const ThesisRun& r : runs) failed += r.metrics.grasped ? 0 : 1;
+  for (const Job& j : jobs) failed += (j.task == Task::moving && !j.run.metrics.grasped) ? 1 : 0;
   if (failed) std::printf("%d moving-target run(s) did not grasp\n", failed);
   return 0;
 }

@@ -9,10 +9,10 @@ ThesisRun run_thesis_fixed(Camera c, const ThesisSetup& setup, const CameraModel
                            const ArmModel& arm, bool keep_trace, int trace_every) {
   Scenario sc = thesis_fixed_scenario(c, setup, cam);
   double backoff = 0;
-  (void)grasp_pose(c, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px, &backoff);
+  (void)grasp_pose(Task::fixed, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px, &backoff);
   control::Proportional law;
   law.gain = control::Gain::constant(setup.fixed_gain);
-  ThesisRun run = detail::run_with(c, sc, predict::None{}, law, setup, cam, arm, keep_trace, trace_every);
+  ThesisRun run = detail::run_with(c, Task::fixed, sc, predict::None{}, law, setup, cam, arm, keep_trace, trace_every);
   run.law = "p";
   run.grasp_backoff_m = backoff;
   return run;
@@ -23,7 +23,7 @@ ThesisRun run_thesis_moving(Camera c, Predictor p, MovingLaw l, const ThesisSetu
                             const ArmModel& arm, bool keep_trace, int trace_every) {
   const Scenario sc = thesis_moving_scenario(c, setup, cam, arm);
   double backoff = 0;
-  (void)grasp_pose(c, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px, &backoff);
+  (void)grasp_pose(Task::moving, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px, &backoff);
   const detail::MovingArgs args{c, l, sc, setup, tuning, cam, arm, keep_trace, trace_every};
   ThesisRun run;
   switch (p) {

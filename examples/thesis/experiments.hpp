@@ -27,10 +27,13 @@ inline const char* to_string(MovingLaw l) {
 
 /// One run: its metrics and, if asked for, its trace.
 struct ThesisRun {
+  Setting setting = Setting::parallax;
+  unsigned seed = 1;  ///< the pixel-noise seed
   Camera camera = Camera::mono;
   Predictor predictor = Predictor::raw;
   std::string law;
   Metrics metrics;
+  double depth_m = 0;           ///< the mono servo's constant depth [m] (0 for stereo: triangulated)
   double grasp_distance_m = 0;  ///< sensor–target distance at the grasp pose
   double grasp_backoff_m = 0;   ///< how far the grasp pose moved back to keep the target in view
   std::vector<TraceRow> trace;
@@ -39,15 +42,46 @@ struct ThesisRun {
 
 /// Predictor tuning of the moving-target runs, in pixels (the servo's features are
 /// normalized; `bank` converts with the camera's focal length). Thesis eqs 4.7–4.8 for R and
-/// P0; the process noises are those tuned in docs/estimation.md.
+/// P0. The defaults are the `parallax` setting (process noises tuned in docs/estimation.md);
+/// `tuning_for(Setting::thesis)` gives the thesis's.
 struct PredictorTuning {
   double measurement_sigma_px = 5;   ///< R = 25 px² (eq 4.7)
   double initial_variance_px2 = 100;  ///< P0 = 100 (eq 4.8)
+  /// true: the KF's Q is the thesis's eq 4.6 as printed, diag(1/4, 1/4, 1, 1)·1e-2 [px²,
+  /// (px/s)²] every frame (eq 3.13 at a = 0.1, ΔT = 1 s); false: the full discrete
+  /// white-acceleration Q (erratum 11) of `kf_acceleration_px` at the real frame period.
+  bool kf_thesis_q = false;
   double kf_acceleration_px = 100;   ///< CV white-acceleration σ [px/s²]
-  double rls_forgetting = 0.85;      ///< λ_f
-  double ct_linear_accel_px = 50;    ///< CT σ_a [px/s²]
-  double ct_angular_accel = 2.0;     ///< CT σ_α [rad/s²]
+  double rls_forgetting = 0.85;      ///< λ_f (1: the thesis's eq 3.20, no forgetting)
+  double ct_linear_accel_px = 50;    ///< CT σ_a [px/s²] (the thesis: 5 px/s, §4.2.2)
+  double ct_angular_accel = 2.0;     ///< CT σ_α [rad/s²] (the thesis: 10°/s)
 };
+
+/// The scene and gains of `s`: `parallax` is `ThesisSetup{}`; `thesis` changes the mono depth
+/// to its constant 1 m (§4.2.1), μ_I to its 0.5 (§4.2.2, read as Σ e ΔT with its ΔT = 1 s of
+/// eq 4.6) and takes the predictors' ego-motion input away. Everything else is shared.
+inline ThesisSetup setup_for(Setting s) {
+  ThesisSetup setup;
+  if (s == Setting::thesis) {
+    setup.mono_depth = 1.0;
+    setup.integral_gain = 0.5;
+    setup.ego_motion = false;
+  }
+  return setup;
+}
+
+/// The predictor tuning of `s`: `thesis` is eqs 4.6–4.8 and §4.2.2's EKF noises, RLS without
+/// forgetting.
+inline PredictorTuning tuning_for(Setting s) {
+  PredictorTuning t;
+  if (s == Setting::thesis) {
+    t.kf_thesis_q = true;
+    t.rls_forgetting = 1.0;
+    t.ct_linear_accel_px = 5.0;
+    t.ct_angular_accel = 10 * M_PI / 180;
+  }
+  return t;
+}
 
 namespace detail {
 /// Depth of the target's centre at the grasp pose, Z* [m].

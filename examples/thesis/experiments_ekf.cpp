@@ -7,7 +7,7 @@ namespace parallax::sim {
 ThesisRun detail::moving_ekf(const MovingArgs& a) {
   using namespace parallax::predict;
   const double f = a.cam.camera.fx;
-  return moving_with(a, make_bank<ExtendedKalmanFilter<CoordinatedTurn<double>>>(turn_model(a), a.tuning, f));
+  return moving_with(a, make_bank<ExtendedKalmanFilter<CoordinatedTurn<double>>>(turn_model(a), a.tuning, f, a.setup.ego_motion));
 }
 
 }  // namespace parallax::sim

@@ -15,9 +15,10 @@ namespace detail {
 
 template <class F>
 predict::Bank<F> make_bank(const typename F::Model& model, const PredictorTuning& t, double f,
-                           double forgetting = 1.0) {
+                           bool ego_motion, double forgetting = 1.0) {
   predict::Bank<F> b;
   b.model = model;
+  b.ego_motion = ego_motion;
   b.config.measurement_sigma = t.measurement_sigma_px / f;
   b.config.initial_variance = t.initial_variance_px2 / (f * f);
   b.config.forgetting = forgetting;
@@ -43,23 +44,26 @@ ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const 
   run.image_points = ServoT::kImagePoints;
   run.metrics = run_closed_loop(servo, cam, arm, sc, keep_trace ? &run.trace : nullptr, trace_every);
   run.grasp_distance_m = sc.target_T_grasp.translation().norm();
+  run.seed = cam.seed;
   return run;
 }
 
 
-/// Runs `sc` with sensor `c`: mono at the constant depth of the setup (Z* if that is ≤ 0),
-/// stereo triangulated.
+/// Runs `sc` with sensor `c` (its rig in `task`): mono at the constant depth of the setup (Z*
+/// if that is ≤ 0), stereo triangulated.
 template <class Pred, class Law>
-ThesisRun run_with(Camera c, const Scenario& sc, const Pred& pred, const Law& law,
+ThesisRun run_with(Camera c, Task task, const Scenario& sc, const Pred& pred, const Law& law,
                    const ThesisSetup& setup, const CameraModel& cam, const ArmModel& arm,
                    bool keep_trace, int trace_every) {
   if (c == Camera::mono) {
     depth::Fixed d;
     d.z = setup.mono_depth > 0 ? setup.mono_depth : desired_depth(sc);
-    return run_one(c, sc, MonoPoints<double, 4>{}, d, pred, law, cam, arm, keep_trace, trace_every);
+    ThesisRun r = run_one(c, sc, MonoPoints<double, 4>{}, d, pred, law, cam, arm, keep_trace, trace_every);
+    r.depth_m = d.z;
+    return r;
   }
   StereoPoints<double, 4> f;
-  f.rig = rig_for(c, setup);
+  f.rig = rig_for(c, setup, task);
   return run_one(c, sc, f, depth::Triangulated{}, pred, law, cam, arm, keep_trace, trace_every);
 }
 
@@ -87,13 +91,13 @@ ThesisRun moving_with(const MovingArgs& a, const Pred& pred) {
     control::ProportionalIntegral law;
     law.gain = control::Gain::constant(a.setup.moving_gain);
     law.integral_gain = a.setup.integral_gain;
-    return run_with(a.camera, a.scenario, pred, law, a.setup, a.cam, a.arm, a.keep_trace,
-                    a.trace_every);
+    return run_with(a.camera, Task::moving, a.scenario, pred, law, a.setup, a.cam, a.arm,
+                    a.keep_trace, a.trace_every);
   }
   control::PredictorFeedForward law;
   law.gain = control::Gain::constant(a.setup.moving_gain);
-  return run_with(a.camera, a.scenario, pred, law, a.setup, a.cam, a.arm, a.keep_trace,
-                  a.trace_every);
+  return run_with(a.camera, Task::moving, a.scenario, pred, law, a.setup, a.cam, a.arm,
+                  a.keep_trace, a.trace_every);
 }
 
 /// The coordinated-turn model of the EKF and UKF runs, its noise converted from pixels.
@@ -102,6 +106,22 @@ inline predict::CoordinatedTurn<double> turn_model(const MovingArgs& a) {
   return predict::CoordinatedTurn<double>(a.tuning.ct_linear_accel_px / f,
                                           a.tuning.ct_angular_accel);
 }
+
+/// The thesis's KF model as written (`PredictorTuning::kf_thesis_q`): constant velocity with
+/// the fixed process noise of eq 4.6, Q = diag(1/4, 1/4, 1, 1)·1e-2 in pixels (eq 3.13 at
+/// a = 0.1, ΔT = 1 s) added every frame whatever the frame period, scaled by 1/f² to the
+/// servo's normalized coordinates.
+struct ThesisConstantVelocity : predict::ConstantVelocity<double> {
+  explicit ThesisConstantVelocity(double f = 1.0)
+      : predict::ConstantVelocity<double>(0.1, predict::NoiseForm::diagonal), inv_f2(1.0 / (f * f)) {}
+  double inv_f2;
+  Covariance process_noise(const State&, double) const noexcept {
+    Covariance q = Covariance::Zero();
+    q(0, 0) = q(1, 1) = 0.25e-2 * inv_f2;
+    q(2, 2) = q(3, 3) = 1e-2 * inv_f2;
+    return q;
+  }
+};
 
 // One per predictor, each defined in its own unit (experiments_<name>.cpp).
 ThesisRun moving_raw(const MovingArgs& a);

@@ -7,7 +7,7 @@ namespace parallax::sim {
 ThesisRun detail::moving_rls(const MovingArgs& a) {
   using namespace parallax::predict;
   const double f = a.cam.camera.fx;
-  return moving_with(a, make_bank<RecursiveLeastSquares<ConstantVelocity<double>>>(ConstantVelocity<double>(1.0), a.tuning, f, a.tuning.rls_forgetting));
+  return moving_with(a, make_bank<RecursiveLeastSquares<ConstantVelocity<double>>>(ConstantVelocity<double>(1.0), a.tuning, f, a.setup.ego_motion, a.tuning.rls_forgetting));
 }
 
 }  // namespace parallax::sim

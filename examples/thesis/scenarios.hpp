@@ -22,6 +22,13 @@ namespace parallax::sim {
 /// The three sensors compared in thesis §4.2.
 enum class Camera { mono, parallel, verged };
 
+/// The two named settings of every run (issue 11; docs/simulation.md, "Two settings"):
+/// `thesis`, the thesis's filters, gains, depth and baselines as it writes them; `parallax`,
+/// ours (ego-motion input, tuned noises, Z*, …). Both on the same scene and grasp pose.
+enum class Setting { thesis, parallax };
+
+inline const char* to_string(Setting s) { return s == Setting::thesis ? "thesis" : "parallax"; }
+
 inline const char* to_string(Camera c) {
   switch (c) {
     case Camera::mono: return "mono";
@@ -45,16 +52,24 @@ struct ThesisPixels {
 };
 
 /// Everything of §4.2 the thesis leaves open, with the values chosen here (docs/simulation.md
-/// says why each).
+/// says why each). The defaults are the `parallax` setting; `setup_for(Setting::thesis)`
+/// changes what the thesis states.
 struct ThesisSetup {
-  double target_side = 0.05;        ///< square target [m]: the size at which the verged rig sees the thesis's pixels
-  double parallel_baseline = 0.08;  ///< b [m], §4.2.2
-  double verged_baseline = 0.11;    ///< b [m], §4.2.1
+  double target_side = 0.05;        ///< square target [m]
+  /// b [m] of both rigs in the fixed-target task: the thesis's §4.2.1 stereo rig ("b is
+  /// chosen to be 11 cm"); it names no vergence there, so the verged rig of that task is ours.
+  double fixed_baseline = 0.11;
+  /// b [m] of both rigs in the moving-target task: §4.2.2's parallel rig (8 cm), and its
+  /// tilted rig, "the same stereo visual servoing system" with the cameras turned 30°.
+  double moving_baseline = 0.08;
   double verged_angle = 30 * M_PI / 180;  ///< each camera toward the other [rad], §4.2.2
   /// The mono servo's constant depth [m]; ≤ 0 means Z*, the depth at the grasp pose. The
   /// thesis used 1 m (§4.2.1) for a scene whose scale it does not give; with this target
-  /// that is 6–20 × too far (docs/simulation.md).
+  /// that is 7–20 × too far (docs/simulation.md).
   double mono_depth = 0;
+  /// The predictors' ego-motion input L̂·v of the executed twist (ours); the thesis's filters
+  /// have none (false).
+  bool ego_motion = true;
   double view_margin_px = 20;       ///< §4.2.1: the grasp pose keeps every point this far inside every image [px]
   double moving_view_margin_px = 100;  ///< §4.2.2: the same, with room for the tracking lag [px]
   double fixed_gain = 0.4;          ///< λ, §4.2.1 (erratum 4: the thesis's −0.4 is λ = +0.4)
@@ -70,7 +85,11 @@ struct ThesisSetup {
   double fixed_duration = 20;       ///< [s]
   double moving_duration = 15;      ///< [s]
   double control_rate = 1000;       ///< [Hz]
+  double tracking_start_s = 0.5;    ///< start of the "after start-up" tracking window [s]
 };
+
+/// Which rig a task uses.
+enum class Task { fixed, moving };
 
 namespace detail {
 
@@ -162,18 +181,19 @@ inline Points<double, 4> square_target(double side) {
   return p;
 }
 
-/// The rig of one sensor (the mono camera has none; a parallel rig is returned for it unused).
-inline StereoRig<double> rig_for(Camera c, const ThesisSetup& setup) {
-  if (c == Camera::verged) return StereoRig<double>::verged(setup.verged_baseline, setup.verged_angle);
-  return StereoRig<double>::parallel(c == Camera::parallel ? setup.parallel_baseline
-                                                          : setup.verged_baseline);
+/// The rig of one sensor in `task` (the mono camera has none; a parallel rig is returned for
+/// it unused).
+inline StereoRig<double> rig_for(Camera c, const ThesisSetup& setup, Task task = Task::moving) {
+  const double b = task == Task::fixed ? setup.fixed_baseline : setup.moving_baseline;
+  if (c == Camera::verged) return StereoRig<double>::verged(b, setup.verged_angle);
+  return StereoRig<double>::parallel(b);
 }
 
 /// Smallest margin [px] by which the target's points lie inside every image of sensor `c`
-/// at `sensor_T_target` (negative: some point is out, or behind a camera).
-inline double view_margin(Camera c, const ThesisSetup& setup, const CameraModel& cam,
+/// (its rig in `task`) at `sensor_T_target` (negative: some point is out, or behind a camera).
+inline double view_margin(Camera c, const ThesisSetup& setup, Task task, const CameraModel& cam,
                           const Pose<double>& sensor_T_target, const Points<double, 4>& pts) {
-  const StereoRig<double> rig = rig_for(c, setup);
+  const StereoRig<double> rig = rig_for(c, setup, task);
   double margin = INFINITY;
   for (int i = 0; i < 4; ++i) {
     const Vec3<double> p = sensor_T_target * Vec3<double>(pts.col(i));
@@ -189,11 +209,12 @@ inline double view_margin(Camera c, const ThesisSetup& setup, const CameraModel&
   return margin;
 }
 
-/// The sensor's grasp pose for sensor `c`: where the thesis's desired pixels put the mono
-/// camera, moved back along its optical axis (in 5 mm steps) until every point is at least
-/// `margin_px` inside every image of `c`. Returns the target in the sensor frame;
-/// `backoff` [m] says how far it moved. Throws if no such pose within 1 m.
-inline Pose<double> grasp_pose(Camera c, const ThesisSetup& setup, const CameraModel& cam,
+/// The grasp pose of `task`, one for every sensor (issue 11): where the thesis's desired
+/// pixels put the mono camera, moved back along its optical axis (in 5 mm steps) until every
+/// point is at least `margin_px` inside every image of every sensor (mono, parallel and
+/// verged rigs of `task`). Returns the target in the sensor frame; `backoff` [m] says how far
+/// it moved. Throws if no such pose within 1 m.
+inline Pose<double> grasp_pose(Task task, const ThesisSetup& setup, const CameraModel& cam,
                                const Eigen::Matrix<double, 2, 4>& desired_px, double margin_px,
                                double* backoff = nullptr) {
   const Points<double, 4> pts = square_target(setup.target_side);
@@ -205,18 +226,22 @@ inline Pose<double> grasp_pose(Camera c, const ThesisSetup& setup, const CameraM
   for (int k = 0; k <= 200; ++k) {
     Pose<double> s_T_t = fit.camera_T_target;
     s_T_t.translation().z() += 0.005 * k;
-    if (view_margin(c, setup, cam, s_T_t, pts) >= margin_px) {
+    bool seen = true;
+    for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+      seen = seen && view_margin(c, setup, task, cam, s_T_t, pts) >= margin_px;
+    if (seen) {
       if (backoff) *backoff = 0.005 * k;
       return s_T_t;
     }
   }
-  throw std::invalid_argument(std::string("parallax::sim::grasp_pose: the ") + to_string(c) +
-                              " sensor cannot see the whole target near the desired pose");
+  throw std::invalid_argument(
+      "parallax::sim::grasp_pose: no pose within 1 m behind the desired one lets every sensor "
+      "see the whole target");
 }
 
 /// Thesis §4.2.1 (fixed target) for sensor `c`: the target starts where the thesis's initial
 /// pixels put it (the same for every sensor: the sensor frame is the mono camera's frame) and
-/// the grasp pose is `grasp_pose(c, …, fixed_desired)`.
+/// the grasp pose is `grasp_pose(Task::fixed, …, fixed_desired)`, the same for every sensor.
 inline Scenario thesis_fixed_scenario(Camera c, const ThesisSetup& setup = {},
                                       const CameraModel& cam = {}) {
   Scenario sc;
@@ -227,11 +252,12 @@ inline Scenario thesis_fixed_scenario(Camera c, const ThesisSetup& setup = {},
   if (start.status != Status::ok)
     throw std::logic_error("parallax::sim::thesis_fixed_scenario: no pose fits the initial pixels");
   sc.sensor_T_target0 = start.camera_T_target;
-  if (view_margin(c, setup, cam, sc.sensor_T_target0, sc.target_points) < 0)
+  if (view_margin(c, setup, Task::fixed, cam, sc.sensor_T_target0, sc.target_points) < 0)
     throw std::invalid_argument(std::string("parallax::sim::thesis_fixed_scenario: the ") +
                                 to_string(c) + " sensor does not see the whole target at the start");
-  sc.target_T_grasp = grasp_pose(c, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px).inverse(Eigen::Isometry);
+  sc.target_T_grasp = grasp_pose(Task::fixed, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px).inverse(Eigen::Isometry);
   sc.duration = setup.fixed_duration;
+  sc.tracking_start_s = setup.tracking_start_s;
   sc.control_rate = setup.control_rate;
   sc.converged_px = setup.fixed_converged_px;
   return sc;
@@ -239,11 +265,15 @@ inline Scenario thesis_fixed_scenario(Camera c, const ThesisSetup& setup = {},
 
 /// Thesis §4.2.2 (moving target) for sensor `c`: the §4.2.1 start, the target on a sinusoid at
 /// `setup.target_speed` in the plane facing the sensor at t = 0 (along the sensor's x axis,
-/// waving along its y axis), and the grasp pose from the thesis's grasp pixels.
+/// waving along its y axis), and the grasp pose from the thesis's grasp pixels (the same for
+/// every sensor).
 inline Scenario thesis_moving_scenario(Camera c, const ThesisSetup& setup = {},
                                        const CameraModel& cam = {}, const ArmModel& arm = {}) {
   Scenario sc = thesis_fixed_scenario(c, setup, cam);
-  sc.target_T_grasp = grasp_pose(c, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px).inverse(Eigen::Isometry);
+  if (view_margin(c, setup, Task::moving, cam, sc.sensor_T_target0, sc.target_points) < 0)
+    throw std::invalid_argument(std::string("parallax::sim::thesis_moving_scenario: the ") +
+                                to_string(c) + " sensor does not see the whole target at the start");
+  sc.target_T_grasp = grasp_pose(Task::moving, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px).inverse(Eigen::Isometry);
   const Mat3<double> w_R_s = (arm.arm.forward(arm.q0) * arm.flange_T_sensor).linear();
   sc.motion = TargetMotion::sinusoid(Vec3<double>::Zero(), setup.target_speed, w_R_s.col(0), w_R_s.col(1),
                                      setup.sinusoid_amplitude, setup.sinusoid_wavelength,

@@ -1,8 +1,11 @@
-// Thesis §4.2 on the closed-loop simulator: the pose fit behind the scenarios, the fixed-target
-// comparison and the moving-target grasp with every predictor.
+// Thesis §4.2 on the closed-loop simulator: the pose fit behind the scenarios, the one grasp
+// pose, the two settings, and every claim docs/results.md makes about orderings, asserted over
+// seeds (issue 11).
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
+#include <map>
 
 #include "thesis/experiments.hpp"
 
@@ -56,97 +59,203 @@ TEST(ThesisScenarios, TheThesisPixelsAreViewsOfASquare) {
   }
 }
 
-TEST(ThesisScenarios, GraspPoseKeepsTheTargetInEveryImage) {
+// One grasp pose per task for every sensor (issue 11): every sensor sees every point with the
+// margin there, and it had to move back from where the thesis's grasp pixels put the mono camera
+// (a stereo camera 4 cm off-axis cannot see a target 5 cm ahead that fills the mono image).
+TEST(ThesisScenarios, OneGraspPoseKeepsTheTargetInEveryImageOfEverySensor) {
   const CameraModel cam;
   const ThesisSetup setup;
-  for (Camera c : {Camera::mono, Camera::parallel, Camera::verged}) {
+  for (Task task : {Task::fixed, Task::moving}) {
     double backoff = -1;
-    const Pose<double> g = grasp_pose(c, setup, cam, ThesisPixels::grasp_desired(), 100, &backoff);
-    EXPECT_GE(view_margin(c, setup, cam, g, square_target(setup.target_side)), 100) << to_string(c);
-    EXPECT_GE(backoff, 0);
+    const auto& px = task == Task::fixed ? ThesisPixels::fixed_desired() : ThesisPixels::grasp_desired();
+    const double margin = task == Task::fixed ? setup.view_margin_px : setup.moving_view_margin_px;
+    const Pose<double> g = grasp_pose(task, setup, cam, px, margin, &backoff);
+    for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+      EXPECT_GE(view_margin(c, setup, task, cam, g, square_target(setup.target_side)), margin) << to_string(c);
+    EXPECT_GT(backoff, 0.03);
+    // The scenarios of every sensor share it.
+    const Scenario a = thesis_moving_scenario(Camera::mono, setup, cam);
+    const Scenario b = thesis_moving_scenario(Camera::verged, setup, cam);
+    EXPECT_LT((a.target_T_grasp.matrix() - b.target_T_grasp.matrix()).norm(), 1e-12);
   }
-  // The parallel rig cannot see the whole target at the thesis's grasp pose; the verged one can
-  // (why the thesis verged its cameras, §4.2.2).
-  double par = 0, ver = 0;
-  (void)grasp_pose(Camera::parallel, setup, cam, ThesisPixels::grasp_desired(), 20, &par);
-  (void)grasp_pose(Camera::verged, setup, cam, ThesisPixels::grasp_desired(), 20, &ver);
-  EXPECT_GT(par, 0.03);
-  EXPECT_EQ(ver, 0.0);
 }
 
-// §4.2.1: every sensor reaches the grasp pose from the thesis's initial pixels at λ = 0.4, and
-// both stereo rigs settle (max feature error below 5 px for good) sooner than the mono camera
-// with the thesis's constant 1 m depth, which overshoots. Measured (seed 1), settling: mono
-// 1 m 17.7 s, mono at Z* 9.78 s, parallel 9.08 s, verged 9.95 s. Against a mono camera given
-// the right depth at the goal the parallel rig is still faster, the verged one is not (its
-// initial error in pixels is larger): docs/results.md.
-TEST(ThesisExperiments, FixedTargetEverySensorConvergesAndStereoSettlesFirst) {
-  const CameraModel cam = demo_camera();
-  ThesisSetup setup;
-  const ThesisRun mono = run_thesis_fixed(Camera::mono, setup, cam);
-  setup.mono_depth = 1.0;
-  const ThesisRun mono_1m = run_thesis_fixed(Camera::mono, setup, cam);
-  setup.mono_depth = 0;
-  const ThesisRun par = run_thesis_fixed(Camera::parallel, setup, cam);
-  const ThesisRun ver = run_thesis_fixed(Camera::verged, setup, cam);
-  for (const ThesisRun* r : {&mono, &mono_1m, &par, &ver}) {
-    const Metrics& m = r->metrics;
-    EXPECT_LT(m.settling_time_s, setup.fixed_duration) << to_string(r->camera);
-    EXPECT_LT(m.grasp_error_mm, 1.0) << to_string(r->camera);  // a fixed target: the exact pose
-    EXPECT_TRUE(m.limits_respected);
-    EXPECT_EQ(m.stopped_cycles, 0);
-  }
-  EXPECT_LT(par.metrics.settling_time_s, mono_1m.metrics.settling_time_s);
-  EXPECT_LT(ver.metrics.settling_time_s, mono_1m.metrics.settling_time_s);
-  EXPECT_LT(par.metrics.settling_time_s, mono.metrics.settling_time_s);
-  RecordProperty("mono_s", std::to_string(mono.metrics.settling_time_s));
-  RecordProperty("mono_1m_s", std::to_string(mono_1m.metrics.settling_time_s));
-  RecordProperty("parallel_s", std::to_string(par.metrics.settling_time_s));
-  RecordProperty("verged_s", std::to_string(ver.metrics.settling_time_s));
+// The settings differ only where docs/simulation.md says (a test against an accidental change).
+TEST(ThesisScenarios, TheThesisSettingIsTheThesisAsWritten) {
+  const ThesisSetup t = setup_for(Setting::thesis), p = setup_for(Setting::parallax);
+  EXPECT_EQ(t.mono_depth, 1.0);
+  EXPECT_EQ(t.integral_gain, 0.5);
+  EXPECT_FALSE(t.ego_motion);
+  EXPECT_TRUE(p.ego_motion);
+  EXPECT_EQ(t.moving_baseline, 0.08);
+  EXPECT_EQ(t.fixed_baseline, 0.11);
+  EXPECT_EQ(t.moving_gain, 3.0);
+  EXPECT_EQ(t.fixed_gain, 0.4);
+  const PredictorTuning q = tuning_for(Setting::thesis);
+  EXPECT_TRUE(q.kf_thesis_q);
+  EXPECT_EQ(q.rls_forgetting, 1.0);
+  EXPECT_EQ(q.ct_linear_accel_px, 5.0);
+  EXPECT_NEAR(q.ct_angular_accel, 10 * M_PI / 180, 1e-15);
+  EXPECT_EQ(q.measurement_sigma_px, 5.0);
+  EXPECT_EQ(q.initial_variance_px2, 100.0);
 }
 
-// §4.2.2 with each predictor: both stereo rigs track better than mono (max tracking error, the
-// thesis's "actual projected points minus predicted ones"), every stereo run grasps (sensor
-// within 5 mm of the grasp pose at the end), no joint crosses a limit, the servo never stops.
-class MovingTarget : public ::testing::TestWithParam<Predictor> {};
+// ---- Claims of docs/results.md, each asserted as the fraction of seeds 1..kSeeds for which it
+// holds, against a stated threshold (issue 11). The fractions over seeds 1–20 are in
+// docs/results.md; each threshold is at least one seed in ten below the fraction measured over
+// seeds 1–10, so a change that breaks a claim in two seeds of ten fails the test.
 
-TEST_P(MovingTarget, StereoTracksBetterThanMonoAndGrasps) {
-  const CameraModel cam = demo_camera();
-  const ThesisSetup setup;
-  const ThesisRun mono = run_thesis_moving(Camera::mono, GetParam(), MovingLaw::integral, setup, {}, cam);
-  const ThesisRun par = run_thesis_moving(Camera::parallel, GetParam(), MovingLaw::integral, setup, {}, cam);
-  const ThesisRun ver = run_thesis_moving(Camera::verged, GetParam(), MovingLaw::integral, setup, {}, cam);
-  EXPECT_LT(par.metrics.max_tracking_error_px, mono.metrics.max_tracking_error_px);
-  EXPECT_LT(ver.metrics.max_tracking_error_px, mono.metrics.max_tracking_error_px);
-  for (const ThesisRun* r : {&par, &ver}) {
-    EXPECT_TRUE(r->metrics.grasped) << to_string(r->camera) << " " << r->metrics.grasp_error_mm << " mm";
-    EXPECT_LT(r->metrics.grasp_error_mm, 5.0);
-  }
-  for (const ThesisRun* r : {&mono, &par, &ver}) {
-    EXPECT_TRUE(r->metrics.limits_respected) << to_string(r->camera);
-    EXPECT_EQ(r->metrics.stopped_cycles, 0) << to_string(r->camera);
-  }
-  RecordProperty("mono_track_px", std::to_string(mono.metrics.max_tracking_error_px));
-  RecordProperty("parallel_track_px", std::to_string(par.metrics.max_tracking_error_px));
-  RecordProperty("verged_track_px", std::to_string(ver.metrics.max_tracking_error_px));
+constexpr unsigned kSeeds = 10;
+
+CameraModel camera_with_seed(unsigned seed) {
+  CameraModel cam = demo_camera();
+  cam.seed = seed;
+  return cam;
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryPredictor, MovingTarget,
-                         ::testing::Values(Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf),
-                         [](const auto& info) { return std::string(to_string(info.param)); });
+/// runs[seed][camera] of one case.
+using Runs = std::map<unsigned, std::map<Camera, Metrics>>;
 
-// Beyond the thesis: the predictor feed-forward brings every sensor within 5 px sooner than
-// the PI law (measured 2.8–3.1 s vs 6.5–9.3 s or never).
-TEST(ThesisExperiments, PredictorFeedForwardConvergesSoonerThanThePiLaw) {
-  const CameraModel cam = demo_camera();
+Runs moving_runs(Setting s, Predictor p, MovingLaw l) {
+  Runs r;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed)
+    for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+      r[seed][c] = run_thesis_moving(c, p, l, setup_for(s), tuning_for(s), camera_with_seed(seed)).metrics;
+  return r;
+}
+
+Runs fixed_runs(Setting s) {
+  Runs r;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed)
+    for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+      r[seed][c] = run_thesis_fixed(c, setup_for(s), camera_with_seed(seed)).metrics;
+  return r;
+}
+
+double fraction(const std::function<bool(unsigned)>& holds) {
+  int n = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) n += holds(seed) ? 1 : 0;
+  return double(n) / kSeeds;
+}
+
+/// No joint leaves its range; the servo never stops, except where `may_stop` (the thesis
+/// setting's mono servo loses points out of view and stops below `min_points`: counted in the
+/// CSV's `lost_point_frames` and `stopped_cycles`, and part of the result).
+void check_sane(const Runs& runs, bool mono_may_stop = false) {
+  for (const auto& [seed, by_camera] : runs)
+    for (const auto& [c, m] : by_camera) {
+      EXPECT_TRUE(m.limits_respected) << to_string(c) << " seed " << seed;
+      if (!(mono_may_stop && c == Camera::mono)) {
+        EXPECT_EQ(m.stopped_cycles, 0) << to_string(c) << " seed " << seed;
+        EXPECT_EQ(m.lost_point_frames, 0) << to_string(c) << " seed " << seed;
+      }
+    }
+}
+
+#define EXPECT_FRACTION_AT_LEAST(claim, f, threshold)                      \
+  do {                                                                    \
+    const double f_ = (f);                                                \
+    RecordProperty(claim, std::to_string(f_));                           \
+    EXPECT_GE(f_, threshold) << claim << ": holds for " << f_ * kSeeds    \
+                             << " of " << kSeeds << " seeds";             \
+  } while (0)
+
+// §4.2.1 in the thesis setting (mono at 1 m): both stereo rigs settle (stay within 5 px) before
+// the mono servo (20/20 seeds measured), but by Table 4.1's metric, the first time within 5 px,
+// the mono servo overshooting through the band is first in most seeds (15/20 vs parallel,
+// 13/20 vs verged).
+TEST(ThesisClaims, ThesisSettingFixedTargetStereoSettlesFirstMonoTouchesFirst) {
+  const Runs r = fixed_runs(Setting::thesis);
+  check_sane(r);
+  for (Camera c : {Camera::parallel, Camera::verged}) {
+    EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_settles_before_mono_1m",
+                             fraction([&](unsigned s) { return r.at(s).at(c).settling_time_s < r.at(s).at(Camera::mono).settling_time_s; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(std::string("mono_1m_within_5px_before_") + to_string(c),
+                             fraction([&](unsigned s) { return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s; }), 0.5);
+  }
+  EXPECT_FRACTION_AT_LEAST("every_sensor_grasps", fraction([&](unsigned s) {
+    return r.at(s).at(Camera::mono).grasped && r.at(s).at(Camera::parallel).grasped && r.at(s).at(Camera::verged).grasped; }), 0.9);
+}
+
+// §4.2.1 in the parallax setting (mono at Z*): the mono servo is within 5 px and settles before
+// both stereo rigs (20/20): with the right depth at the goal, stereo is not faster here.
+TEST(ThesisClaims, ParallaxSettingFixedTargetMonoAtZStarIsFirst) {
+  const Runs r = fixed_runs(Setting::parallax);
+  check_sane(r);
+  for (Camera c : {Camera::parallel, Camera::verged}) {
+    EXPECT_FRACTION_AT_LEAST(std::string("mono_zstar_settles_before_") + to_string(c),
+                             fraction([&](unsigned s) { return r.at(s).at(Camera::mono).settling_time_s < r.at(s).at(c).settling_time_s; }), 0.9);
+  }
+}
+
+// §4.2.2 in the thesis setting, one grasp pose for all: with every predictor both stereo rigs
+// track better than mono, over the whole run and after the start-up (20/20); stereo grasps
+// (18–20/20 per case), mono never does (0/20); the EKF tracks best of the three on both rigs
+// (parallel 19/20, verged 18/20 seeds), not on mono (no predictor best in more than 7/20).
+TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnStereo) {
+  std::map<Predictor, Runs> by;
+  for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls}) {
+    by[p] = moving_runs(Setting::thesis, p, MovingLaw::integral);
+    check_sane(by[p], true);
+    const Runs& r = by[p];
+    const std::string name = to_string(p);
+    for (Camera c : {Camera::parallel, Camera::verged}) {
+      const std::string cn = std::string(to_string(c)) + "_" + name;
+      EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono", fraction([&](unsigned s) {
+        return r.at(s).at(c).max_tracking_error_px < r.at(s).at(Camera::mono).max_tracking_error_px; }), 0.9);
+      EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono_after_start", fraction([&](unsigned s) {
+        return r.at(s).at(c).max_tracking_error_after_start_px < r.at(s).at(Camera::mono).max_tracking_error_after_start_px; }), 0.9);
+      EXPECT_FRACTION_AT_LEAST(cn + "_grasps", fraction([&](unsigned s) { return r.at(s).at(c).grasped; }), 0.7);
+    }
+    EXPECT_FRACTION_AT_LEAST("mono_" + name + "_does_not_grasp",
+                             fraction([&](unsigned s) { return !r.at(s).at(Camera::mono).grasped; }), 0.9);
+  }
+  for (Camera c : {Camera::parallel, Camera::verged}) {
+    EXPECT_FRACTION_AT_LEAST(std::string("ekf_best_on_") + to_string(c), fraction([&](unsigned s) {
+      const double e = by[Predictor::ekf].at(s).at(c).max_tracking_error_after_start_px;
+      return e < by[Predictor::kf].at(s).at(c).max_tracking_error_after_start_px &&
+             e < by[Predictor::rls].at(s).at(c).max_tracking_error_after_start_px; }), 0.8);
+  }
+}
+
+// §4.2.2 in the parallax setting: every run grasps (20/20); after the start-up the EKF tracks
+// better than the KF and the RLS on every sensor (19–20/20); with the EKF or UKF both stereo rigs
+// track better than mono after the start-up (17–20/20), with the KF or RLS mono tracks better
+// (stereo better in at most 1/20); the predictor feed-forward is within 5 px sooner than PI and
+// ends with a smaller error on every sensor (20/20).
+TEST(ThesisClaims, ParallaxSettingMovingTarget) {
+  std::map<Predictor, Runs> by;
+  for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
+    by[p] = moving_runs(Setting::parallax, p, MovingLaw::integral);
+    check_sane(by[p]);
+    for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+      EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_" + to_string(p) + "_grasps",
+                               fraction([&](unsigned s) { return by[p].at(s).at(c).grasped; }), 0.9);
+  }
+  auto after = [&](Predictor p, unsigned s, Camera c) { return by[p].at(s).at(c).max_tracking_error_after_start_px; };
+  for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+    EXPECT_FRACTION_AT_LEAST(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c), fraction([&](unsigned s) {
+      return after(Predictor::ekf, s, c) < after(Predictor::kf, s, c) && after(Predictor::ekf, s, c) < after(Predictor::rls, s, c); }), 0.8);
+  for (Camera c : {Camera::parallel, Camera::verged}) {
+    for (Predictor p : {Predictor::ekf, Predictor::ukf})
+      EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_" + to_string(p) + "_tracks_better_than_mono_after_start",
+                               fraction([&](unsigned s) { return after(p, s, c) < after(p, s, Camera::mono); }), 0.7);
+    for (Predictor p : {Predictor::kf, Predictor::rls})
+      EXPECT_FRACTION_AT_LEAST(std::string("mono_") + to_string(p) + "_tracks_at_least_as_well_as_" + to_string(c),
+                               fraction([&](unsigned s) { return after(p, s, Camera::mono) <= after(p, s, c); }), 0.9);
+  }
+  const Runs ff = moving_runs(Setting::parallax, Predictor::kf, MovingLaw::predictor_feedforward);
+  check_sane(ff);
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged}) {
-    const ThesisRun pi = run_thesis_moving(c, Predictor::kf, MovingLaw::integral, {}, {}, cam);
-    const ThesisRun ff = run_thesis_moving(c, Predictor::kf, MovingLaw::predictor_feedforward, {}, {}, cam);
+    const Runs& pi = by[Predictor::kf];
     // Finite first: against a PI run that never converges (inf) the comparison alone could not
-    // fail (issue 11).
-    EXPECT_TRUE(std::isfinite(ff.metrics.convergence_time_s)) << to_string(c);
-    EXPECT_LT(ff.metrics.convergence_time_s, pi.metrics.convergence_time_s) << to_string(c);
-    EXPECT_TRUE(ff.metrics.grasped) << to_string(c);
+    // fail.
+    EXPECT_FRACTION_AT_LEAST(std::string("ff_sooner_than_pi_on_") + to_string(c), fraction([&](unsigned s) {
+      return std::isfinite(ff.at(s).at(c).convergence_time_s) && ff.at(s).at(c).convergence_time_s < pi.at(s).at(c).convergence_time_s; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(std::string("ff_smaller_late_error_on_") + to_string(c), fraction([&](unsigned s) {
+      return ff.at(s).at(c).steady_error_px < pi.at(s).at(c).steady_error_px; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(std::string("ff_grasps_on_") + to_string(c),
+                             fraction([&](unsigned s) { return ff.at(s).at(c).grasped; }), 0.9);
   }
 }
 
