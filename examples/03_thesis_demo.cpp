@@ -293,9 +293,19 @@ int main(int argc, char** argv) {
                 "grasp_time_s,steady_error_px,final_error_px,grasp_distance_m,grasp_backoff_m,"
                 "lost_point_frames,limit_events,stopped_cycles,thesis_convergence_time_s,"
                 "thesis_angular_speed_t0_deg_s,thesis_linear_speed_t0_cm_s,thesis_max_tracking_error_px\n";
+  // What each trace is, for the figures' titles (scripts/plot_demo.py).
+  std::ofstream runs_csv(o.out + "/trace_index.csv");
+  runs_csv << "trace,setting,task,camera,predictor,law,gain,integral_gain,depth_m,noise_px,seed\n";
   for (Job& j : jobs) {
     const Metrics& m = j.run.metrics;
     const ThesisSetup setup = setup_of(j.setting, o);
+    if (j.trace)
+      runs_csv << case_stem(j) << "," << to_string(j.setting) << ","
+               << (j.task == Task::fixed ? "fixed" : "moving") << "," << to_string(j.camera) << ","
+               << (j.task == Task::fixed ? "none" : to_string(j.predictor)) << "," << law_name(j) << ","
+               << (j.task == Task::fixed ? setup.fixed_gain : setup.moving_gain) << ","
+               << (j.task == Task::moving && j.law == MovingLaw::integral ? setup.integral_gain : 0.0)
+               << "," << num(j.run.depth_m, 4) << "," << o.cam.noise_px << "," << j.seed << "\n";
     std::ostringstream common;
     common << num(m.convergence_time_s) << "," << num(m.settling_time_s) << ","
            << num(m.angular_speed_t0_deg_s) << "," << num(m.linear_speed_t0_cm_s);
@@ -413,7 +423,7 @@ int main(int argc, char** argv) {
     }
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  std::printf("\nwrote %s/fixed_target.csv, moving_target.csv, summary.csv and traces/ (first seed) "
+  std::printf("\nwrote %s/fixed_target.csv, moving_target.csv, summary.csv, trace_index.csv and traces/ (first seed) "
               "(%zu runs in %.1f s)\n",
               o.out.c_str(), jobs.size(), secs);
   int failed = 0;

@@ -3,11 +3,15 @@
 
     python3 scripts/plot_demo.py [OUT_DIR] [--only NAME ...]
 
-Reads OUT_DIR/traces/*.csv (default ./parallax_out) and writes one PNG per run into
-OUT_DIR/figures/: (a) image-plane trajectories (left and right for a stereo rig), (b) sensor
-velocity, (c) feature errors, (d) 3-D sensor path, (e) tracking errors (prediction minus truth),
-plus OUT_DIR/figures/moving_summary.png from moving_target.csv. Needs Debian's
-python3-matplotlib; exits 3 with a message if it is missing (the CSVs stay usable).
+Reads OUT_DIR/traces/*.csv (the first seed's runs; default OUT_DIR ./parallax_out) with
+OUT_DIR/trace_index.csv (setting, gains, noise and seed of each) and writes one PNG per run into
+OUT_DIR/figures/: (a) image-plane trajectories (left and right for a stereo rig), (b) linear and
+(c) angular sensor velocity, (d) feature errors with the 5 px band, (e) the 3-D sensor path,
+(f) tracking errors (prediction minus truth) with the 5 px line, (g) joints. From
+OUT_DIR/summary.csv it draws OUT_DIR/figures/moving_summary.png: per setting and case the median
+and [min, max] over the seeds, the thesis's Table 4.1 beside, runs that never came within 5 px
+marked "not converged". Needs Debian's python3-matplotlib; exits 3 with a message if it is
+missing (the CSVs stay usable).
 """
 import csv
 import math
@@ -24,18 +28,21 @@ except ImportError:
                      "no figures drawn (apt-get install python3-matplotlib)\n")
     sys.exit(3)
 
+BAND_PX = 5.0  # the convergence band of every metric (docs/simulation.md)
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
 
 def read_trace(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+    rows = read_csv(path)
     if not rows:
         raise ValueError(f"{path}: no rows")
-    cols = {k: [] for k in rows[0]}
-    for r in rows:
-        for k, v in r.items():
-            cols[k].append(v)
     num = {}
-    for k, v in cols.items():
+    for k in rows[0]:
+        v = [r[k] for r in rows]
         try:
             num[k] = [float(x) for x in v]
         except ValueError:
@@ -48,101 +55,198 @@ def labels(trace):
                   key=lambda s: (s[0], int(s[1:])))
 
 
+def title_of(stem, info):
+    """Setting, case, gains, noise and seed of a run, from trace_index.csv."""
+    if not info:
+        return stem.replace("_", " ")
+    case = info["camera"]
+    if info["task"] == "moving":
+        case += f" + {info['predictor'].upper()}, " + ("PI law" if info["law"] == "pi" else "predictor feed-forward")
+        task = "§4.2.2 moving target"
+    else:
+        case += ", P law"
+        task = "§4.2.1 fixed target"
+    gains = f"λ = {float(info['gain']):g}"
+    if float(info["integral_gain"]) > 0:
+        gains += f", μ_I = {float(info['integral_gain']):g} 1/s²"
+    depth = f", mono depth {float(info['depth_m']):.3g} m" if info["camera"] == "mono" else ", triangulated depth"
+    return (f"{info['setting']} setting — {task}: {case}\n{gains}{depth}; "
+            f"pixel noise σ = {float(info['noise_px']):g} px, seed {info['seed']}")
+
+
 def plot_run(trace, title, out_png, moving):
     pts = labels(trace)
     stereo = any(p.startswith("l") for p in pts)
-    cams = [("left", "l"), ("right", "r")] if stereo else [("camera", "m")]
-    fig = plt.figure(figsize=(15, 8.5))
-    fig.suptitle(title)
-    ncols = 4 if stereo else 3
+    cams = [("left camera", "l"), ("right camera", "r")] if stereo else [("camera", "m")]
+    ncols = len(cams) + 3  # (a) per camera, (b), (c), (d) on the first row
+    fig = plt.figure(figsize=(4.3 * ncols, 8.5))
+    fig.suptitle(title, fontsize=11)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+
+    def colour(p):
+        return colours[(int(p[1:]) - 1) % len(colours)]
+
     # (a) image trajectories, one panel per camera.
     for k, (name, prefix) in enumerate(cams):
         ax = fig.add_subplot(2, ncols, k + 1)
         for p in [p for p in pts if p.startswith(prefix)]:
             u, v = trace[p + "_u"], trace[p + "_v"]
-            ax.plot(u, v, lw=1)
-            ax.plot(u[0], v[0], "o", ms=4, color="k")
+            ax.plot(u, v, lw=1, color=colour(p), label=f"point {p[1:]}")
+        for p in [p for p in pts if p.startswith(prefix)]:
             # s* = used features minus their error (the error is of the features the servo used).
+            ax.plot(trace[p + "_u"][0], trace[p + "_v"][0], "o", ms=4, color="k")
             ax.plot(trace[p + "_pu"][0] - trace[p + "_eu"][0], trace[p + "_pv"][0] - trace[p + "_ev"][0],
-                    "x", ms=6, color="r")
+                    "x", ms=7, color="r")
+        ax.plot([], [], "o", ms=4, color="k", label="start")
+        ax.plot([], [], "x", ms=7, color="r", label="desired s*")
         ax.set_xlim(0, 1024)
         ax.set_ylim(1024, 0)
         ax.set_aspect("equal")
-        ax.set_title(f"(a) image trajectories, {name}")
+        ax.set_title(f"(a) image trajectories, {name}", fontsize=9)
         ax.set_xlabel("u [px]")
         ax.set_ylabel("v [px]")
-    base = len(cams)
-    # (b) sensor velocity.
-    ax = fig.add_subplot(2, ncols, base + 1)
+        ax.legend(fontsize=6, loc="best")
+    slot = len(cams) + 1
     t = trace["t"]
-    for k, name in zip(["vx", "vy", "vz"], ["vx", "vy", "vz"]):
-        ax.plot(t, [x * 100 for x in trace[k]], label=name + " [cm/s]")
-    for k, name in zip(["wx", "wy", "wz"], ["wx", "wy", "wz"]):
-        ax.plot(t, [math.degrees(x) for x in trace[k]], "--", label=name + " [deg/s]")
-    ax.set_title("(b) sensor velocity")
+    # (b) linear and (c) angular velocity, on their own axes.
+    ax = fig.add_subplot(2, ncols, slot)
+    for k in ["vx", "vy", "vz"]:
+        ax.plot(t, [x * 100 for x in trace[k]], label=k)
+    ax.set_title("(b) sensor linear velocity", fontsize=9)
     ax.set_xlabel("t [s]")
-    ax.legend(fontsize=6, ncol=2)
-    # (c) feature errors.
-    ax = fig.add_subplot(2, ncols, base + 2)
+    ax.set_ylabel("v [cm/s]")
+    ax.legend(fontsize=7)
+    slot += 1
+    ax = fig.add_subplot(2, ncols, slot)
+    for k in ["wx", "wy", "wz"]:
+        ax.plot(t, [math.degrees(x) for x in trace[k]], label=k)
+    ax.set_title("(c) sensor angular velocity", fontsize=9)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("ω [deg/s]")
+    ax.legend(fontsize=7)
+    slot += 1
+    # (d) feature errors with the 5 px band.
+    ax = fig.add_subplot(2, ncols, slot)
     for p in pts:
-        ax.plot(t, trace[p + "_eu"], lw=0.8)
-        ax.plot(t, trace[p + "_ev"], lw=0.8)
-    ax.set_title("(c) feature errors s - s* [px]")
+        ax.plot(t, trace[p + "_eu"], lw=0.8, color=colour(p), ls="-" if p[0] != "r" else ":")
+        ax.plot(t, trace[p + "_ev"], lw=0.8, color=colour(p), ls="--" if p[0] != "r" else "-.")
+    ax.axhspan(-BAND_PX, BAND_PX, color="g", alpha=0.2, label="±5 px band")
+    for k in range(1, 5):
+        ax.plot([], [], color=colours[k - 1], label=f"point {k}")
+    ax.plot([], [], "k-", lw=0.8, label="u" + (" (left)" if stereo else ""))
+    ax.plot([], [], "k--", lw=0.8, label="v" + (" (left)" if stereo else ""))
+    if stereo:
+        ax.plot([], [], "k:", lw=0.8, label="u (right)")
+        ax.plot([], [], "k-.", lw=0.8, label="v (right)")
+    ax.set_title("(d) feature errors s − s*", fontsize=9)
     ax.set_xlabel("t [s]")
-    # (d) 3-D sensor path.
+    ax.set_ylabel("error [px]")
+    ax.legend(fontsize=6, ncol=2)
+    # (e) 3-D sensor path, equal aspect.
     ax = fig.add_subplot(2, ncols, ncols + 1, projection="3d")
-    ax.plot(trace["x"], trace["y"], trace["z"])
-    ax.scatter([trace["x"][0]], [trace["y"][0]], [trace["z"][0]], color="k")
-    ax.scatter([trace["x"][-1]], [trace["y"][-1]], [trace["z"][-1]], color="r")
-    ax.set_title("(d) sensor path in the base [m]")
-    # (e) tracking errors (predicted minus true), per image point.
+    x, y, z = trace["x"], trace["y"], trace["z"]
+    ax.plot(x, y, z, label="sensor path")
+    ax.scatter([x[0]], [y[0]], [z[0]], color="k", label="start")
+    ax.scatter([x[-1]], [y[-1]], [z[-1]], color="r", label="end")
+    span = max(max(x) - min(x), max(y) - min(y), max(z) - min(z), 1e-3) / 2
+    for setter, c in ((ax.set_xlim, x), (ax.set_ylim, y), (ax.set_zlim, z)):
+        mid = (max(c) + min(c)) / 2
+        setter(mid - span, mid + span)
+    try:
+        ax.set_box_aspect((1, 1, 1))
+    except AttributeError:
+        pass
+    ax.set_xlabel("x [m]", fontsize=7)
+    ax.set_ylabel("y [m]", fontsize=7)
+    ax.set_zlabel("z [m]", fontsize=7)
+    ax.set_title("(e) sensor path in the robot base", fontsize=9)
+    ax.legend(fontsize=6)
+    # (f) tracking errors (predicted minus true), per image point.
     ax = fig.add_subplot(2, ncols, ncols + 2)
     for p in pts:
-        err = [math.hypot(pu - u, pv - v) for pu, u, pv, v in
+        err = [max(math.hypot(pu - u, pv - v), 1e-3) for pu, u, pv, v in
                zip(trace[p + "_pu"], trace[p + "_u"], trace[p + "_pv"], trace[p + "_v"])]
-        ax.plot(t, err, lw=0.8)
+        ax.plot(t, err, lw=0.8, color=colour(p), ls="-" if p[0] != "r" else ":", label=p)
+    ax.axhline(BAND_PX, color="g", lw=1, label="5 px")
     ax.set_yscale("log")
-    ax.set_title("(e) tracking error |predicted - true| [px]" if moving else "(e) |used - true| [px]")
+    ax.set_title("(f) tracking error |predicted − true|" if moving else "(f) |used − true| (no predictor)", fontsize=9)
     ax.set_xlabel("t [s]")
-    # joints.
+    ax.set_ylabel("error [px]")
+    ax.legend(fontsize=6, ncol=2)
+    # (g) joints.
     ax = fig.add_subplot(2, ncols, ncols + 3)
     for j in range(1, 7):
         ax.plot(t, trace[f"q{j}"], label=f"q{j}")
-    ax.set_title("joints [rad]")
+    ax.set_title("(g) joint positions", fontsize=9)
     ax.set_xlabel("t [s]")
+    ax.set_ylabel("q [rad]")
     ax.legend(fontsize=6, ncol=3)
     fig.tight_layout()
     fig.savefig(out_png, dpi=70)
     plt.close(fig)
 
 
+THESIS = {  # Table 4.1: convergence [s], max tracking error [px]
+    ("mono", "kf"): (4.3, 612), ("mono", "ekf"): (5.0, 402), ("mono", "rls"): (5.1, 651),
+    ("parallel", "kf"): (3.5, 36), ("parallel", "ekf"): (2.5, 18), ("parallel", "rls"): (3.6, 124),
+    ("verged", "kf"): (6.3, 130), ("verged", "ekf"): (5.8, 121), ("verged", "rls"): (7.0, 188),
+}
+
+
 def plot_summary(out_dir, fig_dir):
-    path = os.path.join(out_dir, "moving_target.csv")
+    path = os.path.join(out_dir, "summary.csv")
     if not os.path.exists(path):
-        return
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    names = [f"{r['camera']}\n{r['predictor']}\n{r['law']}" for r in rows]
-    fig, axes = plt.subplots(1, 2, figsize=(15, 4.5))
-    x = range(len(rows))
-    ours = [float(r["max_tracking_error_px"]) for r in rows]
-    thesis = [float(r["thesis_max_tracking_error_px"]) if r["thesis_max_tracking_error_px"] else float("nan") for r in rows]
-    axes[0].bar([i - 0.2 for i in x], thesis, 0.4, label="thesis Table 4.1")
-    axes[0].bar([i + 0.2 for i in x], ours, 0.4, label="Parallax")
-    axes[0].set_yscale("log")
-    axes[0].set_title("max tracking error [px]")
-    conv = [float(r["convergence_time_s"]) for r in rows]
-    tconv = [float(r["thesis_convergence_time_s"]) if r["thesis_convergence_time_s"] else float("nan") for r in rows]
-    axes[1].bar([i - 0.2 for i in x], tconv, 0.4, label="thesis Table 4.1")
-    axes[1].bar([i + 0.2 for i in x], [c if math.isfinite(c) else 0 for c in conv], 0.4, label="Parallax (0: not within 5 px)")
-    axes[1].set_title("convergence time to 5 px [s]")
-    for ax in axes:
-        ax.set_xticks(list(x))
-        ax.set_xticklabels(names, fontsize=6)
-        ax.legend(fontsize=7)
+        return False
+    rows = [r for r in read_csv(path) if r["task"] == "moving"]
+    if not rows:
+        return False
+    settings = sorted({r["setting"] for r in rows}, key=lambda s: s != "thesis")
+    fig, axes = plt.subplots(2, len(settings), figsize=(8 * len(settings), 8), squeeze=False)
+    for col, setting in enumerate(settings):
+        mine = [r for r in rows if r["setting"] == setting]
+        names = [f"{r['camera']}\n{r['predictor']}" + ("\nff" if r["law"] != "pi" else "") for r in mine]
+        xs = list(range(len(mine)))
+        seeds = mine[0]["seeds"]
+        for row, (metric, label, log, thesis_idx) in enumerate(
+                [("convergence_time_s", "first within 5 px [s]", False, 0),
+                 ("max_tracking_error_after_start_px", "max tracking error after 0.5 s [px]", True, 1)]):
+            ax = axes[row][col]
+            med = [float(r[metric + "_median"]) for r in mine]
+            lo = [float(r[metric + "_min"]) for r in mine]
+            hi = [float(r[metric + "_max"]) for r in mine]
+            th = [THESIS.get((r["camera"], r["predictor"]), (math.nan, math.nan))[thesis_idx]
+                  if r["law"] == "pi" else math.nan for r in mine]
+            finite_hi = [h for h in hi + th if math.isfinite(h)]
+            top = (max(finite_hi) if finite_hi else 10) * (3 if log else 1.15)
+            ax.bar([x - 0.2 for x in xs], th, 0.4, color="tab:gray", label="thesis Table 4.1"
+                   if row == 0 else "thesis Table 4.1 (its max over the whole run)")
+            for x, m, l, h in zip(xs, med, lo, hi):
+                if math.isfinite(m):
+                    ax.bar(x + 0.2, m, 0.4, color="tab:blue")
+                    ax.errorbar(x + 0.2, m, yerr=[[m - l], [(h if math.isfinite(h) else top) - m]],
+                                color="k", capsize=2, lw=0.8)
+                else:  # the median run never came within 5 px: no bar, a mark
+                    ax.text(x + 0.2, top / (2 if log else 1.6), "not\nconverged", ha="center", va="center",
+                            fontsize=6, color="tab:red", rotation=90)
+                    if math.isfinite(l):
+                        ax.plot([x + 0.2], [l], "v", color="tab:red", ms=4)
+            ax.bar([], [], color="tab:blue", label=f"Parallax: median, [min, max] over {seeds} seeds")
+            if row == 0:
+                ax.plot([], [], "v", color="tab:red", ms=4, label="fastest seed where the median never converged")
+            ax.set_ylim(0.5 if log else 0, top)
+            if log:
+                ax.set_yscale("log")
+            ax.set_xticks(xs)
+            ax.set_xticklabels(names, fontsize=6)
+            ax.set_ylabel(label)
+            ax.set_title(f"{setting} setting: {label}", fontsize=9)
+            ax.legend(fontsize=6)
+    fig.suptitle("§4.2.2 moving target (2 cm/s sinusoid), PI law λ = 3 (ff: predictor feed-forward); "
+                 "1 px noise, quantized", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(fig_dir, "moving_summary.png"), dpi=70)
     plt.close(fig)
+    return True
 
 
 def main(argv):
@@ -157,6 +261,8 @@ def main(argv):
     if not os.path.isdir(trace_dir):
         sys.stderr.write(f"plot_demo.py: {trace_dir} does not exist; run parallax_demo first\n")
         return 2
+    index_path = os.path.join(out_dir, "trace_index.csv")
+    index = {r["trace"]: r for r in read_csv(index_path)} if os.path.exists(index_path) else {}
     fig_dir = os.path.join(out_dir, "figures")
     os.makedirs(fig_dir, exist_ok=True)
     n = 0
@@ -167,10 +273,10 @@ def main(argv):
         if only and stem not in only:
             continue
         trace = read_trace(os.path.join(trace_dir, name))
-        plot_run(trace, stem.replace("_", " "), os.path.join(fig_dir, stem + ".png"), stem.startswith("moving"))
+        plot_run(trace, title_of(stem, index.get(stem)), os.path.join(fig_dir, stem + ".png"), "_moving_" in stem)
         n += 1
-    plot_summary(out_dir, fig_dir)
-    print(f"plot_demo.py: wrote {n} run figures and moving_summary.png to {fig_dir}")
+    summary = plot_summary(out_dir, fig_dir)
+    print(f"plot_demo.py: wrote {n} run figures" + (" and moving_summary.png" if summary else "") + f" to {fig_dir}")
     return 0
 
 
