@@ -109,22 +109,16 @@ def plot_run(trace, title, out_png, moving):
     slot = len(cams) + 1
     t = trace["t"]
     # (b) linear and (c) angular velocity, on their own axes.
-    ax = fig.add_subplot(2, ncols, slot)
-    for k in ["vx", "vy", "vz"]:
-        ax.plot(t, [x * 100 for x in trace[k]], label=k)
-    ax.set_title("(b) sensor linear velocity", fontsize=9)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("v [cm/s]")
-    ax.legend(fontsize=7)
-    slot += 1
-    ax = fig.add_subplot(2, ncols, slot)
-    for k in ["wx", "wy", "wz"]:
-        ax.plot(t, [math.degrees(x) for x in trace[k]], label=k)
-    ax.set_title("(c) sensor angular velocity", fontsize=9)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("ω [deg/s]")
-    ax.legend(fontsize=7)
-    slot += 1
+    for keys, scale, unit, name in ((("vx", "vy", "vz"), 100.0, "v [cm/s]", "(b) sensor linear velocity"),
+                                    (("wx", "wy", "wz"), 180 / math.pi, "ω [deg/s]", "(c) sensor angular velocity")):
+        ax = fig.add_subplot(2, ncols, slot)
+        for k in keys:
+            ax.plot(t, [x * scale for x in trace[k]], label=k)
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(unit)
+        ax.legend(fontsize=7)
+        slot += 1
     # (d) feature errors with the 5 px band.
     ax = fig.add_subplot(2, ncols, slot)
     for p in pts:
