@@ -193,7 +193,7 @@ TEST(Servo, IntegralAndPredictorFeedForwardCancelAConstantTargetVelocity) {
   RecordProperty("integral_px", std::to_string(i));
   RecordProperty("feedforward_px", std::to_string(f));
   RecordProperty("predictor_px", std::to_string(k));
-  // Bounds a few times above what docs/control.md reports (46, 0.05, 0.004, 0.004 px), so a
+  // Bounds a few times above what docs/control.md reports (45.7, 0.048, 2e-6, < 1e-6 px), so a
   // regression of the laws fails here (issue 11: 0.2·p = 9 px could not).
   EXPECT_GT(p, 30.0);  // a proportional law lags a moving target: e ≈ −ṡ/λ
   EXPECT_LT(i, 0.25);

@@ -185,6 +185,8 @@ TEST(ThesisClaims, ParallaxSettingFixedTargetMonoAtZStarIsFirst) {
   for (Camera c : {Camera::parallel, Camera::verged}) {
     EXPECT_FRACTION_AT_LEAST(std::string("mono_zstar_settles_before_") + to_string(c),
                              fraction([&](unsigned s) { return r.at(s).at(Camera::mono).settling_time_s < r.at(s).at(c).settling_time_s; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(std::string("mono_zstar_within_5px_before_") + to_string(c),
+                             fraction([&](unsigned s) { return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s; }), 0.9);
   }
 }
 
@@ -221,8 +223,9 @@ TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnSter
 // §4.2.2 in the parallax setting: every run grasps (20/20); after the start-up the EKF tracks
 // better than the KF and the RLS on every sensor (19–20/20); with the EKF or UKF both stereo rigs
 // track better than mono after the start-up (17–20/20), with the KF or RLS mono tracks better
-// (stereo better in at most 1/20); the predictor feed-forward is within 5 px sooner than PI and
-// ends with a smaller error on every sensor (20/20).
+// (stereo better in at most 1/20), and over the whole run and to the first time within 5 px mono
+// is ahead of both rigs for every predictor (17–20/20, 15–20/20); the predictor feed-forward is
+// within 5 px sooner than PI and ends with a smaller error on every sensor (20/20).
 TEST(ThesisClaims, ParallaxSettingMovingTarget) {
   std::map<Predictor, Runs> by;
   for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
@@ -243,6 +246,15 @@ TEST(ThesisClaims, ParallaxSettingMovingTarget) {
     for (Predictor p : {Predictor::kf, Predictor::rls})
       EXPECT_FRACTION_AT_LEAST(std::string("mono_") + to_string(p) + "_tracks_at_least_as_well_as_" + to_string(c),
                                fraction([&](unsigned s) { return after(p, s, Camera::mono) <= after(p, s, c); }), 0.9);
+    for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
+      const std::string pc = std::string(to_string(p)) + "_" + to_string(c);
+      // Over the whole run (the start-up's maximum): mono ≤ the rig in 17–20/20 seeds, 7–10/10.
+      EXPECT_FRACTION_AT_LEAST("mono_whole_run_at_most_" + pc, fraction([&](unsigned s) {
+        return by[p].at(s).at(Camera::mono).max_tracking_error_px <= by[p].at(s).at(c).max_tracking_error_px; }), 0.6);
+      // Under PI mono is within 5 px first: 15–20/20 seeds, 9–10/10.
+      EXPECT_FRACTION_AT_LEAST("mono_within_5px_before_" + pc, fraction([&](unsigned s) {
+        return by[p].at(s).at(Camera::mono).convergence_time_s < by[p].at(s).at(c).convergence_time_s; }), 0.8);
+    }
   }
   const Runs ff = moving_runs(Setting::parallax, Predictor::kf, MovingLaw::predictor_feedforward);
   check_sane(ff);
