@@ -11,7 +11,7 @@ function(parallax_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-parallax_add_test(test_core core/test_twist.cpp core/test_pinv.cpp core/test_small_matrix.cpp)
+parallax_add_test(test_core core/test_twist.cpp core/test_pinv.cpp core/test_small_matrix.cpp core/test_finite.cpp)
 parallax_add_test(test_camera camera/test_pinhole.cpp camera/test_distortion.cpp camera/test_features.cpp
                   camera/test_stereo_rig.cpp)
 parallax_add_test(test_interaction interaction/test_point.cpp interaction/test_stereo.cpp

@@ -1,6 +1,7 @@
 #include "parallax/core/pinv.hpp"
 
 #include <Eigen/QR>
+#include <random>
 #include <Eigen/SVD>  // an independent reference for the gain checks
 
 #include "parallax/interaction/point.hpp"
@@ -313,6 +314,49 @@ TEST(PinvConfig, BadParametersThrowNamingThem) {
   ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.0); }, "damping");
   ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.1, 0.05); }, "activation");
   ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.01, 0.02, -1); }, "threshold");
+}
+
+// The scale exponent's integer fast path (issue 11) against the definition it replaced: e of
+// frexp(max|A|) when outside 2^±(max_exponent/8), else 0, and "not finite" for any inf or NaN;
+// over random magnitudes from denormal to near overflow, double and float.
+template <class S>
+void check_scale_exponent() {
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> mant(-1, 1);
+  std::uniform_int_distribution<int> expo(std::numeric_limits<S>::min_exponent - 24,
+                                          std::numeric_limits<S>::max_exponent - 1);
+  constexpr int kSafe = std::numeric_limits<S>::max_exponent / 8;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Matrix<S, 4, 3> a;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) a(i, j) = std::ldexp(static_cast<S>(mant(gen)), expo(gen) / (1 + int(gen() % 3)));
+    if (k % 7 == 0) a(int(gen() % 4), int(gen() % 3)) = std::numeric_limits<S>::infinity();
+    if (k % 11 == 0) a(int(gen() % 4), int(gen() % 3)) = std::numeric_limits<S>::quiet_NaN();
+    if (k % 13 == 0) a.setZero();
+    bool finite_ref = true;
+    S m = 0;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) {
+        finite_ref = finite_ref && std::isfinite(a(i, j));
+        m = std::max(m, std::abs(a(i, j)));
+      }
+    int e_ref = 0;
+    if (finite_ref && m > 0) {
+      (void)std::frexp(m, &e_ref);
+      if (e_ref <= kSafe && e_ref >= -kSafe) e_ref = 0;
+    }
+    bool finite = false;
+    const int e = parallax::pinv::detail::scale_exponent(a, &finite);
+    ASSERT_EQ(finite, finite_ref) << k;
+    if (finite_ref) {
+      ASSERT_EQ(e, e_ref) << k << " max " << m;
+    }
+  }
+}
+
+TEST(PinvScale, ScaleExponentFastPathAgreesWithFrexp) {
+  check_scale_exponent<double>();
+  check_scale_exponent<float>();
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -60,6 +62,30 @@ S gram_rank_cut(double threshold) noexcept {
 /// range (an undamped A of denormal size) is reported degenerate with a zero matrix.
 template <class S, int R, int C>
 int scale_exponent(const Eigen::Matrix<S, R, C>& a, bool* finite) noexcept {
+  constexpr int kSafe = std::numeric_limits<S>::max_exponent / 8;
+  if constexpr (std::is_same_v<S, double> || std::is_same_v<S, float>) {
+    // Fast path (issue 11): one pass of integer work over the biased exponent fields — their
+    // maximum is the exponent of max|A| (for normal numbers frexp's e = biased − bias + 1) and
+    // an all-ones field is an inf or NaN. Zero or subnormal maxima take the exact loop below.
+    using U = std::conditional_t<std::is_same_v<S, double>, std::uint64_t, std::uint32_t>;
+    constexpr int kMant = std::numeric_limits<S>::digits - 1;  // 52 or 23 stored bits
+    constexpr U kField = (U(1) << (sizeof(U) * 8 - 1 - kMant)) - 1;  // 0x7FF or 0xFF
+    constexpr int kBias = std::numeric_limits<S>::max_exponent - 1;  // 1023 or 127
+    U top = 0, bad = 0;
+    for (int i = 0; i < R * C; ++i) {
+      U bits;
+      std::memcpy(&bits, a.data() + i, sizeof bits);
+      const U field = (bits >> kMant) & kField;
+      bad |= U(field == kField);
+      top = field > top ? field : top;
+    }
+    *finite = bad == 0;
+    if (bad) return 0;
+    if (top > 0) {
+      const int e = static_cast<int>(top) - kBias + 1;
+      return (e > kSafe || e < -kSafe) ? e : 0;
+    }
+  }
   S m = S(0);
   bool ok = true;
   for (int j = 0; j < C; ++j)
@@ -74,7 +100,6 @@ int scale_exponent(const Eigen::Matrix<S, R, C>& a, bool* finite) noexcept {
   (void)std::frexp(m, &e);
   // Safe when max|A| is within 2^±(max_exponent/8): the Gram matrix (~max²) and the squares
   // its eigensolver forms (~max⁴) neither overflow nor underflow.
-  constexpr int kSafe = std::numeric_limits<S>::max_exponent / 8;
   return (e > kSafe || e < -kSafe) ? e : 0;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -88,18 +89,43 @@ constexpr bool is_finite(S v) noexcept {
   return v - v == S(0);  // NaN and ±inf give NaN here; constexpr unlike std::isfinite
 }
 
+namespace detail {
+/// True when the `n` values at `p` are all finite. Floats and doubles are read as integers: a
+/// value is finite exactly when its exponent bits are not all ones (IEEE 754), so the loop is
+/// an AND/compare/OR per value with no floating-point dependency chain — it vectorizes, keeps
+/// working under -ffast-math, and is one function per scalar type (build cost). Other scalars
+/// use v − v == 0.
+template <class S>
+bool finite_values(const S* p, Eigen::Index n) noexcept {
+  if constexpr (std::is_same_v<S, double> || std::is_same_v<S, float>) {
+    using U = std::conditional_t<std::is_same_v<S, double>, std::uint64_t, std::uint32_t>;
+    constexpr U kExponent = std::is_same_v<S, double> ? U(0x7FF0000000000000ull) : U(0x7F800000u);
+    U bad = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      U bits;
+      std::memcpy(&bits, p + i, sizeof bits);
+      bad |= U((bits & kExponent) == kExponent);
+    }
+    return bad == 0;
+  } else {
+    bool ok = true;
+    for (Eigen::Index i = 0; i < n; ++i) ok &= (p[i] - p[i] == S(0));
+    return ok;
+  }
+}
+}  // namespace detail
+
 /// True when every coefficient of `m` is finite. Build cost (docs/performance.md): Eigen's
 /// `allFinite()` builds several expression types (difference, array wrapper, comparison,
 /// unrolled reduction) for every matrix type it is called on, and the library calls it on
-/// dozens of types. A plain matrix is therefore checked through one dynamic-size array map
-/// per scalar type — Eigen's vectorized loop, instantiated once — and any other expression
-/// by a coefficient loop.
+/// dozens of types. A plain matrix is therefore checked by one loop over its storage per
+/// scalar type (`detail::finite_values`: exponent bits, 3–4× faster than the dynamic
+/// `allFinite()` it replaces, issue 11), and any other expression by a coefficient loop.
 template <class Derived>
 bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
   using S = typename Derived::Scalar;
   if constexpr (std::is_base_of_v<Eigen::PlainObjectBase<Derived>, Derived>) {
-    return Eigen::Map<const Eigen::Array<S, Eigen::Dynamic, 1>>(m.derived().data(), m.size())
-        .allFinite();
+    return detail::finite_values<S>(m.derived().data(), m.size());
   } else {
     bool ok = true;
     for (Eigen::Index j = 0; j < m.cols(); ++j)

@@ -43,12 +43,14 @@ bool cholesky_in_place(Eigen::Matrix<S, K, K>& g) noexcept {
 template <class S, int K>
 void lower_inverse(const Eigen::Matrix<S, K, K>& c, Eigen::Matrix<S, K, K>& ci) noexcept {
   ci.setZero();
+  // K divisions, not K(K+1)/2: each row multiplies by its diagonal's reciprocal (a division
+  // costs ~10 multiplications here; issue 11).
+  for (int j = 0; j < K; ++j) ci(j, j) = S(1) / c(j, j);
   for (int j = 0; j < K; ++j) {
-    ci(j, j) = S(1) / c(j, j);
     for (int i = j + 1; i < K; ++i) {
       S sum = S(0);
       for (int k = j; k < i; ++k) sum += c(i, k) * ci(k, j);
-      ci(i, j) = -sum / c(i, i);
+      ci(i, j) = -sum * ci(i, i);
     }
   }
 }
@@ -213,12 +215,20 @@ void mul(const A& a, const B& b, Out& out) noexcept {
                     Out::ColsAtCompileTime == C,
                 "parallax::detail::mul: sizes do not agree");
   using S = typename Out::Scalar;
-  for (int j = 0; j < C; ++j)
-    for (int i = 0; i < R; ++i) {
-      S sum = S(0);
-      for (int k = 0; k < K; ++k) sum += a(i, k) * b(k, j);
-      out(i, j) = sum;
+  // Column by column, k outer and i inner: each out(i, j) still sums its products in k order
+  // from zero (the same rounding as a dot product per entry), but the inner loop runs down a
+  // column, contiguous in a and out, and vectorizes (issue 11).
+  // A local column: `out` may not be assumed apart from a and b, so accumulating in it would
+  // store and reload every term.
+  for (int j = 0; j < C; ++j) {
+    S acc[R];
+    for (int i = 0; i < R; ++i) acc[i] = S(0);
+    for (int k = 0; k < K; ++k) {
+      const S bkj = b(k, j);
+      for (int i = 0; i < R; ++i) acc[i] += a(i, k) * bkj;
     }
+    for (int i = 0; i < R; ++i) out(i, j) = acc[i];
+  }
 }
 
 /// `out = aᵀ · b` (as `mul`).
@@ -245,12 +255,15 @@ void mul_nt(const A& a, const B& b, Out& out) noexcept {
                     Out::ColsAtCompileTime == C,
                 "parallax::detail::mul_nt: sizes do not agree");
   using S = typename Out::Scalar;
-  for (int j = 0; j < C; ++j)
-    for (int i = 0; i < R; ++i) {
-      S sum = S(0);
-      for (int k = 0; k < K; ++k) sum += a(i, k) * b(j, k);
-      out(i, j) = sum;
+  for (int j = 0; j < C; ++j) {  // as `mul`: k outer, i inner, the same sums
+    S acc[R];
+    for (int i = 0; i < R; ++i) acc[i] = S(0);
+    for (int k = 0; k < K; ++k) {
+      const S bjk = b(j, k);
+      for (int i = 0; i < R; ++i) acc[i] += a(i, k) * bjk;
     }
+    for (int i = 0; i < R; ++i) out(i, j) = acc[i];
+  }
 }
 
 /// The Gram matrix `g = aᵀ a` (symmetric: each pair computed once).
