@@ -115,15 +115,9 @@ ServoT make_mono(const Task& t) {
 }
 
 // ---- the floor: the same step by hand, fixed-size Eigen, no library code ----
-Eigen::Matrix<double, 6, 1> eigen_baseline(const Eigen::Matrix<double, 8, 1>& s,
-                                           const Eigen::Matrix<double, 8, 1>& s_star) {
-  Eigen::Matrix<double, 8, 6> l;
-  const double iz = 1.0 / kDepth;
-  for (int i = 0; i < 4; ++i) {
-    const double x = s(2 * i), y = s(2 * i + 1);
-    l.row(2 * i) << -iz, 0, x * iz, x * y, -(1 + x * x), y;
-    l.row(2 * i + 1) << 0, -iz, y * iz, 1 + y * y, -x * y, -x;
-  }
+/// L⁺ = (LᵀL)⁻¹Lᵀ formed explicitly, as ViSP and Parallax do (the servo exposes L⁺).
+template <int R>
+Eigen::Matrix<double, 6, R> explicit_pinv(const Eigen::Matrix<double, R, 6>& l) {
   Eigen::Matrix<double, 6, 6> g;
   g.noalias() = l.transpose().lazyProduct(l);
   const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(g);
@@ -141,9 +135,21 @@ Eigen::Matrix<double, 6, 1> eigen_baseline(const Eigen::Matrix<double, 8, 1>& s,
   }
   Eigen::Matrix<double, 6, 6> gi;
   gi.noalias() = ci.transpose().lazyProduct(ci);
-  Eigen::Matrix<double, 6, 8> lp;
-  lp.noalias() = gi.lazyProduct(l.transpose());  // L⁺ = (LᵀL)⁻¹Lᵀ, formed as ViSP and Parallax do
-  return -kLambda * (lp * (s - s_star));
+  Eigen::Matrix<double, 6, R> lp;
+  lp.noalias() = gi.lazyProduct(l.transpose());
+  return lp;
+}
+
+Eigen::Matrix<double, 6, 1> eigen_baseline(const Eigen::Matrix<double, 8, 1>& s,
+                                           const Eigen::Matrix<double, 8, 1>& s_star) {
+  Eigen::Matrix<double, 8, 6> l;
+  const double iz = 1.0 / kDepth;
+  for (int i = 0; i < 4; ++i) {
+    const double x = s(2 * i), y = s(2 * i + 1);
+    l.row(2 * i) << -iz, 0, x * iz, x * y, -(1 + x * x), y;
+    l.row(2 * i + 1) << 0, -iz, y * iz, 1 + y * y, -x * y, -x;
+  }
+  return -kLambda * (explicit_pinv<8>(l) * (s - s_star));
 }
 
 /// Allocations per step over `n` calls of `f`.
@@ -267,8 +273,23 @@ struct StereoBaseline {
       twist[c].bottomRightCorner<3, 3>() = r[c];
     }
   }
+  /// The hand-written floor: v = −λ (LᵀL)⁻¹ Lᵀ e by a Cholesky solve, no L⁺ formed.
   Eigen::Matrix<double, 6, 1> step(const Eigen::Matrix<double, 16, 1>& s,
                                    const Eigen::Matrix<double, 16, 1>& s_star) const {
+    const Eigen::Matrix<double, 16, 6> l = stack(s);
+    Eigen::Matrix<double, 6, 6> g;
+    g.noalias() = l.transpose().lazyProduct(l);
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(g);
+    return -kLambda * llt.solve(l.transpose() * (s - s_star));
+  }
+  /// The same with L⁺ formed explicitly as the mono floor does (what the servo's contract
+  /// needs: `ServoState::pseudo_inverse`), to tell what the explicit L⁺ costs.
+  Eigen::Matrix<double, 6, 1> step_explicit(const Eigen::Matrix<double, 16, 1>& s,
+                                            const Eigen::Matrix<double, 16, 1>& s_star) const {
+    return -kLambda * (explicit_pinv<16>(stack(s)) * (s - s_star));
+  }
+  /// The 16 × 6 stacked L at the triangulated points.
+  Eigen::Matrix<double, 16, 6> stack(const Eigen::Matrix<double, 16, 1>& s) const {
     Eigen::Matrix<double, 16, 6> l;
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d dl = r[0].transpose() * Eigen::Vector3d(s(4 * i), s(4 * i + 1), 1);
@@ -286,14 +307,12 @@ struct StereoBaseline {
         l.middleRows<2>(4 * i + 2 * cam).noalias() = rows * twist[cam];
       }
     }
-    Eigen::Matrix<double, 6, 6> g;
-    g.noalias() = l.transpose().lazyProduct(l);
-    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(g);
-    return -kLambda * llt.solve(l.transpose() * (s - s_star));
+    return l;
   }
 };
 
-void BM_StereoStep_EigenBaseline(benchmark::State& state) {
+template <bool kExplicit>
+void stereo_floor(benchmark::State& state) {
   const StereoTask t;
   const StereoBaseline base(t.c.features.rig);
   Eigen::Matrix<double, 16, 1> s = t.s;
@@ -301,12 +320,15 @@ void BM_StereoStep_EigenBaseline(benchmark::State& state) {
   auto step = [&] {
     s(0) += sign * 1e-7;
     sign = -sign;
-    const Eigen::Matrix<double, 6, 1> v = base.step(s, t.c.desired);
+    const Eigen::Matrix<double, 6, 1> v =
+        kExplicit ? base.step_explicit(s, t.c.desired) : base.step(s, t.c.desired);
     benchmark::DoNotOptimize(v.data());
   };
   pbench::run_with_worst_case(state, step);
   state.counters["allocs_per_step"] = allocations_per_step(step);
 }
+void BM_StereoStep_EigenBaseline(benchmark::State& state) { stereo_floor<false>(state); }
+void BM_StereoStep_EigenBaselineExplicitPinv(benchmark::State& state) { stereo_floor<true>(state); }
 
 BENCHMARK(BM_MonoStep_ViSP);
 BENCHMARK(BM_MonoStep_Parallax);
@@ -314,6 +336,7 @@ BENCHMARK(BM_MonoStep_ParallaxSvd);
 BENCHMARK(BM_MonoStep_EigenBaseline);
 BENCHMARK(BM_StereoStep_Parallax);
 BENCHMARK(BM_StereoStep_EigenBaseline);
+BENCHMARK(BM_StereoStep_EigenBaselineExplicitPinv);
 
 /// ViSP, Parallax and the baseline agree on the twist, or the figures mean nothing.
 bool same_outputs() {
@@ -348,9 +371,11 @@ bool same_outputs() {
   Twist<double> v_st;
   (void)stereo.observe(0.0, stask.s);
   const Status st_st = stereo.update(0.0, v_st);
-  const Eigen::Matrix<double, 6, 1> v_sb = StereoBaseline(stask.c.features.rig).step(stask.s, stask.c.desired);
-  const double d_st = (v_st - v_sb).cwiseAbs().maxCoeff();
-  std::printf("  stereo: Parallax vs hand-written floor max |diff| %.2e (status %s)\n", d_st,
+  const StereoBaseline sbase(stask.c.features.rig);
+  const Eigen::Matrix<double, 6, 1> v_sb = sbase.step(stask.s, stask.c.desired);
+  const Eigen::Matrix<double, 6, 1> v_se = sbase.step_explicit(stask.s, stask.c.desired);
+  const double d_st = std::max((v_st - v_sb).cwiseAbs().maxCoeff(), (v_st - v_se).cwiseAbs().maxCoeff());
+  std::printf("  stereo: Parallax vs both hand-written floors max |diff| %.2e (status %s)\n", d_st,
               to_string(st_st));
   const bool ok = st == Status::ok && v_visp.allFinite() && d_par <= 1e-9 && d_base <= 1e-9 &&
                   servo.state().pinv.damping == 0.0 && st_svd == Status::ok && d_svd <= 1e-9 &&
