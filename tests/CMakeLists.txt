@@ -21,7 +21,8 @@ parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
 # The allocation test defines EIGEN_RUNTIME_NO_MALLOC and needs Eigen's assertions on.
 parallax_add_test(test_nonfinite test_nonfinite.cpp)
 parallax_add_test(test_allocation test_allocation.cpp allocation/test_alloc_geometry.cpp
-                  allocation/test_alloc_predict.cpp allocation/test_alloc_servo.cpp)
+                  allocation/test_alloc_predict.cpp allocation/test_alloc_servo.cpp
+                  allocation/test_alloc_vision.cpp)
 target_compile_options(test_allocation PRIVATE -UNDEBUG)
 target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
@@ -67,4 +68,23 @@ target_link_libraries(test_sim PRIVATE parallax_thesis)
 # sanitizer pass like every other test.
 parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estimators.cpp
                   hostile/test_geometry.cpp hostile/test_control.cpp)
+# Issue 12: images and marker detection.
+parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp)
+# Images written by another tool (PIL): the script runs first, as a ctest fixture; without
+# python3-pil it exits 77 (skipped) and the tests skip too.
+# Debian's python3 first: another one earlier on PATH may lack python3-pil.
+find_program(PARALLAX_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PARALLAX_PYTHON3)
+  find_program(PARALLAX_PYTHON3 python3)
+endif()
+add_executable(test_vision_pil vision/test_pil.cpp)
+target_link_libraries(test_vision_pil PRIVATE parallax::parallax parallax_warnings GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_vision_pil PRIVATE PARALLAX_PIL_DIR="${CMAKE_CURRENT_BINARY_DIR}/pil")
+if(PARALLAX_PYTHON3)
+  add_test(NAME vision_pil_images
+           COMMAND ${PARALLAX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vision/pil_images.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/pil)
+  set_tests_properties(vision_pil_images PROPERTIES FIXTURES_SETUP pil_images SKIP_RETURN_CODE 77)
+endif()
+gtest_discover_tests(test_vision_pil DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED pil_images)
 parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)

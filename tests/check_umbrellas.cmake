@@ -1,15 +1,16 @@
-# Every public header is included by one of the three umbrellas, parallax.hpp (the library),
-# io.hpp (POSIX sockets) or sim.hpp (the simulator), as parallax.hpp's comment says.
+# Every public header is included by one of the four umbrellas, parallax.hpp (the library),
+# io.hpp (POSIX sockets), sim.hpp (the simulator) or vision.hpp (images), as parallax.hpp's
+# comment says.
 # Usage: cmake -DINCLUDE_DIR=<project>/include -P check_umbrellas.cmake
 file(GLOB_RECURSE headers RELATIVE ${INCLUDE_DIR} ${INCLUDE_DIR}/parallax/*.hpp)
 set(umbrella_text "")
-foreach(u parallax.hpp io.hpp sim.hpp)
+foreach(u parallax.hpp io.hpp sim.hpp vision.hpp)
   file(READ ${INCLUDE_DIR}/parallax/${u} text)
   string(APPEND umbrella_text "${text}")
 endforeach()
 set(missing "")
 foreach(h IN LISTS headers)
-  if(h MATCHES "/detail/" OR h MATCHES "^parallax/(parallax|io|sim)\\.hpp$")
+  if(h MATCHES "/detail/" OR h MATCHES "^parallax/(parallax|io|sim|vision)\\.hpp$")
     continue()
   endif()
   string(FIND "${umbrella_text}" "#include \"${h}\"" at)

@@ -5,8 +5,10 @@
 /// - `parallax/io.hpp` — the wire codecs and the UDP links (io/): POSIX sockets, not portable
 ///   C++, and not needed by a program that only computes twists;
 /// - `parallax/sim.hpp` — the closed-loop simulator (sim/): allocates, pulls in <random> and
-///   <deque>, and is for offline runs, not for the control path.
-/// `tests/CMakeLists.txt` checks that every public header is reached by exactly these three.
+///   <deque>, and is for offline runs, not for the control path;
+/// - `parallax/vision.hpp` — images and colour-marker detection (vision/, issue 12): a program
+///   that receives features over the wire does not pay for the pixel code.
+/// `tests/CMakeLists.txt` checks that every public header is reached by exactly these four.
 #pragma once
 
 #include "parallax/version.hpp"

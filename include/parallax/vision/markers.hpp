@@ -1,0 +1,243 @@
+/// @file
+/// Colour-marker detection (thesis §5.5, eqs 5.1–5.2; issue 12): each pixel is tested against
+/// every marker colour (RGB tolerance or HSV band, `color.hpp`), the pixels that pass are
+/// grouped into 8-connected components by a one-pass run-length labelling, and per marker the
+/// **largest** component is kept — a stray pixel or a smaller blob of the same colour elsewhere
+/// does not pull the centroid. Per marker it reports the centroid of eqs 5.1–5.2 (the mean of
+/// the component's pixel coordinates), a chroma-weighted sub-pixel variant, the area and the
+/// bounding box; a marker not found is `found = false` with NaN coordinates, never (0, 0).
+///
+/// O(pixels) per frame and no allocation after construction: the run and label buffers are
+/// sized there for the largest frame and a label budget (`Config::max_labels`); a frame that
+/// needs more labels (noise everywhere) gives `saturated` and no marker, not a half answer.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "parallax/core/types.hpp"
+#include "parallax/vision/color.hpp"
+#include "parallax/vision/image.hpp"
+
+namespace parallax::vision {
+
+/// One marker in one image. Pixel convention: image.hpp (centre of the top-left pixel (0, 0)).
+struct Blob {
+  bool found = false;
+  double u = std::numeric_limits<double>::quiet_NaN();  ///< eq 5.1 [px]
+  double v = std::numeric_limits<double>::quiet_NaN();  ///< eq 5.2 [px]
+  /// The same means weighted by each pixel's chroma (max − min of R, G, B): an edge pixel the
+  /// marker covers in part, blended with the background, counts less [px].
+  double u_weighted = std::numeric_limits<double>::quiet_NaN();
+  double v_weighted = std::numeric_limits<double>::quiet_NaN();
+  int area = 0;  ///< pixels in the component
+  int u_min = 0, v_min = 0, u_max = -1, v_max = -1;  ///< bounding box, inclusive [px]
+};
+
+/// How a `MarkerDetector` classifies and groups pixels.
+struct DetectorConfig {
+  ColorMethod method = ColorMethod::hsv;
+  int min_area = 1;  ///< a component smaller than this [px] is not a marker
+  /// Provisional labels one frame may use (one per run of marker pixels that touches no
+  /// earlier run); beyond it the frame gives `saturated`. 48 bytes each.
+  int max_labels = 1 << 16;
+};
+
+
+/// Finds up to 255 markers of given colours in 8-bit RGB, BGR (or grey: nothing is found)
+/// images no larger than the size given at construction.
+class MarkerDetector {
+ public:
+  using Config = DetectorConfig;
+
+  MarkerDetector(int max_width, int max_height, std::vector<MarkerColor> colors, Config config = {})
+      : colors_(std::move(colors)), config_(config), max_width_(max_width), max_height_(max_height) {
+    if (max_width <= 0 || max_height <= 0 || max_width > (1 << 15) || max_height > (1 << 15))
+      throw std::invalid_argument("parallax::vision::MarkerDetector: the image size must be in [1, 32768]");
+    if (colors_.empty() || colors_.size() > 255)
+      throw std::invalid_argument("parallax::vision::MarkerDetector: between 1 and 255 marker colours");
+    if (config_.min_area < 1) throw std::invalid_argument("parallax::vision::MarkerDetector: min_area must be >= 1");
+    if (config_.max_labels < 1) throw std::invalid_argument("parallax::vision::MarkerDetector: max_labels must be >= 1");
+    for (const MarkerColor& c : colors_) tests_.emplace_back(c, config_.method);  // validates
+    // A row holds at most one run per pixel (colours alternating without a gap).
+    prev_.resize(static_cast<std::size_t>(max_width) + 1);
+    cur_.resize(static_cast<std::size_t>(max_width) + 1);
+    labels_.resize(static_cast<std::size_t>(config_.max_labels));
+    blobs_.resize(colors_.size());
+    best_.resize(colors_.size());
+  }
+
+  const std::vector<MarkerColor>& colors() const noexcept { return colors_; }
+  const Config& config() const noexcept { return config_; }
+  /// The last frame's result, one per colour in the constructor's order.
+  const std::vector<Blob>& blobs() const noexcept { return blobs_; }
+
+  /// Detects every marker in `image`. ok (`blobs()` says which were found); invalid_argument
+  /// for an invalid view or one larger than the constructor's size; saturated when the frame
+  /// needs more than `max_labels` labels. On anything but ok no marker is found.
+  Status detect(const ImageView& image) noexcept {
+    for (Blob& b : blobs_) b = Blob();
+    if (image.check() != Status::ok || image.width > max_width_ || image.height > max_height_)
+      return Status::invalid_argument;
+    if (image.format == PixelFormat::gray8) return Status::ok;  // no colour, no marker
+    const int ri = image.format == PixelFormat::rgb8 ? 0 : 2, bi = 2 - ri;
+    int n_labels = 0, n_prev = 0;
+    for (int v = 0; v < image.height; ++v) {
+      const std::uint8_t* p = image.row(v);
+      int n_cur = 0, u = 0;
+      // Runs of one class along the row.
+      while (u < image.width) {
+        const std::uint8_t* q = p + 3 * u;
+        const int cls = classify(q[ri], q[1], q[bi]);
+        if (cls == 0) {
+          ++u;
+          continue;
+        }
+        Run& run = cur_[static_cast<std::size_t>(n_cur++)];
+        run.u0 = u;
+        run.cls = cls;
+        run.label = -1;
+        Label acc{};
+        do {
+          const std::uint8_t* s = p + 3 * u;
+          const int w = chroma(s[0], s[1], s[2]);
+          acc.count += 1;
+          acc.sum_u += u;
+          acc.sum_w += w;
+          acc.sum_wu += static_cast<double>(w) * u;
+          ++u;
+        } while (u < image.width && classify(p[3 * u + ri], p[3 * u + 1], p[3 * u + bi]) == cls);
+        run.u1 = u - 1;
+        acc.sum_v = static_cast<double>(acc.count) * v;
+        acc.sum_wv = acc.sum_w * v;
+        acc.u_min = run.u0;
+        acc.u_max = run.u1;
+        acc.v_min = acc.v_max = v;
+        // 8-connected to a run of the row above: overlapping columns widened by one.
+        for (int k = 0; k < n_prev; ++k) {
+          const Run& a = prev_[static_cast<std::size_t>(k)];
+          if (a.u1 < run.u0 - 1) continue;
+          if (a.u0 > run.u1 + 1) break;
+          if (a.cls != cls) continue;
+          const int ra = find(a.label);
+          if (run.label < 0) {
+            run.label = ra;
+          } else {
+            const int rb = find(run.label);
+            if (ra != rb) unite(ra, rb);
+            run.label = find(run.label);
+          }
+        }
+        if (run.label < 0) {
+          if (n_labels >= config_.max_labels) return saturate();
+          Label& fresh = labels_[static_cast<std::size_t>(n_labels)];
+          fresh = Label{};
+          fresh.parent = n_labels;
+          fresh.cls = cls;
+          run.label = n_labels++;
+        }
+        merge(labels_[static_cast<std::size_t>(find(run.label))], acc);
+      }
+      std::swap(prev_, cur_);
+      n_prev = n_cur;
+    }
+    // The largest component per colour (ties: the first labelled, i.e. topmost).
+    for (std::size_t c = 0; c < best_.size(); ++c) best_[c] = -1;
+    for (int l = 0; l < n_labels; ++l) {
+      if (labels_[static_cast<std::size_t>(l)].parent != l) continue;
+      const Label& lab = labels_[static_cast<std::size_t>(l)];
+      const std::size_t c = static_cast<std::size_t>(lab.cls - 1);
+      if (lab.count < config_.min_area) continue;
+      if (best_[c] < 0 || lab.count > labels_[static_cast<std::size_t>(best_[c])].count) best_[c] = l;
+    }
+    for (std::size_t c = 0; c < best_.size(); ++c) {
+      if (best_[c] < 0) continue;
+      const Label& lab = labels_[static_cast<std::size_t>(best_[c])];
+      Blob& b = blobs_[c];
+      b.found = true;
+      b.area = static_cast<int>(lab.count);
+      b.u = lab.sum_u / static_cast<double>(lab.count);
+      b.v = lab.sum_v / static_cast<double>(lab.count);
+      b.u_weighted = lab.sum_w > 0 ? lab.sum_wu / lab.sum_w : b.u;
+      b.v_weighted = lab.sum_w > 0 ? lab.sum_wv / lab.sum_w : b.v;
+      b.u_min = lab.u_min;
+      b.u_max = lab.u_max;
+      b.v_min = lab.v_min;
+      b.v_max = lab.v_max;
+    }
+    return Status::ok;
+  }
+
+ private:
+  struct Run {
+    int u0, u1, label, cls;
+  };
+  /// A provisional label: union–find parent, and (at a root) its component's sums.
+  struct Label {
+    int parent = 0;
+    int cls = 0;
+    long long count = 0;
+    double sum_u = 0, sum_v = 0, sum_w = 0, sum_wu = 0, sum_wv = 0;
+    int u_min = std::numeric_limits<int>::max(), u_max = -1;
+    int v_min = std::numeric_limits<int>::max(), v_max = -1;
+  };
+
+  /// 0 for no marker, else 1 + the first colour the pixel passes.
+  int classify(int r, int g, int b) const noexcept {
+    for (std::size_t c = 0; c < tests_.size(); ++c)
+      if (tests_[c](r, g, b)) return static_cast<int>(c) + 1;
+    return 0;
+  }
+  static int chroma(int a, int b, int c) noexcept {
+    const int mx = a > b ? (a > c ? a : c) : (b > c ? b : c);
+    const int mn = a < b ? (a < c ? a : c) : (b < c ? b : c);
+    return mx - mn;
+  }
+  int find(int l) noexcept {
+    while (labels_[static_cast<std::size_t>(l)].parent != l) {
+      Label& x = labels_[static_cast<std::size_t>(l)];
+      x.parent = labels_[static_cast<std::size_t>(x.parent)].parent;  // path halving
+      l = x.parent;
+    }
+    return l;
+  }
+  static void merge(Label& into, const Label& from) noexcept {
+    into.count += from.count;
+    into.sum_u += from.sum_u;
+    into.sum_v += from.sum_v;
+    into.sum_w += from.sum_w;
+    into.sum_wu += from.sum_wu;
+    into.sum_wv += from.sum_wv;
+    into.u_min = std::min(into.u_min, from.u_min);
+    into.u_max = std::max(into.u_max, from.u_max);
+    into.v_min = std::min(into.v_min, from.v_min);
+    into.v_max = std::max(into.v_max, from.v_max);
+  }
+  /// Joins two roots: the later label under the earlier, its sums moved up.
+  void unite(int a, int b) noexcept {
+    if (b < a) std::swap(a, b);
+    Label& keep = labels_[static_cast<std::size_t>(a)];
+    Label& gone = labels_[static_cast<std::size_t>(b)];
+    merge(keep, gone);
+    gone.parent = a;
+  }
+  Status saturate() noexcept {
+    for (Blob& b : blobs_) b = Blob();
+    return Status::saturated;
+  }
+
+  std::vector<MarkerColor> colors_;
+  std::vector<ColorTest> tests_;
+  Config config_;
+  int max_width_, max_height_;
+  std::vector<Run> prev_, cur_;
+  std::vector<Label> labels_;
+  std::vector<Blob> blobs_;
+  std::vector<int> best_;
+};
+
+}  // namespace parallax::vision

@@ -1,0 +1,52 @@
+// No heap allocation per frame in the marker detector (issue 12): buffers are sized at
+// construction; a frame with markers, one with noise that exhausts the label budget, and a bad
+// view all run allocation-free and noexcept.
+#include "allocation/counter.hpp"
+#include <gtest/gtest.h>
+
+#include "parallax/vision/markers.hpp"
+
+namespace {
+
+using ptest_alloc::allocations_in;
+
+TEST(NoAllocationVision, MarkerDetectionPerFrame) {
+  using namespace parallax;
+  using namespace parallax::vision;
+  Image frame(320, 240, PixelFormat::rgb8, 90);
+  const int colours[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}};
+  for (int i = 0; i < 4; ++i)
+    for (int v = 0; v < 240; ++v)
+      for (int u = 0; u < 320; ++u)
+        if ((u - 60 - 70 * i) * (u - 60 - 70 * i) + (v - 120) * (v - 120) < 100)
+          for (int k = 0; k < 3; ++k) frame.row(v)[3 * u + k] = static_cast<std::uint8_t>(colours[i][k]);
+  Image noise(320, 240, PixelFormat::rgb8, 90);
+  for (int v = 0; v < 240; v += 2)
+    for (int u = v % 4; u < 320; u += 4) {
+        noise.row(v)[3 * u] = 255;
+        noise.row(v)[3 * u + 1] = 0;
+        noise.row(v)[3 * u + 2] = 0;
+      }
+  DetectorConfig cfg;
+  cfg.max_labels = 1000;
+  MarkerDetector det(320, 240, default_markers(), cfg);
+  ImageView bad = frame.view();
+  bad.stride = 1;
+  static_assert(noexcept(det.detect(frame.view())), "detect must be noexcept");
+  Status a = Status::invalid_argument, b = Status::ok, c = Status::ok;
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 20; ++k) {
+      a = det.detect(frame.view());
+      b = det.detect(noise.view());
+      c = det.detect(bad);
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_EQ(a, Status::ok);
+  EXPECT_EQ(b, Status::saturated);
+  EXPECT_EQ(c, Status::invalid_argument);
+  ASSERT_EQ(det.detect(frame.view()), Status::ok);
+  for (const Blob& bl : det.blobs()) EXPECT_TRUE(bl.found);
+}
+
+}  // namespace
