@@ -69,7 +69,7 @@ target_link_libraries(test_sim PRIVATE parallax_thesis)
 parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estimators.cpp
                   hostile/test_geometry.cpp hostile/test_control.cpp)
 # Issue 12: images and marker detection.
-parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp)
+parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp vision/test_marker_set.cpp)
 # Images written by another tool (PIL): the script runs first, as a ctest fixture; without
 # python3-pil it exits 77 (skipped) and the tests skip too.
 # Debian's python3 first: another one earlier on PATH may lack python3-pil.

@@ -8,3 +8,4 @@
 #include "parallax/vision/pnm.hpp"
 #include "parallax/vision/color.hpp"
 #include "parallax/vision/markers.hpp"
+#include "parallax/vision/marker_set.hpp"
