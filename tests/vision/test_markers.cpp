@@ -96,7 +96,8 @@ TEST(ColorTest, InvalidColoursAreRefusedByName) {
 // What the issue must show: without noise at brightness 1.0 both methods find every marker
 // within 0.1 px of the drawn centre (the chroma-weighted centroid; eq 5.1–5.2's plain mean is
 // bounded looser, its threshold cuts edge pixels unevenly); at brightness 0.6 HSV still finds
-// every marker, where the fixed RGB tolerance finds none of the primaries.
+// every marker, where the fixed RGB tolerance finds none of the primaries. (Measured: weighted
+// 0.004 px, plain 0.198 px; the bounds are a few times that.)
 TEST(MarkerDetector, FindsEveryMarkerWithinATenthOfAPixel) {
   std::mt19937_64 gen(3);
   double worst_weighted = 0, worst_plain = 0;
@@ -122,7 +123,7 @@ TEST(MarkerDetector, FindsEveryMarkerWithinATenthOfAPixel) {
   }
   RecordProperty("worst_weighted_px", std::to_string(worst_weighted));
   RecordProperty("worst_plain_px", std::to_string(worst_plain));
-  EXPECT_LT(worst_weighted, 0.1);
+  EXPECT_LT(worst_weighted, 0.02);  // measured 0.004 px
   EXPECT_LT(worst_plain, 0.3);
 }
 

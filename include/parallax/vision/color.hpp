@@ -101,6 +101,14 @@ class ColorTest {
     const int mx = std::max({r, g, b}), mn = std::min({r, g, b});
     if (mx < val_min_ || mx == mn) return false;
     if ((mx - mn) * 1000 < sat_num_ * mx) return false;  // (max − min)/max ≥ min_saturation
+    return hue_near(r, g, b);
+  }
+
+  /// True when the pixel has a hue (max > min) within the marker's hue tolerance, whatever its
+  /// saturation and value: a pixel the marker covers in part, blended with a grey background,
+  /// keeps the marker's hue (the detector's sub-pixel refinement uses this).
+  bool hue_near(int r, int g, int b) const noexcept {
+    if (std::max({r, g, b}) == std::min({r, g, b})) return false;
     int d = std::abs(hue_decidegrees(r, g, b) - hue_);
     if (d > 1800) d = 3600 - d;
     return d <= hue_tol_;

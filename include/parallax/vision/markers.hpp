@@ -30,8 +30,9 @@ struct Blob {
   bool found = false;
   double u = std::numeric_limits<double>::quiet_NaN();  ///< eq 5.1 [px]
   double v = std::numeric_limits<double>::quiet_NaN();  ///< eq 5.2 [px]
-  /// The same means weighted by each pixel's chroma (max − min of R, G, B): an edge pixel the
-  /// marker covers in part, blended with the background, counts less [px].
+  /// The same means weighted by each pixel's chroma (max − min of R, G, B) over the
+  /// component's box widened by 2 px, every pixel of the marker's hue counted: an edge pixel
+  /// the marker covers in part, blended with the background, counts in proportion [px].
   double u_weighted = std::numeric_limits<double>::quiet_NaN();
   double v_weighted = std::numeric_limits<double>::quiet_NaN();
   int area = 0;  ///< pixels in the component
@@ -162,8 +163,7 @@ class MarkerDetector {
       b.area = static_cast<int>(lab.count);
       b.u = lab.sum_u / static_cast<double>(lab.count);
       b.v = lab.sum_v / static_cast<double>(lab.count);
-      b.u_weighted = lab.sum_w > 0 ? lab.sum_wu / lab.sum_w : b.u;
-      b.v_weighted = lab.sum_w > 0 ? lab.sum_wv / lab.sum_w : b.v;
+      refine(image, c, lab, b);
       b.u_min = lab.u_min;
       b.u_max = lab.u_max;
       b.v_min = lab.v_min;
@@ -225,6 +225,36 @@ class MarkerDetector {
     merge(keep, gone);
     gone.parent = a;
   }
+  /// The chroma-weighted centroid over the component's bounding box widened by 2 px: every
+  /// pixel there whose hue is the marker's counts with its chroma (max − min), the edge pixels
+  /// the colour test cut included — so the weights fall continuously to 0 across the edge,
+  /// with no threshold step to bias the centre. The background (grey: no chroma) adds nothing.
+  /// Falls back to the component's own weighted sums if the box has no weight.
+  void refine(const ImageView& image, std::size_t c, const Label& lab, Blob& b) const noexcept {
+    const int ri = image.format == PixelFormat::rgb8 ? 0 : 2, bi = 2 - ri;
+    const int u0 = std::max(0, lab.u_min - 2), u1 = std::min(image.width - 1, lab.u_max + 2);
+    const int v0 = std::max(0, lab.v_min - 2), v1 = std::min(image.height - 1, lab.v_max + 2);
+    double sw = 0, su = 0, sv = 0;
+    for (int v = v0; v <= v1; ++v) {
+      const std::uint8_t* p = image.row(v);
+      for (int u = u0; u <= u1; ++u) {
+        const std::uint8_t* q = p + 3 * u;
+        if (!tests_[c].hue_near(q[ri], q[1], q[bi])) continue;
+        const double w = chroma(q[0], q[1], q[2]);
+        sw += w;
+        su += w * u;
+        sv += w * v;
+      }
+    }
+    if (sw > 0) {
+      b.u_weighted = su / sw;
+      b.v_weighted = sv / sw;
+    } else {
+      b.u_weighted = lab.sum_w > 0 ? lab.sum_wu / lab.sum_w : b.u;
+      b.v_weighted = lab.sum_w > 0 ? lab.sum_wv / lab.sum_w : b.v;
+    }
+  }
+
   Status saturate() noexcept {
     for (Blob& b : blobs_) b = Blob();
     return Status::saturated;

@@ -1,0 +1,203 @@
+/// @file
+/// A renderer for the simulated cameras (issue 12): coloured round markers drawn as discs of
+/// their projected size, anti-aliased by pixel coverage, on a textured grey background, with a
+/// brightness gain, Gaussian pixel noise, an optional Gaussian blur and an optional occluder,
+/// into an 8-bit RGB image. So a simulated run can go render → detect → predict → servo.
+/// Pixel convention: vision/image.hpp (the centre of the top-left pixel is (0, 0)).
+///
+/// Ground truth: each marker's disc is centred on the projection of its centre (with the
+/// camera's distortion), radius f·ρ/Z for a marker of radius ρ at depth Z: the detector's
+/// error against `RenderedMarker::uv` is the whole front end's. Allocation-free per frame
+/// after construction (the blur's buffer is sized there); not noexcept (it is a simulator).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "parallax/camera/pinhole.hpp"
+#include "parallax/camera/stereo_rig.hpp"
+#include "parallax/vision/image.hpp"
+
+namespace parallax::sim {
+
+/// A round marker on the target: centre in the target frame [m], radius [m], sRGB colour.
+struct Marker {
+  Vec3<double> position = Vec3<double>::Zero();
+  double radius = 0.005;
+  std::uint8_t r = 255, g = 0, b = 0;
+};
+
+/// How the images are spoiled.
+struct RenderConfig {
+  double gain = 1.0;            ///< brightness: every channel × this, then clamped [0, 10]
+  double noise = 0.0;           ///< σ of Gaussian noise per channel [grey levels, 0…255]
+  double blur_sigma_px = 0.0;   ///< Gaussian blur σ [px]; 0: none
+  double background = 110;      ///< mean grey of the background [0, 255]
+  double texture = 25;          ///< amplitude of its smooth texture [grey levels]
+  /// An occluder: a grey rectangle [u0, u1) × [v0, v1) [px] drawn over the markers; empty
+  /// (u1 ≤ u0) by default.
+  int occluder_u0 = 0, occluder_v0 = 0, occluder_u1 = 0, occluder_v1 = 0;
+  unsigned seed = 1;            ///< of the noise
+
+  void validate() const {
+    auto fail = [](const char* what) { throw std::invalid_argument(std::string("parallax::sim::RenderConfig: ") + what); };
+    if (!(gain >= 0 && gain <= 10)) fail("gain must be in [0, 10]");
+    if (!(noise >= 0 && noise <= 100)) fail("noise must be in [0, 100] grey levels");
+    if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) fail("blur_sigma_px must be in [0, 20]");
+    if (!(background >= 0 && background <= 255)) fail("background must be in [0, 255]");
+    if (!(texture >= 0 && texture <= 128)) fail("texture must be in [0, 128]");
+  }
+};
+
+/// Where a marker was drawn.
+struct RenderedMarker {
+  Vec2<double> uv = Vec2<double>::Zero();  ///< the disc's centre [px]
+  double radius_px = 0;
+  bool visible = false;  ///< in front of the camera and its disc at least partly in the image
+  /// The whole disc (and a pixel around it) lies in the image: only then is the centroid of
+  /// what is seen the disc's centre.
+  bool whole = false;
+};
+
+/// Draws markers into images of one size.
+class MarkerRenderer {
+ public:
+  MarkerRenderer(int width, int height, RenderConfig config = RenderConfig())
+      : width_(width), height_(height), config_(config), gen_(config.seed) {
+    if (width <= 0 || height <= 0 || width > (1 << 14) || height > (1 << 14))
+      throw std::invalid_argument("parallax::sim::MarkerRenderer: the image size must be in [1, 16384]");
+    config_.validate();
+    work_.resize(static_cast<std::size_t>(width) * height * 3);
+    tmp_.resize(work_.size());
+    const double s = config_.blur_sigma_px;
+    if (s > 0) {
+      const int r = static_cast<int>(std::ceil(3 * s));
+      kernel_.resize(static_cast<std::size_t>(2 * r + 1));
+      double sum = 0;
+      for (int k = -r; k <= r; ++k) sum += kernel_[static_cast<std::size_t>(k + r)] = std::exp(-0.5 * k * k / (s * s));
+      for (double& w : kernel_) w /= sum;
+    }
+  }
+
+  const RenderConfig& config() const noexcept { return config_; }
+
+  /// Renders `markers` (target frame) seen by `camera` at `camera_T_target` into `out`, which
+  /// must be width × height rgb8 (std::invalid_argument otherwise); `drawn` (if given, one per
+  /// marker) says where each disc went.
+  void render(const PinholeCamera<double>& camera, const Pose<double>& camera_T_target,
+              const std::vector<Marker>& markers, vision::Image& out,
+              std::vector<RenderedMarker>* drawn = nullptr) {
+    if (out.width != width_ || out.height != height_ || out.format != vision::PixelFormat::rgb8 ||
+        out.pixels.size() != work_.size())
+      throw std::invalid_argument("parallax::sim::MarkerRenderer: the output image must be width x height rgb8");
+    if (drawn) drawn->resize(markers.size());
+    // Background.
+    for (int v = 0; v < height_; ++v)
+      for (int u = 0; u < width_; ++u) {
+        const double g = config_.background + config_.texture * std::sin(0.11 * u + 0.7) * std::cos(0.07 * v);
+        double* p = &work_[3 * (static_cast<std::size_t>(v) * width_ + u)];
+        p[0] = p[1] = p[2] = g;
+      }
+    // Markers, far to near (a nearer one covers a farther one).
+    order_.resize(markers.size());
+    for (std::size_t i = 0; i < markers.size(); ++i) order_[i] = i;
+    depth_.resize(markers.size());
+    for (std::size_t i = 0; i < markers.size(); ++i) depth_[i] = (camera_T_target * markers[i].position).z();
+    std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return depth_[a] > depth_[b]; });
+    for (std::size_t i : order_) {
+      const Marker& m = markers[i];
+      RenderedMarker rm;
+      const Vec3<double> pc = camera_T_target * m.position;
+      const Projection<double> pr = camera.project(pc);
+      if (pr.status == Status::ok || pr.status == Status::outside_image) {
+        rm.uv = pr.uv;
+        rm.radius_px = camera.fx * m.radius / pc.z();
+        rm.visible = draw_disc(rm.uv, rm.radius_px, m);
+        const double e = rm.radius_px + 1.5;
+        rm.whole = rm.visible && rm.uv.x() - e >= 0 && rm.uv.y() - e >= 0 &&
+                   rm.uv.x() + e <= width_ - 1 && rm.uv.y() + e <= height_ - 1;
+      }
+      if (drawn) (*drawn)[i] = rm;
+    }
+    // Occluder.
+    for (int v = std::max(0, config_.occluder_v0); v < std::min(height_, config_.occluder_v1); ++v)
+      for (int u = std::max(0, config_.occluder_u0); u < std::min(width_, config_.occluder_u1); ++u) {
+        double* p = &work_[3 * (static_cast<std::size_t>(v) * width_ + u)];
+        p[0] = p[1] = p[2] = 60;
+      }
+    if (!kernel_.empty()) blur();
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (std::size_t k = 0; k < work_.size(); ++k) {
+      double x = work_[k] * config_.gain;
+      if (config_.noise > 0) x += config_.noise * noise(gen_);
+      out.pixels[k] = static_cast<std::uint8_t>(std::lround(std::min(255.0, std::max(0.0, x))));
+    }
+  }
+
+  /// Both images of a stereo rig: the target at `sensor_T_target` in {S}.
+  void render_stereo(const PinholeCamera<double>& left_camera, const PinholeCamera<double>& right_camera,
+                     const StereoRig<double>& rig, const Pose<double>& sensor_T_target,
+                     const std::vector<Marker>& markers, vision::Image& left, vision::Image& right,
+                     std::vector<RenderedMarker>* drawn_left = nullptr,
+                     std::vector<RenderedMarker>* drawn_right = nullptr) {
+    render(left_camera, rig.left_T_sensor * sensor_T_target, markers, left, drawn_left);
+    render(right_camera, rig.right_T_sensor * sensor_T_target, markers, right, drawn_right);
+  }
+
+ private:
+  /// Area coverage of the disc per pixel, approximated by clamp(r − d + ½, 0, 1) with d the
+  /// distance from the pixel's centre (symmetric about the centre, exact away from the edge).
+  bool draw_disc(const Vec2<double>& c, double r, const Marker& m) {
+    if (!(r > 0) || !std::isfinite(c.x()) || !std::isfinite(c.y())) return false;
+    const int u0 = std::max(0, static_cast<int>(std::floor(c.x() - r - 1)));
+    const int u1 = std::min(width_ - 1, static_cast<int>(std::ceil(c.x() + r + 1)));
+    const int v0 = std::max(0, static_cast<int>(std::floor(c.y() - r - 1)));
+    const int v1 = std::min(height_ - 1, static_cast<int>(std::ceil(c.y() + r + 1)));
+    bool any = false;
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        const double d = std::hypot(u - c.x(), v - c.y());
+        const double a = std::min(1.0, std::max(0.0, r - d + 0.5));
+        if (a <= 0) continue;
+        any = true;
+        double* p = &work_[3 * (static_cast<std::size_t>(v) * width_ + u)];
+        p[0] = a * m.r + (1 - a) * p[0];
+        p[1] = a * m.g + (1 - a) * p[1];
+        p[2] = a * m.b + (1 - a) * p[2];
+      }
+    return any;
+  }
+
+  /// Separable Gaussian blur of work_, edges clamped.
+  void blur() {
+    const int r = static_cast<int>(kernel_.size() / 2);
+    for (int pass = 0; pass < 2; ++pass) {
+      const std::vector<double>& src = pass == 0 ? work_ : tmp_;
+      std::vector<double>& dst = pass == 0 ? tmp_ : work_;
+      for (int v = 0; v < height_; ++v)
+        for (int u = 0; u < width_; ++u)
+          for (int ch = 0; ch < 3; ++ch) {
+            double acc = 0;
+            for (int k = -r; k <= r; ++k) {
+              const int uu = pass == 0 ? std::min(width_ - 1, std::max(0, u + k)) : u;
+              const int vv = pass == 1 ? std::min(height_ - 1, std::max(0, v + k)) : v;
+              acc += kernel_[static_cast<std::size_t>(k + r)] * src[3 * (static_cast<std::size_t>(vv) * width_ + uu) + ch];
+            }
+            dst[3 * (static_cast<std::size_t>(v) * width_ + u) + ch] = acc;
+          }
+    }
+  }
+
+  int width_, height_;
+  RenderConfig config_;
+  std::mt19937_64 gen_;
+  std::vector<double> work_, tmp_, kernel_, depth_;
+  std::vector<std::size_t> order_;
+};
+
+}  // namespace parallax::sim

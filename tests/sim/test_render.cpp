@@ -1,0 +1,138 @@
+// The marker renderer (sim/render.hpp, issue 12) through the detector (vision/markers.hpp): a
+// run can go render → detect. Noise-free at gain 1 the detected centres are within 0.1 px of
+// where the renderer drew each disc, for both colour tests; at gain 0.6 HSV finds every
+// marker; noise, blur and an occluder do what they say.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "parallax/core/twist.hpp"
+#include "parallax/sim/render.hpp"
+#include "parallax/vision/markers.hpp"
+
+namespace {
+
+using namespace parallax;
+using namespace parallax::sim;
+using namespace parallax::vision;
+
+std::vector<Marker> square_markers(double side, double radius) {
+  const std::uint8_t c[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}};
+  std::vector<Marker> m(4);
+  for (int i = 0; i < 4; ++i) {
+    m[static_cast<std::size_t>(i)].position = Vec3<double>((i % 2 ? 0.5 : -0.5) * side, (i / 2 ? 0.5 : -0.5) * side, 0);
+    m[static_cast<std::size_t>(i)].radius = radius;
+    m[static_cast<std::size_t>(i)].r = c[i][0];
+    m[static_cast<std::size_t>(i)].g = c[i][1];
+    m[static_cast<std::size_t>(i)].b = c[i][2];
+  }
+  return m;
+}
+
+Pose<double> random_pose(std::mt19937_64& gen) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Pose<double> p = Pose<double>::Identity();
+  p.linear() = so3_exp(Vec3<double>(0.3 * u(gen), 0.3 * u(gen), 0.5 * u(gen)));
+  p.translation() = Vec3<double>(0.02 * u(gen), 0.02 * u(gen), 0.25 + 0.05 * u(gen));
+  return p;
+}
+
+/// Max distance [px] between detected (weighted) and drawn centres over `frames` random poses,
+/// over the markers whose whole disc is in the image (a cut disc's centroid is not its
+/// centre); -1 if such a marker was not found.
+double worst_error(ColorMethod method, const RenderConfig& rc, int frames, unsigned seed) {
+  const PinholeCamera<double> cam = PinholeCamera<double>::logitech_c270();
+  MarkerRenderer renderer(cam.width, cam.height, rc);
+  DetectorConfig dc;
+  dc.method = method;
+  MarkerDetector det(cam.width, cam.height, default_markers(), dc);
+  Image img(cam.width, cam.height, PixelFormat::rgb8);
+  std::vector<RenderedMarker> drawn;
+  std::mt19937_64 gen(seed);
+  double worst = 0;
+  int whole = 0;
+  for (int f = 0; f < frames; ++f) {
+    renderer.render(cam, random_pose(gen), square_markers(0.06, 0.006), img, &drawn);
+    EXPECT_EQ(det.detect(img.view()), Status::ok);
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!drawn[i].whole) continue;
+      ++whole;
+      const Blob& b = det.blobs()[i];
+      if (!b.found) return -1;
+      worst = std::max(worst, std::hypot(b.u_weighted - drawn[i].uv.x(), b.v_weighted - drawn[i].uv.y()));
+    }
+  }
+  EXPECT_GT(whole, 2 * frames);  // most markers were whole in the image: the test measured something
+  return worst;
+}
+
+TEST(MarkerRenderer, DetectedCentresMatchTheDrawnOnesWithinATenthOfAPixel) {
+  for (ColorMethod m : {ColorMethod::rgb, ColorMethod::hsv}) {
+    const double e = worst_error(m, RenderConfig(), 50, 1);
+    RecordProperty(std::string("worst_px_") + to_string(m), std::to_string(e));
+    EXPECT_GE(e, 0) << to_string(m) << ": a visible marker was not found";
+    EXPECT_LT(e, 0.05) << to_string(m);  // the issue asks 0.1; measured 0.015
+  }
+}
+
+TEST(MarkerRenderer, HsvFindsEveryMarkerAtLowBrightnessRgbDoesNot) {
+  RenderConfig dark;
+  dark.gain = 0.6;
+  EXPECT_GE(worst_error(ColorMethod::hsv, dark, 20, 2), 0);
+  EXPECT_LT(worst_error(ColorMethod::hsv, dark, 20, 2), 0.15);
+  EXPECT_EQ(worst_error(ColorMethod::rgb, dark, 20, 2), -1);  // 255 · 0.6 is 102 off: lost
+}
+
+TEST(MarkerRenderer, NoiseAndBlurCostAccuracyNotDetection) {
+  RenderConfig noisy;
+  noisy.noise = 4;
+  const double e_noise = worst_error(ColorMethod::hsv, noisy, 20, 3);
+  EXPECT_GE(e_noise, 0);
+  EXPECT_LT(e_noise, 0.5);
+  RenderConfig blurred;
+  blurred.blur_sigma_px = 1.0;
+  const double e_blur = worst_error(ColorMethod::hsv, blurred, 20, 3);
+  EXPECT_GE(e_blur, 0);
+  EXPECT_LT(e_blur, 0.15);  // a symmetric blur keeps the centre
+}
+
+TEST(MarkerRenderer, AnOccluderHidesAMarkerAndTheStereoPairIsDrawnFromOneScene) {
+  const PinholeCamera<double> cam = PinholeCamera<double>::logitech_c270();
+  Pose<double> pose = Pose<double>::Identity();
+  pose.translation() = Vec3<double>(0, 0, 0.25);
+  std::vector<RenderedMarker> drawn;
+  Image img(cam.width, cam.height, PixelFormat::rgb8);
+  MarkerRenderer clear(cam.width, cam.height);
+  clear.render(cam, pose, square_markers(0.06, 0.006), img, &drawn);
+  RenderConfig rc;  // a box over marker 0 (red)
+  rc.occluder_u0 = static_cast<int>(drawn[0].uv.x()) - 15;
+  rc.occluder_u1 = static_cast<int>(drawn[0].uv.x()) + 15;
+  rc.occluder_v0 = static_cast<int>(drawn[0].uv.y()) - 15;
+  rc.occluder_v1 = static_cast<int>(drawn[0].uv.y()) + 15;
+  MarkerRenderer occluded(cam.width, cam.height, rc);
+  occluded.render(cam, pose, square_markers(0.06, 0.006), img, &drawn);
+  MarkerDetector det(cam.width, cam.height, default_markers());
+  ASSERT_EQ(det.detect(img.view()), Status::ok);
+  EXPECT_FALSE(det.blobs()[0].found);
+  EXPECT_TRUE(det.blobs()[1].found && det.blobs()[2].found && det.blobs()[3].found);
+  // Stereo: the left and right discs are the rig's projections of the same markers (an ideal
+  // camera, so that disparity is f b / Z exactly).
+  PinholeCamera<double> ideal = cam;
+  ideal.distortion = PinholeCamera<double>().distortion;
+  const StereoRig<double> rig = StereoRig<double>::parallel(0.12);
+  Image l(cam.width, cam.height, PixelFormat::rgb8), r(cam.width, cam.height, PixelFormat::rgb8);
+  std::vector<RenderedMarker> dl, dr;
+  clear.render_stereo(ideal, ideal, rig, pose, square_markers(0.06, 0.006), l, r, &dl, &dr);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Vec3<double> p = pose * square_markers(0.06, 0.006)[i].position;
+    EXPECT_NEAR(dl[i].uv.x() - dr[i].uv.x(), ideal.fx * 0.12 / p.z(), 1e-9);  // disparity f b / Z
+    EXPECT_NEAR(dl[i].uv.y(), dr[i].uv.y(), 1e-9);
+  }
+  EXPECT_THROW(clear.render(cam, pose, {}, l = Image(10, 10, PixelFormat::rgb8)), std::invalid_argument);
+  RenderConfig bad;
+  bad.gain = -1;
+  EXPECT_THROW(MarkerRenderer(10, 10, bad), std::invalid_argument);
+}
+
+}  // namespace
