@@ -14,6 +14,7 @@ target_link_libraries(parallax_demo PRIVATE parallax_thesis)
 target_link_libraries(parallax_stream PRIVATE parallax_thesis)
 parallax_add_example(parallax_receive 05_receive.cpp)
 parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
+parallax_add_example(parallax_pixels 07_pixels.cpp)
 
 if(PARALLAX_BUILD_TESTS)
   # The examples must run; the predictor example's CSV must have the documented shape.
@@ -38,6 +39,13 @@ if(PARALLAX_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/feature_loop_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_loop.cmake)
   set_tests_properties(example_feature_loop PROPERTIES RUN_SERIAL TRUE)
+  # parallax_pixels (issue 12): detect on PIL's images (tests/vision/pil_images.py, a fixture
+  # of tests/) gives PIL's centres; evaluate writes detection.csv with the issue's columns.
+  add_test(NAME example_pixels
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_pixels>
+                   -DPIL=${PROJECT_BINARY_DIR}/tests/pil -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pixels_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pixels.cmake)
+  set_tests_properties(example_pixels PROPERTIES FIXTURES_REQUIRED pil_images)
   # Tool manners (issue 10): --help, unknown options, bad values, --out parents, signals.
   add_test(NAME example_tool_manners
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh

@@ -7,5 +7,6 @@
 #include "parallax/vision/image.hpp"
 #include "parallax/vision/pnm.hpp"
 #include "parallax/vision/color.hpp"
+#include "parallax/vision/marker_file.hpp"
 #include "parallax/vision/markers.hpp"
 #include "parallax/vision/marker_set.hpp"

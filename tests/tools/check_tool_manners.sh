@@ -15,7 +15,7 @@ rm -rf "$work"
 mkdir -p "$work"
 
 programs=(parallax_geometry parallax_predictors parallax_demo parallax_stream parallax_receive
-          parallax_feature_loop)
+          parallax_feature_loop parallax_pixels)
 for p in "${programs[@]}"; do
   exe="$bin/$p"
   [ -x "$exe" ] || { fail "$p not built at $exe"; continue; }

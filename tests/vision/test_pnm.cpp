@@ -102,3 +102,45 @@ TEST(Pnm, EveryMalformedFileIsRefusedByName) {
 }
 
 }  // namespace
+
+#include "parallax/vision/marker_file.hpp"
+
+namespace {
+
+TEST(MarkerFile, ParsesColoursTolerancesCommentsAndSeparators) {
+  const auto m = parallax::vision::parse_marker_colors(
+      "# name R G B\nred 255 0 0\n\norange,255,128,0, 50, 12, 0.6, 0.2  # tuned\n", "m.txt");
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0].name, "red");
+  EXPECT_EQ(m[0].rgb_tolerance, parallax::vision::MarkerColor().rgb_tolerance);
+  EXPECT_EQ(m[1].g, 128);
+  EXPECT_EQ(m[1].rgb_tolerance, 50);
+  EXPECT_DOUBLE_EQ(m[1].hue_tolerance_deg, 12);
+  EXPECT_DOUBLE_EQ(m[1].min_saturation, 0.6);
+  EXPECT_DOUBLE_EQ(m[1].min_value, 0.2);
+}
+
+TEST(MarkerFile, EveryProblemNamesTheFileLineAndField) {
+  using parallax::vision::MarkerFileError;
+  using parallax::vision::parse_marker_colors;
+  const std::pair<const char*, const char*> cases[] = {
+      {"red 255 0\n", "m.txt:1: expected 4 fields"},
+      {"red 255 0 0\nblue 0 0 256\n", "m.txt:2: B '256' is not a number in [0, 255]"},
+      {"red 255 0 x\n", "B 'x' is not a number"},
+      {"red 25.5 0 0\n", "R '25.5' is not an integer"},
+      {"red 255 0 0 60 20 1.5 0.1\n", "min_saturation '1.5'"},
+      {"grey 9 9 9\n", "m.txt:1: parallax::vision::MarkerColor 'grey': a grey colour has no hue"},
+      {"# nothing\n\n", "m.txt: no marker in the file"},
+  };
+  for (const auto& [text, needle] : cases) {
+    try {
+      (void)parse_marker_colors(text, "m.txt");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const MarkerFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW((void)parallax::vision::read_marker_colors("/nonexistent/markers.txt"), MarkerFileError);
+}
+
+}  // namespace
