@@ -45,6 +45,22 @@ target_include_directories(parallax INTERFACE
 target_link_libraries(parallax INTERFACE Eigen3::Eigen)
 target_compile_features(parallax INTERFACE cxx_std_17)
 
+# Optional component (issue 12): OpenCV (Debian: libopencv-dev) for PNG/JPEG files and the
+# zero-copy cv::Mat view, <parallax/vision/opencv.hpp>. The core, its tests and the demo build
+# without it. Not exported by the install rules: a consumer links OpenCV and includes the
+# header itself (docs/vision.md).
+find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+if(OpenCV_FOUND)
+  add_library(parallax_opencv INTERFACE)
+  add_library(parallax::opencv ALIAS parallax_opencv)
+  target_link_libraries(parallax_opencv INTERFACE parallax ${OpenCV_LIBS})
+  target_include_directories(parallax_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(parallax_opencv INTERFACE PARALLAX_HAVE_OPENCV=1)
+  message(STATUS "parallax: OpenCV ${OpenCV_VERSION} found: parallax::opencv (PNG/JPEG files, cv::Mat views)")
+else()
+  message(STATUS "parallax: OpenCV not found (Debian: libopencv-dev): no PNG/JPEG files or cv::Mat views")
+endif()
+
 # Warnings for the project's own targets (never imposed on consumers).
 add_library(parallax_warnings INTERFACE)
 target_compile_options(parallax_warnings INTERFACE

@@ -3,7 +3,8 @@
 //   parallax_pixels detect [--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE...
 //       prints CSV to stdout, header image,marker,found,u_px,v_px,area_px, one row per image
 //       and marker (markers numbered from 1 in their order; default red, green, blue, yellow).
-//       Images: binary PPM (P6) or PGM (P5). A file that cannot be read exits 1 naming it.
+//       Images: binary PPM (P6) or PGM (P5), and PNG, JPEG, … where OpenCV is installed. A file
+//       that cannot be read exits 1 naming it.
 //   parallax_pixels evaluate --out DIR [--poses N] [--seed N]
 //       renders four markers at N random poses in the thesis's C270 camera (Table 5.1, 320 ×
 //       240) for method ∈ {rgb, hsv} × brightness ∈ {1.0, 0.6, 1.4} × noise ∈ {0, 2} and
@@ -20,6 +21,9 @@
 #include "parallax/core/twist.hpp"
 #include "parallax/sim/render.hpp"
 #include "parallax/vision.hpp"
+#ifdef PARALLAX_HAVE_OPENCV
+#include "parallax/vision/opencv.hpp"
+#endif
 
 namespace {
 
@@ -40,6 +44,7 @@ int detect(int argc, char** argv) {
   p.text("--markers", &markers_file, "FILE", "marker colours, one per line: name R G B [tolerances] (docs/vision.md)");
   p.choice("--centroid", &centroid, {"weighted", "mean"}, "sub-pixel weighted centroid, or eqs 5.1-5.2's mean");
   p.positionals(&images);
+  // (IMAGE: PPM/PGM; also PNG, JPEG, ... in a build with OpenCV.)
   if (const int rc = p.parse(argc, argv); rc >= 0) return rc;
   if (images.empty()) {
     std::fprintf(stderr, "parallax_pixels detect: no image given\n");
@@ -58,7 +63,11 @@ int detect(int argc, char** argv) {
   for (const std::string& path : images) {
     Image img;
     try {
+#ifdef PARALLAX_HAVE_OPENCV
+      img = read_image(path);  // PNG, JPEG, PPM, … (the optional OpenCV component)
+#else
       img = read_pnm(path);
+#endif
     } catch (const std::exception& e) {
       std::fprintf(stderr, "parallax_pixels: %s\n", e.what());
       return 1;

@@ -15,6 +15,9 @@ target_link_libraries(parallax_stream PRIVATE parallax_thesis)
 parallax_add_example(parallax_receive 05_receive.cpp)
 parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
 parallax_add_example(parallax_pixels 07_pixels.cpp)
+if(TARGET parallax::opencv)
+  target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
+endif()
 
 if(PARALLAX_BUILD_TESTS)
   # The examples must run; the predictor example's CSV must have the documented shape.

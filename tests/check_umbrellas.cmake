@@ -10,7 +10,9 @@ foreach(u parallax.hpp io.hpp sim.hpp vision.hpp)
 endforeach()
 set(missing "")
 foreach(h IN LISTS headers)
-  if(h MATCHES "/detail/" OR h MATCHES "^parallax/(parallax|io|sim|vision)\\.hpp$")
+  # opencv.hpp is the optional OpenCV component: no umbrella may include it.
+  if(h MATCHES "/detail/" OR h MATCHES "^parallax/(parallax|io|sim|vision)\\.hpp$" OR
+     h STREQUAL "parallax/vision/opencv.hpp")
     continue()
   endif()
   string(FIND "${umbrella_text}" "#include \"${h}\"" at)

@@ -3,10 +3,11 @@
 
     pil_images.py OUT_DIR
 
-- pattern.ppm / pattern.pgm: 37 x 23 pixels whose values follow a formula the C++ test knows;
+- pattern.ppm / pattern.pgm / pattern.png: 37 x 23 pixels whose values follow a formula the
+  C++ test knows;
 - markers.ppm: four discs (red, green, blue, yellow) drawn by ImageDraw.ellipse on a grey
   background, and markers.csv with the centre of each (the mean of its bounding box, which
-  for PIL's integer boxes is the centre of the filled pixel set).
+  for PIL's integer boxes is the centre of the filled pixel set), and the same as markers.jpg.
 Exits 77 (a skip for ctest) when PIL is not installed.
 """
 import os
@@ -33,6 +34,7 @@ def main(out):
             grey.putpixel((u, v), value(u, v, 0))
     rgb.save(os.path.join(out, "pattern.ppm"))
     grey.save(os.path.join(out, "pattern.pgm"))
+    rgb.save(os.path.join(out, "pattern.png"))  # PNG is lossless: the same values
     img = Image.new("RGB", (200, 150), (128, 128, 128))
     draw = ImageDraw.Draw(img)
     boxes = [("red", (255, 0, 0), (20, 30, 41, 51)), ("green", (0, 255, 0), (120, 25, 135, 44)),
@@ -43,6 +45,7 @@ def main(out):
             draw.ellipse((x0, y0, x1, y1), fill=colour)
             f.write(f"{name},{(x0 + x1) / 2},{(y0 + y1) / 2}\n")
     img.save(os.path.join(out, "markers.ppm"))
+    img.save(os.path.join(out, "markers.jpg"), quality=95)  # lossy: centres within a fraction of a pixel
     return 0
 
 
