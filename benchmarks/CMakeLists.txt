@@ -13,6 +13,11 @@ parallax_add_benchmark(bench_geometry)
 parallax_add_benchmark(bench_predict)
 parallax_add_benchmark(bench_servo)
 target_link_libraries(bench_servo PRIVATE parallax_thesis)
+# Marker detection (issue 12), beside OpenCV's usual pipeline where OpenCV is installed.
+parallax_add_benchmark(bench_vision)
+if(TARGET parallax::opencv)
+  target_link_libraries(bench_vision PRIVATE parallax::opencv)
+endif()
 
 # Worst-case latency harness (steady clock, not Google Benchmark): ctest runs it briefly.
 add_executable(latency_stereo latency_stereo.cpp)

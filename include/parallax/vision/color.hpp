@@ -96,12 +96,26 @@ class ColorTest {
 
   /// True when the pixel (r, g, b) passes.
   bool operator()(int r, int g, int b) const noexcept {
-    if (method_ == ColorMethod::rgb)
-      return std::abs(r - r_) <= tol_ && std::abs(g - g_) <= tol_ && std::abs(b - b_) <= tol_;
+    if (method_ == ColorMethod::rgb) return rgb_passes(r, g, b);
     const int mx = std::max({r, g, b}), mn = std::min({r, g, b});
-    if (mx < val_min_ || mx == mn) return false;
-    if ((mx - mn) * 1000 < sat_num_ * mx) return false;  // (max − min)/max ≥ min_saturation
-    return hue_near(r, g, b);
+    // (max − min)/max ≥ min_saturation, max/255 ≥ min_value, then the hue band.
+    return hsv_passes(mx, mx - mn, [&] { return hue_decidegrees(r, g, b); });
+  }
+
+  ColorMethod method() const noexcept { return method_; }
+
+  /// The HSV test on a pixel's max, max − min and (lazily) hue: value and saturation first,
+  /// so a grey or dark pixel costs no division. `hue` is called at most once.
+  template <class Hue>
+  bool hsv_passes(int mx, int chroma, Hue&& hue) const noexcept {
+    if (mx < val_min_ || chroma == 0 || chroma * 1000 < sat_num_ * mx) return false;
+    int d = std::abs(hue() - hue_);
+    if (d > 1800) d = 3600 - d;
+    return d <= hue_tol_;
+  }
+  /// The RGB test alone.
+  bool rgb_passes(int r, int g, int b) const noexcept {
+    return std::abs(r - r_) <= tol_ && std::abs(g - g_) <= tol_ && std::abs(b - b_) <= tol_;
   }
 
   /// True when the pixel has a hue (max > min) within the marker's hue tolerance, whatever its

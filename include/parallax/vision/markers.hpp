@@ -186,10 +186,24 @@ class MarkerDetector {
     int v_min = std::numeric_limits<int>::max(), v_max = -1;
   };
 
-  /// 0 for no marker, else 1 + the first colour the pixel passes.
+  /// 0 for no marker, else 1 + the first colour the pixel passes. For HSV the pixel's max,
+  /// min and hue are computed once for all colours (the hue only if some colour's value and
+  /// saturation floors pass: never for the grey background).
   int classify(int r, int g, int b) const noexcept {
+    if (config_.method == ColorMethod::rgb) {
+      for (std::size_t c = 0; c < tests_.size(); ++c)
+        if (tests_[c].rgb_passes(r, g, b)) return static_cast<int>(c) + 1;
+      return 0;
+    }
+    const int mx = r > g ? (r > b ? r : b) : (g > b ? g : b);
+    const int mn = r < g ? (r < b ? r : b) : (g < b ? g : b);
+    int hue = -1;
+    auto lazy_hue = [&] {
+      if (hue < 0) hue = hue_decidegrees(r, g, b);
+      return hue;
+    };
     for (std::size_t c = 0; c < tests_.size(); ++c)
-      if (tests_[c](r, g, b)) return static_cast<int>(c) + 1;
+      if (tests_[c].hsv_passes(mx, mx - mn, lazy_hue)) return static_cast<int>(c) + 1;
     return 0;
   }
   static int chroma(int a, int b, int c) noexcept {
