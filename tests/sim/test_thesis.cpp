@@ -100,6 +100,23 @@ TEST(ThesisScenarios, TheThesisSettingIsTheThesisAsWritten) {
   EXPECT_EQ(q.initial_variance_px2, 100.0);
 }
 
+// Every predictor of both settings runs (short runs: this is the sanitizer pass's cover of the
+// settings' code — the thesis KF's fixed Q, banks without ego input — the claims below are
+// left out there, .ci/run): finite metrics, no stop on the verged rig, limits respected.
+TEST(ThesisScenarios, EverySettingRunsEveryPredictor) {
+  for (Setting s : {Setting::thesis, Setting::parallax}) {
+    ThesisSetup setup = setup_for(s);
+    setup.moving_duration = 1.5;
+    for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
+      const ThesisRun r = run_thesis_moving(Camera::verged, p, MovingLaw::integral, setup, tuning_for(s), demo_camera());
+      EXPECT_TRUE(std::isfinite(r.metrics.max_tracking_error_px)) << to_string(s) << " " << to_string(p);
+      EXPECT_GT(r.metrics.max_tracking_error_px, 0.0);
+      EXPECT_EQ(r.metrics.stopped_cycles, 0) << to_string(s) << " " << to_string(p);
+      EXPECT_TRUE(r.metrics.limits_respected);
+    }
+  }
+}
+
 // ---- Claims of docs/results.md, each asserted as the fraction of seeds 1..kSeeds for which it
 // holds, against a stated threshold (issue 11). The fractions over seeds 1–20 are in
 // docs/results.md; each threshold is at least one seed in ten below the fraction measured over

@@ -103,6 +103,8 @@ class ColorTest {
   }
 
   ColorMethod method() const noexcept { return method_; }
+  int value_floor() const noexcept { return val_min_; }             ///< HSV: min max(R, G, B)
+  int saturation_floor_permille() const noexcept { return sat_num_; }  ///< HSV: 1000 · min_saturation
 
   /// The HSV test on a pixel's max, max − min and (lazily) hue: value and saturation first,
   /// so a grey or dark pixel costs no division. `hue` is called at most once.

@@ -12,6 +12,7 @@
 /// needs more labels (noise everywhere) gives `saturated` and no marker, not a half answer.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -64,6 +65,12 @@ class MarkerDetector {
     if (config_.min_area < 1) throw std::invalid_argument("parallax::vision::MarkerDetector: min_area must be >= 1");
     if (config_.max_labels < 1) throw std::invalid_argument("parallax::vision::MarkerDetector: max_labels must be >= 1");
     for (const MarkerColor& c : colors_) tests_.emplace_back(c, config_.method);  // validates
+    value_floor_ = 255;
+    saturation_floor_ = 1000;
+    for (const ColorTest& t : tests_) {
+      value_floor_ = std::min(value_floor_, t.value_floor());
+      saturation_floor_ = std::min(saturation_floor_, t.saturation_floor_permille());
+    }
     // A row holds at most one run per pixel (colours alternating without a gap).
     prev_.resize(static_cast<std::size_t>(max_width) + 1);
     cur_.resize(static_cast<std::size_t>(max_width) + 1);
@@ -197,6 +204,8 @@ class MarkerDetector {
     }
     const int mx = r > g ? (r > b ? r : b) : (g > b ? g : b);
     const int mn = r < g ? (r < b ? r : b) : (g < b ? g : b);
+    // The background fails every colour's value or saturation floor: one test for all.
+    if (mx < value_floor_ || (mx - mn) * 1000 < saturation_floor_ * mx || mx == mn) return 0;
     int hue = -1;
     auto lazy_hue = [&] {
       if (hue < 0) hue = hue_decidegrees(r, g, b);
@@ -278,6 +287,7 @@ class MarkerDetector {
   std::vector<ColorTest> tests_;
   Config config_;
   int max_width_, max_height_;
+  int value_floor_ = 0, saturation_floor_ = 0;  ///< the loosest HSV floors of all colours
   std::vector<Run> prev_, cur_;
   std::vector<Label> labels_;
   std::vector<Blob> blobs_;
