@@ -44,7 +44,7 @@ template <class S, int K>
 void lower_inverse(const Eigen::Matrix<S, K, K>& c, Eigen::Matrix<S, K, K>& ci) noexcept {
   ci.setZero();
   // K divisions, not K(K+1)/2: each row multiplies by its diagonal's reciprocal (a division
-  // costs ~10 multiplications here; issue 11).
+  // costs several multiplications; issue 11).
   for (int j = 0; j < K; ++j) ci(j, j) = S(1) / c(j, j);
   for (int j = 0; j < K; ++j) {
     for (int i = j + 1; i < K; ++i) {
