@@ -97,6 +97,7 @@ class MarkerDetector {
     for (int v = 0; v < image.height; ++v) {
       const std::uint8_t* p = image.row(v);
       int n_cur = 0, u = 0;
+      int k0 = 0;  // the first run of the row above that a run from here on can still touch
       // Runs of one class along the row.
       while (u < image.width) {
         const std::uint8_t* q = p + 3 * u;
@@ -125,10 +126,12 @@ class MarkerDetector {
         acc.u_min = run.u0;
         acc.u_max = run.u1;
         acc.v_min = acc.v_max = v;
-        // 8-connected to a run of the row above: overlapping columns widened by one.
-        for (int k = 0; k < n_prev; ++k) {
+        // 8-connected to a run of the row above: overlapping columns widened by one. Runs of
+        // the row above wholly left of this one touch no later run either: skipped for good,
+        // so a row costs O(its runs + the runs above), not their product.
+        while (k0 < n_prev && prev_[static_cast<std::size_t>(k0)].u1 < run.u0 - 1) ++k0;
+        for (int k = k0; k < n_prev; ++k) {
           const Run& a = prev_[static_cast<std::size_t>(k)];
-          if (a.u1 < run.u0 - 1) continue;
           if (a.u0 > run.u1 + 1) break;
           if (a.cls != cls) continue;
           const int ra = find(a.label);
