@@ -52,15 +52,7 @@ struct Frame {
     cam.cy = (h - 1) / 2.0;
     cam.width = w;
     cam.height = h;
-    std::vector<sim::Marker> m(4);
-    const std::vector<MarkerColor> colors = default_markers();
-    for (std::size_t i = 0; i < 4; ++i) {
-      m[i].position = Vec3<double>(i % 2 ? 0.03 : -0.03, i / 2 ? 0.03 : -0.03, 0);
-      m[i].radius = 0.008;
-      m[i].r = colors[i].r;
-      m[i].g = colors[i].g;
-      m[i].b = colors[i].b;
-    }
+    const std::vector<sim::Marker> m = sim::square_markers(0.06, 0.008);
     Pose<double> pose = Pose<double>::Identity();
     pose.translation() = Vec3<double>(0.004, -0.003, 0.3);
     sim::RenderConfig rc;

@@ -109,15 +109,8 @@ int evaluate(int argc, char** argv) {
   if (!cli::make_dirs("parallax_pixels", out)) return 1;
   const PinholeCamera<double> cam = PinholeCamera<double>::logitech_c270();
   // A 6 cm square target with 6 mm markers in the default colours.
-  std::vector<sim::Marker> markers(4);
   const std::vector<MarkerColor> colors = default_markers();
-  for (std::size_t i = 0; i < 4; ++i) {
-    markers[i].position = Vec3<double>((i % 2 ? 0.03 : -0.03), (i / 2 ? 0.03 : -0.03), 0);
-    markers[i].radius = 0.006;
-    markers[i].r = colors[i].r;
-    markers[i].g = colors[i].g;
-    markers[i].b = colors[i].b;
-  }
+  const std::vector<sim::Marker> markers = sim::square_markers(0.06, 0.006, colors);
   std::FILE* f = std::fopen((out + "/detection.csv").c_str(), "w");
   if (!f) {
     std::fprintf(stderr, "parallax_pixels: cannot write %s/detection.csv\n", out.c_str());

@@ -17,19 +17,6 @@ using namespace parallax;
 using namespace parallax::sim;
 using namespace parallax::vision;
 
-std::vector<Marker> square_markers(double side, double radius) {
-  const std::uint8_t c[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}};
-  std::vector<Marker> m(4);
-  for (int i = 0; i < 4; ++i) {
-    m[static_cast<std::size_t>(i)].position = Vec3<double>((i % 2 ? 0.5 : -0.5) * side, (i / 2 ? 0.5 : -0.5) * side, 0);
-    m[static_cast<std::size_t>(i)].radius = radius;
-    m[static_cast<std::size_t>(i)].r = c[i][0];
-    m[static_cast<std::size_t>(i)].g = c[i][1];
-    m[static_cast<std::size_t>(i)].b = c[i][2];
-  }
-  return m;
-}
-
 Pose<double> random_pose(std::mt19937_64& gen) {
   std::uniform_real_distribution<double> u(-1, 1);
   Pose<double> p = Pose<double>::Identity();

@@ -21,6 +21,7 @@
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
+#include "parallax/vision/color.hpp"
 #include "parallax/vision/image.hpp"
 
 namespace parallax::sim {
@@ -31,6 +32,25 @@ struct Marker {
   double radius = 0.005;
   std::uint8_t r = 255, g = 0, b = 0;
 };
+
+/// Four markers of the first four `colors`, in order, on the corners of a square of side
+/// `side` [m] in the target's z = 0 plane, centred on its origin, in the thesis's corner order
+/// p1…p4 (x then y: (−, −), (+, −), (−, +), (+, +)), each of radius `radius` [m]. Throws
+/// std::invalid_argument for fewer than four colours or a non-positive size.
+inline std::vector<Marker> square_markers(double side, double radius,
+                                          const std::vector<vision::MarkerColor>& colors = vision::default_markers()) {
+  if (colors.size() < 4 || !(side > 0) || !(radius > 0))
+    throw std::invalid_argument("parallax::sim::square_markers: needs 4 colours, side > 0 and radius > 0 [m]");
+  std::vector<Marker> m(4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    m[i].position = Vec3<double>((i % 2 ? 0.5 : -0.5) * side, (i / 2 ? 0.5 : -0.5) * side, 0);
+    m[i].radius = radius;
+    m[i].r = colors[i].r;
+    m[i].g = colors[i].g;
+    m[i].b = colors[i].b;
+  }
+  return m;
+}
 
 /// How the images are spoiled.
 struct RenderConfig {
