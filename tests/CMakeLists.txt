@@ -144,3 +144,5 @@ if(TARGET parallax::urdf)
   gtest_discover_tests(test_urdf DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED urdf_fk)
 endif()
 parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)
+# Issue 14: the b-CAP session against the simulated RC8 (no Eigen in this target: cheap to build).
+parallax_add_test(test_bcap io/test_bcap_session.cpp io/test_rc8_sim.cpp)

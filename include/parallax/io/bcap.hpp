@@ -3,7 +3,7 @@
 /// joint positions to an RC8 controller in slave mode, and the controller's reply. Layout, all
 /// little-endian:
 ///
-///   SOH 0x01 | u32 total packet length | u16 serial (1…65535, wraps to 1) | u16 reserved 0 |
+///   SOH 0x01 | u32 total packet length | u16 serial (1…65535, wraps to 1) | u16 reserved |
 ///   i32 function id (64 = Robot_Execute; in a reply: the HRESULT) | u16 argument count |
 ///   per argument: u32 length (of what follows: type, count, data) | u16 VARIANT type |
 ///   u32 element count | data | EOT 0x04
@@ -14,6 +14,11 @@
 /// Reply: the same frame; HRESULT 0 = done, 0x900 = still executing (S_EXECUTING), 0x83201483
 /// = E_BUF_FULL (resend the same point), other negative values are errors; its arguments (if
 /// any, e.g. the current joints as a VT_R8 array) are read when they are an R8 array.
+/// The reserved word is 0 over TCP; over UDP DENSO's client writes the serial of the request's
+/// first attempt there and keeps it on every retry, while each retry takes a new serial
+/// (bcap_client.c, `send_receive`), so a controller can tell a retry from a new request.
+/// `encode_slv_move` writes 0 (the bare stream of issue 4); the session (bcap_session.hpp)
+/// follows the UDP rule. Decoders accept any reserved value and report it.
 /// Encoding into a caller's buffer and decoding are allocation-free and noexcept;
 /// `slv_move_packet` (design.md §3) returns a vector for convenience.
 #pragma once
@@ -136,7 +141,8 @@ namespace detail {
 /// The frame checks shared by requests and replies; on ok, `*argc` and `*function` are set
 /// and `*body` points at the first argument.
 inline WireStatus check_frame(const std::uint8_t* p, std::size_t size, std::uint16_t* serial,
-                              std::int32_t* function, std::uint16_t* argc) noexcept {
+                              std::int32_t* function, std::uint16_t* argc,
+                              std::uint16_t* reserved = nullptr) noexcept {
   constexpr std::size_t kMin = 1 + 4 + 2 + 2 + 4 + 2 + 1;
   if (size < kMin) return WireStatus::truncated;
   if (p[0] != kSoh) return WireStatus::bad_magic;
@@ -146,7 +152,7 @@ inline WireStatus check_frame(const std::uint8_t* p, std::size_t size, std::uint
   if (p[size - 1] != kEot) return WireStatus::bad_terminator;
   *serial = wire::get_uint<std::uint16_t>(p + 5);
   if (*serial == 0) return WireStatus::bad_value;
-  if (wire::get_uint<std::uint16_t>(p + 7) != 0) return WireStatus::bad_value;
+  if (reserved) *reserved = wire::get_uint<std::uint16_t>(p + 7);  // 0 (TCP) or a serial (UDP)
   *function = wire::get_i32(p + 9);
   *argc = wire::get_uint<std::uint16_t>(p + 13);
   return WireStatus::ok;
@@ -224,12 +230,16 @@ enum class ReplyKind : std::uint8_t {
   error,      ///< any other HRESULT: stop and report `hresult`
 };
 
+inline constexpr std::uint16_t kVtUi4 = 19;
+
 struct Reply {
   std::uint16_t serial = 0;
   std::int32_t hresult = 0;
   ReplyKind kind = ReplyKind::error;
   std::size_t count = 0;  ///< elements of an R8 array argument (0 if none)
   double values[kMaxArrayInReply] = {};
+  bool has_i4 = false;    ///< a VT_I4 / VT_UI4 scalar came back (a handle, a mode)
+  std::int32_t i4 = 0;
 };
 
 inline ReplyKind classify(std::int32_t hresult) noexcept {
@@ -250,10 +260,16 @@ inline WireStatus decode_reply(const std::uint8_t* p, std::size_t size, Reply& r
   std::size_t avail = size - 15 - 1;
   std::size_t count = 0;
   double values[kMaxArrayInReply] = {};
+  bool has_i4 = false;
+  std::int32_t i4 = 0;
   for (std::uint16_t i = 0; i < argc; ++i) {
     detail::Arg a;
     st = detail::read_arg(q, avail, &a);
     if (st != WireStatus::ok) return st;
+    if ((a.type == kVtI4 || a.type == kVtUi4) && a.count == 1 && a.data_size == 4 && !has_i4) {
+      has_i4 = true;
+      i4 = wire::get_i32(a.data);
+    }
     if (a.type == kVtR8 || a.type == (kVtR8 | kVtArray)) {
       if (a.data_size != 8 * std::size_t(a.count)) return WireStatus::bad_length;
       if (count + a.count > kMaxArrayInReply) return WireStatus::bad_count;
@@ -272,6 +288,8 @@ inline WireStatus decode_reply(const std::uint8_t* p, std::size_t size, Reply& r
   r.kind = classify(hresult);
   r.count = count;
   for (std::size_t k = 0; k < kMaxArrayInReply; ++k) r.values[k] = values[k];
+  r.has_i4 = has_i4;
+  r.i4 = i4;
   return WireStatus::ok;
 }
 

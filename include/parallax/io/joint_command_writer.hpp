@@ -132,6 +132,25 @@ class BasicJointCommandWriter {
   /// One period: limits, integration, encoding, sending. Call it every `period` with the
   /// time of the caller's monotonic clock.
   TickResult tick(std::int64_t now_ns) noexcept {
+    TickResult r = advance(now_ns);
+    if (r.io != IoStatus::ok) return r;
+    std::size_t n = 0;
+    r.wire = encode(now_ns, &n);
+    if (r.wire != WireStatus::ok) {
+      r.io = IoStatus::error;
+      ++stats_.send_failures;
+      return r;
+    }
+    r.io = socket_.send(buffer_.data(), n, 0);
+    if (r.io == IoStatus::ok) ++stats_.sent;
+    else ++stats_.send_failures;
+    return r;
+  }
+
+  /// `tick` without the encoding and the send: the limits, the watchdog and the integration.
+  /// For a caller that sends `position()` itself, such as the b-CAP session (issue 14), which
+  /// must read the controller's reply to every point.
+  TickResult advance(std::int64_t now_ns) noexcept {
     TickResult r;
     ++stats_.ticks;
     const double dt = config_.period;
@@ -157,16 +176,6 @@ class BasicJointCommandWriter {
       qd_.setZero();
       r.motion = Status::non_finite_input;
     }
-    std::size_t n = 0;
-    r.wire = encode(now_ns, &n);
-    if (r.wire != WireStatus::ok) {
-      r.io = IoStatus::error;
-      ++stats_.send_failures;
-      return r;
-    }
-    r.io = socket_.send(buffer_.data(), n, 0);
-    if (r.io == IoStatus::ok) ++stats_.sent;
-    else ++stats_.send_failures;
     return r;
   }
 

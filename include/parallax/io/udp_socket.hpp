@@ -115,6 +115,9 @@ class UdpSocket {
     return s;
   }
 
+  /// No socket: every send and receive fails with `error` (EBADF). For a writer whose caller
+  /// sends the positions itself (the b-CAP session, issue 14).
+  UdpSocket() noexcept = default;
   UdpSocket(UdpSocket&& o) noexcept : fd_(o.fd_), errno_(o.errno_) { o.fd_ = -1; }
   UdpSocket& operator=(UdpSocket&& o) noexcept {
     if (this != &o) {
