@@ -16,6 +16,7 @@ target_link_libraries(parallax_stream PRIVATE parallax_thesis)
 parallax_add_example(parallax_receive 05_receive.cpp)
 parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
 parallax_add_example(parallax_pixels 07_pixels.cpp)
+parallax_add_example(parallax_rc8_sim 09_rc8_sim.cpp)
 if(TARGET parallax::opencv)
   target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
 endif()
@@ -68,6 +69,16 @@ if(PARALLAX_BUILD_TESTS)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_own_robot.cmake)
   endif()
   # Tool manners (issue 10): --help, unknown options, bad values, --out parents, signals.
+  # Issue 14: parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.
+  set(bcap_port 47650)
+  foreach(case session sigint error buf_full frozen killed)
+    add_test(NAME example_bcap_${case}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_bcap_session.sh
+                     $<TARGET_FILE_DIR:parallax_stream> ${CMAKE_CURRENT_BINARY_DIR}/bcap_session ${bcap_port} ${case})
+    set_tests_properties(example_bcap_${case} PROPERTIES TIMEOUT 60
+                         PASS_REGULAR_EXPRESSION "bcap session: ${case} passed")
+    math(EXPR bcap_port "${bcap_port} + 1")
+  endforeach()
   add_test(NAME example_tool_manners
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh
                    $<TARGET_FILE_DIR:parallax_demo> ${CMAKE_CURRENT_BINARY_DIR}/tool_manners 47640)

@@ -1,6 +1,7 @@
 /// @file
 /// Umbrella header of io/: the wire codecs (raw doubles, framed, DENSO b-CAP), the POSIX UDP
-/// socket, the feature channel and the joint-command writer. Separate from
+/// socket, the feature channel, the joint-command writer, the b-CAP session, the simulated RC8
+/// and the fixed-rate loop. Separate from
 /// `parallax/parallax.hpp` because it needs POSIX sockets.
 #pragma once
 
@@ -12,3 +13,6 @@
 #include "parallax/io/udp_socket.hpp"
 #include "parallax/io/feature_channel.hpp"
 #include "parallax/io/joint_command_writer.hpp"
+#include "parallax/io/bcap_session.hpp"
+#include "parallax/io/rc8_sim.hpp"
+#include "parallax/io/rt_loop.hpp"

@@ -15,7 +15,7 @@ rm -rf "$work"
 mkdir -p "$work"
 
 programs=(parallax_geometry parallax_predictors parallax_demo parallax_stream parallax_receive
-          parallax_feature_loop parallax_pixels)
+          parallax_feature_loop parallax_pixels parallax_rc8_sim)
 # Built only with its optional components (yaml-cpp, urdfdom).
 [ -x "$bin/parallax_own_robot" ] && programs+=(parallax_own_robot)
 for p in "${programs[@]}"; do
@@ -66,12 +66,13 @@ check_signal() {  # name signal want command...
   wait "$pid"
   local rc=$?
   [ "$rc" -eq "$want" ] || fail "$name after SIG$sig exit $rc (want $want): $(tail -n 3 "$work/sig_out")"
-  grep -q "stopped by signal\|sent .* feature sets\|final max feature error" "$work/sig_out" ||
+  grep -q "stopped by signal\|sent .* feature sets\|final max feature error\|requests, .* refused" "$work/sig_out" ||
     fail "$name printed no summary after SIG$sig: $(tail -n 3 "$work/sig_out")"
   [ $((SECONDS - t0)) -le 3 ] || fail "$name took more than 3 s to stop after SIG$sig"
 }
 check_signal parallax_receive INT 130 "$bin/parallax_receive" --port "$port" --duration 30
 check_signal parallax_receive TERM 143 "$bin/parallax_receive" --port "$port" --duration 30
+check_signal parallax_rc8_sim TERM 143 "$bin/parallax_rc8_sim" --port "$port"
 check_signal parallax_stream INT 130 "$bin/parallax_stream" --port "$port" --duration 15
 check_signal parallax_feature_loop INT 130 "$bin/parallax_feature_loop" --role vision \
   --feature-port "$port" --joint-port $((port + 1)) --duration 30
