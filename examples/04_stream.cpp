@@ -19,6 +19,7 @@
 #include <parallax/io/bcap_session.hpp>
 #include <parallax/io/joint_command_writer.hpp>
 #include <parallax/io/rt_loop.hpp>
+#include "bcap_report.hpp"
 #include "cli.hpp"
 #include "thesis/experiments.hpp"
 
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
                   "[--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S] [--bcap-handle N]",
                   "Simulates the thesis's 4.2.2 grasp (parallel rig, KF bank, PI law) at 1 kHz, then plays\n"
                   "its joint velocities in real time into a JointCommandWriter that sends a packet every\n"
-                  "period; prints the rate and the send-time jitter. 130/143 after SIGINT/SIGTERM.");
+                  "period; prints the rate and the wake-up lateness. 130/143 after SIGINT/SIGTERM.");
   cli.text("--host", &o.host, "H", "controller address");
   cli.integer("--port", &o.port, "[1, 65535]", "controller UDP port");
   cli.choice("--codec", &o.codec, {"raw", "framed", "bcap"}, "wire format");
@@ -119,15 +120,7 @@ int main(int argc, char** argv) {
       io::bcap::Client client(io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.port)),
                               {o.timeout_ms, o.attempts});
       io::bcap::Session bcap(client);
-      char hr[64];
-      if (!bcap.open({})) {
-        const auto& r = bcap.report();
-        std::fprintf(stderr, "parallax_stream: b-CAP session to %s:%d failed at %s: %s\n", o.host.c_str(),
-                     o.port, io::bcap::to_string(r.failed_step),
-                     r.failed.io != io::IoStatus::ok ? "no answer (timeout after every attempt)"
-                                                     : io::bcap::describe_hresult(r.failed.hresult, hr, sizeof hr));
-        return 1;
-      }
+      if (!bcap_report::open("parallax_stream", bcap, o.host, o.port)) return 1;
       io::JointCommandWriter::Joints q0;
       for (int i = 0; i < 6; ++i) q0(i) = bcap.start_joints_deg()[i] * (M_PI / 180.0);
       if (!cfg.limits.within(q0)) {
@@ -156,24 +149,10 @@ int main(int argc, char** argv) {
         }
       }
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const bool failed = bcap.report().failed_step != io::bcap::Step::none;
-      if (cli::stop_requested()) std::printf("parallax_stream: stopped by signal: orderly shutdown\n");
-      bcap.close();  // after a signal, at the end, or (already done) after a controller error
-      const auto& r = bcap.report();
       print_jitter(loop, elapsed);
-      std::printf("parallax_stream: %ld points accepted, %ld E_BUF_FULL answered with the same point, %ld "
-                  "busy; %d shutdown requests failed\n",
-                  accepted, r.buf_full, r.busy, r.shutdown_failures);
       std::printf("parallax_stream: the controller's last joints [deg] %.3f %.3f %.3f %.3f %.3f %.3f\n",
                   measured[0], measured[1], measured[2], measured[3], measured[4], measured[5]);
-      if (failed) {
-        std::fprintf(stderr, "parallax_stream: the stream stopped at %s: %s; slave mode left, session closed\n",
-                     io::bcap::to_string(r.failed_step),
-                     r.failed.io != io::IoStatus::ok ? "no answer from the controller (timeout after every attempt)"
-                                                     : io::bcap::describe_hresult(r.failed.hresult, hr, sizeof hr));
-        return cli::exit_code(1);
-      }
-      return cli::exit_code(r.shutdown_failures == 0 ? 0 : 1);
+      return bcap_report::close("parallax_stream", bcap, accepted);
     }
     io::JointCommandWriter writer(cfg, arm.q0, io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.port)));
     std::printf("parallax_stream: %s%s to %s:%d at %.0f Hz for %.1f s (simulated grasp: parallel rig, "

@@ -12,6 +12,7 @@
 // It prints a summary at the end: after --duration, after Service_Stop with
 // --exit-on-service-stop, or after SIGINT/SIGTERM (exit 130/143).
 #include <parallax/io/rc8_sim.hpp>
+#include <parallax/io/rt_loop.hpp>
 #include "cli.hpp"
 
 #include <chrono>
@@ -87,6 +88,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   cli::install_stop_signals();
+  // The controller answers within its cycle: real-time scheduling when permitted, above
+  // parallax_robot's (80), as a real RC8 is its own machine and never waits for the PC's load.
+  const RealtimeReport rt = try_realtime(85);
+  std::printf("parallax_rc8_sim: %s\n", rt.notice.c_str());
   try {
     UdpSocket socket = UdpSocket::bind(host, static_cast<std::uint16_t>(port));
     Rc8Sim sim(c);

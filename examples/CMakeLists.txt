@@ -17,6 +17,12 @@ parallax_add_example(parallax_receive 05_receive.cpp)
 parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
 parallax_add_example(parallax_pixels 07_pixels.cpp)
 parallax_add_example(parallax_rc8_sim 09_rc8_sim.cpp)
+# Issue 14: the thesis's two PCs as processes (with parallax_rc8_sim: three).
+parallax_add_example(parallax_vision 10_vision.cpp)
+parallax_add_example(parallax_robot 11_robot.cpp)
+parallax_add_example(parallax_relay 12_relay.cpp)
+target_link_libraries(parallax_vision PRIVATE parallax_thesis)
+target_link_libraries(parallax_robot PRIVATE parallax_thesis)
 if(TARGET parallax::opencv)
   target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
 endif()
@@ -78,6 +84,16 @@ if(PARALLAX_BUILD_TESTS)
     set_tests_properties(example_bcap_${case} PROPERTIES TIMEOUT 60
                          PASS_REGULAR_EXPRESSION "bcap session: ${case} passed")
     math(EXPR bcap_port "${bcap_port} + 1")
+  endforeach()
+  # Issue 14: the thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
+  # grasp beside the in-process run, and its faults; one case a test, ports base .. base + 4.
+  set(lab_port 47660)
+  foreach(case grasp vision_killed lossy robot_sigint)
+    add_test(NAME example_lab_${case}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
+                     $<TARGET_FILE_DIR:parallax_robot> ${CMAKE_CURRENT_BINARY_DIR}/lab ${lab_port} ${case})
+    set_tests_properties(example_lab_${case} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "lab: ${case} passed")
+    math(EXPR lab_port "${lab_port} + 10")
   endforeach()
   add_test(NAME example_tool_manners
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh

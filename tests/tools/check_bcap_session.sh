@@ -125,7 +125,7 @@ $got"
     [ "$case" = frozen ] && kill "$rc8" 2> /dev/null
     wait "$rc8" 2> /dev/null
     [ "$rc" -eq 1 ] || fail "parallax_stream exit $rc (want 1)"
-    grep -q "no answer from the controller (timeout after every attempt)" "$work/stream.txt" ||
+    grep -q "no answer from the controller (timeout after 2 attempts)" "$work/stream.txt" ||
       fail "the timeout was not reported"
     ms=$(( (t1 - t0) / 1000000 ))
     # 10 s of stream if nothing failed; the bound after the failure: 2 attempts x 100 ms for the

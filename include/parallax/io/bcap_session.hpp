@@ -294,6 +294,19 @@ struct CallResult {
   bool ok() const noexcept { return io == IoStatus::ok && wire == WireStatus::ok && hresult >= 0; }
 };
 
+/// What went wrong with a request, for a log line: no answer, an encoding error, or the HRESULT.
+inline const char* describe(const CallResult& r, char* out, std::size_t cap) noexcept {
+  if (r.io != IoStatus::ok) {
+    std::snprintf(out, cap, "no answer from the controller (%s after %d attempts)", to_string(r.io), r.attempts);
+    return out;
+  }
+  if (r.wire != WireStatus::ok) {
+    std::snprintf(out, cap, "the request could not be encoded (%s)", to_string(r.wire));
+    return out;
+  }
+  return describe_hresult(r.hresult, out, cap);
+}
+
 /// A b-CAP client over a connected UDP socket. Each request gets `timeout_ms` per attempt and
 /// `attempts` attempts (1…7, as DENSO's client allows), with the serial/reserved rule above.
 class Client {

@@ -1,0 +1,164 @@
+#!/usr/bin/env bash
+# The thesis's two-PC system as three processes on loopback (issue 14): parallax_rc8_sim (the
+# controller), parallax_robot (the robot PC) and parallax_vision (the vision PC and the world),
+# on the §5.6 moving-target grasp of examples/lab_scene.hpp, beside the in-process run of the
+# same scene. One case per ctest, each stops by itself:
+#   check_lab.sh BIN_DIR WORK_DIR PORT CASE [SEED]
+#   grasp         the grasp, reported beside the in-process run; it must grasp
+#   vision_killed vision killed at 5 s and started again at 7 s: the robot holds within its
+#                 watchdog, resumes, and the run still ends
+#   lossy         20 % loss, duplication and reordering on the feature link (parallax_relay):
+#                 no older feature acted on, and the grasp
+#   robot_sigint  SIGINT to parallax_robot mid-run: the controller's log shows the orderly shutdown
+# PORT .. PORT+4 are used. The simulator tolerates 25 missed cycles (200 ms), not its default 3:
+# on a loaded machine (CI) the robot process may be held up longer than 24 ms, and these cases
+# are not about that (Rc8Sim.MissedCycles* is).
+set -u
+bin="$1"
+case="$4"
+work="$2/$case"
+port="$3"
+seed="${5:-1}"
+rm -rf "$work"
+mkdir -p "$work"
+rc8_port=$port feature_port=$((port + 1)) joint_port=$((port + 2)) truth_port=$((port + 3)) relay_port=$((port + 4))
+epoch="$work/epoch"
+log="$work/rc8.log"
+fail() {
+  echo "FAIL ($case): $*"
+  for f in rc8 robot vision vision2 relay; do [ -f "$work/$f.txt" ] && { echo "--- $f:"; cat "$work/$f.txt"; }; done
+  kill "${pids[@]}" 2> /dev/null
+  exit 1
+}
+pids=()
+start_rc8() {
+  "$bin/parallax_rc8_sim" --port "$rc8_port" --log "$log" --missed-cycles 25 --duration 60 \
+    --exit-on-service-stop > "$work/rc8.txt" 2>&1 &
+  rc8=$!
+  pids+=("$rc8")
+  sleep 0.3
+}
+start_robot() {  # feature port to read
+  "$bin/parallax_robot" --rc8-port "$rc8_port" --feature-port "$1" --joint-port "$joint_port" \
+    --truth-port "$truth_port" --seed "$seed" --epoch-file "$epoch" > "$work/robot.txt" 2>&1 &
+  robot=$!
+  pids+=("$robot")
+  sleep 0.2
+}
+vision() {  # output file, then options
+  local out="$1"
+  shift
+  "$bin/parallax_vision" --joint-port "$joint_port" --truth-port "$truth_port" --seed "$seed" \
+    --epoch-file "$epoch" "$@" > "$work/$out" 2>&1
+}
+vision_bg() {  # the same in the background: the program's own pid in $vpid, for signals
+  local out="$1"
+  shift
+  "$bin/parallax_vision" --joint-port "$joint_port" --truth-port "$truth_port" --seed "$seed" \
+    --epoch-file "$epoch" "$@" > "$work/$out" 2>&1 &
+  vpid=$!
+  pids+=("$vpid")
+}
+line() { grep -o "$2.*" "$work/$1" | head -n 1; }
+num() { grep -o "$2 [0-9.]*" "$work/$1" | head -n 1 | awk '{print $NF}'; }
+report() {
+  "$bin/parallax_vision" --reference --seed "$seed" > "$work/reference.txt" 2>&1 || fail "the in-process run failed"
+  echo "three processes (seed $seed): $(line vision.txt 'the measured joints put the sensor')"
+  echo "  robot: $(line robot.txt 'tracking error after')"
+  echo "  robot: $(line robot.txt 'control loop')"
+  echo "in one process  (seed $seed): $(line reference.txt 'grasp error')"
+  local a b
+  a=$(grep -o "max [0-9.]* px, rms" "$work/robot.txt" | awk '{print $2}')
+  b=$(grep -o "after 0.5 s [0-9.]* px" "$work/reference.txt" | awk '{print $4}')
+  echo "max tracking error after 0.5 s: three processes $a px (at the 30 Hz frames), one process $b px (every 1 ms cycle); difference $(awk -v a="$a" -v b="$b" 'BEGIN {printf "%+.2f", a - b}') px"
+}
+
+case "$case" in
+  grasp)
+    start_rc8
+    start_robot "$feature_port"
+    vision vision.txt --feature-port "$feature_port" || fail "parallax_vision failed"
+    wait "$robot"
+    rc=$?
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "parallax_robot exit $rc"
+    grep -q ": grasped" "$work/vision.txt" || fail "the three-process run did not grasp"
+    grep -q "older than the one before (must be 0)" "$work/robot.txt" && ! grep -q " [1-9][0-9]* older than" "$work/robot.txt" ||
+      fail "an older feature was acted on"
+    report
+    ;;
+  vision_killed)
+    start_rc8
+    start_robot "$feature_port"
+    vision_bg vision.txt --feature-port "$feature_port"
+    v=$vpid
+    sleep 5.5  # world time ≈ 5 s (the world starts 0.5 s after the first process)
+    kill -KILL "$v"
+    wait "$v" 2> /dev/null
+    sleep 2
+    vision vision2.txt --feature-port "$feature_port" || fail "the restarted parallax_vision failed"
+    wait "$robot"
+    rc=$?
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "parallax_robot exit $rc"
+    hold=$(grep -o "longest time to a hold [0-9]*" "$work/robot.txt" | awk '{print $NF}')
+    [ -n "$hold" ] && [ "$hold" -gt 0 ] || fail "the robot never held still"
+    [ "$hold" -le 400 ] || fail "the hold took $hold ms (bound 375 ms + one cycle)"
+    grep -q "feature gaps 1, resumed 1" "$work/robot.txt" || fail "the robot did not resume exactly once"
+    echo "vision killed: the robot stood still $hold ms after the last feature (bound 250 ms watchdog + 125 ms braking), resumed when vision came back"
+    echo "  after the restart: $(line vision2.txt 'the measured joints put the sensor')"
+    ;;
+  lossy)
+    start_rc8
+    start_robot "$feature_port"
+    "$bin/parallax_relay" --listen-port "$relay_port" --to-port "$feature_port" --loss 0.2 --duplicate 0.2 \
+      --reorder 0.2 --seed "$seed" --duration 20 > "$work/relay.txt" 2>&1 &
+    relay=$!
+    pids+=("$relay")
+    vision vision.txt --feature-port "$relay_port" || fail "parallax_vision failed"
+    wait "$robot"
+    rc=$?
+    kill -INT "$relay"
+    wait "$relay"
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "parallax_robot exit $rc"
+    ! grep -q " [1-9][0-9]* older than" "$work/robot.txt" || fail "an older feature was acted on"
+    grep -q ", 0 older than the one before" "$work/robot.txt" || fail "no count of older features"
+    dup=$(grep -o "[0-9]* duplicate" "$work/robot.txt" | awk '{print $1}')
+    reo=$(grep -o "[0-9]* reordered" "$work/robot.txt" | awk '{print $1}')
+    [ "$dup" -gt 0 ] && [ "$reo" -gt 0 ] || fail "the relay's duplicates and reorders did not reach the robot"
+    grep -q ": grasped" "$work/vision.txt" || fail "no grasp at 20 % loss, duplication and reordering"
+    echo "lossy link: $(cat "$work/relay.txt" | sed 's/parallax_relay: //')"
+    echo "  robot: $(line robot.txt 'features accepted')"
+    echo "  $(line vision.txt 'the measured joints put the sensor')"
+    ;;
+  robot_sigint)
+    start_rc8
+    start_robot "$feature_port"
+    vision_bg vision.txt --feature-port "$feature_port" --duration 20
+    v=$vpid
+    sleep 4
+    kill -INT "$robot"
+    wait "$robot"
+    rc=$?
+    kill -INT "$v" 2> /dev/null
+    wait "$v"
+    wait "$rc8"
+    [ "$rc" -eq 130 ] || fail "parallax_robot after SIGINT exit $rc (want 130)"
+    got=$(awk '{print $4 ($5 == "->" ? "" : " " $5)}' "$log" | awk '/slvMove/ {buf=""; next} {buf = buf $0 "\n"} END {printf "%s", buf}')
+    want="Robot_Execute slvChangeMode
+Robot_Execute Motor
+Robot_Execute GiveArm
+Robot_Release
+Controller_Disconnect
+Service_Stop"
+    [ "$got" = "$want" ] || fail "the controller's log after the last slvMove is not the orderly shutdown:
+$got"
+    echo "robot SIGINT: exit 130; the controller's log ends with slvChangeMode 0, Motor 0, GiveArm, Robot_Release, Controller_Disconnect, Service_Stop"
+    ;;
+  *)
+    echo "unknown case $case"
+    exit 2
+    ;;
+esac
+echo "lab: $case passed"
