@@ -88,7 +88,7 @@ if(PARALLAX_BUILD_TESTS)
   # Issue 14: the thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
   # grasp beside the in-process run, and its faults; one case a test, ports base .. base + 4.
   set(lab_port 47660)
-  foreach(case grasp vision_killed lossy robot_sigint)
+  foreach(case grasp vision_killed lossy robot_sigint rc8_killed)
     add_test(NAME example_lab_${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
                      $<TARGET_FILE_DIR:parallax_robot> ${CMAKE_CURRENT_BINARY_DIR}/lab ${lab_port} ${case})

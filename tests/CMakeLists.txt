@@ -22,7 +22,7 @@ parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
 parallax_add_test(test_nonfinite test_nonfinite.cpp)
 parallax_add_test(test_allocation test_allocation.cpp allocation/test_alloc_geometry.cpp
                   allocation/test_alloc_predict.cpp allocation/test_alloc_servo.cpp
-                  allocation/test_alloc_vision.cpp)
+                  allocation/test_alloc_vision.cpp allocation/test_alloc_bcap.cpp)
 target_compile_options(test_allocation PRIVATE -UNDEBUG)
 target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 

@@ -10,6 +10,9 @@
 #   lossy         20 % loss, duplication and reordering on the feature link (parallax_relay):
 #                 no older feature acted on, and the grasp
 #   robot_sigint  SIGINT to parallax_robot mid-run: the controller's log shows the orderly shutdown
+#   rc8_killed    the controller killed mid-run: the robot's b-CAP client times out (2 attempts of
+#                 200 ms), stops, reports, exits 1
+# ROBOT_RATE (environment, default 1000) is parallax_robot's control rate [Hz].
 # PORT .. PORT+4 are used. The simulator tolerates 25 missed cycles (200 ms), not its default 3:
 # on a loaded machine (CI) the robot process may be held up longer than 24 ms, and these cases
 # are not about that (Rc8Sim.MissedCycles* is).
@@ -40,7 +43,8 @@ start_rc8() {
 }
 start_robot() {  # feature port to read
   "$bin/parallax_robot" --rc8-port "$rc8_port" --feature-port "$1" --joint-port "$joint_port" \
-    --truth-port "$truth_port" --seed "$seed" --epoch-file "$epoch" > "$work/robot.txt" 2>&1 &
+    --truth-port "$truth_port" --seed "$seed" --epoch-file "$epoch" --rate "${ROBOT_RATE:-1000}" \
+    --attempts 2 > "$work/robot.txt" 2>&1 &
   robot=$!
   pids+=("$robot")
   sleep 0.2
@@ -155,6 +159,27 @@ Service_Stop"
     [ "$got" = "$want" ] || fail "the controller's log after the last slvMove is not the orderly shutdown:
 $got"
     echo "robot SIGINT: exit 130; the controller's log ends with slvChangeMode 0, Motor 0, GiveArm, Robot_Release, Controller_Disconnect, Service_Stop"
+    ;;
+  rc8_killed)
+    start_rc8
+    start_robot "$feature_port"
+    vision_bg vision.txt --feature-port "$feature_port" --duration 20
+    v=$vpid
+    sleep 4
+    kill -KILL "$rc8"
+    t0=$(date +%s%N)
+    wait "$robot"
+    rc=$?
+    t1=$(date +%s%N)
+    kill -INT "$v" 2> /dev/null
+    wait "$v"
+    [ "$rc" -eq 1 ] || fail "parallax_robot exit $rc (want 1)"
+    grep -q "stopped at Robot_Execute slvMove: no answer from the controller (timeout after 2 attempts)" "$work/robot.txt" ||
+      fail "the timeout was not reported"
+    ms=$(( (t1 - t0) / 1000000 ))
+    # The slvMove's 2 x 200 ms, then 6 shutdown requests that time out too: 2.8 s in all.
+    [ "$ms" -le 3500 ] || fail "the robot took $ms ms to stop"
+    echo "rc8 killed: the robot reported the timeout and exited 1, $ms ms after the kill (bound 2 x 200 ms, then 6 x 2 x 200 ms of shutdown requests)"
     ;;
   *)
     echo "unknown case $case"

@@ -1,0 +1,49 @@
+// The cyclic part of the b-CAP session allocates nothing (issue 14): Session::move against the
+// simulated RC8 (over loopback, in a thread of this test), with every reply read, an E_BUF_FULL
+// burst resent, and the simulator's own handling of each request. The session is opened, and
+// the simulator thread started, before the count begins.
+#include "allocation/counter.hpp"
+
+#include <parallax/io/bcap_session.hpp>
+#include <parallax/io/rc8_sim.hpp>
+
+#include <type_traits>
+
+#include "io/bcap_fixture.hpp"
+
+namespace {
+
+using namespace parallax::io;
+using namespace parallax::io::bcap;
+
+static_assert(noexcept(std::declval<Session&>().move(nullptr)), "Session::move is noexcept");
+static_assert(noexcept(std::declval<Session&>().close()), "Session::close is noexcept");
+static_assert(noexcept(std::declval<Rc8Sim&>().handle(nullptr, 0, 0.0, nullptr, 0)), "Rc8Sim::handle is noexcept");
+
+TEST(NoAllocationBcap, SessionMoveWithRepliesAndAnEBufFullBurst) {
+  Rc8Config c = ptest_bcap::relaxed();
+  c.buf_full_after = 20;
+  c.buf_full_count = 4;
+  ptest_bcap::SimThread rc8(c);
+  Client client(UdpSocket::connect("127.0.0.1", rc8.port()), {200, 3});
+  Session s(client);
+  ASSERT_TRUE(s.open({}));
+  double q[kMaxJoints] = {};
+  for (std::size_t i = 0; i < 6; ++i) q[i] = s.start_joints_deg()[i];
+  long accepted = 0;
+  const long allocs = ptest_alloc::allocations_in([&] {
+    for (int k = 0; k < 60; ++k) {
+      q[0] += 0.05;
+      accepted += s.move(q).kind == MoveResult::Kind::accepted;
+      timespec ts{0, 8'000'000};
+      nanosleep(&ts, nullptr);
+    }
+  });
+  EXPECT_EQ(allocs, 0);
+  EXPECT_EQ(accepted, 60);
+  EXPECT_EQ(s.report().buf_full, 4);
+  s.close();
+  EXPECT_EQ(s.report().shutdown_failures, 0);
+}
+
+}  // namespace
