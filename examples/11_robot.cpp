@@ -21,7 +21,7 @@
 #include "bcap_report.hpp"
 #include "cli.hpp"
 #include "lab_scene.hpp"
-#include "thesis/experiments_impl.hpp"
+#include "robot_servo.hpp"
 
 #include <array>
 #include <cmath>
@@ -31,9 +31,6 @@
 namespace {
 
 using namespace parallax;
-using Pred = predict::Bank<predict::ExtendedKalmanFilter<predict::CoordinatedTurn<double>>>;
-using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Pred,
-                     control::ProportionalIntegral, pinv::DampedLeastSquares>;
 
 struct Options {
   std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file;
@@ -55,18 +52,7 @@ int run(const Options& o) {
   const double duration = o.duration > 0 ? o.duration : scene.sc.duration;
   const double dt = 1.0 / o.rate;
   const int send_every = static_cast<int>(std::lround(0.008 * o.rate));  // b-CAP: every 8 ms
-  // The servo of the in-process run (thesis/experiments_impl.hpp, run_one with the EKF bank).
-  const sim::detail::MovingArgs args{sim::Camera::verged, sim::MovingLaw::integral, scene.sc, scene.setup,
-                                     scene.tuning, scene.cam, scene.arm, false, 1};
-  ServoT::Config cfg;
-  cfg.features.rig = scene.rig;
-  cfg.predictor = sim::detail::make_bank<predict::ExtendedKalmanFilter<predict::CoordinatedTurn<double>>>(
-      sim::detail::turn_model(args), scene.tuning, scene.cam.camera.fx, scene.setup.ego_motion);
-  cfg.law.gain = control::Gain::constant(scene.setup.moving_gain);
-  cfg.law.integral_gain = scene.setup.integral_gain;
-  cfg.desired = sim::desired_features<ServoT>(cfg, scene.cam, scene.sc);
-  cfg.min_points = 3;
-  ServoT servo(cfg);
+  lab::RobotServo servo(scene);  // the servo of the in-process run (robot_servo.hpp)
   const auto& arm = scene.arm.arm;
 
   io::FeatureReceiver features(o.host, static_cast<std::uint16_t>(o.feature_port));
@@ -96,7 +82,7 @@ int run(const Options& o) {
               o.rc8_host.c_str(), o.rc8_port, o.rate, send_every, 1e-9 * static_cast<double>(io::monotonic_ns() - epoch));
   std::fflush(stdout);
 
-  const Eigen::Matrix<double, 16, 1> desired_px = sim::detail::to_pixels<16>(scene.cam, cfg.desired);
+  const Eigen::Map<const Eigen::Matrix<double, 16, 1>> desired_px(servo.desired_px());
   std::array<Prediction, 512> ring{};
   io::PeriodicLoop loop(static_cast<std::int64_t>(std::llround(1e9 * dt)));
   Twist<double> last_twist = Twist<double>::Zero();
@@ -119,20 +105,17 @@ int run(const Options& o) {
       if (capture <= last_capture) ++older_acted;  // the gate must make this impossible
       last_capture = capture;
       last_feature_ns = now;
-      PixelPoints<double, 4> left, right;
-      for (int i = 0; i < 4; ++i) {
-        const auto& p = f.px[static_cast<std::size_t>(i)];
-        left.col(i) << p[0], p[1];
-        right.col(i) << p[2], p[3];
-      }
-      ServoT::FeatureVector s;
-      ServoT::Mask valid;
-      (void)stereo_features(scene.cam.camera, scene.cam.camera, left, right, s, valid);
+      double left[4][2], right[4][2];
+      bool left_valid[4], right_valid[4];
       for (std::size_t i = 0; i < 4; ++i) {
-        valid[2 * i] = valid[2 * i] && f.left_valid[i];
-        valid[2 * i + 1] = valid[2 * i + 1] && f.right_valid[i];
+        left[i][0] = f.px[i][0];
+        left[i][1] = f.px[i][1];
+        right[i][0] = f.px[i][2];
+        right[i][1] = f.px[i][3];
+        left_valid[i] = f.left_valid[i];
+        right_valid[i] = f.right_valid[i];
       }
-      (void)servo.observe(1e-9 * static_cast<double>(capture - epoch), s, valid);
+      servo.observe(1e-9 * static_cast<double>(capture - epoch), left, right, left_valid, right_valid);
       ++observed;
       if (in_gap) {
         in_gap = held = false;
@@ -171,10 +154,8 @@ int run(const Options& o) {
     Prediction& here = ring[static_cast<std::size_t>(std::llround(std::max(t, 0.0) * o.rate)) % ring.size()];
     here.t = -1;
     if (st == Status::ok && t >= 0) {
-      const Eigen::Matrix<double, 16, 1> pp = sim::detail::to_pixels<16>(scene.cam, Eigen::Matrix<double, 16, 1>(servo.state().features));
       here.t = t;
-      for (int j = 0; j < 16; ++j) here.px[j] = pp(j);
-      for (int i = 0; i < 4; ++i) here.used[i] = !servo.predictor().lost(2 * i) && !servo.predictor().lost(2 * i + 1);
+      servo.predicted(here.px, here.used);
     }
     (void)scene.arm.twist_limits.limit(v, last_twist, dt);
     last_twist = v;
@@ -184,7 +165,7 @@ int run(const Options& o) {
     (void)writer.advance(now);
     const Twist<double> executed = velocity_twist(scene.arm.flange_T_sensor.inverse(Eigen::Isometry)) *
                                    (arm.jacobian_flange(writer.position()) * writer.velocity());
-    (void)servo.set_executed_twist(executed);
+    servo.set_executed_twist(executed);
     // A feature gap: how long from the last feature to standing still.
     const double since_ms = 1e-6 * static_cast<double>(now - last_feature_ns);
     if (last_feature_ns > 0 && since_ms > 100 && !in_gap) {

@@ -23,6 +23,7 @@ parallax_add_example(parallax_robot 11_robot.cpp)
 parallax_add_example(parallax_relay 12_relay.cpp)
 target_link_libraries(parallax_vision PRIVATE parallax_thesis)
 target_link_libraries(parallax_robot PRIVATE parallax_thesis)
+target_sources(parallax_robot PRIVATE 11_robot_servo.cpp)  # the servo, its own unit
 if(TARGET parallax::opencv)
   target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
 endif()

@@ -1,0 +1,73 @@
+// parallax_robot's servo (examples/robot_servo.hpp): the servo of the in-process run
+// (thesis/experiments_impl.hpp, run_one with the coordinated-turn EKF bank and the PI law).
+#include "robot_servo.hpp"
+
+#include "thesis/experiments_impl.hpp"
+
+namespace lab {
+
+namespace {
+using Filter = predict::ExtendedKalmanFilter<predict::CoordinatedTurn<double>>;
+using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::Bank<Filter>,
+                     control::ProportionalIntegral, pinv::DampedLeastSquares>;
+
+ServoT::Config config_for(const Scene& scene) {
+  const sim::detail::MovingArgs args{sim::Camera::verged, sim::MovingLaw::integral, scene.sc, scene.setup,
+                                     scene.tuning, scene.cam, scene.arm, false, 1};
+  ServoT::Config cfg;
+  cfg.features.rig = scene.rig;
+  cfg.predictor = sim::detail::make_bank<Filter>(sim::detail::turn_model(args), scene.tuning,
+                                                 scene.cam.camera.fx, scene.setup.ego_motion);
+  cfg.law.gain = control::Gain::constant(scene.setup.moving_gain);
+  cfg.law.integral_gain = scene.setup.integral_gain;
+  cfg.desired = sim::desired_features<ServoT>(cfg, scene.cam, scene.sc);
+  cfg.min_points = 3;  // as the in-process run: "at least 3 feature points in view" (§4.2.2)
+  return cfg;
+}
+}  // namespace
+
+struct RobotServo::Impl {
+  explicit Impl(const Scene& s)
+      : camera(s.cam.camera), servo(config_for(s)), desired(sim::detail::to_pixels<16>(s.cam, servo.config().desired)) {}
+  PinholeCamera<double> camera;
+  ServoT servo;
+  Eigen::Matrix<double, 16, 1> desired;
+};
+
+RobotServo::RobotServo(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+RobotServo::~RobotServo() = default;
+
+void RobotServo::observe(double t_capture, const double left_px[4][2], const double right_px[4][2],
+                         const bool left_valid[4], const bool right_valid[4]) noexcept {
+  PixelPoints<double, 4> left, right;
+  for (int i = 0; i < 4; ++i) {
+    left.col(i) << left_px[i][0], left_px[i][1];
+    right.col(i) << right_px[i][0], right_px[i][1];
+  }
+  ServoT::FeatureVector s;
+  ServoT::Mask valid;
+  (void)stereo_features(impl_->camera, impl_->camera, left, right, s, valid);
+  for (std::size_t i = 0; i < 4; ++i) {
+    valid[2 * i] = valid[2 * i] && left_valid[i];
+    valid[2 * i + 1] = valid[2 * i + 1] && right_valid[i];
+  }
+  (void)impl_->servo.observe(t_capture, s, valid);
+}
+
+Status RobotServo::update(double t, Twist<double>& v) noexcept { return impl_->servo.update(t, v); }
+
+void RobotServo::set_executed_twist(const Twist<double>& v) noexcept { (void)impl_->servo.set_executed_twist(v); }
+
+void RobotServo::predicted(double px[16], bool used[4]) const noexcept {
+  const ServoT::FeatureVector& s = impl_->servo.state().features;
+  for (int i = 0; i < 8; ++i) {
+    const Vec2<double> p = impl_->camera.to_pixel(Vec2<double>(s.segment<2>(2 * i)));
+    px[2 * i] = p(0);
+    px[2 * i + 1] = p(1);
+  }
+  for (int i = 0; i < 4; ++i) used[i] = !impl_->servo.predictor().lost(2 * i) && !impl_->servo.predictor().lost(2 * i + 1);
+}
+
+const double* RobotServo::desired_px() const noexcept { return impl_->desired.data(); }
+
+}  // namespace lab

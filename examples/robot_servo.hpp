@@ -1,0 +1,37 @@
+// parallax_robot's servo (issue 14) behind a small interface: the stereo EKF servo with the PI
+// law of the in-process run, built in its own unit (11_robot_servo.cpp) so that the program's
+// loop and its I/O compile apart from the servo's templates (build cost, issue 10). Not part of
+// the library: a helper of parallax_robot.
+#pragma once
+
+#include <memory>
+
+#include "lab_scene.hpp"
+
+namespace lab {
+
+class RobotServo {
+ public:
+  explicit RobotServo(const Scene& scene);
+  ~RobotServo();
+  RobotServo(const RobotServo&) = delete;
+  RobotServo& operator=(const RobotServo&) = delete;
+
+  /// One feature set: pixels per point in each image, and which were seen. Allocation-free.
+  void observe(double t_capture, const double left_px[4][2], const double right_px[4][2],
+               const bool left_valid[4], const bool right_valid[4]) noexcept;
+  /// The twist at `t`; ok, or why not (the servo's own status). Allocation-free.
+  Status update(double t, Twist<double>& v) noexcept;
+  void set_executed_twist(const Twist<double>& v) noexcept;
+  /// After an ok update: the predicted pixels [u_l, v_l, u_r, v_r] per point, and which points
+  /// the predictor tracks in both images.
+  void predicted(double px[16], bool used[4]) const noexcept;
+  /// s* in pixels, in the same order.
+  const double* desired_px() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lab
