@@ -121,8 +121,9 @@ if(PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
   enable_testing()
 endif()
 
-# The thesis application (examples/thesis/), shared by the examples, tests and benchmarks.
-if(PARALLAX_BUILD_EXAMPLES OR PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
+# The thesis application (examples/thesis/), shared by the examples, tests and benchmarks; the
+# sanitizer pass's tests do not use it (tests/CMakeLists.txt).
+if(PARALLAX_BUILD_EXAMPLES OR PARALLAX_BUILD_BENCHMARKS OR (PARALLAX_BUILD_TESTS AND NOT PARALLAX_SANITIZE))
   add_subdirectory(examples/thesis)
 endif()
 

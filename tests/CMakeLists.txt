@@ -75,14 +75,22 @@ if(NOT PARALLAX_SANITIZE)
 endif()
 
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
-                  predict/test_feature_bank.cpp predict/test_prediction_experiment.cpp)
+                  predict/test_feature_bank.cpp)
 parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.cpp)
 parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp
                   control/test_servo_partial.cpp)
-parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_thesis.cpp
-                  sim/test_render.cpp sim/test_pixel_loop.cpp)
-target_link_libraries(test_predict PRIVATE parallax_thesis)
-target_link_libraries(test_sim PRIVATE parallax_thesis)
+parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp)
+# The thesis application's runs (examples/thesis, libparallax_thesis): the §4.2 and §5.6
+# experiments, their claims over seeds and the prediction experiment. The sanitizer pass
+# (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (issue 14: CI's 30 minutes): the
+# library code they drive runs there in ClosedLoop.*, Render.*, the NoAllocation* and
+# HostileProperty.* tests and the filters' tests.
+if(NOT PARALLAX_SANITIZE)
+  parallax_add_test(test_sim_thesis sim/test_thesis.cpp sim/test_pixel_loop.cpp)
+  parallax_add_test(test_predict_thesis predict/test_prediction_experiment.cpp)
+  target_link_libraries(test_sim_thesis PRIVATE parallax_thesis)
+  target_link_libraries(test_predict_thesis PRIVATE parallax_thesis)
+endif()
 # Issue 15: every hostile case as a named test and a property test per module; in the
 # sanitizer pass like every other test.
 parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estimators.cpp

@@ -87,7 +87,8 @@ TEST(Rc8Sim, RefusesRequestsOutOfOrderUnknownHandlesAndUnknownFunctions) {
   EXPECT_EQ(c.exec("Motor", 1).hresult, kSOk);
   EXPECT_EQ(c.exec("slvChangeMode", 0x203).hresult, kEInvalidArg);      // T type: not played
   EXPECT_EQ(c.exec("slvChangeMode", kSlaveModeJ2).hresult, kSOk);
-  EXPECT_EQ(c.move(kStart, 7).hresult, kEInvalidArg);                  // 7 values: not 6, 8 or 9
+  const double seven[7] = {kStart[0], kStart[1], kStart[2], kStart[3], kStart[4], kStart[5], 0};
+  EXPECT_EQ(c.move(seven, 7).hresult, kEInvalidArg);                   // 7 values: not 6, 8 or 9
   EXPECT_EQ(c.move(kStart).hresult, kSOk);
   EXPECT_EQ(c.exec("Motor", 0).hresult, kEAccessDenied);               // leave slave mode first
   EXPECT_EQ(c.send(kRobotExecute, [](PacketWriter& w) { w.i4(Rc8Sim::kRobotHandle); w.bstr("GiveArm"); w.empty(); }).hresult, kEAccessDenied);
