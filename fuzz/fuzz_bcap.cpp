@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::uint8_t again[bcap::slv_move_size(bcap::kMaxJoints)];
     std::size_t written = 0;
     if (bcap::encode_slv_move(m.serial, m.robot_handle, m.joints_deg, m.count, again, sizeof again,
-                              &written) != WireStatus::ok ||
+                              &written, m.reserved) != WireStatus::ok ||
         written != size || std::memcmp(again, data, size) != 0)
       __builtin_trap();
   }

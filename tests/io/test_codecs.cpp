@@ -427,3 +427,25 @@ TEST(Bcap, MalformedRequestsAreRejectedWithTheirStatus) {
 }
 
 }  // namespace
+
+namespace {
+// Issue 14: over UDP the reserved word carries the first attempt's serial; a decoder reports
+// it and an encoder writes it back, so a relay or a fuzzer round trip keeps the bytes.
+TEST(Bcap, TheReservedWordIsReportedAndWrittenBack) {
+  const double q[6] = {1, 2, 3, 4, 5, 6};
+  std::uint8_t b[bcap::slv_move_size(6)];
+  std::size_t n = 0;
+  ASSERT_EQ(bcap::encode_slv_move(7, 1, q, 6, b, sizeof b, &n, 5), WireStatus::ok);
+  EXPECT_EQ(b[7], 5);  // reserved, little-endian, at offset 7
+  EXPECT_EQ(b[8], 0);
+  bcap::SlvMove m;
+  ASSERT_EQ(bcap::decode_slv_move(b, n, m), WireStatus::ok);
+  EXPECT_EQ(m.serial, 7);
+  EXPECT_EQ(m.reserved, 5);
+  std::uint8_t again[sizeof b];
+  std::size_t k = 0;
+  ASSERT_EQ(bcap::encode_slv_move(m.serial, m.robot_handle, m.joints_deg, m.count, again, sizeof again, &k, m.reserved),
+            WireStatus::ok);
+  EXPECT_EQ(std::memcmp(again, b, n), 0);
+}
+}  // namespace

@@ -79,9 +79,12 @@ inline std::uint8_t* put_frame_header(std::uint8_t* p, std::size_t size, std::ui
 }  // namespace detail
 
 /// Encodes the request into `out` (capacity `cap`); `*written` gets its size.
+/// `reserved`: 0 (the bare stream) or, over UDP as DENSO's client does, the serial of the
+/// request's first attempt.
 inline WireStatus encode_slv_move(std::uint16_t serial, std::int32_t robot_handle,
                                   const double* joints_deg, std::size_t count, std::uint8_t* out,
-                                  std::size_t cap, std::size_t* written) noexcept {
+                                  std::size_t cap, std::size_t* written,
+                                  std::uint16_t reserved = 0) noexcept {
   if (written) *written = 0;
   if (!valid_joint_count(count)) return WireStatus::bad_count;
   if (serial == 0) return WireStatus::bad_value;
@@ -90,6 +93,7 @@ inline WireStatus encode_slv_move(std::uint16_t serial, std::int32_t robot_handl
   for (std::size_t i = 0; i < count; ++i)
     if (!wire::finite_f64(joints_deg[i])) return WireStatus::non_finite;
   std::uint8_t* p = detail::put_frame_header(out, size, serial, kRobotExecute, 3);
+  wire::put_uint<std::uint16_t>(out + 7, reserved);
   // argument 1: VT_I4 handle
   wire::put_uint<std::uint32_t>(p, 2 + 4 + 4); p += 4;
   wire::put_uint<std::uint16_t>(p, kVtI4); p += 2;
@@ -131,6 +135,7 @@ inline std::vector<std::uint8_t> slv_move_packet(std::uint16_t serial, std::int3
 /// A decoded slvMove request (for tests, relays and fuzzing).
 struct SlvMove {
   std::uint16_t serial = 0;
+  std::uint16_t reserved = 0;  ///< 0, or the first attempt's serial (UDP retries)
   std::int32_t robot_handle = 0;
   std::size_t count = 0;
   double joints_deg[kMaxJoints] = {};
@@ -184,9 +189,9 @@ inline WireStatus read_arg(const std::uint8_t* p, std::size_t avail, Arg* a) noe
 
 /// Decodes and validates a slvMove request completely.
 inline WireStatus decode_slv_move(const std::uint8_t* p, std::size_t size, SlvMove& m) noexcept {
-  std::uint16_t serial = 0, argc = 0;
+  std::uint16_t serial = 0, argc = 0, reserved = 0;
   std::int32_t function = 0;
-  WireStatus st = detail::check_frame(p, size, &serial, &function, &argc);
+  WireStatus st = detail::check_frame(p, size, &serial, &function, &argc, &reserved);
   if (st != WireStatus::ok) return st;
   if (function != kRobotExecute) return WireStatus::bad_type;
   if (argc != 3) return WireStatus::bad_count;
@@ -215,6 +220,7 @@ inline WireStatus decode_slv_move(const std::uint8_t* p, std::size_t size, SlvMo
   for (std::size_t i = 0; i < a[2].count; ++i)
     if (!wire::finite_f64(wire::get_f64(a[2].data + 8 * i))) return WireStatus::non_finite;
   m.serial = serial;
+  m.reserved = reserved;
   m.robot_handle = wire::get_i32(a[0].data);
   m.count = a[2].count;
   for (std::size_t i = 0; i < kMaxJoints; ++i)
