@@ -100,6 +100,34 @@ TEST(JointCommandWriter, WatchdogFiresWithinOnePeriodOfItsTimeoutAndHolds) {
   EXPECT_GT(w.stats().watchdog_ticks, 100);
 }
 
+// Issue 14: `advance` is `tick` without the send — the same positions, velocities and watchdog,
+// tick for tick, and nothing sent (the b-CAP session sends the position itself).
+TEST(JointCommandWriter, AdvanceMovesAsTickDoesAndSendsNothing) {
+  UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
+  const auto cfg = denso_config(Codec::framed);
+  JointCommandWriter ticking(cfg, home(), UdpSocket::connect("127.0.0.1", rx.local_port()));
+  JointCommandWriter advancing(cfg, home(), UdpSocket());
+  const std::int64_t t0 = 1'000'000'000, period = 8'000'000;
+  for (int k = 1; k <= 100; ++k) {
+    const std::int64_t t = t0 + k * period;
+    if (k <= 40) {  // then no command: both watchdogs brake to a hold
+      const Joints qd = Joints::Constant(0.3 * std::sin(0.1 * k));
+      ticking.command_velocity(qd, t - 1000);
+      advancing.command_velocity(qd, t - 1000);
+    }
+    const TickResult a = ticking.tick(t);
+    const TickResult b = advancing.advance(t);
+    ASSERT_EQ(a.motion, b.motion) << "tick " << k;
+    ASSERT_EQ(ticking.position(), advancing.position()) << "tick " << k;
+    ASSERT_EQ(ticking.velocity(), advancing.velocity()) << "tick " << k;
+  }
+  EXPECT_EQ(ticking.stats().sent, 100);
+  EXPECT_EQ(advancing.stats().sent, 0);
+  EXPECT_EQ(advancing.stats().send_failures, 0);
+  EXPECT_EQ(advancing.stats().watchdog_ticks, ticking.stats().watchdog_ticks);
+  EXPECT_GT(advancing.stats().watchdog_ticks, 0);
+}
+
 // 10⁴ random commands (huge, NaN, inf, position jumps): never a non-finite or out-of-range
 // position sent, never faster than the velocity limit.
 TEST(JointCommandWriter, LimitsHoldAndNothingNonFiniteIsEverSent) {

@@ -17,8 +17,8 @@
 /// The reserved word is 0 over TCP; over UDP DENSO's client writes the serial of the request's
 /// first attempt there and keeps it on every retry, while each retry takes a new serial
 /// (bcap_client.c, `send_receive`), so a controller can tell a retry from a new request.
-/// `encode_slv_move` writes 0 (the bare stream of issue 4); the session (bcap_session.hpp)
-/// follows the UDP rule. Decoders accept any reserved value and report it.
+/// `encode_slv_move` writes 0 unless told otherwise (the bare stream of issue 4); the session
+/// (bcap_session.hpp) follows the UDP rule. Decoders accept any reserved value and report it.
 /// Encoding into a caller's buffer and decoding are allocation-free and noexcept;
 /// `slv_move_packet` (design.md §3) returns a vector for convenience.
 #pragma once

@@ -133,7 +133,6 @@ class BasicJointCommandWriter {
   /// time of the caller's monotonic clock.
   TickResult tick(std::int64_t now_ns) noexcept {
     TickResult r = advance(now_ns);
-    if (r.io != IoStatus::ok) return r;
     std::size_t n = 0;
     r.wire = encode(now_ns, &n);
     if (r.wire != WireStatus::ok) {
