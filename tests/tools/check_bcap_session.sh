@@ -30,15 +30,10 @@ start_rc8() {  # extra simulator options...
 stream() {  # extra stream options...
   "$bin/parallax_stream" --codec bcap --port "$port" --timeout-ms 100 --attempts 2 "$@" > "$work/stream.txt" 2>&1
 }
-shutdown_order="Robot_Execute slvChangeMode
-Robot_Execute Motor
-Robot_Execute GiveArm
-Robot_Release
-Controller_Disconnect
-Service_Stop"
+source "$(dirname "$0")/rc8_log.sh"
 check_shutdown() {  # the requests after the last slvMove must be the orderly shutdown
-  got=$(awk '{print $4 ($5 == "->" ? "" : " " $5)}' "$log" | awk '/slvMove/ {buf=""; next} {buf = buf $0 "\n"} END {printf "%s", buf}')
-  [ "$got" = "$shutdown_order" ] || fail "the log after the last slvMove is not the orderly shutdown:
+  got=$(rc8_after_last_move "$log")
+  [ "$got" = "$RC8_SHUTDOWN_ORDER" ] || fail "the log after the last slvMove is not the orderly shutdown:
 $got"
   grep -q "Service_Stop -> S_OK" "$log" || fail "Service_Stop was not accepted"
 }
@@ -58,7 +53,7 @@ Robot_Execute Motor
 Robot_Execute CurJnt
 Robot_Execute slvRecvFormat
 Robot_Execute slvChangeMode"
-    got=$(awk '{print $4 ($5 == "->" ? "" : " " $5)}' "$log" | head -n 8)
+    got=$(rc8_calls "$log" | head -n 8)
     [ "$got" = "$want" ] || fail "the session did not open in order:
 $got"
     moves=$(grep -c "slvMove -> S_OK\|slvMove -> S_BUF_FULL" "$log")

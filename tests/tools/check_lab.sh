@@ -24,6 +24,7 @@ port="$3"
 seed="${5:-1}"
 rm -rf "$work"
 mkdir -p "$work"
+source "$(dirname "$0")/rc8_log.sh"
 rc8_port=$port feature_port=$((port + 1)) joint_port=$((port + 2)) truth_port=$((port + 3)) relay_port=$((port + 4))
 epoch="$work/epoch"
 log="$work/rc8.log"
@@ -64,7 +65,6 @@ vision_bg() {  # the same in the background: the program's own pid in $vpid, for
   pids+=("$vpid")
 }
 line() { grep -o "$2.*" "$work/$1" | head -n 1; }
-num() { grep -o "$2 [0-9.]*" "$work/$1" | head -n 1 | awk '{print $NF}'; }
 report() {
   "$bin/parallax_vision" --reference --seed "$seed" > "$work/reference.txt" 2>&1 || fail "the in-process run failed"
   echo "three processes (seed $seed): $(line vision.txt 'the measured joints put the sensor')"
@@ -149,14 +149,8 @@ case "$case" in
     wait "$v"
     wait "$rc8"
     [ "$rc" -eq 130 ] || fail "parallax_robot after SIGINT exit $rc (want 130)"
-    got=$(awk '{print $4 ($5 == "->" ? "" : " " $5)}' "$log" | awk '/slvMove/ {buf=""; next} {buf = buf $0 "\n"} END {printf "%s", buf}')
-    want="Robot_Execute slvChangeMode
-Robot_Execute Motor
-Robot_Execute GiveArm
-Robot_Release
-Controller_Disconnect
-Service_Stop"
-    [ "$got" = "$want" ] || fail "the controller's log after the last slvMove is not the orderly shutdown:
+    got=$(rc8_after_last_move "$log")
+    [ "$got" = "$RC8_SHUTDOWN_ORDER" ] || fail "the controller's log after the last slvMove is not the orderly shutdown:
 $got"
     echo "robot SIGINT: exit 130; the controller's log ends with slvChangeMode 0, Motor 0, GiveArm, Robot_Release, Controller_Disconnect, Service_Stop"
     ;;
