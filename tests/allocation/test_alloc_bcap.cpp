@@ -6,6 +6,7 @@
 
 #include <parallax/io/bcap_session.hpp>
 #include <parallax/io/rc8_sim.hpp>
+#include <parallax/io/rt_loop.hpp>
 
 #include <type_traits>
 
@@ -44,6 +45,20 @@ TEST(NoAllocationBcap, SessionMoveWithRepliesAndAnEBufFullBurst) {
   EXPECT_EQ(s.report().buf_full, 4);
   s.close();
   EXPECT_EQ(s.report().shutdown_failures, 0);
+}
+
+// The real-time loop's wait allocates nothing: its lateness buffer is sized at construction.
+TEST(NoAllocationBcap, PeriodicLoopWait) {
+  static_assert(noexcept(std::declval<PeriodicLoop&>().wait()), "PeriodicLoop::wait is noexcept");
+  PeriodicLoop loop(1'000'000, 100);
+  loop.start();
+  std::int64_t last = 0;
+  const long allocs = ptest_alloc::allocations_in([&] {
+    for (int k = 0; k < 200; ++k) last = loop.wait();  // past the 100 kept samples too
+  });
+  EXPECT_EQ(allocs, 0);
+  EXPECT_EQ(loop.cycles(), 200);
+  EXPECT_GT(last, 0);
 }
 
 }  // namespace

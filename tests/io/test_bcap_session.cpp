@@ -12,6 +12,7 @@
 
 #include "io/bcap_fixture.hpp"
 #include "parallax/io/bcap_session.hpp"
+#include "parallax/io/rt_loop.hpp"
 
 namespace {
 
@@ -365,6 +366,28 @@ TEST(BcapSession, ARefusedStepClosesWhatWasOpened) {
   std::vector<std::string> want = expected_open();
   want.insert(want.end(), {"Motor", "GiveArm", "Robot_Release", "Controller_Disconnect", "Service_Stop"});
   EXPECT_EQ(rc8.calls(), want);
+}
+
+// The real-time loop: a period that is not positive is refused; the deadlines are absolute
+// (a cycle held up does not push the ones after it: the missed ones are counted as overruns and
+// skipped), and the lateness statistics cover every cycle that ran.
+TEST(PeriodicLoop, RefusesABadPeriodKeepsAbsoluteDeadlinesAndCountsOverruns) {
+  EXPECT_THROW(PeriodicLoop(0), std::invalid_argument);
+  EXPECT_THROW(PeriodicLoop(-5), std::invalid_argument);
+  PeriodicLoop loop(2'000'000);  // 2 ms
+  loop.start();
+  const std::int64_t first = loop.wait();
+  const std::int64_t due0 = loop.deadline_ns();
+  EXPECT_GE(first, due0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(9));  // 4 deadlines missed
+  (void)loop.wait();
+  EXPECT_GE(loop.overruns(), 3);
+  const std::int64_t due = loop.deadline_ns();
+  EXPECT_EQ((due - due0) % 2'000'000, 0);  // still on the grid of the first deadline
+  const JitterStats j = loop.stats();
+  EXPECT_EQ(j.cycles, 2);
+  EXPECT_GE(j.max_us, 7000.0);  // the held-up cycle woke > 7 ms late
+  EXPECT_GE(j.p99_us, j.p50_us);
 }
 
 }  // namespace

@@ -85,6 +85,7 @@ class PeriodicLoop {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     const std::int64_t now = monotonic_ns();
+    aimed_ns_ = next_ns_;
     const std::int64_t late = now - next_ns_;
     if (static_cast<std::size_t>(cycles_) < late_ns_.size()) late_ns_[static_cast<std::size_t>(cycles_)] = late;
     max_late_ns_ = std::max(max_late_ns_, late);
@@ -98,8 +99,8 @@ class PeriodicLoop {
     return now;
   }
 
-  /// The deadline this cycle was due at (the time the last `wait` aimed for).
-  std::int64_t deadline_ns() const noexcept { return next_ns_ - period_ns_; }
+  /// The deadline the last `wait` slept to.
+  std::int64_t deadline_ns() const noexcept { return aimed_ns_; }
   std::int64_t period_ns() const noexcept { return period_ns_; }
   long cycles() const noexcept { return cycles_; }
   long overruns() const noexcept { return overruns_; }
@@ -121,7 +122,7 @@ class PeriodicLoop {
 
  private:
   std::int64_t period_ns_;
-  std::int64_t next_ns_ = 0;
+  std::int64_t next_ns_ = 0, aimed_ns_ = 0;
   long cycles_ = 0, overruns_ = 0;
   std::int64_t max_late_ns_ = 0;
   std::vector<std::int64_t> late_ns_;
