@@ -77,8 +77,9 @@ endif()
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
                   predict/test_feature_bank.cpp)
 parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.cpp)
-parallax_add_test(test_control control/test_servo.cpp control/test_limits.cpp
-                  control/test_servo_partial.cpp)
+parallax_add_test(test_control control/test_limits.cpp)
+parallax_add_test(test_servo servo/test_servo.cpp servo/test_servo_partial.cpp
+                  servo/test_stereo_point_3d.cpp servo/test_extension.cpp)
 parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp)
 # The thesis application's runs (examples/thesis, libparallax_thesis): the §4.2 and §5.6
 # experiments, their claims over seeds and the prediction experiment. The sanitizer pass

@@ -1,12 +1,12 @@
 /// @file
-/// Umbrella header of vision/ (issue 12): image views, PGM/PPM files, marker colours and the
+/// Umbrella header of vision/: image views, PGM/PPM files, marker colours and the
 /// colour-marker detector. Separate from `parallax/parallax.hpp`: a program that gets its
 /// features over the wire does not compile the pixel code.
 #pragma once
 
-#include "parallax/vision/image.hpp"
-#include "parallax/vision/pnm.hpp"
 #include "parallax/vision/color.hpp"
+#include "parallax/vision/image.hpp"
 #include "parallax/vision/marker_file.hpp"
-#include "parallax/vision/markers.hpp"
 #include "parallax/vision/marker_set.hpp"
+#include "parallax/vision/markers.hpp"
+#include "parallax/vision/pnm.hpp"

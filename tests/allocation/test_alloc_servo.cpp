@@ -19,9 +19,9 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   using S = TypeParam;
   using namespace parallax;
   using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<S>>>;
-  using StereoServo = Servo<StereoPoints<S, 4>, depth::Triangulated, interaction::Mean, Bank,
+  using StereoServo = servo::Servo<servo::StereoPoints<S, 4>, depth::Triangulated, interaction::Mean, Bank,
                             control::PredictorFeedForward>;
-  using MonoServo = Servo<MonoPoints<S, 4>, depth::Fixed, interaction::Current, predict::None,
+  using MonoServo = servo::Servo<servo::MonoPoints<S, 4>, depth::Fixed, interaction::Current, predict::None,
                           control::ProportionalIntegral, pinv::Svd>;
   typename StereoServo::Config sc;
   sc.features.rig = StereoRig<S>::parallel(S(0.08));
@@ -39,8 +39,8 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   mc.desired = s8 * S(1.1);
   MonoServo mono(mc);
   // The servos with every default policy (current L, no predictor, P law, pinv::Guarded).
-  using DefaultMono = Servo<MonoPoints<S, 4>, depth::Fixed>;
-  using DefaultStereo = Servo<StereoPoints<S, 4>, depth::Triangulated>;
+  using DefaultMono = servo::Servo<servo::MonoPoints<S, 4>, depth::Fixed>;
+  using DefaultStereo = servo::Servo<servo::StereoPoints<S, 4>, depth::Triangulated>;
   typename DefaultMono::Config dmc;
   dmc.desired = mc.desired;
   DefaultMono default_mono(dmc);

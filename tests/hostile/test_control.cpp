@@ -9,7 +9,7 @@
 
 #include "hostile/hostile_util.hpp"
 #include "parallax/control/limits.hpp"
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_space.hpp"
@@ -187,7 +187,7 @@ TEST(HostileProperty, JointLimitsAndKinematicsUnderRandomJoints) {
 // (λ‖L⁺‖‖e‖ is bounded by the guarded pseudo-inverse; here simply: finite and < 1e6).
 TEST(HostileProperty, ServoUnderRandomFramesAndTimes) {
   using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
-  using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
                        predict::Bank<Kf>, control::PredictorFeedForward>;
   ServoT::Config c;
   c.features.rig = StereoRig<double>::parallel(0.1);

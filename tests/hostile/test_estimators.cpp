@@ -7,7 +7,7 @@
 #include <random>
 
 #include "hostile/hostile_util.hpp"
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/predict/ekf.hpp"
 #include "parallax/predict/feature_bank.hpp"
 #include "parallax/predict/kalman.hpp"
@@ -35,7 +35,7 @@ TEST(HostileCase05, KalmanTwoPointStartOverOneNanosecondIsRefused) {
 
 TEST(HostileCase05, StereoServoWithAKfBankOnFramesOneNanosecondApartStaysCalm) {
   using Bank = predict::Bank<Kf>;
-  using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Bank>;
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Bank>;
   ServoT::Config c;
   c.features.rig = StereoRig<double>::parallel(0.1);
   Eigen::Matrix<double, 3, 4> p;

@@ -11,7 +11,7 @@
 #include "parallax/camera/features.hpp"
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/core/pinv.hpp"
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/interaction/point.hpp"
@@ -83,7 +83,7 @@ TEST(HostileCase12, AnUnvalidatedCameraGivesInvalidArgumentNeverInfinity) {
 }
 
 TEST(HostileCase12, TheServoValidatesTheRigItStores) {
-  using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
   ServoT::Config c;
   c.features.rig.left_T_sensor.matrix()(0, 0) = std::nan("");
   EXPECT_THROW(ServoT s(c), std::invalid_argument);
@@ -117,7 +117,7 @@ TEST(HostileCase13, TriangulationReportsItsResidualAndRefusesBeyondTheThreshold)
 }
 
 TEST(HostileCase13, TheStereoServoRefusesAPairOffTheEpipolarLine) {
-  using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
   ServoT::Config c;
   c.features.rig = StereoRig<double>::parallel(0.1);
   Eigen::Matrix<double, 3, 4> p;
@@ -196,7 +196,7 @@ TEST(HostileCase14, GuardedFloatAt1e20) {
 }
 
 TEST(HostileCase14, ServoWithAHugeFeatureSaysWhyItDoesNotMove) {
-  using ServoT = Servo<MonoPoints<double, 4>, depth::Fixed>;
+  using ServoT = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;
   ServoT::Config c;
   c.desired << -0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1;
   ServoT servo(c);

@@ -12,7 +12,7 @@
 #include "hostile/hostile_util.hpp"
 #include "parallax/control/law.hpp"
 #include "parallax/control/limits.hpp"
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/core/clock.hpp"
 #include "parallax/io/feature_channel.hpp"
 #include "parallax/io/joint_command_writer.hpp"
@@ -284,7 +284,7 @@ TEST(HostileCase08, ProportionalIntegralNeverRunsItsIntegralBackward) {
 }
 
 TEST(HostileCase08, ServoRefusesAnUpdateEarlierThanTheLast) {
-  using ServoT = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None,
+  using ServoT = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None,
                        control::ProportionalIntegral>;
   ServoT::Config c;
   c.desired << -0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1;

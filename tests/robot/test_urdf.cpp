@@ -220,7 +220,7 @@ TEST(UrdfErrors, MissingLinksATipNotBelowTheBaseAndNoFile) {
 // tool and grasps: a fixed target (P law) to < 1 mm, and a target moving at 1 cm/s (PI law)
 // to < 5 mm, within the URDF's joint limits, the seven joints' DLS redundancy resolution
 // doing the rest.
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/sim/closed_loop.hpp"
 
 namespace {
@@ -241,7 +241,7 @@ sim::Scenario seven_dof_scenario(bool moving) {
 
 template <class Law>
 sim::Metrics seven_dof_run(const sim::Scenario& sc, const Law& law) {
-  using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, Law>;
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, Law>;
   sim::ArmModelOf<FixedUrdfChain<7>> arm{fixed_size<7>(load_urdf(kRobots + "/seven_dof_arm.urdf", "base_link", "tool0"))};
   arm.q0 << 0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0;
   typename ServoT::Config cfg;

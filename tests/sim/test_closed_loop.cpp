@@ -35,8 +35,8 @@ Metrics run(typename ServoT::Config cfg, const Scenario& sc, double gain) {
 
 TEST(ClosedLoop, FixedTargetConvergesWithMonoParallelAndVergedOnTheDensoArm) {
   const Scenario sc = fixed_scenario();
-  using Mono = Servo<MonoPoints<double, 4>, depth::Fixed>;
-  using Stereo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+  using Mono = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;
+  using Stereo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
   Mono::Config mc;
   mc.depth.z = 1.0;
   Stereo::Config pc, vc;

@@ -14,7 +14,7 @@ namespace {
 using namespace parallax;
 using namespace parallax::sim;
 
-using Stereo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+using Stereo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
 
 Scenario square_scenario() {
   Scenario sc;

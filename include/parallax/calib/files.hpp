@@ -1,5 +1,5 @@
 /// @file
-/// Calibration files as labs have them (issue 13): the optional component `parallax::calib`,
+/// Calibration files as labs have them: the optional component `parallax::calib`,
 /// on yaml-cpp (Debian `libyaml-cpp-dev`).
 /// - One camera: `load_camera` reads a ROS `camera_info` YAML (as `camera_calibration` writes
 ///   it) or an OpenCV FileStorage YAML (`%YAML:1.0`, `!!opencv-matrix` nodes, as
@@ -52,7 +52,8 @@ enum class CameraFormat { ros, opencv };
 
 namespace detail {
 
-[[noreturn]] inline void fail(const std::string& path, const std::string& key, const std::string& what) {
+[[noreturn]] inline void fail(const std::string& path, const std::string& key,
+                              const std::string& what) {
   throw FileError("parallax::calib: " + path + (key.empty() ? "" : ": " + key) + ": " + what);
 }
 
@@ -93,7 +94,9 @@ inline double number(const YAML::Node& n, const std::string& path, const std::st
 inline int positive_int(const YAML::Node& root, const std::string& path, const std::string& key) {
   const YAML::Node n = need(root, path, key);
   long v = 0;
-  if (!n.IsScalar() || !YAML::convert<long>::decode(n, v)) fail(path, key, "not an integer: '" + (n.IsScalar() ? n.Scalar() : std::string("(not a scalar)")) + "'");
+  if (!n.IsScalar() || !YAML::convert<long>::decode(n, v))
+    fail(path, key,
+         "not an integer: '" + (n.IsScalar() ? n.Scalar() : std::string("(not a scalar)")) + "'");
   if (v <= 0 || v > (1 << 16)) fail(path, key, "must be in [1, 65536], got " + std::to_string(v));
   return static_cast<int>(v);
 }
@@ -101,21 +104,26 @@ inline int positive_int(const YAML::Node& root, const std::string& path, const s
 /// A matrix node `{rows, cols, data: [...]}` (ROS; OpenCV adds `dt` and its tag), row-major.
 /// `rows`/`cols` < 0: any size. The data must be rows × cols numbers; whether they must be
 /// finite is the caller's check.
-inline std::vector<double> matrix(const YAML::Node& root, const std::string& path, const std::string& key,
-                                  int rows, int cols, int* got_rows = nullptr, int* got_cols = nullptr) {
+inline std::vector<double> matrix(const YAML::Node& root, const std::string& path,
+                                  const std::string& key, int rows, int cols,
+                                  int* got_rows = nullptr, int* got_cols = nullptr) {
   const YAML::Node m = need(root, path, key);
   if (!m.IsMap()) fail(path, key, "not a matrix (a mapping with rows, cols and data)");
   const YAML::Node r = m["rows"], c = m["cols"], d = m["data"];
   if (!r || !c || !d) fail(path, key, "a matrix needs rows, cols and data");
   int nr = 0, nc = 0;
-  if (!r.IsScalar() || !c.IsScalar() || !YAML::convert<int>::decode(r, nr) || !YAML::convert<int>::decode(c, nc) ||
-      nr <= 0 || nc <= 0 || nr > 64 || nc > 64)
+  if (!r.IsScalar() || !c.IsScalar() || !YAML::convert<int>::decode(r, nr) ||
+      !YAML::convert<int>::decode(c, nc) || nr <= 0 || nc <= 0 || nr > 64 || nc > 64)
     fail(path, key, "rows and cols must be integers in [1, 64]");
-  if (const YAML::Node dt = m["dt"]; dt && (!dt.IsScalar() || (dt.Scalar() != "d" && dt.Scalar() != "f")))
-    fail(path, key, "dt must be d or f (double or float), got '" + (dt.IsScalar() ? dt.Scalar() : std::string("?")) + "'");
+  if (const YAML::Node dt = m["dt"];
+      dt && (!dt.IsScalar() || (dt.Scalar() != "d" && dt.Scalar() != "f")))
+    fail(path, key,
+         "dt must be d or f (double or float), got '" +
+             (dt.IsScalar() ? dt.Scalar() : std::string("?")) + "'");
   if ((rows > 0 && nr != rows) || (cols > 0 && nc != cols))
-    fail(path, key, "must be " + std::to_string(rows) + " x " + std::to_string(cols) + ", is " +
-                        std::to_string(nr) + " x " + std::to_string(nc));
+    fail(path, key,
+         "must be " + std::to_string(rows) + " x " + std::to_string(cols) + ", is " +
+             std::to_string(nr) + " x " + std::to_string(nc));
   if (!d.IsSequence() || static_cast<int>(d.size()) != nr * nc)
     fail(path, key, "data must be a list of rows x cols = " + std::to_string(nr * nc) + " numbers");
   std::vector<double> v;
@@ -127,25 +135,33 @@ inline std::vector<double> matrix(const YAML::Node& root, const std::string& pat
 }
 
 /// K (3 × 3) and D (4, 5, or 8/12/14 with the rational / prism terms zero) into a camera.
-inline PinholeCamera<double> camera_from(const YAML::Node& root, const std::string& path, const std::string& k_key,
-                                         const std::string& d_key, int width, int height) {
+inline PinholeCamera<double> camera_from(const YAML::Node& root, const std::string& path,
+                                         const std::string& k_key, const std::string& d_key,
+                                         int width, int height) {
   const std::vector<double> k = matrix(root, path, k_key, 3, 3);
   for (double x : k)
     if (!std::isfinite(x)) fail(path, k_key, "has a non-finite value");
-  if (!(k[0] > 0)) fail(path, k_key, "fx (row 1, column 1) must be > 0, got " + std::to_string(k[0]));
-  if (!(k[4] > 0)) fail(path, k_key, "fy (row 2, column 2) must be > 0, got " + std::to_string(k[4]));
+  if (!(k[0] > 0))
+    fail(path, k_key, "fx (row 1, column 1) must be > 0, got " + std::to_string(k[0]));
+  if (!(k[4] > 0))
+    fail(path, k_key, "fy (row 2, column 2) must be > 0, got " + std::to_string(k[4]));
   if (k[1] != 0) fail(path, k_key, "a skew (row 1, column 2) other than 0 is not supported");
-  if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1) fail(path, k_key, "the last row must be [0, 0, 1] and K(2,1) 0");
+  if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1)
+    fail(path, k_key, "the last row must be [0, 0, 1] and K(2,1) 0");
   int dr = 0, dc = 0;
   const std::vector<double> d = matrix(root, path, d_key, -1, -1, &dr, &dc);
   if (dr != 1 && dc != 1) fail(path, d_key, "must be a row or a column of coefficients");
   const std::size_t n = d.size();
   if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
-    fail(path, d_key, "must have 4, 5, 8, 12 or 14 coefficients (OpenCV's layouts), has " + std::to_string(n));
+    fail(path, d_key,
+         "must have 4, 5, 8, 12 or 14 coefficients (OpenCV's layouts), has " + std::to_string(n));
   for (double x : d)
     if (!std::isfinite(x)) fail(path, d_key, "has a non-finite value");
   for (std::size_t i = 5; i < n; ++i)
-    if (d[i] != 0) fail(path, d_key, "coefficient " + std::to_string(i + 1) + " (rational or thin-prism) is not 0: only plumb_bob (k1 k2 p1 p2 k3) is supported");
+    if (d[i] != 0)
+      fail(path, d_key,
+           "coefficient " + std::to_string(i + 1) +
+               " (rational or thin-prism) is not 0: only plumb_bob (k1 k2 p1 p2 k3) is supported");
   PinholeCamera<double> cam;
   cam.fx = k[0];
   cam.fy = k[4];
@@ -180,14 +196,18 @@ inline std::string list(const std::vector<double>& v) {
   return s + "]";
 }
 
-inline std::vector<double> k_of(const PinholeCamera<double>& c) { return {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1}; }
+inline std::vector<double> k_of(const PinholeCamera<double>& c) {
+  return {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+}
 inline std::vector<double> d_of(const PinholeCamera<double>& c) {
   const BrownConrady<double> d = c.distortion ? *c.distortion : BrownConrady<double>();
   return {d.k1, d.k2, d.p1, d.p2, d.k3};
 }
 
-inline void opencv_matrix(std::ostream& o, const std::string& key, int rows, int cols, const std::vector<double>& v) {
-  o << key << ": !!opencv-matrix\n   rows: " << rows << "\n   cols: " << cols << "\n   dt: d\n   data: " << list(v) << "\n";
+inline void opencv_matrix(std::ostream& o, const std::string& key, int rows, int cols,
+                          const std::vector<double>& v) {
+  o << key << ": !!opencv-matrix\n   rows: " << rows << "\n   cols: " << cols
+    << "\n   dt: d\n   data: " << list(v) << "\n";
 }
 
 inline void write_file(const std::string& path, const std::string& text) {
@@ -199,15 +219,18 @@ inline void write_file(const std::string& path, const std::string& text) {
 }
 
 /// R must be a rotation: ‖RᵀR − I‖ (max entry) ≤ 1e-6 and det R = +1 (to 1e-6).
-inline Mat3<double> rotation(const std::vector<double>& r, const std::string& path, const std::string& key) {
+inline Mat3<double> rotation(const std::vector<double>& r, const std::string& path,
+                             const std::string& key) {
   for (double x : r)
     if (!std::isfinite(x)) fail(path, key, "has a non-finite value");
   Mat3<double> m;
   m << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
   const double ortho = (m.transpose() * m - Mat3<double>::Identity()).cwiseAbs().maxCoeff();
-  if (!(ortho <= 1e-6)) fail(path, key, "is not a rotation: max |R^T R - I| = " + g17(ortho) + " > 1e-6");
+  if (!(ortho <= 1e-6))
+    fail(path, key, "is not a rotation: max |R^T R - I| = " + g17(ortho) + " > 1e-6");
   const double det = m.determinant();
-  if (!(std::abs(det - 1) <= 1e-6)) fail(path, key, "is not a rotation: det R = " + g17(det) + ", not +1");
+  if (!(std::abs(det - 1) <= 1e-6))
+    fail(path, key, "is not a rotation: det R = " + g17(det) + ", not +1");
   return m;
 }
 
@@ -215,14 +238,15 @@ inline Mat3<double> rotation(const std::vector<double>& r, const std::string& pa
 
 /// One camera from a ROS `camera_info` YAML or an OpenCV FileStorage YAML (both use
 /// `image_width`, `image_height`, `camera_matrix` and `distortion_coefficients`, a matrix being
-/// `{rows, cols, data}`; OpenCV adds `dt` and its tag). ROS's `distortion_model` must be `plumb_bob` (or absent in
-/// OpenCV files). Throws `FileError`.
+/// `{rows, cols, data}`; OpenCV adds `dt` and its tag). ROS's `distortion_model` must be
+/// `plumb_bob` (or absent in OpenCV files). Throws `FileError`.
 inline PinholeCamera<double> load_camera(const std::string& path) {
   const YAML::Node root = detail::parse(path);
   if (const YAML::Node m = root["distortion_model"]) {
     if (!m.IsScalar() || m.Scalar() != "plumb_bob")
-      detail::fail(path, "distortion_model", "'" + (m.IsScalar() ? m.Scalar() : std::string("?")) +
-                                                 "' is not supported (only plumb_bob, Brown-Conrady k1 k2 p1 p2 k3)");
+      detail::fail(path, "distortion_model",
+                   "'" + (m.IsScalar() ? m.Scalar() : std::string("?")) +
+                       "' is not supported (only plumb_bob, Brown-Conrady k1 k2 p1 p2 k3)");
   }
   const int w = detail::positive_int(root, path, "image_width");
   const int h = detail::positive_int(root, path, "image_height");
@@ -234,20 +258,25 @@ inline PinholeCamera<double> load_camera(const std::string& path) {
 /// FileStorage YAML. Numbers with 17 significant digits: `load_camera` gives back the same
 /// doubles. Throws `FileError` (cannot write) or std::invalid_argument (an invalid camera).
 inline void save_camera(const std::string& path, const PinholeCamera<double>& camera,
-                        CameraFormat format = CameraFormat::ros, const std::string& name = "camera") {
+                        CameraFormat format = CameraFormat::ros,
+                        const std::string& name = "camera") {
   camera.validate();
   if (camera.width <= 0 || camera.height <= 0)
-    throw std::invalid_argument("parallax::calib::save_camera: the camera needs its image size (width, height > 0)");
+    throw std::invalid_argument(
+        "parallax::calib::save_camera: the camera needs its image size (width, height > 0)");
   std::ostringstream o;
   const std::vector<double> k = detail::k_of(camera), d = detail::d_of(camera);
   if (format == CameraFormat::opencv) {
-    o << "%YAML:1.0\n---\nimage_width: " << camera.width << "\nimage_height: " << camera.height << "\n";
+    o << "%YAML:1.0\n---\nimage_width: " << camera.width << "\nimage_height: " << camera.height
+      << "\n";
     detail::opencv_matrix(o, "camera_matrix", 3, 3, k);
     detail::opencv_matrix(o, "distortion_coefficients", 1, 5, d);
   } else {
-    o << "image_width: " << camera.width << "\nimage_height: " << camera.height << "\ncamera_name: " << name
+    o << "image_width: " << camera.width << "\nimage_height: " << camera.height
+      << "\ncamera_name: " << name
       << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: " << detail::list(k)
-      << "\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: " << detail::list(d)
+      << "\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: "
+      << detail::list(d)
       << "\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
          "projection_matrix:\n  rows: 3\n  cols: 4\n  data: "
       << detail::list({camera.fx, 0, camera.cx, 0, 0, camera.fy, camera.cy, 0, 0, 0, 1, 0}) << "\n";
@@ -264,7 +293,8 @@ inline StereoRig<double> rig_from_opencv(const Mat3<double>& r, const Vec3<doubl
   if (!(b >= StereoRig<double>::min_baseline()))
     throw std::invalid_argument("parallax::calib: the two optical centres coincide (|T| < 1e-6 m)");
   const Vec3<double> x = c_r / b;
-  const Vec3<double> mean_axis = 0.5 * (Vec3<double>::UnitZ() + r.transpose() * Vec3<double>::UnitZ());
+  const Vec3<double> mean_axis =
+      0.5 * (Vec3<double>::UnitZ() + r.transpose() * Vec3<double>::UnitZ());
   Vec3<double> z = mean_axis - mean_axis.dot(x) * x;
   if (!(z.norm() > 1e-6))
     throw std::invalid_argument("parallax::calib: the optical axes are parallel to the baseline");
@@ -318,17 +348,21 @@ inline void save_stereo(const std::string& path, const StereoCalibration& s) {
   s.left.validate();
   s.right.validate();
   s.rig.validate();
-  const Pose<double> right_T_left = s.rig.right_T_sensor * s.rig.left_T_sensor.inverse(Eigen::Isometry);
+  const Pose<double> right_T_left =
+      s.rig.right_T_sensor * s.rig.left_T_sensor.inverse(Eigen::Isometry);
   const Mat3<double> r = right_T_left.linear();
   const Vec3<double> t = right_T_left.translation();
   std::ostringstream o;
   o << "%YAML:1.0\n---\n";
-  if (s.left.width > 0) o << "image_width: " << s.left.width << "\nimage_height: " << s.left.height << "\n";
+  if (s.left.width > 0)
+    o << "image_width: " << s.left.width << "\nimage_height: " << s.left.height << "\n";
   detail::opencv_matrix(o, "K1", 3, 3, detail::k_of(s.left));
   detail::opencv_matrix(o, "D1", 1, 5, detail::d_of(s.left));
   detail::opencv_matrix(o, "K2", 3, 3, detail::k_of(s.right));
   detail::opencv_matrix(o, "D2", 1, 5, detail::d_of(s.right));
-  detail::opencv_matrix(o, "R", 3, 3, {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
+  detail::opencv_matrix(
+      o, "R", 3, 3,
+      {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
   detail::opencv_matrix(o, "T", 3, 1, {t.x(), t.y(), t.z()});
   detail::write_file(path, o.str());
 }
@@ -342,12 +376,14 @@ inline void save_stereo(const std::string& path, const StereoCalibration& s) {
 inline Pose<double> load_hand_eye(const std::string& path) {
   const YAML::Node root = detail::parse(path);
   const YAML::Node he = detail::need(root, path, "flange_T_sensor");
-  if (!he.IsMap()) detail::fail(path, "flange_T_sensor", "must be a mapping with rotation and translation");
+  if (!he.IsMap())
+    detail::fail(path, "flange_T_sensor", "must be a mapping with rotation and translation");
   auto numbers = [&](const char* key, std::size_t n) {
     const std::string full = std::string("flange_T_sensor.") + key;
     const YAML::Node v = he[key];
     if (!v) detail::fail(path, full, "missing");
-    if (!v.IsSequence() || v.size() != n) detail::fail(path, full, "must be a list of " + std::to_string(n) + " numbers");
+    if (!v.IsSequence() || v.size() != n)
+      detail::fail(path, full, "must be a list of " + std::to_string(n) + " numbers");
     std::vector<double> out;
     for (const YAML::Node& x : v) out.push_back(detail::number(x, path, full));
     return out;
@@ -355,7 +391,8 @@ inline Pose<double> load_hand_eye(const std::string& path) {
   const Mat3<double> r = detail::rotation(numbers("rotation", 9), path, "flange_T_sensor.rotation");
   const std::vector<double> t = numbers("translation", 3);
   for (double x : t)
-    if (!std::isfinite(x)) detail::fail(path, "flange_T_sensor.translation", "has a non-finite value");
+    if (!std::isfinite(x))
+      detail::fail(path, "flange_T_sensor.translation", "has a non-finite value");
   Pose<double> p = Pose<double>::Identity();
   p.linear() = r;
   p.translation() = Vec3<double>(t[0], t[1], t[2]);
@@ -369,7 +406,8 @@ inline void save_hand_eye(const std::string& path, const Pose<double>& flange_T_
   std::ostringstream o;
   o << "# parallax hand-eye pose: the sensor frame in the flange frame (docs/calibration.md)\n"
     << "flange_T_sensor:\n  rotation: "
-    << detail::list({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)})
+    << detail::list(
+           {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)})
     << "  # row-major\n  translation: " << detail::list({t.x(), t.y(), t.z()}) << "  # [m]\n";
   detail::write_file(path, o.str());
 }

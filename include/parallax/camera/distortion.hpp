@@ -98,7 +98,7 @@ struct BrownConrady {
   /// increasing on [0, r] (r = ‖xy‖), and at the point the radial factor and the Jacobian
   /// determinant are positive — the region a real lens maps one-to-one. Beyond the first fold
   /// (e.g. r > 1/√(3|k1|) for k1 < 0 alone) the polynomial turns back, so `project` refuses
-  /// such a point and `undistort` rejects such a preimage (issue 15).
+  /// such a point and `undistort` rejects such a preimage.
   bool physical(const Vec2<S>& xy) const noexcept {
     const S r2 = xy.squaredNorm();
     if (!is_finite(r2)) return false;

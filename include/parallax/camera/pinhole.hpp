@@ -17,7 +17,8 @@ template <class S>
 struct Projection {
   Vec2<S> uv = Vec2<S>::Zero();  ///< pixel [px] (zero unless status is ok or outside_image)
   Vec2<S> xy = Vec2<S>::Zero();  ///< ideal normalized point X/Z, Y/Z (before distortion)
-  Status status = Status::ok;  ///< ok, behind_camera, outside_image, invalid_depth, non_finite_input
+  Status status =
+      Status::ok;  ///< ok, behind_camera, outside_image, invalid_depth, non_finite_input
 };
 
 /// Pinhole intrinsics: `u = fx · x_d + cx`, `v = fy · y_d + cy` with (x_d, y_d) the distorted
@@ -25,15 +26,15 @@ struct Projection {
 /// Default-constructible with public members; call `validate()` after setting them by hand.
 template <class S>
 struct PinholeCamera {
-  S fx = S(1), fy = S(1);  ///< focal lengths [px]
-  S cx = S(0), cy = S(0);  ///< principal point [px]
+  S fx = S(1), fy = S(1);     ///< focal lengths [px]
+  S cx = S(0), cy = S(0);     ///< principal point [px]
   int width = 0, height = 0;  ///< image size [px]; 0 × 0 means unbounded (no outside_image)
   std::optional<BrownConrady<S>> distortion;  ///< none: ideal pinhole
 
   /// Throws `std::invalid_argument` naming the bad parameter.
   void validate() const {
-    if (!(is_finite(fx) && fx > S(0)) || !(is_finite(fy) && fy > S(0)) ||
-        !is_finite(S(1) / fx) || !is_finite(S(1) / fy))
+    if (!(is_finite(fx) && fx > S(0)) || !(is_finite(fy) && fy > S(0)) || !is_finite(S(1) / fx) ||
+        !is_finite(S(1) / fy))
       throw std::invalid_argument(
           "parallax::PinholeCamera: fx and fy must be finite and > 0 [px] (and not denormal)");
     if (!is_finite(cx) || !is_finite(cy))
@@ -59,7 +60,7 @@ struct PinholeCamera {
   }
 
   /// True when the intrinsics are usable: fx, fy finite and > 0, cx, cy finite (what
-  /// `validate()` checks, without throwing). Every conversion checks it (issue 15), so a camera
+  /// `validate()` checks, without throwing). Every conversion checks it, so a camera
   /// whose `validate()` was never called gives invalid_argument, never ±inf.
   bool usable() const noexcept {
     return is_finite(fx) && fx > S(0) && is_finite(fy) && fy > S(0) && is_finite(cx) &&

@@ -21,7 +21,7 @@ struct StereoRig {
   Pose<S> right_T_sensor = Pose<S>::Identity();
 
   /// The shortest baseline a rig may have [m]: 1 µm. Below it depth from disparity has no
-  /// meaning and b/disparity underflows (a denormal b was accepted before issue 15).
+  /// meaning and b/disparity underflows.
   static constexpr S min_baseline() noexcept { return S(1e-6); }
 
   /// Parallel rig: cameras at (∓b/2, 0, 0) in {S}, both with the orientation of {S}.
@@ -126,8 +126,7 @@ struct StereoRig {
   static void check_pose(const Pose<S>& p, const char* name) {
     const S tol = sizeof(S) >= sizeof(double) ? S(1e-6) : S(1e-4);
     if (!all_finite(p.matrix()))
-      throw std::invalid_argument(std::string("parallax::StereoRig: ") + name +
-                                  " must be finite");
+      throw std::invalid_argument(std::string("parallax::StereoRig: ") + name + " must be finite");
     const Mat3<S> r = p.linear();
     if (!((r.transpose() * r - Mat3<S>::Identity()).cwiseAbs().maxCoeff() < tol) ||
         !(std::abs(r.determinant() - S(1)) < tol))

@@ -45,7 +45,8 @@ struct Gain {
 
   void validate(const char* law) const {
     detail::require(std::isfinite(at_zero) && at_zero > 0, law,
-                    "gain at zero error must be finite and > 0 (erratum 4: positive gains)", at_zero);
+                    "gain at zero error must be finite and > 0 (erratum 4: positive gains)",
+                    at_zero);
     detail::require(std::isfinite(at_infinity) && at_infinity > 0, law,
                     "gain at infinity must be finite and > 0", at_infinity);
     detail::require(std::isfinite(slope) && slope >= 0, law, "gain slope must be finite and >= 0",
@@ -63,7 +64,8 @@ struct Gain {
   template <class S>
   S operator()(S error_norm) const noexcept {
     const S d = static_cast<S>(at_zero - at_infinity);
-    if (d == S(0) || !(error_norm > S(0))) return static_cast<S>(error_norm > S(0) ? at_infinity : at_zero);
+    if (d == S(0) || !(error_norm > S(0)))
+      return static_cast<S>(error_norm > S(0) ? at_infinity : at_zero);
     return d * std::exp(-static_cast<S>(slope) * error_norm / d) + static_cast<S>(at_infinity);
   }
 };
@@ -71,9 +73,9 @@ struct Gain {
 /// What a law sees each cycle. M is the feature dimension.
 template <class S, int M>
 struct LawInput {
-  const Eigen::Matrix<S, M, 1>& error;            ///< e = s − s*
-  const Eigen::Matrix<S, M, 6>& interaction;      ///< L̂
-  const Eigen::Matrix<S, 6, M>& pseudo_inverse;   ///< L̂⁺
+  const Eigen::Matrix<S, M, 1>& error;           ///< e = s − s*
+  const Eigen::Matrix<S, M, 6>& interaction;     ///< L̂
+  const Eigen::Matrix<S, 6, M>& pseudo_inverse;  ///< L̂⁺
   S dt;  ///< time since the last cycle [s]; laws use only dt > 0 (0 before the first cycle)
   const Twist<S>& last_twist;                     ///< the command of the last cycle
   const Eigen::Matrix<S, M, 1>& target_velocity;  ///< ṡ of the target alone (predictors), or 0
@@ -162,7 +164,7 @@ struct FeedForward {
   template <class S, int M>
   Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
     if (mem.primed && is_finite(in.dt) && in.dt > S(0)) {  // no difference over dt ≤ 0
-      Eigen::Matrix<S, M, 1> lv;  // L̂ v_{k−1}
+      Eigen::Matrix<S, M, 1> lv;                           // L̂ v_{k−1}
       parallax::detail::mul(in.interaction, in.last_twist, lv);
       const S tau = static_cast<S>(smoothing);
       const S w = tau > S(0) ? in.dt / (tau + in.dt) : S(1);

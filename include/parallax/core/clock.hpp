@@ -1,5 +1,5 @@
 /// @file
-/// Overflow-safe time arithmetic on 64-bit nanosecond clocks (issue 15, docs/conventions.md
+/// Overflow-safe time arithmetic on 64-bit nanosecond clocks (docs/conventions.md
 /// "Time"). Every watchdog in the library measures age with these on its own monotonic clock;
 /// a timestamp a sender supplied is only compared, never trusted to extend an age. Defined
 /// for every pair of 64-bit inputs (no signed overflow), constexpr and noexcept.
@@ -15,7 +15,7 @@ namespace parallax {
 constexpr std::int64_t elapsed_ns(std::int64_t from, std::int64_t to) noexcept {
   constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
   constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
-  if ((from < 0) == (to < 0)) return to - from;  // same sign: cannot overflow
+  if ((from < 0) == (to < 0)) return to - from;             // same sign: cannot overflow
   if (to >= 0) return to > kMax + from ? kMax : to - from;  // from < 0: can only overflow up
   return to < kMin + from ? kMin : to - from;               // from ≥ 0: can only overflow down
 }

@@ -23,8 +23,9 @@ namespace parallax::pinv {
 /// What a pseudo-inverse computed besides the matrix. Singular values are of the input.
 template <class S>
 struct Info {
-  Status status = Status::ok;  ///< ok; degenerate (rank loss, result still bounded); non_finite_input
-  int rank = 0;                ///< numerical rank under the policy's threshold
+  Status status =
+      Status::ok;  ///< ok; degenerate (rank loss, result still bounded); non_finite_input
+  int rank = 0;    ///< numerical rank under the policy's threshold
   S condition = std::numeric_limits<S>::infinity();  ///< σ_max / σ_min (inf when σ_min = 0)
   S sigma_min = S(0);                                ///< smallest singular value
   S sigma_max = S(0);                                ///< largest singular value
@@ -53,7 +54,7 @@ S gram_rank_cut(double threshold) noexcept {
   return std::max(static_cast<S>(threshold), S(4) * std::sqrt(std::numeric_limits<S>::epsilon()));
 }
 
-/// Scale invariance (issue 15, docs/conventions.md "Scale"). Every policy is computed on
+/// Scale invariance (docs/conventions.md "Scale"). Every policy is computed on
 /// Â = 2^−e A with max|Â| in [½, 1) whenever max|A| lies outside 2^±(max_exponent/8) — there
 /// the Gram matrix AᵀA would overflow (a well-conditioned L scaled by 1e160) or underflow
 /// (1e−200, denormals) — with its absolute parameters (damping, activation) scaled alike,
@@ -64,11 +65,11 @@ template <class S, int R, int C>
 int scale_exponent(const Eigen::Matrix<S, R, C>& a, bool* finite) noexcept {
   constexpr int kSafe = std::numeric_limits<S>::max_exponent / 8;
   if constexpr (std::is_same_v<S, double> || std::is_same_v<S, float>) {
-    // Fast path (issue 11): one pass of integer work over the biased exponent fields — their
+    // Fast path: one pass of integer work over the biased exponent fields — their
     // maximum is the exponent of max|A| (for normal numbers frexp's e = biased − bias + 1) and
     // an all-ones field is an inf or NaN. Zero or subnormal maxima take the exact loop below.
     using U = std::conditional_t<std::is_same_v<S, double>, std::uint64_t, std::uint32_t>;
-    constexpr int kMant = std::numeric_limits<S>::digits - 1;  // 52 or 23 stored bits
+    constexpr int kMant = std::numeric_limits<S>::digits - 1;        // 52 or 23 stored bits
     constexpr U kField = (U(1) << (sizeof(U) * 8 - 1 - kMant)) - 1;  // 0x7FF or 0xFF
     constexpr int kBias = std::numeric_limits<S>::max_exponent - 1;  // 1023 or 127
     U top = 0, bad = 0;
@@ -144,12 +145,12 @@ void unscale(Eigen::Matrix<S, C, R>& out, int e, Info<S>& info) noexcept {
 template <class S, int R, int C, class Impl>
 Info<S> unscaled(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& out,
                  const Impl& impl) noexcept {
-  return equilibrated(a, out, [&impl](const Eigen::Matrix<S, R, C>& m, int e,
-                                      Eigen::Matrix<S, C, R>& o) noexcept {
-    Info<S> info = impl(m, o);
-    unscale<S, R, C>(o, e, info);
-    return info;
-  });
+  return equilibrated(
+      a, out, [&impl](const Eigen::Matrix<S, R, C>& m, int e, Eigen::Matrix<S, C, R>& o) noexcept {
+        Info<S> info = impl(m, o);
+        unscale<S, R, C>(o, e, info);
+        return info;
+      });
 }
 
 /// Finishes an Info from singular values sorted in any order.
@@ -157,8 +158,8 @@ template <class S, class Vec>
 void fill_spectrum(const Vec& sigma, S relative_threshold, Info<S>& info) noexcept {
   info.sigma_max = sigma.maxCoeff();
   info.sigma_min = std::max(S(0), sigma.minCoeff());
-  info.condition = info.sigma_min > S(0) ? info.sigma_max / info.sigma_min
-                                         : std::numeric_limits<S>::infinity();
+  info.condition =
+      info.sigma_min > S(0) ? info.sigma_max / info.sigma_min : std::numeric_limits<S>::infinity();
   const S cut = relative_threshold * info.sigma_max;
   info.rank = 0;
   for (Eigen::Index i = 0; i < sigma.size(); ++i) {
@@ -185,10 +186,10 @@ class Svd {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    return detail::unscaled(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m,
-                                              Eigen::Matrix<S, C, R>& out) noexcept {
-      return impl(m, out);
-    });
+    return detail::unscaled(
+        a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m, Eigen::Matrix<S, C, R>& out) noexcept {
+          return impl(m, out);
+        });
   }
 
  private:
@@ -263,15 +264,17 @@ class DampedLeastSquares {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    return detail::equilibrated(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m, int e,
-                                                  Eigen::Matrix<S, C, R>& out) noexcept {
-      return impl(m, e, out);
-    });
+    return detail::equilibrated(
+        a, a_pinv,
+        [this](const Eigen::Matrix<S, R, C>& m, int e, Eigen::Matrix<S, C, R>& out) noexcept {
+          return impl(m, e, out);
+        });
   }
 
   /// The policy on A = 2^e · `a` (detail::equilibrated): μ and ε act as 2^−e μ, 2^−e ε on `a`.
   template <class S, int R, int C>
-  Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
+  Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e,
+               Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     Eigen::Matrix<S, K, K> gram;
@@ -301,13 +304,12 @@ class DampedLeastSquares {
     info.damping = f > S(0) ? mu_max * std::sqrt(f) : S(0);  // in the units of A
     // A⁺ = V diag(w′) Vᵀ Âᵀ with w′ = 2^−e w in the units of A: with λ = 2^2e λ̂,
     // w′ = 1/(2^e λ̂ + 2^−e μ²) damped, 1/(2^e λ̂) undamped — each term representable, so
-    // a tiny A under a large damping gives ≈ Aᵀ/μ², not 0 (issue 15).
+    // a tiny A under a large damping gives ≈ Aᵀ/μ², not 0.
     const S mu2 = std::ldexp(mu_max * mu_max * f, -e);  // 2^−e μ²; +inf: w′ = 0
     Eigen::Matrix<S, K, 1> w;
     for (int i = 0; i < K; ++i) {
       const S lam = std::ldexp(lambda(i), e);
-      w(i) = f > S(0) ? S(1) / (lam + mu2)
-                      : (sigma(i) > rel * info.sigma_max ? S(1) / lam : S(0));
+      w(i) = f > S(0) ? S(1) / (lam + mu2) : (sigma(i) > rel * info.sigma_max ? S(1) / lam : S(0));
     }
     Eigen::Matrix<S, K, K> vw, inner;
     for (int j = 0; j < K; ++j)
@@ -350,10 +352,10 @@ class NormalEquations {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    return detail::unscaled(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m,
-                                              Eigen::Matrix<S, C, R>& out) noexcept {
-      return impl(m, out);
-    });
+    return detail::unscaled(
+        a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m, Eigen::Matrix<S, C, R>& out) noexcept {
+          return impl(m, out);
+        });
   }
 
  private:
@@ -383,8 +385,7 @@ class NormalEquations {
     }
     info.sigma_max = std::sqrt(d_max);
     info.sigma_min = std::sqrt(d_min);
-    info.condition =
-        d_min > S(0) ? std::sqrt(d_max / d_min) : std::numeric_limits<S>::infinity();
+    info.condition = d_min > S(0) ? std::sqrt(d_max / d_min) : std::numeric_limits<S>::infinity();
     // x = Pᵀ L⁻ᵀ D⁺ L⁻¹ P rhs, with the dropped pivots' rows zeroed.
     rhs = ldlt.transpositionsP() * rhs;
     ldlt.matrixL().solveInPlace(rhs);
@@ -438,15 +439,17 @@ class Guarded {
 
   template <class S, int R, int C>
   Info<S> compute(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
-    return detail::equilibrated(a, a_pinv, [this](const Eigen::Matrix<S, R, C>& m, int e,
-                                                  Eigen::Matrix<S, C, R>& out) noexcept {
-      return impl(m, e, out);
-    });
+    return detail::equilibrated(
+        a, a_pinv,
+        [this](const Eigen::Matrix<S, R, C>& m, int e, Eigen::Matrix<S, C, R>& out) noexcept {
+          return impl(m, e, out);
+        });
   }
 
  private:
   template <class S, int R, int C>
-  Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e, Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
+  Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e,
+               Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
     constexpr bool kTall = R >= C;
     constexpr int K = kTall ? C : R;
     // Products as plain loops (parallax::detail): at these sizes Eigen's blocked GEMM costs

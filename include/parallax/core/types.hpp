@@ -120,7 +120,7 @@ bool finite_values(const S* p, Eigen::Index n) noexcept {
 /// unrolled reduction) for every matrix type it is called on, and the library calls it on
 /// dozens of types. A plain matrix is therefore checked by one loop over its storage per
 /// scalar type (`detail::finite_values`, exponent bits; the dynamic `allFinite()` it replaces
-/// was 13 % of the stereo servo step, issue 11), and any other expression by a coefficient loop.
+/// was 13 % of the stereo servo step), and any other expression by a coefficient loop.
 template <class Derived>
 bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
   using S = typename Derived::Scalar;

@@ -151,8 +151,7 @@ Triangulation<S> triangulate(const StereoRig<S>& rig, const Vec2<S>& xy_left,
 /// Jacobian with respect to `[x_l, y_l, x_r, y_r]` and `sigma_normalized` their standard
 /// deviations (normalized units: a pixel σ divided by fx or fy).
 template <class S>
-TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
-                                                    const Vec2<S>& xy_left,
+TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig, const Vec2<S>& xy_left,
                                                     const Vec2<S>& xy_right,
                                                     const Vec4<S>& sigma_normalized,
                                                     S min_depth = S(1e-6)) noexcept {
@@ -195,8 +194,8 @@ template <class S>
 TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
                                                     const PinholeCamera<S>& left,
                                                     const PinholeCamera<S>& right,
-                                                    const Vec2<S>& xy_left,
-                                                    const Vec2<S>& xy_right, S sigma_px) noexcept {
+                                                    const Vec2<S>& xy_left, const Vec2<S>& xy_right,
+                                                    S sigma_px) noexcept {
   const Vec4<S> sigma(sigma_px / left.fx, sigma_px / left.fy, sigma_px / right.fx,
                       sigma_px / right.fy);
   return triangulation_covariance(rig, xy_left, xy_right, sigma);
@@ -210,8 +209,8 @@ TriangulationCovariance<S> triangulation_covariance(const StereoRig<S>& rig,
 /// `StereoRig::min_baseline()` or a negative or NaN `min_disparity` (invalid_argument: it
 /// would accept points behind the rig).
 template <class S>
-Triangulation<S> triangulate_disparity(const Vec2<S>& xy_left, const Vec2<S>& xy_right,
-                                       S baseline, S min_disparity = S(1e-9)) noexcept {
+Triangulation<S> triangulate_disparity(const Vec2<S>& xy_left, const Vec2<S>& xy_right, S baseline,
+                                       S min_disparity = S(1e-9)) noexcept {
   if (!all_finite(xy_left) || !all_finite(xy_right) || !is_finite(baseline))
     return detail::invalid<S>(Status::non_finite_input);
   if (!(baseline >= StereoRig<S>::min_baseline()) || !(min_disparity >= S(0)))
@@ -277,9 +276,8 @@ struct VergedClosedForm {
 /// divide by (a parallel rig: use `triangulate_disparity`). When the rig is calibrated, prefer
 /// `triangulate` with the known extrinsics.
 template <class S>
-VergedClosedForm<S> triangulate_verged_closed_form(const Vec2<S>& xy_left,
-                                                   const Vec2<S>& xy_right, S baseline,
-                                                   S min_abs_y = S(1e-3)) noexcept {
+VergedClosedForm<S> triangulate_verged_closed_form(const Vec2<S>& xy_left, const Vec2<S>& xy_right,
+                                                   S baseline, S min_abs_y = S(1e-3)) noexcept {
   VergedClosedForm<S> out;
   if (!all_finite(xy_left) || !all_finite(xy_right) || !is_finite(baseline)) {
     out.result = detail::invalid<S>(Status::non_finite_input);
@@ -337,10 +335,26 @@ struct Triangulated {
   double max_residual = 0.05;
   void validate() const {
     if (!(std::isfinite(min_depth) && min_depth > 0))
-      throw std::invalid_argument("parallax::depth::Triangulated: min_depth must be finite and > 0 [m]");
+      throw std::invalid_argument(
+          "parallax::depth::Triangulated: min_depth must be finite and > 0 [m]");
     if (!(max_residual > 0))
       throw std::invalid_argument(
           "parallax::depth::Triangulated: max_residual must be > 0 (+inf: no check)");
+  }
+  /// The point in {S} [m] of one stereo pair of normalized image points, with this policy's
+  /// bounds. Returns ok, or why not: non_finite_input, outlier (rays miss by more than
+  /// `max_residual`), or invalid_depth (behind, too near, parallel rays); `p` then unchanged.
+  template <class S>
+  Status point(const StereoRig<S>& rig, const Vec2<S>& xy_left, const Vec2<S>& xy_right,
+               Vec3<S>& p) const noexcept {
+    const Triangulation<S> t = triangulate(rig, xy_left, xy_right, static_cast<S>(min_depth),
+                                           static_cast<S>(max_residual));
+    if (!t.valid)
+      return t.status == Status::non_finite_input || t.status == Status::outlier
+                 ? t.status
+                 : Status::invalid_depth;
+    p = t.point;
+    return Status::ok;
   }
 };
 }  // namespace depth

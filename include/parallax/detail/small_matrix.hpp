@@ -44,7 +44,7 @@ template <class S, int K>
 void lower_inverse(const Eigen::Matrix<S, K, K>& c, Eigen::Matrix<S, K, K>& ci) noexcept {
   ci.setZero();
   // K divisions, not K(K+1)/2: each row multiplies by its diagonal's reciprocal (a division
-  // costs several multiplications; issue 11).
+  // costs several multiplications).
   for (int j = 0; j < K; ++j) ci(j, j) = S(1) / c(j, j);
   for (int j = 0; j < K; ++j) {
     for (int i = j + 1; i < K; ++i) {
@@ -107,8 +107,8 @@ int symmetric_eigen(const Eigen::Matrix<S, K, K>& a, Eigen::Matrix<S, K, 1>& lam
         }
         // Rotation that zeroes m(p, q): t = tan φ, the smaller root of t² + 2θt − 1 = 0.
         const S theta = (aqq - app) / (S(2) * apq);
-        const S t = (theta >= S(0) ? S(1) : S(-1)) /
-                    (std::abs(theta) + std::sqrt(theta * theta + S(1)));
+        const S t =
+            (theta >= S(0) ? S(1) : S(-1)) / (std::abs(theta) + std::sqrt(theta * theta + S(1)));
         const S c = S(1) / std::sqrt(t * t + S(1));
         m(p, p) = app - t * apq;
         m(q, q) = aqq + t * apq;
@@ -175,8 +175,8 @@ int thin_svd(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, R, C>& u,
         // The rotation that makes columns p and q orthogonal: t = tan φ, the smaller root of
         // t² + 2ζt − 1 = 0 with ζ = (β − α)/(2γ).
         const S zeta = (beta - alpha) / (S(2) * gamma);
-        const S t = (zeta >= S(0) ? S(1) : S(-1)) /
-                    (std::abs(zeta) + std::sqrt(zeta * zeta + S(1)));
+        const S t =
+            (zeta >= S(0) ? S(1) : S(-1)) / (std::abs(zeta) + std::sqrt(zeta * zeta + S(1)));
         const S c = S(1) / std::sqrt(t * t + S(1));
         const S s = t * c;
         for (int k = 0; k < R; ++k) {
@@ -211,13 +211,13 @@ int thin_svd(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, R, C>& u,
 template <class A, class B, class Out>
 void mul(const A& a, const B& b, Out& out) noexcept {
   constexpr int R = A::RowsAtCompileTime, K = A::ColsAtCompileTime, C = B::ColsAtCompileTime;
-  static_assert(B::RowsAtCompileTime == K && Out::RowsAtCompileTime == R &&
-                    Out::ColsAtCompileTime == C,
-                "parallax::detail::mul: sizes do not agree");
+  static_assert(
+      B::RowsAtCompileTime == K && Out::RowsAtCompileTime == R && Out::ColsAtCompileTime == C,
+      "parallax::detail::mul: sizes do not agree");
   using S = typename Out::Scalar;
   // Column by column, k outer and i inner: each out(i, j) still sums its products in k order
   // from zero (the same rounding as a dot product per entry), but the inner loop runs down a
-  // column, contiguous in a and out, and vectorizes (issue 11).
+  // column, contiguous in a and out, and vectorizes.
   // A local column: `out` may not be assumed apart from a and b, so accumulating in it would
   // store and reload every term.
   for (int j = 0; j < C; ++j) {
@@ -235,9 +235,9 @@ void mul(const A& a, const B& b, Out& out) noexcept {
 template <class A, class B, class Out>
 void mul_tn(const A& a, const B& b, Out& out) noexcept {
   constexpr int R = A::ColsAtCompileTime, K = A::RowsAtCompileTime, C = B::ColsAtCompileTime;
-  static_assert(B::RowsAtCompileTime == K && Out::RowsAtCompileTime == R &&
-                    Out::ColsAtCompileTime == C,
-                "parallax::detail::mul_tn: sizes do not agree");
+  static_assert(
+      B::RowsAtCompileTime == K && Out::RowsAtCompileTime == R && Out::ColsAtCompileTime == C,
+      "parallax::detail::mul_tn: sizes do not agree");
   using S = typename Out::Scalar;
   for (int j = 0; j < C; ++j)
     for (int i = 0; i < R; ++i) {
@@ -251,9 +251,9 @@ void mul_tn(const A& a, const B& b, Out& out) noexcept {
 template <class A, class B, class Out>
 void mul_nt(const A& a, const B& b, Out& out) noexcept {
   constexpr int R = A::RowsAtCompileTime, K = A::ColsAtCompileTime, C = B::RowsAtCompileTime;
-  static_assert(B::ColsAtCompileTime == K && Out::RowsAtCompileTime == R &&
-                    Out::ColsAtCompileTime == C,
-                "parallax::detail::mul_nt: sizes do not agree");
+  static_assert(
+      B::ColsAtCompileTime == K && Out::RowsAtCompileTime == R && Out::ColsAtCompileTime == C,
+      "parallax::detail::mul_nt: sizes do not agree");
   using S = typename Out::Scalar;
   for (int j = 0; j < C; ++j) {  // as `mul`: k outer, i inner, the same sums
     S acc[R];

@@ -34,7 +34,7 @@ void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
 }  // namespace detail
 
 /// `L` of eq 2.21 written into `l` (see the value-returning overload below), with `l` zero
-/// unless ok. The status names the cause (issue 15): non_finite_input for a NaN or infinite
+/// unless ok. The status names the cause: non_finite_input for a NaN or infinite
 /// x, y or Z = NaN, and for a finite x, y so large that a row overflows (x² beyond the range);
 /// invalid_depth for Z ≤ 0, Z = +inf, or Z so small (e.g. denormal) that 1/Z overflows.
 template <class S>

@@ -40,7 +40,7 @@ Status camera_rows(const Pose<S>& c_T_s, const Mat6<S>& c_V_s, const Vec3<S>& p_
     return st;
   }
   // rows = l · V with V = [R, [t]×R; 0, R]: its zero block skipped (54 products, not 72;
-  // issue 11). The sums run in the same order as a full product's, the zero terms left out.
+  // measured). The sums run in the same order as a full product's, the zero terms left out.
   for (int i = 0; i < 2; ++i) {
     for (int j = 0; j < 3; ++j) {
       rows(i, j) = l(i, 0) * c_V_s(0, j) + l(i, 1) * c_V_s(1, j) + l(i, 2) * c_V_s(2, j);

@@ -17,12 +17,14 @@
 /// The reserved word is 0 over TCP; over UDP DENSO's client writes the serial of the request's
 /// first attempt there and keeps it on every retry, while each retry takes a new serial
 /// (bcap_client.c, `send_receive`), so a controller can tell a retry from a new request.
-/// `encode_slv_move` writes 0 unless told otherwise (the bare stream of issue 4); the session
+/// `encode_slv_move` writes 0 unless told otherwise (the bare stream); the session
 /// (bcap_session.hpp) follows the UDP rule. Decoders accept any reserved value and report it.
 /// Encoding into a caller's buffer and decoding are allocation-free and noexcept;
 /// `slv_move_packet` (design.md §3) returns a vector for convenience.
 #pragma once
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "parallax/io/wire.hpp"
@@ -48,11 +50,11 @@ inline constexpr std::size_t kSlvMoveChars = 7;
 
 /// Bytes of a slvMove request with `count` joints: 68 + 8 count.
 constexpr std::size_t slv_move_size(std::size_t count) noexcept {
-  return 1 + 4 + 2 + 2 + 4 + 2          // SOH, length, serial, reserved, function id, argc
-         + (4 + 2 + 4 + 4)              // handle: length, VT_I4, count 1, i32
+  return 1 + 4 + 2 + 2 + 4 + 2                  // SOH, length, serial, reserved, function id, argc
+         + (4 + 2 + 4 + 4)                      // handle: length, VT_I4, count 1, i32
          + (4 + 2 + 4 + 4 + 2 * kSlvMoveChars)  // BSTR: length, type, count 1, byte length, chars
-         + (4 + 2 + 4 + 8 * count)      // joints
-         + 1;                           // EOT
+         + (4 + 2 + 4 + 8 * count)              // joints
+         + 1;                                   // EOT
 }
 
 /// The serial after `s`: 1…65535, then 1 again (0 is never used).
@@ -95,24 +97,37 @@ inline WireStatus encode_slv_move(std::uint16_t serial, std::int32_t robot_handl
   std::uint8_t* p = detail::put_frame_header(out, size, serial, kRobotExecute, 3);
   wire::put_uint<std::uint16_t>(out + 7, reserved);
   // argument 1: VT_I4 handle
-  wire::put_uint<std::uint32_t>(p, 2 + 4 + 4); p += 4;
-  wire::put_uint<std::uint16_t>(p, kVtI4); p += 2;
-  wire::put_uint<std::uint32_t>(p, 1); p += 4;
-  wire::put_i32(p, robot_handle); p += 4;
+  wire::put_uint<std::uint32_t>(p, 2 + 4 + 4);
+  p += 4;
+  wire::put_uint<std::uint16_t>(p, kVtI4);
+  p += 2;
+  wire::put_uint<std::uint32_t>(p, 1);
+  p += 4;
+  wire::put_i32(p, robot_handle);
+  p += 4;
   // argument 2: VT_BSTR "slvMove"
-  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(2 + 4 + 4 + 2 * kSlvMoveChars)); p += 4;
-  wire::put_uint<std::uint16_t>(p, kVtBstr); p += 2;
-  wire::put_uint<std::uint32_t>(p, 1); p += 4;
-  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(2 * kSlvMoveChars)); p += 4;
+  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(2 + 4 + 4 + 2 * kSlvMoveChars));
+  p += 4;
+  wire::put_uint<std::uint16_t>(p, kVtBstr);
+  p += 2;
+  wire::put_uint<std::uint32_t>(p, 1);
+  p += 4;
+  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(2 * kSlvMoveChars));
+  p += 4;
   for (std::size_t i = 0; i < kSlvMoveChars; ++i) {
-    wire::put_uint<std::uint16_t>(p, static_cast<std::uint16_t>(kSlvMove[i])); p += 2;
+    wire::put_uint<std::uint16_t>(p, static_cast<std::uint16_t>(kSlvMove[i]));
+    p += 2;
   }
   // argument 3: VT_R8 | VT_ARRAY joints [deg]
-  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(2 + 4 + 8 * count)); p += 4;
-  wire::put_uint<std::uint16_t>(p, kVtR8 | kVtArray); p += 2;
-  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(count)); p += 4;
+  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(2 + 4 + 8 * count));
+  p += 4;
+  wire::put_uint<std::uint16_t>(p, kVtR8 | kVtArray);
+  p += 2;
+  wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(count));
+  p += 4;
   for (std::size_t i = 0; i < count; ++i) {
-    wire::put_f64(p, joints_deg[i]); p += 8;
+    wire::put_f64(p, joints_deg[i]);
+    p += 8;
   }
   *p++ = kEot;
   if (written) *written = size;
@@ -125,9 +140,8 @@ inline std::vector<std::uint8_t> slv_move_packet(std::uint16_t serial, std::int3
                                                  const double* joints_deg, std::size_t count) {
   std::vector<std::uint8_t> out(valid_joint_count(count) ? slv_move_size(count) : 0);
   std::size_t n = 0;
-  if (out.empty() ||
-      encode_slv_move(serial, robot_handle, joints_deg, count, out.data(), out.size(), &n) !=
-          WireStatus::ok)
+  if (out.empty() || encode_slv_move(serial, robot_handle, joints_deg, count, out.data(),
+                                     out.size(), &n) != WireStatus::ok)
     return {};
   return out;
 }
@@ -212,7 +226,8 @@ inline WireStatus decode_slv_move(const std::uint8_t* p, std::size_t size, SlvMo
       wire::get_uint<std::uint32_t>(a[1].data) != 2 * kSlvMoveChars)
     return WireStatus::bad_length;
   for (std::size_t i = 0; i < kSlvMoveChars; ++i)
-    if (wire::get_uint<std::uint16_t>(a[1].data + 4 + 2 * i) != static_cast<std::uint16_t>(kSlvMove[i]))
+    if (wire::get_uint<std::uint16_t>(a[1].data + 4 + 2 * i) !=
+        static_cast<std::uint16_t>(kSlvMove[i]))
       return WireStatus::bad_value;
   if (a[2].type != (kVtR8 | kVtArray)) return WireStatus::bad_type;
   if (!valid_joint_count(a[2].count)) return WireStatus::bad_count;
@@ -244,7 +259,7 @@ struct Reply {
   ReplyKind kind = ReplyKind::error;
   std::size_t count = 0;  ///< elements of an R8 array argument (0 if none)
   double values[kMaxArrayInReply] = {};
-  bool has_i4 = false;    ///< a VT_I4 / VT_UI4 scalar came back (a handle, a mode)
+  bool has_i4 = false;  ///< a VT_I4 / VT_UI4 scalar came back (a handle, a mode)
   std::int32_t i4 = 0;
 };
 
@@ -313,11 +328,15 @@ inline WireStatus encode_reply(std::uint16_t serial, std::int32_t hresult, const
     if (!wire::finite_f64(values[i])) return WireStatus::non_finite;
   std::uint8_t* p = detail::put_frame_header(out, size, serial, hresult, count ? 1 : 0);
   if (count) {
-    wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(6 + 8 * count)); p += 4;
-    wire::put_uint<std::uint16_t>(p, kVtR8 | kVtArray); p += 2;
-    wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(count)); p += 4;
+    wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(6 + 8 * count));
+    p += 4;
+    wire::put_uint<std::uint16_t>(p, kVtR8 | kVtArray);
+    p += 2;
+    wire::put_uint<std::uint32_t>(p, static_cast<std::uint32_t>(count));
+    p += 4;
     for (std::size_t i = 0; i < count; ++i) {
-      wire::put_f64(p, values[i]); p += 8;
+      wire::put_f64(p, values[i]);
+      p += 8;
     }
   }
   *p++ = kEot;
@@ -326,3 +345,36 @@ inline WireStatus encode_reply(std::uint16_t serial, std::int32_t hresult, const
 }
 
 }  // namespace parallax::io::bcap
+
+namespace parallax::io {
+
+/// b-CAP's slvMove as a codec type for `io::JointWriter` (io/joint_writer.hpp): the joints in
+/// degrees, padded with zeros to the `joints` (6, 8 or 9) the RC8 takes, with the robot handle
+/// and a serial 1…65535 (wrapping past 0). For the bare stream; the whole session
+/// (io/bcap_session.hpp) reads every reply and sends the writer's `position()` itself.
+struct BcapCodec {
+  static constexpr const char* kName = "bcap";
+  static constexpr std::size_t kMaxPacketSize = bcap::slv_move_size(bcap::kMaxJoints);
+  std::int32_t handle = 0;   ///< from the controller's Controller_GetRobot
+  int joints = 6;            ///< values in each slvMove: 6, 8 or 9, at least the joints streamed
+  std::uint16_t serial = 0;  ///< the last packet's serial (0 before the first)
+  void validate(int streamed) const {
+    if (!bcap::valid_joint_count(static_cast<std::size_t>(joints)))
+      throw std::invalid_argument("parallax::io::BcapCodec: joints must be 6, 8 or 9");
+    if (joints < streamed)
+      throw std::invalid_argument("parallax::io::BcapCodec: joints (" + std::to_string(joints) +
+                                  ") must be at least the " + std::to_string(streamed) +
+                                  " joints streamed; slvMove takes 6, 8 or 9");
+  }
+  WireStatus encode(const double* q_rad, int streamed, std::int64_t /*now_ns*/, std::uint8_t* out,
+                    std::size_t cap, std::size_t* n) noexcept {
+    double deg[bcap::kMaxJoints] = {};
+    for (int i = 0; i < streamed && i < static_cast<int>(bcap::kMaxJoints); ++i)
+      deg[i] = q_rad[i] * (180.0 / 3.14159265358979323846);  // M_PI
+    serial = bcap::next_serial(serial);
+    return bcap::encode_slv_move(serial, handle, deg, static_cast<std::size_t>(joints), out, cap,
+                                 n);
+  }
+};
+
+}  // namespace parallax::io

@@ -1,5 +1,5 @@
 /// @file
-/// The whole DENSO b-CAP session over UDP (issue 14): any request built into a caller's
+/// The whole DENSO b-CAP session over UDP: any request built into a caller's
 /// buffer, any request decoded (for the controller simulator), the UDP client with DENSO's
 /// serial/reserved retry rule, and the session that takes an RC8 into slave mode, streams
 /// slvMove with every reply read, and always leaves it in order.
@@ -49,7 +49,7 @@ inline constexpr std::int32_t kRobotRelease = 84;
 inline constexpr std::uint16_t kVtEmpty = 0;
 inline constexpr std::uint16_t kVtI2 = 2;
 
-inline constexpr std::int32_t kSlaveModeJ2 = 0x202;   ///< slave mode 2 (sync), joint positions
+inline constexpr std::int32_t kSlaveModeJ2 = 0x202;  ///< slave mode 2 (sync), joint positions
 inline constexpr std::int32_t kRecvFormatJoints = 0x0002;
 
 constexpr std::int32_t hr(std::uint32_t v) noexcept { return static_cast<std::int32_t>(v); }
@@ -62,36 +62,56 @@ inline constexpr std::int32_t kEInvalidArg = hr(0x80070057u);
 // The controller simulator's own errors (parallax_rc8_sim). The real RC8 reports these cases with
 // codes from DENSO's error table, which this project does not have; these carry the HRESULT
 // customer bit (0x20000000) so that they cannot be taken for DENSO's.
-inline constexpr std::int32_t kESimNotSlave = hr(0xA0000101u);     ///< slvMove outside slave mode
-inline constexpr std::int32_t kESimNoArm = hr(0xA0000102u);        ///< needs TakeArm first
-inline constexpr std::int32_t kESimMotorOff = hr(0xA0000103u);     ///< slave mode with the motor off
-inline constexpr std::int32_t kESimJointLimit = hr(0xA0000104u);   ///< a point beyond a joint limit
-inline constexpr std::int32_t kESimSpeedLimit = hr(0xA0000105u);   ///< a step faster than the joint speed
+inline constexpr std::int32_t kESimNotSlave = hr(0xA0000101u);    ///< slvMove outside slave mode
+inline constexpr std::int32_t kESimNoArm = hr(0xA0000102u);       ///< needs TakeArm first
+inline constexpr std::int32_t kESimMotorOff = hr(0xA0000103u);    ///< slave mode with the motor off
+inline constexpr std::int32_t kESimJointLimit = hr(0xA0000104u);  ///< a point beyond a joint limit
+inline constexpr std::int32_t kESimSpeedLimit =
+    hr(0xA0000105u);  ///< a step faster than the joint speed
 inline constexpr std::int32_t kESimMissedCycle = hr(0xA0000106u);  ///< no point for too many cycles
 inline constexpr std::int32_t kESimInjected = hr(0xA0000107u);     ///< an error injected for a test
-inline constexpr std::int32_t kESimInError = hr(0xA0000108u);      ///< refused: the controller is in error
+inline constexpr std::int32_t kESimInError =
+    hr(0xA0000108u);  ///< refused: the controller is in error
 
 /// The name of an HRESULT this project knows, or nullptr.
 constexpr const char* hresult_name(std::int32_t h) noexcept {
   switch (h) {
-    case kSOk: return "S_OK";
-    case kSExecuting: return "S_EXECUTING";
-    case kSBufFull: return "S_BUF_FULL";
-    case kEBufFull: return "E_BUF_FULL";
-    case kENotImpl: return "E_NOTIMPL";
-    case kEFail: return "E_FAIL";
-    case kEAccessDenied: return "E_ACCESSDENIED";
-    case kEHandle: return "E_HANDLE";
-    case kEInvalidArg: return "E_INVALIDARG";
-    case kESimNotSlave: return "E_SIM_NOT_IN_SLAVE_MODE";
-    case kESimNoArm: return "E_SIM_ARM_NOT_TAKEN";
-    case kESimMotorOff: return "E_SIM_MOTOR_OFF";
-    case kESimJointLimit: return "E_SIM_JOINT_LIMIT";
-    case kESimSpeedLimit: return "E_SIM_JOINT_SPEED";
-    case kESimMissedCycle: return "E_SIM_MISSED_CYCLE";
-    case kESimInjected: return "E_SIM_INJECTED";
-    case kESimInError: return "E_SIM_CONTROLLER_IN_ERROR";
-    default: return nullptr;
+    case kSOk:
+      return "S_OK";
+    case kSExecuting:
+      return "S_EXECUTING";
+    case kSBufFull:
+      return "S_BUF_FULL";
+    case kEBufFull:
+      return "E_BUF_FULL";
+    case kENotImpl:
+      return "E_NOTIMPL";
+    case kEFail:
+      return "E_FAIL";
+    case kEAccessDenied:
+      return "E_ACCESSDENIED";
+    case kEHandle:
+      return "E_HANDLE";
+    case kEInvalidArg:
+      return "E_INVALIDARG";
+    case kESimNotSlave:
+      return "E_SIM_NOT_IN_SLAVE_MODE";
+    case kESimNoArm:
+      return "E_SIM_ARM_NOT_TAKEN";
+    case kESimMotorOff:
+      return "E_SIM_MOTOR_OFF";
+    case kESimJointLimit:
+      return "E_SIM_JOINT_LIMIT";
+    case kESimSpeedLimit:
+      return "E_SIM_JOINT_SPEED";
+    case kESimMissedCycle:
+      return "E_SIM_MISSED_CYCLE";
+    case kESimInjected:
+      return "E_SIM_INJECTED";
+    case kESimInError:
+      return "E_SIM_CONTROLLER_IN_ERROR";
+    default:
+      return nullptr;
   }
 }
 
@@ -207,7 +227,8 @@ struct Request {
 /// Checks the frame and the framing of every argument; the views point into `p`.
 inline WireStatus decode_request(const std::uint8_t* p, std::size_t size, Request& r) noexcept {
   Request out;
-  WireStatus st = detail::check_frame(p, size, &out.serial, &out.function, &out.argc, &out.reserved);
+  WireStatus st =
+      detail::check_frame(p, size, &out.serial, &out.function, &out.argc, &out.reserved);
   if (st != WireStatus::ok) return st;
   if (out.argc > kMaxArgs) return WireStatus::bad_count;
   const std::uint8_t* q = p + 15;
@@ -267,8 +288,10 @@ inline bool arg_r8_array(const ArgView& a, double* out, std::size_t cap, std::si
 }
 
 /// An I4 array into `out`.
-inline bool arg_i4_array(const ArgView& a, std::int32_t* out, std::size_t cap, std::size_t* n) noexcept {
-  if (a.type != (kVtI4 | kVtArray) || a.count > cap || a.size != 4 * std::size_t(a.count)) return false;
+inline bool arg_i4_array(const ArgView& a, std::int32_t* out, std::size_t cap,
+                         std::size_t* n) noexcept {
+  if (a.type != (kVtI4 | kVtArray) || a.count > cap || a.size != 4 * std::size_t(a.count))
+    return false;
   for (std::uint32_t i = 0; i < a.count; ++i) out[i] = wire::get_i32(a.data + 4 * i);
   *n = a.count;
   return true;
@@ -286,7 +309,7 @@ inline bool same_command(const char* a, const char* b) noexcept {
 
 /// The outcome of one request: the transport, the reply's framing, the HRESULT and the reply.
 struct CallResult {
-  IoStatus io = IoStatus::ok;     ///< timeout: no answer after every attempt
+  IoStatus io = IoStatus::ok;        ///< timeout: no answer after every attempt
   WireStatus wire = WireStatus::ok;  ///< the request could not be encoded
   std::int32_t hresult = kEFail;
   int attempts = 0;
@@ -297,7 +320,8 @@ struct CallResult {
 /// What went wrong with a request, for a log line: no answer, an encoding error, or the HRESULT.
 inline const char* describe(const CallResult& r, char* out, std::size_t cap) noexcept {
   if (r.io != IoStatus::ok) {
-    std::snprintf(out, cap, "no answer from the controller (%s after %d attempts)", to_string(r.io), r.attempts);
+    std::snprintf(out, cap, "no answer from the controller (%s after %d attempts)", to_string(r.io),
+                  r.attempts);
     return out;
   }
   if (r.wire != WireStatus::ok) {
@@ -323,7 +347,8 @@ class Client {
 
   Client(UdpSocket socket, const Config& config) : socket_(std::move(socket)), config_(config) {
     if (config_.attempts < 1 || config_.attempts > 7)
-      throw std::invalid_argument("parallax::io::bcap::Client: attempts must be 1 to 7 (DENSO's range)");
+      throw std::invalid_argument(
+          "parallax::io::bcap::Client: attempts must be 1 to 7 (DENSO's range)");
     if (config_.timeout_ms < 1 || config_.timeout_ms > 60000)
       throw std::invalid_argument("parallax::io::bcap::Client: timeout_ms must be 1 to 60000");
   }
@@ -369,7 +394,8 @@ class Client {
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + std::chrono::milliseconds(config_.timeout_ms);
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
       if (left < 0) return IoStatus::timeout;
       std::size_t n = 0;
       const IoStatus io = socket_.receive(reply_, sizeof reply_, &n, static_cast<int>(left) + 1);
@@ -412,47 +438,76 @@ class Client {
 
 /// The steps of a session, in the order `open` takes them and `close` undoes them.
 enum class Step : std::uint8_t {
-  none, service_start, controller_connect, get_robot, take_arm, motor_on, current_joints, recv_format,
-  slave_mode, stream, slave_mode_off, motor_off, give_arm, robot_release, controller_disconnect,
+  none,
+  service_start,
+  controller_connect,
+  get_robot,
+  take_arm,
+  motor_on,
+  current_joints,
+  recv_format,
+  slave_mode,
+  stream,
+  slave_mode_off,
+  motor_off,
+  give_arm,
+  robot_release,
+  controller_disconnect,
   service_stop
 };
 
 constexpr const char* to_string(Step s) noexcept {
   switch (s) {
-    case Step::none: return "none";
-    case Step::service_start: return "Service_Start";
-    case Step::controller_connect: return "Controller_Connect";
-    case Step::get_robot: return "Controller_GetRobot";
-    case Step::take_arm: return "Robot_Execute TakeArm";
-    case Step::motor_on: return "Robot_Execute Motor 1";
-    case Step::current_joints: return "Robot_Execute CurJnt";
-    case Step::recv_format: return "Robot_Execute slvRecvFormat";
-    case Step::slave_mode: return "Robot_Execute slvChangeMode";
-    case Step::stream: return "Robot_Execute slvMove";
-    case Step::slave_mode_off: return "Robot_Execute slvChangeMode 0";
-    case Step::motor_off: return "Robot_Execute Motor 0";
-    case Step::give_arm: return "Robot_Execute GiveArm";
-    case Step::robot_release: return "Robot_Release";
-    case Step::controller_disconnect: return "Controller_Disconnect";
-    case Step::service_stop: return "Service_Stop";
+    case Step::none:
+      return "none";
+    case Step::service_start:
+      return "Service_Start";
+    case Step::controller_connect:
+      return "Controller_Connect";
+    case Step::get_robot:
+      return "Controller_GetRobot";
+    case Step::take_arm:
+      return "Robot_Execute TakeArm";
+    case Step::motor_on:
+      return "Robot_Execute Motor 1";
+    case Step::current_joints:
+      return "Robot_Execute CurJnt";
+    case Step::recv_format:
+      return "Robot_Execute slvRecvFormat";
+    case Step::slave_mode:
+      return "Robot_Execute slvChangeMode";
+    case Step::stream:
+      return "Robot_Execute slvMove";
+    case Step::slave_mode_off:
+      return "Robot_Execute slvChangeMode 0";
+    case Step::motor_off:
+      return "Robot_Execute Motor 0";
+    case Step::give_arm:
+      return "Robot_Execute GiveArm";
+    case Step::robot_release:
+      return "Robot_Release";
+    case Step::controller_disconnect:
+      return "Controller_Disconnect";
+    case Step::service_stop:
+      return "Service_Stop";
   }
   return "unknown";
 }
 
 struct SessionConfig {
-  std::string service_option;                   ///< Service_Start's option ("" or e.g. ",WDT=400")
-  std::string controller_name;                  ///< Controller_Connect: name, provider, machine, option
+  std::string service_option;   ///< Service_Start's option ("" or e.g. ",WDT=400")
+  std::string controller_name;  ///< Controller_Connect: name, provider, machine, option
   std::string provider = "CaoProv.DENSO.VRC";
   std::string machine = "localhost";
   std::string controller_option;
-  std::string robot_name = "Robot";             ///< Controller_GetRobot: name, option
+  std::string robot_name = "Robot";  ///< Controller_GetRobot: name, option
   std::string robot_option;
-  std::int32_t arm_group = 0;                   ///< TakeArm [arm group, keep = 1]
-  bool recv_format = true;                      ///< send slvRecvFormat (joints back) before slave mode
-  std::int32_t slave_mode = kSlaveModeJ2;       ///< slvChangeMode's argument
-  int joints = 6;                               ///< values per slvMove: 6, 8 or 9
-  int max_buf_full_resends = 8;                 ///< E_BUF_FULL: the same point again, at most this often
-  int buf_full_wait_us = 1000;                  ///< between those resends
+  std::int32_t arm_group = 0;              ///< TakeArm [arm group, keep = 1]
+  bool recv_format = true;                 ///< send slvRecvFormat (joints back) before slave mode
+  std::int32_t slave_mode = kSlaveModeJ2;  ///< slvChangeMode's argument
+  int joints = 6;                          ///< values per slvMove: 6, 8 or 9
+  int max_buf_full_resends = 8;            ///< E_BUF_FULL: the same point again, at most this often
+  int buf_full_wait_us = 1000;             ///< between those resends
 };
 
 /// The outcome of one slvMove.
@@ -464,8 +519,8 @@ struct MoveResult {
   };
   Kind kind = Kind::failed;
   CallResult call;
-  int resends = 0;             ///< E_BUF_FULL answers before the outcome
-  std::size_t count = 0;       ///< joints in the reply (0 if it carried none)
+  int resends = 0;        ///< E_BUF_FULL answers before the outcome
+  std::size_t count = 0;  ///< joints in the reply (0 if it carried none)
   double joints_deg[kMaxJoints] = {};
 };
 
@@ -499,47 +554,61 @@ class Session {
       return false;
     }
     report_ = {};
-    if (!step(Step::service_start, kServiceStart, [&](PacketWriter& w) noexcept { w.bstr(config_.service_option.c_str()); })) return false;
+    if (!step(Step::service_start, kServiceStart,
+              [&](PacketWriter& w) noexcept { w.bstr(config_.service_option.c_str()); }))
+      return false;
     service_ = true;
     CallResult r;
-    if (!step(Step::controller_connect, kControllerConnect, [&](PacketWriter& w) noexcept {
-          w.bstr(config_.controller_name.c_str());
-          w.bstr(config_.provider.c_str());
-          w.bstr(config_.machine.c_str());
-          w.bstr(config_.controller_option.c_str());
-        }, &r))
+    if (!step(
+            Step::controller_connect, kControllerConnect,
+            [&](PacketWriter& w) noexcept {
+              w.bstr(config_.controller_name.c_str());
+              w.bstr(config_.provider.c_str());
+              w.bstr(config_.machine.c_str());
+              w.bstr(config_.controller_option.c_str());
+            },
+            &r))
       return false;
     if (!r.reply.has_i4) return fail_open(Step::controller_connect, r);
     controller_ = r.reply.i4;
     have_controller_ = true;
-    if (!step(Step::get_robot, kControllerGetRobot, [&](PacketWriter& w) noexcept {
-          w.i4(controller_);
-          w.bstr(config_.robot_name.c_str());
-          w.bstr(config_.robot_option.c_str());
-        }, &r))
+    if (!step(
+            Step::get_robot, kControllerGetRobot,
+            [&](PacketWriter& w) noexcept {
+              w.i4(controller_);
+              w.bstr(config_.robot_name.c_str());
+              w.bstr(config_.robot_option.c_str());
+            },
+            &r))
       return false;
     if (!r.reply.has_i4) return fail_open(Step::get_robot, r);
     robot_ = r.reply.i4;
     have_robot_ = true;
     const std::int32_t take[2] = {config_.arm_group, 1};
-    if (!execute(Step::take_arm, "TakeArm", [&](PacketWriter& w) noexcept { w.i4_array(take, 2); })) return false;
+    if (!execute(Step::take_arm, "TakeArm", [&](PacketWriter& w) noexcept { w.i4_array(take, 2); }))
+      return false;
     arm_ = true;
     if (!execute(Step::motor_on, "Motor", [](PacketWriter& w) noexcept { w.i4(1); })) return false;
     motor_ = true;
     // Where the arm stands: the first slvMove must start there.
-    if (!step(Step::current_joints, kRobotExecute, [&](PacketWriter& w) noexcept {
-          w.i4(robot_);
-          w.bstr("CurJnt");
-          w.empty();
-        }, &r))
+    if (!step(
+            Step::current_joints, kRobotExecute,
+            [&](PacketWriter& w) noexcept {
+              w.i4(robot_);
+              w.bstr("CurJnt");
+              w.empty();
+            },
+            &r))
       return false;
     if (r.reply.count < 6) return fail_open(Step::current_joints, r);
     start_count_ = r.reply.count < kMaxJoints ? r.reply.count : kMaxJoints;
     for (std::size_t i = 0; i < start_count_; ++i) start_deg_[i] = r.reply.values[i];
-    if (config_.recv_format &&
-        !execute(Step::recv_format, "slvRecvFormat", [](PacketWriter& w) noexcept { w.i4(kRecvFormatJoints); }))
+    if (config_.recv_format && !execute(Step::recv_format, "slvRecvFormat",
+                                        [](PacketWriter& w) noexcept { w.i4(kRecvFormatJoints); }))
       return false;
-    if (!execute(Step::slave_mode, "slvChangeMode", [&](PacketWriter& w) noexcept { w.i4(config_.slave_mode); })) return false;
+    if (!execute(Step::slave_mode, "slvChangeMode",
+                 [&](PacketWriter& w) noexcept { w.i4(config_.slave_mode); }))
+      return false;
     slave_ = true;
     return true;
   }
@@ -564,7 +633,8 @@ class Session {
         w.r8_array(joints_deg, n);
       });
       ++report_.moves;
-      if (m.call.io == IoStatus::ok && m.call.wire == WireStatus::ok && m.call.hresult == kEBufFull) {
+      if (m.call.io == IoStatus::ok && m.call.wire == WireStatus::ok &&
+          m.call.hresult == kEBufFull) {
         ++report_.buf_full;
         if (m.resends >= config_.max_buf_full_resends) {
           ++report_.busy;
@@ -612,7 +682,8 @@ class Session {
     }
     if (have_controller_) {
       have_controller_ = false;
-      shutdown(client_.call(kControllerDisconnect, [&](PacketWriter& w) noexcept { w.i4(controller_); }));
+      shutdown(client_.call(kControllerDisconnect,
+                            [&](PacketWriter& w) noexcept { w.i4(controller_); }));
     }
     if (service_) {
       service_ = false;

@@ -5,7 +5,7 @@
 /// future; it counts every rejection by reason and gives the servo's watchdog the age of the
 /// newest accepted features.
 ///
-/// Time (docs/conventions.md, "Time"; issue 15). Capture stamps are nanoseconds of a clock
+/// Time (docs/conventions.md, "Time"). Capture stamps are nanoseconds of a clock
 /// both ends share (`CLOCK_MONOTONIC` on one host, PTP/NTP across two). They are used only to
 /// refuse a packet — captured more than `max_age_ns` before the receiver's `now_ns` (late),
 /// or more than `max_skew_ns` after it (future, including any wire value above INT64_MAX) —
@@ -17,11 +17,11 @@
 /// 1 … `max_gap` ahead of the newest accepted (u32, wrapping). Anything else — behind, or far
 /// ahead — is refused, but when it was captured after the newest accepted it counts toward a
 /// resynchronisation: after `resync_packets` such packets in a row, each 1 … `max_gap` ahead
-/// of the one before (a sender that restarted, or jumped), the gate follows the new numbering; after a silence of `max_age_ns` on the
-/// receiver's clock the first timely packet is accepted whatever its number. So a restart
-/// costs at most `resync_packets − 1` packets, and no single number can lock the gate out.
-/// Sending and receiving are allocation-free and noexcept; construction throws like
-/// `UdpSocket`.
+/// of the one before (a sender that restarted, or jumped), the gate follows the new numbering;
+/// after a silence of `max_age_ns` on the receiver's clock the first timely packet is accepted
+/// whatever its number. So a restart costs at most `resync_packets − 1` packets, and no single
+/// number can lock the gate out. Sending and receiving are allocation-free and noexcept;
+/// construction throws like `UdpSocket`.
 #pragma once
 
 #include <array>
@@ -49,14 +49,22 @@ enum class Rejection : std::uint8_t {
 
 constexpr const char* to_string(Rejection r) noexcept {
   switch (r) {
-    case Rejection::malformed: return "malformed";
-    case Rejection::duplicate: return "duplicate";
-    case Rejection::reordered: return "reordered";
-    case Rejection::late: return "late";
-    case Rejection::truncated: return "truncated";
-    case Rejection::future: return "future";
-    case Rejection::out_of_window: return "out_of_window";
-    case Rejection::count_: break;
+    case Rejection::malformed:
+      return "malformed";
+    case Rejection::duplicate:
+      return "duplicate";
+    case Rejection::reordered:
+      return "reordered";
+    case Rejection::late:
+      return "late";
+    case Rejection::truncated:
+      return "truncated";
+    case Rejection::future:
+      return "future";
+    case Rejection::out_of_window:
+      return "out_of_window";
+    case Rejection::count_:
+      break;
   }
   return "unknown";
 }
@@ -67,8 +75,8 @@ class SequenceGate {
   struct Config {
     std::int64_t max_age_ns = 100'000'000;  ///< > 0: older captures are late
     std::int64_t max_skew_ns = 5'000'000;   ///< ≥ 0: captures this far after now are accepted
-    std::uint32_t max_gap = 1000;           ///< 1 … 2³¹ − 1: the most packets that may be lost
-    int resync_packets = 3;                 ///< ≥ 1: consistent packets that adopt a new numbering
+    std::uint32_t max_gap = 1000;  ///< 1 … 2³¹ − 1: the most packets that may be lost
+    int resync_packets = 3;        ///< ≥ 1: consistent packets that adopt a new numbering
   };
 
   explicit SequenceGate(std::int64_t max_age_ns = 100'000'000)
@@ -82,7 +90,8 @@ class SequenceGate {
     if (!(config.max_gap >= 1 && config.max_gap < 0x80000000u))
       throw std::invalid_argument("parallax::io::SequenceGate: max_gap must be in [1, 2^31 - 1]");
     if (!(config.resync_packets >= 1 && config.resync_packets <= 1000))
-      throw std::invalid_argument("parallax::io::SequenceGate: resync_packets must be in [1, 1000]");
+      throw std::invalid_argument(
+          "parallax::io::SequenceGate: resync_packets must be in [1, 1000]");
   }
 
   /// true: act on it (and it becomes the newest); false: `*why` says why not. `now_ns` is the
@@ -93,20 +102,23 @@ class SequenceGate {
     if (latency < -config_.max_skew_ns) return refuse(why, Rejection::future);
     if (latency > config_.max_age_ns) return refuse(why, Rejection::late);
     if (have_) {
-      const bool silent = elapsed_ns(accepted_now_ns_, now_ns) > config_.max_age_ns ||
-                          now_ns < accepted_now_ns_;
+      const bool silent =
+          elapsed_ns(accepted_now_ns_, now_ns) > config_.max_age_ns || now_ns < accepted_now_ns_;
       const std::uint32_t ahead = sequence - newest_;
       if (ahead == 0 && !silent) return refuse(why, Rejection::duplicate);
       if (!(ahead >= 1 && ahead <= config_.max_gap) && !silent) {
         // A delayed packet of the current numbering was captured before the newest: it is
         // refused and never counts toward a resynchronisation.
         if (capture_ns <= newest_capture_ns_)
-          return refuse(why, ahead >= 0x80000000u ? Rejection::reordered : Rejection::out_of_window);
+          return refuse(why,
+                        ahead >= 0x80000000u ? Rejection::reordered : Rejection::out_of_window);
         const std::uint32_t step = sequence - candidate_;
-        candidates_ = (candidates_ > 0 && step >= 1 && step <= config_.max_gap) ? candidates_ + 1 : 1;
+        candidates_ =
+            (candidates_ > 0 && step >= 1 && step <= config_.max_gap) ? candidates_ + 1 : 1;
         candidate_ = sequence;
         if (candidates_ < config_.resync_packets)
-          return refuse(why, ahead >= 0x80000000u ? Rejection::reordered : Rejection::out_of_window);
+          return refuse(why,
+                        ahead >= 0x80000000u ? Rejection::reordered : Rejection::out_of_window);
         ++resyncs_;
       } else if (!(ahead >= 1 && ahead <= config_.max_gap)) {
         ++resyncs_;
@@ -165,7 +177,8 @@ class SequenceGate {
 /// Vision side: numbers and sends feature sets to the robot PC.
 class FeatureSender {
  public:
-  FeatureSender(const std::string& host, std::uint16_t port) : socket_(UdpSocket::connect(host, port)) {}
+  FeatureSender(const std::string& host, std::uint16_t port)
+      : socket_(UdpSocket::connect(host, port)) {}
 
   /// Sends `m` with the next sequence number (the caller's `m.sequence` is overwritten) and
   /// `timestamp_ns` = `now_ns`. Returns the codec's status as an IoStatus::error if it
@@ -193,7 +206,8 @@ class FeatureSender {
 /// Robot side: receives, validates and gates feature sets.
 class FeatureReceiver {
  public:
-  FeatureReceiver(const std::string& host, std::uint16_t port, std::int64_t max_age_ns = 100'000'000)
+  FeatureReceiver(const std::string& host, std::uint16_t port,
+                  std::int64_t max_age_ns = 100'000'000)
       : socket_(UdpSocket::bind(host, port)), gate_(max_age_ns) {}
   FeatureReceiver(const std::string& host, std::uint16_t port, const SequenceGate::Config& gate)
       : socket_(UdpSocket::bind(host, port)), gate_(gate) {}
@@ -213,7 +227,9 @@ class FeatureReceiver {
   /// As above with an injected clock (simulation, tests): every datagram of this call counts
   /// as received at `now_ns`. With `timeout_ms` > 0 a datagram captured during the wait may
   /// be refused as future if the wait exceeds `max_skew_ns`: poll with 0 or use `poll(ms)`.
-  int poll(int timeout_ms, std::int64_t now_ns) noexcept { return poll_impl(timeout_ms, now_ns, false); }
+  int poll(int timeout_ms, std::int64_t now_ns) noexcept {
+    return poll_impl(timeout_ms, now_ns, false);
+  }
 
  private:
   int poll_impl(int timeout_ms, std::int64_t now_ns, bool own_clock) noexcept {
@@ -251,7 +267,6 @@ class FeatureReceiver {
   }
 
  public:
-
   /// The newest accepted feature set (valid once `has_features()`).
   const framed::StereoFeatures& latest() const noexcept { return latest_; }
   bool has_features() const noexcept { return gate_.has_accepted(); }

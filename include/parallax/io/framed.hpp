@@ -24,6 +24,7 @@
 #pragma once
 
 #include <array>
+#include <stdexcept>
 
 #include "parallax/io/wire.hpp"
 
@@ -155,9 +156,10 @@ inline WireStatus encode(const StereoFeatures& m, std::uint8_t* out, std::size_t
   wire::put_uint<std::uint64_t>(q, m.capture_ns);
   q += 8;
   for (std::size_t i = 0; i < padded(m.count); ++i)
-    q[i] = i < m.count ? static_cast<std::uint8_t>((m.left_valid[i] ? 1u : 0u) |
-                                                   (m.right_valid[i] ? 2u : 0u))
-                       : 0;
+    q[i] =
+        i < m.count
+            ? static_cast<std::uint8_t>((m.left_valid[i] ? 1u : 0u) | (m.right_valid[i] ? 2u : 0u))
+            : 0;
   q += padded(m.count);
   for (std::uint32_t i = 0; i < m.count; ++i)
     for (int k = 0; k < 4; ++k) wire::put_f64(q + 32 * i + 8 * k, m.px[i][k]);
@@ -190,3 +192,30 @@ inline WireStatus decode(const std::uint8_t* p, std::size_t size, StereoFeatures
 }
 
 }  // namespace parallax::io::framed
+
+namespace parallax::io {
+
+/// The framed protocol as a codec type for `io::JointWriter` (io/joint_writer.hpp): joint
+/// positions [rad] with a sequence number (1, 2, … per packet) and the tick's time [ns].
+struct FramedCodec {
+  static constexpr const char* kName = "framed";
+  static constexpr std::size_t kMaxPacketSize =
+      framed::packet_size(framed::Type::joint_command, framed::kMaxJoints);
+  std::uint32_t sequence = 0;  ///< the last packet's sequence number (0 before the first)
+  void validate(int joints) const {
+    if (joints < 1 || joints > static_cast<int>(framed::kMaxJoints))
+      throw std::invalid_argument("parallax::io::FramedCodec: 1 to 16 joints");
+  }
+  WireStatus encode(const double* q_rad, int joints, std::int64_t now_ns, std::uint8_t* out,
+                    std::size_t cap, std::size_t* n) noexcept {
+    framed::JointCommand m;
+    m.sequence = ++sequence;
+    m.timestamp_ns = static_cast<std::uint64_t>(now_ns);
+    m.count = static_cast<std::uint32_t>(joints);
+    for (int i = 0; i < joints && i < static_cast<int>(framed::kMaxJoints); ++i)
+      m.q[static_cast<std::size_t>(i)] = q_rad[i];
+    return framed::encode(m, out, cap, n);
+  }
+};
+
+}  // namespace parallax::io

@@ -1,293 +1,153 @@
 /// @file
-/// Streams joint commands to a robot controller over UDP at a fixed period (thesis §5.1; the
-/// DENSO RC8's slave mode takes a position every 8 ms). It takes the servo's joint velocities
-/// (or positions) whenever they come, and on every `tick` — which the caller runs at the
-/// period — integrates them into the position it sends, starting from the measured position,
-/// within the joint position, velocity and acceleration limits (`control::JointLimits`). It
-/// never sends a non-finite value: a NaN/inf command brakes to a hold and is reported. A
-/// watchdog brakes to a hold (within the acceleration limit) and reports when no fresh command
-/// came within `command_timeout`.
+/// The joint-command writer with its protocol chosen at run time among the library's three
+/// (raw doubles, framed, b-CAP slvMove), for a program whose user picks one (`--codec`). It is
+/// `io::JointWriter` (io/joint_writer.hpp) over `BuiltinCodec`, with the settings of all three
+/// codecs in one `Config`, as in 0.1. A program that knows its protocol at compile time, or
+/// speaks one of its own, uses `JointWriter<ItsCodec, N>` directly (docs/extending.md).
 ///
-/// Time (docs/conventions.md, "Time"; issue 15): the writer's clock is its `tick`. The age of a
-/// command is the larger of (ticks begun since it arrived) × `period` and the tick time now
-/// minus the tick time before it arrived, so neither the stamp a command carries nor a tick
-/// time can keep a command fresh for more than `command_timeout`. The stamp is used only to
-/// refuse a command: one stamped more than `max_clock_skew` after the tick that checks it
-/// (a future or a foreign clock), older than `command_timeout`, or older than the last
-/// accepted command. A tick time earlier than the last one (the clock went back) drops the
-/// command. All time arithmetic saturates (`parallax/core/clock.hpp`). Codecs: raw doubles (positions in rad), framed (positions in
-/// rad, sequence number, timestamp), b-CAP slvMove (positions in degrees, serial 1…65535).
-/// `command_*` and `tick` are noexcept and allocation-free; construction validates and throws.
-///
-/// Any joint count N in 1…16 (issue 13): `BasicJointCommandWriter<N>`; `JointCommandWriter` is
-/// the 6-joint one. Raw doubles and framed packets carry N values. b-CAP's slvMove carries 6, 8
-/// or 9 (what the RC8 takes), so `bcap_joints` must be one of them and at least N; the values
+/// Any joint count N in 1…16: `BasicJointCommandWriter<N>`; `JointCommandWriter` is the
+/// 6-joint one. Raw doubles and framed packets carry N values. b-CAP's slvMove carries 6, 8 or
+/// 9 (what the RC8 takes), so `bcap_joints` must be one of them and at least N; the values
 /// after the N joints are 0.
 #pragma once
 
-#include <cmath>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
-#include "parallax/control/limits.hpp"
-#include "parallax/core/clock.hpp"
 #include "parallax/io/bcap.hpp"
 #include "parallax/io/framed.hpp"
+#include "parallax/io/joint_writer.hpp"
 #include "parallax/io/raw_doubles.hpp"
-#include "parallax/io/udp_socket.hpp"
 
 namespace parallax::io {
 
+/// Which of the library's protocols a `BuiltinCodec` speaks.
 enum class Codec : std::uint8_t { raw, framed, bcap };
 
-constexpr const char* to_string(Codec c) noexcept {
+/// 0.1's codec names; a program's `--codec` option now spells its own.
+[[deprecated("name codecs in the program (each codec type has kName)")]] constexpr const char*
+to_string(Codec c) noexcept {
   return c == Codec::raw ? "raw" : c == Codec::framed ? "framed" : "bcap";
 }
 
-inline bool parse_codec(const std::string& s, Codec* c) noexcept {
-  if (s == "raw") *c = Codec::raw;
-  else if (s == "framed") *c = Codec::framed;
-  else if (s == "bcap") *c = Codec::bcap;
-  else return false;
+[[deprecated("parse codec names in the program (each codec type has kName)")]] inline bool
+parse_codec(const std::string& s, Codec* c) noexcept {
+  if (s == RawCodec::kName)
+    *c = Codec::raw;
+  else if (s == FramedCodec::kName)
+    *c = Codec::framed;
+  else if (s == BcapCodec::kName)
+    *c = Codec::bcap;
+  else
+    return false;
   return true;
 }
 
-/// What one `tick` did.
-struct TickResult {
-  Status motion = Status::ok;  ///< ok; saturated (a limit acted); stale_input (watchdog);
-                               ///< non_finite_input (a bad command was replaced by braking)
-  IoStatus io = IoStatus::ok;  ///< the send
-  WireStatus wire = WireStatus::ok;  ///< the encoding (never fails for finite positions)
+/// One of the library's three codecs, chosen at run time by `kind`.
+struct BuiltinCodec {
+  static constexpr std::size_t kMaxPacketSize =
+      std::max({RawCodec::kMaxPacketSize, FramedCodec::kMaxPacketSize, BcapCodec::kMaxPacketSize});
+  Codec kind = Codec::framed;
+  RawCodec raw{};
+  FramedCodec framed{};
+  BcapCodec bcap{};
+  void validate(int joints) const {
+    switch (kind) {
+      case Codec::raw:
+        return raw.validate(joints);
+      case Codec::framed:
+        return framed.validate(joints);
+      case Codec::bcap:
+        return bcap.validate(joints);
+    }
+    throw std::invalid_argument("parallax::io::BuiltinCodec: unknown codec");
+  }
+  WireStatus encode(const double* q, int joints, std::int64_t now_ns, std::uint8_t* out,
+                    std::size_t cap, std::size_t* n) noexcept {
+    switch (kind) {
+      case Codec::raw:
+        return raw.encode(q, joints, now_ns, out, cap, n);
+      case Codec::framed:
+        return framed.encode(q, joints, now_ns, out, cap, n);
+      case Codec::bcap:
+        return bcap.encode(q, joints, now_ns, out, cap, n);
+    }
+    return WireStatus::bad_type;
+  }
 };
 
-struct WriterStats {
-  long ticks = 0, sent = 0, send_failures = 0;
-  long watchdog_ticks = 0, non_finite_commands = 0, limited_ticks = 0;
-  long future_commands = 0;     ///< refused: stamped beyond `max_clock_skew` after the tick
-  long old_commands = 0;        ///< refused: stamped more than `command_timeout` before the tick
-  long reordered_commands = 0;  ///< refused: stamped before the last accepted command
-  long clock_faults = 0;        ///< ticks whose time was earlier than the previous tick's
-};
-
+/// `JointWriter<BuiltinCodec, N>` with 0.1's flat `Config`.
 template <int N>
 class BasicJointCommandWriter {
-  static_assert(N >= 1 && N <= static_cast<int>(framed::kMaxJoints),
-                "parallax::io::BasicJointCommandWriter: 1 to 16 joints");
-
  public:
+  using Writer = JointWriter<BuiltinCodec, N>;
   static constexpr int kJoints = N;
-  using Joints = Eigen::Matrix<double, N, 1>;
+  using Joints = typename Writer::Joints;
 
   struct Config {
     Codec codec = Codec::framed;
-    double period = 0.008;           ///< [s], the controller's cycle (RC8 slave mode: 8 ms)
-    double command_timeout = 0.05;   ///< [s] without a fresh command → hold
-    double max_clock_skew = 0.001;   ///< [s] a command stamp may lead the tick that checks it
-    control::JointLimits<double, N> limits{};  ///< position, velocity, acceleration limits
+    double period = 0.008;          ///< [s], the controller's cycle (RC8 slave mode: 8 ms)
+    double command_timeout = 0.05;  ///< [s] without a fresh command → hold
+    double max_clock_skew = 0.001;  ///< [s] a command stamp may lead the tick that checks it
+    robot::JointLimits<double, N> limits{};  ///< position, velocity, acceleration limits
     ByteOrder raw_order = ByteOrder::little;
-    std::int32_t bcap_handle = 0;    ///< from the controller's Controller_GetRobot
-    int bcap_joints = N <= 6 ? 6 : 8;  ///< 6, 8 or 9, ≥ N (extra values 0; DENSO's driver sends 8 or 9)
+    std::int32_t bcap_handle = 0;  ///< from the controller's Controller_GetRobot
+    int bcap_joints =
+        N <= 6 ? 6 : 8;  ///< 6, 8 or 9, ≥ N (extra values 0; DENSO's driver sends 8 or 9)
   };
 
   /// `socket` is connected to the controller; `measured_q` [rad] is where the arm is now.
   BasicJointCommandWriter(const Config& config, const Joints& measured_q, UdpSocket socket)
-      : config_(config), socket_(std::move(socket)), q_(measured_q) {
-    config_.limits.validate();
-    if (!(std::isfinite(config_.period) && config_.period > 0 && config_.period <= 1))
-      throw std::invalid_argument("parallax::io::JointCommandWriter: period must be in (0, 1] s");
-    if (!(std::isfinite(config_.command_timeout) && config_.command_timeout >= config_.period))
-      throw std::invalid_argument(
-          "parallax::io::JointCommandWriter: command_timeout must be finite and >= period [s]");
-    if (!(std::isfinite(config_.command_timeout) && config_.command_timeout <= 3600))
-      throw std::invalid_argument(
-          "parallax::io::JointCommandWriter: command_timeout must be <= 3600 s");
-    if (!(std::isfinite(config_.max_clock_skew) && config_.max_clock_skew >= 0 &&
-          config_.max_clock_skew <= 1))
-      throw std::invalid_argument(
-          "parallax::io::JointCommandWriter: max_clock_skew must be finite and in [0, 1] s");
-    timeout_ns_ = seconds_to_ns(config_.command_timeout);
-    skew_ns_ = seconds_to_ns(config_.max_clock_skew);
-    if (!bcap::valid_joint_count(static_cast<std::size_t>(config_.bcap_joints)))
-      throw std::invalid_argument("parallax::io::JointCommandWriter: bcap_joints must be 6, 8 or 9");
-    if (config_.codec == Codec::bcap && config_.bcap_joints < N)
-      throw std::invalid_argument("parallax::io::JointCommandWriter: bcap_joints (" +
-                                  std::to_string(config_.bcap_joints) + ") must be at least the " +
-                                  std::to_string(N) + " joints; slvMove takes 6, 8 or 9");
-    if (!config_.limits.within(measured_q))
-      throw std::invalid_argument(
-          "parallax::io::JointCommandWriter: the measured position must be finite and within the "
-          "joint limits");
-    qd_.setZero();
+      : config_(checked(config)), writer_(writer_config(config), measured_q, std::move(socket)) {}
+
+  void command_velocity(const Joints& qdot, std::int64_t now_ns) noexcept {
+    writer_.command_velocity(qdot, now_ns);
   }
-
-  /// A joint-velocity command [rad/s] stamped `now_ns` on the clock the ticks run on. The next
-  /// tick checks the stamp (see the file comment); a command stamped before the last accepted
-  /// one is dropped at once (the previous command stays). Any other command replaces the previous
-  /// one, even if the tick then refuses it: a sender that misbehaves gets a hold.
-  void command_velocity(const Joints& qdot, std::int64_t now_ns) noexcept { set(qdot, now_ns, false); }
-
-  /// A joint-position command [rad]: the writer moves toward it within the limits.
-  void command_position(const Joints& q, std::int64_t now_ns) noexcept { set(q, now_ns, true); }
-
-  /// One period: limits, integration, encoding, sending. Call it every `period` with the
-  /// time of the caller's monotonic clock.
-  TickResult tick(std::int64_t now_ns) noexcept {
-    TickResult r = advance(now_ns);
-    std::size_t n = 0;
-    r.wire = encode(now_ns, &n);
-    if (r.wire != WireStatus::ok) {
-      r.io = IoStatus::error;
-      ++stats_.send_failures;
-      return r;
-    }
-    r.io = socket_.send(buffer_.data(), n, 0);
-    if (r.io == IoStatus::ok) ++stats_.sent;
-    else ++stats_.send_failures;
-    return r;
+  void command_position(const Joints& q, std::int64_t now_ns) noexcept {
+    writer_.command_position(q, now_ns);
   }
-
-  /// `tick` without the encoding and the send: the limits, the watchdog and the integration.
-  /// For a caller that sends `position()` itself, such as the b-CAP session (issue 14), which
-  /// must read the controller's reply to every point.
-  TickResult advance(std::int64_t now_ns) noexcept {
-    TickResult r;
-    ++stats_.ticks;
-    const double dt = config_.period;
-    Joints want = Joints::Zero();
-    const bool fresh = check_clock_and_command(now_ns);
-    if (!fresh) {
-      r.motion = Status::stale_input;
-      ++stats_.watchdog_ticks;
-    } else if (!all_finite(command_)) {
-      r.motion = Status::non_finite_input;
-    } else {
-      want = position_mode_ ? Joints((command_ - q_) / dt) : command_;
-    }
-    Joints out;
-    const Status lim = config_.limits.limit(q_, want, qd_, dt, out);
-    if (r.motion == Status::ok) r.motion = lim;
-    if (lim == Status::saturated) ++stats_.limited_ticks;
-    const Joints next = q_ + out * dt;
-    if (all_finite(next) && all_finite(out)) {
-      q_ = next.cwiseMax(config_.limits.lower).cwiseMin(config_.limits.upper);
-      qd_ = out;
-    } else {  // cannot happen with finite limits; hold the last safe position
-      qd_.setZero();
-      r.motion = Status::non_finite_input;
-    }
-    return r;
-  }
-
-  const Joints& position() const noexcept { return q_; }  ///< what was last sent [rad]
-  const Joints& velocity() const noexcept { return qd_; }
-  const WriterStats& stats() const noexcept { return stats_; }
+  /// One period: limits, integration, encoding, sending (`JointWriter::tick`).
+  TickResult tick(std::int64_t now_ns) noexcept { return writer_.tick(now_ns); }
+  /// `tick` without the encoding and the send (`JointWriter::advance`).
+  TickResult advance(std::int64_t now_ns) noexcept { return writer_.advance(now_ns); }
+  const Joints& position() const noexcept { return writer_.position(); }
+  const Joints& velocity() const noexcept { return writer_.velocity(); }
+  const WriterStats& stats() const noexcept { return writer_.stats(); }
   const Config& config() const noexcept { return config_; }
-  std::uint32_t sequence() const noexcept { return sequence_; }
-  std::uint16_t bcap_serial() const noexcept { return serial_; }
-  UdpSocket& socket() noexcept { return socket_; }
+  std::uint32_t sequence() const noexcept { return writer_.codec().framed.sequence; }
+  std::uint16_t bcap_serial() const noexcept { return writer_.codec().bcap.serial; }
+  UdpSocket& socket() noexcept { return writer_.socket(); }
+  Writer& writer() noexcept { return writer_; }
 
  private:
-  void set(const Joints& v, std::int64_t stamp_ns, bool position) noexcept {
-    if (have_accepted_ && stamp_ns < accepted_stamp_ns_) {  // ordering only
-      ++stats_.reordered_commands;
-      return;
-    }
-    command_ = v;
-    pending_stamp_ns_ = stamp_ns;
-    position_mode_ = position;
-    pending_ = true;
-    have_command_ = false;  // usable once the next tick has checked its stamp
-    arrived_after_tick_ = stats_.ticks;
-    arrived_clock_ns_ = clock_ns_;
-    arrived_before_first_tick_ = !clock_started_;
-    if (!all_finite(v)) ++stats_.non_finite_commands;
+  static const Config& checked(const Config& c) {
+    if (!bcap::valid_joint_count(static_cast<std::size_t>(c.bcap_joints)))
+      throw std::invalid_argument(
+          "parallax::io::JointCommandWriter: bcap_joints must be 6, 8 or 9");
+    if (c.codec == Codec::bcap && c.bcap_joints < N)
+      throw std::invalid_argument("parallax::io::JointCommandWriter: bcap_joints (" +
+                                  std::to_string(c.bcap_joints) + ") must be at least the " +
+                                  std::to_string(N) + " joints; slvMove takes 6, 8 or 9");
+    return c;
   }
-
-  /// Advances the writer's clock to `now_ns`, checks a command that arrived since the last
-  /// tick, and tells whether the current command is fresh (docs/conventions.md, "Time").
-  bool check_clock_and_command(std::int64_t now_ns) noexcept {
-    if (clock_started_ && now_ns < clock_ns_) {  // the clock went back: trust no age
-      ++stats_.clock_faults;
-      have_command_ = pending_ = false;
-      have_accepted_ = false;  // stamps from before the jump order nothing after it
-      clock_ns_ = now_ns;
-      return false;
-    }
-    const std::int64_t before = clock_started_ ? clock_ns_ : now_ns;
-    clock_ns_ = now_ns;
-    clock_started_ = true;
-    if (pending_) {
-      pending_ = false;
-      const std::int64_t lead = elapsed_ns(now_ns, pending_stamp_ns_);  // stamp − now
-      if (lead > skew_ns_) {
-        ++stats_.future_commands;
-      } else if (elapsed_ns(pending_stamp_ns_, now_ns) > timeout_ns_) {
-        ++stats_.old_commands;
-      } else {
-        have_command_ = true;
-        have_accepted_ = true;
-        accepted_stamp_ns_ = pending_stamp_ns_;
-        command_ticks_ = arrived_after_tick_;
-        command_clock_ns_ = arrived_before_first_tick_ ? before : arrived_clock_ns_;
-      }
-    }
-    if (!have_command_) return false;
-    // Age on the writer's own clocks: ticks begun since arrival, and tick time since the last
-    // tick before arrival. Both only grow; the larger one counts.
-    const double by_ticks = static_cast<double>(stats_.ticks - command_ticks_) * config_.period;
-    const double by_clock = 1e-9 * static_cast<double>(elapsed_ns(command_clock_ns_, now_ns));
-    return by_ticks <= config_.command_timeout && by_clock <= config_.command_timeout;
-  }
-
-  WireStatus encode(std::int64_t now_ns, std::size_t* n) noexcept {
-    switch (config_.codec) {
-      case Codec::raw:
-        return raw::encode(q_.data(), N, buffer_.data(), buffer_.size(), n, config_.raw_order);
-      case Codec::framed: {
-        framed::JointCommand m;
-        m.sequence = ++sequence_;
-        m.timestamp_ns = static_cast<std::uint64_t>(now_ns);
-        m.count = N;
-        for (int i = 0; i < N; ++i) m.q[static_cast<std::size_t>(i)] = q_(i);
-        return framed::encode(m, buffer_.data(), buffer_.size(), n);
-      }
-      case Codec::bcap: {
-        double deg[bcap::kMaxJoints] = {};
-        for (int i = 0; i < N && i < static_cast<int>(bcap::kMaxJoints); ++i) deg[i] = q_(i) * (180.0 / M_PI);
-        serial_ = bcap::next_serial(serial_);
-        return bcap::encode_slv_move(serial_, config_.bcap_handle, deg,
-                                     static_cast<std::size_t>(config_.bcap_joints), buffer_.data(),
-                                     buffer_.size(), n);
-      }
-    }
-    return WireStatus::bad_type;
+  static typename Writer::Config writer_config(const Config& c) {
+    typename Writer::Config w;
+    w.codec.kind = c.codec;
+    w.codec.raw.order = c.raw_order;
+    w.codec.bcap.handle = c.bcap_handle;
+    w.codec.bcap.joints = c.bcap_joints;
+    w.period = c.period;
+    w.command_timeout = c.command_timeout;
+    w.max_clock_skew = c.max_clock_skew;
+    w.limits = c.limits;
+    return w;
   }
 
   Config config_;
-  UdpSocket socket_;
-  Joints q_, qd_;
-  Joints command_ = Joints::Zero();
-  std::int64_t timeout_ns_ = 0, skew_ns_ = 0;
-  std::int64_t clock_ns_ = 0;            // the last tick's time: the writer's clock
-  bool clock_started_ = false;
-  std::int64_t pending_stamp_ns_ = 0;    // a command not yet checked by a tick
-  bool pending_ = false;
-  long arrived_after_tick_ = 0;
-  std::int64_t arrived_clock_ns_ = 0;
-  bool arrived_before_first_tick_ = false;
-  bool have_command_ = false;            // a checked command, fresh or not
-  bool have_accepted_ = false;
-  std::int64_t accepted_stamp_ns_ = 0;
-  long command_ticks_ = 0;               // stats_.ticks when it arrived
-  std::int64_t command_clock_ns_ = 0;    // the writer's clock when it arrived
-  bool position_mode_ = false;
-  std::uint32_t sequence_ = 0;
-  std::uint16_t serial_ = 0;  // next_serial(0) = 1: the first b-CAP serial is 1
-  WriterStats stats_;
-  std::array<std::uint8_t, framed::kMaxPacketSize> buffer_{};
+  Writer writer_;
 };
 
-/// The 6-joint writer (the DENSO VP-6242).
 using JointCommandWriter = BasicJointCommandWriter<6>;
 
 }  // namespace parallax::io

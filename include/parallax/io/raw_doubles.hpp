@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 
 #include "parallax/io/wire.hpp"
 
@@ -47,3 +48,24 @@ inline WireStatus decode(const std::uint8_t* packet, std::size_t size, double* v
 }
 
 }  // namespace parallax::io::raw
+
+namespace parallax::io {
+
+/// The raw-doubles protocol as a codec type for `io::JointWriter` (io/joint_writer.hpp): the
+/// joint positions [rad], nothing else, in `order`.
+struct RawCodec {
+  static constexpr const char* kName = "raw";
+  static constexpr std::size_t kMaxPacketSize = 8 * 16;  ///< 16 joints
+  ByteOrder order = ByteOrder::little;
+  /// Throws `std::invalid_argument` if `joints` cannot be streamed.
+  void validate(int joints) const {
+    if (joints < 1 || joints > 16)
+      throw std::invalid_argument("parallax::io::RawCodec: 1 to 16 joints");
+  }
+  WireStatus encode(const double* q_rad, int joints, std::int64_t /*now_ns*/, std::uint8_t* out,
+                    std::size_t cap, std::size_t* n) noexcept {
+    return raw::encode(q_rad, static_cast<std::size_t>(joints), out, cap, n, order);
+  }
+};
+
+}  // namespace parallax::io

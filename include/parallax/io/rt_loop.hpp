@@ -1,5 +1,5 @@
 /// @file
-/// A fixed-rate loop for the robot PC (issue 14, thesis §5.1): absolute deadlines on
+/// A fixed-rate loop for the robot PC (thesis §5.1): absolute deadlines on
 /// CLOCK_MONOTONIC (`clock_nanosleep` with TIMER_ABSTIME, so a late cycle does not push the
 /// ones after it), overrun counting, and the measured wake-up lateness with its p50 / p99 / max.
 /// `try_realtime` asks for SCHED_FIFO and mlockall and says in one line what it got.
@@ -42,8 +42,11 @@ inline RealtimeReport try_realtime(int priority = 80) {
   r.locked = lock_err == 0;
   r.notice = std::string("real time: ") +
              (r.fifo ? "SCHED_FIFO " + std::to_string(priority)
-                     : std::string("SCHED_FIFO not permitted (") + std::strerror(fifo_err) + "), ordinary scheduling") +
-             "; " + (r.locked ? "memory locked" : std::string("mlockall not permitted (") + std::strerror(lock_err) + ")");
+                     : std::string("SCHED_FIFO not permitted (") + std::strerror(fifo_err) +
+                           "), ordinary scheduling") +
+             "; " +
+             (r.locked ? "memory locked"
+                       : std::string("mlockall not permitted (") + std::strerror(lock_err) + ")");
   return r;
 }
 
@@ -64,7 +67,8 @@ class PeriodicLoop {
   /// `period_ns` > 0; `keep` cycles of lateness are kept for the percentiles.
   explicit PeriodicLoop(std::int64_t period_ns, std::size_t keep = 1 << 20)
       : period_ns_(period_ns) {
-    if (period_ns <= 0) throw std::invalid_argument("parallax::io::PeriodicLoop: period must be > 0");
+    if (period_ns <= 0)
+      throw std::invalid_argument("parallax::io::PeriodicLoop: period must be > 0");
     late_ns_.resize(keep);
   }
 
@@ -87,7 +91,8 @@ class PeriodicLoop {
     const std::int64_t now = monotonic_ns();
     aimed_ns_ = next_ns_;
     const std::int64_t late = now - next_ns_;
-    if (static_cast<std::size_t>(cycles_) < late_ns_.size()) late_ns_[static_cast<std::size_t>(cycles_)] = late;
+    if (static_cast<std::size_t>(cycles_) < late_ns_.size())
+      late_ns_[static_cast<std::size_t>(cycles_)] = late;
     max_late_ns_ = std::max(max_late_ns_, late);
     ++cycles_;
     next_ns_ += period_ns_;
@@ -112,7 +117,8 @@ class PeriodicLoop {
     s.overruns = overruns_;
     const std::size_t n = std::min(static_cast<std::size_t>(cycles_), late_ns_.size());
     if (n == 0) return s;
-    std::vector<std::int64_t> v(late_ns_.begin(), late_ns_.begin() + static_cast<std::ptrdiff_t>(n));
+    std::vector<std::int64_t> v(late_ns_.begin(),
+                                late_ns_.begin() + static_cast<std::ptrdiff_t>(n));
     std::sort(v.begin(), v.end());
     s.p50_us = 1e-3 * static_cast<double>(v[n / 2]);
     s.p99_us = 1e-3 * static_cast<double>(v[std::min(n - 1, n * 99 / 100)]);

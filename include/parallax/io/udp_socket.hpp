@@ -7,18 +7,19 @@
 #pragma once
 
 #include <arpa/inet.h>
-#include <cerrno>
-#include <cstdint>
-#include <cstring>
 #include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <stdexcept>
-#include <string>
 #include <sys/socket.h>
 #include <sys/types.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace parallax::io {
 
@@ -32,10 +33,14 @@ enum class IoStatus : std::uint8_t {
 
 constexpr const char* to_string(IoStatus s) noexcept {
   switch (s) {
-    case IoStatus::ok: return "ok";
-    case IoStatus::timeout: return "timeout";
-    case IoStatus::truncated: return "truncated";
-    case IoStatus::error: return "error";
+    case IoStatus::ok:
+      return "ok";
+    case IoStatus::timeout:
+      return "timeout";
+    case IoStatus::truncated:
+      return "truncated";
+    case IoStatus::error:
+      return "error";
   }
   return "unknown";
 }
@@ -56,7 +61,8 @@ struct Endpoint {
     hints.ai_flags = passive ? AI_PASSIVE : 0;
     addrinfo* result = nullptr;
     const std::string service = std::to_string(port);
-    const int rc = getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &result);
+    const int rc =
+        getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &result);
     if (rc != 0 || result == nullptr)
       throw std::runtime_error("parallax::io: cannot resolve " + describe(host, port) + ": " +
                                gai_strerror(rc));
@@ -71,7 +77,8 @@ struct Endpoint {
 
   std::uint16_t port() const noexcept {
     if (family() == AF_INET) return ntohs(reinterpret_cast<const sockaddr_in&>(address).sin_port);
-    if (family() == AF_INET6) return ntohs(reinterpret_cast<const sockaddr_in6&>(address).sin6_port);
+    if (family() == AF_INET6)
+      return ntohs(reinterpret_cast<const sockaddr_in6&>(address).sin6_port);
     return 0;
   }
 
@@ -79,15 +86,18 @@ struct Endpoint {
   std::string to_string() const {
     char text[INET6_ADDRSTRLEN] = "?";
     if (family() == AF_INET)
-      inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in&>(address).sin_addr, text, sizeof text);
+      inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in&>(address).sin_addr, text,
+                sizeof text);
     else if (family() == AF_INET6)
-      inet_ntop(AF_INET6, &reinterpret_cast<const sockaddr_in6&>(address).sin6_addr, text, sizeof text);
+      inet_ntop(AF_INET6, &reinterpret_cast<const sockaddr_in6&>(address).sin6_addr, text,
+                sizeof text);
     return family() == AF_INET6 ? "[" + std::string(text) + "]:" + std::to_string(port())
                                 : std::string(text) + ":" + std::to_string(port());
   }
 
   static std::string describe(const std::string& host, std::uint16_t port) {
-    return (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" + std::to_string(port);
+    return (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
+           std::to_string(port);
   }
 };
 
@@ -116,7 +126,7 @@ class UdpSocket {
   }
 
   /// No socket: every send and receive fails with `error` (EBADF). For a writer whose caller
-  /// sends the positions itself (the b-CAP session, issue 14).
+  /// sends the positions itself (the b-CAP session).
   UdpSocket() noexcept = default;
   UdpSocket(UdpSocket&& o) noexcept : fd_(o.fd_), errno_(o.errno_) { o.fd_ = -1; }
   UdpSocket& operator=(UdpSocket&& o) noexcept {
@@ -164,8 +174,8 @@ class UdpSocket {
     for (;;) {
       sockaddr_storage addr{};
       socklen_t len = sizeof addr;
-      const ssize_t n = ::recvfrom(fd_, buffer, capacity, MSG_TRUNC,
-                                   reinterpret_cast<sockaddr*>(&addr), &len);
+      const ssize_t n =
+          ::recvfrom(fd_, buffer, capacity, MSG_TRUNC, reinterpret_cast<sockaddr*>(&addr), &len);
       if (n >= 0) {
         if (from) {
           std::memcpy(&from->address, &addr, sizeof addr);
@@ -191,7 +201,8 @@ class UdpSocket {
     fd_ = ::socket(family, SOCK_DGRAM, IPPROTO_UDP);
     if (fd_ < 0) fail("socket for " + what);
     const int flags = fcntl(fd_, F_GETFL, 0);
-    if (flags < 0 || fcntl(fd_, F_SETFL, flags | O_NONBLOCK) != 0) fail("non-blocking mode for " + what);
+    if (flags < 0 || fcntl(fd_, F_SETFL, flags | O_NONBLOCK) != 0)
+      fail("non-blocking mode for " + what);
   }
 
   [[noreturn]] void fail(const std::string& what) {

@@ -15,35 +15,48 @@ namespace parallax::io {
 /// Why a packet was rejected: the first check that failed, in the order they are made.
 enum class WireStatus : std::uint8_t {
   ok = 0,
-  truncated,      ///< fewer bytes than the layout needs
-  extended,       ///< more bytes than the layout says
-  bad_magic,      ///< wrong magic number or start byte (SOH)
-  bad_version,    ///< unknown protocol version
-  bad_type,       ///< unknown message type, argument type or function id
-  bad_length,     ///< a length field disagrees with the bytes or with the layout
-  bad_count,      ///< an element count outside the accepted range
-  bad_crc,        ///< CRC-32 mismatch
-  bad_terminator, ///< wrong end byte (EOT)
-  non_finite,     ///< a NaN or an infinity in a payload that must be finite
-  bad_value,      ///< a field outside its range (reserved not zero, serial 0, validity flags)
+  truncated,         ///< fewer bytes than the layout needs
+  extended,          ///< more bytes than the layout says
+  bad_magic,         ///< wrong magic number or start byte (SOH)
+  bad_version,       ///< unknown protocol version
+  bad_type,          ///< unknown message type, argument type or function id
+  bad_length,        ///< a length field disagrees with the bytes or with the layout
+  bad_count,         ///< an element count outside the accepted range
+  bad_crc,           ///< CRC-32 mismatch
+  bad_terminator,    ///< wrong end byte (EOT)
+  non_finite,        ///< a NaN or an infinity in a payload that must be finite
+  bad_value,         ///< a field outside its range (reserved not zero, serial 0, validity flags)
   buffer_too_small,  ///< encode: the caller's buffer cannot hold the packet
 };
 
 constexpr const char* to_string(WireStatus s) noexcept {
   switch (s) {
-    case WireStatus::ok: return "ok";
-    case WireStatus::truncated: return "truncated";
-    case WireStatus::extended: return "extended";
-    case WireStatus::bad_magic: return "bad_magic";
-    case WireStatus::bad_version: return "bad_version";
-    case WireStatus::bad_type: return "bad_type";
-    case WireStatus::bad_length: return "bad_length";
-    case WireStatus::bad_count: return "bad_count";
-    case WireStatus::bad_crc: return "bad_crc";
-    case WireStatus::bad_terminator: return "bad_terminator";
-    case WireStatus::non_finite: return "non_finite";
-    case WireStatus::bad_value: return "bad_value";
-    case WireStatus::buffer_too_small: return "buffer_too_small";
+    case WireStatus::ok:
+      return "ok";
+    case WireStatus::truncated:
+      return "truncated";
+    case WireStatus::extended:
+      return "extended";
+    case WireStatus::bad_magic:
+      return "bad_magic";
+    case WireStatus::bad_version:
+      return "bad_version";
+    case WireStatus::bad_type:
+      return "bad_type";
+    case WireStatus::bad_length:
+      return "bad_length";
+    case WireStatus::bad_count:
+      return "bad_count";
+    case WireStatus::bad_crc:
+      return "bad_crc";
+    case WireStatus::bad_terminator:
+      return "bad_terminator";
+    case WireStatus::non_finite:
+      return "non_finite";
+    case WireStatus::bad_value:
+      return "bad_value";
+    case WireStatus::buffer_too_small:
+      return "buffer_too_small";
   }
   return "unknown";
 }

@@ -140,7 +140,27 @@ struct CoordinatedTurn {
 
 /// The extended Kalman filter (eqs 3.38–3.42) with the exact Jacobian and a Joseph-form
 /// update.
+/// x⁻ = f(x) (eqs 3.21–3.25), P⁻ = F P Fᵀ + Q with F = ∂f/∂x at x (eq 3.39).
 template <class Model>
-using ExtendedKalmanFilter = Filter<Model, Method::extended>;
+class ExtendedKalmanFilter : public GaussianFilter<ExtendedKalmanFilter<Model>, Model> {
+  using Base = GaussianFilter<ExtendedKalmanFilter<Model>, Model>;
+
+ public:
+  using typename Base::Covariance;
+  using typename Base::S;
+  using typename Base::State;
+  explicit ExtendedKalmanFilter(const Model& model = Model(),
+                                const FilterConfig<S>& config = FilterConfig<S>())
+      : Base(model, config) {}
+
+  bool propagate(S dt, const State& x0, const Covariance& p0, State& x,
+                 Covariance& p) const noexcept {
+    const Covariance f = this->model().jacobian(x0, dt);
+    x = this->model().propagate(x0, dt);
+    p = f * p0 * f.transpose();
+    p += this->model().process_noise(x0, dt);  // eq 3.39
+    return true;
+  }
+};
 
 }  // namespace parallax::predict

@@ -20,7 +20,8 @@ class FeatureBank {
   using Scalar = typename F::Scalar;
   using S = Scalar;
   static constexpr int kPoints = N;
-  using Points = Eigen::Matrix<S, 2, N>;
+  using ImagePoints = Eigen::Matrix<S, 2, N>;  ///< one image point per column
+  using Points [[deprecated("use ImagePoints")]] = ImagePoints;
   using Mask = std::array<bool, N>;
 
   /// @param max_missing_frames a point unseen for more than this many frames is `lost`
@@ -39,7 +40,7 @@ class FeatureBank {
 
   /// Starts every point at `z0` captured at time `t` [s]; points with `valid[i] = false`
   /// start lost and begin at their first measurement.
-  Status reset(S t, const Points& z0, const Mask& valid) noexcept {
+  Status reset(S t, const ImagePoints& z0, const Mask& valid) noexcept {
     if (!is_finite(t)) return Status::invalid_argument;
     time_ = t;
     started_ = true;
@@ -60,8 +61,8 @@ class FeatureBank {
   /// to t with its ego-motion image velocity `ego.col(i)` [units/s], then updated where
   /// `valid[i]`. Frames must come in capture order: t earlier than the last frame gives
   /// stale_input and changes nothing. Per-point outcomes are in `point_status(i)`.
-  Status observe(S t, const Points& z, const Mask& valid,
-                 const Points& ego = Points::Zero()) noexcept {
+  Status observe(S t, const ImagePoints& z, const Mask& valid,
+                 const ImagePoints& ego = ImagePoints::Zero()) noexcept {
     if (!is_finite(t)) return Status::invalid_argument;
     if (!all_finite(ego)) return Status::non_finite_input;
     if (!started_) {
@@ -70,7 +71,7 @@ class FeatureBank {
     }
     if (t < time_) return Status::stale_input;
     const S dt = t - time_;
-    // A frame closer than min_dt to the last counts as simultaneous with it (issue 15): no
+    // A frame closer than min_dt to the last counts as simultaneous with it: no
     // prediction over a vanishing interval, and the bank's clock stays where the filters are.
     const bool advance = dt >= filters_[0].config().min_dt && dt > S(0);
     for (int i = 0; i < N; ++i) {
@@ -101,16 +102,16 @@ class FeatureBank {
 
   /// Predicted positions at time `t` [s] (≥ the last frame's time; earlier gives the filtered
   /// positions), with the camera expected to keep causing `ego`. The bank is not changed.
-  Points positions_at(S t, const Points& ego = Points::Zero()) const noexcept {
-    Points out;
+  ImagePoints positions_at(S t, const ImagePoints& ego = ImagePoints::Zero()) const noexcept {
+    ImagePoints out;
     const S tau = t - time_;
     for (int i = 0; i < N; ++i) out.col(i) = filters_[i].position_ahead(tau, Vec2<S>(ego.col(i)));
     return out;
   }
 
   /// The targets' own image velocities [units/s].
-  Points velocities() const noexcept {
-    Points out;
+  ImagePoints velocities() const noexcept {
+    ImagePoints out;
     for (int i = 0; i < N; ++i) out.col(i) = filters_[i].velocity();
     return out;
   }
@@ -148,13 +149,15 @@ struct None {
   template <class S, int P>
   class Runtime {
    public:
-    using Points = Eigen::Matrix<S, 2, P>;
+    using ImagePoints = Eigen::Matrix<S, 2, P>;
+    using Points [[deprecated("use ImagePoints")]] = ImagePoints;
     using Mask = std::array<bool, P>;
-    /// The servo need not compute the ego-motion input L̂·v for this predictor: it has no use for it.
+    /// The servo need not compute the ego-motion input L̂·v for this predictor: it has no use for
+    /// it.
     static constexpr bool kUsesEgoMotion = false;
     explicit Runtime(const None& = None()) { valid_.fill(false); }
-    Status observe(S t, const Points& z, const Mask& valid,
-                   const Points& = Points::Zero()) noexcept {
+    Status observe(S t, const ImagePoints& z, const Mask& valid,
+                   const ImagePoints& = ImagePoints::Zero()) noexcept {
       if (!is_finite(t)) return Status::invalid_argument;
       if (started_ && t < time_) return Status::stale_input;
       for (int i = 0; i < P; ++i) {
@@ -165,8 +168,10 @@ struct None {
       started_ = true;
       return Status::ok;
     }
-    Points positions_at(S, const Points& = Points::Zero()) const noexcept { return last_; }
-    Points velocities() const noexcept { return Points::Zero(); }
+    ImagePoints positions_at(S, const ImagePoints& = ImagePoints::Zero()) const noexcept {
+      return last_;
+    }
+    ImagePoints velocities() const noexcept { return ImagePoints::Zero(); }
     bool lost(int i) const noexcept { return !valid_[i]; }
     int tracked_count() const noexcept {
       int n = 0;
@@ -176,7 +181,7 @@ struct None {
     S time() const noexcept { return time_; }
 
    private:
-    Points last_ = Points::Zero();
+    ImagePoints last_ = ImagePoints::Zero();
     Mask valid_;
     S time_ = S(0);
     bool started_ = false;
@@ -192,24 +197,25 @@ struct Bank {
   int max_missing_frames = 15;
   /// false: the filters get no ego-motion input (zero), as the thesis's filters have none
   /// (§3, eqs 3.1–3.36): they then estimate the features' whole image motion, the camera's
-  /// part included (docs/estimation.md, issue 11).
+  /// part included (docs/estimation.md).
   bool ego_motion = true;
   template <class S, int P>
   struct Runtime : FeatureBank<F, P> {
     static_assert(std::is_same_v<S, typename F::Scalar>,
                   "parallax::predict::Bank: the filter's Scalar must be the servo's Scalar");
     using Base = FeatureBank<F, P>;
-    using Points = typename Base::Points;
+    using ImagePoints = typename Base::ImagePoints;
+    using Points [[deprecated("use ImagePoints")]] = ImagePoints;
     using Mask = typename Base::Mask;
     static constexpr bool kUsesEgoMotion = true;
     explicit Runtime(const Bank& b)
         : Base(b.model, b.config, b.max_missing_frames), ego_motion_(b.ego_motion) {}
-    Status observe(S t, const Points& z, const Mask& valid,
-                   const Points& ego = Points::Zero()) noexcept {
-      return Base::observe(t, z, valid, ego_motion_ ? ego : Points::Zero());
+    Status observe(S t, const ImagePoints& z, const Mask& valid,
+                   const ImagePoints& ego = ImagePoints::Zero()) noexcept {
+      return Base::observe(t, z, valid, ego_motion_ ? ego : ImagePoints::Zero());
     }
-    Points positions_at(S t, const Points& ego = Points::Zero()) const noexcept {
-      return Base::positions_at(t, ego_motion_ ? ego : Points::Zero());
+    ImagePoints positions_at(S t, const ImagePoints& ego = ImagePoints::Zero()) const noexcept {
+      return Base::positions_at(t, ego_motion_ ? ego : ImagePoints::Zero());
     }
 
    private:

@@ -1,10 +1,12 @@
 /// @file
-/// The estimator shared by every image-point predictor (thesis Chapter 3): a Gaussian filter
-/// over a model type, run as a linear Kalman filter (eqs 3.12–3.17), recursive least squares
-/// (eqs 3.18–3.20 corrected, erratum 10), an extended Kalman filter (eqs 3.38–3.42) or an
-/// unscented Kalman filter. One implementation of the bookkeeping — variable dt, a known
-/// ego-motion input, Joseph-form updates, innovation gating, divergence detection, two-point
-/// initialization — serves all four; `kalman.hpp`, `rls.hpp`, `ekf.hpp` and `ukf.hpp` name them.
+/// The bookkeeping shared by every image-point filter (thesis Chapter 3): variable dt, a known
+/// ego-motion input, the two-point start, Joseph-form updates of the image position, innovation
+/// gating, divergence detection and coasting — one implementation, in the CRTP base
+/// `GaussianFilter`. Each algorithm is one class in its own header that supplies only its
+/// propagation of mean and covariance: `KalmanFilter` (kalman.hpp, eqs 3.12–3.17),
+/// `RecursiveLeastSquares` (rls.hpp, eqs 3.18–3.20 corrected, erratum 10),
+/// `ExtendedKalmanFilter` (ekf.hpp, eqs 3.38–3.42) and `UnscentedKalmanFilter` (ukf.hpp).
+/// docs/extending.md shows how to add one.
 ///
 /// A model type `M` provides (all `noexcept`, fixed size):
 ///   `Scalar`, `kStateDim`, `kLinear`; `State`, `Covariance` typedefs;
@@ -41,31 +43,31 @@ inline constexpr double kChi2Dof2_p999 = 13.815510557964274;
 inline constexpr double kChi2Dof2_p025 = 0.050635615968579795;
 inline constexpr double kChi2Dof2_p975 = 7.377758908227871;
 
-/// The estimation method run by `Filter`.
-enum class Method { kalman, least_squares, extended, unscented };
-
 /// Settings shared by every filter. Units are those of the measurements (pixels in the
 /// thesis's tuning, or normalized coordinates) and seconds.
 template <class S>
 struct FilterConfig {
-  S measurement_sigma = S(5);      ///< σ of each image coordinate; R = σ² I (thesis R = 25 I)
-  S initial_variance = S(100);     ///< P0 = this · I on the states a measurement does not set
-  S gate = S(kChi2Dof2_p999);      ///< NIS above this is an outlier; +inf disables gating
+  S measurement_sigma = S(5);        ///< σ of each image coordinate; R = σ² I (thesis R = 25 I)
+  S initial_variance = S(100);       ///< P0 = this · I on the states a measurement does not set
+  S gate = S(kChi2Dof2_p999);        ///< NIS above this is an outlier; +inf disables gating
   int max_consecutive_outliers = 5;  ///< this many rejections in a row re-initialize the filter
   S divergence_low = S(kChi2Dof2_p025);   ///< NIS band of a consistent filter …
   S divergence_high = S(kChi2Dof2_p975);  ///< … out of which for
   int divergence_steps = 10;              ///< this many consecutive updates sets `diverged()`
-  S forgetting = S(1);  ///< RLS forgetting factor λ_f ∈ (0, 1]; 1 is the thesis's eq 3.20
-  S max_dt = S(10);     ///< predict() rejects dt above this [s]
+  /// `RecursiveLeastSquares`' forgetting factor λ_f ∈ (0, 1]; 1 is the thesis's eq 3.20.
+  S forgetting = S(1);
+  S max_dt = S(10);  ///< predict() rejects dt above this [s]
   /// predict() rejects 0 < dt below this [s] (invalid_argument): a velocity from two points
-  /// closer in time than this is noise over a vanishing interval (issue 15). A `FeatureBank`
+  /// closer in time than this is noise over a vanishing interval. A `FeatureBank`
   /// treats such a frame as simultaneous with the last one.
   S min_dt = S(1e-4);
   /// Largest variance [units²] of any state before the filter counts as lost: predict()
   /// without updates (coasting) stops there with stale_input, and the next update starts
   /// the filter again from its measurement (a re-initialization). Keeps P finite forever.
   S max_variance = S(1e12);
-  /// UKF sigma-point spread: α ∈ (0, 1], β ≥ 0 (2 is optimal for Gaussians), κ ≥ 0.
+  /// `UnscentedKalmanFilter`'s sigma-point spread: α ∈ (0, 1], β ≥ 0 (2 is optimal for
+  /// Gaussians), κ ≥ 0. (These four fields belong to two algorithms; they stay in the shared
+  /// settings so that one `FilterConfig` configures every built-in filter.)
   S ukf_alpha = S(1), ukf_beta = S(2), ukf_kappa = S(0);
 
   /// Throws `std::invalid_argument` naming the first bad parameter and its range.
@@ -98,11 +100,14 @@ struct FilterConfig {
   }
 };
 
-/// A Gaussian filter of one image point under model `M`, run by `method`.
+/// The shared part of a Gaussian filter of one image point under model `M`; `Derived`
+/// supplies `bool propagate(S dt, const State& x0, const Covariance& p0, State& x,
+/// Covariance& p) const noexcept` — its prediction of mean and covariance over dt, without the
+/// ego-motion input (false: the step failed, e.g. a covariance that is not positive definite).
 /// Every call after construction is `noexcept` and allocation-free. On a rejected call the
 /// state is left exactly as it was.
-template <class M, Method method>
-class Filter {
+template <class Derived, class M>
+class GaussianFilter {
  public:
   using Model = M;
   using Scalar = typename M::Scalar;
@@ -112,19 +117,18 @@ class Filter {
   using State = Eigen::Matrix<S, kStateDim, 1>;
   using Covariance = Eigen::Matrix<S, kStateDim, kStateDim>;
   using Measurement = Vec2<S>;
-  using Gain = Eigen::Matrix<S, kStateDim, 2>;
-  static_assert(method != Method::kalman || M::kLinear,
-                "parallax::predict::KalmanFilter needs a linear model; use the EKF or UKF");
-  static_assert(method != Method::least_squares || M::kLinear,
-                "parallax::predict::RecursiveLeastSquares needs a linear model");
+  using KalmanGain = Eigen::Matrix<S, kStateDim, 2>;
+  using Gain [[deprecated("use KalmanGain (control::Gain is the law's gain)")]] = KalmanGain;
 
-  explicit Filter(const M& model = M(), const FilterConfig<S>& config = FilterConfig<S>())
+ protected:
+  explicit GaussianFilter(const M& model, const FilterConfig<S>& config)
       : model_(model), config_(config) {
     config_.validate();
     r_ = Mat2<S>::Identity() * (config_.measurement_sigma * config_.measurement_sigma);
     reset(Measurement::Zero());
   }
 
+ public:
   /// Starts from one measurement [units of z]: position z0, the rest zero with variance
   /// `initial_variance`. The next accepted `update` re-initializes from two points (the
   /// velocity from their difference), unless `reset(x0, P0)` is used instead.
@@ -166,22 +170,7 @@ class Filter {
     if (coasted_out_) return Status::stale_input;
     State x = x_;
     Covariance p = p_;
-    if constexpr (method == Method::unscented) {
-      if (!unscented_predict(dt, x, p)) return Status::degenerate;
-    } else {
-      const Covariance f = model_.jacobian(x_, dt);
-      if constexpr (method == Method::kalman) {
-        x = f * x_;  // linear model: f(x) = F x (eq 3.9)
-      } else {
-        x = model_.propagate(x_, dt);
-      }
-      p = f * p_ * f.transpose();
-      if constexpr (method == Method::least_squares) {
-        p /= config_.forgetting;  // L_k⁻¹ = λ_f Φ⁻ᵀ L_{k−1}⁻¹ Φ⁻¹ + HᵀH  (eq 3.20, erratum 10)
-      } else {
-        p += model_.process_noise(x_, dt);  // eq 3.12 / 3.39
-      }
-    }
+    if (!static_cast<const Derived&>(*this).propagate(dt, x_, p_, x, p)) return Status::degenerate;
     model_.add_position(x, ego * dt);
     model_.normalize(x);
     p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
@@ -238,7 +227,7 @@ class Filter {
     s_inv << s(1, 1) / det, -s(0, 1) / det, -s(1, 0) / det, s(0, 0) / det;
     if (!all_finite(s_inv)) return Status::degenerate;
     // NIS without overflow: ν scaled by its largest component m, NIS = m² · ν̂ᵀ S⁻¹ ν̂. A jump
-    // so large that ν or the NIS overflows is an outlier (issue 15), never a degenerate filter.
+    // so large that ν or the NIS overflows is an outlier, never a degenerate filter.
     S nis = std::numeric_limits<S>::infinity();
     const S m = std::max(std::abs(nu(0)), std::abs(nu(1)));
     if (is_finite(m)) {
@@ -259,7 +248,7 @@ class Filter {
     }
     consecutive_outliers_ = 0;
     // K = P Hᵀ S⁻¹ (eq 3.14 / 3.41); Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ.
-    const Gain k = p_.template leftCols<2>() * s_inv;
+    const KalmanGain k = p_.template leftCols<2>() * s_inv;
     State x = x_ + k * nu;
     model_.normalize(x);
     Covariance ikh = Covariance::Identity();
@@ -333,43 +322,6 @@ class Filter {
     } else {
       out_of_band_ = 0;
     }
-  }
-
-  /// Unscented transform of the motion (Julier–Uhlmann, scaled; Wan–van der Merwe weights).
-  bool unscented_predict(S dt, State& x, Covariance& p) const noexcept {
-    constexpr int n = kStateDim;
-    const S alpha = config_.ukf_alpha, beta = config_.ukf_beta, kappa = config_.ukf_kappa;
-    const S lambda = alpha * alpha * (S(n) + kappa) - S(n);
-    const S spread = S(n) + lambda;
-    const Eigen::LLT<Covariance> llt(p_ * spread);
-    if (llt.info() != Eigen::Success) return false;
-    const Covariance root = llt.matrixL();
-    Eigen::Matrix<S, n, 2 * n + 1> sigma;
-    sigma.col(0) = model_.propagate(x_, dt);
-    for (int i = 0; i < n; ++i) {
-      State plus = x_ + root.col(i), minus = x_ - root.col(i);
-      model_.normalize(plus);
-      model_.normalize(minus);
-      sigma.col(1 + i) = model_.propagate(plus, dt);
-      sigma.col(1 + n + i) = model_.propagate(minus, dt);
-    }
-    const S w0m = lambda / spread;
-    const S w0c = w0m + (S(1) - alpha * alpha + beta);
-    const S wi = S(1) / (S(2) * spread);
-    // Mean as the reference sigma point plus the weighted mean of wrapped differences.
-    const State ref = sigma.col(0);
-    State mean_diff = State::Zero();
-    for (int i = 1; i < 2 * n + 1; ++i) mean_diff += wi * model_.difference(sigma.col(i), ref);
-    x = ref + mean_diff;
-    model_.normalize(x);
-    p = model_.process_noise(x_, dt);
-    const State d0 = model_.difference(ref, x);
-    p += w0c * d0 * d0.transpose();
-    for (int i = 1; i < 2 * n + 1; ++i) {
-      const State d = model_.difference(sigma.col(i), x);
-      p += wi * d * d.transpose();
-    }
-    return all_finite(x) && all_finite(p);
   }
 
   M model_;

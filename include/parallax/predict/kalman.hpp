@@ -136,9 +136,31 @@ struct ConstantAcceleration : detail::LinearPointState<S, 6> {
   }
 };
 
-/// The linear Kalman filter (eqs 3.12–3.17) with a Joseph-form covariance update.
+/// The linear Kalman filter (eqs 3.12–3.17) with a Joseph-form covariance update (the update
+/// is `GaussianFilter`'s): x⁻ = F x (eq 3.9), P⁻ = F P Fᵀ + Q (eq 3.12).
 template <class Model>
-using KalmanFilter = Filter<Model, Method::kalman>;
+class KalmanFilter : public GaussianFilter<KalmanFilter<Model>, Model> {
+  using Base = GaussianFilter<KalmanFilter<Model>, Model>;
+
+ public:
+  using typename Base::Covariance;
+  using typename Base::S;
+  using typename Base::State;
+  static_assert(Model::kLinear,
+                "parallax::predict::KalmanFilter needs a linear model; use the EKF or UKF");
+  explicit KalmanFilter(const Model& model = Model(),
+                        const FilterConfig<S>& config = FilterConfig<S>())
+      : Base(model, config) {}
+
+  bool propagate(S dt, const State& x0, const Covariance& p0, State& x,
+                 Covariance& p) const noexcept {
+    const Covariance f = this->model().jacobian(x0, dt);
+    x = f * x0;  // linear model: f(x) = F x (eq 3.9)
+    p = f * p0 * f.transpose();
+    p += this->model().process_noise(x0, dt);  // eq 3.12
+    return true;
+  }
+};
 
 /// The thesis's tuning (§4.2.2, eqs 4.6–4.8), in pixels: a = 0.1, R = 25 I, P0 = 100 I.
 template <class S>

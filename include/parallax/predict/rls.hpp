@@ -17,6 +17,26 @@ namespace parallax::predict {
 /// By the matrix inversion lemma its gain equals G_k above with L = P/σ², so σ only scales the
 /// reported covariance, the NIS and the gate; the model's process noise is not used.
 template <class Model>
-using RecursiveLeastSquares = Filter<Model, Method::least_squares>;
+class RecursiveLeastSquares : public GaussianFilter<RecursiveLeastSquares<Model>, Model> {
+  using Base = GaussianFilter<RecursiveLeastSquares<Model>, Model>;
+
+ public:
+  using typename Base::Covariance;
+  using typename Base::S;
+  using typename Base::State;
+  static_assert(Model::kLinear, "parallax::predict::RecursiveLeastSquares needs a linear model");
+  explicit RecursiveLeastSquares(const Model& model = Model(),
+                                 const FilterConfig<S>& config = FilterConfig<S>())
+      : Base(model, config) {}
+
+  bool propagate(S dt, const State& x0, const Covariance& p0, State& x,
+                 Covariance& p) const noexcept {
+    const Covariance f = this->model().jacobian(x0, dt);
+    x = f * x0;
+    p = f * p0 * f.transpose();
+    p /= this->config().forgetting;  // L_k⁻¹ = λ_f Φ⁻ᵀ L_{k−1}⁻¹ Φ⁻¹ + HᵀH (eq 3.20, erratum 10)
+    return true;
+  }
+};
 
 }  // namespace parallax::predict

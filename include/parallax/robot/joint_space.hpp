@@ -9,18 +9,18 @@
 
 namespace parallax::robot {
 
-/// Any chain with N joints known at compile time works here (issue 13): `SerialChain<S, N>`,
+/// Any chain with N joints known at compile time works here: `SerialChain<S, N>`,
 /// or a URDF's `FixedUrdfChain<N>` (robot/urdf.hpp). What it needs: `Scalar`, `kJoints`,
 /// `Joints`, `jacobian_flange(q)` (6 × N, in the flange or tip frame) and `within_limits(q)`.
 
 /// The total Jacobian J_T = L · V(sensor ← flange) · J_flange(q) (eq 2.24), with
 /// V(sensor ← flange) = velocity_twist(sensor_T_flange): ṡ = J_T q̇ (eq 2.23).
 template <class S, int M, class Chain, int N = Chain::kJoints>
-Eigen::Matrix<S, M, N> total_jacobian(const Eigen::Matrix<S, M, 6>& interaction,
-                                      const Chain& robot,
+Eigen::Matrix<S, M, N> total_jacobian(const Eigen::Matrix<S, M, 6>& interaction, const Chain& robot,
                                       const Eigen::Matrix<S, N, 1>& q,
                                       const Pose<S>& flange_T_sensor) noexcept {
-  static_assert(N == Chain::kJoints, "parallax::robot::total_jacobian: q must have the chain's joint count");
+  static_assert(N == Chain::kJoints,
+                "parallax::robot::total_jacobian: q must have the chain's joint count");
   const Mat6<S> s_V_f = velocity_twist(Pose<S>(flange_T_sensor.inverse(Eigen::Isometry)));
   const Eigen::Matrix<S, 6, N> jf = robot.jacobian_flange(q);
   Eigen::Matrix<S, 6, N> vj;
@@ -32,14 +32,15 @@ Eigen::Matrix<S, M, N> total_jacobian(const Eigen::Matrix<S, M, 6>& interaction,
 
 /// q̇ = −κ J_T⁺ e (eq 2.25), κ > 0. Returns the pseudo-inverse's status; q̇ is zero unless it
 /// is usable (ok, or a damped degenerate result) and finite. A q outside the robot's position
-/// limits gives invalid_argument and q̇ = 0 (issue 15: the chain's kinematics are not the
+/// limits gives invalid_argument and q̇ = 0 (the chain's kinematics are not the
 /// robot's there, e.g. q = 1e300).
 template <class S, int M, class Chain, class Pinv, int N = Chain::kJoints>
 Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
                        const Eigen::Matrix<S, M, 1>& error, const Chain& robot,
                        const Eigen::Matrix<S, N, 1>& q, const Pose<S>& flange_T_sensor, S kappa,
                        const Pinv& pinv, Eigen::Matrix<S, N, 1>& qdot) noexcept {
-  static_assert(N == Chain::kJoints, "parallax::robot::joint_space_law: q must have the chain's joint count");
+  static_assert(N == Chain::kJoints,
+                "parallax::robot::joint_space_law: q must have the chain's joint count");
   qdot.setZero();
   if (!all_finite(error) || !all_finite(q) || !is_finite(kappa)) return Status::non_finite_input;
   if (!(kappa > S(0)) || !robot.within_limits(q)) return Status::invalid_argument;
@@ -64,9 +65,9 @@ Status joint_space_law(const Eigen::Matrix<S, M, 6>& interaction,
 template <class S, class Chain, int N = Chain::kJoints>
 Status twist_to_joints(const Chain& robot, const Eigen::Matrix<S, N, 1>& q,
                        const Pose<S>& flange_T_sensor, const Twist<S>& twist_sensor,
-                       const pinv::DampedLeastSquares& dls,
-                       Eigen::Matrix<S, N, 1>& qdot) noexcept {
-  static_assert(N == Chain::kJoints, "parallax::robot::twist_to_joints: q must have the chain's joint count");
+                       const pinv::DampedLeastSquares& dls, Eigen::Matrix<S, N, 1>& qdot) noexcept {
+  static_assert(N == Chain::kJoints,
+                "parallax::robot::twist_to_joints: q must have the chain's joint count");
   qdot.setZero();
   if (!all_finite(q) || !all_finite(twist_sensor)) return Status::non_finite_input;
   if (!robot.within_limits(q)) return Status::invalid_argument;

@@ -1,5 +1,5 @@
 /// @file
-/// The PUMA 260 of thesis App. B as a standard-DH chain (issue 13): Table B.2's rows
+/// The PUMA 260 of thesis App. B as a standard-DH chain: Table B.2's rows
 /// (d, θ, a, α) = (0, θ1, 0, 90°), (0, θ2, a₂, 0), (−d₃, θ3, 0, 90°), (d₄, θ4, 0, −90°),
 /// (0, θ5, 0, 90°), (d₆, θ6, 0, 0). The thesis gives no lengths (erratum 16). They come from the
 /// public "PUMA260: Link Lengths and Joint Angle Limits" lab sheet, in inches; docs/robots.md

@@ -44,7 +44,7 @@ class SerialChain {
     }
   }
 
-  /// With a status (issue 15): non_finite_input for a NaN or infinite joint, invalid_argument
+  /// With a status: non_finite_input for a NaN or infinite joint, invalid_argument
   /// for q outside the position limits; `pose` is then the identity, never non-finite.
   Status forward(const Joints& q, Pose<S>& pose) const noexcept {
     pose = Pose<S>::Identity();

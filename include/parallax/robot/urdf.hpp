@@ -1,5 +1,5 @@
 /// @file
-/// Robots from URDF (issue 13): the optional component `parallax::urdf`, on urdfdom (Debian
+/// Robots from URDF: the optional component `parallax::urdf`, on urdfdom (Debian
 /// `liburdfdom-dev`). `load_urdf(path, base_link, tip_link)` reads the chain from `base_link`
 /// to `tip_link` into a `UrdfChain`:
 /// - the joint count is known at run time, up to `kMaxUrdfJoints`;
@@ -56,8 +56,10 @@ namespace detail {
 /// A joint's own motion by q: a rotation about its axis, or a translation along it.
 inline Pose<double> urdf_motion(const UrdfJoint& jt, double q) noexcept {
   Pose<double> m = Pose<double>::Identity();
-  if (jt.type == UrdfJoint::Type::prismatic) m.translation() = jt.axis * q;
-  else m.linear() = Eigen::AngleAxisd(q, jt.axis).toRotationMatrix();
+  if (jt.type == UrdfJoint::Type::prismatic)
+    m.translation() = jt.axis * q;
+  else
+    m.linear() = Eigen::AngleAxisd(q, jt.axis).toRotationMatrix();
   return m;
 }
 
@@ -72,7 +74,8 @@ Pose<double> urdf_forward(const UrdfJoint* j, int n, const Pose<double>& tip, co
 /// The geometric Jacobian in the base frame at the tip into `out` (6 × n, zeroed here):
 /// column i is (z_i × (p_tip − p_i), z_i) for a revolute joint, (z_i, 0) for a prismatic one.
 template <class Q, class J>
-void urdf_jacobian_base(const UrdfJoint* j, int n, const Pose<double>& tip, const Q& q, J& out) noexcept {
+void urdf_jacobian_base(const UrdfJoint* j, int n, const Pose<double>& tip, const Q& q,
+                        J& out) noexcept {
   out.setZero();
   Pose<double> t = Pose<double>::Identity();
   Vec3<double> z[kMaxUrdfJoints], p[kMaxUrdfJoints];
@@ -128,7 +131,8 @@ class UrdfChain {
     if (q.size() != joints()) return Status::invalid_argument;
     if (!all_finite(q)) return Status::non_finite_input;
     for (int i = 0; i < joints(); ++i)
-      if (!(q(i) >= joints_[static_cast<std::size_t>(i)].lower && q(i) <= joints_[static_cast<std::size_t>(i)].upper))
+      if (!(q(i) >= joints_[static_cast<std::size_t>(i)].lower &&
+            q(i) <= joints_[static_cast<std::size_t>(i)].upper))
         return Status::invalid_argument;
     return Status::ok;
   }
@@ -153,7 +157,8 @@ class UrdfChain {
   /// its frame's origin in the base frame. Zero (joints() columns) for a q of the wrong size.
   Jacobian jacobian_base(const Eigen::VectorXd& q) const noexcept {
     Jacobian j = Jacobian::Zero(6, joints());
-    if (q.size() == joints()) detail::urdf_jacobian_base(joints_.data(), joints(), tip_offset_, q, j);
+    if (q.size() == joints())
+      detail::urdf_jacobian_base(joints_.data(), joints(), tip_offset_, q, j);
     return j;
   }
 
@@ -188,8 +193,9 @@ class FixedUrdfChain {
   /// URDF to use it here).
   explicit FixedUrdfChain(const UrdfChain& chain) : tip_offset_(chain.tip_offset()) {
     if (chain.joints() != N)
-      throw std::invalid_argument("parallax::robot::fixed_size: the chain has " + std::to_string(chain.joints()) +
-                                  " joints, not " + std::to_string(N));
+      throw std::invalid_argument("parallax::robot::fixed_size: the chain has " +
+                                  std::to_string(chain.joints()) + " joints, not " +
+                                  std::to_string(N));
     for (int i = 0; i < N; ++i) {
       const UrdfJoint& j = chain.joint(i);
       if (!(std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower < j.upper) ||
@@ -225,7 +231,8 @@ class FixedUrdfChain {
   const Joints& upper() const noexcept { return upper_; }
   const Joints& max_velocity() const noexcept { return max_velocity_; }
   bool within_limits(const Joints& q) const noexcept {
-    return all_finite(q) && (q.array() >= lower_.array()).all() && (q.array() <= upper_.array()).all();
+    return all_finite(q) && (q.array() >= lower_.array()).all() &&
+           (q.array() <= upper_.array()).all();
   }
   const UrdfJoint& joint(int i) const { return joints_.at(static_cast<std::size_t>(i)); }
 
@@ -251,7 +258,9 @@ namespace detail {
 /// URDF's origin: Trans(xyz) · R(quaternion of rpy), as urdfdom stores it.
 inline Pose<double> urdf_pose(const urdf::Pose& p) {
   Pose<double> t = Pose<double>::Identity();
-  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
   t.translation() = Vec3<double>(p.position.x, p.position.y, p.position.z);
   return t;
 }
@@ -262,17 +271,20 @@ inline Pose<double> urdf_pose(const urdf::Pose& p) {
 /// the file and the joint or link: a file that is not there or does not parse, a link not in
 /// the model, a tip not below the base, a floating, planar or mimic joint on the chain, a
 /// moving joint with a zero axis or bad limits, more than `kMaxUrdfJoints` moving joints.
-inline UrdfChain load_urdf(const std::string& path, const std::string& base_link, const std::string& tip_link) {
+inline UrdfChain load_urdf(const std::string& path, const std::string& base_link,
+                           const std::string& tip_link) {
   if (!std::filesystem::is_regular_file(path)) detail::urdf_fail(path, "no such file");
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(path);
   if (!model) detail::urdf_fail(path, "not a valid URDF (urdfdom could not parse it)");
-  if (!model->getLink(base_link)) detail::urdf_fail(path, "no link named '" + base_link + "' (the base)");
+  if (!model->getLink(base_link))
+    detail::urdf_fail(path, "no link named '" + base_link + "' (the base)");
   urdf::LinkConstSharedPtr link = model->getLink(tip_link);
   if (!link) detail::urdf_fail(path, "no link named '" + tip_link + "' (the tip)");
   std::vector<urdf::JointConstSharedPtr> up;  // tip to base
   while (link->name != base_link) {
     const urdf::JointConstSharedPtr j = link->parent_joint;
-    if (!j) detail::urdf_fail(path, "link '" + tip_link + "' is not below link '" + base_link + "'");
+    if (!j)
+      detail::urdf_fail(path, "link '" + tip_link + "' is not below link '" + base_link + "'");
     up.push_back(j);
     link = model->getLink(j->parent_link_name);
     if (!link) detail::urdf_fail(path, "joint '" + j->name + "' has no parent link");
@@ -287,17 +299,28 @@ inline UrdfChain load_urdf(const std::string& path, const std::string& base_link
       continue;
     }
     const std::string where = "joint '" + j.name + "'";
-    if (j.mimic) detail::urdf_fail(path, where + " mimics '" + j.mimic->joint_name + "': mimic joints are not supported");
+    if (j.mimic)
+      detail::urdf_fail(
+          path, where + " mimics '" + j.mimic->joint_name + "': mimic joints are not supported");
     UrdfJoint out;
     out.name = j.name;
     switch (j.type) {
-      case urdf::Joint::REVOLUTE: out.type = UrdfJoint::Type::revolute; break;
-      case urdf::Joint::CONTINUOUS: out.type = UrdfJoint::Type::continuous; break;
-      case urdf::Joint::PRISMATIC: out.type = UrdfJoint::Type::prismatic; break;
-      default: detail::urdf_fail(path, where + ": only revolute, continuous, prismatic and fixed joints are supported");
+      case urdf::Joint::REVOLUTE:
+        out.type = UrdfJoint::Type::revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        out.type = UrdfJoint::Type::continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        out.type = UrdfJoint::Type::prismatic;
+        break;
+      default:
+        detail::urdf_fail(
+            path, where + ": only revolute, continuous, prismatic and fixed joints are supported");
     }
     const Vec3<double> axis(j.axis.x, j.axis.y, j.axis.z);
-    if (!all_finite(axis) || !(axis.norm() > 1e-12)) detail::urdf_fail(path, where + ": its axis is zero or not finite");
+    if (!all_finite(axis) || !(axis.norm() > 1e-12))
+      detail::urdf_fail(path, where + ": its axis is zero or not finite");
     out.axis = axis.normalized();
     out.origin = pending * origin;
     pending = Pose<double>::Identity();
@@ -308,7 +331,8 @@ inline UrdfChain load_urdf(const std::string& path, const std::string& base_link
         if (!(std::isfinite(out.lower) && std::isfinite(out.upper) && out.lower < out.upper))
           detail::urdf_fail(path, where + ": its limits must be finite with lower < upper");
       }
-      if (j.limits->velocity > 0) out.max_velocity = j.limits->velocity;
+      if (j.limits->velocity > 0)
+        out.max_velocity = j.limits->velocity;
       else if (!(j.limits->velocity == 0 && out.type == UrdfJoint::Type::continuous))
         detail::urdf_fail(path, where + ": its velocity limit must be > 0");
     } else if (out.type != UrdfJoint::Type::continuous) {
@@ -316,7 +340,8 @@ inline UrdfChain load_urdf(const std::string& path, const std::string& base_link
     }
     joints.push_back(out);
     if (joints.size() > static_cast<std::size_t>(kMaxUrdfJoints))
-      detail::urdf_fail(path, "more than " + std::to_string(kMaxUrdfJoints) + " moving joints between the links");
+      detail::urdf_fail(
+          path, "more than " + std::to_string(kMaxUrdfJoints) + " moving joints between the links");
   }
   return UrdfChain(std::move(joints), pending);
 }

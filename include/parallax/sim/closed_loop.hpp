@@ -1,9 +1,9 @@
 /// @file
 /// The closed-loop simulator: the DENSO arm carrying a mono camera or a stereo rig, a rigid
-/// N-point target moving in the world (N = the servo's point count), simulated cameras (pixel noise, quantization, frame
-/// rate, latency, field-of-view loss), the servo at its own rate, the sensor twist mapped to
-/// joint velocities (damped least squares) within the joint limits, and the metrics of thesis
-/// Table 4.1. Not on the control path: it may allocate (traces).
+/// N-point target moving in the world (N = the servo's point count), simulated cameras (pixel
+/// noise, quantization, frame rate, latency, field-of-view loss), the servo at its own rate, the
+/// sensor twist mapped to joint velocities (damped least squares) within the joint limits, and the
+/// metrics of thesis Table 4.1. Not on the control path: it may allocate (traces).
 #pragma once
 
 #include <algorithm>
@@ -17,9 +17,10 @@
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/control/limits.hpp"
-#include "parallax/control/servo.hpp"
+#include "parallax/robot/joint_limits.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_space.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/sim/target_motion.hpp"
 
 namespace parallax::sim {
@@ -28,7 +29,7 @@ using Joints6 = Eigen::Matrix<double, 6, 1>;
 
 /// What a simulated camera frame delivers, when it is not the exact projection plus noise:
 /// e.g. `sim::PixelFrontEnd` (sim/pixel_front_end.hpp) renders the images and detects the
-/// markers in them (issue 12). Called once per camera frame by `run_closed_loop`.
+/// markers in them. Called once per camera frame by `run_closed_loop`.
 class FrontEnd {
  public:
   virtual ~FrontEnd() = default;
@@ -50,7 +51,7 @@ struct CameraModel {
   double latency = 0.0;      ///< capture → servo [s]
   unsigned seed = 1;
   /// Where the rig's cameras really are, if not where the servo's calibration
-  /// (`Config::features.rig`) puts them: a calibration error (issue 12, thesis §5.6.2). The
+  /// (`Config::features.rig`) puts them: a calibration error (thesis §5.6.2). The
   /// images and the metrics' true pixels come from this rig (and s*, see `taught_desired`);
   /// the servo's interaction matrix and triangulation from its own.
   std::optional<StereoRig<double>> true_rig;
@@ -63,7 +64,7 @@ struct CameraModel {
   FrontEnd* front_end = nullptr;
 };
 
-/// An arm of any chain type with N joints known at compile time (issue 13): what sits between
+/// An arm of any chain type with N joints known at compile time: what sits between
 /// the servo and it. `Chain` is `robot::SerialChain<double, N>` or a URDF's
 /// `robot::FixedUrdfChain<N>` (robot/urdf.hpp): anything with `Joints`, `kJoints`,
 /// `forward`, `jacobian_flange`, `lower`, `upper`, `max_velocity` and `within_limits`.
@@ -71,9 +72,10 @@ template <class Chain>
 struct ArmModelOf {
   using Joints = typename Chain::Joints;
   Chain arm;
-  Pose<double> flange_T_sensor = Pose<double>::Identity();  ///< the sensor in the flange (tip) frame
-  Joints q0 = Joints::Zero();                               ///< where the run starts
-  Joints max_acceleration = Joints::Constant(8.0);          ///< [rad/s²]
+  Pose<double> flange_T_sensor =
+      Pose<double>::Identity();                     ///< the sensor in the flange (tip) frame
+  Joints q0 = Joints::Zero();                       ///< where the run starts
+  Joints max_acceleration = Joints::Constant(8.0);  ///< [rad/s²]
   pinv::DampedLeastSquares dls = pinv::DampedLeastSquares(1e-2, 2e-2);
   control::TwistLimits<double> twist_limits{};
 };
@@ -91,13 +93,15 @@ struct Scenario {
   /// The target's points in its own frame [m], one per column, in the servo's feature order;
   /// as many as the servo has points (checked by `run_closed_loop`).
   Eigen::Matrix3Xd target_points;
-  Pose<double> sensor_T_target0 = Pose<double>::Identity();  ///< the target as the sensor sees it at t = 0
-  Pose<double> target_T_grasp = Pose<double>::Identity();    ///< the sensor pose at the grasp, in the target frame
+  Pose<double> sensor_T_target0 =
+      Pose<double>::Identity();  ///< the target as the sensor sees it at t = 0
+  Pose<double> target_T_grasp =
+      Pose<double>::Identity();  ///< the sensor pose at the grasp, in the target frame
   TargetMotion motion = TargetMotion::fixed(Vec3<double>::Zero());  ///< displacement of the target
-  double duration = 10.0;                   ///< [s]
-  double control_rate = 1000.0;             ///< [Hz]
-  double converged_px = 5.0;                ///< convergence: max feature error below this [px]
-  double grasp_tolerance_mm = 5.0;          ///< grasped: sensor within this of the grasp pose
+  double duration = 10.0;                                           ///< [s]
+  double control_rate = 1000.0;                                     ///< [Hz]
+  double converged_px = 5.0;        ///< convergence: max feature error below this [px]
+  double grasp_tolerance_mm = 5.0;  ///< grasped: sensor within this of the grasp pose
   /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
   /// predictor's start-up (two frames for its first velocity, then its transient).
   double tracking_start_s = 0.5;
@@ -109,8 +113,8 @@ struct Metrics {
   double convergence_time_s = INFINITY;
   /// From then on it stays below (inf if it is above at the end, or the servo stopped).
   double settling_time_s = INFINITY;
-  double final_error_px = INFINITY;   ///< max feature error at the end [px]
-  double steady_error_px = 0;         ///< max feature error over the last third of the run [px]
+  double final_error_px = INFINITY;  ///< max feature error at the end [px]
+  double steady_error_px = 0;        ///< max feature error over the last third of the run [px]
   double angular_speed_t0_deg_s = 0, linear_speed_t0_cm_s = 0;
   double max_tracking_error_px = 0, rms_tracking_error_px = 0;
   /// The same max, over the cycles from `Scenario::tracking_start_s` on [px].
@@ -172,16 +176,21 @@ void view(const CameraModel& cam, const RigOrNull& rig, const Pose<double>& sens
 }
 
 template <int M>
-Eigen::Matrix<double, M, 1> to_normalized(const CameraModel& cam, const Eigen::Matrix<double, M, 1>& px) {
+Eigen::Matrix<double, M, 1> to_normalized(const CameraModel& cam,
+                                          const Eigen::Matrix<double, M, 1>& px) {
   Eigen::Matrix<double, M, 1> s;
-  for (int i = 0; i < M / 2; ++i) s.template segment<2>(2 * i) = cam.camera.to_normalized(Vec2<double>(px.template segment<2>(2 * i)));
+  for (int i = 0; i < M / 2; ++i)
+    s.template segment<2>(2 * i) =
+        cam.camera.to_normalized(Vec2<double>(px.template segment<2>(2 * i)));
   return s;
 }
 
 template <int M>
-Eigen::Matrix<double, M, 1> to_pixels(const CameraModel& cam, const Eigen::Matrix<double, M, 1>& s) {
+Eigen::Matrix<double, M, 1> to_pixels(const CameraModel& cam,
+                                      const Eigen::Matrix<double, M, 1>& s) {
   Eigen::Matrix<double, M, 1> px;
-  for (int i = 0; i < M / 2; ++i) px.template segment<2>(2 * i) = cam.camera.to_pixel(Vec2<double>(s.template segment<2>(2 * i)));
+  for (int i = 0; i < M / 2; ++i)
+    px.template segment<2>(2 * i) = cam.camera.to_pixel(Vec2<double>(s.template segment<2>(2 * i)));
   return px;
 }
 
@@ -193,19 +202,26 @@ Eigen::Matrix<double, M, 1> to_pixels(const CameraModel& cam, const Eigen::Matri
 template <class ServoT>
 typename ServoT::FeatureVector desired_features(const typename ServoT::Config& cfg,
                                                 const CameraModel& cam, const Scenario& sc) {
-  constexpr int M = ServoT::kDim;
+  constexpr int M = ServoT::kMeasurementDim;
   Eigen::Matrix<double, M, 1> px;
   std::array<bool, M / 2> valid;
   const Pose<double> grasp_T_target = sc.target_T_grasp.inverse(Eigen::Isometry);
   if constexpr (ServoT::kStereo) {
-    detail::view<M, true>(cam, cam.true_rig && cam.taught_desired ? *cam.true_rig : cfg.features.rig, grasp_T_target,
-                          sc.target_points, px, valid);
+    detail::view<M, true>(cam,
+                          cam.true_rig && cam.taught_desired ? *cam.true_rig : cfg.features.rig,
+                          grasp_T_target, sc.target_points, px, valid);
   } else {
     detail::view<M, false>(cam, 0, grasp_T_target, sc.target_points, px, valid);
   }
   for (bool v : valid)
-    if (!v) throw std::invalid_argument("parallax::sim: a target point is out of view at the grasp pose");
-  return detail::to_normalized<M>(cam, px);
+    if (!v)
+      throw std::invalid_argument("parallax::sim: a target point is out of view at the grasp pose");
+  typename ServoT::FeatureVector s;
+  typename ServoT::GroupMask all;
+  all.fill(true);
+  if (cfg.features.features(cfg.depth, detail::to_normalized<M>(cam, px), all, s) != Status::ok)
+    throw std::invalid_argument("parallax::sim: the feature type cannot form s* at the grasp pose");
+  return s;
 }
 
 /// Runs one closed loop; fills `trace` (every `trace_every` cycles) if given.
@@ -213,13 +229,13 @@ template <class ServoT, class Chain>
 Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<Chain>& arm_model,
                         const Scenario& sc, std::vector<TraceRow>* trace = nullptr,
                         int trace_every = 10) {
-  constexpr int M = ServoT::kDim;
+  constexpr int M = ServoT::kMeasurementDim;  // the servo's measured image points, stacked
   constexpr int kJ = Chain::kJoints;
   using Vec = Eigen::Matrix<double, M, 1>;
   using Joints = typename Chain::Joints;
   const auto& arm = arm_model.arm;
-  cam.camera.validate();  // the simulator stores and uses these: checked once (issue 15)
-  const control::JointLimits<double, kJ> limits{arm.lower(), arm.upper(), arm.max_velocity(),
+  cam.camera.validate();  // the simulator stores and uses these: checked once
+  const robot::JointLimits<double, kJ> limits{arm.lower(), arm.upper(), arm.max_velocity(),
                                                 arm_model.max_acceleration};
   limits.validate();
   std::mt19937_64 gen(cam.seed);
@@ -228,13 +244,15 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   const Pose<double> w_T_target0 =
       arm.forward(arm_model.q0) * arm_model.flange_T_sensor * sc.sensor_T_target0;
   const Vec3<double> start = sc.motion.state(0).position;
-  const Vec desired_px = detail::to_pixels<M>(cam, servo.config().desired);
+  const Vec desired_px = detail::to_pixels<M>(cam, servo.desired_measurement());
   if constexpr (ServoT::kStereo) {
     if (cam.true_rig) cam.true_rig->validate();
   }
   const StereoRig<double> true_rig = [&] {
-    if constexpr (ServoT::kStereo) return cam.true_rig ? *cam.true_rig : servo.config().features.rig;
-    else return StereoRig<double>::parallel(0.1);  // unused by a mono servo
+    if constexpr (ServoT::kStereo)
+      return cam.true_rig ? *cam.true_rig : servo.config().features.rig;
+    else
+      return StereoRig<double>::parallel(0.1);  // unused by a mono servo
   }();
   struct Frame {
     double t_capture, release;
@@ -300,7 +318,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
         m.linear_speed_t0_cm_s = v.head<3>().norm() * 100;
         first_command = false;
       }
-      const Vec predicted_px = detail::to_pixels<M>(cam, Vec(servo.state().features));
+      const Vec predicted_px = detail::to_pixels<M>(cam, Vec(servo.state().measurement));
       // Over the image points the servo used: a lost point's feature is replaced by its s*
       // (Servo::update), which is no prediction, and its true pixel is out of view.
       constexpr int kPer = ServoT::kStereo ? 2 : 1;
@@ -308,7 +326,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
       int used = 0;
       for (int i = 0; i < M / (2 * kPer); ++i) {
         bool in = true;
-        for (int j = 0; j < kPer; ++j) in = in && visible[kPer * i + j] && !servo.predictor().lost(kPer * i + j);
+        for (int j = 0; j < kPer; ++j)
+          in = in && visible[kPer * i + j] && !servo.predictor().lost(kPer * i + j);
         if (!in) continue;
         const auto d = (predicted_px - px_true).template segment<2 * kPer>(2 * kPer * i);
         track = std::max(track, d.cwiseAbs().maxCoeff());
@@ -335,7 +354,9 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
       settled_since = INFINITY;
     }
     const double grasp_mm =
-        (s_T_target.inverse(Eigen::Isometry).translation() - sc.target_T_grasp.translation()).norm() * 1000;
+        (s_T_target.inverse(Eigen::Isometry).translation() - sc.target_T_grasp.translation())
+            .norm() *
+        1000;
     m.grasp_error_mm = grasp_mm;
     if (grasp_mm < sc.grasp_tolerance_mm && !std::isfinite(m.grasp_time_s)) m.grasp_time_s = t;
     (void)arm_model.twist_limits.limit(v, last_twist, dt);
@@ -351,15 +372,16 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     qd = qd_out;
     // What the sensor really does this cycle (after the twist and joint limits): the
     // predictors' ego-motion input.
-    const Twist<double> executed = velocity_twist(arm_model.flange_T_sensor.inverse(Eigen::Isometry)) *
-                                   (arm.jacobian_flange(q) * qd);
+    const Twist<double> executed =
+        velocity_twist(arm_model.flange_T_sensor.inverse(Eigen::Isometry)) *
+        (arm.jacobian_flange(q) * qd);
     (void)servo.set_executed_twist(executed);
     q += qd * dt;
     if (!limits.within(q)) m.limits_respected = false;
     if (trace && k % trace_every == 0) {
       trace->push_back({t, Eigen::VectorXd(q), w_T_s.translation(), v, px_true,
-                        detail::to_pixels<M>(cam, Vec(servo.state().features)),
-                        detail::to_pixels<M>(cam, Vec(servo.state().features)) - desired_px, st,
+                        detail::to_pixels<M>(cam, Vec(servo.state().measurement)),
+                        detail::to_pixels<M>(cam, Vec(servo.state().measurement)) - desired_px, st,
                         static_cast<int>(std::count(visible.begin(), visible.end(), true))});
     }
   }

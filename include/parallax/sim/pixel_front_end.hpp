@@ -1,5 +1,5 @@
 /// @file
-/// The closed loop fed from images (issue 12, thesis §5.5–5.6): a `FrontEnd` for
+/// The closed loop fed from images (thesis §5.5–5.6): a `FrontEnd` for
 /// `run_closed_loop` that renders every camera frame with `MarkerRenderer` and finds the
 /// markers in it with `vision::MarkerDetector`, so a run goes render → detect → predict →
 /// servo. The feature pixels are the detector's centroids (chroma-weighted by default, or
@@ -25,12 +25,12 @@ namespace parallax::sim {
 /// What the front end saw over a run: its detection error against the rendered centres.
 struct FrontEndStats {
   long images = 0;
-  long markers_whole = 0;       ///< markers drawn whole inside an image (see `RenderedMarker::whole`)
-  long whole_not_found = 0;     ///< of those, not found by the detector
-  long found_not_whole = 0;     ///< found though cut by the image border (a biased centroid)
-  double mean_error_px = 0;     ///< over the whole markers found: |detected − rendered centre|
+  long markers_whole = 0;    ///< markers drawn whole inside an image (see `RenderedMarker::whole`)
+  long whole_not_found = 0;  ///< of those, not found by the detector
+  long found_not_whole = 0;  ///< found though cut by the image border (a biased centroid)
+  double mean_error_px = 0;  ///< over the whole markers found: |detected − rendered centre|
   double max_error_px = 0;
-  long detector_failures = 0;   ///< frames the detector refused (status other than ok)
+  long detector_failures = 0;  ///< frames the detector refused (status other than ok)
 };
 
 /// Renders the target's markers into each camera's image and detects them.
@@ -52,16 +52,17 @@ class PixelFrontEnd final : public FrontEnd {
       throw std::invalid_argument("parallax::sim::PixelFrontEnd: needs a colour per marker (" +
                                   std::to_string(markers_.size()) + " markers, " +
                                   std::to_string(colors.size()) + " colours)");
-    for (vision::Image& im : images_) im = vision::Image(camera.width, camera.height, vision::PixelFormat::rgb8);
+    for (vision::Image& im : images_)
+      im = vision::Image(camera.width, camera.height, vision::PixelFormat::rgb8);
     for (auto& d : drawn_) d.resize(markers_.size());
   }
 
   void measure(double, const Pose<double>* camera_T_target, int cameras, int points, double* px,
                bool* valid) override {
     if (cameras < 1 || cameras > 2 || points != static_cast<int>(markers_.size()))
-      throw std::invalid_argument("parallax::sim::PixelFrontEnd: the servo has " + std::to_string(points) +
-                                  " points per camera, the front end " + std::to_string(markers_.size()) +
-                                  " markers");
+      throw std::invalid_argument("parallax::sim::PixelFrontEnd: the servo has " +
+                                  std::to_string(points) + " points per camera, the front end " +
+                                  std::to_string(markers_.size()) + " markers");
     for (int k = 0; k < cameras; ++k) {
       const std::size_t ku = static_cast<std::size_t>(k);
       renderer_.render(camera_, camera_T_target[k], markers_, images_[ku], &drawn_[ku]);

@@ -1,5 +1,5 @@
 /// @file
-/// A renderer for the simulated cameras (issue 12): coloured round markers drawn as discs of
+/// A renderer for the simulated cameras: coloured round markers drawn as discs of
 /// their projected size, anti-aliased by pixel coverage, on a textured grey background, with a
 /// brightness gain, Gaussian pixel noise, an optional Gaussian blur and an optional occluder,
 /// into an 8-bit RGB image. So a simulated run can go render → detect → predict → servo.
@@ -37,10 +37,12 @@ struct Marker {
 /// `side` [m] in the target's z = 0 plane, centred on its origin, in the thesis's corner order
 /// p1…p4 (x then y: (−, −), (+, −), (−, +), (+, +)), each of radius `radius` [m]. Throws
 /// std::invalid_argument for fewer than four colours or a non-positive size.
-inline std::vector<Marker> square_markers(double side, double radius,
-                                          const std::vector<vision::MarkerColor>& colors = vision::default_markers()) {
+inline std::vector<Marker> square_markers(
+    double side, double radius,
+    const std::vector<vision::MarkerColor>& colors = vision::default_markers()) {
   if (colors.size() < 4 || !(side > 0) || !(radius > 0))
-    throw std::invalid_argument("parallax::sim::square_markers: needs 4 colours, side > 0 and radius > 0 [m]");
+    throw std::invalid_argument(
+        "parallax::sim::square_markers: needs 4 colours, side > 0 and radius > 0 [m]");
   std::vector<Marker> m(4);
   for (std::size_t i = 0; i < 4; ++i) {
     m[i].position = Vec3<double>((i % 2 ? 0.5 : -0.5) * side, (i / 2 ? 0.5 : -0.5) * side, 0);
@@ -54,18 +56,21 @@ inline std::vector<Marker> square_markers(double side, double radius,
 
 /// How the images are spoiled.
 struct RenderConfig {
-  double gain = 1.0;            ///< brightness: every channel × this, then clamped [0, 10]
-  double noise = 0.0;           ///< σ of Gaussian noise per channel [grey levels, 0…255]; independent per channel and frame
-  double blur_sigma_px = 0.0;   ///< Gaussian blur σ [px]; 0: none
-  double background = 110;      ///< mean grey of the background [0, 255]
-  double texture = 25;          ///< amplitude of its smooth texture [grey levels]
+  double gain = 1.0;   ///< brightness: every channel × this, then clamped [0, 10]
+  double noise = 0.0;  ///< σ of Gaussian noise per channel [grey levels, 0…255]; independent per
+                       ///< channel and frame
+  double blur_sigma_px = 0.0;  ///< Gaussian blur σ [px]; 0: none
+  double background = 110;     ///< mean grey of the background [0, 255]
+  double texture = 25;         ///< amplitude of its smooth texture [grey levels]
   /// An occluder: a grey rectangle [u0, u1) × [v0, v1) [px] drawn over the markers; empty
   /// (u1 ≤ u0) by default.
   int occluder_u0 = 0, occluder_v0 = 0, occluder_u1 = 0, occluder_v1 = 0;
-  unsigned seed = 1;            ///< of the noise
+  unsigned seed = 1;  ///< of the noise
 
   void validate() const {
-    auto fail = [](const char* what) { throw std::invalid_argument(std::string("parallax::sim::RenderConfig: ") + what); };
+    auto fail = [](const char* what) {
+      throw std::invalid_argument(std::string("parallax::sim::RenderConfig: ") + what);
+    };
     if (!(gain >= 0 && gain <= 10)) fail("gain must be in [0, 10]");
     if (!(noise >= 0 && noise <= 100)) fail("noise must be in [0, 100] grey levels");
     if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) fail("blur_sigma_px must be in [0, 20]");
@@ -90,7 +95,8 @@ class MarkerRenderer {
   MarkerRenderer(int width, int height, RenderConfig config = RenderConfig())
       : width_(width), height_(height), config_(config), gen_(config.seed) {
     if (width <= 0 || height <= 0 || width > (1 << 14) || height > (1 << 14))
-      throw std::invalid_argument("parallax::sim::MarkerRenderer: the image size must be in [1, 16384]");
+      throw std::invalid_argument(
+          "parallax::sim::MarkerRenderer: the image size must be in [1, 16384]");
     config_.validate();
     if (config_.noise > 0) {
       noise_table_.resize(std::size_t(1) << 16);
@@ -102,14 +108,16 @@ class MarkerRenderer {
       const double scale = 1 / std::sqrt(sq / static_cast<double>(noise_table_.size()));
       for (double& x : noise_table_) x = (x - mean) * scale;  // mean 0, σ 1 exactly
     }
-    rng_ = 0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(config_.seed) * 0xD1B54A32D192ED03ULL);
+    rng_ =
+        0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(config_.seed) * 0xD1B54A32D192ED03ULL);
     if (rng_ == 0) rng_ = 1;  // xorshift's one fixed point
     work_.resize(static_cast<std::size_t>(width) * height * 3);
     tmp_.resize(work_.size());
     background_.resize(work_.size());
     for (int v = 0; v < height_; ++v)
       for (int u = 0; u < width_; ++u) {
-        const double g = config_.background + config_.texture * std::sin(0.11 * u + 0.7) * std::cos(0.07 * v);
+        const double g =
+            config_.background + config_.texture * std::sin(0.11 * u + 0.7) * std::cos(0.07 * v);
         double* p = &background_[3 * (static_cast<std::size_t>(v) * width_ + u)];
         p[0] = p[1] = p[2] = g;
       }
@@ -118,7 +126,8 @@ class MarkerRenderer {
       const int r = static_cast<int>(std::ceil(3 * s));
       kernel_.resize(static_cast<std::size_t>(2 * r + 1));
       double sum = 0;
-      for (int k = -r; k <= r; ++k) sum += kernel_[static_cast<std::size_t>(k + r)] = std::exp(-0.5 * k * k / (s * s));
+      for (int k = -r; k <= r; ++k)
+        sum += kernel_[static_cast<std::size_t>(k + r)] = std::exp(-0.5 * k * k / (s * s));
       for (double& w : kernel_) w /= sum;
     }
   }
@@ -133,15 +142,18 @@ class MarkerRenderer {
               std::vector<RenderedMarker>* drawn = nullptr) {
     if (out.width != width_ || out.height != height_ || out.format != vision::PixelFormat::rgb8 ||
         out.pixels.size() != work_.size())
-      throw std::invalid_argument("parallax::sim::MarkerRenderer: the output image must be width x height rgb8");
+      throw std::invalid_argument(
+          "parallax::sim::MarkerRenderer: the output image must be width x height rgb8");
     if (drawn) drawn->resize(markers.size());
     std::copy(background_.begin(), background_.end(), work_.begin());  // the same every frame
     // Markers, far to near (a nearer one covers a farther one).
     order_.resize(markers.size());
     for (std::size_t i = 0; i < markers.size(); ++i) order_[i] = i;
     depth_.resize(markers.size());
-    for (std::size_t i = 0; i < markers.size(); ++i) depth_[i] = (camera_T_target * markers[i].position).z();
-    std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return depth_[a] > depth_[b]; });
+    for (std::size_t i = 0; i < markers.size(); ++i)
+      depth_[i] = (camera_T_target * markers[i].position).z();
+    std::sort(order_.begin(), order_.end(),
+              [&](std::size_t a, std::size_t b) { return depth_[a] > depth_[b]; });
     for (std::size_t i : order_) {
       const Marker& m = markers[i];
       RenderedMarker rm;
@@ -159,14 +171,15 @@ class MarkerRenderer {
     }
     // Occluder.
     for (int v = std::max(0, config_.occluder_v0); v < std::min(height_, config_.occluder_v1); ++v)
-      for (int u = std::max(0, config_.occluder_u0); u < std::min(width_, config_.occluder_u1); ++u) {
+      for (int u = std::max(0, config_.occluder_u0); u < std::min(width_, config_.occluder_u1);
+           ++u) {
         double* p = &work_[3 * (static_cast<std::size_t>(v) * width_ + u)];
         p[0] = p[1] = p[2] = 60;
       }
     if (!kernel_.empty()) blur();
     // Noise: a Gaussian sample per channel, picked at random (xorshift64*) from a table of
-    // 65 536 N(0, 1) draws made at construction (shifted and scaled to mean 0, σ 1); a frame costs O(pixels) with no call to the
-    // logarithm (a closed loop renders tens of thousands of frames).
+    // 65 536 N(0, 1) draws made at construction (shifted and scaled to mean 0, σ 1); a frame costs
+    // O(pixels) with no call to the logarithm (a closed loop renders tens of thousands of frames).
     const double gain = config_.gain, sigma = config_.noise;
     for (std::size_t k = 0; k < work_.size(); ++k) {
       double x = work_[k] * gain;
@@ -182,9 +195,10 @@ class MarkerRenderer {
   }
 
   /// Both images of a stereo rig: the target at `sensor_T_target` in {S}.
-  void render_stereo(const PinholeCamera<double>& left_camera, const PinholeCamera<double>& right_camera,
-                     const StereoRig<double>& rig, const Pose<double>& sensor_T_target,
-                     const std::vector<Marker>& markers, vision::Image& left, vision::Image& right,
+  void render_stereo(const PinholeCamera<double>& left_camera,
+                     const PinholeCamera<double>& right_camera, const StereoRig<double>& rig,
+                     const Pose<double>& sensor_T_target, const std::vector<Marker>& markers,
+                     vision::Image& left, vision::Image& right,
                      std::vector<RenderedMarker>* drawn_left = nullptr,
                      std::vector<RenderedMarker>* drawn_right = nullptr) {
     render(left_camera, rig.left_T_sensor * sensor_T_target, markers, left, drawn_left);
@@ -228,7 +242,8 @@ class MarkerRenderer {
             for (int k = -r; k <= r; ++k) {
               const int uu = pass == 0 ? std::min(width_ - 1, std::max(0, u + k)) : u;
               const int vv = pass == 1 ? std::min(height_ - 1, std::max(0, v + k)) : v;
-              acc += kernel_[static_cast<std::size_t>(k + r)] * src[3 * (static_cast<std::size_t>(vv) * width_ + uu) + ch];
+              acc += kernel_[static_cast<std::size_t>(k + r)] *
+                     src[3 * (static_cast<std::size_t>(vv) * width_ + uu) + ch];
             }
             dst[3 * (static_cast<std::size_t>(v) * width_ + u) + ch] = acc;
           }

@@ -55,7 +55,8 @@ class TargetMotion {
 
   /// Constant velocity [m/s] from `start`.
   static TargetMotion constant_velocity(const Vec3<double>& start, const Vec3<double>& velocity) {
-    require(all_finite(start) && all_finite(velocity), "constant_velocity: finite start and velocity");
+    require(all_finite(start) && all_finite(velocity),
+            "constant_velocity: finite start and velocity");
     TargetMotion m;
     m.kind_ = Kind::constant_velocity;
     m.origin_ = start;

@@ -1,5 +1,5 @@
 /// @file
-/// Marker colours and the two pixel tests of thesis §5.5 (issue 12): RGB within a tolerance of
+/// Marker colours and the two pixel tests of thesis §5.5: RGB within a tolerance of
 /// the marker's colour (§5.5.1), and HSV within a hue band around the marker's hue with
 /// saturation and value floors (§5.5.2), which holds up under a change of brightness because
 /// brightness moves V, not H. Integer and branch-light: one call per pixel on the per-frame path.
@@ -17,7 +17,9 @@ namespace parallax::vision {
 /// Which test a detector applies.
 enum class ColorMethod : std::uint8_t { rgb, hsv };
 
-constexpr const char* to_string(ColorMethod m) noexcept { return m == ColorMethod::rgb ? "rgb" : "hsv"; }
+constexpr const char* to_string(ColorMethod m) noexcept {
+  return m == ColorMethod::rgb ? "rgb" : "hsv";
+}
 
 /// One marker's colour and the tolerances of both tests.
 struct MarkerColor {
@@ -37,7 +39,8 @@ struct MarkerColor {
       throw std::invalid_argument("parallax::vision::MarkerColor '" + name + "': " + what);
     };
     if (rgb_tolerance < 0 || rgb_tolerance > 255) fail("rgb_tolerance must be in [0, 255]");
-    if (!(hue_tolerance_deg > 0 && hue_tolerance_deg <= 180)) fail("hue_tolerance_deg must be in (0, 180]");
+    if (!(hue_tolerance_deg > 0 && hue_tolerance_deg <= 180))
+      fail("hue_tolerance_deg must be in (0, 180]");
     if (!(min_saturation >= 0 && min_saturation <= 1)) fail("min_saturation must be in [0, 1]");
     if (!(min_value >= 0 && min_value <= 1)) fail("min_value must be in [0, 1]");
     if (std::max({r, g, b}) == std::min({r, g, b}))
@@ -103,8 +106,10 @@ class ColorTest {
   }
 
   ColorMethod method() const noexcept { return method_; }
-  int value_floor() const noexcept { return val_min_; }             ///< HSV: min max(R, G, B)
-  int saturation_floor_permille() const noexcept { return sat_num_; }  ///< HSV: 1000 · min_saturation
+  int value_floor() const noexcept { return val_min_; }  ///< HSV: min max(R, G, B)
+  int saturation_floor_permille() const noexcept {
+    return sat_num_;
+  }  ///< HSV: 1000 · min_saturation
 
   /// The HSV test on a pixel's max, max − min and (lazily) hue: value and saturation first,
   /// so a grey or dark pixel costs no division. `hue` is called at most once.

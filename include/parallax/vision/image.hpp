@@ -1,5 +1,5 @@
 /// @file
-/// Images as the vision front end sees them (issue 12): a non-owning view over 8-bit
+/// Images as the vision front end sees them: a non-owning view over 8-bit
 /// interleaved RGB or BGR, or grey pixels (a camera buffer or a `cv::Mat`'s data, wrapped
 /// without a copy), and a small owning image for files and the renderer.
 ///
@@ -40,8 +40,10 @@ struct ImageView {
   PixelFormat format = PixelFormat::rgb8;
 
   /// A view of tightly packed rows (stride = width · channels).
-  static ImageView packed(const std::uint8_t* data, int width, int height, PixelFormat format) noexcept {
-    return ImageView{data, width, height, static_cast<std::ptrdiff_t>(width) * channels(format), format};
+  static ImageView packed(const std::uint8_t* data, int width, int height,
+                          PixelFormat format) noexcept {
+    return ImageView{data, width, height, static_cast<std::ptrdiff_t>(width) * channels(format),
+                     format};
   }
 
   /// ok, or invalid_argument: no data, a size ≤ 0, a stride shorter than a row, or an unknown
@@ -50,11 +52,14 @@ struct ImageView {
     if (data == nullptr || width <= 0 || height <= 0) return Status::invalid_argument;
     if (format != PixelFormat::gray8 && format != PixelFormat::rgb8 && format != PixelFormat::bgr8)
       return Status::invalid_argument;
-    if (stride < static_cast<std::ptrdiff_t>(width) * channels(format)) return Status::invalid_argument;
+    if (stride < static_cast<std::ptrdiff_t>(width) * channels(format))
+      return Status::invalid_argument;
     return Status::ok;
   }
 
-  const std::uint8_t* row(int v) const noexcept { return data + static_cast<std::ptrdiff_t>(v) * stride; }
+  const std::uint8_t* row(int v) const noexcept {
+    return data + static_cast<std::ptrdiff_t>(v) * stride;
+  }
 };
 
 /// An owning, tightly packed image (files, the renderer). Not for the per-frame path: it
@@ -67,14 +72,19 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, PixelFormat f, std::uint8_t fill = 0)
-      : width(w), height(h), format(f),
+      : width(w),
+        height(h),
+        format(f),
         pixels(static_cast<std::size_t>(w > 0 ? w : 0) * static_cast<std::size_t>(h > 0 ? h : 0) *
                    static_cast<std::size_t>(channels(f)),
                fill) {}
 
-  ImageView view() const noexcept { return ImageView::packed(pixels.data(), width, height, format); }
+  ImageView view() const noexcept {
+    return ImageView::packed(pixels.data(), width, height, format);
+  }
   std::uint8_t* row(int v) noexcept {
-    return pixels.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(width) * channels(format);
+    return pixels.data() +
+           static_cast<std::size_t>(v) * static_cast<std::size_t>(width) * channels(format);
   }
 };
 

@@ -1,5 +1,5 @@
 /// @file
-/// Marker colours from a small text file (issue 12; `parallax_pixels --markers FILE`). One
+/// Marker colours from a small text file (`parallax_pixels --markers FILE`). One
 /// marker per line, in feature-point order:
 ///
 ///     # name  R   G   B   [rgb_tolerance  hue_tolerance_deg  min_saturation  min_value]
@@ -26,7 +26,8 @@ namespace parallax::vision {
 
 class MarkerFileError : public std::runtime_error {
  public:
-  explicit MarkerFileError(const std::string& what) : std::runtime_error("parallax::vision: " + what) {}
+  explicit MarkerFileError(const std::string& what)
+      : std::runtime_error("parallax::vision: " + what) {}
 };
 
 namespace detail {
@@ -38,12 +39,14 @@ inline std::string text_of(double v) {
 }  // namespace detail
 
 /// Parses the text of a marker file; `name` is used in error messages.
-inline std::vector<MarkerColor> parse_marker_colors(const std::string& text, const std::string& name) {
+inline std::vector<MarkerColor> parse_marker_colors(const std::string& text,
+                                                    const std::string& name) {
   std::vector<MarkerColor> out;
   std::istringstream in(text);
   std::string line;
   int number = 0;
-  const char* fields[] = {"name", "R", "G", "B", "rgb_tolerance", "hue_tolerance_deg", "min_saturation", "min_value"};
+  const char* fields[] = {
+      "name", "R", "G", "B", "rgb_tolerance", "hue_tolerance_deg", "min_saturation", "min_value"};
   while (std::getline(in, line)) {
     ++number;
     const auto hash = line.find('#');
@@ -56,19 +59,21 @@ inline std::vector<MarkerColor> parse_marker_colors(const std::string& text, con
     if (tok.empty()) continue;
     const std::string where = name + ":" + std::to_string(number) + ": ";
     if (tok.size() != 4 && tok.size() != 8)
-      throw MarkerFileError(where + "expected 4 fields (name R G B) or 8 (with the four tolerances), got " +
+      throw MarkerFileError(where +
+                            "expected 4 fields (name R G B) or 8 (with the four tolerances), got " +
                             std::to_string(tok.size()));
     auto number_of = [&](std::size_t i, double lo, double hi) {
       char* end = nullptr;
       const double v = std::strtod(tok[i].c_str(), &end);
       if (end == tok[i].c_str() || *end != '\0' || !(v >= lo && v <= hi))
-        throw MarkerFileError(where + fields[i] + " '" + tok[i] + "' is not a number in [" + detail::text_of(lo) +
-                              ", " + detail::text_of(hi) + "]");
+        throw MarkerFileError(where + fields[i] + " '" + tok[i] + "' is not a number in [" +
+                              detail::text_of(lo) + ", " + detail::text_of(hi) + "]");
       return v;
     };
     auto channel = [&](std::size_t i) {
       const double v = number_of(i, 0, 255);
-      if (v != static_cast<int>(v)) throw MarkerFileError(where + fields[i] + " '" + tok[i] + "' is not an integer");
+      if (v != static_cast<int>(v))
+        throw MarkerFileError(where + fields[i] + " '" + tok[i] + "' is not an integer");
       return static_cast<std::uint8_t>(v);
     };
     MarkerColor m;
@@ -78,7 +83,8 @@ inline std::vector<MarkerColor> parse_marker_colors(const std::string& text, con
     m.b = channel(3);
     if (tok.size() == 8) {
       const double t = number_of(4, 0, 255);
-      if (t != static_cast<int>(t)) throw MarkerFileError(where + "rgb_tolerance '" + tok[4] + "' is not an integer");
+      if (t != static_cast<int>(t))
+        throw MarkerFileError(where + "rgb_tolerance '" + tok[4] + "' is not an integer");
       m.rgb_tolerance = static_cast<int>(t);
       m.hue_tolerance_deg = number_of(5, 0, 180);
       m.min_saturation = number_of(6, 0, 1);

@@ -1,5 +1,5 @@
 /// @file
-/// Detected markers → the servo's feature vector and validity mask (issue 12). The marker
+/// Detected markers → the servo's feature vector and validity mask. The marker
 /// colours of a `MarkerDetector`, in their fixed order, are the feature points 1…N; each
 /// centroid goes through the camera model (`mono_features` / `stereo_features`: pixels →
 /// normalized, undistorted). A marker not found in an image flags its image point invalid.
@@ -29,9 +29,11 @@ enum class Centroid : std::uint8_t {
 
 namespace detail {
 template <int N>
-void blob_pixels(const std::vector<Blob>& blobs, Centroid which, PixelPoints<double, N>& uv) noexcept {
+void blob_pixels(const std::vector<Blob>& blobs, Centroid which,
+                 PixelPoints<double, N>& uv) noexcept {
   for (int i = 0; i < N; ++i) {
-    const Blob* b = i < static_cast<int>(blobs.size()) ? &blobs[static_cast<std::size_t>(i)] : nullptr;
+    const Blob* b =
+        i < static_cast<int>(blobs.size()) ? &blobs[static_cast<std::size_t>(i)] : nullptr;
     const bool ok = b != nullptr && b->found;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     uv(0, i) = ok ? (which == Centroid::weighted ? b->u_weighted : b->u) : nan;
@@ -51,7 +53,8 @@ Status mono_marker_features(const std::vector<Blob>& blobs, const PinholeCamera<
   detail::blob_pixels<N>(blobs, which, uv);
   const Status st = mono_features(camera, uv, s, valid);
   for (int i = 0; i < N; ++i)
-    if (i >= static_cast<int>(blobs.size()) || !blobs[static_cast<std::size_t>(i)].found) return Status::stale_input;
+    if (i >= static_cast<int>(blobs.size()) || !blobs[static_cast<std::size_t>(i)].found)
+      return Status::stale_input;
   return st;
 }
 
@@ -67,9 +70,10 @@ using PairStatus = std::array<Status, N>;
 template <int N>
 Status stereo_marker_features(const std::vector<Blob>& left, const std::vector<Blob>& right,
                               const PinholeCamera<double>& left_camera,
-                              const PinholeCamera<double>& right_camera, const StereoRig<double>& rig,
-                              Eigen::Matrix<double, 4 * N, 1>& s, std::array<bool, 2 * N>& valid,
-                              PairStatus<N>& pairs, double max_residual = 0.05,
+                              const PinholeCamera<double>& right_camera,
+                              const StereoRig<double>& rig, Eigen::Matrix<double, 4 * N, 1>& s,
+                              std::array<bool, 2 * N>& valid, PairStatus<N>& pairs,
+                              double max_residual = 0.05,
                               Centroid which = Centroid::weighted) noexcept {
   PixelPoints<double, N> l, r;
   detail::blob_pixels<N>(left, which, l);
@@ -78,16 +82,19 @@ Status stereo_marker_features(const std::vector<Blob>& left, const std::vector<B
   Status first = Status::ok;
   for (int i = 0; i < N; ++i) {
     Status st = Status::ok;
-    const bool found_l = i < static_cast<int>(left.size()) && left[static_cast<std::size_t>(i)].found;
-    const bool found_r = i < static_cast<int>(right.size()) && right[static_cast<std::size_t>(i)].found;
+    const bool found_l =
+        i < static_cast<int>(left.size()) && left[static_cast<std::size_t>(i)].found;
+    const bool found_r =
+        i < static_cast<int>(right.size()) && right[static_cast<std::size_t>(i)].found;
     if (!found_l || !found_r) {
       st = Status::stale_input;
-    } else if (!valid[static_cast<std::size_t>(2 * i)] || !valid[static_cast<std::size_t>(2 * i + 1)]) {
+    } else if (!valid[static_cast<std::size_t>(2 * i)] ||
+               !valid[static_cast<std::size_t>(2 * i + 1)]) {
       st = Status::non_finite_input;
     } else {
       const Triangulation<double> t =
-          triangulate(rig, Vec2<double>(s.template segment<2>(4 * i)), Vec2<double>(s.template segment<2>(4 * i + 2)),
-                      1e-6, max_residual);
+          triangulate(rig, Vec2<double>(s.template segment<2>(4 * i)),
+                      Vec2<double>(s.template segment<2>(4 * i + 2)), 1e-6, max_residual);
       st = t.status;
     }
     pairs[static_cast<std::size_t>(i)] = st;

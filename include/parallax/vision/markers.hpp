@@ -1,5 +1,5 @@
 /// @file
-/// Colour-marker detection (thesis §5.5, eqs 5.1–5.2; issue 12): each pixel is tested against
+/// Colour-marker detection (thesis §5.5, eqs 5.1–5.2): each pixel is tested against
 /// every marker colour (RGB tolerance or HSV band, `color.hpp`), the pixels that pass are
 /// grouped into 8-connected components by a one-pass run-length labelling, and per marker the
 /// **largest** component is kept — a stray pixel or a smaller blob of the same colour elsewhere
@@ -36,7 +36,7 @@ struct Blob {
   /// the marker covers in part, blended with the background, counts in proportion [px].
   double u_weighted = std::numeric_limits<double>::quiet_NaN();
   double v_weighted = std::numeric_limits<double>::quiet_NaN();
-  int area = 0;  ///< pixels in the component
+  int area = 0;                                      ///< pixels in the component
   int u_min = 0, v_min = 0, u_max = -1, v_max = -1;  ///< bounding box, inclusive [px]
 };
 
@@ -49,7 +49,6 @@ struct DetectorConfig {
   int max_labels = 1 << 16;
 };
 
-
 /// Finds up to 255 markers of given colours in 8-bit RGB, BGR (or grey: nothing is found)
 /// images no larger than the size given at construction.
 class MarkerDetector {
@@ -57,13 +56,20 @@ class MarkerDetector {
   using Config = DetectorConfig;
 
   MarkerDetector(int max_width, int max_height, std::vector<MarkerColor> colors, Config config = {})
-      : colors_(std::move(colors)), config_(config), max_width_(max_width), max_height_(max_height) {
+      : colors_(std::move(colors)),
+        config_(config),
+        max_width_(max_width),
+        max_height_(max_height) {
     if (max_width <= 0 || max_height <= 0 || max_width > (1 << 15) || max_height > (1 << 15))
-      throw std::invalid_argument("parallax::vision::MarkerDetector: the image size must be in [1, 32768]");
+      throw std::invalid_argument(
+          "parallax::vision::MarkerDetector: the image size must be in [1, 32768]");
     if (colors_.empty() || colors_.size() > 255)
-      throw std::invalid_argument("parallax::vision::MarkerDetector: between 1 and 255 marker colours");
-    if (config_.min_area < 1) throw std::invalid_argument("parallax::vision::MarkerDetector: min_area must be >= 1");
-    if (config_.max_labels < 1) throw std::invalid_argument("parallax::vision::MarkerDetector: max_labels must be >= 1");
+      throw std::invalid_argument(
+          "parallax::vision::MarkerDetector: between 1 and 255 marker colours");
+    if (config_.min_area < 1)
+      throw std::invalid_argument("parallax::vision::MarkerDetector: min_area must be >= 1");
+    if (config_.max_labels < 1)
+      throw std::invalid_argument("parallax::vision::MarkerDetector: max_labels must be >= 1");
     for (const MarkerColor& c : colors_) tests_.emplace_back(c, config_.method);  // validates
     value_floor_ = 255;
     saturation_floor_ = 1000;
@@ -163,7 +169,8 @@ class MarkerDetector {
       const Label& lab = labels_[static_cast<std::size_t>(l)];
       const std::size_t c = static_cast<std::size_t>(lab.cls - 1);
       if (lab.count < config_.min_area) continue;
-      if (best_[c] < 0 || lab.count > labels_[static_cast<std::size_t>(best_[c])].count) best_[c] = l;
+      if (best_[c] < 0 || lab.count > labels_[static_cast<std::size_t>(best_[c])].count)
+        best_[c] = l;
     }
     for (std::size_t c = 0; c < best_.size(); ++c) {
       if (best_[c] < 0) continue;

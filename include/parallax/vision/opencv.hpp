@@ -1,5 +1,5 @@
 /// @file
-/// The optional OpenCV component (issue 12; CMake target `parallax::opencv`, found where
+/// The optional OpenCV component (CMake target `parallax::opencv`, found where
 /// OpenCV is installed, Debian: libopencv-dev): a zero-copy `ImageView` of a `cv::Mat`, and
 /// image files of any format OpenCV reads and writes (PNG, JPEG, …). Not in any umbrella: a
 /// program that includes it links OpenCV.
@@ -7,7 +7,6 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-
 #include <string>
 #include <vector>
 
@@ -22,7 +21,8 @@ namespace parallax::vision {
 /// refuse (`invalid_argument`). The Mat must outlive the view.
 inline ImageView view_of(const cv::Mat& m, bool rgb = false) noexcept {
   ImageView v;
-  if (m.empty() || m.dims != 2 || m.depth() != CV_8U || (m.channels() != 1 && m.channels() != 3)) return v;
+  if (m.empty() || m.dims != 2 || m.depth() != CV_8U || (m.channels() != 1 && m.channels() != 3))
+    return v;
   v.data = m.data;
   v.width = m.cols;
   v.height = m.rows;
@@ -36,7 +36,9 @@ inline ImageView view_of(const cv::Mat& m, bool rgb = false) noexcept {
 /// image OpenCV reads; 16-bit and alpha channels are reduced to 8-bit RGB/grey by OpenCV.
 inline Image read_image(const std::string& path) {
   const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw ImageFileError(path, "cannot be read as an image (missing, or a format OpenCV does not decode)");
+  if (m.empty())
+    throw ImageFileError(
+        path, "cannot be read as an image (missing, or a format OpenCV does not decode)");
   cv::Mat u8;
   if (m.depth() == CV_8U) {
     u8 = m;
@@ -46,7 +48,8 @@ inline Image read_image(const std::string& path) {
     throw ImageFileError(path, "has samples that are neither 8- nor 16-bit");
   }
   const int c = u8.channels();
-  if (c != 1 && c != 3 && c != 4) throw ImageFileError(path, "has " + std::to_string(c) + " channels");
+  if (c != 1 && c != 3 && c != 4)
+    throw ImageFileError(path, "has " + std::to_string(c) + " channels");
   Image out(u8.cols, u8.rows, c == 1 ? PixelFormat::gray8 : PixelFormat::rgb8);
   for (int v = 0; v < u8.rows; ++v) {
     const std::uint8_t* src = u8.ptr<std::uint8_t>(v);

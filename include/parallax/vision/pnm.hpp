@@ -1,5 +1,5 @@
 /// @file
-/// Binary PGM (P5) and PPM (P6) files, read and written with no dependency (issue 12).
+/// Binary PGM (P5) and PPM (P6) files, read and written with no dependency.
 /// Reading validates everything (Netpbm's format: magic, whitespace, `#` comments, width,
 /// height, maxval, exactly one whitespace byte, then width · height · channels samples):
 /// any problem — a missing file, another magic, a size ≤ 0 or beyond the limits, a maxval
@@ -51,7 +51,8 @@ inline long long pnm_number(const std::uint8_t* d, std::size_t n, std::size_t& p
   }
   if (pos >= n) throw ImageFileError(name, std::string("header ends before the ") + what);
   if (d[pos] < '0' || d[pos] > '9')
-    throw ImageFileError(name, std::string("the ") + what + " is not a non-negative decimal number");
+    throw ImageFileError(name,
+                         std::string("the ") + what + " is not a non-negative decimal number");
   long long v = 0;
   while (pos < n && d[pos] >= '0' && d[pos] <= '9') {
     v = v * 10 + (d[pos] - '0');
@@ -73,8 +74,9 @@ inline Image decode_pnm(const std::uint8_t* data, std::size_t size, const std::s
   } else if (data[1] == '6') {
     format = PixelFormat::rgb8;
   } else if (data[1] >= '1' && data[1] <= '4') {
-    throw ImageFileError(name, std::string("P") + char(data[1]) +
-                                   " (ASCII or bitmap PNM) is not supported: only binary P5 and P6");
+    throw ImageFileError(name,
+                         std::string("P") + char(data[1]) +
+                             " (ASCII or bitmap PNM) is not supported: only binary P5 and P6");
   } else {
     throw ImageFileError(name, "not a PNM file (it does not start with P5 or P6)");
   }
@@ -85,15 +87,17 @@ inline Image decode_pnm(const std::uint8_t* data, std::size_t size, const std::s
   const long long h = detail::pnm_number(data, size, pos, name, "height");
   const long long maxval = detail::pnm_number(data, size, pos, name, "maxval");
   if (w <= 0 || h <= 0)
-    throw ImageFileError(name, "size " + std::to_string(w) + " x " + std::to_string(h) + " is not positive");
+    throw ImageFileError(
+        name, "size " + std::to_string(w) + " x " + std::to_string(h) + " is not positive");
   if (w > kMaxPnmSide || h > kMaxPnmSide || w * h > kMaxPnmPixels)
     throw ImageFileError(name, "size " + std::to_string(w) + " x " + std::to_string(h) +
-                                   " is beyond the limits (" + std::to_string(kMaxPnmSide) + " per side, " +
-                                   std::to_string(kMaxPnmPixels) + " pixels)");
+                                   " is beyond the limits (" + std::to_string(kMaxPnmSide) +
+                                   " per side, " + std::to_string(kMaxPnmPixels) + " pixels)");
   if (maxval < 1 || maxval > 255)
-    throw ImageFileError(name, "maxval " + std::to_string(maxval) +
-                                   (maxval > 255 ? " (16-bit samples) is not supported: only 1...255"
-                                                 : " is not in 1...255"));
+    throw ImageFileError(name,
+                         "maxval " + std::to_string(maxval) +
+                             (maxval > 255 ? " (16-bit samples) is not supported: only 1...255"
+                                           : " is not in 1...255"));
   if (pos >= size || !detail::pnm_space(data[pos]))
     throw ImageFileError(name, "no single whitespace byte after the maxval");
   ++pos;  // exactly one whitespace byte, then the samples
@@ -101,17 +105,19 @@ inline Image decode_pnm(const std::uint8_t* data, std::size_t size, const std::s
   const std::size_t expected = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * c;
   const std::size_t have = size - pos;
   if (have < expected)
-    throw ImageFileError(name, "truncated: " + std::to_string(have) + " of " + std::to_string(expected) +
-                                   " bytes of pixel data");
+    throw ImageFileError(name, "truncated: " + std::to_string(have) + " of " +
+                                   std::to_string(expected) + " bytes of pixel data");
   if (have > expected)
-    throw ImageFileError(name, std::to_string(have - expected) +
-                                   " bytes after the pixel data (several images in one file are not supported)");
+    throw ImageFileError(
+        name, std::to_string(have - expected) +
+                  " bytes after the pixel data (several images in one file are not supported)");
   Image img(static_cast<int>(w), static_cast<int>(h), format);
   for (std::size_t i = 0; i < expected; ++i) {
     const unsigned s = data[pos + i];
     if (s > maxval)
-      throw ImageFileError(name, "sample " + std::to_string(s) + " at byte " + std::to_string(pos + i) +
-                                     " exceeds maxval " + std::to_string(maxval));
+      throw ImageFileError(name, "sample " + std::to_string(s) + " at byte " +
+                                     std::to_string(pos + i) + " exceeds maxval " +
+                                     std::to_string(maxval));
     img.pixels[i] = maxval == 255 ? static_cast<std::uint8_t>(s)
                                   : static_cast<std::uint8_t>((s * 255 + maxval / 2) / maxval);
   }
@@ -137,11 +143,14 @@ inline Image read_pnm(const std::string& path) {
 
 /// The bytes of a binary PNM of `img`: P5 for grey, P6 for RGB and BGR (BGR written as RGB).
 /// Throws `ImageFileError` (named `name`) for an invalid view.
-inline std::vector<std::uint8_t> encode_pnm(const ImageView& img, const std::string& name = "image") {
+inline std::vector<std::uint8_t> encode_pnm(const ImageView& img,
+                                            const std::string& name = "image") {
   if (img.check() != Status::ok)
-    throw ImageFileError(name, "invalid image view (no data, a size <= 0 or a stride shorter than a row)");
+    throw ImageFileError(
+        name, "invalid image view (no data, a size <= 0 or a stride shorter than a row)");
   const std::string header = std::string(img.format == PixelFormat::gray8 ? "P5" : "P6") + "\n" +
-                             std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
+                             std::to_string(img.width) + " " + std::to_string(img.height) +
+                             "\n255\n";
   const int c = channels(img.format);
   std::vector<std::uint8_t> out(header.begin(), header.end());
   out.reserve(header.size() + static_cast<std::size_t>(img.width) * img.height * c);

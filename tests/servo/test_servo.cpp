@@ -1,4 +1,4 @@
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 
 #include "parallax/predict/kalman.hpp"
 #include "servo_util.hpp"
@@ -6,8 +6,8 @@
 namespace {
 
 using namespace parallax;
-using MonoServo = Servo<MonoPoints<double, 4>, depth::Fixed>;
-using StereoServo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+using MonoServo = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;
+using StereoServo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
 
 constexpr double kDt = 0.01;  // 100 Hz kinematic loop
 
@@ -143,7 +143,7 @@ TEST(Servo, ConfigurationErrorsThrowWithAClearMessage) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("erratum 4"), std::string::npos) << e.what();
   }
-  using DesiredStereo = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Desired>;
+  using DesiredStereo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Desired>;
   DesiredStereo::Config dc;
   dc.desired.setZero();  // zero disparity everywhere: no L*
   EXPECT_THROW(DesiredStereo{dc}, std::invalid_argument);
@@ -153,7 +153,7 @@ TEST(Servo, ConfigurationErrorsThrowWithAClearMessage) {
 // the steady tracking error that a proportional law keeps (thesis §2.1, eqs 2.6–2.9).
 template <class Law, class Pred>
 double tracking_error(const Law& law, const Pred& pred) {
-  using S = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Pred, Law>;
+  using S = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Pred, Law>;
   typename S::Config c;
   c.features.rig = StereoRig<double>::parallel(0.08);
   c.law = law;

@@ -2,7 +2,7 @@
 // twist (twist exponential), the target's points are fixed in the world.
 #pragma once
 
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/core/twist.hpp"
 #include "test_util.hpp"
 

@@ -2,7 +2,7 @@
 // predictors' ego-motion input.
 #include <gtest/gtest.h>
 
-#include "parallax/control/servo.hpp"
+#include "parallax/servo/servo.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "servo_util.hpp"
 
@@ -10,10 +10,10 @@ namespace {
 
 using namespace parallax;
 
-using Mono4 = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
-using Mono3 = Servo<MonoPoints<double, 3>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
-using Stereo4 = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
-using Stereo3 = Servo<StereoPoints<double, 3>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Mono4 = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Mono3 = servo::Servo<servo::MonoPoints<double, 3>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Stereo4 = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Stereo3 = servo::Servo<servo::StereoPoints<double, 3>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
 
 /// The features of the points `keep` (each `Per` rows) out of `s`.
 template <int Per, int N, int K>
@@ -121,7 +121,7 @@ TEST(ServoPartial, FewerThanMinPointsStopsAndTheDefaultStopsOnAnyLoss) {
 // predicted features move by L̂ v Δt more than with v = 0 (KF bank, target at rest).
 TEST(ServoPartial, ExecutedTwistIsThePredictorsEgoInput) {
   using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
-  using MonoKf = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::Bank<Kf>>;
+  using MonoKf = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::Bank<Kf>>;
   const Points<double, 4> pts = ptest::square_target();
   const auto s = ptest::mono_features(ptest::view(0.5, 0.1, 0.01, 0), pts);
   MonoKf::Config c;
