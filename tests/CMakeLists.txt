@@ -28,7 +28,7 @@ target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 # Compile-only and packaging checks: the header self-containment check and the consumer
 # projects (their own, unsanitized builds). They prove nothing more under the sanitizers, so
-# the sanitizer pass (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (issue 10).
+# the sanitizer pass (PARALLAX_SANITIZE, .ci/run) leaves them to the main build.
 if(NOT PARALLAX_SANITIZE)
   # Every public header compiles on its own: one generated translation unit per header.
   file(GLOB_RECURSE PARALLAX_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
@@ -49,7 +49,8 @@ if(NOT PARALLAX_SANITIZE)
     endif()
     string(MAKE_C_IDENTIFIER "${header}" id)
     set(src ${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp)
-    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${header}>\n#include <${header}>\n")
+    # A deprecated header's own warning is checked by the compat test, not here.
+    file(CONFIGURE OUTPUT ${src} CONTENT "#define PARALLAX_NO_DEPRECATED_HEADER_WARNINGS\n#include <${header}>\n#include <${header}>\n")
     list(APPEND header_sources ${src})
   endforeach()
   add_library(parallax_header_check OBJECT ${header_sources})
@@ -67,6 +68,13 @@ if(NOT PARALLAX_SANITIZE)
   add_test(NAME header_self_containment
            COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target parallax_header_check)
 
+  # Code written against 0.1 still builds, warned of every renamed spelling.
+  get_target_property(parallax_eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  add_test(NAME compat_0_1_builds_with_warnings
+           COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/compat/code_0_1.cpp
+                   "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${parallax_eigen_includes}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compat/check_compat.cmake)
   add_test(NAME umbrella_headers_cover_all
            COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_umbrellas.cmake)
@@ -80,10 +88,11 @@ parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.
 parallax_add_test(test_control control/test_limits.cpp)
 parallax_add_test(test_servo servo/test_servo.cpp servo/test_servo_partial.cpp
                   servo/test_stereo_point_3d.cpp servo/test_extension.cpp)
-parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp)
+parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp
+                  sim/test_feature_compare.cpp)
 # The thesis application's runs (examples/thesis, libparallax_thesis): the §4.2 and §5.6
 # experiments, their claims over seeds and the prediction experiment. The sanitizer pass
-# (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (issue 14: CI's 30 minutes): the
+# (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (CI's 30 minutes): the
 # library code they drive runs there in ClosedLoop.*, Render.*, the NoAllocation* and
 # HostileProperty.* tests and the filters' tests.
 if(NOT PARALLAX_SANITIZE)
@@ -92,11 +101,11 @@ if(NOT PARALLAX_SANITIZE)
   target_link_libraries(test_sim_thesis PRIVATE parallax_thesis)
   target_link_libraries(test_predict_thesis PRIVATE parallax_thesis)
 endif()
-# Issue 15: every hostile case as a named test and a property test per module; in the
+# Every hostile case as a named test and a property test per module; in the
 # sanitizer pass like every other test.
 parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estimators.cpp
                   hostile/test_geometry.cpp hostile/test_control.cpp)
-# Issue 12: images and marker detection.
+# Images and marker detection.
 parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp vision/test_marker_set.cpp)
 # Images written by another tool (PIL): the script runs first, as a ctest fixture; without
 # python3-pil it exits 77 (skipped) and the tests skip too.
@@ -125,7 +134,7 @@ if(TARGET parallax::opencv)
   target_compile_definitions(test_vision_opencv PRIVATE PARALLAX_PIL_DIR="${CMAKE_CURRENT_BINARY_DIR}/pil")
   gtest_discover_tests(test_vision_opencv DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED pil_images)
 endif()
-# The optional calibration-file component (issue 13), where yaml-cpp is installed (CI installs
+# The optional calibration-file component, where yaml-cpp is installed (CI installs
 # it). Files written by OpenCV's own FileStorage (python3-opencv) and in camera_calibration's
 # layout come from a fixture script; without python3-opencv it exits 77 and those tests skip.
 if(TARGET parallax::calib)
@@ -136,7 +145,7 @@ if(TARGET parallax::calib)
   parallax_tool_fixture(calib_tool_files calib/tool_files.py calib_files ${CMAKE_CURRENT_BINARY_DIR}/calib_files)
   gtest_discover_tests(test_calib DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED calib_files)
 endif()
-# The optional URDF component (issue 13), where urdfdom is installed (CI installs it). The
+# The optional URDF component, where urdfdom is installed (CI installs it). The
 # fixtures compute forward kinematics from the XML with numpy, independently of urdfdom.
 if(TARGET parallax::urdf)
   add_executable(test_urdf robot/test_urdf.cpp)
@@ -153,5 +162,5 @@ if(TARGET parallax::urdf)
   gtest_discover_tests(test_urdf DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED urdf_fk)
 endif()
 parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)
-# Issue 14: the b-CAP session against the simulated RC8 (no Eigen in this target: cheap to build).
+# The b-CAP session against the simulated RC8 (no Eigen in this target: cheap to build).
 parallax_add_test(test_bcap io/test_bcap_session.cpp io/test_rc8_sim.cpp)

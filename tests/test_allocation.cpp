@@ -2,12 +2,12 @@
 // check armed (EIGEN_RUNTIME_NO_MALLOC, assertions on: set for the whole target in
 // tests/CMakeLists.txt) and under a global operator new counter, defined here once. The
 // tests themselves are in tests/allocation/ (split into units that build in parallel).
-#include "allocation/counter.hpp"
-
 #include <atomic>
 #include <cstdlib>
 #include <new>
 #include <vector>
+
+#include "allocation/counter.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

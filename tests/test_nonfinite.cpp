@@ -11,9 +11,17 @@ namespace {
 
 template <class S>
 S nasty() {
-  const S pool[] = {std::numeric_limits<S>::quiet_NaN(), std::numeric_limits<S>::infinity(),
-                    -std::numeric_limits<S>::infinity(), S(0), -S(0), S(-1), S(1e30), S(-1e30),
-                    std::numeric_limits<S>::denorm_min(), std::numeric_limits<S>::max(), S(1e-30)};
+  const S pool[] = {std::numeric_limits<S>::quiet_NaN(),
+                    std::numeric_limits<S>::infinity(),
+                    -std::numeric_limits<S>::infinity(),
+                    S(0),
+                    -S(0),
+                    S(-1),
+                    S(1e30),
+                    S(-1e30),
+                    std::numeric_limits<S>::denorm_min(),
+                    std::numeric_limits<S>::max(),
+                    S(1e-30)};
   const int pick = static_cast<int>(ptest::uniform(0, 22));
   if (pick < 11) return pool[pick];
   return static_cast<S>(ptest::uniform(-2, 2));  // half ordinary values
@@ -27,7 +35,8 @@ TYPED_TEST_SUITE(NeverNonFinite, Scalars);
 TYPED_TEST(NeverNonFinite, AnyGeometryCall) {
   using S = TypeParam;
   using namespace parallax;
-  const StereoRig<S> rigs[] = {StereoRig<S>::parallel(S(0.08)), StereoRig<S>::verged(S(0.11), S(0.5))};
+  const StereoRig<S> rigs[] = {StereoRig<S>::parallel(S(0.08)),
+                               StereoRig<S>::verged(S(0.11), S(0.5))};
   const PinholeCamera<S> cam = PinholeCamera<S>::logitech_c270();
   const pinv::Svd svd;
   const pinv::DampedLeastSquares dls(0.05, 0.01);
@@ -58,7 +67,8 @@ TYPED_TEST(NeverNonFinite, AnyGeometryCall) {
     if (i % 10 == 0) {
       Eigen::Matrix<S, 8, 6> m;
       for (int r = 0; r < 8; ++r)
-        for (int c = 0; c < 6; ++c) m(r, c) = (r + c + i) % 7 == 0 ? nasty<S>() : static_cast<S>(ptest::uniform(-1, 1));
+        for (int c = 0; c < 6; ++c)
+          m(r, c) = (r + c + i) % 7 == 0 ? nasty<S>() : static_cast<S>(ptest::uniform(-1, 1));
       Eigen::Matrix<S, 6, 8> pm;
       (void)svd.compute(m, pm);
       ASSERT_TRUE(pm.allFinite());

@@ -69,7 +69,8 @@ inline Eigen::Matrix<double, 4, 6> stereo_fd(const Iso3d& l_T_s, const Iso3d& r_
 }
 
 /// The parallel and verged rigs written out by hand from design.md §1 (independent of
-/// parallax::StereoRig): sensor_T_left = [Ry(θ), (−b/2, 0, 0)], sensor_T_right = [Ry(−θ), (b/2, 0, 0)].
+/// parallax::StereoRig): sensor_T_left = [Ry(θ), (−b/2, 0, 0)], sensor_T_right = [Ry(−θ), (b/2, 0,
+/// 0)].
 struct HandRig {
   Iso3d l_T_s, r_T_s;
 };

@@ -1,4 +1,4 @@
-// The allocation tests' shared part (test_allocation, issue 10: split into units that build
+// The allocation tests' shared part (test_allocation: split into units that build
 // in parallel). Every unit of the target is compiled with EIGEN_RUNTIME_NO_MALLOC and
 // without NDEBUG (tests/CMakeLists.txt), so Eigen's runtime malloc check is armed in all of
 // them alike; the global operator new counter is defined once, in test_allocation.cpp.
@@ -10,9 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-
 #include <Eigen/Core>
+#include <atomic>
 
 namespace ptest_alloc {
 

@@ -1,25 +1,29 @@
-// The cyclic part of the b-CAP session allocates nothing (issue 14): Session::move against the
+// The cyclic part of the b-CAP session allocates nothing: Session::move against the
 // simulated RC8 (over loopback, in a thread of this test), with every reply read, an E_BUF_FULL
 // burst resent, and the simulator's own handling of each request. The session is opened, and
 // the simulator thread started, before the count begins.
-#include "allocation/counter.hpp"
-
 #include <parallax/io/bcap_session.hpp>
-#include <parallax/io/rc8_sim.hpp>
+#include <parallax/sim/rc8_sim.hpp>
 #include <parallax/io/rt_loop.hpp>
-
 #include <type_traits>
 
+#include "allocation/counter.hpp"
 #include "io/bcap_fixture.hpp"
 
 namespace {
 
 using namespace parallax::io;
 using namespace parallax::io::bcap;
+using parallax::sim::function_name;
+using parallax::sim::Rc8Config;
+using parallax::sim::Rc8LogEntry;
+using parallax::sim::Rc8Sim;
+using parallax::sim::serve_one;
 
 static_assert(noexcept(std::declval<Session&>().move(nullptr)), "Session::move is noexcept");
 static_assert(noexcept(std::declval<Session&>().close()), "Session::close is noexcept");
-static_assert(noexcept(std::declval<Rc8Sim&>().handle(nullptr, 0, 0.0, nullptr, 0)), "Rc8Sim::handle is noexcept");
+static_assert(noexcept(std::declval<Rc8Sim&>().handle(nullptr, 0, 0.0, nullptr, 0)),
+              "Rc8Sim::handle is noexcept");
 
 TEST(NoAllocationBcap, SessionMoveWithRepliesAndAnEBufFullBurst) {
   Rc8Config c = ptest_bcap::relaxed();

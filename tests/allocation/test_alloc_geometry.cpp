@@ -1,7 +1,7 @@
 // No heap allocation: pixels to features, geometry, interaction, triangulation, pseudo-inverses.
-#include "allocation/counter.hpp"
 #include <gtest/gtest.h>
 
+#include "allocation/counter.hpp"
 #include "parallax/parallax.hpp"
 
 namespace {
@@ -44,8 +44,8 @@ TYPED_TEST(NoAllocationGeometry, GeometryInteractionTriangulationAndPinv) {
   const pinv::NormalEquations ne;
   const pinv::Guarded guarded;  // the servo's default: both its fast path and its fallback run
   Points<S, 4> pts;
-  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5),
-      S(0.5), S(0.55), S(0.55);
+  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5), S(0.5),
+      S(0.55), S(0.55);
   MonoFeatures<S, 4> mono;
   mono << S(0.1), S(0.1), S(-0.1), S(0.1), S(0.1), S(-0.1), S(-0.1), S(-0.1);
   Eigen::Matrix<S, 4, 1> depths = Eigen::Matrix<S, 4, 1>::Constant(S(1));
@@ -74,7 +74,8 @@ TYPED_TEST(NoAllocationGeometry, GeometryInteractionTriangulationAndPinv) {
       sink += triangulation_covariance(rig, cam, cam, Vec2<S>(s.template head<2>()),
                                        Vec2<S>(s.template tail<2>()), S(0.5))
                   .covariance(2, 2);
-      sink += triangulate_disparity(Vec2<S>(S(0.2), S(0)), Vec2<S>(S(0.1), S(0)), S(0.08)).point.z();
+      sink +=
+          triangulate_disparity(Vec2<S>(S(0.2), S(0)), Vec2<S>(S(0.1), S(0)), S(0.08)).point.z();
       sink += triangulate_verged_closed_form(Vec2<S>(s.template head<2>()),
                                              Vec2<S>(s.template tail<2>()), S(0.11))
                   .result.point.z();
@@ -88,7 +89,8 @@ TYPED_TEST(NoAllocationGeometry, GeometryInteractionTriangulationAndPinv) {
       sink += static_cast<S>(ne.compute(l8, p8).rank);
       sink += static_cast<S>(guarded.compute(l16, p16).rank);
       sink += static_cast<S>(guarded.compute(l8, p8).rank);
-      sink += static_cast<S>(guarded.compute(Eigen::Matrix<S, 8, 6>(Eigen::Matrix<S, 8, 6>::Zero()), p8).rank);
+      sink += static_cast<S>(
+          guarded.compute(Eigen::Matrix<S, 8, 6>(Eigen::Matrix<S, 8, 6>::Zero()), p8).rank);
       // The failure paths too.
       l16(0, 0) = std::numeric_limits<S>::quiet_NaN();
       sink += static_cast<S>(svd.compute(l16, p16).rank);

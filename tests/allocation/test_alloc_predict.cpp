@@ -1,7 +1,7 @@
 // No heap allocation: predictors and the feature bank.
-#include "allocation/counter.hpp"
 #include <gtest/gtest.h>
 
+#include "allocation/counter.hpp"
 #include "parallax/parallax.hpp"
 
 namespace {

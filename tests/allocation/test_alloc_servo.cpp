@@ -1,7 +1,7 @@
 // No heap allocation: servos, limits, the joint-space law, and the codecs.
-#include "allocation/counter.hpp"
 #include <gtest/gtest.h>
 
+#include "allocation/counter.hpp"
 #include "parallax/io/bcap.hpp"
 #include "parallax/io/framed.hpp"
 #include "parallax/io/raw_doubles.hpp"
@@ -19,23 +19,25 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   using S = TypeParam;
   using namespace parallax;
   using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<S>>>;
-  using StereoServo = servo::Servo<servo::StereoPoints<S, 4>, depth::Triangulated, interaction::Mean, Bank,
-                            control::PredictorFeedForward>;
-  using MonoServo = servo::Servo<servo::MonoPoints<S, 4>, depth::Fixed, interaction::Current, predict::None,
-                          control::ProportionalIntegral, pinv::Svd>;
+  using StereoServo = servo::Servo<servo::StereoPoints<S, 4>, depth::Triangulated,
+                                   interaction::Mean, Bank, control::PredictorFeedForward>;
+  using MonoServo = servo::Servo<servo::MonoPoints<S, 4>, depth::Fixed, interaction::Current,
+                                 predict::None, control::ProportionalIntegral, pinv::Svd>;
   typename StereoServo::Config sc;
   sc.features.rig = StereoRig<S>::parallel(S(0.08));
   Points<S, 4> pts;
-  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5),
-      S(0.5), S(0.5), S(0.5);
+  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5), S(0.5),
+      S(0.5), S(0.5);
   Eigen::Matrix<S, 16, 1> s16;
   (void)sc.features.rig.project(pts, s16);
   sc.desired = s16 * S(1.2);
-  sc.min_points = 3;  // the partial-visibility path runs below (point 3 unseen from k = 50, lost from 66)
+  sc.min_points =
+      3;  // the partial-visibility path runs below (point 3 unseen from k = 50, lost from 66)
   StereoServo stereo(sc);
   typename MonoServo::Config mc;
   Eigen::Matrix<S, 8, 1> s8;
-  for (int i = 0; i < 4; ++i) s8.template segment<2>(2 * i) = pts.col(i).template head<2>() / pts(2, i);
+  for (int i = 0; i < 4; ++i)
+    s8.template segment<2>(2 * i) = pts.col(i).template head<2>() / pts(2, i);
   mc.desired = s8 * S(1.1);
   MonoServo mono(mc);
   // The servos with every default policy (current L, no predictor, P law, pinv::Guarded).
@@ -52,7 +54,7 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   static_assert(noexcept(default_stereo.update(S(0), std::declval<Twist<S>&>())));
   const auto arm = robot::denso_vp6242<S>();
   const Pose<S> f_T_s = robot::thesis_flange_T_sensor<S>();
-  control::JointLimits<S, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
+  robot::JointLimits<S, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
                                  Eigen::Matrix<S, 6, 1>::Constant(S(4))};
   const pinv::DampedLeastSquares dls(1e-3, 1e-3);
   Eigen::Matrix<S, 6, 1> q;
@@ -102,7 +104,48 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 
-// Encoding and decoding a packet allocates nothing (issue 5): every codec, valid and rejected.
+// The triangulated 3-D point feature with a predictor bank (ego-motion through its own
+// measurement_rate) and the predictor feed-forward law (its feature_rate), lost points included.
+TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
+  using S = TypeParam;
+  using namespace parallax;
+  using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<S>>>;
+  using ServoT = servo::Servo<servo::StereoPoints3D<S, 4>, depth::Triangulated, interaction::Mean,
+                              Bank, control::PredictorFeedForward>;
+  typename ServoT::Config c;
+  c.features.rig = StereoRig<S>::verged(S(0.1), S(0.2));
+  Points<S, 4> pts;
+  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5), S(0.5),
+      S(0.5), S(0.5);
+  for (int i = 0; i < 4; ++i) c.desired.template segment<3>(3 * i) = pts.col(i) * S(0.8);
+  c.min_points = 3;
+  ServoT servo(c);
+  Eigen::Matrix<S, 16, 1> m;
+  (void)c.features.rig.project(pts, m);
+  std::array<bool, 8> partial;
+  partial.fill(true);
+  partial[7] = false;
+  static_assert(noexcept(servo.update(S(0), std::declval<Twist<S>&>())));
+  S sink = S(0);
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 100; ++k) {
+      const S t = S(k) * S(0.01);
+      Twist<S> v;
+      (void)servo.observe(
+          t, m,
+          k >= 50 ? partial : std::array<bool, 8>{true, true, true, true, true, true, true, true});
+      (void)servo.update(t, v);
+      (void)servo.set_executed_twist(v);
+      sink += v.sum();
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(servo.predictor().lost(7));
+  EXPECT_EQ(servo.state().status, Status::ok);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
+// Encoding and decoding a packet allocates nothing: every codec, valid and rejected.
 TEST(NoAllocationIo, EncodeAndDecodeEveryCodec) {
   using namespace parallax::io;
   std::uint8_t buf[framed::kMaxPacketSize];
@@ -147,8 +190,8 @@ TEST(NoAllocationIo, EncodeAndDecodeEveryCodec) {
       (void)framed::encode(jc, buf, sizeof buf, &size);
       const IoStatus sent = (k % 2) ? tx.send(buf, size, 100) : tx_any.send_to(to, buf, size, 100);
       Endpoint from;
-      delivered += sent == IoStatus::ok && rx.receive(in, sizeof in, &got, 1000, &from) == IoStatus::ok &&
-                   got == size;
+      delivered += sent == IoStatus::ok &&
+                   rx.receive(in, sizeof in, &got, 1000, &from) == IoStatus::ok && got == size;
     }
   });
   EXPECT_EQ(io_allocs, 0);

@@ -1,10 +1,10 @@
-// No heap allocation per frame in the marker detector (issue 12): buffers are sized at
+// No heap allocation per frame in the marker detector: buffers are sized at
 // construction; a frame with markers, one with noise that exhausts the label budget, and a bad
 // view all run allocation-free and noexcept. And the simulator's render → detect front end
 // (sim::PixelFrontEnd) allocates nothing per frame after the first.
-#include "allocation/counter.hpp"
 #include <gtest/gtest.h>
 
+#include "allocation/counter.hpp"
 #include "parallax/sim/pixel_front_end.hpp"
 #include "parallax/vision/markers.hpp"
 
@@ -21,14 +21,15 @@ TEST(NoAllocationVision, MarkerDetectionPerFrame) {
     for (int v = 0; v < 240; ++v)
       for (int u = 0; u < 320; ++u)
         if ((u - 60 - 70 * i) * (u - 60 - 70 * i) + (v - 120) * (v - 120) < 100)
-          for (int k = 0; k < 3; ++k) frame.row(v)[3 * u + k] = static_cast<std::uint8_t>(colours[i][k]);
+          for (int k = 0; k < 3; ++k)
+            frame.row(v)[3 * u + k] = static_cast<std::uint8_t>(colours[i][k]);
   Image noise(320, 240, PixelFormat::rgb8, 90);
   for (int v = 0; v < 240; v += 2)
     for (int u = v % 4; u < 320; u += 4) {
-        noise.row(v)[3 * u] = 255;
-        noise.row(v)[3 * u + 1] = 0;
-        noise.row(v)[3 * u + 2] = 0;
-      }
+      noise.row(v)[3 * u] = 255;
+      noise.row(v)[3 * u + 1] = 0;
+      noise.row(v)[3 * u + 2] = 0;
+    }
   DetectorConfig cfg;
   cfg.max_labels = 1000;
   MarkerDetector det(320, 240, default_markers(), cfg);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Calibration files written by the real tools, for tests/calib/test_files.cpp (issue 13).
+"""Calibration files written by the real tools, for tests/calib/test_files.cpp.
 
 - OpenCV's own cv2.FileStorage (python3-opencv) writes one camera and two stereo pairs, as
   OpenCV's calibration programs do: camera_matrix / distortion_coefficients / image_width /

@@ -1,5 +1,4 @@
 #include "parallax/camera/distortion.hpp"
-
 #include "parallax/camera/pinhole.hpp"
 #include "test_util.hpp"
 

@@ -1,12 +1,12 @@
 // camera/features.hpp: pixels → the servo's feature vector. The reference is X/Z, Y/Z of the
 // 3-D points themselves, whose pixels come from PinholeCamera::project (with distortion).
-#include "parallax/camera/features.hpp"
-#include "parallax/camera/stereo_rig.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+
+#include "parallax/camera/features.hpp"
+#include "parallax/camera/stereo_rig.hpp"
 
 namespace {
 
@@ -84,7 +84,8 @@ TYPED_TEST(Features, StereoFeaturesFollowTheServosLayoutAndMask) {
     const Vec3<S> pr = rig.right_T_sensor * Vec3<S>(p.col(i));
     l.col(i) = left.project(pl).uv;
     r.col(i) = right.project(pr).uv;
-    want.template segment<4>(4 * i) << pl.x() / pl.z(), pl.y() / pl.z(), pr.x() / pr.z(), pr.y() / pr.z();
+    want.template segment<4>(4 * i) << pl.x() / pl.z(), pl.y() / pl.z(), pr.x() / pr.z(),
+        pr.y() / pr.z();
   }
   r(0, 1) = std::numeric_limits<S>::quiet_NaN();  // point 1, right image: lost
   Eigen::Matrix<S, 16, 1> s;

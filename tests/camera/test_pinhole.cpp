@@ -1,5 +1,4 @@
 #include "parallax/camera/pinhole.hpp"
-
 #include "test_util.hpp"
 
 namespace {
@@ -29,7 +28,8 @@ TYPED_TEST(Pinhole, ProjectIsFxXOverZPlusCx) {
 TYPED_TEST(Pinhole, NormalizedAndPixelAreInverse) {
   using S = TypeParam;
   const S tol = std::is_same_v<S, double> ? S(1e-9) : S(2e-3);  // [px]; float: ε · 320 px · κ
-  for (const auto& cam : {PinholeCamera<S>::thesis_simulation(), PinholeCamera<S>::logitech_c270()}) {
+  for (const auto& cam :
+       {PinholeCamera<S>::thesis_simulation(), PinholeCamera<S>::logitech_c270()}) {
     for (int i = 0; i < 500; ++i) {
       const Vec2<S> uv(static_cast<S>(ptest::uniform(0, cam.width)),
                        static_cast<S>(ptest::uniform(0, cam.height)));

@@ -1,5 +1,4 @@
 #include "parallax/camera/stereo_rig.hpp"
-
 #include "test_util.hpp"
 
 namespace {
@@ -50,16 +49,20 @@ TEST(StereoRig, ValidationThrowsWithAClearMessage) {
   ptest::expect_invalid_argument([] { StereoRig<float>::verged(0.1f, INFINITY); }, "theta");
   parallax::Pose<double> bad = parallax::Pose<double>::Identity();
   bad.linear()(0, 0) = 2.0;
-  ptest::expect_invalid_argument([&] { StereoRig<double>::from_extrinsics(bad, parallax::Pose<double>::Identity()); },
-                 "orthonormal");
-  ptest::expect_invalid_argument([] {
-    StereoRig<double>::from_extrinsics(parallax::Pose<double>::Identity(),
-                                       parallax::Pose<double>::Identity());
-  }, "baseline");
+  ptest::expect_invalid_argument(
+      [&] { StereoRig<double>::from_extrinsics(bad, parallax::Pose<double>::Identity()); },
+      "orthonormal");
+  ptest::expect_invalid_argument(
+      [] {
+        StereoRig<double>::from_extrinsics(parallax::Pose<double>::Identity(),
+                                           parallax::Pose<double>::Identity());
+      },
+      "baseline");
   parallax::Pose<double> nan_pose = parallax::Pose<double>::Identity();
   nan_pose.translation().x() = std::nan("");
-  ptest::expect_invalid_argument([&] { StereoRig<double>::from_extrinsics(nan_pose, parallax::Pose<double>::Identity()); },
-                 "finite");
+  ptest::expect_invalid_argument(
+      [&] { StereoRig<double>::from_extrinsics(nan_pose, parallax::Pose<double>::Identity()); },
+      "finite");
 }
 
 TEST(StereoRig, FromExtrinsicsKeepsAnyValidPair) {

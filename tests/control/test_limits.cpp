@@ -1,5 +1,4 @@
 #include "parallax/control/limits.hpp"
-
 #include "parallax/robot/denso_vp6242.hpp"
 #include "test_util.hpp"
 
@@ -9,9 +8,9 @@ using namespace parallax;
 using namespace parallax::control;
 using J6 = Eigen::Matrix<double, 6, 1>;
 
-JointLimits<double, 6> denso_limits() {
+robot::JointLimits<double, 6> denso_limits() {
   const auto r = robot::denso_vp6242<double>();
-  JointLimits<double, 6> l;
+  robot::JointLimits<double, 6> l;
   l.lower = r.lower();
   l.upper = r.upper();
   l.max_velocity = r.max_velocity();
@@ -53,8 +52,9 @@ TEST(JointLimits, BrakingNeverCrossesAPositionLimit) {
     for (int step = 0; step < 5000; ++step) {
       J6 out;
       lim.limit(q, push, v, dt, out);
-      ASSERT_TRUE(((out - v).cwiseAbs().array() <= lim.max_acceleration.array() * dt + 1e-9).all() ||
-                  ((q + out * dt).array() <= lim.upper.array()).all())
+      ASSERT_TRUE(
+          ((out - v).cwiseAbs().array() <= lim.max_acceleration.array() * dt + 1e-9).all() ||
+          ((q + out * dt).array() <= lim.upper.array()).all())
           << "acceleration limit broken away from a limit";
       v = out;
       q += v * dt;
@@ -73,7 +73,7 @@ TEST(JointLimits, NonFiniteCommandBrakesWithinTheAccelerationLimit) {
   EXPECT_EQ(lim.limit(q, cmd, prev, 0.01, out), Status::non_finite_input);
   EXPECT_TRUE(out.allFinite());
   EXPECT_TRUE(((out - prev).cwiseAbs().array() <= 0.04 + 1e-12).all());  // 4 rad/s² · 10 ms
-  EXPECT_TRUE((out.array() < prev.array()).all());                        // slowing down
+  EXPECT_TRUE((out.array() < prev.array()).all());                       // slowing down
 }
 
 TEST(TwistLimits, SaturationKeepsTheDirection) {

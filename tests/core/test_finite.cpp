@@ -1,6 +1,6 @@
 // all_finite() (core/types.hpp) against std::isfinite, coefficient by coefficient, on values
 // drawn as raw bit patterns (every exponent, NaN payloads, ±inf, subnormals, ±0) and on the
-// edge values, for double and float, plain matrices and expressions (issue 11: the check was
+// edge values, for double and float, plain matrices and expressions (the check was
 // rewritten from Eigen's allFinite() to an exponent-bit loop).
 #include <gtest/gtest.h>
 
@@ -31,9 +31,20 @@ template <class S, class U>
 void check_scalar_type() {
   using Vec = Eigen::Matrix<S, 7, 1>;
   using Lim = std::numeric_limits<S>;
-  const S edges[] = {S(0), -S(0), Lim::min(), Lim::denorm_min(), -Lim::denorm_min(), Lim::max(),
-                     -Lim::max(), Lim::infinity(), -Lim::infinity(), Lim::quiet_NaN(),
-                     -Lim::quiet_NaN(), Lim::signaling_NaN(), S(1), S(-1)};
+  const S edges[] = {S(0),
+                     -S(0),
+                     Lim::min(),
+                     Lim::denorm_min(),
+                     -Lim::denorm_min(),
+                     Lim::max(),
+                     -Lim::max(),
+                     Lim::infinity(),
+                     -Lim::infinity(),
+                     Lim::quiet_NaN(),
+                     -Lim::quiet_NaN(),
+                     Lim::signaling_NaN(),
+                     S(1),
+                     S(-1)};
   for (S e : edges) {
     for (int at = 0; at < 7; ++at) {
       Vec v = Vec::Constant(S(2));
@@ -68,8 +79,6 @@ TEST(AllFinite, AgreesWithIsfiniteOnEveryKindOfDouble) {
   check_scalar_type<double, std::uint64_t>();
 }
 
-TEST(AllFinite, AgreesWithIsfiniteOnEveryKindOfFloat) {
-  check_scalar_type<float, std::uint32_t>();
-}
+TEST(AllFinite, AgreesWithIsfiniteOnEveryKindOfFloat) { check_scalar_type<float, std::uint32_t>(); }
 
 }  // namespace

@@ -1,9 +1,8 @@
-#include "parallax/core/pinv.hpp"
-
 #include <Eigen/QR>
-#include <random>
 #include <Eigen/SVD>  // an independent reference for the gain checks
+#include <random>
 
+#include "parallax/core/pinv.hpp"
 #include "parallax/interaction/point.hpp"
 #include "test_util.hpp"
 
@@ -14,10 +13,11 @@ using parallax::Status;
 
 /// A = U diag(σ) Vᵀ with random orthogonal U, V: a matrix of known singular values.
 template <int R, int C>
-Eigen::Matrix<double, R, C> with_singular_values(const Eigen::Matrix<double, (R < C ? R : C), 1>& s) {
+Eigen::Matrix<double, R, C> with_singular_values(
+    const Eigen::Matrix<double, (R < C ? R : C), 1>& s) {
   // A random orthogonal matrix as a product of Givens rotations with random angles (three
   // passes over every plane): as random as a QR of a Gaussian matrix for these tests, and
-  // without instantiating HouseholderQR at each size (issue 10, build cost).
+  // without instantiating HouseholderQR at each size (build cost).
   auto random_orthogonal = [](auto n_tag) {
     constexpr int n = decltype(n_tag)::value;
     Eigen::Matrix<double, n, n> m = Eigen::Matrix<double, n, n>::Identity();
@@ -151,8 +151,8 @@ TYPED_TEST(ExactPinv, DegenerateFeatureSetsHaveTheRankAnIndependentQrFinds) {
   auto stack = [](const Eigen::Matrix<double, 4, 3>& pts) {
     Eigen::Matrix<double, 8, 6> l;
     for (int i = 0; i < 4; ++i)
-      l.middleRows<2>(2 * i) = parallax::point_interaction(pts(i, 0) / pts(i, 2),
-                                                           pts(i, 1) / pts(i, 2), pts(i, 2));
+      l.middleRows<2>(2 * i) =
+          parallax::point_interaction(pts(i, 0) / pts(i, 2), pts(i, 1) / pts(i, 2), pts(i, 2));
     return l;
   };
   Eigen::Matrix<double, 4, 3> same;  // four coincident points: rank 2
@@ -244,7 +244,10 @@ TEST(Guarded, EqualsTheAdaptiveDampedLeastSquaresAcrossTheSpectrum) {
     EXPECT_EQ(ig.rank, id.rank) << s(5);
     EXPECT_DOUBLE_EQ(ig.damping, id.damping) << s(5);
     // The fast path reports the bound 1/√trace(G⁻¹), strictly below the exact σ_min.
-    if (ig.sigma_min < id.sigma_min * (1 - 1e-12)) ++fast; else ++slow;
+    if (ig.sigma_min < id.sigma_min * (1 - 1e-12))
+      ++fast;
+    else
+      ++slow;
     if (s(5) >= std::sqrt(6.0) * eps * (1 + 1e-9)) {
       EXPECT_EQ(ig.damping, 0.0);  // certified: σ_min ≥ 1/√trace(G⁻¹) ≥ ε
     }
@@ -274,7 +277,8 @@ class AnyPinv : public ::testing::Test {};
 struct ConstantDlsCase {
   static parallax::pinv::DampedLeastSquares make() { return parallax::pinv::DampedLeastSquares(); }
 };
-using AllCases = ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase, ConstantDlsCase, GuardedCase>;
+using AllCases =
+    ::testing::Types<SvdCase, AdaptiveDlsCase, NormalEquationsCase, ConstantDlsCase, GuardedCase>;
 TYPED_TEST_SUITE(AnyPinv, AllCases);
 
 TYPED_TEST(AnyPinv, NonFiniteInputGivesZeroNotAStaleResult) {
@@ -309,14 +313,15 @@ TEST(PinvConfig, BadParametersThrowNamingThem) {
   ptest::expect_invalid_argument([] { parallax::pinv::Svd(-1.0); }, "threshold");
   ptest::expect_invalid_argument([] { parallax::pinv::Svd(std::nan("")); }, "threshold");
   ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(-0.1); }, "damping");
-  ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(0.1, 0.0); }, "activation");
+  ptest::expect_invalid_argument([] { parallax::pinv::DampedLeastSquares(0.1, 0.0); },
+                                 "activation");
   ptest::expect_invalid_argument([] { parallax::pinv::NormalEquations(1.5); }, "threshold");
   ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.0); }, "damping");
   ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.1, 0.05); }, "activation");
   ptest::expect_invalid_argument([] { parallax::pinv::Guarded(0.01, 0.02, -1); }, "threshold");
 }
 
-// The scale exponent's integer fast path (issue 11) against the definition it replaced: e of
+// The scale exponent's integer fast path against the definition it replaced: e of
 // frexp(max|A|) when outside 2^±(max_exponent/8), else 0, and "not finite" for any inf or NaN;
 // over random magnitudes from denormal to near overflow, double and float.
 template <class S>
@@ -329,7 +334,8 @@ void check_scale_exponent() {
   for (int k = 0; k < 20000; ++k) {
     Eigen::Matrix<S, 4, 3> a;
     for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 4; ++i) a(i, j) = std::ldexp(static_cast<S>(mant(gen)), expo(gen) / (1 + int(gen() % 3)));
+      for (int i = 0; i < 4; ++i)
+        a(i, j) = std::ldexp(static_cast<S>(mant(gen)), expo(gen) / (1 + int(gen() % 3)));
     if (k % 7 == 0) a(int(gen() % 4), int(gen() % 3)) = std::numeric_limits<S>::infinity();
     if (k % 11 == 0) a(int(gen() % 4), int(gen() % 3)) = std::numeric_limits<S>::quiet_NaN();
     if (k % 13 == 0) a.setZero();

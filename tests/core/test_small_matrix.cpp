@@ -1,12 +1,12 @@
 // detail/small_matrix.hpp against constructed ground truth: A = Q diag(λ) Qᵀ with known λ and
 // a random orthogonal Q (a product of Givens rotations), so no other solver is the reference.
-#include "parallax/detail/small_matrix.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <vector>
+
+#include "parallax/detail/small_matrix.hpp"
 
 namespace {
 

@@ -1,5 +1,4 @@
 #include "parallax/core/twist.hpp"
-
 #include "test_util.hpp"
 
 namespace {
@@ -23,8 +22,8 @@ TEST(VelocityTwist, MapsABodyTwistBetweenFrames) {
   for (int i = 0; i < 200; ++i) {
     Pose<double> a_T_b = Pose<double>::Identity();
     a_T_b.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
-    a_T_b.translation() = Vec3<double>(ptest::uniform(-1, 1), ptest::uniform(-1, 1),
-                                       ptest::uniform(-1, 1));
+    a_T_b.translation() =
+        Vec3<double>(ptest::uniform(-1, 1), ptest::uniform(-1, 1), ptest::uniform(-1, 1));
     Twist<double> xi_b;
     for (int k = 0; k < 6; ++k) xi_b(k) = ptest::uniform(-1, 1);
     const Twist<double> xi_a = parallax::velocity_twist(a_T_b) * xi_b;
@@ -52,7 +51,8 @@ TEST(VelocityTwist, HasTheBlockStructureOfErratum5) {
   EXPECT_TRUE(tl.isApprox(a_T_b.linear()));
   EXPECT_TRUE(br.isApprox(a_T_b.linear()));
   EXPECT_TRUE(bl.isZero());
-  const Eigen::Matrix3d expected_tr = parallax::skew(Vec3<double>(a_T_b.translation())) * a_T_b.linear();
+  const Eigen::Matrix3d expected_tr =
+      parallax::skew(Vec3<double>(a_T_b.translation())) * a_T_b.linear();
   EXPECT_TRUE(tr.isApprox(expected_tr));
 }
 

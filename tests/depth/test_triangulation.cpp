@@ -1,5 +1,4 @@
 #include "parallax/depth/triangulation.hpp"
-
 #include "test_util.hpp"
 
 namespace {
@@ -15,8 +14,8 @@ Vec2<double> right_of(const Eigen::Vector4d& s) { return s.tail<2>(); }
 struct RigCase {
   double b, theta;
 };
-const RigCase kRigs[] = {{0.08, 0.0}, {0.11, 30 * M_PI / 180}, {0.11, 45 * M_PI / 180},
-                         {0.11, 10 * M_PI / 180}};
+const RigCase kRigs[] = {
+    {0.08, 0.0}, {0.11, 30 * M_PI / 180}, {0.11, 45 * M_PI / 180}, {0.11, 10 * M_PI / 180}};
 
 TEST(Triangulate, RecoversGroundTruthWithoutNoise) {
   for (const RigCase& rc : kRigs) {
@@ -29,7 +28,8 @@ TEST(Triangulate, RecoversGroundTruthWithoutNoise) {
       ASSERT_TRUE(t.valid);
       ASSERT_EQ(t.status, Status::ok);
       // Exact up to rounding, amplified by 1/disparity (Z/b up to ~40): 1e-9 relative.
-      EXPECT_LT((t.point - p).norm() / p.norm(), 1e-9) << "theta=" << rc.theta << " p=" << p.transpose();
+      EXPECT_LT((t.point - p).norm() / p.norm(), 1e-9)
+          << "theta=" << rc.theta << " p=" << p.transpose();
     }
   }
 }
@@ -104,7 +104,8 @@ TEST(Triangulate, MidpointNoiseIsCloseToTheOptimalEstimate) {
             Eigen::Vector3d dq = Eigen::Vector3d::Zero();
             dq(c) = 1e-7;
             j.col(c) = (ptest::stereo_features(hand.l_T_s, hand.r_T_s, q + dq) -
-                        ptest::stereo_features(hand.l_T_s, hand.r_T_s, q - dq)) / 2e-7;
+                        ptest::stereo_features(hand.l_T_s, hand.r_T_s, q - dq)) /
+                       2e-7;
           }
           q -= (j.transpose() * j).ldlt().solve(j.transpose() * r);
         }
@@ -149,11 +150,14 @@ TEST(Triangulate, InvalidInputsNeverGiveNonFiniteOutput) {
     Status expected;
   };
   const Case cases[] = {
-      {&par, {0.1, 0.0}, {0.1, 0.0}, Status::degenerate},      // zero disparity: parallel rays
-      {&par, {0.1, 0.0}, {0.2, 0.0}, Status::behind_camera},   // negative disparity
+      {&par, {0.1, 0.0}, {0.1, 0.0}, Status::degenerate},     // zero disparity: parallel rays
+      {&par, {0.1, 0.0}, {0.2, 0.0}, Status::behind_camera},  // negative disparity
       {&par, {nan, 0.0}, {0.1, 0.0}, Status::non_finite_input},
       {&par, {0.1, INFINITY}, {0.1, 0.0}, Status::non_finite_input},
-      {&ver, {-std::tan(0.5), 0.0}, {std::tan(0.5), 0.0}, Status::degenerate},  // both rays straight ahead
+      {&ver,
+       {-std::tan(0.5), 0.0},
+       {std::tan(0.5), 0.0},
+       Status::degenerate},                                    // both rays straight ahead
       {&ver, {-0.9, 0.0}, {0.9, 0.0}, Status::behind_camera},  // rays meet behind the rig
   };
   for (const Case& c : cases) {
@@ -162,7 +166,8 @@ TEST(Triangulate, InvalidInputsNeverGiveNonFiniteOutput) {
     EXPECT_EQ(t.status, c.expected) << c.l.transpose() << " | " << c.r.transpose();
     EXPECT_TRUE(t.point.allFinite());
     EXPECT_TRUE(t.point.isZero());
-    const auto cov = parallax::triangulation_covariance(*c.rig, c.l, c.r, Vec4<double>(Vec4<double>::Constant(1e-3)));
+    const auto cov = parallax::triangulation_covariance(*c.rig, c.l, c.r,
+                                                        Vec4<double>(Vec4<double>::Constant(1e-3)));
     EXPECT_NE(cov.status, Status::ok);
     EXPECT_TRUE(cov.covariance.allFinite());
   }
@@ -183,7 +188,8 @@ TEST(TriangulateDisparity, IsEquations242To244) {
             Status::invalid_depth);
   EXPECT_EQ(parallax::triangulate_disparity(Vec2<double>(0.1, 0), Vec2<double>(0.2, 0), b).status,
             Status::invalid_depth);
-  EXPECT_EQ(parallax::triangulate_disparity(Vec2<double>(std::nan(""), 0), Vec2<double>(0.2, 0), b).status,
+  EXPECT_EQ(parallax::triangulate_disparity(Vec2<double>(std::nan(""), 0), Vec2<double>(0.2, 0), b)
+                .status,
             Status::non_finite_input);
   EXPECT_EQ(parallax::triangulate_disparity(Vec2<double>(0.2, 0), Vec2<double>(0.1, 0), 0.0).status,
             Status::invalid_argument);
@@ -227,7 +233,8 @@ TEST(VergedClosedForm, Equation274XIsWrongAndTheErratumIsRight) {
   const Eigen::Vector4d s = ptest::stereo_features(hand.l_T_s, hand.r_T_s, p);
   const double xl = s(0), yl = s(1), xr = s(2), yr = s(3);
   const double a = (yr * yr - yl * yl) - ((xr * yl) * (xr * yl) - (xl * yr) * (xl * yr));
-  const double x_eq274 = b / (2 * a) * ((xr * yl - xl * yr) * (xr * yl - xl * yr) + (yr - yl) * (yr - yl));
+  const double x_eq274 =
+      b / (2 * a) * ((xr * yl - xl * yr) * (xr * yl - xl * yr) + (yr - yl) * (yr - yl));
   EXPECT_GT(std::abs(x_eq274 - p.x()), 0.1);
   const auto v = parallax::triangulate_verged_closed_form(left_of(s), right_of(s), b);
   ASSERT_TRUE(v.result.valid);
@@ -246,15 +253,18 @@ TEST(VergedClosedForm, IsInvalidOnThePlaneYZero) {
     EXPECT_EQ(v.result.status, Status::degenerate);
     EXPECT_TRUE(v.result.point.isZero());
     // The calibrated triangulation has no such singularity.
-    EXPECT_TRUE(parallax::triangulate(StereoRig<double>::verged(b, th), left_of(s), right_of(s)).valid);
+    EXPECT_TRUE(
+        parallax::triangulate(StereoRig<double>::verged(b, th), left_of(s), right_of(s)).valid);
   }
   EXPECT_FALSE(parallax::triangulate_verged_closed_form(Vec2<double>(std::nan(""), 0.1),
                                                         Vec2<double>(0.1, 0.1), b)
                    .result.valid);
   // A parallel rig (θ = 0) is outside the closed form's domain (it divides by sin θ).
   const auto par = ptest::hand_rig(0.08, 0.0);
-  const Eigen::Vector4d s = ptest::stereo_features(par.l_T_s, par.r_T_s, Eigen::Vector3d(0.01, 0.1, 0.5));
-  EXPECT_FALSE(parallax::triangulate_verged_closed_form(left_of(s), right_of(s), 0.08).result.valid);
+  const Eigen::Vector4d s =
+      ptest::stereo_features(par.l_T_s, par.r_T_s, Eigen::Vector3d(0.01, 0.1, 0.5));
+  EXPECT_FALSE(
+      parallax::triangulate_verged_closed_form(left_of(s), right_of(s), 0.08).result.valid);
 }
 
 }  // namespace

@@ -18,17 +18,27 @@ inline double scalar(std::mt19937_64& g) {
   const int kind = static_cast<int>(g() % 15);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   switch (kind) {
-    case 0: return L::quiet_NaN();
-    case 1: return L::infinity();
-    case 2: return -L::infinity();
-    case 3: return (g() % 2 ? 1 : -1) * L::max();
-    case 4: return (g() % 2 ? 1 : -1) * L::denorm_min();
-    case 5: return (g() % 2 ? 1 : -1) * L::min();
-    case 6: return -0.0;
+    case 0:
+      return L::quiet_NaN();
+    case 1:
+      return L::infinity();
+    case 2:
+      return -L::infinity();
+    case 3:
+      return (g() % 2 ? 1 : -1) * L::max();
+    case 4:
+      return (g() % 2 ? 1 : -1) * L::denorm_min();
+    case 5:
+      return (g() % 2 ? 1 : -1) * L::min();
+    case 6:
+      return -0.0;
     case 7:
-    case 8: return u(g) * std::ldexp(1.0, static_cast<int>(g() % 2098) - 1074);  // any exponent
-    case 9: return u(g) * 1e-9;
-    default: return 10.0 * u(g);
+    case 8:
+      return u(g) * std::ldexp(1.0, static_cast<int>(g() % 2098) - 1074);  // any exponent
+    case 9:
+      return u(g) * 1e-9;
+    default:
+      return 10.0 * u(g);
   }
 }
 
@@ -43,12 +53,18 @@ inline std::int64_t time_value(std::mt19937_64& g, std::int64_t now) {
     return a + b;
   };
   switch (kind) {
-    case 0: return L::min();
-    case 1: return L::max();
-    case 2: return static_cast<std::int64_t>(g());
-    case 3: return 1'700'000'000'000'000'000 + static_cast<std::int64_t>(g() % 1'000'000'000);
-    case 4: return sat_add(now, static_cast<std::int64_t>(g() % 7'200'000'000'000) - 3'600'000'000'000);
-    default: return sat_add(now, static_cast<std::int64_t>(g() % 200'000'000) - 100'000'000);
+    case 0:
+      return L::min();
+    case 1:
+      return L::max();
+    case 2:
+      return static_cast<std::int64_t>(g());
+    case 3:
+      return 1'700'000'000'000'000'000 + static_cast<std::int64_t>(g() % 1'000'000'000);
+    case 4:
+      return sat_add(now, static_cast<std::int64_t>(g() % 7'200'000'000'000) - 3'600'000'000'000);
+    default:
+      return sat_add(now, static_cast<std::int64_t>(g() % 200'000'000) - 100'000'000);
   }
 }
 

@@ -1,4 +1,4 @@
-// Hostile inputs of issue 15 against limits, kinematics and the servo (cases 9, 10) and a
+// Hostile inputs against limits, kinematics and the servo (cases 9, 10) and a
 // randomized property test per module (fixed seed, >= 1e5 hostile inputs: no non-finite
 // output, no limit exceeded).
 #include <gtest/gtest.h>
@@ -9,10 +9,10 @@
 
 #include "hostile/hostile_util.hpp"
 #include "parallax/control/limits.hpp"
-#include "parallax/servo/servo.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_space.hpp"
+#include "parallax/servo/servo.hpp"
 
 namespace {
 
@@ -150,18 +150,22 @@ TEST(HostileProperty, TwistLimitsUnderRandomTwistsAndSteps) {
 TEST(HostileProperty, JointLimitsAndKinematicsUnderRandomJoints) {
   std::mt19937_64 gen(15302);
   const auto arm = robot::denso_vp6242<double>();
-  const control::JointLimits<double, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
+  const robot::JointLimits<double, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
                                             J6::Constant(4.0)};
   const Pose<double> f_T_s = robot::thesis_flange_T_sensor<double>();
   long tried = 0, violations = 0;
   std::uniform_real_distribution<double> u(0, 1);
   for (int k = 0; k < 100000; ++k) {
-    J6 q = gen() % 2 ? hostile::joints(gen) : J6(arm.lower() + (arm.upper() - arm.lower()).cwiseProduct(
-                                                         J6::NullaryExpr([&] { return u(gen); })));
+    J6 q =
+        gen() % 2
+            ? hostile::joints(gen)
+            : J6(arm.lower() +
+                 (arm.upper() - arm.lower()).cwiseProduct(J6::NullaryExpr([&] { return u(gen); })));
     J6 out;
     const double dt = gen() % 2 ? 0.008 : hostile::scalar(gen);
     const Status st = lim.limit(q, hostile::joints(gen), hostile::joints(gen), dt, out);
-    bool ok = all_finite(out) && (out.cwiseAbs().array() <= lim.max_velocity.array() * (1 + 1e-12)).all();
+    bool ok =
+        all_finite(out) && (out.cwiseAbs().array() <= lim.max_velocity.array() * (1 + 1e-12)).all();
     if (lim.within(q) && usable(st) && dt > 0 && std::isfinite(dt)) {
       // never past a position limit (up to the rounding of q + q̇ dt)
       const J6 next = q + out * dt;
@@ -187,8 +191,9 @@ TEST(HostileProperty, JointLimitsAndKinematicsUnderRandomJoints) {
 // (λ‖L⁺‖‖e‖ is bounded by the guarded pseudo-inverse; here simply: finite and < 1e6).
 TEST(HostileProperty, ServoUnderRandomFramesAndTimes) {
   using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
-  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
-                       predict::Bank<Kf>, control::PredictorFeedForward>;
+  using ServoT =
+      servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+                   predict::Bank<Kf>, control::PredictorFeedForward>;
   ServoT::Config c;
   c.features.rig = StereoRig<double>::parallel(0.1);
   Eigen::Matrix<double, 3, 4> p;
@@ -210,7 +215,8 @@ TEST(HostileProperty, ServoUnderRandomFramesAndTimes) {
     t = gen() % 50 ? t + 0.033 : hostile::scalar(gen);
     servo.observe(t, s, valid);
     Twist<double> v;
-    const double tu = gen() % 50 ? t + 0.001 * static_cast<double>(gen() % 30) : hostile::scalar(gen);
+    const double tu =
+        gen() % 50 ? t + 0.001 * static_cast<double>(gen() % 30) : hostile::scalar(gen);
     const Status st = servo.update(tu, v);
     ++tried;
     bool ok = all_finite(v) && v.cwiseAbs().maxCoeff() < 1e6;

@@ -1,4 +1,4 @@
-// Hostile inputs of issue 15 against the predictors (cases 5-7) and through the servo, and a
+// Hostile inputs against the predictors (cases 5-7) and through the servo, and a
 // randomized property test of the four filters (fixed seed, >= 1e5 hostile calls each).
 #include <gtest/gtest.h>
 
@@ -7,12 +7,12 @@
 #include <random>
 
 #include "hostile/hostile_util.hpp"
-#include "parallax/servo/servo.hpp"
 #include "parallax/predict/ekf.hpp"
 #include "parallax/predict/feature_bank.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"
+#include "parallax/servo/servo.hpp"
 
 namespace {
 
@@ -27,7 +27,7 @@ TEST(HostileCase05, KalmanTwoPointStartOverOneNanosecondIsRefused) {
   Kf f;
   ASSERT_EQ(f.reset(V2(100, 100)), Status::ok);
   EXPECT_EQ(f.predict(1e-9), Status::invalid_argument);  // below min_dt = 1e-4 s
-  EXPECT_EQ(f.update(V2(103, 100)), Status::ok);           // the same instant: averaged
+  EXPECT_EQ(f.update(V2(103, 100)), Status::ok);         // the same instant: averaged
   EXPECT_TRUE(f.initializing());
   EXPECT_EQ(f.velocity(), V2::Zero());
   EXPECT_LT((f.position_ahead(0.033) - V2(101.5, 100)).norm(), 1e-9);
@@ -35,7 +35,8 @@ TEST(HostileCase05, KalmanTwoPointStartOverOneNanosecondIsRefused) {
 
 TEST(HostileCase05, StereoServoWithAKfBankOnFramesOneNanosecondApartStaysCalm) {
   using Bank = predict::Bank<Kf>;
-  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Bank>;
+  using ServoT =
+      servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Bank>;
   ServoT::Config c;
   c.features.rig = StereoRig<double>::parallel(0.1);
   Eigen::Matrix<double, 3, 4> p;
@@ -153,13 +154,15 @@ void filter_property(std::uint64_t seed, long* tried, long* violations) {
     const bool finite = all_finite(f.state()) && all_finite(f.covariance()) &&
                         all_finite(f.position()) && all_finite(f.velocity()) &&
                         std::isfinite(f.nis()) && all_finite(f.position_ahead(0.033));
-    const bool psd = f.covariance().diagonal().minCoeff() >= -1e-9 * (1 + f.covariance().cwiseAbs().maxCoeff());
+    const bool psd =
+        f.covariance().diagonal().minCoeff() >= -1e-9 * (1 + f.covariance().cwiseAbs().maxCoeff());
     const bool bounded = f.covariance().diagonal().maxCoeff() <= f.config().max_variance;
     if (!finite || !psd || !bounded) {
       if (++*violations <= 3)
         ADD_FAILURE() << "seed " << seed << " step " << k << " call " << what << " -> "
                       << to_string(st) << " finite " << finite << " psd " << psd << " bounded "
-                      << bounded << "\nx " << f.state().transpose() << "\nP\n" << f.covariance();
+                      << bounded << "\nx " << f.state().transpose() << "\nP\n"
+                      << f.covariance();
     }
   }
 }

@@ -1,4 +1,4 @@
-// Hostile inputs of issue 15 against geometry and numerics (cases 11-15: camera/, depth/,
+// Hostile inputs against geometry and numerics (cases 11-15: camera/, depth/,
 // interaction/, core/pinv) and a randomized property test per module (fixed seed, >= 1e5
 // hostile inputs: no non-finite output, statuses that match the output).
 #include <gtest/gtest.h>
@@ -11,11 +11,11 @@
 #include "parallax/camera/features.hpp"
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
-#include "parallax/servo/servo.hpp"
 #include "parallax/core/pinv.hpp"
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/interaction/point.hpp"
 #include "parallax/interaction/stereo.hpp"
+#include "parallax/servo/servo.hpp"
 
 namespace {
 
@@ -101,8 +101,7 @@ TEST(HostileCase13, TriangulationReportsItsResidualAndRefusesBeyondTheThreshold)
   ASSERT_TRUE(exact.valid);
   EXPECT_LT(exact.residual, 1e-12);
   // A small offset δ off the epipolar line gives a residual ≈ δ:
-  const Triangulation<double> small =
-      triangulate(rig, V2(s.head<2>()), V2(s(2), s(3) + 0.003));
+  const Triangulation<double> small = triangulate(rig, V2(s.head<2>()), V2(s(2), s(3) + 0.003));
   EXPECT_TRUE(small.valid);
   EXPECT_NEAR(small.residual, 0.003, 0.0003);
   const V2 off(s(2), s(3) + 0.3);  // 240 px at f = 800 px off the epipolar line
@@ -276,8 +275,8 @@ TEST(HostileProperty, CameraUnderRandomPointsPixelsAndIntrinsics) {
     }
     if (!ok && ++violations <= 3)
       ADD_FAILURE() << "step " << k << " fx " << cam.fx << " project " << to_string(p.status)
-                    << " uv " << p.uv.transpose() << " xy " << p.xy.transpose()
-                    << " to_normalized " << to_string(st) << " " << xy.transpose();
+                    << " uv " << p.uv.transpose() << " xy " << p.xy.transpose() << " to_normalized "
+                    << to_string(st) << " " << xy.transpose();
   }
   EXPECT_EQ(tried, 100000);
   EXPECT_EQ(violations, 0);
@@ -292,9 +291,12 @@ TEST(HostileProperty, TriangulationAndInteractionUnderRandomInput) {
     const StereoRig<double>& rig = rigs[k % 2];
     const V2 l = hostile::vector<2>(gen, 0.5, 0.7), r = hostile::vector<2>(gen, 0.5, 0.7);
     const Triangulation<double> t = triangulate(rig, l, r, 1e-6, 0.01);
-    bool ok = all_finite(t.point) && std::isfinite(t.residual) && t.valid == (t.status == Status::ok);
-    if (t.valid) ok = ok && t.residual <= 0.01;
-    else ok = ok && t.point == V3::Zero();
+    bool ok =
+        all_finite(t.point) && std::isfinite(t.residual) && t.valid == (t.status == Status::ok);
+    if (t.valid)
+      ok = ok && t.residual <= 0.01;
+    else
+      ok = ok && t.point == V3::Zero();
     Eigen::Matrix<double, 4, 6> ls;
     const Status ss = stereo_point_interaction(rig, hostile::vector<3>(gen, 1.0, 0.7), ls);
     ok = ok && all_finite(ls) && (ss == Status::ok || ls.isZero(0));
@@ -304,8 +306,8 @@ TEST(HostileProperty, TriangulationAndInteractionUnderRandomInput) {
     ok = ok && all_finite(lp) && (ps == Status::ok || lp.isZero(0));
     Status ds = Status::ok;
     const auto u = hostile::vector<4>(gen, 500.0, 0.6);
-    const double z = disparity_depth(u(0), u(1), std::abs(u(2)), std::abs(u(3)), &ds,
-                                     hostile::scalar(gen));
+    const double z =
+        disparity_depth(u(0), u(1), std::abs(u(2)), std::abs(u(3)), &ds, hostile::scalar(gen));
     ok = ok && std::isfinite(z) && (ds == Status::ok ? z > 0 : z == 0);
     ++tried;
     violations += ok ? 0 : 1;
@@ -338,9 +340,10 @@ void pinv_property(const P& policy, std::uint64_t seed, long* tried, long* viola
     }
     if (!ok && ++*violations <= 3)
       ADD_FAILURE() << "seed " << seed << " step " << k << " kind " << kind << " "
-                    << to_string(info.status) << " rank " << info.rank << " cond "
-                    << info.condition << " smax " << info.sigma_max << " damping "
-                    << info.damping << "\nA\n" << a << "\nX\n" << x;
+                    << to_string(info.status) << " rank " << info.rank << " cond " << info.condition
+                    << " smax " << info.sigma_max << " damping " << info.damping << "\nA\n"
+                    << a << "\nX\n"
+                    << x;
   }
 }
 

@@ -1,4 +1,4 @@
-// Hostile inputs of issue 15 against time and sequence (io/, control/Watchdog, the laws): each
+// Hostile inputs against time and sequence (io/, control/Watchdog, the laws): each
 // numbered case of the issue as a named test asserting the safe result and the status, and a
 // randomized property test per module (fixed seed, >= 1e5 hostile inputs). Run in the
 // ASan + UBSan pass of .ci/run like every test, so a signed overflow fails it.
@@ -12,11 +12,11 @@
 #include "hostile/hostile_util.hpp"
 #include "parallax/control/law.hpp"
 #include "parallax/control/limits.hpp"
-#include "parallax/servo/servo.hpp"
 #include "parallax/core/clock.hpp"
 #include "parallax/io/feature_channel.hpp"
 #include "parallax/io/joint_command_writer.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/servo/servo.hpp"
 
 namespace {
 
@@ -226,7 +226,7 @@ TEST(HostileCase04, CaptureAnHourAheadIsRefusedAsFuture) {
   // Within the skew it is taken, and its age is never negative:
   ASSERT_TRUE(g.admit(2, 10 * kS + 2 * kMs, 10 * kS, &why));
   EXPECT_GE(g.age_s(10 * kS), 0.0);
-  EXPECT_DOUBLE_EQ(g.age_s(10 * kS + 300 * kMs), 0.3);  // on the receiver's clock
+  EXPECT_DOUBLE_EQ(g.age_s(10 * kS + 300 * kMs), 0.3);                  // on the receiver's clock
   EXPECT_EQ(g.age_s(9 * kS), std::numeric_limits<double>::infinity());  // receiver clock back
 }
 
@@ -284,8 +284,8 @@ TEST(HostileCase08, ProportionalIntegralNeverRunsItsIntegralBackward) {
 }
 
 TEST(HostileCase08, ServoRefusesAnUpdateEarlierThanTheLast) {
-  using ServoT = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None,
-                       control::ProportionalIntegral>;
+  using ServoT = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current,
+                              predict::None, control::ProportionalIntegral>;
   ServoT::Config c;
   c.desired << -0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1;
   ServoT servo(c);
@@ -362,12 +362,16 @@ TEST(HostileProperty, WriterUnderRandomCommandsAndClocks) {
   for (int k = 0; k < 100000; ++k) {
     const int what = static_cast<int>(gen() % 8);
     const std::int64_t stamp = hostile::time_value(gen, t);
-    if (what < 3) r.w.command_velocity(hostile::joints(gen), stamp);
-    else if (what < 5) r.w.command_position(hostile::joints(gen), stamp);
+    if (what < 3)
+      r.w.command_velocity(hostile::joints(gen), stamp);
+    else if (what < 5)
+      r.w.command_position(hostile::joints(gen), stamp);
     // The ticks' clock: mostly steady, sometimes frozen, jumping or hostile.
     const int clock = static_cast<int>(gen() % 20);
-    if (clock < 16) t = advance_ns(t, 8 * kMs);
-    else if (clock == 16) t = hostile::time_value(gen, t);
+    if (clock < 16)
+      t = advance_ns(t, 8 * kMs);
+    else if (clock == 16)
+      t = hostile::time_value(gen, t);
     const TickResult res = r.w.tick(t);
     ++tried;
     const Joints q = r.w.position(), v = r.w.velocity();

@@ -1,6 +1,6 @@
-#include "parallax/interaction/choice.hpp"
-
 #include <gtest/gtest.h>
+
+#include "parallax/interaction/choice.hpp"
 
 namespace {
 
@@ -23,7 +23,8 @@ TEST(InteractionChoice, SelectsCurrentDesiredOrTheirMean) {
                 !parallax::interaction::Current::kNeedsDesired);
   static_assert(!parallax::interaction::Desired::kNeedsCurrent &&
                 parallax::interaction::Desired::kNeedsDesired);
-  static_assert(parallax::interaction::Mean::kNeedsCurrent && parallax::interaction::Mean::kNeedsDesired);
+  static_assert(parallax::interaction::Mean::kNeedsCurrent &&
+                parallax::interaction::Mean::kNeedsDesired);
 }
 
 }  // namespace

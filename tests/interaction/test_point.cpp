@@ -1,5 +1,4 @@
 #include "parallax/interaction/point.hpp"
-
 #include "test_util.hpp"
 
 namespace {

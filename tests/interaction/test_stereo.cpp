@@ -1,5 +1,4 @@
 #include "parallax/interaction/stereo.hpp"
-
 #include "test_util.hpp"
 
 namespace {
@@ -39,9 +38,9 @@ Eigen::Matrix<double, 4, 6> printed_2_78_to_2_82(double b, double th, const Eige
   const double c = std::cos(th), sn = std::sin(th), h = b / 2;
   Eigen::Matrix<double, 6, 6> mr, ml;
   mr << c, 0, -sn, 0, 0, 0, 0, 1, 0, h * sn, 0, h * c, sn, 0, c, 0, -h, 0,  //
-      0, 0, 0, c, 0, -sn, 0, 0, 0, 0, 1, 0, 0, 0, 0, sn, 0, c;            // eq 2.78
+      0, 0, 0, c, 0, -sn, 0, 0, 0, 0, 1, 0, 0, 0, 0, sn, 0, c;              // eq 2.78
   ml << c, 0, sn, 0, 0, 0, 0, 1, 0, h * sn, 0, -h * c, -sn, 0, c, 0, h, 0,  //
-      0, 0, 0, c, 0, sn, 0, 0, 0, 0, 1, 0, 0, 0, 0, -sn, 0, c;            // eq 2.79
+      0, 0, 0, c, 0, sn, 0, 0, 0, 0, 1, 0, 0, 0, 0, -sn, 0, c;              // eq 2.79
   auto rows = [](double x, double y, double z) {
     Eigen::Matrix<double, 2, 6> j;
     j << -1 / z, 0, x / z, x * y, -(1 + x * x), y, 0, -1 / z, y / z, 1 + y * y, -x * y, -x;
@@ -64,7 +63,8 @@ TEST(StereoInteraction, Erratum15PrintedVergedTwistMatricesAreWrongOffZeroTheta)
       worst = std::max(worst, ptest::rel_err(printed_2_78_to_2_82(0.11, th, s, zl, zr),
                                              ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p)));
     }
-    RecordProperty(th == 0.0 ? "printed_rel_err_theta0" : "printed_rel_err_theta30", std::to_string(worst));
+    RecordProperty(th == 0.0 ? "printed_rel_err_theta0" : "printed_rel_err_theta30",
+                   std::to_string(worst));
     if (th == 0.0) {
       EXPECT_LT(worst, 1e-6);  // exact for a parallel rig
     } else {
@@ -75,14 +75,16 @@ TEST(StereoInteraction, Erratum15PrintedVergedTwistMatricesAreWrongOffZeroTheta)
 
 TEST(StereoInteraction, GeneralStackingEqualsFiniteDifferencesFloat) {
   for (const RigCase& rc : kRigs) {
-    const auto rig = StereoRig<float>::verged(static_cast<float>(rc.b), static_cast<float>(rc.theta));
+    const auto rig =
+        StereoRig<float>::verged(static_cast<float>(rc.b), static_cast<float>(rc.theta));
     const auto hand = ptest::hand_rig(rc.b, rc.theta);
     double worst = 0;
     for (int i = 0; i < 1000; ++i) {
       const Eigen::Vector3f p = ptest::random_visible_point(hand, 0.1, 3.0).cast<float>();
       const Eigen::Matrix<float, 4, 6> l = parallax::stereo_point_interaction(rig, p);
-      worst = std::max(worst, ptest::rel_err(l.cast<double>(),
-                                             ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p.cast<double>())));
+      worst = std::max(worst,
+                       ptest::rel_err(l.cast<double>(),
+                                      ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p.cast<double>())));
     }
     // float: the rig's poses, the camera-frame point and the 2 × 6 · 6 × 6 product each add a
     // few ε_f ≈ 1.2e-7 (relative); 1e-4 leaves a wide margin over the ~1e-6 observed.
@@ -98,7 +100,8 @@ TEST(StereoInteraction, ParallelClosedFormEqualsFiniteDifferences) {
     const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.1, 3.0);
     const Eigen::Vector4d s = ptest::stereo_features(hand.l_T_s, hand.r_T_s, p);
     const Eigen::Matrix<double, 4, 6> fd = ptest::stereo_fd(hand.l_T_s, hand.r_T_s, p);
-    worst = std::max(worst, ptest::rel_err(parallax::parallel_stereo_interaction(s(0), s(2), s(1), b), fd));
+    worst = std::max(
+        worst, ptest::rel_err(parallax::parallel_stereo_interaction(s(0), s(2), s(1), b), fd));
     const Eigen::Vector4f sf = s.cast<float>();
     worst_f = std::max(worst_f, ptest::rel_err(parallax::parallel_stereo_interaction(
                                                    sf(0), sf(2), sf(1), static_cast<float>(b))
@@ -119,7 +122,8 @@ TEST(StereoInteraction, ParallelClosedFormEqualsGeneralStacking) {
     const Eigen::Vector3d p = ptest::random_visible_point(hand, 0.1, 3.0);
     parallax::Vec4<double> s;
     ASSERT_EQ(rig.project(p, s), Status::ok);
-    const Eigen::Matrix<double, 4, 6> closed = parallax::parallel_stereo_interaction(s(0), s(2), s(1), b);
+    const Eigen::Matrix<double, 4, 6> closed =
+        parallax::parallel_stereo_interaction(s(0), s(2), s(1), b);
     const Eigen::Matrix<double, 4, 6> general = parallax::stereo_point_interaction(rig, p);
     EXPECT_LT((closed - general).norm() / general.norm(), 1e-12) << i;
   }

@@ -1,12 +1,11 @@
 // The simulated RC8 on a loopback UDP port in a thread of the test: the controller every
-// b-CAP client test talks to (issue 14). Every request the simulator saw is kept.
+// b-CAP client test talks to. Every request the simulator saw is kept.
 #pragma once
-
-#include <parallax/io/rc8_sim.hpp>
 
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <parallax/sim/rc8_sim.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,16 +15,17 @@ namespace ptest_bcap {
 /// The simulator's defaults, but 125 missed cycles (1 s) tolerated: a test thread that a loaded
 /// machine (CI, the sanitizers) holds up must not put the controller in error unless the test
 /// is about that.
-inline parallax::io::bcap::Rc8Config relaxed() {
-  parallax::io::bcap::Rc8Config c;
+inline parallax::sim::Rc8Config relaxed() {
+  parallax::sim::Rc8Config c;
   c.missed_cycles = 125;
   return c;
 }
 
 class SimThread {
  public:
-  explicit SimThread(const parallax::io::bcap::Rc8Config& config = relaxed())
-      : sim_(config), socket_(parallax::io::UdpSocket::bind("127.0.0.1", 0)),
+  explicit SimThread(const parallax::sim::Rc8Config& config = relaxed())
+      : sim_(config),
+        socket_(parallax::io::UdpSocket::bind("127.0.0.1", 0)),
         start_(std::chrono::steady_clock::now()) {
     log_.reserve(4096);
     thread_ = std::thread([this] { run(); });
@@ -43,7 +43,7 @@ class SimThread {
     running_ = false;
     if (thread_.joinable()) thread_.join();
   }
-  std::vector<parallax::io::bcap::Rc8LogEntry> log() {
+  std::vector<parallax::sim::Rc8LogEntry> log() {
     std::lock_guard<std::mutex> lock(mutex_);
     return log_;
   }
@@ -54,7 +54,7 @@ class SimThread {
       if (e.malformed) continue;
       out.push_back(e.function == parallax::io::bcap::kRobotExecute
                         ? std::string(e.command)
-                        : std::string(parallax::io::bcap::function_name(e.function)));
+                        : std::string(parallax::sim::function_name(e.function)));
     }
     return out;
   }
@@ -78,17 +78,17 @@ class SimThread {
         continue;
       }
       std::lock_guard<std::mutex> lock(mutex_);
-      parallax::io::bcap::Rc8LogEntry e;
-      if (parallax::io::bcap::serve_one(socket_, sim_, now, 2, &e)) log_.push_back(e);
+      parallax::sim::Rc8LogEntry e;
+      if (parallax::sim::serve_one(socket_, sim_, now, 2, &e)) log_.push_back(e);
     }
   }
 
-  parallax::io::bcap::Rc8Sim sim_;
+  parallax::sim::Rc8Sim sim_;
   parallax::io::UdpSocket socket_;
   std::chrono::steady_clock::time_point start_;
   std::atomic<bool> running_{true}, frozen_{false}, frozen_seen_{false};
   std::mutex mutex_;
-  std::vector<parallax::io::bcap::Rc8LogEntry> log_;
+  std::vector<parallax::sim::Rc8LogEntry> log_;
   std::thread thread_;
 };
 

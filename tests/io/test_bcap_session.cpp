@@ -1,4 +1,4 @@
-// The b-CAP session (issue 14): the request bytes of every session function against bytes
+// The b-CAP session: the request bytes of every session function against bytes
 // written by hand from DENSO's layout (bcap.hpp's file comment; function ids and arguments
 // from DENSO's bcap_client.c), the UDP retry rule, and the whole session against the
 // simulated RC8 — with its faults: an E_BUF_FULL burst, an error HRESULT, a controller that
@@ -18,6 +18,11 @@ namespace {
 
 using namespace parallax::io;
 using namespace parallax::io::bcap;
+using parallax::sim::function_name;
+using parallax::sim::Rc8Config;
+using parallax::sim::Rc8LogEntry;
+using parallax::sim::Rc8Sim;
+using parallax::sim::serve_one;
 using Bytes = std::vector<std::uint8_t>;
 
 template <class Fill>
@@ -35,7 +40,10 @@ Bytes packet(std::uint16_t serial, std::uint16_t reserved, std::int32_t function
 /// UTF-16LE of an ASCII string (the test's own, two lines: the layout is what is checked).
 Bytes utf16(const char* s) {
   Bytes b;
-  for (; *s; ++s) { b.push_back(static_cast<std::uint8_t>(*s)); b.push_back(0); }
+  for (; *s; ++s) {
+    b.push_back(static_cast<std::uint8_t>(*s));
+    b.push_back(0);
+  }
   return b;
 }
 void append(Bytes& a, const Bytes& b) { a.insert(a.end(), b.begin(), b.end()); }
@@ -47,13 +55,13 @@ TEST(BcapSession, ServiceStartAndStopMatchHandWrittenBytes) {
                             0x01, 0x00, 0x00, 0x00,        // function 1: Service_Start
                             0x01, 0x00,                    // 1 argument
                             0x0A, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00,  // BSTR
-                            0x00, 0x00, 0x00, 0x00,        // 0 bytes: ""
+                            0x00, 0x00, 0x00, 0x00,  // 0 bytes: ""
                             0x04};
   EXPECT_EQ(start, want_start);
   const Bytes stop = packet(0x0102, 0x0102, kServiceStop, [](PacketWriter&) {});
-  const Bytes want_stop = {0x01, 0x10, 0x00, 0x00, 0x00, 0x02, 0x01, 0x02, 0x01,
-                           0x02, 0x00, 0x00, 0x00,  // function 2: Service_Stop
-                           0x00, 0x00, 0x04};       // no argument
+  const Bytes want_stop = {0x01, 0x10, 0x00, 0x00, 0x00, 0x02, 0x01,
+                           0x02, 0x01, 0x02, 0x00, 0x00, 0x00,  // function 2: Service_Stop
+                           0x00, 0x00, 0x04};                   // no argument
   EXPECT_EQ(stop, want_stop);
 }
 
@@ -64,14 +72,16 @@ TEST(BcapSession, ControllerConnectGetRobotReleaseDisconnectMatchHandWrittenByte
     w.bstr("localhost");
     w.bstr("");
   });
-  Bytes want = {0x01, 0x00, 0x00, 0x00, 0x00, 0x02, 0x00, 0x02, 0x00, 0x03, 0x00, 0x00, 0x00,
-                0x04, 0x00,                                                   // 4 arguments
+  Bytes want = {0x01, 0x00, 0x00, 0x00, 0x00, 0x02, 0x00, 0x02, 0x00, 0x03, 0x00, 0x00, 0x00, 0x04,
+                0x00,  // 4 arguments
                 0x0A, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
                 0x2C, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x22, 0x00, 0x00, 0x00};
   append(want, utf16("CaoProv.DENSO.VRC"));  // 17 characters: 34 bytes; length 6 + 4 + 34 = 44
-  append(want, {0x1C, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x12, 0x00, 0x00, 0x00});
+  append(want,
+         {0x1C, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x12, 0x00, 0x00, 0x00});
   append(want, utf16("localhost"));  // 9 characters: 18 bytes; length 28
-  append(want, {0x0A, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04});
+  append(want, {0x0A, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                0x04});
   want[1] = static_cast<std::uint8_t>(want.size());
   ASSERT_EQ(want.size(), 15u + 14 + 48 + 32 + 14 + 1);
   EXPECT_EQ(connect, want);
@@ -81,21 +91,21 @@ TEST(BcapSession, ControllerConnectGetRobotReleaseDisconnectMatchHandWrittenByte
     w.bstr("Robot");
     w.bstr("");
   });
-  Bytes want_robot = {0x01, 0x00, 0x00, 0x00, 0x00, 0x03, 0x00, 0x03, 0x00,
-                      0x07, 0x00, 0x00, 0x00, 0x03, 0x00,  // function 7, 3 arguments
-                      0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x11, 0x00, 0x00, 0x00,
-                      0x14, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x0A, 0x00, 0x00, 0x00,
-                      'R', 0, 'o', 0, 'b', 0, 'o', 0, 't', 0,
-                      0x0A, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
-                      0x04};
+  Bytes want_robot = {0x01, 0x00, 0x00, 0x00, 0x00, 0x03, 0x00, 0x03, 0x00, 0x07, 0x00,
+                      0x00, 0x00, 0x03, 0x00,  // function 7, 3 arguments
+                      0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x11,
+                      0x00, 0x00, 0x00, 0x14, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00,
+                      0x00, 0x00, 0x0A, 0x00, 0x00, 0x00, 'R',  0,    'o',  0,    'b',
+                      0,    'o',  0,    't',  0,    0x0A, 0x00, 0x00, 0x00, 0x08, 0x00,
+                      0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04};
   want_robot[1] = static_cast<std::uint8_t>(want_robot.size());
   EXPECT_EQ(get_robot, want_robot);
 
   const Bytes release = packet(4, 4, kRobotRelease, [](PacketWriter& w) { w.i4(0x21); });
-  const Bytes want_release = {0x01, 0x1E, 0x00, 0x00, 0x00, 0x04, 0x00, 0x04, 0x00,
-                              0x54, 0x00, 0x00, 0x00, 0x01, 0x00,  // function 84, 1 argument
-                              0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00,
-                              0x21, 0x00, 0x00, 0x00, 0x04};
+  const Bytes want_release = {0x01, 0x1E, 0x00, 0x00, 0x00, 0x04, 0x00, 0x04,
+                              0x00, 0x54, 0x00, 0x00, 0x00, 0x01, 0x00,  // function 84, 1 argument
+                              0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00,
+                              0x00, 0x00, 0x21, 0x00, 0x00, 0x00, 0x04};
   EXPECT_EQ(release, want_release);
   const Bytes disconnect = packet(5, 5, kControllerDisconnect, [](PacketWriter& w) { w.i4(0x11); });
   Bytes want_disconnect = want_release;
@@ -112,14 +122,14 @@ TEST(BcapSession, RobotExecuteCommandsMatchHandWrittenBytes) {
     w.bstr("TakeArm");
     w.i4_array(take, 2);
   });
-  Bytes want = {0x01, 0x00, 0x00, 0x00, 0x00, 0x06, 0x00, 0x06, 0x00,
-                0x40, 0x00, 0x00, 0x00, 0x03, 0x00,  // function 64, 3 arguments
+  Bytes want = {0x01, 0x00, 0x00, 0x00, 0x00, 0x06, 0x00, 0x06, 0x00, 0x40, 0x00, 0x00, 0x00, 0x03,
+                0x00,  // function 64, 3 arguments
                 0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x21, 0x00, 0x00, 0x00,
                 0x18, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x00, 0x00,
                 'T', 0, 'a', 0, 'k', 0, 'e', 0, 'A', 0, 'r', 0, 'm', 0,
                 // VT_I4 | VT_ARRAY (0x2003), 2 elements: arm group 0, keep 1
-                0x0E, 0x00, 0x00, 0x00, 0x03, 0x20, 0x02, 0x00, 0x00, 0x00,
-                0x00, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x04};
+                0x0E, 0x00, 0x00, 0x00, 0x03, 0x20, 0x02, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+                0x01, 0x00, 0x00, 0x00, 0x04};
   want[1] = static_cast<std::uint8_t>(want.size());
   EXPECT_EQ(take_arm, want);
 
@@ -128,13 +138,13 @@ TEST(BcapSession, RobotExecuteCommandsMatchHandWrittenBytes) {
     w.bstr("slvChangeMode");
     w.i4(0x202);
   });
-  Bytes want_mode = {0x01, 0x00, 0x00, 0x00, 0x00, 0x07, 0x00, 0x07, 0x00,
-                     0x40, 0x00, 0x00, 0x00, 0x03, 0x00,
-                     0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x21, 0x00, 0x00, 0x00,
-                     0x24, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x1A, 0x00, 0x00, 0x00};
+  Bytes want_mode = {0x01, 0x00, 0x00, 0x00, 0x00, 0x07, 0x00, 0x07, 0x00, 0x40, 0x00,
+                     0x00, 0x00, 0x03, 0x00, 0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01,
+                     0x00, 0x00, 0x00, 0x21, 0x00, 0x00, 0x00, 0x24, 0x00, 0x00, 0x00,
+                     0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x1A, 0x00, 0x00, 0x00};
   append(want_mode, utf16("slvChangeMode"));  // 13 characters: 26 bytes; length 36
-  append(want_mode, {0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00,
-                     0x02, 0x02, 0x00, 0x00, 0x04});  // 0x202: slave mode 2, J type
+  append(want_mode, {0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x02, 0x02, 0x00,
+                     0x00, 0x04});  // 0x202: slave mode 2, J type
   want_mode[1] = static_cast<std::uint8_t>(want_mode.size());
   EXPECT_EQ(mode, want_mode);
 
@@ -143,17 +153,17 @@ TEST(BcapSession, RobotExecuteCommandsMatchHandWrittenBytes) {
     w.bstr("GiveArm");
     w.empty();
   });
-  Bytes want_give = {0x01, 0x00, 0x00, 0x00, 0x00, 0x08, 0x00, 0x08, 0x00,
-                     0x40, 0x00, 0x00, 0x00, 0x03, 0x00,
-                     0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x21, 0x00, 0x00, 0x00,
-                     0x18, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x00, 0x00,
-                     'G', 0, 'i', 0, 'v', 0, 'e', 0, 'A', 0, 'r', 0, 'm', 0,
-                     0x06, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00,  // VT_EMPTY
+  Bytes want_give = {0x01, 0x00, 0x00, 0x00, 0x00, 0x08, 0x00, 0x08, 0x00, 0x40, 0x00, 0x00,
+                     0x00, 0x03, 0x00, 0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00,
+                     0x00, 0x21, 0x00, 0x00, 0x00, 0x18, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01,
+                     0x00, 0x00, 0x00, 0x0E, 0x00, 0x00, 0x00, 'G',  0,    'i',  0,    'v',
+                     0,    'e',  0,    'A',  0,    'r',  0,    'm',  0,    0x06, 0x00, 0x00,
+                     0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00,  // VT_EMPTY
                      0x04};
   want_give[1] = static_cast<std::uint8_t>(want_give.size());
   EXPECT_EQ(give, want_give);
 
-  // slvMove through the writer is the bare slvMove of issue 4 but for its reserved word.
+  // slvMove through the writer is the bare slvMove but for its reserved word.
   const double q[6] = {0, 0, 90, 0, 90, 0};
   Bytes mv = packet(1, 1, kRobotExecute, [&](PacketWriter& w) {
     w.i4(0);
@@ -188,7 +198,8 @@ TEST(BcapSession, RetriesKeepTheFirstSerialInTheReservedWordAndTakeNewSerials) {
   Client client(UdpSocket::connect("127.0.0.1", silent.local_port()), {20, 3});
   const auto t0 = std::chrono::steady_clock::now();
   const CallResult r = client.call(kServiceStop, [](PacketWriter&) noexcept {});
-  const double waited_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double waited_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.io, IoStatus::timeout);
   EXPECT_EQ(r.attempts, 3);
   EXPECT_GE(waited_ms, 3 * 20.0);  // each attempt waited its whole timeout
@@ -210,16 +221,19 @@ TEST(BcapSession, RetriesKeepTheFirstSerialInTheReservedWordAndTakeNewSerials) {
   EXPECT_EQ(req.serial, 4);  // a new request: the next serial, and its own reserved word
   EXPECT_EQ(req.reserved, 4);
   EXPECT_EQ(r2.io, IoStatus::timeout);
-  EXPECT_THROW(Client(UdpSocket::connect("127.0.0.1", silent.local_port()), {20, 8}), std::invalid_argument);
-  EXPECT_THROW(Client(UdpSocket::connect("127.0.0.1", silent.local_port()), {20, 0}), std::invalid_argument);
+  EXPECT_THROW(Client(UdpSocket::connect("127.0.0.1", silent.local_port()), {20, 8}),
+               std::invalid_argument);
+  EXPECT_THROW(Client(UdpSocket::connect("127.0.0.1", silent.local_port()), {20, 0}),
+               std::invalid_argument);
 }
 
 std::vector<std::string> expected_open() {
   return {"Service_Start", "Controller_Connect", "Controller_GetRobot", "TakeArm", "Motor",
-          "CurJnt", "slvRecvFormat", "slvChangeMode"};
+          "CurJnt",        "slvRecvFormat",      "slvChangeMode"};
 }
 std::vector<std::string> expected_close() {
-  return {"slvChangeMode", "Motor", "GiveArm", "Robot_Release", "Controller_Disconnect", "Service_Stop"};
+  return {"slvChangeMode",         "Motor",       "GiveArm", "Robot_Release",
+          "Controller_Disconnect", "Service_Stop"};
 }
 
 /// Streams `n` points from where the controller says the arm is, 0.1° a step on joint 1.
@@ -309,7 +323,8 @@ TEST(BcapSession, AnErrorHresultStopsTheStreamNamesItAndShutsDownInOrder) {
   EXPECT_EQ(s.report().failed_step, Step::stream);
   EXPECT_EQ(s.report().failed.hresult, kESimInjected);
   char text[64];
-  EXPECT_STREQ(describe_hresult(s.report().failed.hresult, text, sizeof text), "E_SIM_INJECTED (0xA0000107)");
+  EXPECT_STREQ(describe_hresult(s.report().failed.hresult, text, sizeof text),
+               "E_SIM_INJECTED (0xA0000107)");
   std::vector<std::string> want = expected_open();
   for (int k = 0; k < 16; ++k) want.push_back("slvMove");
   for (const auto& x : expected_close()) want.push_back(x);
@@ -329,7 +344,8 @@ TEST(BcapSession, AFrozenControllerTimesOutWithinTheBoundAndTheStreamStops) {
   q[0] += 0.5;  // where the stream left it
   const auto t0 = std::chrono::steady_clock::now();
   const MoveResult m = s.move(q);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(m.kind, MoveResult::Kind::failed);
   EXPECT_EQ(m.call.io, IoStatus::timeout);
   EXPECT_EQ(m.call.attempts, 2);
@@ -338,8 +354,10 @@ TEST(BcapSession, AFrozenControllerTimesOutWithinTheBoundAndTheStreamStops) {
   EXPECT_GE(ms, 100.0 + 6 * 100.0);
   EXPECT_LT(ms, 100.0 + 6 * 100.0 + 1000.0);
   EXPECT_EQ(s.report().shutdown_failures, 6);
-  std::printf("frozen controller: move failed after %.0f ms (timeout 2 x 50 ms, then 6 shutdown "
-              "requests timed out)\n", ms);
+  std::printf(
+      "frozen controller: move failed after %.0f ms (timeout 2 x 50 ms, then 6 shutdown "
+      "requests timed out)\n",
+      ms);
 }
 
 TEST(BcapSession, NoControllerFailsAtServiceStartAndOpensNothing) {
@@ -364,7 +382,8 @@ TEST(BcapSession, ARefusedStepClosesWhatWasOpened) {
   EXPECT_EQ(s.report().failed_step, Step::slave_mode);
   EXPECT_EQ(s.report().failed.hresult, kEInvalidArg);
   std::vector<std::string> want = expected_open();
-  want.insert(want.end(), {"Motor", "GiveArm", "Robot_Release", "Controller_Disconnect", "Service_Stop"});
+  want.insert(want.end(),
+              {"Motor", "GiveArm", "Robot_Release", "Controller_Disconnect", "Service_Stop"});
   EXPECT_EQ(rc8.calls(), want);
 }
 

@@ -1,4 +1,4 @@
-// The wire codecs: raw doubles, Parallax's framed format, DENSO b-CAP slvMove (issue 5).
+// The wire codecs: raw doubles, Parallax's framed format, DENSO b-CAP slvMove.
 // Expected bytes are written by hand from the layouts in the headers' documentation, not
 // produced by the code under test.
 #include <gtest/gtest.h>
@@ -96,12 +96,12 @@ TEST(Framed, KnownBytesOfAJointCommand) {
   std::uint8_t b[framed::kMaxPacketSize];
   std::size_t n = 0;
   ASSERT_EQ(framed::encode(m, b, sizeof b, &n), WireStatus::ok);
-  Bytes want = {0x50, 0x4C, 0x41, 0x58,  // "PLAX"
-                0x01, 0x01, 0x00, 0x00,  // version 1, type 1, reserved
-                0x04, 0x03, 0x02, 0x01,  // sequence
-                0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11,  // timestamp
-                0x01, 0x00, 0x00, 0x00,  // count
-                0, 0, 0, 0, 0, 0, 0xF0, 0x3F};  // 1.0
+  Bytes want = {0x50, 0x4C, 0x41, 0x58,                           // "PLAX"
+                0x01, 0x01, 0x00, 0x00,                           // version 1, type 1, reserved
+                0x04, 0x03, 0x02, 0x01,                           // sequence
+                0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11,   // timestamp
+                0x01, 0x00, 0x00, 0x00,                           // count
+                0,    0,    0,    0,    0,    0,    0xF0, 0x3F};  // 1.0
   ASSERT_EQ(n, want.size() + 4);
   const std::uint32_t crc = wire::crc32(want.data(), want.size());
   for (int i = 0; i < 4; ++i) want.push_back(static_cast<std::uint8_t>(crc >> (8 * i)));
@@ -261,7 +261,8 @@ TEST(Bcap, SlvMoveSixJointsMatchesHandWrittenBytes) {
                 's', 0, 'l', 0, 'v', 0, 'M', 0, 'o', 0, 'v', 0, 'e', 0,
                 // joints: length 54, VT_R8|VT_ARRAY, 6 elements
                 0x36, 0x00, 0x00, 0x00, 0x05, 0x20, 0x06, 0x00, 0x00, 0x00};
-  for (std::uint64_t bits : {0x0ull, 0x0ull, 0x4056800000000000ull, 0x0ull, 0x4056800000000000ull, 0x0ull})
+  for (std::uint64_t bits :
+       {0x0ull, 0x0ull, 0x4056800000000000ull, 0x0ull, 0x4056800000000000ull, 0x0ull})
     append(want, le_double(bits));
   want.push_back(0x04);  // EOT
   ASSERT_EQ(want.size(), 116u);
@@ -271,13 +272,14 @@ TEST(Bcap, SlvMoveSixJointsMatchesHandWrittenBytes) {
 TEST(Bcap, SlvMoveEightJointsMatchesHandWrittenBytes) {
   const double q[8] = {1, -1, 0.5, 0, 0, 0, 0, 0};  // 1.0, -1.0, 0.5 as 0x3FF0…, 0xBFF0…, 0x3FE0…
   const Bytes got = bcap::slv_move_packet(0xFFFF, 0x12345678, q, 8);
-  Bytes want = {0x01, 0x84, 0x00, 0x00, 0x00,  // SOH, length 132
-                0xFF, 0xFF, 0x00, 0x00,        // serial 65535, reserved
-                0x40, 0x00, 0x00, 0x00, 0x03, 0x00,
-                0x0A, 0x00, 0x00, 0x00, 0x03, 0x00, 0x01, 0x00, 0x00, 0x00, 0x78, 0x56, 0x34, 0x12,
-                0x18, 0x00, 0x00, 0x00, 0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x00, 0x00,
-                0x73, 0x00, 0x6C, 0x00, 0x76, 0x00, 0x4D, 0x00, 0x6F, 0x00, 0x76, 0x00, 0x65, 0x00,
-                0x46, 0x00, 0x00, 0x00, 0x05, 0x20, 0x08, 0x00, 0x00, 0x00};  // length 70, 8 elements
+  Bytes
+      want = {0x01, 0x84, 0x00, 0x00, 0x00,  // SOH, length 132
+              0xFF, 0xFF, 0x00, 0x00,        // serial 65535, reserved
+              0x40, 0x00, 0x00, 0x00, 0x03, 0x00, 0x0A, 0x00, 0x00, 0x00, 0x03, 0x00,
+              0x01, 0x00, 0x00, 0x00, 0x78, 0x56, 0x34, 0x12, 0x18, 0x00, 0x00, 0x00,
+              0x08, 0x00, 0x01, 0x00, 0x00, 0x00, 0x0E, 0x00, 0x00, 0x00, 0x73, 0x00,
+              0x6C, 0x00, 0x76, 0x00, 0x4D, 0x00, 0x6F, 0x00, 0x76, 0x00, 0x65, 0x00,
+              0x46, 0x00, 0x00, 0x00, 0x05, 0x20, 0x08, 0x00, 0x00, 0x00};  // length 70, 8 elements
   for (std::uint64_t bits : {0x3FF0000000000000ull, 0xBFF0000000000000ull, 0x3FE0000000000000ull,
                              0x0ull, 0x0ull, 0x0ull, 0x0ull, 0x0ull})
     append(want, le_double(bits));
@@ -302,16 +304,16 @@ TEST(Bcap, SerialWrapsFrom65535To1AndNeverIsZero) {
 TEST(Bcap, RepliesDecodeToTheirMeaning) {
   bcap::Reply r;
   // S_OK, serial 5, no argument: 16 bytes.
-  const Bytes ok = {0x01, 0x10, 0x00, 0x00, 0x00, 0x05, 0x00, 0x00, 0x00,
-                    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04};
+  const Bytes ok = {0x01, 0x10, 0x00, 0x00, 0x00, 0x05, 0x00, 0x00,
+                    0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04};
   ASSERT_EQ(bcap::decode_reply(ok.data(), ok.size(), r), WireStatus::ok);
   EXPECT_EQ(r.serial, 5);
   EXPECT_EQ(r.hresult, 0);
   EXPECT_EQ(r.kind, bcap::ReplyKind::done);
   EXPECT_EQ(r.count, 0u);
   // E_BUF_FULL 0x83201483: resend the same point.
-  const Bytes full = {0x01, 0x10, 0x00, 0x00, 0x00, 0x06, 0x00, 0x00, 0x00,
-                      0x83, 0x14, 0x20, 0x83, 0x00, 0x00, 0x04};
+  const Bytes full = {0x01, 0x10, 0x00, 0x00, 0x00, 0x06, 0x00, 0x00,
+                      0x00, 0x83, 0x14, 0x20, 0x83, 0x00, 0x00, 0x04};
   ASSERT_EQ(bcap::decode_reply(full.data(), full.size(), r), WireStatus::ok);
   EXPECT_EQ(r.hresult, static_cast<std::int32_t>(0x83201483u));
   EXPECT_EQ(r.kind, bcap::ReplyKind::resend);
@@ -330,7 +332,10 @@ TEST(Bcap, RepliesDecodeToTheirMeaning) {
   EXPECT_EQ(r.values[1], 2.0);
   // Another failure code (E_FAIL 0x80004005).
   Bytes fail = ok;
-  fail[9] = 0x05; fail[10] = 0x40; fail[11] = 0x00; fail[12] = 0x80;
+  fail[9] = 0x05;
+  fail[10] = 0x40;
+  fail[11] = 0x00;
+  fail[12] = 0x80;
   ASSERT_EQ(bcap::decode_reply(fail.data(), fail.size(), r), WireStatus::ok);
   EXPECT_EQ(r.kind, bcap::ReplyKind::error);
   // Malformed replies.
@@ -372,7 +377,8 @@ TEST(Bcap, RoundTripOfAMillionRandomPackets) {
       std::uint8_t rb[15 + 10 + 8 * 9 + 1];
       const auto hr = static_cast<std::int32_t>(rng());
       const std::size_t rn = rng() % 10;
-      ASSERT_EQ(bcap::encode_reply(serial, hr, q, std::min(rn, n), rb, sizeof rb, &size), WireStatus::ok);
+      ASSERT_EQ(bcap::encode_reply(serial, hr, q, std::min(rn, n), rb, sizeof rb, &size),
+                WireStatus::ok);
       bcap::Reply r;
       ASSERT_EQ(bcap::decode_reply(rb, size, r), WireStatus::ok);
       ASSERT_EQ(r.hresult, hr);
@@ -400,7 +406,8 @@ TEST(Bcap, MalformedRequestsAreRejectedWithTheirStatus) {
   b.back() = 0x03;
   EXPECT_EQ(decode(b), WireStatus::bad_terminator);
   b = good;
-  b[5] = 0; b[6] = 0;  // serial 0
+  b[5] = 0;
+  b[6] = 0;  // serial 0
   EXPECT_EQ(decode(b), WireStatus::bad_value);
   b = good;
   b[9] = 65;  // another function id
@@ -418,7 +425,8 @@ TEST(Bcap, MalformedRequestsAreRejectedWithTheirStatus) {
   b[63] = 7;  // joint count 7 (and the length would disagree too; count is checked first)
   EXPECT_EQ(decode(b), WireStatus::bad_count);
   b = good;
-  for (int i = 0; i < 8; ++i) b[67 + 8 + i] = le_double(0x7FF0000000000000ull)[i];  // joint 1 = +inf
+  for (int i = 0; i < 8; ++i)
+    b[67 + 8 + i] = le_double(0x7FF0000000000000ull)[i];  // joint 1 = +inf
   EXPECT_EQ(decode(b), WireStatus::non_finite);
   EXPECT_EQ(m.joints_deg[1], 20.0);  // unchanged since the last good decode
   const double nan6[6] = {0, 0, std::nan(""), 0, 0, 0};
@@ -429,7 +437,7 @@ TEST(Bcap, MalformedRequestsAreRejectedWithTheirStatus) {
 }  // namespace
 
 namespace {
-// Issue 14: over UDP the reserved word carries the first attempt's serial; a decoder reports
+// Over UDP the reserved word carries the first attempt's serial; a decoder reports
 // it and an encoder writes it back, so a relay or a fuzzer round trip keeps the bytes.
 TEST(Bcap, TheReservedWordIsReportedAndWrittenBack) {
   const double q[6] = {1, 2, 3, 4, 5, 6};
@@ -444,7 +452,8 @@ TEST(Bcap, TheReservedWordIsReportedAndWrittenBack) {
   EXPECT_EQ(m.reserved, 5);
   std::uint8_t again[sizeof b];
   std::size_t k = 0;
-  ASSERT_EQ(bcap::encode_slv_move(m.serial, m.robot_handle, m.joints_deg, m.count, again, sizeof again, &k, m.reserved),
+  ASSERT_EQ(bcap::encode_slv_move(m.serial, m.robot_handle, m.joints_deg, m.count, again,
+                                  sizeof again, &k, m.reserved),
             WireStatus::ok);
   EXPECT_EQ(std::memcmp(again, b, n), 0);
 }

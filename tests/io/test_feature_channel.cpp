@@ -1,4 +1,4 @@
-// The feature channel (issue 5): the sequence gate, and sender → lossy relay → receiver on
+// The feature channel: the sequence gate, and sender → lossy relay → receiver on
 // loopback, where the receiver must never act on an older packet than one it acted on.
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ TEST(SequenceGate, AcceptsOnlyNewerNotLatePackets) {
   EXPECT_EQ(why, Rejection::duplicate);
   EXPECT_FALSE(g.admit(9, 0, 1'000'000, &why));
   EXPECT_EQ(why, Rejection::reordered);
-  EXPECT_TRUE(g.admit(12, 0, 2'000'000, &why));  // a gap (11 lost) is fine
+  EXPECT_TRUE(g.admit(12, 0, 2'000'000, &why));    // a gap (11 lost) is fine
   EXPECT_FALSE(g.admit(13, 0, 60'000'000, &why));  // captured 60 ms ago
   EXPECT_EQ(why, Rejection::late);
   EXPECT_EQ(g.newest_sequence(), 12u);  // a rejected packet changes nothing
@@ -100,7 +100,8 @@ TEST(FeatureChannel, ThroughALossyRelayTheReceiverNeverActsOnAnOlderPacket) {
   check_receiver(4'000'000'000LL);
   check_receiver(4'000'000'000LL);  // anything still in flight
   long rejected = 0;
-  for (int r = 0; r < static_cast<int>(Rejection::count_); ++r) rejected += rx.rejected(static_cast<Rejection>(r));
+  for (int r = 0; r < static_cast<int>(Rejection::count_); ++r)
+    rejected += rx.rejected(static_cast<Rejection>(r));
   EXPECT_EQ(rx.accepted() + rejected, forwarded);  // nothing lost on loopback, nothing twice
   EXPECT_EQ(rx.accepted(), acted_count);
   EXPECT_GT(rx.rejected(Rejection::duplicate), 100);

@@ -1,4 +1,4 @@
-// The simulated RC8 (issue 14) driven request by request, with its clock in the test's hands:
+// The simulated RC8 driven request by request, with its clock in the test's hands:
 // the session state machine, refusals, the slave-mode buffer and cycle, the joint limits and
 // speed, and the UDP retry rule.
 #include <gtest/gtest.h>
@@ -6,12 +6,17 @@
 #include <cmath>
 #include <vector>
 
-#include "parallax/io/rc8_sim.hpp"
+#include "parallax/sim/rc8_sim.hpp"
 
 namespace {
 
 using namespace parallax::io;
 using namespace parallax::io::bcap;
+using parallax::sim::function_name;
+using parallax::sim::Rc8Config;
+using parallax::sim::Rc8LogEntry;
+using parallax::sim::Rc8Sim;
+using parallax::sim::serve_one;
 
 class Rc8 {
  public:
@@ -36,27 +41,50 @@ class Rc8 {
     return r;
   }
   Reply exec(const char* cmd, std::int32_t v, std::int32_t handle = Rc8Sim::kRobotHandle) {
-    return send(kRobotExecute, [&](PacketWriter& w) { w.i4(handle); w.bstr(cmd); w.i4(v); });
+    return send(kRobotExecute, [&](PacketWriter& w) {
+      w.i4(handle);
+      w.bstr(cmd);
+      w.i4(v);
+    });
   }
   Reply move(const double* q, std::size_t n = 6, double t = -1) {
-    return send(kRobotExecute, [&](PacketWriter& w) {
-      w.i4(Rc8Sim::kRobotHandle);
-      w.bstr("slvMove");
-      w.r8_array(q, n);
-    }, t);
+    return send(
+        kRobotExecute,
+        [&](PacketWriter& w) {
+          w.i4(Rc8Sim::kRobotHandle);
+          w.bstr("slvMove");
+          w.r8_array(q, n);
+        },
+        t);
   }
   void open_to_robot() {
     EXPECT_EQ(send(kServiceStart, [](PacketWriter& w) { w.bstr(""); }).hresult, kSOk);
-    const Reply c = send(kControllerConnect, [](PacketWriter& w) { w.bstr(""); w.bstr("P"); w.bstr("M"); w.bstr(""); });
+    const Reply c = send(kControllerConnect, [](PacketWriter& w) {
+      w.bstr("");
+      w.bstr("P");
+      w.bstr("M");
+      w.bstr("");
+    });
     EXPECT_TRUE(c.has_i4);
     EXPECT_EQ(c.i4, Rc8Sim::kControllerHandle);
-    const Reply r = send(kControllerGetRobot, [](PacketWriter& w) { w.i4(Rc8Sim::kControllerHandle); w.bstr("Robot"); w.bstr(""); });
+    const Reply r = send(kControllerGetRobot, [](PacketWriter& w) {
+      w.i4(Rc8Sim::kControllerHandle);
+      w.bstr("Robot");
+      w.bstr("");
+    });
     EXPECT_EQ(r.i4, Rc8Sim::kRobotHandle);
   }
   void open_to_slave() {
     open_to_robot();
     const std::int32_t take[2] = {0, 1};
-    EXPECT_EQ(send(kRobotExecute, [&](PacketWriter& w) { w.i4(Rc8Sim::kRobotHandle); w.bstr("TakeArm"); w.i4_array(take, 2); }).hresult, kSOk);
+    EXPECT_EQ(send(kRobotExecute,
+                   [&](PacketWriter& w) {
+                     w.i4(Rc8Sim::kRobotHandle);
+                     w.bstr("TakeArm");
+                     w.i4_array(take, 2);
+                   })
+                  .hresult,
+              kSOk);
     EXPECT_EQ(exec("Motor", 1).hresult, kSOk);
     EXPECT_EQ(exec("slvRecvFormat", kRecvFormatJoints).hresult, kSOk);
     EXPECT_EQ(exec("slvChangeMode", kSlaveModeJ2).hresult, kSOk);
@@ -73,25 +101,54 @@ const double kStart[6] = {0, 0, 131.78029288008932, 0, 45.836623610465864, 0};
 TEST(Rc8Sim, RefusesRequestsOutOfOrderUnknownHandlesAndUnknownFunctions) {
   Rc8 c;
   // Nothing before Service_Start.
-  EXPECT_EQ(c.send(kControllerConnect, [](PacketWriter& w) { w.bstr(""); w.bstr(""); w.bstr(""); w.bstr(""); }).hresult, kEAccessDenied);
+  EXPECT_EQ(c.send(kControllerConnect,
+                   [](PacketWriter& w) {
+                     w.bstr("");
+                     w.bstr("");
+                     w.bstr("");
+                     w.bstr("");
+                   })
+                .hresult,
+            kEAccessDenied);
   c.open_to_robot();
-  EXPECT_EQ(c.move(kStart).hresult, kESimNoArm);                       // slvMove before TakeArm
-  EXPECT_EQ(c.exec("Motor", 1).hresult, kESimNoArm);                   // Motor before TakeArm
-  EXPECT_EQ(c.exec("Motor", 1, 0x99).hresult, kEHandle);               // an unknown robot handle
-  EXPECT_EQ(c.send(kControllerGetRobot, [](PacketWriter& w) { w.i4(0x12); w.bstr("Robot"); w.bstr(""); }).hresult, kEHandle);
-  EXPECT_EQ(c.send(99, [](PacketWriter&) {}).hresult, kENotImpl);       // an unknown function
-  EXPECT_EQ(c.exec("Dance", 1).hresult, kENotImpl);                    // an unknown command
-  EXPECT_EQ(c.send(kRobotExecute, [](PacketWriter& w) { w.i4(Rc8Sim::kRobotHandle); w.bstr("TakeArm"); w.empty(); }).hresult, kSOk);
-  EXPECT_EQ(c.move(kStart).hresult, kESimNotSlave);                    // before slave mode
+  EXPECT_EQ(c.move(kStart).hresult, kESimNoArm);          // slvMove before TakeArm
+  EXPECT_EQ(c.exec("Motor", 1).hresult, kESimNoArm);      // Motor before TakeArm
+  EXPECT_EQ(c.exec("Motor", 1, 0x99).hresult, kEHandle);  // an unknown robot handle
+  EXPECT_EQ(c.send(kControllerGetRobot,
+                   [](PacketWriter& w) {
+                     w.i4(0x12);
+                     w.bstr("Robot");
+                     w.bstr("");
+                   })
+                .hresult,
+            kEHandle);
+  EXPECT_EQ(c.send(99, [](PacketWriter&) {}).hresult, kENotImpl);  // an unknown function
+  EXPECT_EQ(c.exec("Dance", 1).hresult, kENotImpl);                // an unknown command
+  EXPECT_EQ(c.send(kRobotExecute,
+                   [](PacketWriter& w) {
+                     w.i4(Rc8Sim::kRobotHandle);
+                     w.bstr("TakeArm");
+                     w.empty();
+                   })
+                .hresult,
+            kSOk);
+  EXPECT_EQ(c.move(kStart).hresult, kESimNotSlave);  // before slave mode
   EXPECT_EQ(c.exec("slvChangeMode", kSlaveModeJ2).hresult, kESimMotorOff);
   EXPECT_EQ(c.exec("Motor", 1).hresult, kSOk);
-  EXPECT_EQ(c.exec("slvChangeMode", 0x203).hresult, kEInvalidArg);      // T type: not played
+  EXPECT_EQ(c.exec("slvChangeMode", 0x203).hresult, kEInvalidArg);  // T type: not played
   EXPECT_EQ(c.exec("slvChangeMode", kSlaveModeJ2).hresult, kSOk);
   const double seven[7] = {kStart[0], kStart[1], kStart[2], kStart[3], kStart[4], kStart[5], 0};
-  EXPECT_EQ(c.move(seven, 7).hresult, kEInvalidArg);                   // 7 values: not 6, 8 or 9
+  EXPECT_EQ(c.move(seven, 7).hresult, kEInvalidArg);  // 7 values: not 6, 8 or 9
   EXPECT_EQ(c.move(kStart).hresult, kSOk);
-  EXPECT_EQ(c.exec("Motor", 0).hresult, kEAccessDenied);               // leave slave mode first
-  EXPECT_EQ(c.send(kRobotExecute, [](PacketWriter& w) { w.i4(Rc8Sim::kRobotHandle); w.bstr("GiveArm"); w.empty(); }).hresult, kEAccessDenied);
+  EXPECT_EQ(c.exec("Motor", 0).hresult, kEAccessDenied);  // leave slave mode first
+  EXPECT_EQ(c.send(kRobotExecute,
+                   [](PacketWriter& w) {
+                     w.i4(Rc8Sim::kRobotHandle);
+                     w.bstr("GiveArm");
+                     w.empty();
+                   })
+                .hresult,
+            kEAccessDenied);
   EXPECT_EQ(c.sim.refused_moves(), 3);
   EXPECT_EQ(c.sim.accepted_moves(), 1);
   // Not b-CAP at all: no answer, counted.
@@ -153,7 +210,8 @@ TEST(Rc8Sim, APointBeyondAJointLimitOrTooFastIsRefusedWithAnErrorNotClamped) {
     c.open_to_slave();
     double q[6];
     for (int i = 0; i < 6; ++i) q[i] = kStart[i];
-    q[2] = 160.2;  // J3's upper limit is 160°; 28.4° from the start is also too fast, the limit is checked first
+    q[2] = 160.2;  // J3's upper limit is 160°; 28.4° from the start is also too fast, the limit is
+                   // checked first
     EXPECT_EQ(c.move(q).hresult, kESimJointLimit);
     EXPECT_EQ(c.sim.error(), kESimJointLimit);
     EXPECT_DOUBLE_EQ(c.sim.joints_deg()[2], kStart[2]);  // nothing moved
@@ -181,11 +239,14 @@ TEST(Rc8Sim, ARetryIsAnsweredFromTheStoredReplyAndNotExecutedTwice) {
   const std::uint16_t first = c.serial;
   EXPECT_EQ(c.move(q).hresult, kSOk);  // serial `first`, reserved `first`
   // The client heard nothing and retries: a new serial, the same reserved word.
-  const Reply again = c.send(kRobotExecute, [&](PacketWriter& w) {
-    w.i4(Rc8Sim::kRobotHandle);
-    w.bstr("slvMove");
-    w.r8_array(q, 6);
-  }, -1, first);
+  const Reply again = c.send(
+      kRobotExecute,
+      [&](PacketWriter& w) {
+        w.i4(Rc8Sim::kRobotHandle);
+        w.bstr("slvMove");
+        w.r8_array(q, 6);
+      },
+      -1, first);
   EXPECT_EQ(again.hresult, kSOk);
   EXPECT_TRUE(c.last.retry);
   EXPECT_EQ(c.sim.accepted_moves(), 1);  // taken once

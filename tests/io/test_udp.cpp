@@ -1,4 +1,4 @@
-// The UDP socket on loopback (issue 5): delivery in order, IPv4 and IPv6, poll timeouts,
+// The UDP socket on loopback: delivery in order, IPv4 and IPv6, poll timeouts,
 // truncated datagrams, and setup errors that name the address and the errno text.
 #include <gtest/gtest.h>
 
@@ -52,7 +52,8 @@ TEST(UdpSocket, ReceiveTimesOutAfterItsTimeout) {
   std::size_t n = 99;
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(rx.receive(b, sizeof b, &n, 50), IoStatus::timeout);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(n, 0u);
   // poll may wake a little early on a coarse clock, never much; the upper bound only says it
   // did not hang (a loaded CI machine can be slow to reschedule).

@@ -1,9 +1,11 @@
-// The joint-command writer (issue 5): every packet delivered in order at the configured rate
+// The joint-command writer: every packet delivered in order at the configured rate
 // on loopback, the watchdog within one period of its timeout, limits, and no non-finite value
 // ever sent.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <random>
 #include <thread>
 
@@ -37,7 +39,8 @@ std::int64_t now_ns() {
 TEST(JointCommandWriter, LoopbackDeliversEveryPacketInOrderAtTheRate) {
   for (Codec codec : {Codec::raw, Codec::framed, Codec::bcap}) {
     UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
-    JointCommandWriter w(denso_config(codec), home(), UdpSocket::connect("127.0.0.1", rx.local_port()));
+    JointCommandWriter w(denso_config(codec), home(),
+                         UdpSocket::connect("127.0.0.1", rx.local_port()));
     const auto period = std::chrono::nanoseconds(8'000'000);
     auto next = std::chrono::steady_clock::now();
     std::int64_t first = 0, last = 0;
@@ -67,11 +70,12 @@ TEST(JointCommandWriter, LoopbackDeliversEveryPacketInOrderAtTheRate) {
         ASSERT_EQ(m.serial, k);
         for (int i = 0; i < 6; ++i) q[i] = m.joints_deg[i] * M_PI / 180;  // b-CAP is in degrees
       }
-      for (int i = 0; i < 6; ++i) ASSERT_NEAR(q[i], w.position()(i), 1e-12) << to_string(codec);
+      for (int i = 0; i < 6; ++i)
+        ASSERT_NEAR(q[i], w.position()(i), 1e-12) << static_cast<int>(codec);
     }
     // sleep_until keeps the mean; 15 % allows a loaded CI machine's late wake-ups.
     const double mean_ms = 1e-6 * static_cast<double>(last - first) / 99;
-    EXPECT_NEAR(mean_ms, 8.0, 1.2) << to_string(codec);
+    EXPECT_NEAR(mean_ms, 8.0, 1.2) << static_cast<int>(codec);
   }
 }
 
@@ -100,7 +104,7 @@ TEST(JointCommandWriter, WatchdogFiresWithinOnePeriodOfItsTimeoutAndHolds) {
   EXPECT_GT(w.stats().watchdog_ticks, 100);
 }
 
-// Issue 14: `advance` is `tick` without the send — the same positions, velocities and watchdog,
+// `advance` is `tick` without the send — the same positions, velocities and watchdog,
 // tick for tick, and nothing sent (the b-CAP session sends the position itself).
 TEST(JointCommandWriter, AdvanceMovesAsTickDoesAndSendsNothing) {
   UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
@@ -144,7 +148,10 @@ TEST(JointCommandWriter, LimitsHoldAndNothingNonFiniteIsEverSent) {
     Joints c;
     for (int i = 0; i < 6; ++i) c(i) = (k % 7 == 0) ? nasty[(k / 7 + i) % 6] : 20 * u(rng);
     const std::int64_t t = 1'000'000'000LL + 8'000'000LL * k;
-    if (k % 2) w.command_velocity(c, t); else w.command_position(c, t);
+    if (k % 2)
+      w.command_velocity(c, t);
+    else
+      w.command_position(c, t);
     const TickResult r = w.tick(t);
     non_finite_reported += r.motion == Status::non_finite_input;
     std::size_t n = 0;
@@ -187,17 +194,13 @@ TEST(JointCommandWriter, BadConfigurationThrowsNamingIt) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("measured position"), std::string::npos);
   }
-  Codec parsed;
-  EXPECT_TRUE(parse_codec("bcap", &parsed));
-  EXPECT_EQ(parsed, Codec::bcap);
-  EXPECT_FALSE(parse_codec("udp", &parsed));
 }
 
 }  // namespace
 
 namespace {
 
-// Any joint count (issue 13): a 7-joint writer (the 7-joint arm's URDF limits, typed here)
+// Any joint count: a 7-joint writer (the 7-joint arm's URDF limits, typed here)
 // sends 7 values as raw doubles and framed packets, and 7 joints plus a 0 in an 8-joint b-CAP
 // slvMove; b-CAP with 6 joints is refused at construction.
 TEST(JointCommandWriter, SevenJointsGoOutOnEveryCodec) {
@@ -233,13 +236,69 @@ TEST(JointCommandWriter, SevenJointsGoOutOnEveryCodec) {
       EXPECT_EQ(m.joints_deg[7], 0.0);
       for (int i = 0; i < 7; ++i) q[i] = m.joints_deg[i] * M_PI / 180;
     }
-    for (int i = 0; i < 7; ++i) EXPECT_NEAR(q[i], w.position()(i), 1e-12) << to_string(codec) << " joint " << i;
+    for (int i = 0; i < 7; ++i)
+      EXPECT_NEAR(q[i], w.position()(i), 1e-12) << static_cast<int>(codec) << " joint " << i;
     EXPECT_GT(w.position()(6), q0(6));  // it moved
   }
   c.codec = Codec::bcap;
   c.bcap_joints = 6;
   UdpSocket s = UdpSocket::bind("127.0.0.1", 0);
   EXPECT_THROW(W7(c, q0, UdpSocket::connect("127.0.0.1", s.local_port())), std::invalid_argument);
+}
+
+/// A protocol of this test only: one ASCII line per packet, "seq q1 q2 … qN\n" with the joints
+/// in millidegrees as integers — the kind of text protocol a lab's own controller bridge speaks.
+struct MilliDegreeText {
+  static constexpr const char* kName = "mdeg-text";
+  static constexpr std::size_t kMaxPacketSize = 16 + 16 * 13;
+  unsigned sequence = 0;
+  void validate(int joints) const {
+    if (joints < 1 || joints > 16) throw std::invalid_argument("MilliDegreeText: 1 to 16 joints");
+  }
+  WireStatus encode(const double* q, int joints, std::int64_t, std::uint8_t* out, std::size_t cap,
+                    std::size_t* n) noexcept {
+    char* p = reinterpret_cast<char*>(out);
+    int len = std::snprintf(p, cap, "%u", ++sequence);
+    for (int i = 0; i < joints && len > 0 && static_cast<std::size_t>(len) < cap; ++i)
+      len += std::snprintf(p + len, cap - static_cast<std::size_t>(len), " %ld",
+                           std::lround(q[i] * 180000.0 / M_PI));
+    if (len <= 0 || static_cast<std::size_t>(len) + 1 >= cap) return WireStatus::buffer_too_small;
+    p[len++] = '\n';
+    *n = static_cast<std::size_t>(len);
+    return WireStatus::ok;
+  }
+};
+
+// The generic writer streams a codec it has never seen: every packet arrives as the codec
+// wrote it, the joints those the writer integrated, the sequence counting up.
+TEST(JointWriter, StreamsATestLocalCodec) {
+  UdpSocket rx = UdpSocket::bind("127.0.0.1", 0);
+  JointWriter<MilliDegreeText, 6>::Config c;
+  const auto arm = robot::denso_vp6242<double>();
+  c.limits = {arm.lower(), arm.upper(), arm.max_velocity(), Joints::Constant(4.0)};
+  JointWriter<MilliDegreeText, 6> w(c, home(), UdpSocket::connect("127.0.0.1", rx.local_port()));
+  const std::int64_t t0 = now_ns();
+  for (int k = 1; k <= 20; ++k) {
+    const std::int64_t t = t0 + k * 8'000'000;
+    w.command_velocity((Joints() << 0.1, 0, 0, 0, 0, -0.1).finished(), t);
+    const TickResult r = w.tick(t);
+    ASSERT_EQ(r.io, IoStatus::ok);
+    std::uint8_t buf[512];
+    std::size_t got = 0;
+    ASSERT_EQ(rx.receive(buf, sizeof buf - 1, &got, 200), IoStatus::ok);
+    buf[got] = 0;
+    unsigned seq = 0;
+    long mdeg[6];
+    ASSERT_EQ(std::sscanf(reinterpret_cast<const char*>(buf), "%u %ld %ld %ld %ld %ld %ld", &seq,
+                          &mdeg[0], &mdeg[1], &mdeg[2], &mdeg[3], &mdeg[4], &mdeg[5]),
+              7);
+    EXPECT_EQ(seq, static_cast<unsigned>(k));
+    for (int i = 0; i < 6; ++i)
+      EXPECT_EQ(mdeg[i], std::lround(w.position()(i) * 180000.0 / M_PI)) << "joint " << i;
+  }
+  EXPECT_GT(w.position()(0), home()(0));  // it moved as commanded
+  EXPECT_EQ(w.codec().sequence, 20u);
+  EXPECT_STREQ(MilliDegreeText::kName, "mdeg-text");
 }
 
 }  // namespace

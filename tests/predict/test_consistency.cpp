@@ -65,7 +65,8 @@ NeesResult constant_velocity_nees(NoiseForm form, double filter_a = 20) {
         x(2 + ax) += dt * w;
       }
       EXPECT_EQ(kf.predict(dt), parallax::Status::ok);
-      const Eigen::Vector2d z = x.head<2>() + Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma));
+      const Eigen::Vector2d z =
+          x.head<2>() + Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma));
       EXPECT_EQ(kf.update(z), parallax::Status::ok);
       const Eigen::Vector4d e = kf.state() - x;
       r.anees[k] += e.dot(kf.covariance().ldlt().solve(e)) / kRuns;
@@ -110,7 +111,8 @@ TEST(Consistency, KalmanConstantAccelerationOnConstantAccelerationTruth) {
         x(4 + ax) += dt * w;
       }
       ASSERT_EQ(kf.predict(dt), parallax::Status::ok);
-      kf.update(Eigen::Vector2d(x.head<2>() + Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma))));
+      kf.update(Eigen::Vector2d(x.head<2>() +
+                                Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma))));
       const Eigen::Matrix<double, 6, 1> e = kf.state() - x;
       r.anees[k] += e.dot(kf.covariance().ldlt().solve(e)) / kRuns;
     }
@@ -147,7 +149,8 @@ NeesResult coordinated_turn_nees() {
       x(3) += dt * wa;
       x(4) += dt * wal;
       EXPECT_EQ(filter.predict(dt), parallax::Status::ok);
-      filter.update(Eigen::Vector2d(x.head<2>() + Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma))));
+      filter.update(Eigen::Vector2d(
+          x.head<2>() + Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma))));
       const Eigen::Matrix<double, 5, 1> e = CoordinatedTurn<double>::difference(filter.state(), x);
       r.anees[k] += e.dot(filter.covariance().ldlt().solve(e)) / kRuns;
     }
@@ -156,11 +159,13 @@ NeesResult coordinated_turn_nees() {
 }
 
 TEST(Consistency, ExtendedKalmanCoordinatedTurnOnCoordinatedTurnTruth) {
-  expect_consistent(coordinated_turn_nees<ExtendedKalmanFilter<CoordinatedTurn<double>>>(), "EKF/CT");
+  expect_consistent(coordinated_turn_nees<ExtendedKalmanFilter<CoordinatedTurn<double>>>(),
+                    "EKF/CT");
 }
 
 TEST(Consistency, UnscentedKalmanCoordinatedTurnOnCoordinatedTurnTruth) {
-  expect_consistent(coordinated_turn_nees<UnscentedKalmanFilter<CoordinatedTurn<double>>>(), "UKF/CT");
+  expect_consistent(coordinated_turn_nees<UnscentedKalmanFilter<CoordinatedTurn<double>>>(),
+                    "UKF/CT");
 }
 
 }  // namespace

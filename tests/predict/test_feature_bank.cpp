@@ -8,15 +8,16 @@ using namespace parallax::predict;
 using parallax::Status;
 using Bank = FeatureBank<KalmanFilter<ConstantVelocity<double>>, 8>;  // a 4-point stereo target
 
-Bank::Points truth(double t) {
-  Bank::Points p;
+Bank::ImagePoints truth(double t) {
+  Bank::ImagePoints p;
   for (int i = 0; i < 8; ++i) p.col(i) << 100 + 40 * i + 30 * t, 200 + 10 * i - 20 * t;
   return p;
 }
 
-Bank::Points noisy(const Bank::Points& p, double sigma) {
-  Bank::Points z = p;
-  for (int i = 0; i < 8; ++i) z.col(i) += Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma));
+Bank::ImagePoints noisy(const Bank::ImagePoints& p, double sigma) {
+  Bank::ImagePoints z = p;
+  for (int i = 0; i < 8; ++i)
+    z.col(i) += Eigen::Vector2d(ptest::gaussian(sigma), ptest::gaussian(sigma));
   return z;
 }
 
@@ -38,7 +39,7 @@ TEST(FeatureBank, PredictsAheadToCompensateLatencyAtVariableRate) {
   }
   // Vision latency 70 ms, controller 4 ms after that: forecast to "now".
   const double now = t + 0.074;
-  const Bank::Points ahead = bank.positions_at(now);
+  const Bank::ImagePoints ahead = bank.positions_at(now);
   EXPECT_LT((ahead - truth(now)).colwise().norm().maxCoeff(), 1.5);  // ~filtered noise
   // Doing nothing (the last frame as is) is off by the 74 ms of motion, ≈ 2.7 px.
   EXPECT_GT((bank.positions_at(t) - truth(now)).colwise().norm().minCoeff(), 1.5);
@@ -67,7 +68,7 @@ TEST(FeatureBank, OccludedPointsKeepBeingPredictedAndAreFlagged) {
     EXPECT_FALSE(bank.lost(5));
   }
   // Predicted through the occlusion: still on the truth.
-  const Bank::Points p = bank.positions_at(t);
+  const Bank::ImagePoints p = bank.positions_at(t);
   EXPECT_LT((p.col(2) - truth(t).col(2)).norm(), 2.0);
   EXPECT_EQ(bank.tracked_count(), 8);
   for (int k = 0; k < 5; ++k) step(some);
@@ -86,15 +87,15 @@ TEST(FeatureBank, RejectsFramesOutOfOrderAndNonFiniteInput) {
   all.fill(true);
   bank.observe(1.0, truth(1.0), all);
   bank.observe(1.1, truth(1.1), all);
-  const Bank::Points before = bank.positions_at(1.1);
+  const Bank::ImagePoints before = bank.positions_at(1.1);
   EXPECT_EQ(bank.observe(1.05, truth(1.05), all), Status::stale_input);
   EXPECT_EQ(bank.observe(std::nan(""), truth(1.2), all), Status::invalid_argument);
-  Bank::Points ego = Bank::Points::Zero();
+  Bank::ImagePoints ego = Bank::ImagePoints::Zero();
   ego(0, 0) = std::nan("");
   EXPECT_EQ(bank.observe(1.2, truth(1.2), all, ego), Status::non_finite_input);
   EXPECT_EQ(bank.positions_at(1.1), before);  // nothing changed
   // A NaN pixel is a missing point, reported, never a corrupted filter.
-  Bank::Points z = truth(1.2);
+  Bank::ImagePoints z = truth(1.2);
   z(1, 4) = std::nan("");
   EXPECT_EQ(bank.observe(1.2, z, all), Status::ok);
   EXPECT_EQ(bank.point_status(4), Status::non_finite_input);
@@ -117,7 +118,7 @@ TEST(FeatureBank, FloatBankWorks) {
 
 }  // namespace
 
-// predict::Bank::ego_motion (issue 11): on, the ego input L̂·v is the camera's part of the image
+// predict::Bank::ego_motion: on, the ego input L̂·v is the camera's part of the image
 // motion and the filters estimate the target's own (here 0); off (the thesis's filters), the
 // input is ignored and the filters estimate the whole image motion (here 30 px/s). Either way
 // the prediction at "now" follows the point.
@@ -131,7 +132,7 @@ TEST(FeatureBank, BankPolicyEgoMotionSwitch) {
     Runtime bank(policy);
     Runtime::Mask all;
     all.fill(true);
-    Runtime::Points ego;  // all of the image motion of truth() is the camera's
+    Runtime::ImagePoints ego;  // all of the image motion of truth() is the camera's
     ego.row(0).setConstant(30);
     ego.row(1).setConstant(-20);
     double t = 0;
@@ -144,6 +145,7 @@ TEST(FeatureBank, BankPolicyEgoMotionSwitch) {
     else
       EXPECT_NEAR(own, 30.0, 3.0);
     const double now = t + 0.1;
-    EXPECT_LT((bank.positions_at(now, ego) - truth(now)).colwise().norm().maxCoeff(), 2.0) << ego_on;
+    EXPECT_LT((bank.positions_at(now, ego) - truth(now)).colwise().norm().maxCoeff(), 2.0)
+        << ego_on;
   }
 }

@@ -1,12 +1,11 @@
 #include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
 
 #include "parallax/predict/ekf.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"
 #include "predict_util.hpp"
-
-#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
 
 namespace {
 
@@ -149,7 +148,13 @@ TEST(Filters, A99PercentGateRejectsOutliersAndKeepsGoodMeasurements) {
   cfg.measurement_sigma = 2;
   cfg.gate = kChi2Dof2_p99;
   check_gate(Kf(ConstantVelocity<double>(5), cfg), "kf");
-  check_gate(Rls(ConstantVelocity<double>(5), [&] { auto c = cfg; c.forgetting = 0.9; return c; }()), "rls");
+  check_gate(Rls(ConstantVelocity<double>(5),
+                 [&] {
+                   auto c = cfg;
+                   c.forgetting = 0.9;
+                   return c;
+                 }()),
+             "rls");
   check_gate(Ekf(CoordinatedTurn<double>(5, 0.2), cfg), "ekf");
   check_gate(Ukf(CoordinatedTurn<double>(5, 0.2), cfg), "ukf");
 }
@@ -172,7 +177,7 @@ void check_rejections(F filter) {
   EXPECT_EQ(filter.covariance(), p);
   // position_ahead leaves the state untouched and is the motion model's extrapolation, written
   // here from the state in closed form rather than through the model's own propagate
-  // (issue 11: comparing the code with itself could not fail).
+  // (comparing the code with itself could not fail).
   const Vec2<double> ahead = filter.position_ahead(0.5);
   EXPECT_EQ(filter.state(), x);
   const double tau = 0.5;
@@ -180,7 +185,8 @@ void check_rejections(F filter) {
   if constexpr (F::kStateDim == 4) {  // constant velocity
     expected << x(0) + tau * x(2), x(1) + tau * x(3);
   } else if constexpr (F::kStateDim == 6) {  // constant acceleration
-    expected << x(0) + tau * x(2) + 0.5 * tau * tau * x(4), x(1) + tau * x(3) + 0.5 * tau * tau * x(5);
+    expected << x(0) + tau * x(2) + 0.5 * tau * tau * x(4),
+        x(1) + tau * x(3) + 0.5 * tau * tau * x(5);
   } else {  // coordinated turn, eqs 3.21–3.22: u τ along the mean heading θ + ωτ/2
     expected << x(0) + x(3) * tau * std::cos(x(2) + 0.5 * x(4) * tau),
         x(1) + x(3) * tau * std::sin(x(2) + 0.5 * x(4) * tau);
@@ -209,7 +215,8 @@ void check_psd(F filter, double sigma, int steps, const char* name) {
     const double t = k * 0.03;
     p = Vec2<double>(100 + 50 * std::sin(0.3 * t), 100 + 50 * std::cos(0.2 * t));
     (void)filter.predict(static_cast<S>(dt));
-    (void)filter.update((p + Vec2<double>(ptest::gaussian(sigma), ptest::gaussian(sigma))).cast<S>());
+    (void)filter.update(
+        (p + Vec2<double>(ptest::gaussian(sigma), ptest::gaussian(sigma))).cast<S>());
     if (k % 1000 == 0 || k == steps) {
       const Cov c = filter.covariance();
       ASSERT_TRUE(c.allFinite()) << name << " step " << k;
@@ -237,9 +244,12 @@ TEST(Filters, CovarianceStaysSymmetricPsdOverAMillionSteps) {
   FilterConfig<float> cf;
   cf.measurement_sigma = 1e-3f;  // near zero for float pixels
   cf.gate = std::numeric_limits<float>::infinity();
-  check_psd(KalmanFilter<ConstantVelocity<float>>(ConstantVelocity<float>(50), cf), 1e-3, 1000000, "kf float");
-  check_psd(ExtendedKalmanFilter<CoordinatedTurn<float>>(CoordinatedTurn<float>(50, 2), cf), 1e-3, 1000000, "ekf float");
-  check_psd(UnscentedKalmanFilter<CoordinatedTurn<float>>(CoordinatedTurn<float>(50, 2), cf), 1e-3, 200000, "ukf float");
+  check_psd(KalmanFilter<ConstantVelocity<float>>(ConstantVelocity<float>(50), cf), 1e-3, 1000000,
+            "kf float");
+  check_psd(ExtendedKalmanFilter<CoordinatedTurn<float>>(CoordinatedTurn<float>(50, 2), cf), 1e-3,
+            1000000, "ekf float");
+  check_psd(UnscentedKalmanFilter<CoordinatedTurn<float>>(CoordinatedTurn<float>(50, 2), cf), 1e-3,
+            200000, "ukf float");
 }
 
 TEST(Filters, DivergenceFlagRaisesOnAWrongModelAndNotOnARightOne) {
@@ -357,8 +367,9 @@ TEST(Filters, AngleWrapsAndZeroSpeedIsWellBehaved) {
   ukf.reset(Vec2<double>(300, 300));
   for (int k = 1; k < 1200; ++k) {
     const double t = k / 30.0;
-    const Vec2<double> p = t < 20 ? Vec2<double>(300, 300)
-                                  : Vec2<double>(300 + 80 * std::sin(t - 20), 300 + 80 - 80 * std::cos(t - 20));
+    const Vec2<double> p =
+        t < 20 ? Vec2<double>(300, 300)
+               : Vec2<double>(300 + 80 * std::sin(t - 20), 300 + 80 - 80 * std::cos(t - 20));
     ekf.predict(1.0 / 30);
     ukf.predict(1.0 / 30);
     ekf.update(p + Vec2<double>(ptest::gaussian(1), ptest::gaussian(1)));

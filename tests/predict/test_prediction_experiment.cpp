@@ -1,8 +1,8 @@
 // The claims of docs/estimation.md about the predictors, measured on the experiment that
 // parallax_predictors runs (30 Hz, 5 px noise, one frame of latency, one frame ahead).
-#include "thesis/prediction_experiment.hpp"
-
 #include <gtest/gtest.h>
+
+#include "thesis/prediction_experiment.hpp"
 
 namespace {
 

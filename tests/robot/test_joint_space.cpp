@@ -1,7 +1,6 @@
-#include "parallax/robot/joint_space.hpp"
-
 #include "parallax/interaction/stereo.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/robot/joint_space.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -51,7 +50,8 @@ TEST(JointSpace, TotalJacobianEqualsFiniteDifferencesOfTheFeatures) {
       J6 dq = J6::Zero();
       dq(k) = 1e-6;
       fd.col(k) = (features(sc.arm, q + dq, sc.f_T_s, sc.rig, sc.world) -
-                   features(sc.arm, q - dq, sc.f_T_s, sc.rig, sc.world)) / 2e-6;
+                   features(sc.arm, q - dq, sc.f_T_s, sc.rig, sc.world)) /
+                  2e-6;
     }
     EXPECT_LT(ptest::rel_err(jt, fd), 1e-6);  // central differences, h = 1e-6 rad
   }
@@ -69,7 +69,8 @@ TEST(JointSpace, TheJointLawReducesTheErrorAndTheTwistMapIsConsistent) {
     for (int i = 0; i < 4; ++i) p_s.col(i) = w_T_s.inverse() * Eigen::Vector3d(sc.world.col(i));
     Eigen::Matrix<double, 16, 6> l;
     stereo_point_interaction<double, 4>(sc.rig, p_s, l);
-    const Eigen::Matrix<double, 16, 1> e = features(sc.arm, q, sc.f_T_s, sc.rig, sc.world) - desired;
+    const Eigen::Matrix<double, 16, 1> e =
+        features(sc.arm, q, sc.f_T_s, sc.rig, sc.world) - desired;
     J6 qd;
     ASSERT_EQ(robot::joint_space_law(l, e, sc.arm, q, sc.f_T_s, 1.0, dls, qd), Status::ok);
     q += qd * 0.01;

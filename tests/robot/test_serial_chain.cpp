@@ -1,5 +1,4 @@
 #include "parallax/robot/denso_vp6242.hpp"
-
 #include "test_util.hpp"
 
 namespace {
@@ -10,7 +9,7 @@ using Joints = Eigen::Matrix<double, 6, 1>;
 // The VP-6242 URDF written out independently: each joint origin from its parent link, rpy 0,
 // then a rotation about the joint axis by q.
 ptest::Iso3d urdf_forward(const Joints& q) {
-  const Eigen::Vector3d origin[6] = {{0, 0, 0.155}, {0, 0, 0.125}, {0, 0, 0.210},
+  const Eigen::Vector3d origin[6] = {{0, 0, 0.155},  {0, 0, 0.125}, {0, 0, 0.210},
                                      {-0.075, 0, 0}, {0, 0, 0.210}, {0, 0, 0.070}};
   const Eigen::Vector3d axis[6] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
                                    Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
@@ -33,7 +32,10 @@ Joints random_q(const parallax::robot::SerialChain<double, 6>& r) {
 
 TEST(DensoVp6242, ForwardEqualsTheUrdfJointProduct) {
   const auto robot = denso_vp6242<double>();
-  EXPECT_LT((robot.forward(Joints::Zero()).matrix() - urdf_forward(Joints::Zero()).matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((robot.forward(Joints::Zero()).matrix() - urdf_forward(Joints::Zero()).matrix())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
   for (int i = 0; i < 2000; ++i) {
     Joints q;
     for (int k = 0; k < 6; ++k) q(k) = ptest::uniform(-M_PI, M_PI);
@@ -97,8 +99,8 @@ TEST(SerialChain, ValidationNamesTheJoint) {
     EXPECT_NE(std::string(e.what()).find("joint 3"), std::string::npos) << e.what();
   }
   std::array<parallax::robot::DhRow<double>, 2> dh = {{{0, 0, 0.1, 0}, {0, 0, 0.1, 0}}};
-  EXPECT_THROW((parallax::robot::SerialChain<double, 2>(dh, Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1),
-                                                         Eigen::Vector2d(1, 1))),
+  EXPECT_THROW((parallax::robot::SerialChain<double, 2>(
+                   dh, Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1))),
                std::invalid_argument);
 }
 
@@ -127,9 +129,10 @@ TEST(Puma260, TheCorrectedEqB1IsTheTableB2Chain) {
   const auto puma = parallax::robot::puma_260<double>();
   std::array<parallax::robot::DhRow<double>, 3> first;
   for (int i = 0; i < 3; ++i) first[i] = puma.dh()[i];
-  const parallax::robot::SerialChain<double, 3> arm(first, Eigen::Vector3d::Constant(-7), Eigen::Vector3d::Constant(7),
-                                                     Eigen::Vector3d::Ones());
-  const double a2 = parallax::robot::kPuma260A2, d3 = parallax::robot::kPuma260D3, d4 = parallax::robot::kPuma260D4;
+  const parallax::robot::SerialChain<double, 3> arm(
+      first, Eigen::Vector3d::Constant(-7), Eigen::Vector3d::Constant(7), Eigen::Vector3d::Ones());
+  const double a2 = parallax::robot::kPuma260A2, d3 = parallax::robot::kPuma260D3,
+               d4 = parallax::robot::kPuma260D4;
   for (int k = 0; k < 200; ++k) {
     const Joints q = random_q(puma);
     const double c1 = std::cos(q(0)), s1 = std::sin(q(0)), c2 = std::cos(q(1)), s2 = std::sin(q(1));
@@ -142,13 +145,16 @@ TEST(Puma260, TheCorrectedEqB1IsTheTableB2Chain) {
     const Eigen::Matrix4d t3 = arm.forward(q.head<3>()).matrix();
     EXPECT_LT((t3 - b1).cwiseAbs().maxCoeff(), 1e-14);
     // The printed third row (before erratum 16) is not the chain.
-    EXPECT_GT(std::abs(t3(2, 0) - (s2 * c3 - c2 * s3)) + std::abs(t3(2, 2) - (s2 * s3 - c2 * s3)), 1e-6);
+    EXPECT_GT(std::abs(t3(2, 0) - (s2 * c3 - c2 * s3)) + std::abs(t3(2, 2) - (s2 * s3 - c2 * s3)),
+              1e-6);
     Joints q_wrist = q;
     const Eigen::Vector3d wrist = (b1 * Eigen::Vector4d(0, 0, d4, 1)).head<3>();
     // The wrist centre does not move with q4…q6 (a spherical wrist) and is where d6 starts.
     q_wrist.tail<3>().setRandom();
     const parallax::Pose<double> tip = puma.forward(q_wrist);
-    EXPECT_LT((tip.translation() - tip.linear().col(2) * parallax::robot::kPuma260D6 - wrist).norm(), 1e-14);
+    EXPECT_LT(
+        (tip.translation() - tip.linear().col(2) * parallax::robot::kPuma260D6 - wrist).norm(),
+        1e-14);
   }
 }
 

@@ -1,4 +1,4 @@
-// Robots from URDF (issue 13, <parallax/robot/urdf.hpp>):
+// Robots from URDF (<parallax/robot/urdf.hpp>):
 // - the project's DENSO VP-6242 URDF (robots/denso_vp6242.urdf) agrees with the DH preset
 //   denso_vp6242() to 1e-12 over random q, limits and Jacobian included;
 // - a 7-joint arm and a gantry with prismatic and continuous joints agree with forward
@@ -65,7 +65,8 @@ TEST(Urdf, TheDensoUrdfAgreesWithTheDhPresetTo1e12) {
 void expect_numpy_fk(const std::string& urdf, const std::string& base, const std::string& tip,
                      const std::string& file, int joints) {
   const std::string path = kFk + "/" + file;
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not written (python3-numpy missing?)";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not written (python3-numpy missing?)";
   const UrdfChain c = load_urdf(kRobots + "/" + urdf, base, tip);
   ASSERT_EQ(c.joints(), joints);
   std::ifstream in(path);
@@ -82,7 +83,8 @@ void expect_numpy_fk(const std::string& urdf, const std::string& base, const std
     for (int i = 0; i < 3; ++i) ss >> t(i);
     ASSERT_FALSE(ss.fail()) << line;
     const Pose<double> p = c.forward(q);
-    worst = std::max({worst, (p.linear() - r).cwiseAbs().maxCoeff(), (p.translation() - t).cwiseAbs().maxCoeff()});
+    worst = std::max({worst, (p.linear() - r).cwiseAbs().maxCoeff(),
+                      (p.translation() - t).cwiseAbs().maxCoeff()});
     EXPECT_EQ(c.check(q), Status::ok);
     ++rows;
   }
@@ -130,14 +132,19 @@ void expect_jacobian_matches_finite_differences(const UrdfChain& c, unsigned see
     const Mat3<double> rt = c.forward(q).linear().transpose();
     const UrdfChain::Jacobian jt = c.jacobian_tip(q);
     for (int i = 0; i < c.joints(); ++i)
-      EXPECT_LT((Vec3<double>(jt.block<3, 1>(3, i)) - rt * Vec3<double>(j.block<3, 1>(3, i))).norm(), 1e-14);
+      EXPECT_LT(
+          (Vec3<double>(jt.block<3, 1>(3, i)) - rt * Vec3<double>(j.block<3, 1>(3, i))).norm(),
+          1e-14);
   }
 }
 
 TEST(Urdf, JacobiansMatchFiniteDifferences) {
-  expect_jacobian_matches_finite_differences(load_urdf(kRobots + "/seven_dof_arm.urdf", "base_link", "tool0"), 1);
-  expect_jacobian_matches_finite_differences(load_urdf(kRobots + "/prismatic_gantry.urdf", "world", "tip"), 2);
-  expect_jacobian_matches_finite_differences(load_urdf(kRobots + "/denso_vp6242.urdf", "base_link", "link6"), 3);
+  expect_jacobian_matches_finite_differences(
+      load_urdf(kRobots + "/seven_dof_arm.urdf", "base_link", "tool0"), 1);
+  expect_jacobian_matches_finite_differences(
+      load_urdf(kRobots + "/prismatic_gantry.urdf", "world", "tip"), 2);
+  expect_jacobian_matches_finite_differences(
+      load_urdf(kRobots + "/denso_vp6242.urdf", "base_link", "link6"), 3);
 }
 
 TEST(Urdf, ASubChainStartsAtAnyLink) {
@@ -164,10 +171,12 @@ TEST(Urdf, CheckRefusesAWrongSizeANanAndAJointOutsideItsLimits) {
 std::string scratch_urdf(const std::string& name, const std::string& joints) {
   std::filesystem::create_directories(kFk + "/scratch");
   const std::string p = kFk + "/scratch/" + name;
-  std::ofstream(p) << "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n"
-                      "<link name=\"base\"/><link name=\"a\"/><link name=\"b\"/><link name=\"other\"/>\n"
-                      "<joint name=\"jo\" type=\"fixed\"><parent link=\"base\"/><child link=\"other\"/></joint>\n"
-                   << joints << "</robot>\n";
+  std::ofstream(p)
+      << "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n"
+         "<link name=\"base\"/><link name=\"a\"/><link name=\"b\"/><link name=\"other\"/>\n"
+         "<joint name=\"jo\" type=\"fixed\"><parent link=\"base\"/><child "
+         "link=\"other\"/></joint>\n"
+      << joints << "</robot>\n";
   return p;
 }
 
@@ -188,34 +197,42 @@ const char* kJointA =
     "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n";
 
 TEST(UrdfErrors, AMimicJointIsRefusedByName) {
-  const std::string p = scratch_urdf("mimic.urdf", std::string(kJointA) +
-      "<joint name=\"jb\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
-      "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/><mimic joint=\"ja\" multiplier=\"2\"/></joint>\n");
+  const std::string p = scratch_urdf(
+      "mimic.urdf", std::string(kJointA) +
+                        "<joint name=\"jb\" type=\"revolute\"><parent link=\"a\"/><child "
+                        "link=\"b\"/><axis xyz=\"0 0 1\"/>"
+                        "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/><mimic "
+                        "joint=\"ja\" multiplier=\"2\"/></joint>\n");
   expect_urdf_error([&] { load_urdf(p, "base", "b"); }, p, "joint 'jb' mimics 'ja'");
   EXPECT_EQ(load_urdf(p, "base", "a").joints(), 1);  // the chain up to it is fine
 }
 
 TEST(UrdfErrors, AFloatingJointOnTheChain) {
-  const std::string p = scratch_urdf("floating.urdf", std::string(kJointA) +
-      "<joint name=\"jf\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>\n");
+  const std::string p = scratch_urdf(
+      "floating.urdf",
+      std::string(kJointA) +
+          "<joint name=\"jf\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>\n");
   expect_urdf_error([&] { load_urdf(p, "base", "b"); }, p, "joint 'jf'");
 }
 
 TEST(UrdfErrors, MissingLinksATipNotBelowTheBaseAndNoFile) {
-  const std::string p = scratch_urdf("two.urdf", std::string(kJointA) +
-      "<joint name=\"jb\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n");
+  const std::string p = scratch_urdf(
+      "two.urdf",
+      std::string(kJointA) +
+          "<joint name=\"jb\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n");
   expect_urdf_error([&] { load_urdf(p, "base", "nowhere"); }, p, "no link named 'nowhere'");
   expect_urdf_error([&] { load_urdf(p, "nobase", "a"); }, p, "no link named 'nobase'");
   expect_urdf_error([&] { load_urdf(p, "other", "b"); }, p, "is not below link 'other'");
   const std::string none = kFk + "/scratch/none.urdf";
   expect_urdf_error([&] { load_urdf(none, "base", "a"); }, none, "no such file");
   std::ofstream(kFk + "/scratch/junk.urdf") << "<robot><joint";
-  expect_urdf_error([&] { load_urdf(kFk + "/scratch/junk.urdf", "base", "a"); }, kFk + "/scratch/junk.urdf", "not a valid URDF");
+  expect_urdf_error([&] { load_urdf(kFk + "/scratch/junk.urdf", "base", "a"); },
+                    kFk + "/scratch/junk.urdf", "not a valid URDF");
 }
 
 }  // namespace
 
-// Any number of joints through the simulator (issue 13, item 3): the 7-joint arm loaded from
+// Any number of joints through the simulator: the 7-joint arm loaded from
 // its URDF, fixed at N = 7 (`fixed_size<7>`), carries a stereo rig (12 cm, parallel) at its
 // tool and grasps: a fixed target (P law) to < 1 mm, and a target moving at 1 cm/s (PI law)
 // to < 5 mm, within the URDF's joint limits, the seven joints' DLS redundancy resolution
@@ -235,14 +252,18 @@ sim::Scenario seven_dof_scenario(bool moving) {
   sc.target_T_grasp = Pose<double>::Identity();
   sc.target_T_grasp.translation() = Vec3<double>(0, 0, -0.25);
   sc.duration = 12;
-  if (moving) sc.motion = sim::TargetMotion::constant_velocity(Vec3<double>::Zero(), Vec3<double>(0.007, 0.007, 0));
+  if (moving)
+    sc.motion =
+        sim::TargetMotion::constant_velocity(Vec3<double>::Zero(), Vec3<double>(0.007, 0.007, 0));
   return sc;
 }
 
 template <class Law>
 sim::Metrics seven_dof_run(const sim::Scenario& sc, const Law& law) {
-  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, Law>;
-  sim::ArmModelOf<FixedUrdfChain<7>> arm{fixed_size<7>(load_urdf(kRobots + "/seven_dof_arm.urdf", "base_link", "tool0"))};
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated,
+                              interaction::Current, predict::None, Law>;
+  sim::ArmModelOf<FixedUrdfChain<7>> arm{
+      fixed_size<7>(load_urdf(kRobots + "/seven_dof_arm.urdf", "base_link", "tool0"))};
   arm.q0 << 0.0, 0.6, 0.0, -1.3, 0.0, 0.9, 0.0;
   typename ServoT::Config cfg;
   cfg.features.rig = StereoRig<double>::parallel(0.12);
@@ -284,7 +305,8 @@ TEST(UrdfArm, FixedSizeIsTheLoadedChainAndRefusesAWrongCountOrAContinuousJoint) 
     EXPECT_EQ(Eigen::MatrixXd(f.jacobian_flange(q7)), Eigen::MatrixXd(c.jacobian_tip(q)));
   }
   EXPECT_THROW(fixed_size<6>(c), std::invalid_argument);
-  EXPECT_THROW(fixed_size<4>(load_urdf(kRobots + "/prismatic_gantry.urdf", "world", "tip")), std::invalid_argument);
+  EXPECT_THROW(fixed_size<4>(load_urdf(kRobots + "/prismatic_gantry.urdf", "world", "tip")),
+               std::invalid_argument);
 }
 
 }  // namespace

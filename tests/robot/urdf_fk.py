@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Forward kinematics of a URDF chain computed independently of Parallax and urdfdom, for
-tests/robot/test_urdf.cpp (issue 13): the XML read with ElementTree, each joint's origin as
+tests/robot/test_urdf.cpp: the XML read with ElementTree, each joint's origin as
 URDF defines it (translation xyz, then rotation Rz(yaw) Ry(pitch) Rx(roll)), a revolute joint
 by Rodrigues' formula about its unit axis, a prismatic one along it.
 

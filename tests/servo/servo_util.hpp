@@ -2,8 +2,8 @@
 // twist (twist exponential), the target's points are fixed in the world.
 #pragma once
 
-#include "parallax/servo/servo.hpp"
 #include "parallax/core/twist.hpp"
+#include "parallax/servo/servo.hpp"
 #include "test_util.hpp"
 
 namespace ptest {
@@ -18,7 +18,8 @@ inline parallax::Points<double, 4> square_target() {
 }
 
 /// world_T_sensor looking down at the target from `height` [m], with a yaw and an offset.
-inline parallax::Pose<double> view(double height, double yaw, double dx, double dy, double tilt = 0) {
+inline parallax::Pose<double> view(double height, double yaw, double dx, double dy,
+                                   double tilt = 0) {
   parallax::Pose<double> p = parallax::Pose<double>::Identity();
   p.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(M_PI + tilt, Eigen::Vector3d::UnitX()))

@@ -1,6 +1,9 @@
-// The feature as the unit of extension: a feature type that lives only in this test (mono
-// points in pixels rather than normalized coordinates, s = K·x) is one definition, and the
-// unchanged host servos with it — kinematically and in the closed-loop simulator.
+// Units of extension, each defined only in this test and servoed with by the unchanged host:
+// a feature type (mono points in pixels rather than normalized coordinates, s = K·x), a
+// control law (a proportional law whose command is capped in norm), a filter (an α–β tracker
+// in the library's predictor bank) and a robot (a Cartesian gantry with a Z-Y-X wrist, in the
+// simulator). docs/extending.md walks through each.
+#include "parallax/predict/kalman.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/sim/closed_loop.hpp"
 #include "servo_util.hpp"
@@ -12,7 +15,7 @@ using namespace parallax;
 /// N mono points in pixels: s = (fx·x + cx, fy·y + cy) per point; the measurement stays the
 /// normalized image point, so the predictors are unchanged. L_px = diag(fx, fy)·L (eq 2.21).
 template <class S, int N>
-struct PixelPoints : servo::Feature<PixelPoints<S, N>> {
+struct PixelFeature : servo::Feature<PixelFeature<S, N>> {
   using Scalar = S;
   static constexpr int kGroups = N;
   static constexpr int kRowsPerGroup = 2;
@@ -24,7 +27,7 @@ struct PixelPoints : servo::Feature<PixelPoints<S, N>> {
   S fx = S(800), fy = S(800), cx = S(320), cy = S(240);
 
   void validate() const {
-    if (!(fx > 0 && fy > 0)) throw std::invalid_argument("PixelPoints: fx, fy must be > 0");
+    if (!(fx > 0 && fy > 0)) throw std::invalid_argument("PixelFeature: fx, fy must be > 0");
   }
   Status features(const depth::Fixed&, const Vector& m, const Mask& used,
                   Vector& s) const noexcept {
@@ -71,11 +74,11 @@ struct PixelPoints : servo::Feature<PixelPoints<S, N>> {
   }
 };
 
-static_assert(servo::is_feature_v<PixelPoints<double, 4>>);
+static_assert(servo::is_feature_v<PixelFeature<double, 4>>);
 static_assert(!servo::is_feature_v<int>);
 
 TEST(FeatureExtension, AHostOverATestLocalFeatureConverges) {
-  using ServoT = servo::Servo<PixelPoints<double, 4>, depth::Fixed>;
+  using ServoT = servo::Servo<PixelFeature<double, 4>, depth::Fixed>;
   const auto target = ptest::square_target();
   const auto goal = ptest::view(0.35, 0.0, 0.0, 0.0);
   ServoT::Config c;
@@ -102,7 +105,7 @@ TEST(FeatureExtension, AHostOverATestLocalFeatureConverges) {
 // The same feature in the closed-loop simulator on the DENSO arm: the simulator, too, knows no
 // feature type (it forms s* through the feature's own `features`).
 TEST(FeatureExtension, TheSimulatorRunsATestLocalFeature) {
-  using ServoT = servo::Servo<PixelPoints<double, 4>, depth::Fixed>;
+  using ServoT = servo::Servo<PixelFeature<double, 4>, depth::Fixed>;
   sim::Scenario sc;
   sc.target_points.resize(3, 4);
   sc.target_points << -0.05, 0.05, 0.05, -0.05, -0.05, -0.05, 0.05, 0.05, 0, 0, 0, 0;
@@ -124,6 +127,185 @@ TEST(FeatureExtension, TheSimulatorRunsATestLocalFeature) {
   const sim::Metrics m = sim::run_closed_loop(servo, cam, sim::ArmModel(), sc);
   EXPECT_LT(m.convergence_time_s, 10.0);
   EXPECT_LT(m.grasp_error_mm, 1.0);
+  EXPECT_EQ(m.stopped_cycles, 0);
+}
+
+/// A law of this test: v = −λ L̂⁺ e, its linear part scaled down to at most `max_speed` [m/s].
+struct CappedProportional {
+  double gain = 0.5, max_speed = 0.05;
+  void validate() const {
+    if (!(gain > 0 && max_speed > 0)) throw std::invalid_argument("CappedProportional: > 0");
+  }
+  template <class S, int M>
+  struct Memory {
+    void reset() noexcept {}
+  };
+  template <class S, int M>
+  Twist<S> compute(const control::LawInput<S, M>& in, Memory<S, M>&) const noexcept {
+    Twist<S> v = -S(gain) * (in.pseudo_inverse * in.error);
+    const S n = v.template head<3>().norm();
+    if (n > S(max_speed)) v *= S(max_speed) / n;
+    return v;
+  }
+};
+
+/// A filter of this test: an α–β tracker of one image point (position and the target's own
+/// velocity; the camera's ego-motion added as a known input), with the interface
+/// `predict::FeatureBank` uses. Its config is the shared `FilterConfig` (max_dt, min_dt).
+template <class S>
+class AlphaBeta {
+ public:
+  struct Model {};
+  using Scalar = S;
+  AlphaBeta(const Model& = Model(), const predict::FilterConfig<S>& c = {}) : config_(c) {}
+  Status reset(const Vec2<S>& z) noexcept {
+    p_ = z;
+    v_.setZero();
+    return Status::ok;
+  }
+  Status predict(S dt, const Vec2<S>& ego) noexcept {
+    if (!(dt > 0 && dt <= config_.max_dt)) return Status::invalid_argument;
+    p_ += (v_ + ego) * dt;
+    dt_ = dt;
+    return Status::ok;
+  }
+  Status update(const Vec2<S>& z) noexcept {
+    const Vec2<S> r = z - p_;
+    p_ += S(0.5) * r;
+    v_ += (S(0.1) / dt_) * r;
+    return Status::ok;
+  }
+  Vec2<S> position_ahead(S tau, const Vec2<S>& ego) const noexcept {
+    return tau > 0 ? Vec2<S>(p_ + (v_ + ego) * tau) : p_;
+  }
+  Vec2<S> velocity() const noexcept { return v_; }
+  const predict::FilterConfig<S>& config() const noexcept { return config_; }
+
+ private:
+  predict::FilterConfig<S> config_;
+  Vec2<S> p_ = Vec2<S>::Zero(), v_ = Vec2<S>::Zero();
+  S dt_ = S(1);
+};
+
+// The law and the filter of this test in one servo on stereo image points, a target moving at
+// constant speed: the command never exceeds the cap, and the servo ends on the moving goal.
+TEST(FeatureExtension, ATestLocalLawAndFilterServoAMovingTarget) {
+  using ServoT =
+      servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+                   predict::Bank<AlphaBeta<double>>, CappedProportional>;
+  const auto target0 = ptest::square_target();
+  const StereoRig<double> rig = StereoRig<double>::parallel(0.08);
+  const Eigen::Vector3d drift(0.005, 0.0, 0.0);  // the target moves 5 mm/s along the world x
+  ServoT::Config c;
+  c.features.rig = rig;
+  c.law.gain = 1.0;
+  c.desired = ptest::stereo_features(rig, ptest::view(0.35, 0, 0, 0), target0);
+  ServoT servo(c);
+  Pose<double> pose = ptest::view(0.5, 0.2, 0.04, -0.03, 0.05);
+  double max_speed = 0, t = 0;
+  for (int k = 0; k < 3000; ++k, t += 0.01) {  // 30 s at 100 Hz, a frame every cycle
+    Points<double, 4> target = target0;
+    target.colwise() += drift * t;
+    ASSERT_EQ(servo.observe(t, ptest::stereo_features(rig, pose, target)), Status::ok);
+    Twist<double> v;
+    ASSERT_EQ(servo.update(t, v), Status::ok) << t;
+    max_speed = std::max(max_speed, v.head<3>().norm());
+    pose = pose * twist_exp(v, 0.01);
+  }
+  EXPECT_LE(max_speed, 0.05 + 1e-12);
+  Pose<double> goal = ptest::view(0.35, 0, 0, 0);
+  goal.translation() += drift * t;
+  EXPECT_LT((pose.translation() - goal.translation()).norm(), 5e-3);
+}
+
+/// A robot of this test: three prismatic axes (x, y, z [m]) and a Z-Y-X wrist (a, b, c
+/// [rad]); flange = Trans(x, y, z) · Rz(a) · Ry(b) · Rx(c). The chain interface of the
+/// simulator and `robot::twist_to_joints`.
+struct Gantry {
+  using Scalar = double;
+  static constexpr int kJoints = 6;
+  using Joints = Eigen::Matrix<double, 6, 1>;
+  Joints lower() const { return (Joints() << -1, -1, 0, -3, -1.4, -3).finished(); }
+  Joints upper() const { return (Joints() << 1, 1, 1.5, 3, 1.4, 3).finished(); }
+  Joints max_velocity() const { return (Joints() << 0.5, 0.5, 0.5, 1, 1, 1).finished(); }
+  bool within_limits(const Joints& q) const {
+    return all_finite(q) && (q.array() >= lower().array()).all() &&
+           (q.array() <= upper().array()).all();
+  }
+  static Mat3<double> rotation(const Joints& q) {
+    return (Eigen::AngleAxisd(q(3), Eigen::Vector3d::UnitZ()) *
+            Eigen::AngleAxisd(q(4), Eigen::Vector3d::UnitY()) *
+            Eigen::AngleAxisd(q(5), Eigen::Vector3d::UnitX()))
+        .toRotationMatrix();
+  }
+  Pose<double> forward(const Joints& q) const {
+    Pose<double> p = Pose<double>::Identity();
+    p.linear() = rotation(q);
+    p.translation() = q.head<3>();
+    return p;
+  }
+  /// The flange's twist in its own frame: (Rᵀ ṗ, Rᵀ ω) with ω = ẑ ȧ + Rz(a) ŷ ḃ + Rz(a)Ry(b) x̂ ċ.
+  Eigen::Matrix<double, 6, 6> jacobian_flange(const Joints& q) const {
+    const Mat3<double> r = rotation(q);
+    const Mat3<double> rz = Eigen::AngleAxisd(q(3), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Mat3<double> ry = Eigen::AngleAxisd(q(4), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    Mat3<double> w;
+    w.col(0) = Eigen::Vector3d::UnitZ();
+    w.col(1) = rz * Eigen::Vector3d::UnitY();
+    w.col(2) = rz * ry * Eigen::Vector3d::UnitX();
+    Eigen::Matrix<double, 6, 6> j = Eigen::Matrix<double, 6, 6>::Zero();
+    j.topLeftCorner<3, 3>() = r.transpose();
+    j.bottomRightCorner<3, 3>() = r.transpose() * w;
+    return j;
+  }
+};
+
+// The test's own robot is right before it is used: its Jacobian against finite differences of
+// its forward kinematics (the flange twist in the flange frame, from flange⁻¹ · d flange).
+TEST(FeatureExtension, TheTestLocalRobotsJacobianIsItsKinematics) {
+  const Gantry g;
+  Gantry::Joints q;
+  q << 0.1, -0.2, 0.6, 0.4, -0.3, 0.7;
+  const Eigen::Matrix<double, 6, 6> j = g.jacobian_flange(q);
+  const double h = 1e-6;
+  for (int k = 0; k < 6; ++k) {
+    Gantry::Joints dq = Gantry::Joints::Zero();
+    dq(k) = h;
+    const Eigen::Matrix4d d = (g.forward(q).inverse() * g.forward(q + dq)).matrix() -
+                              (g.forward(q).inverse() * g.forward(q - dq)).matrix();
+    Eigen::Matrix<double, 6, 1> fd;
+    fd << d(0, 3), d(1, 3), d(2, 3), d(2, 1), d(0, 2), d(1, 0);
+    fd /= 2 * h;
+    EXPECT_LT((j.col(k) - fd).cwiseAbs().maxCoeff(), 1e-8) << "joint " << k;
+  }
+}
+
+// The simulator and the joint mapping take it as they take the DENSO arm: a stereo servo on
+// the gantry grasps a fixed target.
+TEST(FeatureExtension, TheSimulatorRunsATestLocalRobot) {
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
+  sim::ArmModelOf<Gantry> arm{Gantry{}};
+  arm.q0 << 0.0, 0.0, 0.8, 0.0, 0.0, 0.0;
+  arm.flange_T_sensor.linear() =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // looking down
+  arm.max_acceleration = Gantry::Joints::Constant(4.0);
+  sim::Scenario sc;
+  sc.target_points.resize(3, 4);
+  sc.target_points << -0.05, 0.05, 0.05, -0.05, -0.05, -0.05, 0.05, 0.05, 0, 0, 0, 0;
+  sc.sensor_T_target0.linear() =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  sc.sensor_T_target0.translation() = Eigen::Vector3d(0.03, -0.02, 0.45);
+  sc.target_T_grasp.translation() = Eigen::Vector3d(0, 0, -0.25);
+  sc.duration = 15;
+  const sim::CameraModel cam;
+  ServoT::Config c;
+  c.features.rig = StereoRig<double>::parallel(0.08);
+  c.law.gain = control::Gain::constant(1.0);
+  c.desired = sim::desired_features<ServoT>(c, cam, sc);
+  ServoT servo(c);
+  const sim::Metrics m = sim::run_closed_loop(servo, cam, arm, sc);
+  EXPECT_LT(m.grasp_error_mm, 1.0);
+  EXPECT_TRUE(m.limits_respected);
   EXPECT_EQ(m.stopped_cycles, 0);
 }
 

@@ -1,6 +1,5 @@
-#include "parallax/servo/servo.hpp"
-
 #include "parallax/predict/kalman.hpp"
+#include "parallax/servo/servo.hpp"
 #include "servo_util.hpp"
 
 namespace {
@@ -48,8 +47,9 @@ TEST(Servo, MonoAndBothStereoRigsConverge) {
   mc.desired = ptest::mono_features(goal, target);
   MonoServo mono(mc);
   Pose<double> mono_end;
-  const double t_mono = converge(mono, start, [&](const Pose<double>& p) { return ptest::mono_features(p, target); },
-                                 60.0, &mono_end);
+  const double t_mono = converge(
+      mono, start, [&](const Pose<double>& p) { return ptest::mono_features(p, target); }, 60.0,
+      &mono_end);
 
   double t_stereo[2];
   const StereoRig<double> rigs[2] = {StereoRig<double>::parallel(0.08),
@@ -61,9 +61,10 @@ TEST(Servo, MonoAndBothStereoRigsConverge) {
     sc.desired = ptest::stereo_features(rigs[r], goal, target);
     StereoServo stereo(sc);
     Pose<double> end;
-    t_stereo[r] = converge(stereo, start,
-                           [&](const Pose<double>& p) { return ptest::stereo_features(rigs[r], p, target); },
-                           60.0, &end);
+    t_stereo[r] = converge(
+        stereo, start,
+        [&](const Pose<double>& p) { return ptest::stereo_features(rigs[r], p, target); }, 60.0,
+        &end);
     // Converged to the goal pose itself (4 points fix the pose): within 1 mm.
     EXPECT_LT((end.translation() - goal.translation()).norm(), 1e-3) << r;
   }
@@ -109,7 +110,8 @@ TEST(Servo, BadGeometryNeverGivesANonFiniteTwist) {
   sc.features.rig = StereoRig<double>::parallel(0.08);
   sc.desired = ptest::stereo_features(sc.features.rig, ptest::view(0.35, 0, 0, 0), target);
   StereoServo servo(sc);
-  Eigen::Matrix<double, 16, 1> s = ptest::stereo_features(sc.features.rig, ptest::view(0.5, 0, 0, 0), target);
+  Eigen::Matrix<double, 16, 1> s =
+      ptest::stereo_features(sc.features.rig, ptest::view(0.5, 0, 0, 0), target);
   Twist<double> v;
   // Zero disparity on point 2: triangulation invalid.
   Eigen::Matrix<double, 16, 1> z = s;
@@ -143,7 +145,8 @@ TEST(Servo, ConfigurationErrorsThrowWithAClearMessage) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("erratum 4"), std::string::npos) << e.what();
   }
-  using DesiredStereo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Desired>;
+  using DesiredStereo =
+      servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Desired>;
   DesiredStereo::Config dc;
   dc.desired.setZero();  // zero disparity everywhere: no L*
   EXPECT_THROW(DesiredStereo{dc}, std::invalid_argument);
@@ -153,7 +156,8 @@ TEST(Servo, ConfigurationErrorsThrowWithAClearMessage) {
 // the steady tracking error that a proportional law keeps (thesis §2.1, eqs 2.6–2.9).
 template <class Law, class Pred>
 double tracking_error(const Law& law, const Pred& pred) {
-  using S = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Pred, Law>;
+  using S = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+                         Pred, Law>;
   typename S::Config c;
   c.features.rig = StereoRig<double>::parallel(0.08);
   c.law = law;
@@ -177,7 +181,8 @@ double tracking_error(const Law& law, const Pred& pred) {
 }
 
 TEST(Servo, IntegralAndPredictorFeedForwardCancelAConstantTargetVelocity) {
-  const double p = tracking_error(control::Proportional{control::Gain::constant(1.0)}, predict::None{});
+  const double p =
+      tracking_error(control::Proportional{control::Gain::constant(1.0)}, predict::None{});
   control::ProportionalIntegral pi;
   pi.gain = control::Gain::constant(1.0);
   pi.integral_gain = 0.5;
@@ -188,13 +193,14 @@ TEST(Servo, IntegralAndPredictorFeedForwardCancelAConstantTargetVelocity) {
   predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>> bank;
   bank.model = predict::ConstantVelocity<double>(0.05);
   bank.config.measurement_sigma = 1e-3;
-  const double k = tracking_error(control::PredictorFeedForward{control::Gain::constant(1.0)}, bank);
+  const double k =
+      tracking_error(control::PredictorFeedForward{control::Gain::constant(1.0)}, bank);
   RecordProperty("proportional_px", std::to_string(p));
   RecordProperty("integral_px", std::to_string(i));
   RecordProperty("feedforward_px", std::to_string(f));
   RecordProperty("predictor_px", std::to_string(k));
   // Bounds a few times above what docs/control.md reports (45.7, 0.048, 2e-6, < 1e-6 px), so a
-  // regression of the laws fails here (issue 11: 0.2·p = 9 px could not).
+  // regression of the laws fails here (0.2·p = 9 px could not).
   EXPECT_GT(p, 30.0);  // a proportional law lags a moving target: e ≈ −ṡ/λ
   EXPECT_LT(i, 0.25);
   EXPECT_LT(f, 0.02);

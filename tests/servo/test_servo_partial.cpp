@@ -2,24 +2,32 @@
 // predictors' ego-motion input.
 #include <gtest/gtest.h>
 
-#include "parallax/servo/servo.hpp"
 #include "parallax/predict/kalman.hpp"
+#include "parallax/servo/servo.hpp"
 #include "servo_util.hpp"
 
 namespace {
 
 using namespace parallax;
 
-using Mono4 = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
-using Mono3 = servo::Servo<servo::MonoPoints<double, 3>, depth::Fixed, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
-using Stereo4 = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
-using Stereo3 = servo::Servo<servo::StereoPoints<double, 3>, depth::Triangulated, interaction::Current, predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Mono4 = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current,
+                           predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Mono3 = servo::Servo<servo::MonoPoints<double, 3>, depth::Fixed, interaction::Current,
+                           predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Stereo4 =
+    servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+                 predict::None, control::Proportional, pinv::DampedLeastSquares>;
+using Stereo3 =
+    servo::Servo<servo::StereoPoints<double, 3>, depth::Triangulated, interaction::Current,
+                 predict::None, control::Proportional, pinv::DampedLeastSquares>;
 
 /// The features of the points `keep` (each `Per` rows) out of `s`.
 template <int Per, int N, int K>
-Eigen::Matrix<double, Per * K, 1> pick(const Eigen::Matrix<double, Per * N, 1>& s, const int (&keep)[K]) {
+Eigen::Matrix<double, Per * K, 1> pick(const Eigen::Matrix<double, Per * N, 1>& s,
+                                       const int (&keep)[K]) {
   Eigen::Matrix<double, Per * K, 1> out;
-  for (int k = 0; k < K; ++k) out.template segment<Per>(Per * k) = s.template segment<Per>(Per * keep[k]);
+  for (int k = 0; k < K; ++k)
+    out.template segment<Per>(Per * k) = s.template segment<Per>(Per * keep[k]);
   return out;
 }
 
@@ -121,7 +129,8 @@ TEST(ServoPartial, FewerThanMinPointsStopsAndTheDefaultStopsOnAnyLoss) {
 // predicted features move by L̂ v Δt more than with v = 0 (KF bank, target at rest).
 TEST(ServoPartial, ExecutedTwistIsThePredictorsEgoInput) {
   using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
-  using MonoKf = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, predict::Bank<Kf>>;
+  using MonoKf = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current,
+                              predict::Bank<Kf>>;
   const Points<double, 4> pts = ptest::square_target();
   const auto s = ptest::mono_features(ptest::view(0.5, 0.1, 0.01, 0), pts);
   MonoKf::Config c;

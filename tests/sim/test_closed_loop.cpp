@@ -1,6 +1,6 @@
-#include "parallax/sim/closed_loop.hpp"
-
 #include <gtest/gtest.h>
+
+#include "parallax/sim/closed_loop.hpp"
 
 namespace {
 
@@ -16,7 +16,8 @@ Scenario fixed_scenario() {
   // of it. (A verged 30° rig keeps the square in both images only this close and this
   // centred: its axes cross 9.5 cm ahead.)
   sc.sensor_T_target0.linear() = (Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX())).toRotationMatrix();
+                                  Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()))
+                                     .toRotationMatrix();
   sc.sensor_T_target0.translation() = Eigen::Vector3d(0.01, -0.01, 0.4);
   sc.target_T_grasp = Pose<double>::Identity();
   sc.target_T_grasp.translation() = Eigen::Vector3d(0, 0, -0.25);

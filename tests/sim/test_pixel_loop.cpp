@@ -1,4 +1,4 @@
-// The closed loop fed from images (issue 12, item 5): the simulator's front-end hook and true
+// The closed loop fed from images: the simulator's front-end hook and true
 // rig (sim/closed_loop.hpp), the render → detect front end (sim/pixel_front_end.hpp) and the
 // §5.6 runs of the thesis application (examples/thesis/pixels.hpp).
 #include <gtest/gtest.h>
@@ -32,11 +32,13 @@ Scenario square_scenario() {
 /// giving it a NaN pixel.
 class ExactFrontEnd final : public FrontEnd {
  public:
-  ExactFrontEnd(const PinholeCamera<double>& c, const Eigen::Matrix3Xd& pts) : camera_(c), pts_(pts) {}
+  ExactFrontEnd(const PinholeCamera<double>& c, const Eigen::Matrix3Xd& pts)
+      : camera_(c), pts_(pts) {}
   int drop = -1;
   bool nan_instead = false;
   long calls = 0;
-  void measure(double, const Pose<double>* c_T_t, int cameras, int points, double* px, bool* valid) override {
+  void measure(double, const Pose<double>* c_T_t, int cameras, int points, double* px,
+               bool* valid) override {
     ++calls;
     for (int i = 0; i < points; ++i)
       for (int k = 0; k < cameras; ++k) {
@@ -46,8 +48,10 @@ class ExactFrontEnd final : public FrontEnd {
         px[2 * j + 1] = p.uv.y();
         valid[j] = p.status == Status::ok;
         if (i == drop) {
-          if (nan_instead) px[2 * j] = NAN;
-          else valid[j] = false;
+          if (nan_instead)
+            px[2 * j] = NAN;
+          else
+            valid[j] = false;
         }
       }
   }
@@ -120,7 +124,8 @@ TEST(TrueRig, EqualToTheCalibrationChangesNothingAndTurnedItMovesTheGoalOnlyForA
   px.calibration_error_deg = 2;
   CameraModel turned = c270();
   turned.true_rig = true_rig(Camera::verged, px);
-  EXPECT_GT(std::abs((turned.true_rig->right_T_sensor.linear() * same.true_rig->right_T_sensor.linear().transpose())(0, 1)),
+  EXPECT_GT(std::abs((turned.true_rig->right_T_sensor.linear() *
+                      same.true_rig->right_T_sensor.linear().transpose())(0, 1)),
             std::sin(1.9 * M_PI / 180));
   const Metrics taught = run_stereo(turned, sc);
   turned.taught_desired = false;
@@ -130,20 +135,24 @@ TEST(TrueRig, EqualToTheCalibrationChangesNothingAndTurnedItMovesTheGoalOnlyForA
   RecordProperty("model_grasp_error_mm", std::to_string(model.grasp_error_mm));
 }
 
-// What issue 12 must show: the closed-loop grasp from rendered images, stereo + EKF (§5.6.2,
+// What must be shown: the closed-loop grasp from rendered images, stereo + EKF (§5.6.2,
 // verged rig, parallax setting, seed 1), beside the same run from exact projections. The
 // detector's centroids are within 0.05 px of the rendered centres on average, no whole marker
 // is missed, and the tracking error differs from the exact run's by less than 1 px.
 TEST(PixelLoop, StereoEkfGraspsFromRenderedImagesBesideExactProjections) {
-  const PixelRun img = run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged, Predictor::ekf, Feed::pixels, 1);
-  const PixelRun exact = run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged, Predictor::ekf, Feed::exact, 1);
+  const PixelRun img = run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged,
+                                            Predictor::ekf, Feed::pixels, 1);
+  const PixelRun exact = run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged,
+                                              Predictor::ekf, Feed::exact, 1);
   EXPECT_TRUE(img.run.metrics.grasped);
   EXPECT_TRUE(exact.run.metrics.grasped);
   EXPECT_EQ(img.front_end.images, 2 * (15 * 30 + 1));
   EXPECT_EQ(img.front_end.whole_not_found, 0);
   EXPECT_LT(img.front_end.mean_error_px, 0.05);
   EXPECT_EQ(img.run.metrics.lost_point_frames, 0);
-  EXPECT_LT(std::abs(img.run.metrics.max_tracking_error_px - exact.run.metrics.max_tracking_error_px), 1.0);
+  EXPECT_LT(
+      std::abs(img.run.metrics.max_tracking_error_px - exact.run.metrics.max_tracking_error_px),
+      1.0);
   EXPECT_EQ(exact.front_end.images, 0);
   RecordProperty("images_track_px", std::to_string(img.run.metrics.max_tracking_error_px));
   RecordProperty("exact_track_px", std::to_string(exact.run.metrics.max_tracking_error_px));
@@ -151,15 +160,17 @@ TEST(PixelLoop, StereoEkfGraspsFromRenderedImagesBesideExactProjections) {
 }
 
 // The front end is only as good as its colour test: at brightness 0.6 the fixed RGB
-// tolerances find no marker (issue 12's detection table), so the servo never gets a frame and
-// stops; HSV grasps. Mono, fixed target.
+// tolerances find no marker (the detection table of docs/vision.md), so the servo never gets a
+// frame and stops; HSV grasps. Mono, fixed target.
 TEST(PixelLoop, DarkImagesStopTheRgbServoAndNotTheHsvOne) {
   PixelSetup px;
   px.render.gain = 0.6;
   px.method = vision::ColorMethod::rgb;
-  const PixelRun rgb = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono, Predictor::raw, Feed::pixels, 1, px);
+  const PixelRun rgb = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono,
+                                            Predictor::raw, Feed::pixels, 1, px);
   px.method = vision::ColorMethod::hsv;
-  const PixelRun hsv = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono, Predictor::raw, Feed::pixels, 1, px);
+  const PixelRun hsv = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono,
+                                            Predictor::raw, Feed::pixels, 1, px);
   EXPECT_EQ(rgb.run.metrics.lost_point_frames, 20 * 30 + 1);
   EXPECT_FALSE(rgb.run.metrics.grasped);
   EXPECT_TRUE(std::isinf(rgb.run.metrics.convergence_time_s));
@@ -172,7 +183,9 @@ Metrics calibrated_run(double deg, bool taught, unsigned seed, Predictor p = Pre
   PixelSetup px;
   px.calibration_error_deg = deg;
   px.taught_desired = taught;
-  return run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged, p, Feed::exact, seed, px).run.metrics;
+  return run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged, p, Feed::exact, seed,
+                              px)
+      .run.metrics;
 }
 
 // Thesis §5.6.2: "if the transformation matrices are not properly calculated, there exists a
@@ -187,14 +200,16 @@ Metrics calibrated_run(double deg, bool taught, unsigned seed, Predictor p = Pre
 TEST(PixelClaims, ARigCalibrationErrorLeavesNoSteadyWzButMovesAModelSStarsGrasp) {
   for (double deg : {5.0, -5.0}) {
     double sum = 0;
-    for (unsigned seed = 1; seed <= 10; ++seed) sum += calibrated_run(deg, true, seed).steady_twist(5) * 180 / M_PI;
+    for (unsigned seed = 1; seed <= 10; ++seed)
+      sum += calibrated_run(deg, true, seed).steady_twist(5) * 180 / M_PI;
     EXPECT_LT(std::abs(sum / 10), 0.2) << deg << " deg";
   }
   int missed = 0, taught_as_perfect = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const double perfect = calibrated_run(0, true, seed, Predictor::kf).grasp_error_mm;
     missed += calibrated_run(2, false, seed, Predictor::kf).grasp_error_mm > 15 ? 1 : 0;
-    taught_as_perfect += std::abs(calibrated_run(2, true, seed, Predictor::kf).grasp_error_mm - perfect) < 2 ? 1 : 0;
+    taught_as_perfect +=
+        std::abs(calibrated_run(2, true, seed, Predictor::kf).grasp_error_mm - perfect) < 2 ? 1 : 0;
   }
   EXPECT_GE(missed, 9);
   EXPECT_GE(taught_as_perfect, 9);
@@ -202,7 +217,8 @@ TEST(PixelClaims, ARigCalibrationErrorLeavesNoSteadyWzButMovesAModelSStarsGrasp)
   RecordProperty("taught_as_perfect", taught_as_perfect);
   PixelSetup px;
   px.calibration_error_deg = 5;
-  const PixelRun fixed = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::verged, Predictor::raw, Feed::exact, 1, px);
+  const PixelRun fixed = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::verged,
+                                              Predictor::raw, Feed::exact, 1, px);
   EXPECT_LT(std::abs(fixed.run.metrics.steady_twist(5)) * 180 / M_PI, 0.02);
   EXPECT_TRUE(fixed.run.metrics.grasped);
 }

@@ -1,4 +1,4 @@
-// The marker renderer (sim/render.hpp, issue 12) through the detector (vision/markers.hpp): a
+// The marker renderer (sim/render.hpp) through the detector (vision/markers.hpp): a
 // run can go render → detect. Noise-free at gain 1 the detected centres are within 0.1 px of
 // where the renderer drew each disc, for both colour tests; at gain 0.6 HSV finds every
 // marker; noise, blur and an occluder do what they say.
@@ -47,10 +47,12 @@ double worst_error(ColorMethod method, const RenderConfig& rc, int frames, unsig
       ++whole;
       const Blob& b = det.blobs()[i];
       if (!b.found) return -1;
-      worst = std::max(worst, std::hypot(b.u_weighted - drawn[i].uv.x(), b.v_weighted - drawn[i].uv.y()));
+      worst = std::max(worst,
+                       std::hypot(b.u_weighted - drawn[i].uv.x(), b.v_weighted - drawn[i].uv.y()));
     }
   }
-  EXPECT_GT(whole, 2 * frames);  // most markers were whole in the image: the test measured something
+  EXPECT_GT(whole,
+            2 * frames);  // most markers were whole in the image: the test measured something
   return worst;
 }
 
@@ -116,7 +118,8 @@ TEST(MarkerRenderer, AnOccluderHidesAMarkerAndTheStereoPairIsDrawnFromOneScene) 
     EXPECT_NEAR(dl[i].uv.x() - dr[i].uv.x(), ideal.fx * 0.12 / p.z(), 1e-9);  // disparity f b / Z
     EXPECT_NEAR(dl[i].uv.y(), dr[i].uv.y(), 1e-9);
   }
-  EXPECT_THROW(clear.render(cam, pose, {}, l = Image(10, 10, PixelFormat::rgb8)), std::invalid_argument);
+  EXPECT_THROW(clear.render(cam, pose, {}, l = Image(10, 10, PixelFormat::rgb8)),
+               std::invalid_argument);
   RenderConfig bad;
   bad.gain = -1;
   EXPECT_THROW(MarkerRenderer(10, 10, bad), std::invalid_argument);

@@ -1,6 +1,6 @@
-#include "parallax/sim/target_motion.hpp"
-
 #include <gtest/gtest.h>
+
+#include "parallax/sim/target_motion.hpp"
 
 namespace {
 
@@ -31,7 +31,10 @@ TEST(TargetMotion, CircleConstantVelocityAndFixed) {
   EXPECT_LT(c.state(0).position.norm(), 1e-12);  // starts where it is told
   EXPECT_NEAR(fd_speed(c, 3.3), 0.05, 1e-6);
   EXPECT_NEAR((c.state(2 * M_PI * 0.1 / 0.05).position).norm(), 0.0, 1e-9);  // one lap
-  EXPECT_NEAR((c.state(1.0).velocity - (c.state(1.0 + 1e-6).position - c.state(1.0 - 1e-6).position) / 2e-6).norm(), 0, 1e-6);
+  EXPECT_NEAR(
+      (c.state(1.0).velocity - (c.state(1.0 + 1e-6).position - c.state(1.0 - 1e-6).position) / 2e-6)
+          .norm(),
+      0, 1e-6);
   const TargetMotion v = TargetMotion::constant_velocity(V3(1, 2, 3), V3(0.01, 0, -0.02));
   EXPECT_TRUE(v.state(10).position.isApprox(V3(1.1, 2, 2.8)));
   const TargetMotion f = TargetMotion::fixed(V3(0.4, 0.1, 0));
@@ -52,14 +55,15 @@ TEST(TargetMotion, RandomSmoothIsSeededSmoothAndPlanar) {
     amax = std::max(amax, (a.state(t + 0.01).velocity - a.state(t).velocity).norm() / 0.01);
     EXPECT_EQ(a.state(t).position.z(), 0.0);
   }
-  EXPECT_LT(vmax, 0.1);   // a few times the typical speed at most
-  EXPECT_LT(amax, 0.2);   // smooth: bounded acceleration [m/s²]
+  EXPECT_LT(vmax, 0.1);  // a few times the typical speed at most
+  EXPECT_LT(amax, 0.2);  // smooth: bounded acceleration [m/s²]
 }
 
 TEST(TargetMotion, BadParametersThrow) {
   EXPECT_THROW(TargetMotion::circle(V3::Zero(), 0.0, 0.1), std::invalid_argument);
   EXPECT_THROW(TargetMotion::sinusoid(V3::Zero(), -1.0), std::invalid_argument);
-  EXPECT_THROW(TargetMotion::constant_velocity(V3::Zero(), V3(std::nan(""), 0, 0)), std::invalid_argument);
+  EXPECT_THROW(TargetMotion::constant_velocity(V3::Zero(), V3(std::nan(""), 0, 0)),
+               std::invalid_argument);
 }
 
 }  // namespace

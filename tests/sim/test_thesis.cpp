@@ -1,11 +1,11 @@
 // Thesis §4.2 on the closed-loop simulator: the pose fit behind the scenarios, the one grasp
 // pose, the two settings, and every claim docs/results.md makes about orderings, asserted over
-// seeds (issue 11).
+// seeds.
 #include <gtest/gtest.h>
 
 #include <functional>
-#include <random>
 #include <map>
+#include <random>
 
 #include "thesis/experiments.hpp"
 
@@ -52,14 +52,15 @@ TEST(ThesisScenarios, TheThesisPixelsAreViewsOfASquare) {
   const Points<double, 4> pts = square_target(0.05);
   Pose<double> guess = Pose<double>::Identity();
   guess.translation() = Vec3<double>(0, 0, 0.15);
-  for (const auto& px : {ThesisPixels::initial(), ThesisPixels::fixed_desired(), ThesisPixels::grasp_desired()}) {
+  for (const auto& px :
+       {ThesisPixels::initial(), ThesisPixels::fixed_desired(), ThesisPixels::grasp_desired()}) {
     const PoseFit fit = fit_pose<4>(cam.camera, pts, px, guess);
     EXPECT_EQ(fit.status, Status::ok);
     EXPECT_LT(fit.rms_px, 0.5);
   }
 }
 
-// One grasp pose per task for every sensor (issue 11): every sensor sees every point with the
+// One grasp pose per task for every sensor: every sensor sees every point with the
 // margin there, and it had to move back from where the thesis's grasp pixels put the mono camera
 // (a stereo camera 4 cm off-axis cannot see a target 5 cm ahead that fills the mono image).
 TEST(ThesisScenarios, OneGraspPoseKeepsTheTargetInEveryImageOfEverySensor) {
@@ -67,11 +68,13 @@ TEST(ThesisScenarios, OneGraspPoseKeepsTheTargetInEveryImageOfEverySensor) {
   const ThesisSetup setup;
   for (Task task : {Task::fixed, Task::moving}) {
     double backoff = -1;
-    const auto& px = task == Task::fixed ? ThesisPixels::fixed_desired() : ThesisPixels::grasp_desired();
+    const auto& px =
+        task == Task::fixed ? ThesisPixels::fixed_desired() : ThesisPixels::grasp_desired();
     const double margin = task == Task::fixed ? setup.view_margin_px : setup.moving_view_margin_px;
     const Pose<double> g = grasp_pose(task, setup, cam, px, margin, &backoff);
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-      EXPECT_GE(view_margin(c, setup, task, cam, g, square_target(setup.target_side)), margin) << to_string(c);
+      EXPECT_GE(view_margin(c, setup, task, cam, g, square_target(setup.target_side)), margin)
+          << to_string(c);
     EXPECT_GT(backoff, 0.03);
     // The scenarios of every sensor share it.
     const Scenario a = thesis_moving_scenario(Camera::mono, setup, cam);
@@ -108,8 +111,10 @@ TEST(ThesisScenarios, EverySettingRunsEveryPredictor) {
     ThesisSetup setup = setup_for(s);
     setup.moving_duration = 1.5;
     for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
-      const ThesisRun r = run_thesis_moving(Camera::verged, p, MovingLaw::integral, setup, tuning_for(s), demo_camera());
-      EXPECT_TRUE(std::isfinite(r.metrics.max_tracking_error_px)) << to_string(s) << " " << to_string(p);
+      const ThesisRun r = run_thesis_moving(Camera::verged, p, MovingLaw::integral, setup,
+                                            tuning_for(s), demo_camera());
+      EXPECT_TRUE(std::isfinite(r.metrics.max_tracking_error_px))
+          << to_string(s) << " " << to_string(p);
       EXPECT_GT(r.metrics.max_tracking_error_px, 0.0);
       EXPECT_EQ(r.metrics.stopped_cycles, 0) << to_string(s) << " " << to_string(p);
       EXPECT_TRUE(r.metrics.limits_respected);
@@ -118,7 +123,7 @@ TEST(ThesisScenarios, EverySettingRunsEveryPredictor) {
 }
 
 // ---- Claims of docs/results.md, each asserted as the fraction of seeds 1..kSeeds for which it
-// holds, against a stated threshold (issue 11). The fractions over seeds 1–20 are in
+// holds, against a stated threshold. The fractions over seeds 1–20 are in
 // docs/results.md; each threshold is at least one seed in ten below the fraction measured over
 // seeds 1–10, so a change that breaks a claim in two seeds of ten fails the test.
 
@@ -137,7 +142,8 @@ Runs moving_runs(Setting s, Predictor p, MovingLaw l) {
   Runs r;
   for (unsigned seed = 1; seed <= kSeeds; ++seed)
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-      r[seed][c] = run_thesis_moving(c, p, l, setup_for(s), tuning_for(s), camera_with_seed(seed)).metrics;
+      r[seed][c] =
+          run_thesis_moving(c, p, l, setup_for(s), tuning_for(s), camera_with_seed(seed)).metrics;
   return r;
 }
 
@@ -169,12 +175,12 @@ void check_sane(const Runs& runs, bool mono_may_stop = false) {
     }
 }
 
-#define EXPECT_FRACTION_AT_LEAST(claim, f, threshold)                      \
-  do {                                                                    \
-    const double f_ = (f);                                                \
-    RecordProperty(claim, std::to_string(f_));                           \
-    EXPECT_GE(f_, threshold) << claim << ": holds for " << f_ * kSeeds    \
-                             << " of " << kSeeds << " seeds";             \
+#define EXPECT_FRACTION_AT_LEAST(claim, f, threshold)                                      \
+  do {                                                                                     \
+    const double f_ = (f);                                                                 \
+    RecordProperty(claim, std::to_string(f_));                                             \
+    EXPECT_GE(f_, threshold) << claim << ": holds for " << f_ * kSeeds << " of " << kSeeds \
+                             << " seeds";                                                  \
   } while (0)
 
 // §4.2.1 in the thesis setting (mono at 1 m): both stereo rigs settle (stay within 5 px) before
@@ -185,13 +191,23 @@ TEST(ThesisClaims, ThesisSettingFixedTargetStereoSettlesFirstMonoTouchesFirst) {
   const Runs r = fixed_runs(Setting::thesis);
   check_sane(r);
   for (Camera c : {Camera::parallel, Camera::verged}) {
-    EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_settles_before_mono_1m",
-                             fraction([&](unsigned s) { return r.at(s).at(c).settling_time_s < r.at(s).at(Camera::mono).settling_time_s; }), 0.9);
-    EXPECT_FRACTION_AT_LEAST(std::string("mono_1m_within_5px_before_") + to_string(c),
-                             fraction([&](unsigned s) { return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s; }), 0.5);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string(to_string(c)) + "_settles_before_mono_1m", fraction([&](unsigned s) {
+          return r.at(s).at(c).settling_time_s < r.at(s).at(Camera::mono).settling_time_s;
+        }),
+        0.9);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string("mono_1m_within_5px_before_") + to_string(c), fraction([&](unsigned s) {
+          return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s;
+        }),
+        0.5);
   }
   EXPECT_FRACTION_AT_LEAST("every_sensor_grasps", fraction([&](unsigned s) {
-    return r.at(s).at(Camera::mono).grasped && r.at(s).at(Camera::parallel).grasped && r.at(s).at(Camera::verged).grasped; }), 0.9);
+                             return r.at(s).at(Camera::mono).grasped &&
+                                    r.at(s).at(Camera::parallel).grasped &&
+                                    r.at(s).at(Camera::verged).grasped;
+                           }),
+                           0.9);
 }
 
 // §4.2.1 in the parallax setting (mono at Z*): the mono servo is within 5 px and settles before
@@ -200,10 +216,16 @@ TEST(ThesisClaims, ParallaxSettingFixedTargetMonoAtZStarIsFirst) {
   const Runs r = fixed_runs(Setting::parallax);
   check_sane(r);
   for (Camera c : {Camera::parallel, Camera::verged}) {
-    EXPECT_FRACTION_AT_LEAST(std::string("mono_zstar_settles_before_") + to_string(c),
-                             fraction([&](unsigned s) { return r.at(s).at(Camera::mono).settling_time_s < r.at(s).at(c).settling_time_s; }), 0.9);
-    EXPECT_FRACTION_AT_LEAST(std::string("mono_zstar_within_5px_before_") + to_string(c),
-                             fraction([&](unsigned s) { return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string("mono_zstar_settles_before_") + to_string(c), fraction([&](unsigned s) {
+          return r.at(s).at(Camera::mono).settling_time_s < r.at(s).at(c).settling_time_s;
+        }),
+        0.9);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string("mono_zstar_within_5px_before_") + to_string(c), fraction([&](unsigned s) {
+          return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s;
+        }),
+        0.9);
   }
 }
 
@@ -221,19 +243,31 @@ TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnSter
     for (Camera c : {Camera::parallel, Camera::verged}) {
       const std::string cn = std::string(to_string(c)) + "_" + name;
       EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono", fraction([&](unsigned s) {
-        return r.at(s).at(c).max_tracking_error_px < r.at(s).at(Camera::mono).max_tracking_error_px; }), 0.9);
-      EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono_after_start", fraction([&](unsigned s) {
-        return r.at(s).at(c).max_tracking_error_after_start_px < r.at(s).at(Camera::mono).max_tracking_error_after_start_px; }), 0.9);
-      EXPECT_FRACTION_AT_LEAST(cn + "_grasps", fraction([&](unsigned s) { return r.at(s).at(c).grasped; }), 0.7);
+                                 return r.at(s).at(c).max_tracking_error_px <
+                                        r.at(s).at(Camera::mono).max_tracking_error_px;
+                               }),
+                               0.9);
+      EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono_after_start",
+                               fraction([&](unsigned s) {
+                                 return r.at(s).at(c).max_tracking_error_after_start_px <
+                                        r.at(s).at(Camera::mono).max_tracking_error_after_start_px;
+                               }),
+                               0.9);
+      EXPECT_FRACTION_AT_LEAST(cn + "_grasps",
+                               fraction([&](unsigned s) { return r.at(s).at(c).grasped; }), 0.7);
     }
-    EXPECT_FRACTION_AT_LEAST("mono_" + name + "_does_not_grasp",
-                             fraction([&](unsigned s) { return !r.at(s).at(Camera::mono).grasped; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(
+        "mono_" + name + "_does_not_grasp",
+        fraction([&](unsigned s) { return !r.at(s).at(Camera::mono).grasped; }), 0.9);
   }
   for (Camera c : {Camera::parallel, Camera::verged}) {
-    EXPECT_FRACTION_AT_LEAST(std::string("ekf_best_on_") + to_string(c), fraction([&](unsigned s) {
-      const double e = by[Predictor::ekf].at(s).at(c).max_tracking_error_after_start_px;
-      return e < by[Predictor::kf].at(s).at(c).max_tracking_error_after_start_px &&
-             e < by[Predictor::rls].at(s).at(c).max_tracking_error_after_start_px; }), 0.8);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string("ekf_best_on_") + to_string(c), fraction([&](unsigned s) {
+          const double e = by[Predictor::ekf].at(s).at(c).max_tracking_error_after_start_px;
+          return e < by[Predictor::kf].at(s).at(c).max_tracking_error_after_start_px &&
+                 e < by[Predictor::rls].at(s).at(c).max_tracking_error_after_start_px;
+        }),
+        0.8);
   }
 }
 
@@ -250,27 +284,42 @@ TEST(ThesisClaims, ParallaxSettingMovingTarget) {
     check_sane(by[p]);
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
       EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_" + to_string(p) + "_grasps",
-                               fraction([&](unsigned s) { return by[p].at(s).at(c).grasped; }), 0.9);
+                               fraction([&](unsigned s) { return by[p].at(s).at(c).grasped; }),
+                               0.9);
   }
-  auto after = [&](Predictor p, unsigned s, Camera c) { return by[p].at(s).at(c).max_tracking_error_after_start_px; };
+  auto after = [&](Predictor p, unsigned s, Camera c) {
+    return by[p].at(s).at(c).max_tracking_error_after_start_px;
+  };
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-    EXPECT_FRACTION_AT_LEAST(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c), fraction([&](unsigned s) {
-      return after(Predictor::ekf, s, c) < after(Predictor::kf, s, c) && after(Predictor::ekf, s, c) < after(Predictor::rls, s, c); }), 0.8);
+    EXPECT_FRACTION_AT_LEAST(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c),
+                             fraction([&](unsigned s) {
+                               return after(Predictor::ekf, s, c) < after(Predictor::kf, s, c) &&
+                                      after(Predictor::ekf, s, c) < after(Predictor::rls, s, c);
+                             }),
+                             0.8);
   for (Camera c : {Camera::parallel, Camera::verged}) {
     for (Predictor p : {Predictor::ekf, Predictor::ukf})
-      EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_" + to_string(p) + "_tracks_better_than_mono_after_start",
-                               fraction([&](unsigned s) { return after(p, s, c) < after(p, s, Camera::mono); }), 0.7);
+      EXPECT_FRACTION_AT_LEAST(
+          std::string(to_string(c)) + "_" + to_string(p) + "_tracks_better_than_mono_after_start",
+          fraction([&](unsigned s) { return after(p, s, c) < after(p, s, Camera::mono); }), 0.7);
     for (Predictor p : {Predictor::kf, Predictor::rls})
-      EXPECT_FRACTION_AT_LEAST(std::string("mono_") + to_string(p) + "_tracks_at_least_as_well_as_" + to_string(c),
-                               fraction([&](unsigned s) { return after(p, s, Camera::mono) <= after(p, s, c); }), 0.9);
+      EXPECT_FRACTION_AT_LEAST(
+          std::string("mono_") + to_string(p) + "_tracks_at_least_as_well_as_" + to_string(c),
+          fraction([&](unsigned s) { return after(p, s, Camera::mono) <= after(p, s, c); }), 0.9);
     for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
       const std::string pc = std::string(to_string(p)) + "_" + to_string(c);
       // Over the whole run (the start-up's maximum): mono ≤ the rig in 17–20/20 seeds, 7–10/10.
       EXPECT_FRACTION_AT_LEAST("mono_whole_run_at_most_" + pc, fraction([&](unsigned s) {
-        return by[p].at(s).at(Camera::mono).max_tracking_error_px <= by[p].at(s).at(c).max_tracking_error_px; }), 0.6);
+                                 return by[p].at(s).at(Camera::mono).max_tracking_error_px <=
+                                        by[p].at(s).at(c).max_tracking_error_px;
+                               }),
+                               0.6);
       // Under PI mono is within 5 px first: 15–20/20 seeds, 9–10/10.
       EXPECT_FRACTION_AT_LEAST("mono_within_5px_before_" + pc, fraction([&](unsigned s) {
-        return by[p].at(s).at(Camera::mono).convergence_time_s < by[p].at(s).at(c).convergence_time_s; }), 0.8);
+                                 return by[p].at(s).at(Camera::mono).convergence_time_s <
+                                        by[p].at(s).at(c).convergence_time_s;
+                               }),
+                               0.8);
     }
   }
   const Runs ff = moving_runs(Setting::parallax, Predictor::kf, MovingLaw::predictor_feedforward);
@@ -279,10 +328,17 @@ TEST(ThesisClaims, ParallaxSettingMovingTarget) {
     const Runs& pi = by[Predictor::kf];
     // Finite first: against a PI run that never converges (inf) the comparison alone could not
     // fail.
-    EXPECT_FRACTION_AT_LEAST(std::string("ff_sooner_than_pi_on_") + to_string(c), fraction([&](unsigned s) {
-      return std::isfinite(ff.at(s).at(c).convergence_time_s) && ff.at(s).at(c).convergence_time_s < pi.at(s).at(c).convergence_time_s; }), 0.9);
-    EXPECT_FRACTION_AT_LEAST(std::string("ff_smaller_late_error_on_") + to_string(c), fraction([&](unsigned s) {
-      return ff.at(s).at(c).steady_error_px < pi.at(s).at(c).steady_error_px; }), 0.9);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string("ff_sooner_than_pi_on_") + to_string(c), fraction([&](unsigned s) {
+          return std::isfinite(ff.at(s).at(c).convergence_time_s) &&
+                 ff.at(s).at(c).convergence_time_s < pi.at(s).at(c).convergence_time_s;
+        }),
+        0.9);
+    EXPECT_FRACTION_AT_LEAST(
+        std::string("ff_smaller_late_error_on_") + to_string(c), fraction([&](unsigned s) {
+          return ff.at(s).at(c).steady_error_px < pi.at(s).at(c).steady_error_px;
+        }),
+        0.9);
     EXPECT_FRACTION_AT_LEAST(std::string("ff_grasps_on_") + to_string(c),
                              fraction([&](unsigned s) { return ff.at(s).at(c).grasped; }), 0.9);
   }

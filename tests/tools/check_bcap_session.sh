@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# parallax_stream's b-CAP session against parallax_rc8_sim, two processes on loopback (issue 14).
+# parallax_stream's b-CAP session against parallax_rc8_sim, two processes on loopback.
 # One case per ctest, each stops by itself:
 #   check_bcap_session.sh BIN_DIR WORK_DIR PORT CASE
 #   session   a whole session: exit 0, and the simulator's log shows the session in order

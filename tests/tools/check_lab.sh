@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The thesis's two-PC system as three processes on loopback (issue 14): parallax_rc8_sim (the
+# The thesis's two-PC system as three processes on loopback: parallax_rc8_sim (the
 # controller), parallax_robot (the robot PC) and parallax_vision (the vision PC and the world),
 # on the §5.6 moving-target grasp of examples/lab_scene.hpp, beside the in-process run of the
 # same scene. One case per ctest, each stops by itself:

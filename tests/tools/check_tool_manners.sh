@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tool manners of every example program (issue 10), one ctest. Usage:
+# Tool manners of every example program, one ctest. Usage:
 #   check_tool_manners.sh BIN_DIR WORK_DIR PORT
 # For each program: --help prints usage to stdout and exits 0; an unknown option says
 # "unknown option --x" on stderr and exits 2; a bad value names the option; a stray argument

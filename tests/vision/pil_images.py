@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the images test_pil.cpp reads, with another tool than this project (PIL, issue 12).
+"""Writes the images test_pil.cpp reads, with another tool than this project (PIL).
 
     pil_images.py OUT_DIR
 

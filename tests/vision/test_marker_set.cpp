@@ -1,4 +1,4 @@
-// Detected markers → servo features (vision/marker_set.hpp, issue 12): the centroids go
+// Detected markers → servo features (vision/marker_set.hpp): the centroids go
 // through the camera model to the same normalized features a projection gives, a marker not
 // found flags its point, and a stereo pair whose rays do not meet (markers swapped between the
 // images, another object of the colour) is refused by the rig check while the others are used.
@@ -66,7 +66,9 @@ TEST(MarkerSet, StereoPairsAreCheckedAgainstTheRig) {
   EXPECT_NE(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
   for (int i : {0, 3}) {
     EXPECT_NE(pairs[static_cast<std::size_t>(i)], Status::ok) << i;
-    EXPECT_FALSE(valid[static_cast<std::size_t>(2 * i)] || valid[static_cast<std::size_t>(2 * i + 1)]) << i;
+    EXPECT_FALSE(valid[static_cast<std::size_t>(2 * i)] ||
+                 valid[static_cast<std::size_t>(2 * i + 1)])
+        << i;
     EXPECT_EQ(s.segment<4>(4 * i), Eigen::Vector4d::Zero());
   }
   for (int i : {1, 2}) {
@@ -83,7 +85,8 @@ TEST(MarkerSet, StereoPairsAreCheckedAgainstTheRig) {
   EXPECT_EQ(pairs[0], Status::ok);
   r[1].v_weighted -= 56;
   EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
-  EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs, 0.002), Status::outlier);
+  EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs, 0.002),
+            Status::outlier);
   EXPECT_EQ(pairs[1], Status::outlier);
   // Not found on one side.
   r[1] = Blob();

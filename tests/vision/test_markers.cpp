@@ -1,5 +1,5 @@
 // The colour tests and the marker detector (vision/color.hpp, vision/markers.hpp; thesis §5.5,
-// eqs 5.1–5.2; issue 12) on images drawn here by an independent routine: discs of exact
+// eqs 5.1–5.2) on images drawn here by an independent routine: discs of exact
 // area coverage (16 × 16 samples per pixel) over a textured background, at random sub-pixel
 // centres, with a brightness gain. The PIL-drawn images of another tool: test_pil.cpp.
 #include <gtest/gtest.h>
@@ -65,11 +65,11 @@ TEST(ColorTest, HsvHueWrapsAroundRedAndRgbToleranceIsPerChannel) {
   MarkerColor red = default_markers()[0];
   red.hue_tolerance_deg = 20;
   const ColorTest hsv(red, ColorMethod::hsv), rgb(red, ColorMethod::rgb);
-  EXPECT_TRUE(hsv(255, 0, 60));    // hue 345.9°
-  EXPECT_TRUE(hsv(255, 60, 0));    // hue 14.1°
-  EXPECT_FALSE(hsv(255, 120, 0));  // hue 28.2°
-  EXPECT_FALSE(hsv(255, 0, 120));  // hue 331.8°
-  EXPECT_FALSE(hsv(30, 0, 0));     // too dark (value 0.12 < 0.15)
+  EXPECT_TRUE(hsv(255, 0, 60));      // hue 345.9°
+  EXPECT_TRUE(hsv(255, 60, 0));      // hue 14.1°
+  EXPECT_FALSE(hsv(255, 120, 0));    // hue 28.2°
+  EXPECT_FALSE(hsv(255, 0, 120));    // hue 331.8°
+  EXPECT_FALSE(hsv(30, 0, 0));       // too dark (value 0.12 < 0.15)
   EXPECT_FALSE(hsv(255, 200, 200));  // too pale (saturation 0.22 < 0.5)
   EXPECT_TRUE(rgb(200, 55, 40));
   EXPECT_FALSE(rgb(194, 0, 0));  // R off by 61 > 60
@@ -112,7 +112,8 @@ TEST(MarkerDetector, FindsEveryMarkerWithinATenthOfAPixel) {
       for (int i = 0; i < 4; ++i) {
         const Blob& b = det.blobs()[static_cast<std::size_t>(i)];
         ASSERT_TRUE(b.found) << to_string(method) << " marker " << i;
-        worst_weighted = std::max(worst_weighted, std::hypot(b.u_weighted - discs[i].u, b.v_weighted - discs[i].v));
+        worst_weighted = std::max(worst_weighted,
+                                  std::hypot(b.u_weighted - discs[i].u, b.v_weighted - discs[i].v));
         worst_plain = std::max(worst_plain, std::hypot(b.u - discs[i].u, b.v - discs[i].v));
         const double area = M_PI * discs[i].radius * discs[i].radius;
         EXPECT_NEAR(b.area, area, 0.25 * area);
@@ -209,7 +210,8 @@ TEST(MarkerDetector, BgrRowPaddingAndGreyGiveTheSameAnswers) {
   for (int v = 0; v < 140; ++v)
     std::copy(rgb.view().row(v), rgb.view().row(v) + 160 * 3, padded.begin() + v * (160 * 3 + 13));
   const ImageView padded_view{padded.data(), 160, 140, 160 * 3 + 13, PixelFormat::rgb8};
-  MarkerDetector a(160, 140, default_markers()), b(160, 140, default_markers()), c(160, 140, default_markers());
+  MarkerDetector a(160, 140, default_markers()), b(160, 140, default_markers()),
+      c(160, 140, default_markers());
   ASSERT_EQ(a.detect(rgb.view()), Status::ok);
   ASSERT_EQ(b.detect(bgr.view()), Status::ok);
   ASSERT_EQ(c.detect(padded_view), Status::ok);

@@ -1,12 +1,11 @@
-// The optional OpenCV component (vision/opencv.hpp, issue 12), built where OpenCV is installed:
+// The optional OpenCV component (vision/opencv.hpp), built where OpenCV is installed:
 // a cv::Mat is viewed without a copy (also a sub-matrix, through its step); anti-aliased discs
 // drawn by OpenCV's own cv::circle at sub-pixel centres are found at their centres; PNG and
 // JPEG files written by PIL (tests/vision/pil_images.py) are read with PIL's values.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "parallax/vision/markers.hpp"
@@ -49,8 +48,11 @@ TEST(OpenCvView, DiscsDrawnByOpenCvAreFoundAtTheirCentres) {
       cu[i] = 50 + 110 * (i % 2) + jitter(gen);
       cv_[i] = 50 + 100 * (i / 2) + jitter(gen);
       // 8 fractional bits of sub-pixel position and radius, anti-aliased.
-      cv::circle(m, cv::Point(static_cast<int>(std::lround(cu[i] * 256)), static_cast<int>(std::lround(cv_[i] * 256))),
-                 static_cast<int>(std::lround((8 + trial % 6) * 256)), bgr[i], cv::FILLED, cv::LINE_AA, 8);
+      cv::circle(m,
+                 cv::Point(static_cast<int>(std::lround(cu[i] * 256)),
+                           static_cast<int>(std::lround(cv_[i] * 256))),
+                 static_cast<int>(std::lround((8 + trial % 6) * 256)), bgr[i], cv::FILLED,
+                 cv::LINE_AA, 8);
     }
     ASSERT_EQ(det.detect(view_of(m)), Status::ok);
     for (int i = 0; i < 4; ++i) {
@@ -73,18 +75,23 @@ TEST(OpenCvFiles, PngAndJpegWrittenByPilAreRead) {
   EXPECT_EQ(png.pixels, ppm.pixels);  // lossless: PIL's values exactly
   const Image jpg = read_image(kDir + "/markers.jpg");
   const Image ref = read_pnm(kDir + "/markers.ppm");
-  MarkerDetector a(jpg.width, jpg.height, default_markers()), b(ref.width, ref.height, default_markers());
+  MarkerDetector a(jpg.width, jpg.height, default_markers()),
+      b(ref.width, ref.height, default_markers());
   ASSERT_EQ(a.detect(jpg.view()), Status::ok);
   ASSERT_EQ(b.detect(ref.view()), Status::ok);
   for (std::size_t i = 0; i < 4; ++i) {
     ASSERT_TRUE(a.blobs()[i].found) << i;
-    EXPECT_LT(std::hypot(a.blobs()[i].u_weighted - b.blobs()[i].u, a.blobs()[i].v_weighted - b.blobs()[i].v), 0.25) << i;
+    EXPECT_LT(std::hypot(a.blobs()[i].u_weighted - b.blobs()[i].u,
+                         a.blobs()[i].v_weighted - b.blobs()[i].v),
+              0.25)
+        << i;
   }
 }
 
 TEST(OpenCvFiles, RoundTripAndErrorsNameTheFile) {
   Image img(9, 4, PixelFormat::rgb8);
-  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = static_cast<std::uint8_t>(i * 7);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i)
+    img.pixels[i] = static_cast<std::uint8_t>(i * 7);
   const std::string path = ::testing::TempDir() + "parallax_cv.png";
   write_image(path, img.view());
   EXPECT_EQ(read_image(path).pixels, img.pixels);

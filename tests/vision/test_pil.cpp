@@ -1,4 +1,4 @@
-// Images this project did not draw (issue 12): PPM and PGM files written by Python's PIL
+// Images this project did not draw: PPM and PGM files written by Python's PIL
 // (tests/vision/pil_images.py, run by ctest before this test) are read with the values PIL
 // wrote, and the detector finds PIL's discs at their centres. Skipped (not passed) when the
 // files are missing: ctest's fixture runs the script, which exits 77 without python3-pil.
@@ -26,7 +26,8 @@ int value(int u, int v, int k) {
 bool have(const std::string& f) { return std::ifstream(kDir + "/" + f).good(); }
 
 TEST(PilImages, PpmAndPgmWrittenByPilReadBackExactly) {
-  if (!have("pattern.ppm")) GTEST_SKIP() << "no PIL images in " << kDir << " (python3-pil missing?)";
+  if (!have("pattern.ppm"))
+    GTEST_SKIP() << "no PIL images in " << kDir << " (python3-pil missing?)";
   const Image rgb = read_pnm(kDir + "/pattern.ppm");
   const Image grey = read_pnm(kDir + "/pattern.pgm");
   ASSERT_EQ(rgb.width, 37);
@@ -35,13 +36,16 @@ TEST(PilImages, PpmAndPgmWrittenByPilReadBackExactly) {
   ASSERT_EQ(grey.format, PixelFormat::gray8);
   for (int v = 0; v < 23; ++v)
     for (int u = 0; u < 37; ++u) {
-      for (int k = 0; k < 3; ++k) ASSERT_EQ(rgb.pixels[static_cast<std::size_t>(3 * (v * 37 + u) + k)], value(u, v, k)) << u << "," << v;
+      for (int k = 0; k < 3; ++k)
+        ASSERT_EQ(rgb.pixels[static_cast<std::size_t>(3 * (v * 37 + u) + k)], value(u, v, k))
+            << u << "," << v;
       ASSERT_EQ(grey.pixels[static_cast<std::size_t>(v * 37 + u)], value(u, v, 0));
     }
 }
 
 TEST(PilImages, DetectorFindsPilDiscsAtTheirCentres) {
-  if (!have("markers.ppm")) GTEST_SKIP() << "no PIL images in " << kDir << " (python3-pil missing?)";
+  if (!have("markers.ppm"))
+    GTEST_SKIP() << "no PIL images in " << kDir << " (python3-pil missing?)";
   std::ifstream csv(kDir + "/markers.csv");
   std::string line;
   std::getline(csv, line);

@@ -1,4 +1,4 @@
-// PGM/PPM files (vision/pnm.hpp, issue 12): a round trip, the header forms Netpbm allows
+// PGM/PPM files (vision/pnm.hpp): a round trip, the header forms Netpbm allows
 // (comments, any whitespace, maxval < 255), and every malformed file refused with a message
 // naming the file and the problem. Files written by another tool (PIL): test_pil.cpp.
 #include <gtest/gtest.h>
@@ -12,7 +12,8 @@ namespace {
 
 using namespace parallax::vision;
 
-std::vector<std::uint8_t> bytes(const std::string& header, std::size_t samples, std::uint8_t value = 7) {
+std::vector<std::uint8_t> bytes(const std::string& header, std::size_t samples,
+                                std::uint8_t value = 7) {
   std::vector<std::uint8_t> b(header.begin(), header.end());
   b.insert(b.end(), samples, value);
   return b;
@@ -31,7 +32,8 @@ void expect_refused(const std::vector<std::uint8_t>& b, const std::string& needl
 
 TEST(Pnm, RoundTripsRgbBgrAndGrey) {
   Image rgb(5, 3, PixelFormat::rgb8);
-  for (std::size_t i = 0; i < rgb.pixels.size(); ++i) rgb.pixels[i] = static_cast<std::uint8_t>(i * 17);
+  for (std::size_t i = 0; i < rgb.pixels.size(); ++i)
+    rgb.pixels[i] = static_cast<std::uint8_t>(i * 17);
   const std::string path = ::testing::TempDir() + "parallax_rt.ppm";
   write_pnm(path, rgb.view());
   const Image back = read_pnm(path);
@@ -42,11 +44,13 @@ TEST(Pnm, RoundTripsRgbBgrAndGrey) {
   // BGR is written as RGB: the same picture.
   Image bgr = rgb;
   bgr.format = PixelFormat::bgr8;
-  for (std::size_t i = 0; i < bgr.pixels.size(); i += 3) std::swap(bgr.pixels[i], bgr.pixels[i + 2]);
+  for (std::size_t i = 0; i < bgr.pixels.size(); i += 3)
+    std::swap(bgr.pixels[i], bgr.pixels[i + 2]);
   write_pnm(path, bgr.view());
   EXPECT_EQ(read_pnm(path).pixels, rgb.pixels);
   Image grey(4, 2, PixelFormat::gray8);
-  for (std::size_t i = 0; i < grey.pixels.size(); ++i) grey.pixels[i] = static_cast<std::uint8_t>(200 + i);
+  for (std::size_t i = 0; i < grey.pixels.size(); ++i)
+    grey.pixels[i] = static_cast<std::uint8_t>(200 + i);
   const std::string gpath = ::testing::TempDir() + "parallax_rt.pgm";
   write_pnm(gpath, grey.view());
   const Image gback = read_pnm(gpath);
@@ -94,11 +98,14 @@ TEST(Pnm, EveryMalformedFileIsRefusedByName) {
     (void)read_pnm("/nonexistent/parallax.ppm");
     ADD_FAILURE() << "a missing file was read";
   } catch (const ImageFileError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/parallax.ppm: cannot be opened"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/parallax.ppm: cannot be opened"),
+              std::string::npos)
+        << e.what();
   }
   Image empty;
   EXPECT_THROW(write_pnm(::testing::TempDir() + "x.ppm", empty.view()), ImageFileError);
-  EXPECT_THROW(write_pnm("/nonexistent/dir/x.ppm", Image(1, 1, PixelFormat::gray8).view()), ImageFileError);
+  EXPECT_THROW(write_pnm("/nonexistent/dir/x.ppm", Image(1, 1, PixelFormat::gray8).view()),
+               ImageFileError);
 }
 
 }  // namespace
@@ -140,7 +147,8 @@ TEST(MarkerFile, EveryProblemNamesTheFileLineAndField) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW((void)parallax::vision::read_marker_colors("/nonexistent/markers.txt"), MarkerFileError);
+  EXPECT_THROW((void)parallax::vision::read_marker_colors("/nonexistent/markers.txt"),
+               MarkerFileError);
 }
 
 }  // namespace

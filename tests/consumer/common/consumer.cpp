@@ -1,9 +1,8 @@
 // A downstream user's program: triangulates a point with a verged rig and checks the result,
 // through the umbrella header only. Exit code 0 only if the library gives the right answer.
-#include <parallax/parallax.hpp>
-
 #include <cstdio>
 #include <cstring>
+#include <parallax/parallax.hpp>
 
 #define PARALLAX_CONSUMER_STR2(x) #x
 #define PARALLAX_CONSUMER_STR(x) PARALLAX_CONSUMER_STR2(x)
@@ -31,7 +30,7 @@ int main() {
   if (!t.valid || (t.point - p).norm() > 1e-12) return 2;
   const Eigen::Matrix<double, 4, 6> l = parallax::stereo_point_interaction(rig, p);
   if (!l.allFinite() || l.isZero()) return 3;
-  std::printf("consumer ok (parallax %s): triangulated (%.3f, %.3f, %.3f) m\n", PARALLAX_VERSION_STRING, t.point.x(), t.point.y(),
-              t.point.z());
+  std::printf("consumer ok (parallax %s): triangulated (%.3f, %.3f, %.3f) m\n",
+              PARALLAX_VERSION_STRING, t.point.x(), t.point.y(), t.point.z());
   return 0;
 }

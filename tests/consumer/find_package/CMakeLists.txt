@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.21)
 project(parallax_consumer_find_package LANGUAGES CXX)
-find_package(parallax 0.1 REQUIRED)
+find_package(parallax 0.2 REQUIRED)
 if(NOT parallax_VERSION STREQUAL EXPECTED_VERSION)
   message(FATAL_ERROR "find_package found parallax ${parallax_VERSION}, expected ${EXPECTED_VERSION}")
 endif()
