@@ -13,7 +13,7 @@ parallax_add_benchmark(bench_geometry)
 parallax_add_benchmark(bench_predict)
 parallax_add_benchmark(bench_servo)
 target_link_libraries(bench_servo PRIVATE parallax_thesis)
-# Marker detection (issue 12), beside OpenCV's usual pipeline where OpenCV is installed.
+# Marker detection, beside OpenCV's usual pipeline where OpenCV is installed.
 parallax_add_benchmark(bench_vision)
 if(TARGET parallax::opencv)
   target_link_libraries(bench_vision PRIVATE parallax::opencv)
@@ -25,7 +25,7 @@ target_link_libraries(latency_stereo PRIVATE parallax::parallax parallax_warning
 add_test(NAME latency_stereo_smoke COMMAND latency_stereo --cycles 20000)
 add_test(NAME latency_stereo_kf_smoke COMMAND latency_stereo --cycles 20000 --predictor kf)
 
-# The ViSP peer benchmark (issue 6), only where ViSP is installed (Debian: libvisp-dev).
+# The ViSP peer benchmark, only where ViSP is installed (Debian: libvisp-dev).
 # Not under the sanitizers: it replaces malloc to count allocations, which ASan owns.
 if(NOT PARALLAX_SANITIZE)
   find_package(VISP QUIET COMPONENTS visp_core visp_visual_features visp_vs)

@@ -1,20 +1,19 @@
-// Parallax side by side with ViSP's vpServo on one 4-point eye-in-hand IBVS step (issue 6):
+// Parallax side by side with ViSP's vpServo on one 4-point eye-in-hand IBVS step:
 // the same current features, the same depth (Z known, equal for the four points), the current
 // interaction matrix, λ = 0.5, an undamped pseudo-inverse (ViSP: PSEUDO_INVERSE by SVD;
 // Parallax: its default `pinv::Guarded`, exact on this well-conditioned task, and `pinv::Svd`,
-// ViSP's algorithm), and the stereo step beside its hand-written floor (issue 11). Before
+// ViSP's algorithm), and the stereo step beside its hand-written floor. Before
 // timing, the program checks that every implementation gives the same twist to 1e-9 (the
-// stereo floor against the stereo servo) and exits 1 if not. Every benchmark also reports `allocs_per_step`: heap allocations (malloc, calloc,
-// realloc, operator new — all of them end in malloc) per step, counted by interposing glibc's
-// allocator in this program.
-#include <parallax/parallax.hpp>
-
+// stereo floor against the stereo servo) and exits 1 if not. Every benchmark also reports
+// `allocs_per_step`: heap allocations (malloc, calloc, realloc, operator new — all of them end in
+// malloc) per step, counted by interposing glibc's allocator in this program.
 #include <visp3/core/vpColVector.h>
 #include <visp3/visual_features/vpFeaturePoint.h>
 #include <visp3/vs/vpServo.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <parallax/parallax.hpp>
 
 #include "bench_common.hpp"
 
@@ -104,7 +103,8 @@ struct VispStep {
 };
 
 // ---- Parallax: the composed servo with its default policies ----
-using MonoServo = Servo<MonoPoints<double, 4>, depth::Fixed>;  // Current, None, P, Guarded
+using MonoServo =
+    servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;  // Current, None, P, Guarded
 template <class ServoT = MonoServo>
 ServoT make_mono(const Task& t) {
   typename ServoT::Config c;
@@ -202,8 +202,8 @@ void BM_MonoStep_Parallax(benchmark::State& state) {
 
 // The same servo with `pinv::Svd`: the algorithm ViSP uses (an SVD pseudo-inverse), so this
 // ratio compares implementations, where the default's compares algorithms as well.
-using MonoServoSvd = Servo<MonoPoints<double, 4>, depth::Fixed, interaction::Current,
-                           predict::None, control::Proportional, pinv::Svd>;
+using MonoServoSvd = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current,
+                                  predict::None, control::Proportional, pinv::Svd>;
 
 void BM_MonoStep_ParallaxSvd(benchmark::State& state) {
   const Task t;
@@ -227,7 +227,7 @@ void BM_MonoStep_EigenBaseline(benchmark::State& state) {
 
 // The full stereo 4-point step with the default policies: triangulation of the 4 points on
 // the thesis's verged rig (b = 11 cm, θ = 30°), the 16 × 6 stacked L, Guarded, P law.
-using StereoServo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+using StereoServo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
 struct StereoTask {
   StereoServo::Config c;
   Eigen::Matrix<double, 16, 1> s;
@@ -353,8 +353,9 @@ bool same_outputs() {
   std::printf("bench_peer_visp: twist ViSP      [%s]\n", "vx vy vz wx wy wz");
   std::printf("  ViSP      %+.12f %+.12f %+.12f %+.12f %+.12f %+.12f\n", v_visp(0), v_visp(1),
               v_visp(2), v_visp(3), v_visp(4), v_visp(5));
-  std::printf("  Parallax  %+.12f %+.12f %+.12f %+.12f %+.12f %+.12f  (status %s, max |diff| %.2e)\n",
-              v_par(0), v_par(1), v_par(2), v_par(3), v_par(4), v_par(5), to_string(st), d_par);
+  std::printf(
+      "  Parallax  %+.12f %+.12f %+.12f %+.12f %+.12f %+.12f  (status %s, max |diff| %.2e)\n",
+      v_par(0), v_par(1), v_par(2), v_par(3), v_par(4), v_par(5), to_string(st), d_par);
   std::printf("  baseline  %+.12f %+.12f %+.12f %+.12f %+.12f %+.12f  (max |diff| %.2e)\n",
               v_base(0), v_base(1), v_base(2), v_base(3), v_base(4), v_base(5), d_base);
   // 1e-9 absolute on twists of order 0.1–1: far above the ≈ 1e-14 rounding of either route,
@@ -374,13 +375,15 @@ bool same_outputs() {
   const StereoBaseline sbase(stask.c.features.rig);
   const Eigen::Matrix<double, 6, 1> v_sb = sbase.step(stask.s, stask.c.desired);
   const Eigen::Matrix<double, 6, 1> v_se = sbase.step_explicit(stask.s, stask.c.desired);
-  const double d_st = std::max((v_st - v_sb).cwiseAbs().maxCoeff(), (v_st - v_se).cwiseAbs().maxCoeff());
+  const double d_st =
+      std::max((v_st - v_sb).cwiseAbs().maxCoeff(), (v_st - v_se).cwiseAbs().maxCoeff());
   std::printf("  stereo: Parallax vs both hand-written floors max |diff| %.2e (status %s)\n", d_st,
               to_string(st_st));
   const bool ok = st == Status::ok && v_visp.allFinite() && d_par <= 1e-9 && d_base <= 1e-9 &&
                   servo.state().pinv.damping == 0.0 && st_svd == Status::ok && d_svd <= 1e-9 &&
                   st_st == Status::ok && stereo.state().pinv.damping == 0.0 && d_st <= 1e-9;
-  if (!ok) std::fprintf(stderr, "bench_peer_visp: the twists differ by more than 1e-9; not timing\n");
+  if (!ok)
+    std::fprintf(stderr, "bench_peer_visp: the twists differ by more than 1e-9; not timing\n");
   return ok;
 }
 

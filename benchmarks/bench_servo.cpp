@@ -3,9 +3,9 @@
 // bank and with each pseudo-inverse policy, the joint-space step on the DENSO arm, and a 10 s
 // closed-loop simulation; float and double. Default policies unless named.
 #include <parallax/parallax.hpp>
-#include "thesis/experiments.hpp"
 
 #include "bench_common.hpp"
+#include "thesis/experiments.hpp"
 
 namespace {
 
@@ -14,14 +14,14 @@ using namespace parallax;
 template <class S>
 Points<S, 4> target() {
   Points<S, 4> p;
-  p << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.04), S(-0.05), S(0.05), S(0.06), S(0.5),
-      S(0.52), S(0.55), S(0.5);
+  p << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.04), S(-0.05), S(0.05), S(0.06), S(0.5), S(0.52),
+      S(0.55), S(0.5);
   return p;
 }
 
 template <class S>
 void BM_MonoStep(benchmark::State& state) {
-  using MonoServo = Servo<MonoPoints<S, 4>, depth::Fixed>;
+  using MonoServo = servo::Servo<servo::MonoPoints<S, 4>, depth::Fixed>;
   typename MonoServo::Config c;
   Eigen::Matrix<S, 8, 1> s;
   const Points<S, 4> p = target<S>();
@@ -42,7 +42,8 @@ void BM_MonoStep(benchmark::State& state) {
 
 template <class S, class Predictor, class Law, class Pinv = pinv::Guarded>
 void BM_StereoStep(benchmark::State& state) {
-  using StereoServo = Servo<StereoPoints<S, 4>, depth::Triangulated, interaction::Current, Predictor, Law, Pinv>;
+  using StereoServo = servo::Servo<servo::StereoPoints<S, 4>, depth::Triangulated,
+                                   interaction::Current, Predictor, Law, Pinv>;
   typename StereoServo::Config c;
   c.features.rig = StereoRig<S>::verged(S(0.11), S(0.5236));
   Eigen::Matrix<S, 16, 1> s;
@@ -91,8 +92,10 @@ BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::ProportionalIntegral);
 // Each pseudo-inverse policy inside the same stereo step (the default is pinv::Guarded).
 BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional, pinv::Svd);
-BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional, pinv::DampedLeastSquares);
-BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional, pinv::NormalEquations);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional,
+                   pinv::DampedLeastSquares);
+BENCHMARK_TEMPLATE(BM_StereoStep, double, predict::None, control::Proportional,
+                   pinv::NormalEquations);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, KfBank, control::PredictorFeedForward);
 BENCHMARK_TEMPLATE(BM_StereoStep, double, EkfBank, control::PredictorFeedForward);
 BENCHMARK_TEMPLATE(BM_JointSpaceStep, float);
@@ -111,18 +114,22 @@ void BM_ClosedLoop10s(benchmark::State& state) {
   cam.quantize = true;
   double grasp = 0;
   for (auto _ : state) {
-    const sim::ThesisRun r = sim::run_thesis_moving(camera, sim::Predictor::kf, sim::MovingLaw::integral, setup, {}, cam);
+    const sim::ThesisRun r = sim::run_thesis_moving(camera, sim::Predictor::kf,
+                                                    sim::MovingLaw::integral, setup, {}, cam);
     grasp += r.metrics.grasp_error_mm;
     benchmark::DoNotOptimize(grasp);
   }
   const double cycles = setup.moving_duration * setup.control_rate + 1;
   // Seconds of wall time per simulated control cycle (printed with an SI prefix, e.g. 12u).
-  state.counters["s_per_cycle"] = benchmark::Counter(static_cast<double>(state.iterations()) * cycles,
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_cycle"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * cycles,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(to_string(camera));
 }
-BENCHMARK(BM_ClosedLoop10s)->Arg(static_cast<int>(sim::Camera::mono))
-    ->Arg(static_cast<int>(sim::Camera::parallel))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoop10s)
+    ->Arg(static_cast<int>(sim::Camera::mono))
+    ->Arg(static_cast<int>(sim::Camera::parallel))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,4 +1,4 @@
-// Detecting 4 colour markers in one frame (issue 12 item 6): Parallax's MarkerDetector (HSV,
+// Detecting 4 colour markers in one frame: Parallax's MarkerDetector (HSV,
 // one pass, buffers sized at construction) at the thesis cameras' full 1280 × 720 and at
 // 320 × 240, and — where OpenCV is installed — the same job done the usual OpenCV way in the
 // same program on the same frames: cvtColor to HSV, inRange per colour (two ranges for red),
@@ -84,7 +84,8 @@ void BM_Detect_Parallax(benchmark::State& state) {
     benchmark::DoNotOptimize(det.blobs().data());
     ++frames;
   }
-  state.counters["allocs_per_frame"] = frames ? static_cast<double>(g_news.load() - before) / frames : 0;
+  state.counters["allocs_per_frame"] =
+      frames ? static_cast<double>(g_news.load() - before) / frames : 0;
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(std::to_string(f.width) + "x" + std::to_string(f.height));
 }
@@ -104,9 +105,9 @@ struct OpenCvDetector {
     // HSV (H in degrees / 2, S and V in 0…255).
     const double s = 0.5 * 255, v = 0.15 * 255;
     ranges.push_back({{0, s, v}, {10, 255, 255}, {170, s, v}, {180, 255, 255}, true});  // red
-    ranges.push_back({{50, s, v}, {70, 255, 255}, {}, {}, false});                     // green
-    ranges.push_back({{110, s, v}, {130, 255, 255}, {}, {}, false});                   // blue
-    ranges.push_back({{20, s, v}, {40, 255, 255}, {}, {}, false});                     // yellow
+    ranges.push_back({{50, s, v}, {70, 255, 255}, {}, {}, false});                      // green
+    ranges.push_back({{110, s, v}, {130, 255, 255}, {}, {}, false});                    // blue
+    ranges.push_back({{20, s, v}, {40, 255, 255}, {}, {}, false});                      // yellow
   }
   /// Centroids (u, v) of the largest component per colour; found false if none.
   void detect(const cv::Mat& bgr, double (*out)[2], bool* found) {
@@ -120,7 +121,8 @@ struct OpenCvDetector {
       const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
       int best = -1;
       for (int l = 1; l < n; ++l)
-        if (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = l;
+        if (best < 0 || stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA))
+          best = l;
       found[c] = best > 0;
       if (best > 0) {
         out[c][0] = centroids.at<double>(best, 0);
@@ -134,7 +136,8 @@ cv::Mat bgr_of(const Frame& f) {
   cv::Mat m(f.height, f.width, CV_8UC3);
   for (int v = 0; v < f.height; ++v)
     for (int u = 0; u < f.width; ++u)
-      for (int k = 0; k < 3; ++k) m.ptr<std::uint8_t>(v)[3 * u + k] = f.rgb.view().row(v)[3 * u + 2 - k];
+      for (int k = 0; k < 3; ++k)
+        m.ptr<std::uint8_t>(v)[3 * u + k] = f.rgb.view().row(v)[3 * u + 2 - k];
   return m;
 }
 
@@ -182,14 +185,17 @@ bool same_centroids() {
     for (std::size_t i = 0; i < 4; ++i) {
       const Blob& b = det.blobs()[i];
       if (!b.found) {
-        std::fprintf(stderr, "bench_vision: Parallax did not find marker %zu in %dx%d\n", i + 1, f.width, f.height);
+        std::fprintf(stderr, "bench_vision: Parallax did not find marker %zu in %dx%d\n", i + 1,
+                     f.width, f.height);
         ok = false;
         continue;
       }
 #ifdef PARALLAX_HAVE_OPENCV
       const double d = std::hypot(b.u - c[i][0], b.v - c[i][1]);
-      std::printf("bench_vision: %4dx%-4d marker %zu  Parallax (%.3f, %.3f) %d px  OpenCV (%.3f, %.3f)  |diff| %.3f px\n",
-                  f.width, f.height, i + 1, b.u, b.v, b.area, c[i][0], c[i][1], d);
+      std::printf(
+          "bench_vision: %4dx%-4d marker %zu  Parallax (%.3f, %.3f) %d px  OpenCV (%.3f, %.3f)  "
+          "|diff| %.3f px\n",
+          f.width, f.height, i + 1, b.u, b.v, b.area, c[i][0], c[i][1], d);
       if (!found[i] || !(d <= 0.5)) ok = false;
 #endif
     }

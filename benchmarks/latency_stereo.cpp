@@ -1,18 +1,18 @@
-// Worst-case latency of the full stereo 4-point step (issue 6): N cycles (default 10⁶) of
-// observe + update (+ set_executed_twist) of the default stereo servo (verged rig, triangulated depth, current L,
-// no predictor, P law, pinv::Guarded), each timed alone with std::chrono::steady_clock.
-// Prints mean, p50, p99, p99.9 and max per cycle [ns]. The times include the clock's own
-// ≈ 25 ns; max on a shared virtual machine is dominated by preemption, not by the code.
+// Worst-case latency of the full stereo 4-point step: N cycles (default 10⁶) of
+// observe + update (+ set_executed_twist) of the default stereo servo (verged rig, triangulated
+// depth, current L, no predictor, P law, pinv::Guarded), each timed alone with
+// std::chrono::steady_clock. Prints mean, p50, p99, p99.9 and max per cycle [ns]. The times include
+// the clock's own ≈ 25 ns; max on a shared virtual machine is dominated by preemption, not by the
+// code.
 //
 //   latency_stereo [--cycles N] [--predictor none|kf]
-#include <parallax/parallax.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <numeric>
+#include <parallax/parallax.hpp>
 #include <string>
 #include <vector>
 
@@ -60,9 +60,10 @@ int run(long cycles, const char* label) {
     const auto k = static_cast<std::size_t>(p * static_cast<double>(cycles - 1));
     return ns[k];
   };
-  std::printf("latency_stereo (%s): %ld cycles  mean %.0f ns  p50 %.0f ns  p99 %.0f ns  "
-              "p99.9 %.0f ns  max %.0f ns\n",
-              label, cycles, mean, pct(0.5), pct(0.99), pct(0.999), ns.back());
+  std::printf(
+      "latency_stereo (%s): %ld cycles  mean %.0f ns  p50 %.0f ns  p99 %.0f ns  "
+      "p99.9 %.0f ns  max %.0f ns\n",
+      label, cycles, mean, pct(0.5), pct(0.99), pct(0.999), ns.back());
   if (bad != 0) {
     std::fprintf(stderr, "latency_stereo: %d cycles did not give an ok, finite twist\n", bad);
     return 1;
@@ -80,13 +81,15 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       cycles = std::strtol(argv[++i], &end, 10);
       if (*end != '\0' || cycles < 1 || cycles > 100000000) {
-        std::fprintf(stderr, "latency_stereo: --cycles %s: must be an integer in [1, 1e8]\n", argv[i]);
+        std::fprintf(stderr, "latency_stereo: --cycles %s: must be an integer in [1, 1e8]\n",
+                     argv[i]);
         return 2;
       }
     } else if (std::strcmp(argv[i], "--predictor") == 0 && i + 1 < argc) {
       predictor = argv[++i];
       if (predictor != "none" && predictor != "kf") {
-        std::fprintf(stderr, "latency_stereo: --predictor %s: must be none or kf\n", predictor.c_str());
+        std::fprintf(stderr, "latency_stereo: --predictor %s: must be none or kf\n",
+                     predictor.c_str());
         return 2;
       }
     } else {
@@ -94,10 +97,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  using Plain = Servo<StereoPoints<double, 4>, depth::Triangulated>;
-  using WithKf = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
-                       predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>,
-                       control::PredictorFeedForward>;
+  using Plain = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
+  using WithKf =
+      servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+                   predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>,
+                   control::PredictorFeedForward>;
   return predictor == "kf" ? run<WithKf>(cycles, "KF bank + predictor feed-forward")
                            : run<Plain>(cycles, "P law, no predictor");
 }

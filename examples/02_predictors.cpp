@@ -7,23 +7,24 @@
 //
 // With --out, writes DIR/prediction_errors.csv (trajectory,predictor,rms_px,max_px) and one
 // per-step trace per trajectory, DIR/prediction_trace_<trajectory>.csv.
-#include "cli.hpp"
-#include "thesis/prediction_experiment.hpp"
-
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
+#include "cli.hpp"
+#include "thesis/prediction_experiment.hpp"
+
 int main(int argc, char** argv) {
   using namespace parallax::sim;
   PredictionSetup setup;
   std::string out_dir;
-  cli::Parser cli("parallax_predictors", "[--out DIR] [--seed N] [--noise PX] [--rate HZ] [--latency FRAMES]",
-                  "Forecasts a target's image point one frame ahead of the measurement's arrival with\n"
-                  "every predictor, on the thesis's sinusoid, a circle and a random manoeuvre, and\n"
-                  "prints the RMS and maximum forecast error against the truth.");
+  cli::Parser cli(
+      "parallax_predictors", "[--out DIR] [--seed N] [--noise PX] [--rate HZ] [--latency FRAMES]",
+      "Forecasts a target's image point one frame ahead of the measurement's arrival with\n"
+      "every predictor, on the thesis's sinusoid, a circle and a random manoeuvre, and\n"
+      "prints the RMS and maximum forecast error against the truth.");
   cli.text("--out", &out_dir, "DIR",
            "write DIR/prediction_errors.csv and per-trajectory traces (parents created)");
   cli.integer("--seed", &setup.seed, "[0, 4294967295]", "random seed (noise, manoeuvre)");
@@ -33,9 +34,10 @@ int main(int argc, char** argv) {
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
 
   const ImagePath paths[] = {sinusoid_path(), circle_path(), manoeuvre_path(setup.seed)};
-  std::printf("one-frame-ahead forecast error [px], %.0f Hz, %.1f px noise, %d frame(s) latency, "
-              "seed %u\n\n",
-              setup.frame_rate, setup.noise_px, setup.latency_frames, setup.seed);
+  std::printf(
+      "one-frame-ahead forecast error [px], %.0f Hz, %.1f px noise, %d frame(s) latency, "
+      "seed %u\n\n",
+      setup.frame_rate, setup.noise_px, setup.latency_frames, setup.seed);
   std::printf("%-10s %-5s %10s %10s\n", "trajectory", "pred", "rms_px", "max_px");
   FILE* summary = nullptr;
   if (!out_dir.empty()) {
@@ -74,7 +76,8 @@ int main(int argc, char** argv) {
       for (const PredictionSample& s : run.trace) {
         std::fprintf(f, "%.6f,%.6f,%.4f,%.4f,%.4f,%.4f", s.t_arrival, s.t_target, s.truth.x(),
                      s.truth.y(), s.measurement.x(), s.measurement.y());
-        for (int p = 0; p < 5; ++p) std::fprintf(f, ",%.4f,%.4f", s.forecast[p].x(), s.forecast[p].y());
+        for (int p = 0; p < 5; ++p)
+          std::fprintf(f, ",%.4f,%.4f", s.forecast[p].x(), s.forecast[p].y());
         std::fprintf(f, "\n");
       }
       std::fclose(f);

@@ -16,21 +16,22 @@
 //
 //   parallax_stream [--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S]
 //                   [--bcap-handle N] [--no-session] [--timeout-ms MS] [--attempts N]
-#include <parallax/io/bcap_session.hpp>
-#include <parallax/io/joint_command_writer.hpp>
-#include <parallax/io/rt_loop.hpp>
-#include "bcap_report.hpp"
-#include "cli.hpp"
-#include "thesis/experiments.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <parallax/io/bcap_session.hpp>
+#include <parallax/io/joint_command_writer.hpp>
+#include <parallax/io/rt_loop.hpp>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "bcap_report.hpp"
+#include "cli.hpp"
+#include "codec_names.hpp"
+#include "thesis/experiments.hpp"
 
 namespace {
 
@@ -49,34 +50,41 @@ struct Options {
 
 void print_jitter(const parallax::io::PeriodicLoop& loop, double elapsed) {
   const parallax::io::JitterStats j = loop.stats();
-  std::printf("parallax_stream: %ld cycles in %.3f s (%.1f Hz); wake-up lateness p50 %.0f us, p99 %.0f "
-              "us, max %.0f us; %ld overruns\n",
-              j.cycles, elapsed, static_cast<double>(j.cycles) / elapsed, j.p50_us, j.p99_us, j.max_us,
-              j.overruns);
+  std::printf(
+      "parallax_stream: %ld cycles in %.3f s (%.1f Hz); wake-up lateness p50 %.0f us, p99 %.0f "
+      "us, max %.0f us; %ld overruns\n",
+      j.cycles, elapsed, static_cast<double>(j.cycles) / elapsed, j.p50_us, j.p99_us, j.max_us,
+      j.overruns);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  cli::Parser cli("parallax_stream",
-                  "[--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S] [--bcap-handle N]",
-                  "Simulates the thesis's 4.2.2 grasp (parallel rig, KF bank, PI law) at 1 kHz, then plays\n"
-                  "its joint velocities in real time into a JointCommandWriter that sends a packet every\n"
-                  "period; prints the rate and the wake-up lateness. 130/143 after SIGINT/SIGTERM.");
+  cli::Parser cli(
+      "parallax_stream",
+      "[--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S] [--bcap-handle "
+      "N]",
+      "Simulates the thesis's 4.2.2 grasp (parallel rig, KF bank, PI law) at 1 kHz, then plays\n"
+      "its joint velocities in real time into a JointCommandWriter that sends a packet every\n"
+      "period; prints the rate and the wake-up lateness. 130/143 after SIGINT/SIGTERM.");
   cli.text("--host", &o.host, "H", "controller address");
   cli.integer("--port", &o.port, "[1, 65535]", "controller UDP port");
   cli.choice("--codec", &o.codec, {"raw", "framed", "bcap"}, "wire format");
   cli.number("--rate", &o.rate, "[1, 2000]", "Hz", "packets per second");
-  cli.number("--duration", &o.duration, "[0.1, 15]", "s", "how long to stream (the simulated grasp)");
+  cli.number("--duration", &o.duration, "[0.1, 15]", "s",
+             "how long to stream (the simulated grasp)");
   cli.integer("--bcap-handle", &o.handle, "[-2147483648, 2147483647]",
               "b-CAP robot handle for --no-session (the session gets its own)");
-  cli.flag("--no-session", &o.no_session, "bcap: the bare slvMove stream, no session and no replies read");
-  cli.integer("--timeout-ms", &o.timeout_ms, "[1, 60000]", "bcap session: per attempt of a request");
-  cli.integer("--attempts", &o.attempts, "[1, 7]", "bcap session: attempts per request (DENSO: 1 to 7)");
+  cli.flag("--no-session", &o.no_session,
+           "bcap: the bare slvMove stream, no session and no replies read");
+  cli.integer("--timeout-ms", &o.timeout_ms, "[1, 60000]",
+              "bcap session: per attempt of a request");
+  cli.integer("--attempts", &o.attempts, "[1, 7]",
+              "bcap session: attempts per request (DENSO: 1 to 7)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   io::Codec codec = io::Codec::framed;
-  (void)io::parse_codec(o.codec.c_str(), &codec);
+  (void)cli::parse_codec_name(o.codec, &codec);
   const bool session = codec == io::Codec::bcap && !o.no_session;
   if (session && !cli.given("--port")) o.port = io::bcap::kDefaultPort;
   cli::install_stop_signals();
@@ -87,9 +95,9 @@ int main(int argc, char** argv) {
   cam.noise_px = 1;
   cam.quantize = true;
   const sim::ArmModel arm;
-  const sim::ThesisRun run = sim::run_thesis_moving(sim::Camera::parallel, sim::Predictor::kf,
-                                                    sim::MovingLaw::integral, setup, {}, cam, arm,
-                                                    true, 1);
+  const sim::ThesisRun run =
+      sim::run_thesis_moving(sim::Camera::parallel, sim::Predictor::kf, sim::MovingLaw::integral,
+                             setup, {}, cam, arm, true, 1);
   std::vector<double> t;
   std::vector<io::JointCommandWriter::Joints> qdot;
   for (std::size_t k = 1; k < run.trace.size(); ++k) {
@@ -124,13 +132,18 @@ int main(int argc, char** argv) {
       io::JointCommandWriter::Joints q0;
       for (int i = 0; i < 6; ++i) q0(i) = bcap.start_joints_deg()[i] * (M_PI / 180.0);
       if (!cfg.limits.within(q0)) {
-        std::fprintf(stderr, "parallax_stream: the controller's joints are outside the DENSO limits; not streaming\n");
+        std::fprintf(stderr,
+                     "parallax_stream: the controller's joints are outside the DENSO limits; not "
+                     "streaming\n");
         return 1;
       }
       io::JointCommandWriter writer(cfg, q0, io::UdpSocket());
-      std::printf("parallax_stream: b-CAP session to %s:%d open (robot handle %d), streaming at %.0f Hz for "
-                  "%.1f s (simulated grasp: parallel rig, KF, PI; grasp error %.2f mm)\n",
-                  o.host.c_str(), o.port, bcap.robot_handle(), o.rate, o.duration, run.metrics.grasp_error_mm);
+      std::printf(
+          "parallax_stream: b-CAP session to %s:%d open (robot handle %d), streaming at %.0f Hz "
+          "for "
+          "%.1f s (simulated grasp: parallel rig, KF, PI; grasp error %.2f mm)\n",
+          o.host.c_str(), o.port, bcap.robot_handle(), o.rate, o.duration,
+          run.metrics.grasp_error_mm);
       std::fflush(stdout);
       double measured[io::bcap::kMaxJoints] = {};
       long accepted = 0;
@@ -148,17 +161,21 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < m.count; ++i) measured[i] = m.joints_deg[i];
         }
       }
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       print_jitter(loop, elapsed);
-      std::printf("parallax_stream: the controller's last joints [deg] %.3f %.3f %.3f %.3f %.3f %.3f\n",
-                  measured[0], measured[1], measured[2], measured[3], measured[4], measured[5]);
+      std::printf(
+          "parallax_stream: the controller's last joints [deg] %.3f %.3f %.3f %.3f %.3f %.3f\n",
+          measured[0], measured[1], measured[2], measured[3], measured[4], measured[5]);
       return bcap_report::close("parallax_stream", bcap, accepted);
     }
-    io::JointCommandWriter writer(cfg, arm.q0, io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.port)));
-    std::printf("parallax_stream: %s%s to %s:%d at %.0f Hz for %.1f s (simulated grasp: parallel rig, "
-                "KF, PI; grasp error %.2f mm)\n",
-                io::to_string(codec), codec == io::Codec::bcap ? " (bare slvMove, no session)" : "",
-                o.host.c_str(), o.port, o.rate, o.duration, run.metrics.grasp_error_mm);
+    io::JointCommandWriter writer(
+        cfg, arm.q0, io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.port)));
+    std::printf(
+        "parallax_stream: %s%s to %s:%d at %.0f Hz for %.1f s (simulated grasp: parallel rig, "
+        "KF, PI; grasp error %.2f mm)\n",
+        cli::codec_name(codec), codec == io::Codec::bcap ? " (bare slvMove, no session)" : "",
+        o.host.c_str(), o.port, o.rate, o.duration, run.metrics.grasp_error_mm);
     loop.start();
     const auto start = std::chrono::steady_clock::now();
     for (long k = 0; k < ticks && !cli::stop_requested(); ++k) {
@@ -166,17 +183,19 @@ int main(int argc, char** argv) {
       writer.command_velocity(qdot_at(static_cast<double>(k) * cfg.period), now_ns);
       const io::TickResult r = writer.tick(now_ns);
       if (r.io != io::IoStatus::ok && writer.stats().send_failures <= 5)
-        std::fprintf(stderr, "parallax_stream: send %ld: %s (errno %d: %s)\n", k, io::to_string(r.io),
-                     writer.socket().last_errno(), std::strerror(writer.socket().last_errno()));
+        std::fprintf(stderr, "parallax_stream: send %ld: %s (errno %d: %s)\n", k,
+                     io::to_string(r.io), writer.socket().last_errno(),
+                     std::strerror(writer.socket().last_errno()));
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto& s = writer.stats();
     const auto q = writer.position();
-    std::printf("parallax_stream: sent %ld of %ld packets; %ld limited ticks, %ld watchdog ticks\n", s.sent,
-                s.ticks, s.limited_ticks, s.watchdog_ticks);
+    std::printf("parallax_stream: sent %ld of %ld packets; %ld limited ticks, %ld watchdog ticks\n",
+                s.sent, s.ticks, s.limited_ticks, s.watchdog_ticks);
     print_jitter(loop, elapsed);
-    std::printf("parallax_stream: last joints [rad] %.4f %.4f %.4f %.4f %.4f %.4f\n", q(0), q(1), q(2),
-                q(3), q(4), q(5));
+    std::printf("parallax_stream: last joints [rad] %.4f %.4f %.4f %.4f %.4f %.4f\n", q(0), q(1),
+                q(2), q(3), q(4), q(5));
     if (cli::stop_requested()) std::printf("parallax_stream: stopped by signal\n");
     return cli::exit_code(s.send_failures == 0 ? 0 : 1);
   } catch (const std::exception& e) {

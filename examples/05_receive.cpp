@@ -4,17 +4,17 @@
 //
 //   parallax_receive [--host H] [--port P] [--codec raw|framed|bcap] [--duration S]
 //                    [--big-endian]   (raw only)
-#include <parallax/io/joint_command_writer.hpp>
-
-#include "cli.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <parallax/io/joint_command_writer.hpp>
 #include <string>
 #include <vector>
+
+#include "cli.hpp"
+#include "codec_names.hpp"
 
 namespace {
 
@@ -32,10 +32,12 @@ struct Options {
 
 int main(int argc, char** argv) {
   Options o;
-  cli::Parser cli("parallax_receive", "[--host H] [--port P] [--codec raw|framed|bcap] [--duration S] [--big-endian]",
-                  "Listens for joint commands, validates every datagram with the codec, prints each\n"
-                  "rejection with its reason, then the rate, the arrival jitter and the last joints.\n"
-                  "Exits 1 if no valid packet arrived; 130/143 after SIGINT/SIGTERM (summary first).");
+  cli::Parser cli(
+      "parallax_receive",
+      "[--host H] [--port P] [--codec raw|framed|bcap] [--duration S] [--big-endian]",
+      "Listens for joint commands, validates every datagram with the codec, prints each\n"
+      "rejection with its reason, then the rate, the arrival jitter and the last joints.\n"
+      "Exits 1 if no valid packet arrived; 130/143 after SIGINT/SIGTERM (summary first).");
   cli.text("--host", &o.host, "H", "address to listen on");
   cli.integer("--port", &o.port, "[1, 65535]", "UDP port");
   cli.choice("--codec", &o.codec, {"raw", "framed", "bcap"}, "wire format to validate");
@@ -43,13 +45,13 @@ int main(int argc, char** argv) {
   cli.flag("--big-endian", &o.big_endian, "raw codec: big-endian doubles");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   Codec codec = Codec::framed;
-  (void)parse_codec(o.codec.c_str(), &codec);
+  (void)cli::parse_codec_name(o.codec, &codec);
   const ByteOrder order = o.big_endian ? ByteOrder::big : ByteOrder::little;
   cli::install_stop_signals();
   try {
     UdpSocket rx = UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.port));
-    std::printf("parallax_receive: %s on %s:%d for %.1f s\n", to_string(codec), o.host.c_str(),
-                o.port, o.duration);
+    std::printf("parallax_receive: %s on %s:%d for %.1f s\n", cli::codec_name(codec),
+                o.host.c_str(), o.port, o.duration);
     const auto start = std::chrono::steady_clock::now();
     const auto stop = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                   std::chrono::duration<double>(o.duration));
@@ -62,15 +64,18 @@ int main(int argc, char** argv) {
     for (;;) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= stop || cli::stop_requested()) break;
-      const int wait_ms = static_cast<int>(std::chrono::duration<double, std::milli>(stop - now).count()) + 1;
+      const int wait_ms =
+          static_cast<int>(std::chrono::duration<double, std::milli>(stop - now).count()) + 1;
       std::size_t n = 0;
       Endpoint from;
       const IoStatus st = rx.receive(buf, sizeof buf, &n, std::min(wait_ms, 200), &from);
       if (st == IoStatus::timeout) continue;
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double t =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (st != IoStatus::ok) {
         ++rejected;
-        std::printf("  rejected at %.3f s from %s: %s\n", t, from.to_string().c_str(), to_string(st));
+        std::printf("  rejected at %.3f s from %s: %s\n", t, from.to_string().c_str(),
+                    to_string(st));
         continue;
       }
       WireStatus w = WireStatus::ok;
@@ -98,16 +103,18 @@ int main(int argc, char** argv) {
       }
       if (w != WireStatus::ok) {
         ++rejected;
-        std::printf("  rejected at %.3f s from %s (%zu bytes): %s\n", t, from.to_string().c_str(), n,
-                    to_string(w));
+        std::printf("  rejected at %.3f s from %s (%zu bytes): %s\n", t, from.to_string().c_str(),
+                    n, to_string(w));
         continue;
       }
       arrivals.push_back(t);
     }
-    std::printf("parallax_receive: received %zu valid packets, rejected %ld\n", arrivals.size(), rejected);
+    std::printf("parallax_receive: received %zu valid packets, rejected %ld\n", arrivals.size(),
+                rejected);
     if (arrivals.size() >= 2) {
       std::vector<double> gaps;
-      for (std::size_t k = 1; k < arrivals.size(); ++k) gaps.push_back(1e3 * (arrivals[k] - arrivals[k - 1]));
+      for (std::size_t k = 1; k < arrivals.size(); ++k)
+        gaps.push_back(1e3 * (arrivals[k] - arrivals[k - 1]));
       double mean = 0;
       for (double g : gaps) mean += g;
       mean /= static_cast<double>(gaps.size());
@@ -115,9 +122,10 @@ int main(int argc, char** argv) {
       for (double g : gaps) var += (g - mean) * (g - mean);
       const double sd = std::sqrt(var / static_cast<double>(gaps.size()));
       const auto mm = std::minmax_element(gaps.begin(), gaps.end());
-      std::printf("parallax_receive: rate %.1f Hz; interval mean %.3f ms, sd %.3f ms, min %.3f ms, "
-                  "max %.3f ms\n",
-                  1e3 / mean, mean, sd, *mm.first, *mm.second);
+      std::printf(
+          "parallax_receive: rate %.1f Hz; interval mean %.3f ms, sd %.3f ms, min %.3f ms, "
+          "max %.3f ms\n",
+          1e3 / mean, mean, sd, *mm.first, *mm.second);
       std::printf("parallax_receive: last joints [%s]", codec == Codec::bcap ? "deg" : "rad");
       for (std::size_t i = 0; i < count; ++i) std::printf(" %.4f", joints[i]);
       std::printf("\n");

@@ -14,18 +14,18 @@
 //   parallax_feature_loop --role vision --feature-port 47620 --joint-port 47621 --duration 12
 // The robot side prints what it received and rejected and the final feature error; it exits
 // 0 when the servo converged (every feature within 5 px of s*).
-#include <parallax/camera/features.hpp>
-#include <parallax/io/feature_channel.hpp>
-#include <parallax/io/joint_command_writer.hpp>
-#include "cli.hpp"
-#include "thesis/scenarios.hpp"
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <parallax/camera/features.hpp>
+#include <parallax/io/feature_channel.hpp>
+#include <parallax/io/joint_command_writer.hpp>
 #include <random>
 #include <string>
 #include <thread>
+
+#include "cli.hpp"
+#include "thesis/scenarios.hpp"
 
 namespace {
 
@@ -39,7 +39,8 @@ struct Options {
 };
 
 std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
 }
 
 /// What both sides know of the scene: the §4.2.1 fixed target with the parallel rig.
@@ -49,18 +50,20 @@ struct Scene {
   sim::ArmModel arm;
   sim::Scenario sc;
   StereoRig<double> rig;
-  Scene() : sc(sim::thesis_fixed_scenario(sim::Camera::parallel, setup, cam)),
-            rig(sim::rig_for(sim::Camera::parallel, setup)) {}
+  Scene()
+      : sc(sim::thesis_fixed_scenario(sim::Camera::parallel, setup, cam)),
+        rig(sim::rig_for(sim::Camera::parallel, setup)) {}
 };
 
-using StereoServo = Servo<StereoPoints<double, 4>, depth::Triangulated>;
+using StereoServo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
 
 int run_vision(const Options& o) {
   const Scene scene;
   io::UdpSocket joints_in = io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port));
   io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
   const auto& arm = scene.arm.arm;
-  const Pose<double> w_T_target = arm.forward(scene.arm.q0) * scene.arm.flange_T_sensor * scene.sc.sensor_T_target0;
+  const Pose<double> w_T_target =
+      arm.forward(scene.arm.q0) * scene.arm.flange_T_sensor * scene.sc.sensor_T_target0;
   Eigen::Matrix<double, 6, 1> q = scene.arm.q0;
   std::mt19937_64 gen(1);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -80,10 +83,12 @@ int run_vision(const Options& o) {
         ++joint_packets;
       }
     }
-    const Pose<double> s_T_target = (arm.forward(q) * scene.arm.flange_T_sensor).inverse(Eigen::Isometry) * w_T_target;
+    const Pose<double> s_T_target =
+        (arm.forward(q) * scene.arm.flange_T_sensor).inverse(Eigen::Isometry) * w_T_target;
     Eigen::Matrix<double, 16, 1> px;
     std::array<bool, 8> visible;
-    sim::detail::view<16, true>(scene.cam, scene.rig, s_T_target, scene.sc.target_points, px, visible);
+    sim::detail::view<16, true>(scene.cam, scene.rig, s_T_target, scene.sc.target_points, px,
+                                visible);
     io::framed::StereoFeatures f;
     f.count = 4;
     f.capture_ns = static_cast<std::uint64_t>(now_ns());
@@ -114,13 +119,15 @@ int run_robot(const Options& o) {
   const auto& arm = scene.arm.arm;
   io::JointCommandWriter::Config wc;
   wc.limits = {arm.lower(), arm.upper(), arm.max_velocity(), scene.arm.max_acceleration};
-  io::JointCommandWriter writer(wc, scene.arm.q0, io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.joint_port)));
+  io::JointCommandWriter writer(
+      wc, scene.arm.q0, io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.joint_port)));
   const pinv::DampedLeastSquares dls(1e-2, 2e-2);
   Eigen::Matrix<double, 6, 1> qd = Eigen::Matrix<double, 6, 1>::Zero();
   const auto start = Clock::now();
   long ok_cycles = 0, stopped_cycles = 0;
   double error_px = INFINITY;
-  const Eigen::Matrix<double, 16, 1> desired_px = sim::detail::to_pixels<16>(scene.cam, cfg.desired);
+  const Eigen::Matrix<double, 16, 1> desired_px =
+      sim::detail::to_pixels<16>(scene.cam, cfg.desired);
   for (long k = 0;; ++k) {
     const auto due = start + std::chrono::microseconds(8000 * k);
     if (due - start > std::chrono::duration<double>(o.duration) || cli::stop_requested()) break;
@@ -141,10 +148,13 @@ int run_robot(const Options& o) {
       // counts only if the vision PC saw it and it converts.
       StereoServo::FeatureVector s;
       StereoServo::Mask valid;
-      (void)parallax::stereo_features(scene.cam.camera, scene.cam.camera, left_px, right_px, s, valid);
+      (void)parallax::stereo_features(scene.cam.camera, scene.cam.camera, left_px, right_px, s,
+                                      valid);
       for (int i = 0; i < 4; ++i) {
-        valid[static_cast<std::size_t>(2 * i)] = valid[static_cast<std::size_t>(2 * i)] && f.left_valid[static_cast<std::size_t>(i)];
-        valid[static_cast<std::size_t>(2 * i + 1)] = valid[static_cast<std::size_t>(2 * i + 1)] && f.right_valid[static_cast<std::size_t>(i)];
+        valid[static_cast<std::size_t>(2 * i)] =
+            valid[static_cast<std::size_t>(2 * i)] && f.left_valid[static_cast<std::size_t>(i)];
+        valid[static_cast<std::size_t>(2 * i + 1)] = valid[static_cast<std::size_t>(2 * i + 1)] &&
+                                                     f.right_valid[static_cast<std::size_t>(i)];
       }
       (void)servo.observe(1e-9 * static_cast<double>(f.capture_ns), s, valid);
       error_px = (px - desired_px).cwiseAbs().maxCoeff();
@@ -157,12 +167,13 @@ int run_robot(const Options& o) {
     (void)writer.tick(t_ns);
     (void)servo.set_executed_twist(v);
   }
-  std::printf("parallax_feature_loop (robot): accepted %ld feature sets; rejected %ld late, %ld "
-              "duplicate, %ld reordered, %ld malformed; servo ok %ld cycles, stopped %ld; sent %ld "
-              "joint packets\n",
-              in.accepted(), in.rejected(io::Rejection::late), in.rejected(io::Rejection::duplicate),
-              in.rejected(io::Rejection::reordered), in.rejected(io::Rejection::malformed), ok_cycles,
-              stopped_cycles, writer.stats().sent);
+  std::printf(
+      "parallax_feature_loop (robot): accepted %ld feature sets; rejected %ld late, %ld "
+      "duplicate, %ld reordered, %ld malformed; servo ok %ld cycles, stopped %ld; sent %ld "
+      "joint packets\n",
+      in.accepted(), in.rejected(io::Rejection::late), in.rejected(io::Rejection::duplicate),
+      in.rejected(io::Rejection::reordered), in.rejected(io::Rejection::malformed), ok_cycles,
+      stopped_cycles, writer.stats().sent);
   const bool converged = error_px < 5.0;
   std::printf("parallax_feature_loop (robot): final max feature error %.2f px: %s\n", error_px,
               converged ? "converged" : "NOT converged");
@@ -173,12 +184,13 @@ int run_robot(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  cli::Parser cli("parallax_feature_loop",
-                  "--role vision|robot [--host H] [--feature-port P] [--joint-port P] [--duration S]",
-                  "The thesis's two PCs as two processes on one machine: `vision` renders the scene at\n"
-                  "30 Hz and sends features over UDP; `robot` servos on them at 125 Hz and streams the\n"
-                  "joints back. Each prints a summary at the end, also after SIGINT/SIGTERM (exit\n"
-                  "130/143); the robot exits 1 if it did not converge.");
+  cli::Parser cli(
+      "parallax_feature_loop",
+      "--role vision|robot [--host H] [--feature-port P] [--joint-port P] [--duration S]",
+      "The thesis's two PCs as two processes on one machine: `vision` renders the scene at\n"
+      "30 Hz and sends features over UDP; `robot` servos on them at 125 Hz and streams the\n"
+      "joints back. Each prints a summary at the end, also after SIGINT/SIGTERM (exit\n"
+      "130/143); the robot exits 1 if it did not converge.");
   cli.choice("--role", &o.role, {"vision", "robot"}, "which process this is (required)");
   cli.text("--host", &o.host, "H", "the other process's address");
   cli.integer("--feature-port", &o.feature_port, "[1, 65535]", "UDP port of the features");
@@ -186,7 +198,8 @@ int main(int argc, char** argv) {
   cli.number("--duration", &o.duration, "(0, 600]", "s", "run length");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.role.empty()) {
-    std::fprintf(stderr, "parallax_feature_loop: --role vision|robot is required (--help for more)\n");
+    std::fprintf(stderr,
+                 "parallax_feature_loop: --role vision|robot is required (--help for more)\n");
     return 2;
   }
   cli::install_stop_signals();

@@ -1,4 +1,4 @@
-// 07 — parallax_pixels: colour-marker detection from images (thesis §5.5, issue 12).
+// 07 — parallax_pixels: colour-marker detection from images (thesis §5.5).
 //
 //   parallax_pixels detect [--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE...
 //       prints CSV to stdout, header image,marker,found,u_px,v_px,area_px, one row per image
@@ -11,13 +11,12 @@
 //       writes DIR/detection.csv:
 //       method,brightness,noise_px,mean_error_px,max_error_px,detected_fraction
 //       (noise_px: σ of the Gaussian noise added to each pixel value, in grey levels).
-#include "cli.hpp"
-
 #include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "parallax/core/twist.hpp"
 #include "parallax/sim/render.hpp"
 #include "parallax/vision.hpp"
@@ -30,7 +29,9 @@ namespace {
 using namespace parallax;
 using namespace parallax::vision;
 
-const char* kUsage = "detect [--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE... | evaluate --out DIR [--poses N] [--seed N]";
+const char* kUsage =
+    "detect [--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE... | evaluate "
+    "--out DIR [--poses N] [--seed N]";
 const char* kSummary =
     "Colour-marker detection (thesis 5.5): 'detect' prints the markers found in PPM/PGM images as\n"
     "CSV; 'evaluate' measures detection against the renderer's ground truth.";
@@ -38,11 +39,15 @@ const char* kSummary =
 int detect(int argc, char** argv) {
   std::string method = "hsv", markers_file, centroid = "weighted";
   std::vector<std::string> images;
-  cli::Parser p("parallax_pixels detect", "[--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE...",
+  cli::Parser p("parallax_pixels detect",
+                "[--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE...",
                 "Prints image,marker,found,u_px,v_px,area_px for every image and marker.");
-  p.choice("--method", &method, {"rgb", "hsv"}, "colour test (thesis 5.5.1 RGB tolerance, 5.5.2 HSV band)");
-  p.text("--markers", &markers_file, "FILE", "marker colours, one per line: name R G B [tolerances] (docs/vision.md)");
-  p.choice("--centroid", &centroid, {"weighted", "mean"}, "sub-pixel weighted centroid, or eqs 5.1-5.2's mean");
+  p.choice("--method", &method, {"rgb", "hsv"},
+           "colour test (thesis 5.5.1 RGB tolerance, 5.5.2 HSV band)");
+  p.text("--markers", &markers_file, "FILE",
+         "marker colours, one per line: name R G B [tolerances] (docs/vision.md)");
+  p.choice("--centroid", &centroid, {"weighted", "mean"},
+           "sub-pixel weighted centroid, or eqs 5.1-5.2's mean");
   p.positionals(&images);
   // (IMAGE: PPM/PGM; also PNG, JPEG, ... in a build with OpenCV.)
   if (const int rc = p.parse(argc, argv); rc >= 0) return rc;
@@ -75,13 +80,15 @@ int detect(int argc, char** argv) {
     MarkerDetector det(img.width, img.height, colors, cfg);
     const Status st = det.detect(img.view());
     if (st != Status::ok) {
-      std::fprintf(stderr, "parallax_pixels: %s: detection failed (%s)\n", path.c_str(), to_string(st));
+      std::fprintf(stderr, "parallax_pixels: %s: detection failed (%s)\n", path.c_str(),
+                   to_string(st));
       return 1;
     }
     for (std::size_t i = 0; i < det.blobs().size(); ++i) {
       const Blob& b = det.blobs()[i];
       if (b.found) {
-        const double u = centroid == "mean" ? b.u : b.u_weighted, v = centroid == "mean" ? b.v : b.v_weighted;
+        const double u = centroid == "mean" ? b.u : b.u_weighted,
+                     v = centroid == "mean" ? b.v : b.v_weighted;
         std::printf("%s,%zu,1,%.4f,%.4f,%d\n", path.c_str(), i + 1, u, v, b.area);
       } else {
         std::printf("%s,%zu,0,,,0\n", path.c_str(), i + 1);
@@ -138,7 +145,8 @@ int evaluate(int argc, char** argv) {
         for (int k = 0; k < poses; ++k) {
           Pose<double> pose = Pose<double>::Identity();
           pose.linear() = so3_exp(Vec3<double>(0.35 * uni(gen), 0.35 * uni(gen), 0.6 * uni(gen)));
-          pose.translation() = Vec3<double>(0.03 * uni(gen), 0.02 * uni(gen), 0.28 + 0.07 * uni(gen));
+          pose.translation() =
+              Vec3<double>(0.03 * uni(gen), 0.02 * uni(gen), 0.28 + 0.07 * uni(gen));
           renderer.render(cam, pose, markers, img, &drawn);
           if (det.detect(img.view()) != Status::ok) continue;
           for (std::size_t i = 0; i < 4; ++i) {
@@ -147,21 +155,25 @@ int evaluate(int argc, char** argv) {
             const Blob& b = det.blobs()[i];
             if (!b.found) continue;
             ++found;
-            const double e = std::hypot(b.u_weighted - drawn[i].uv.x(), b.v_weighted - drawn[i].uv.y());
+            const double e =
+                std::hypot(b.u_weighted - drawn[i].uv.x(), b.v_weighted - drawn[i].uv.y());
             sum += e;
             worst = std::max(worst, e);
           }
         }
         const double mean = found ? sum / static_cast<double>(found) : NAN;
         const double frac = whole ? static_cast<double>(found) / static_cast<double>(whole) : NAN;
-        std::fprintf(f, "%s,%.1f,%.0f,%.4f,%.4f,%.4f\n", method, gain, noise, mean, found ? worst : NAN, frac);
-        std::printf("%-6s %10.1f %5.0f %12.4f %11.4f %9.4f\n", method, gain, noise, mean, found ? worst : NAN, frac);
+        std::fprintf(f, "%s,%.1f,%.0f,%.4f,%.4f,%.4f\n", method, gain, noise, mean,
+                     found ? worst : NAN, frac);
+        std::printf("%-6s %10.1f %5.0f %12.4f %11.4f %9.4f\n", method, gain, noise, mean,
+                    found ? worst : NAN, frac);
       }
     }
   }
   std::fclose(f);
-  std::printf("wrote %s/detection.csv (%d poses per case, markers whose whole disc is in the image)\n",
-              out.c_str(), poses);
+  std::printf(
+      "wrote %s/detection.csv (%d poses per case, markers whose whole disc is in the image)\n",
+      out.c_str(), poses);
   return 0;
 }
 
@@ -172,6 +184,9 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "evaluate") return evaluate(argc - 1, argv + 1);
   cli::Parser p("parallax_pixels", kUsage, kSummary);
   if (const int rc = p.parse(argc, argv); rc >= 0) return rc;
-  std::fprintf(stderr, "parallax_pixels: a command is needed: detect or evaluate\nusage: parallax_pixels %s\n", kUsage);
+  std::fprintf(
+      stderr,
+      "parallax_pixels: a command is needed: detect or evaluate\nusage: parallax_pixels %s\n",
+      kUsage);
   return 2;
 }

@@ -1,5 +1,5 @@
-// 09 — parallax_rc8_sim: a simulated DENSO RC8 controller on UDP (issue 14). It answers b-CAP
-// as the controller of a VP-6242 would (parallax/io/rc8_sim.hpp says what it plays and
+// 09 — parallax_rc8_sim: a simulated DENSO RC8 controller on UDP. It answers b-CAP
+// as the controller of a VP-6242 would (parallax/sim/rc8_sim.hpp says what it plays and
 // docs/io.md, "The simulated RC8", what is DENSO's and what is ours) and logs every request it
 // took or refused. It is the controller of parallax_stream's and parallax_robot's tests, and a
 // safe first target for a lab's own b-CAP code.
@@ -11,19 +11,24 @@
 //
 // It prints a summary at the end: after --duration, after Service_Stop with
 // --exit-on-service-stop, or after SIGINT/SIGTERM (exit 130/143).
-#include <parallax/io/rc8_sim.hpp>
-#include <parallax/io/rt_loop.hpp>
-#include "cli.hpp"
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <parallax/sim/rc8_sim.hpp>
+#include <parallax/io/rt_loop.hpp>
 #include <string>
+
+#include "cli.hpp"
 
 namespace {
 
 using namespace parallax::io;
 using namespace parallax::io::bcap;
+using parallax::sim::function_name;
+using parallax::sim::Rc8Config;
+using parallax::sim::Rc8LogEntry;
+using parallax::sim::Rc8Sim;
+using parallax::sim::serve_one;
 
 void write_log(std::FILE* f, const Rc8LogEntry& e) {
   if (!f) return;
@@ -35,7 +40,9 @@ void write_log(std::FILE* f, const Rc8LogEntry& e) {
   std::fprintf(f, "%.6f serial=%u reserved=%u %s%s%s -> %s %s\n", e.t, e.serial, e.reserved,
                function_name(e.function), e.command[0] ? " " : "", e.command,
                describe_hresult(e.hresult, hr, sizeof hr),
-               e.retry ? "retry (stored reply)" : e.hresult < 0 ? "refused" : "accepted");
+               e.retry         ? "retry (stored reply)"
+               : e.hresult < 0 ? "refused"
+                               : "accepted");
 }
 
 }  // namespace
@@ -46,32 +53,43 @@ int main(int argc, char** argv) {
   long buf_full_after = -1, error_after = -1, freeze_after = -1;
   double duration = 0, cycle_ms = 8;
   bool exit_on_stop = false;
-  cli::Parser cli("parallax_rc8_sim",
-                  "[--host H] [--port P] [--log FILE] [--duration S] [--cycle-ms MS] [--missed-cycles N]\n"
-                  "       [--buffer N] [--buf-full-after N --buf-full-count K] [--error-after N [--error-code HEX]]\n"
-                  "       [--freeze-after N] [--exit-on-service-stop]",
-                  "A simulated DENSO RC8 that answers b-CAP over UDP: the session state machine,\n"
-                  "slave mode (J type) with its buffer and 8 ms cycle, the VP-6242's joint limits and a\n"
-                  "joint speed, E_BUF_FULL, and a log of every request it accepted or refused.");
+  cli::Parser cli(
+      "parallax_rc8_sim",
+      "[--host H] [--port P] [--log FILE] [--duration S] [--cycle-ms MS] [--missed-cycles N]\n"
+      "       [--buffer N] [--buf-full-after N --buf-full-count K] [--error-after N [--error-code "
+      "HEX]]\n"
+      "       [--freeze-after N] [--exit-on-service-stop]",
+      "A simulated DENSO RC8 that answers b-CAP over UDP: the session state machine,\n"
+      "slave mode (J type) with its buffer and 8 ms cycle, the VP-6242's joint limits and a\n"
+      "joint speed, E_BUF_FULL, and a log of every request it accepted or refused.");
   cli.text("--host", &host, "H", "address to listen on");
   cli.integer("--port", &port, "[1, 65535]", "UDP port (DENSO's b-CAP port is 5007)");
   cli.text("--log", &log_path, "FILE", "write one line per request to FILE");
-  cli.number("--duration", &duration, "[0, 3600]", "s", "stop after this long (0: run until a signal)");
+  cli.number("--duration", &duration, "[0, 3600]", "s",
+             "stop after this long (0: run until a signal)");
   cli.number("--cycle-ms", &cycle_ms, "[1, 100]", "ms", "the slave-mode cycle");
-  cli.integer("--missed-cycles", &missed, "[0, 100000]", "empty slave cycles in a row tolerated before the controller errs");
+  cli.integer("--missed-cycles", &missed, "[0, 100000]",
+              "empty slave cycles in a row tolerated before the controller errs");
   cli.integer("--buffer", &buffer, "[1, 64]", "slave-mode buffer depth [points]");
-  cli.integer("--buf-full-after", &buf_full_after, "[-1, 1000000000]", "after N accepted slvMove, answer E_BUF_FULL ...");
+  cli.integer("--buf-full-after", &buf_full_after, "[-1, 1000000000]",
+              "after N accepted slvMove, answer E_BUF_FULL ...");
   cli.integer("--buf-full-count", &buf_full_count, "[0, 1000000]", "... K times in a row");
-  cli.integer("--error-after", &error_after, "[-1, 1000000000]", "after N accepted slvMove, answer an error HRESULT and err");
-  cli.text("--error-code", &error_code, "HEX", "the HRESULT of --error-after (default E_SIM_INJECTED 0xA0000107)");
-  cli.integer("--freeze-after", &freeze_after, "[-1, 1000000000]", "after N accepted slvMove, stop answering (a frozen controller)");
+  cli.integer("--error-after", &error_after, "[-1, 1000000000]",
+              "after N accepted slvMove, answer an error HRESULT and err");
+  cli.text("--error-code", &error_code, "HEX",
+           "the HRESULT of --error-after (default E_SIM_INJECTED 0xA0000107)");
+  cli.integer("--freeze-after", &freeze_after, "[-1, 1000000000]",
+              "after N accepted slvMove, stop answering (a frozen controller)");
   cli.flag("--exit-on-service-stop", &exit_on_stop, "exit after answering Service_Stop");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   char* end = nullptr;
   const unsigned long code = std::strtoul(error_code.c_str(), &end, 16);
-  if (end == error_code.c_str() || *end != '\0' || code > 0xFFFFFFFFul || (code & 0x80000000ul) == 0) {
-    std::fprintf(stderr, "parallax_rc8_sim: --error-code must be a failing HRESULT in hex (top bit set), got '%s'\n",
-                 error_code.c_str());
+  if (end == error_code.c_str() || *end != '\0' || code > 0xFFFFFFFFul ||
+      (code & 0x80000000ul) == 0) {
+    std::fprintf(
+        stderr,
+        "parallax_rc8_sim: --error-code must be a failing HRESULT in hex (top bit set), got '%s'\n",
+        error_code.c_str());
     return 2;
   }
   Rc8Config c;
@@ -96,16 +114,22 @@ int main(int argc, char** argv) {
     UdpSocket socket = UdpSocket::bind(host, static_cast<std::uint16_t>(port));
     Rc8Sim sim(c);
     const auto start = std::chrono::steady_clock::now();
-    auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-    std::printf("parallax_rc8_sim: listening on %s (cycle %.1f ms, buffer %d, %d missed cycles tolerated)\n",
-                Endpoint::describe(host, static_cast<std::uint16_t>(port)).c_str(), cycle_ms, buffer, missed);
+    auto now = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    std::printf(
+        "parallax_rc8_sim: listening on %s (cycle %.1f ms, buffer %d, %d missed cycles "
+        "tolerated)\n",
+        Endpoint::describe(host, static_cast<std::uint16_t>(port)).c_str(), cycle_ms, buffer,
+        missed);
     std::fflush(stdout);
     long requests = 0, refused = 0, dropped = 0;
     bool frozen = false, stopped = false;
     while (!cli::stop_requested() && !stopped && (duration <= 0 || now() < duration)) {
       if (!frozen && freeze_after >= 0 && sim.accepted_moves() >= freeze_after) {
         frozen = true;
-        std::printf("parallax_rc8_sim: frozen after %ld slvMove: no more answers\n", sim.accepted_moves());
+        std::printf("parallax_rc8_sim: frozen after %ld slvMove: no more answers\n",
+                    sim.accepted_moves());
         std::fflush(stdout);
         if (log) std::fprintf(log, "%.6f frozen: no more answers\n", now());
       }
@@ -120,18 +144,21 @@ int main(int argc, char** argv) {
       ++requests;
       if (!e.malformed && e.hresult < 0) ++refused;
       write_log(log, e);
-      if (log && (e.hresult < 0 || e.function != kRobotExecute || !same_command(e.command, "slvMove")))
+      if (log &&
+          (e.hresult < 0 || e.function != kRobotExecute || !same_command(e.command, "slvMove")))
         std::fflush(log);
       if (exit_on_stop && !e.malformed && e.function == kServiceStop) stopped = true;
     }
     char hr[64];
-    std::printf("parallax_rc8_sim: %ld requests, %ld refused, %ld dropped while frozen; %ld slvMove "
-                "accepted, %ld refused, %ld E_BUF_FULL, %ld retries; %ld cycles; controller error %s; "
-                "joints [deg] %.3f %.3f %.3f %.3f %.3f %.3f\n",
-                requests, refused, dropped, sim.accepted_moves(), sim.refused_moves(), sim.buf_full_replies(),
-                sim.retries(), sim.cycles(), sim.error() ? describe_hresult(sim.error(), hr, sizeof hr) : "none",
-                sim.joints_deg()[0], sim.joints_deg()[1], sim.joints_deg()[2], sim.joints_deg()[3],
-                sim.joints_deg()[4], sim.joints_deg()[5]);
+    std::printf(
+        "parallax_rc8_sim: %ld requests, %ld refused, %ld dropped while frozen; %ld slvMove "
+        "accepted, %ld refused, %ld E_BUF_FULL, %ld retries; %ld cycles; controller error %s; "
+        "joints [deg] %.3f %.3f %.3f %.3f %.3f %.3f\n",
+        requests, refused, dropped, sim.accepted_moves(), sim.refused_moves(),
+        sim.buf_full_replies(), sim.retries(), sim.cycles(),
+        sim.error() ? describe_hresult(sim.error(), hr, sizeof hr) : "none", sim.joints_deg()[0],
+        sim.joints_deg()[1], sim.joints_deg()[2], sim.joints_deg()[3], sim.joints_deg()[4],
+        sim.joints_deg()[5]);
     if (log) std::fclose(log);
     return cli::exit_code(0);
   } catch (const std::exception& e) {

@@ -1,4 +1,4 @@
-// 11 — parallax_robot: the thesis's robot PC (§5.1–5.2) as a process (issue 14). In a fixed-rate
+// 11 — parallax_robot: the thesis's robot PC (§5.1–5.2) as a process. In a fixed-rate
 // real-time loop (io::PeriodicLoop: absolute deadlines, SCHED_FIFO and mlockall when permitted)
 // it reads the stereo features parallax_vision sends (io::FeatureReceiver: late, duplicate,
 // reordered and malformed packets refused), runs the parallax setting's stereo EKF servo with
@@ -15,18 +15,18 @@
 //   parallax_robot [--host H] [--feature-port P] [--joint-port P] [--truth-port P]
 //                  [--rc8-host H] [--rc8-port P] [--rate HZ] [--seed N] [--epoch-file F]
 //                  [--duration S] [--timeout-ms MS] [--attempts N]
+#include <array>
+#include <cmath>
+#include <cstdio>
 #include <parallax/io/bcap_session.hpp>
 #include <parallax/io/feature_channel.hpp>
 #include <parallax/io/joint_command_writer.hpp>
+#include <string>
+
 #include "bcap_report.hpp"
 #include "cli.hpp"
 #include "lab_scene.hpp"
 #include "robot_servo.hpp"
-
-#include <array>
-#include <cmath>
-#include <cstdio>
-#include <string>
 
 namespace {
 
@@ -34,7 +34,8 @@ using namespace parallax;
 
 struct Options {
   std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file;
-  int feature_port = 47700, joint_port = 47701, truth_port = 47702, rc8_port = io::bcap::kDefaultPort;
+  int feature_port = 47700, joint_port = 47701, truth_port = 47702,
+      rc8_port = io::bcap::kDefaultPort;
   int rate = 1000, seed = 1, timeout_ms = 200, attempts = 3;
   double duration = 0;
 };
@@ -57,12 +58,14 @@ int run(const Options& o) {
 
   io::FeatureReceiver features(o.host, static_cast<std::uint16_t>(o.feature_port));
   io::FeatureReceiver truth(o.host, static_cast<std::uint16_t>(o.truth_port));
-  io::UdpSocket joints_out = io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.joint_port));
+  io::UdpSocket joints_out =
+      io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.joint_port));
 
   const io::RealtimeReport rt = io::try_realtime();
   std::printf("parallax_robot: %s\n", rt.notice.c_str());
-  io::bcap::Client client(io::UdpSocket::connect(o.rc8_host, static_cast<std::uint16_t>(o.rc8_port)),
-                          {o.timeout_ms, o.attempts});
+  io::bcap::Client client(
+      io::UdpSocket::connect(o.rc8_host, static_cast<std::uint16_t>(o.rc8_port)),
+      {o.timeout_ms, o.attempts});
   io::bcap::Session bcap(client);
   if (!bcap_report::open("parallax_robot", bcap, o.rc8_host, o.rc8_port)) return 1;
   io::JointCommandWriter::Joints q_start;
@@ -72,14 +75,19 @@ int run(const Options& o) {
   wc.command_timeout = 0.05;
   wc.limits = {arm.lower(), arm.upper(), arm.max_velocity(), scene.arm.max_acceleration};
   if (!wc.limits.within(q_start)) {
-    std::fprintf(stderr, "parallax_robot: the controller's joints are outside the arm's limits; not streaming\n");
+    std::fprintf(
+        stderr,
+        "parallax_robot: the controller's joints are outside the arm's limits; not streaming\n");
     return 1;
   }
   io::JointCommandWriter writer(wc, q_start, io::UdpSocket());
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
-  std::printf("parallax_robot: b-CAP session to %s:%d open; servo at %d Hz, b-CAP every %d cycles; world time "
-              "%.2f s\n",
-              o.rc8_host.c_str(), o.rc8_port, o.rate, send_every, 1e-9 * static_cast<double>(io::monotonic_ns() - epoch));
+  std::printf(
+      "parallax_robot: b-CAP session to %s:%d open; servo at %d Hz, b-CAP every %d cycles; world "
+      "time "
+      "%.2f s\n",
+      o.rc8_host.c_str(), o.rc8_port, o.rate, send_every,
+      1e-9 * static_cast<double>(io::monotonic_ns() - epoch));
   std::fflush(stdout);
 
   const Eigen::Map<const Eigen::Matrix<double, 16, 1>> desired_px(servo.desired_px());
@@ -88,7 +96,8 @@ int run(const Options& o) {
   Twist<double> last_twist = Twist<double>::Zero();
   io::framed::JointCommand state;
   state.count = 6;
-  long ok_cycles = 0, stopped_cycles = 0, observed = 0, older_acted = 0, tracked_frames = 0, accepted_points = 0;
+  long ok_cycles = 0, stopped_cycles = 0, observed = 0, older_acted = 0, tracked_frames = 0,
+       accepted_points = 0;
   long gaps = 0, resumes = 0;
   std::int64_t last_capture = 0, last_feature_ns = 0;
   double max_track = 0, sum_sq = 0, max_hold_ms = 0, final_err = INFINITY;
@@ -115,7 +124,8 @@ int run(const Options& o) {
         left_valid[i] = f.left_valid[i];
         right_valid[i] = f.right_valid[i];
       }
-      servo.observe(1e-9 * static_cast<double>(capture - epoch), left, right, left_valid, right_valid);
+      servo.observe(1e-9 * static_cast<double>(capture - epoch), left, right, left_valid,
+                    right_valid);
       ++observed;
       if (in_gap) {
         in_gap = held = false;
@@ -126,12 +136,15 @@ int run(const Options& o) {
     if (truth.poll(0, now) > 0) {
       const io::framed::StereoFeatures& f = truth.latest();
       const double tc = 1e-9 * static_cast<double>(static_cast<std::int64_t>(f.capture_ns) - epoch);
-      const Prediction& p = ring[static_cast<std::size_t>(std::llround(std::max(tc, 0.0) * o.rate)) % ring.size()];
+      const Prediction& p =
+          ring[static_cast<std::size_t>(std::llround(std::max(tc, 0.0) * o.rate)) % ring.size()];
       if (p.t >= 0 && std::abs(p.t - tc) <= 0.6 * dt && tc >= scene.sc.tracking_start_s) {
         double track = 0;
         for (int i = 0; i < 4; ++i) {
           const auto& x = f.px[static_cast<std::size_t>(i)];
-          if (!p.used[i] || !f.left_valid[static_cast<std::size_t>(i)] || !f.right_valid[static_cast<std::size_t>(i)]) continue;
+          if (!p.used[i] || !f.left_valid[static_cast<std::size_t>(i)] ||
+              !f.right_valid[static_cast<std::size_t>(i)])
+            continue;
           for (int c = 0; c < 4; ++c) {
             const double d = p.px[4 * i + c] - x[static_cast<std::size_t>(c)];
             track = std::max(track, std::abs(d));
@@ -144,14 +157,16 @@ int run(const Options& o) {
       }
       Eigen::Matrix<double, 16, 1> tp;
       for (int i = 0; i < 4; ++i)
-        for (int c = 0; c < 4; ++c) tp(4 * i + c) = f.px[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)];
+        for (int c = 0; c < 4; ++c)
+          tp(4 * i + c) = f.px[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)];
       final_err = (tp - desired_px).cwiseAbs().maxCoeff();
     }
     Twist<double> v;
     const Status st = servo.update(t, v);
     (st == Status::ok ? ok_cycles : stopped_cycles)++;
     // Before world time 0 the loop already streams (slave mode wants a point every cycle).
-    Prediction& here = ring[static_cast<std::size_t>(std::llround(std::max(t, 0.0) * o.rate)) % ring.size()];
+    Prediction& here =
+        ring[static_cast<std::size_t>(std::llround(std::max(t, 0.0) * o.rate)) % ring.size()];
     here.t = -1;
     if (st == Status::ok && t >= 0) {
       here.t = t;
@@ -160,11 +175,13 @@ int run(const Options& o) {
     (void)scene.arm.twist_limits.limit(v, last_twist, dt);
     last_twist = v;
     io::JointCommandWriter::Joints qd_cmd;
-    (void)robot::twist_to_joints(arm, writer.position(), scene.arm.flange_T_sensor, v, scene.arm.dls, qd_cmd);
+    (void)robot::twist_to_joints(arm, writer.position(), scene.arm.flange_T_sensor, v,
+                                 scene.arm.dls, qd_cmd);
     writer.command_velocity(qd_cmd, now);
     (void)writer.advance(now);
-    const Twist<double> executed = velocity_twist(scene.arm.flange_T_sensor.inverse(Eigen::Isometry)) *
-                                   (arm.jacobian_flange(writer.position()) * writer.velocity());
+    const Twist<double> executed =
+        velocity_twist(scene.arm.flange_T_sensor.inverse(Eigen::Isometry)) *
+        (arm.jacobian_flange(writer.position()) * writer.velocity());
     servo.set_executed_twist(executed);
     // A feature gap: how long from the last feature to standing still.
     const double since_ms = 1e-6 * static_cast<double>(now - last_feature_ns);
@@ -175,8 +192,10 @@ int run(const Options& o) {
     if (in_gap && !held && writer.velocity().cwiseAbs().maxCoeff() == 0.0) {
       held = true;
       max_hold_ms = std::max(max_hold_ms, since_ms);
-      std::printf("parallax_robot: no features for %.0f ms: holding still (%.0f ms after the last feature)\n",
-                  since_ms, since_ms);
+      std::printf(
+          "parallax_robot: no features for %.0f ms: holding still (%.0f ms after the last "
+          "feature)\n",
+          since_ms, since_ms);
       std::fflush(stdout);
     }
     if (k % send_every == 0) {
@@ -190,26 +209,34 @@ int run(const Options& o) {
         ++state.sequence;
         std::uint8_t buf[io::framed::kMaxPacketSize];
         std::size_t n = 0;
-        if (io::framed::encode(state, buf, sizeof buf, &n) == io::WireStatus::ok) (void)joints_out.send(buf, n, 0);
+        if (io::framed::encode(state, buf, sizeof buf, &n) == io::WireStatus::ok)
+          (void)joints_out.send(buf, n, 0);
       }
     }
   }
   const io::JitterStats j = loop.stats();
-  std::printf("parallax_robot: control loop %ld cycles at %d Hz: wake-up lateness p50 %.0f us, p99 %.0f us, max "
-              "%.0f us; %ld overruns\n",
-              j.cycles, o.rate, j.p50_us, j.p99_us, j.max_us, j.overruns);
-  std::printf("parallax_robot: features accepted %ld; rejected %ld late, %ld duplicate, %ld reordered, %ld "
-              "malformed, %ld out of window; %ld observed, %ld older than the one before (must be 0)\n",
-              features.accepted(), features.rejected(io::Rejection::late), features.rejected(io::Rejection::duplicate),
-              features.rejected(io::Rejection::reordered), features.rejected(io::Rejection::malformed),
-              features.rejected(io::Rejection::out_of_window), observed, older_acted);
-  std::printf("parallax_robot: servo ok %ld cycles, stopped %ld; feature gaps %ld, resumed %ld; longest time to "
-              "a hold %.0f ms (bound: 250 ms watchdog + 125 ms braking)\n",
-              ok_cycles, stopped_cycles, gaps, resumes, max_hold_ms);
-  std::printf("parallax_robot: tracking error after %.1f s, at %ld frames: max %.2f px, rms %.2f px; final "
-              "feature error %.2f px\n",
-              scene.sc.tracking_start_s, tracked_frames, max_track, n_sq ? std::sqrt(sum_sq / static_cast<double>(n_sq)) : 0.0,
-              final_err);
+  std::printf(
+      "parallax_robot: control loop %ld cycles at %d Hz: wake-up lateness p50 %.0f us, p99 %.0f "
+      "us, max "
+      "%.0f us; %ld overruns\n",
+      j.cycles, o.rate, j.p50_us, j.p99_us, j.max_us, j.overruns);
+  std::printf(
+      "parallax_robot: features accepted %ld; rejected %ld late, %ld duplicate, %ld reordered, %ld "
+      "malformed, %ld out of window; %ld observed, %ld older than the one before (must be 0)\n",
+      features.accepted(), features.rejected(io::Rejection::late),
+      features.rejected(io::Rejection::duplicate), features.rejected(io::Rejection::reordered),
+      features.rejected(io::Rejection::malformed), features.rejected(io::Rejection::out_of_window),
+      observed, older_acted);
+  std::printf(
+      "parallax_robot: servo ok %ld cycles, stopped %ld; feature gaps %ld, resumed %ld; longest "
+      "time to "
+      "a hold %.0f ms (bound: 250 ms watchdog + 125 ms braking)\n",
+      ok_cycles, stopped_cycles, gaps, resumes, max_hold_ms);
+  std::printf(
+      "parallax_robot: tracking error after %.1f s, at %ld frames: max %.2f px, rms %.2f px; final "
+      "feature error %.2f px\n",
+      scene.sc.tracking_start_s, tracked_frames, max_track,
+      n_sq ? std::sqrt(sum_sq / static_cast<double>(n_sq)) : 0.0, final_err);
   return bcap_report::close("parallax_robot", bcap, accepted_points);
 }
 
@@ -217,27 +244,37 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  cli::Parser cli("parallax_robot",
-                  "[--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--rc8-host H] [--rc8-port P]\n"
-                  "       [--rate HZ] [--seed N] [--epoch-file F] [--duration S] [--timeout-ms MS] [--attempts N]",
-                  "The robot PC of the thesis's two-PC system: reads features from parallax_vision, runs the\n"
-                  "stereo EKF servo in a real-time loop and streams the joints to the RC8 over b-CAP\n"
-                  "(parallax_rc8_sim or a real controller); sends the controller's joints back to vision.");
+  cli::Parser cli(
+      "parallax_robot",
+      "[--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--rc8-host H] [--rc8-port "
+      "P]\n"
+      "       [--rate HZ] [--seed N] [--epoch-file F] [--duration S] [--timeout-ms MS] [--attempts "
+      "N]",
+      "The robot PC of the thesis's two-PC system: reads features from parallax_vision, runs the\n"
+      "stereo EKF servo in a real-time loop and streams the joints to the RC8 over b-CAP\n"
+      "(parallax_rc8_sim or a real controller); sends the controller's joints back to vision.");
   cli.text("--host", &o.host, "H", "parallax_vision's address (and this process's)");
   cli.integer("--feature-port", &o.feature_port, "[1, 65535]", "UDP port of the features");
-  cli.integer("--joint-port", &o.joint_port, "[1, 65535]", "UDP port parallax_vision reads the joint state on");
-  cli.integer("--truth-port", &o.truth_port, "[1, 65535]", "UDP port of the exact pixels, for the report");
+  cli.integer("--joint-port", &o.joint_port, "[1, 65535]",
+              "UDP port parallax_vision reads the joint state on");
+  cli.integer("--truth-port", &o.truth_port, "[1, 65535]",
+              "UDP port of the exact pixels, for the report");
   cli.text("--rc8-host", &o.rc8_host, "H", "the controller's address");
   cli.integer("--rc8-port", &o.rc8_port, "[1, 65535]", "the controller's b-CAP port");
-  cli.integer("--rate", &o.rate, "[125, 1000]", "control rate [Hz]: 125, 250, 500 or 1000 (b-CAP goes out every 8 ms)");
+  cli.integer("--rate", &o.rate, "[125, 1000]",
+              "control rate [Hz]: 125, 250, 500 or 1000 (b-CAP goes out every 8 ms)");
   cli.integer("--seed", &o.seed, "[1, 1000000]", "the scene's seed (as parallax_vision's)");
   cli.text("--epoch-file", &o.epoch_file, "F", "world time 0, shared with parallax_vision");
-  cli.number("--duration", &o.duration, "[0, 600]", "s", "world time to run to (0: the scenario's 15 s)");
+  cli.number("--duration", &o.duration, "[0, 600]", "s",
+             "world time to run to (0: the scenario's 15 s)");
   cli.integer("--timeout-ms", &o.timeout_ms, "[1, 60000]", "b-CAP: per attempt of a request");
   cli.integer("--attempts", &o.attempts, "[1, 7]", "b-CAP: attempts per request (DENSO: 1 to 7)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.rate != 125 && o.rate != 250 && o.rate != 500 && o.rate != 1000) {
-    std::fprintf(stderr, "parallax_robot: --rate %d: must be 125, 250, 500 or 1000 (a whole number of cycles in 8 ms)\n", o.rate);
+    std::fprintf(stderr,
+                 "parallax_robot: --rate %d: must be 125, 250, 500 or 1000 (a whole number of "
+                 "cycles in 8 ms)\n",
+                 o.rate);
     return 2;
   }
   cli::install_stop_signals();

@@ -1,19 +1,26 @@
 // parallax_robot's servo (examples/robot_servo.hpp): the servo of the in-process run
 // (thesis/experiments_impl.hpp, run_one with the coordinated-turn EKF bank and the PI law).
 #include "robot_servo.hpp"
-
 #include "thesis/experiments_impl.hpp"
 
 namespace lab {
 
 namespace {
 using Filter = predict::ExtendedKalmanFilter<predict::CoordinatedTurn<double>>;
-using ServoT = Servo<StereoPoints<double, 4>, depth::Triangulated, interaction::Current, predict::Bank<Filter>,
-                     control::ProportionalIntegral, pinv::DampedLeastSquares>;
+using ServoT =
+    servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
+                 predict::Bank<Filter>, control::ProportionalIntegral, pinv::DampedLeastSquares>;
 
 ServoT::Config config_for(const Scene& scene) {
-  const sim::detail::MovingArgs args{sim::Camera::verged, sim::MovingLaw::integral, scene.sc, scene.setup,
-                                     scene.tuning, scene.cam, scene.arm, false, 1};
+  const sim::detail::MovingArgs args{sim::Camera::verged,
+                                     sim::MovingLaw::integral,
+                                     scene.sc,
+                                     scene.setup,
+                                     scene.tuning,
+                                     scene.cam,
+                                     scene.arm,
+                                     false,
+                                     1};
   ServoT::Config cfg;
   cfg.features.rig = scene.rig;
   cfg.predictor = sim::detail::make_bank<Filter>(sim::detail::turn_model(args), scene.tuning,
@@ -28,7 +35,9 @@ ServoT::Config config_for(const Scene& scene) {
 
 struct RobotServo::Impl {
   explicit Impl(const Scene& s)
-      : camera(s.cam.camera), servo(config_for(s)), desired(sim::detail::to_pixels<16>(s.cam, servo.config().desired)) {}
+      : camera(s.cam.camera),
+        servo(config_for(s)),
+        desired(sim::detail::to_pixels<16>(s.cam, servo.config().desired)) {}
   PinholeCamera<double> camera;
   ServoT servo;
   Eigen::Matrix<double, 16, 1> desired;
@@ -56,7 +65,9 @@ void RobotServo::observe(double t_capture, const double left_px[4][2], const dou
 
 Status RobotServo::update(double t, Twist<double>& v) noexcept { return impl_->servo.update(t, v); }
 
-void RobotServo::set_executed_twist(const Twist<double>& v) noexcept { (void)impl_->servo.set_executed_twist(v); }
+void RobotServo::set_executed_twist(const Twist<double>& v) noexcept {
+  (void)impl_->servo.set_executed_twist(v);
+}
 
 void RobotServo::predicted(double px[16], bool used[4]) const noexcept {
   const ServoT::FeatureVector& s = impl_->servo.state().features;
@@ -65,7 +76,8 @@ void RobotServo::predicted(double px[16], bool used[4]) const noexcept {
     px[2 * i] = p(0);
     px[2 * i + 1] = p(1);
   }
-  for (int i = 0; i < 4; ++i) used[i] = !impl_->servo.predictor().lost(2 * i) && !impl_->servo.predictor().lost(2 * i + 1);
+  for (int i = 0; i < 4; ++i)
+    used[i] = !impl_->servo.predictor().lost(2 * i) && !impl_->servo.predictor().lost(2 * i + 1);
 }
 
 const double* RobotServo::desired_px() const noexcept { return impl_->desired.data(); }

@@ -17,7 +17,7 @@ parallax_add_example(parallax_receive 05_receive.cpp)
 parallax_add_example(parallax_feature_loop 06_feature_loop.cpp)
 parallax_add_example(parallax_pixels 07_pixels.cpp)
 parallax_add_example(parallax_rc8_sim 09_rc8_sim.cpp)
-# Issue 14: the thesis's two PCs as processes (with parallax_rc8_sim: three).
+# The thesis's two PCs as processes (with parallax_rc8_sim: three).
 parallax_add_example(parallax_vision 10_vision.cpp)
 parallax_add_example(parallax_robot 11_robot.cpp)
 parallax_add_example(parallax_relay 12_relay.cpp)
@@ -27,7 +27,7 @@ target_sources(parallax_robot PRIVATE 11_robot_servo.cpp)  # the servo, its own 
 if(TARGET parallax::opencv)
   target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
 endif()
-# 08: your own cameras and robot (issue 13), on the two optional components.
+# 08: your own cameras and robot, on the two optional components.
 if(TARGET parallax::calib AND TARGET parallax::urdf)
   parallax_add_example(parallax_own_robot 08_own_robot.cpp)
   target_link_libraries(parallax_own_robot PRIVATE parallax::calib parallax::urdf)
@@ -47,7 +47,7 @@ if(PARALLAX_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo_csv.cmake)
-  # --from-pixels (issue 12): the 5.6 runs from rendered images; about 20 s on one core.
+  # --from-pixels: the 5.6 runs from rendered images; about 20 s on one core.
   add_test(NAME example_demo_from_pixels
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_pixels_out
@@ -63,7 +63,7 @@ if(PARALLAX_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/feature_loop_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_loop.cmake)
   set_tests_properties(example_feature_loop PROPERTIES RUN_SERIAL TRUE)
-  # parallax_pixels (issue 12): detect on PIL's images (tests/vision/pil_images.py, a fixture
+  # parallax_pixels: detect on PIL's images (tests/vision/pil_images.py, a fixture
   # of tests/) gives PIL's centres; evaluate writes detection.csv with the issue's columns.
   add_test(NAME example_pixels
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_pixels>
@@ -75,8 +75,8 @@ if(PARALLAX_BUILD_TESTS)
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_own_robot> -DSRC=${PROJECT_SOURCE_DIR}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_own_robot.cmake)
   endif()
-  # Tool manners (issue 10): --help, unknown options, bad values, --out parents, signals.
-  # Issue 14: parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.
+  # Tool manners: --help, unknown options, bad values, --out parents, signals.
+  # parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.
   set(bcap_port 47650)
   foreach(case session sigint error buf_full frozen killed)
     add_test(NAME example_bcap_${case}
@@ -86,7 +86,7 @@ if(PARALLAX_BUILD_TESTS)
                          PASS_REGULAR_EXPRESSION "bcap session: ${case} passed")
     math(EXPR bcap_port "${bcap_port} + 1")
   endforeach()
-  # Issue 14: the thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
+  # The thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
   # grasp beside the in-process run, and its faults; one case a test, ports base .. base + 4.
   set(lab_port 47660)
   foreach(case grasp vision_killed lossy robot_sigint rc8_killed)

@@ -1,5 +1,5 @@
 # Runs parallax_demo --out OUT --seeds 2 and checks what the README and docs/simulation.md promise
-# of its output (issue 11): moving_target.csv has the documented columns and one row per setting,
+# of its output: moving_target.csv has the documented columns and one row per setting,
 # seed and case (thesis: mono / parallel / verged × kf, ekf, rls with the PI law; parallax: the
 # same and ukf with PI and kf with the predictor feed-forward), grasped ∈ {0, 1}, the thesis's
 # numbers beside exactly the thesis's 9 cases of each setting and seed; fixed_target.csv has 3

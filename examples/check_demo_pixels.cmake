@@ -1,5 +1,5 @@
 # Runs parallax_demo --from-pixels --setting parallax --seeds 1 and checks what the README and
-# docs/simulation.md promise of its output (issue 12, item 5): pixels_runs.csv has its columns
+# docs/simulation.md promise of its output: pixels_runs.csv has its columns
 # and one row per case and feed (fixed: 3 sensors, moving: 3 sensors × kf / ekf / rls, and the
 # calibration-error runs: 2 rigs × 2 tasks × 2 ways to define s*, each from exact projections
 # and from images: 40 rows); table_5_2.csv has the thesis's numbers beside exactly its 6 rows

@@ -1,4 +1,4 @@
-# parallax_pixels (issue 12), run by ctest:
+# parallax_pixels, run by ctest:
 # 1. `detect` on markers.ppm written by PIL (tests/vision/pil_images.py) prints the header
 #    image,marker,found,u_px,v_px,area_px and, for both methods, PIL's centres (markers.csv)
 #    to the printed precision; a file that is not there exits 1 naming it.

@@ -1,4 +1,4 @@
-// The examples' one option parser (issue 10, "tool manners"): every program declares its
+// The examples' one option parser ("tool manners"): every program declares its
 // options once, with their meaning, default and accepted range, and gets from that table
 //   --help / -h      usage with each option's meaning and default, on stdout, exit 0;
 //   unknown option   "unknown option --x", exit 2;
@@ -57,18 +57,21 @@ class Parser {
 
   /// A switch without a value.
   void flag(const std::string& name, bool* out, const std::string& help) {
-    add(name, "", help, "off", [out](const char*) {
-      *out = true;
-      return std::string();
-    }, false);
+    add(
+        name, "", help, "off",
+        [out](const char*) {
+          *out = true;
+          return std::string();
+        },
+        false);
   }
 
   /// A real number in `range` ("(0, 3600]"), in `unit` (shown in help and errors).
   void number(const std::string& name, double* out, const std::string& range,
               const std::string& unit, const std::string& help) {
     const Range r = Range::parse(range);
-    add(name, "X", help + (unit.empty() ? "" : " [" + unit + "]") + ", in " + r.text,
-        format(*out), [out, r, unit](const char* v) {
+    add(name, "X", help + (unit.empty() ? "" : " [" + unit + "]") + ", in " + r.text, format(*out),
+        [out, r, unit](const char* v) {
           char* end = nullptr;
           const double d = std::strtod(v, &end);
           if (end == v || *end != '\0' || !r.contains(d))

@@ -31,7 +31,8 @@ inline Stats stats(std::vector<double> v) {
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
-  s.median = n % 2 ? v[n / 2] : (std::isfinite(v[n / 2]) ? 0.5 * (v[n / 2 - 1] + v[n / 2]) : v[n / 2]);
+  s.median =
+      n % 2 ? v[n / 2] : (std::isfinite(v[n / 2]) ? 0.5 * (v[n / 2 - 1] + v[n / 2]) : v[n / 2]);
   s.min = v.front();
   s.max = v.back();
   for (double x : v) s.finite += std::isfinite(x) ? 1 : 0;

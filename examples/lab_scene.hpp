@@ -1,4 +1,4 @@
-// The scene both processes of the thesis's two-PC system know (issue 14): the §5.6 moving
+// The scene both processes of the thesis's two-PC system know: the §5.6 moving
 // target of the pixels issue — the C270 rig verged 15° per camera, 30 Hz with one frame of
 // latency, the random planar target motion of `seed`, the parallax setting's stereo EKF bank
 // and PI law — exactly as the in-process run `run_pixel_experiment(parallax, moving, verged,
@@ -6,11 +6,11 @@
 // Not part of the library: a helper of parallax_vision and parallax_robot.
 #pragma once
 
-#include <parallax/io/rt_loop.hpp>
-#include "thesis/pixels.hpp"
-
 #include <cstdio>
+#include <parallax/io/rt_loop.hpp>
 #include <string>
+
+#include "thesis/pixels.hpp"
 
 namespace lab {
 

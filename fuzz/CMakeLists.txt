@@ -1,4 +1,4 @@
-# libFuzzer targets for every decoder (issue 5). Clang only: configure with
+# libFuzzer targets for every decoder. Clang only: configure with
 #   CC=clang CXX=clang++ cmake -S . -B build/fuzz -DPARALLAX_BUILD_FUZZERS=ON
 # They are built with -fsanitize=fuzzer,address,undefined; run one with e.g.
 #   build/fuzz/fuzz/fuzz_bcap -max_total_time=30 fuzz/corpus/bcap

@@ -1,11 +1,10 @@
 // libFuzzer target: the b-CAP decoders (slvMove request and controller reply). A request that
-// decodes must re-encode to the same bytes; a reply's values must be finite. Issue 14: any
+// decodes must re-encode to the same bytes; a reply's values must be finite. Any
 // request decoder and the simulated RC8 take the same bytes; its reply, if any, must decode.
-#include <parallax/io/bcap.hpp>
-#include <parallax/io/rc8_sim.hpp>
-
 #include <cmath>
 #include <cstring>
+#include <parallax/io/bcap.hpp>
+#include <parallax/sim/rc8_sim.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace parallax::io;
@@ -25,11 +24,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!std::isfinite(r.values[i])) __builtin_trap();
   }
   bcap::Request q;
-  if (bcap::decode_request(data, size, q) == WireStatus::ok && q.argc > bcap::kMaxArgs) __builtin_trap();
+  if (bcap::decode_request(data, size, q) == WireStatus::ok && q.argc > bcap::kMaxArgs)
+    __builtin_trap();
   // The simulator (its state carried from input to input, so that the fuzzer can walk the
   // session into slave mode) must answer with a valid reply or not at all, and keep its
   // joints finite.
-  static bcap::Rc8Sim sim;
+  static parallax::sim::Rc8Sim sim;
   std::uint8_t out[1024];
   const std::size_t n = sim.handle(data, size, 0.001, out, sizeof out);
   if (n > 0) {

@@ -1,8 +1,7 @@
 // libFuzzer target: the framed decoder, both message types. A packet that decodes must
 // re-encode to the same bytes (the format is canonical).
-#include <parallax/io/framed.hpp>
-
 #include <cstring>
+#include <parallax/io/framed.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace parallax::io;

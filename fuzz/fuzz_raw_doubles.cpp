@@ -1,8 +1,7 @@
 // libFuzzer target: the raw-doubles decoder. The first byte chooses N (1…16) and the byte
 // order; a packet that decodes must re-encode to the same bytes.
-#include <parallax/io/raw_doubles.hpp>
-
 #include <cstring>
+#include <parallax/io/raw_doubles.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace parallax::io;

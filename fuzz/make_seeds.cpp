@@ -1,11 +1,11 @@
 // Writes one valid packet of each kind into DIR/{raw,framed,bcap}/ as libFuzzer seeds.
+#include <sys/stat.h>
+
+#include <cstdio>
 #include <parallax/io/bcap.hpp>
 #include <parallax/io/framed.hpp>
 #include <parallax/io/raw_doubles.hpp>
-
-#include <cstdio>
 #include <string>
-#include <sys/stat.h>
 
 namespace {
 bool write(const std::string& path, const std::uint8_t* p, std::size_t n) {
@@ -25,12 +25,15 @@ int main(int argc, char** argv) {
   std::size_t n = 0;
   const double q[9] = {0.1, -0.2, 2.3, 0.0, 0.8, 0.0, 0, 0, 0};
   b[0] = 5;  // N = 6, little-endian (see fuzz_raw_doubles)
-  bool ok = raw::encode(q, 6, b + 1, sizeof b - 1, &n) == WireStatus::ok && write(dir + "/raw/six", b, n + 1);
+  bool ok = raw::encode(q, 6, b + 1, sizeof b - 1, &n) == WireStatus::ok &&
+            write(dir + "/raw/six", b, n + 1);
   framed::JointCommand j;
-  ok = ok && framed::encode(j, b, sizeof b, &n) == WireStatus::ok && write(dir + "/framed/joints", b, n);
+  ok = ok && framed::encode(j, b, sizeof b, &n) == WireStatus::ok &&
+       write(dir + "/framed/joints", b, n);
   framed::StereoFeatures f;
   f.left_valid[0] = f.right_valid[1] = true;
-  ok = ok && framed::encode(f, b, sizeof b, &n) == WireStatus::ok && write(dir + "/framed/features", b, n);
+  ok = ok && framed::encode(f, b, sizeof b, &n) == WireStatus::ok &&
+       write(dir + "/framed/features", b, n);
   ok = ok && bcap::encode_slv_move(1, 0, q, 8, b, sizeof b, &n) == WireStatus::ok &&
        write(dir + "/bcap/slvmove8", b, n);
   ok = ok && bcap::encode_reply(2, 0x900, q, 6, b, sizeof b, &n) == WireStatus::ok &&

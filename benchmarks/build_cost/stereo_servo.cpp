@@ -1,9 +1,9 @@
 // build_cost.sh: one default 4-point stereo servo (triangulated depth, current L, no
 // predictor, P law, pinv::Guarded), observe + update.
-#include <parallax/control/servo.hpp>
+#include <parallax/servo/servo.hpp>
 
 using StereoServo =
-    parallax::Servo<parallax::StereoPoints<double, 4>, parallax::depth::Triangulated>;
+    parallax::servo::Servo<parallax::servo::StereoPoints<double, 4>, parallax::depth::Triangulated>;
 
 parallax::Status stereo_step(StereoServo& servo, const StereoServo::FeatureVector& s, double t,
                              parallax::Twist<double>& twist) {

@@ -1,4 +1,4 @@
-# The thesis application (issue 10): the thesis's scenes, runs and prediction experiment,
+# The thesis application: the thesis's scenes, runs and prediction experiment,
 # compiled once here and linked by parallax_demo, parallax_stream, parallax_predictors, the
 # tests and bench_servo. Not installed; not part of the library. One unit per predictor so
 # that the build runs them in parallel and none instantiates every servo.

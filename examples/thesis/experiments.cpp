@@ -1,6 +1,6 @@
 // The thesis's §4.2 runs (libparallax_thesis): the fixed-target runs, the moving-target
 // dispatch, and the moving runs without a predictor. The other predictors' runs are in
-// experiments_<predictor>.cpp, one unit each, so that they compile in parallel (issue 10).
+// experiments_<predictor>.cpp, one unit each, so that they compile in parallel.
 #include "thesis/experiments_impl.hpp"
 
 namespace parallax::sim {
@@ -9,7 +9,8 @@ ThesisRun run_thesis_fixed(Camera c, const ThesisSetup& setup, const CameraModel
                            const ArmModel& arm, bool keep_trace, int trace_every) {
   Scenario sc = thesis_fixed_scenario(c, setup, cam);
   double backoff = 0;
-  (void)grasp_pose(Task::fixed, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px, &backoff);
+  (void)grasp_pose(Task::fixed, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px,
+                   &backoff);
   ThesisRun run = run_fixed_scenario(c, sc, setup, cam, arm, keep_trace, trace_every);
   run.grasp_backoff_m = backoff;
   return run;
@@ -20,7 +21,8 @@ ThesisRun run_fixed_scenario(Camera c, const Scenario& sc, const ThesisSetup& se
                              int trace_every) {
   control::Proportional law;
   law.gain = control::Gain::constant(setup.fixed_gain);
-  ThesisRun run = detail::run_with(c, Task::fixed, sc, predict::None{}, law, setup, cam, arm, keep_trace, trace_every);
+  ThesisRun run = detail::run_with(c, Task::fixed, sc, predict::None{}, law, setup, cam, arm,
+                                   keep_trace, trace_every);
   run.law = "p";
   return run;
 }
@@ -30,8 +32,10 @@ ThesisRun run_thesis_moving(Camera c, Predictor p, MovingLaw l, const ThesisSetu
                             const ArmModel& arm, bool keep_trace, int trace_every) {
   const Scenario sc = thesis_moving_scenario(c, setup, cam, arm);
   double backoff = 0;
-  (void)grasp_pose(Task::moving, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px, &backoff);
-  ThesisRun run = run_moving_scenario(c, p, l, sc, setup, tuning, cam, arm, keep_trace, trace_every);
+  (void)grasp_pose(Task::moving, setup, cam, ThesisPixels::grasp_desired(),
+                   setup.moving_view_margin_px, &backoff);
+  ThesisRun run =
+      run_moving_scenario(c, p, l, sc, setup, tuning, cam, arm, keep_trace, trace_every);
   run.grasp_backoff_m = backoff;
   return run;
 }

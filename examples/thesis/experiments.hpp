@@ -1,13 +1,13 @@
 /// @file
 /// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
 /// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
-/// beside the programs that use them, not in the library (issue 10).
+/// beside the programs that use them, not in the library.
 /// The runs of thesis §4.2 on the closed-loop simulator, shared by `parallax_demo`, the tests
 /// and the benchmarks: the fixed-target comparison (P law, eq 4.4) and the moving-target grasp
 /// (PI law, eq 4.5, with a KF, EKF or RLS predictor bank; and, beyond the thesis, a UKF bank
 /// and the predictor feed-forward law). Not on the control path. Declarations only: the runs are
 /// compiled once into libparallax_thesis (experiments_*.cpp, one unit per predictor), so a
-/// program that includes this header does not instantiate every servo (issue 10).
+/// program that includes this header does not instantiate every servo.
 #pragma once
 
 #include <string>
@@ -33,7 +33,7 @@ struct ThesisRun {
   Predictor predictor = Predictor::raw;
   std::string law;
   Metrics metrics;
-  double depth_m = 0;           ///< the mono servo's constant depth [m] (0 for stereo: triangulated)
+  double depth_m = 0;  ///< the mono servo's constant depth [m] (0 for stereo: triangulated)
   double grasp_distance_m = 0;  ///< sensor–target distance at the grasp pose
   double grasp_backoff_m = 0;   ///< how far the grasp pose moved back to keep the target in view
   std::vector<TraceRow> trace;
@@ -45,16 +45,16 @@ struct ThesisRun {
 /// P0. The defaults are the `parallax` setting (process noises tuned in docs/estimation.md);
 /// `tuning_for(Setting::thesis)` gives the thesis's.
 struct PredictorTuning {
-  double measurement_sigma_px = 5;   ///< R = 25 px² (eq 4.7)
+  double measurement_sigma_px = 5;    ///< R = 25 px² (eq 4.7)
   double initial_variance_px2 = 100;  ///< P0 = 100 (eq 4.8)
   /// true: the KF's Q is the thesis's eq 4.6 as printed, diag(1/4, 1/4, 1, 1)·1e-2 [px²,
   /// (px/s)²] every frame (eq 3.13 at a = 0.1, ΔT = 1 s); false: the full discrete
   /// white-acceleration Q (erratum 11) of `kf_acceleration_px` at the real frame period.
   bool kf_thesis_q = false;
-  double kf_acceleration_px = 100;   ///< CV white-acceleration σ [px/s²]
-  double rls_forgetting = 0.85;      ///< λ_f (1: the thesis's eq 3.20, no forgetting)
-  double ct_linear_accel_px = 50;    ///< CT σ_a [px/s²] (the thesis: 5 px/s, §4.2.2)
-  double ct_angular_accel = 2.0;     ///< CT σ_α [rad/s²] (the thesis: 10°/s)
+  double kf_acceleration_px = 100;  ///< CV white-acceleration σ [px/s²]
+  double rls_forgetting = 0.85;     ///< λ_f (1: the thesis's eq 3.20, no forgetting)
+  double ct_linear_accel_px = 50;   ///< CT σ_a [px/s²] (the thesis: 5 px/s, §4.2.2)
+  double ct_angular_accel = 2.0;    ///< CT σ_α [rad/s²] (the thesis: 10°/s)
 };
 
 /// The scene and gains of `s`: `parallax` is `ThesisSetup{}`; `thesis` changes the mono depth

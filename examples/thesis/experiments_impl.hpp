@@ -30,7 +30,8 @@ ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const 
                   const Pred& pred, const Law& law, const CameraModel& cam, const ArmModel& arm,
                   bool keep_trace, int trace_every) {
   // Constant-damping DLS (μ = 0.01), the policy docs/results.md was measured with.
-  using ServoT = Servo<Features, Depth, interaction::Current, Pred, Law, pinv::DampedLeastSquares>;
+  using ServoT =
+      servo::Servo<Features, Depth, interaction::Current, Pred, Law, pinv::DampedLeastSquares>;
   typename ServoT::Config cfg;
   cfg.features = features;
   cfg.depth = depth;
@@ -42,12 +43,12 @@ ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const 
   ThesisRun run;
   run.camera = c;
   run.image_points = ServoT::kImagePoints;
-  run.metrics = run_closed_loop(servo, cam, arm, sc, keep_trace ? &run.trace : nullptr, trace_every);
+  run.metrics =
+      run_closed_loop(servo, cam, arm, sc, keep_trace ? &run.trace : nullptr, trace_every);
   run.grasp_distance_m = sc.target_T_grasp.translation().norm();
   run.seed = cam.seed;
   return run;
 }
-
 
 /// Runs `sc` with sensor `c` (its rig in `task`): mono at the constant depth of the setup (Z*
 /// if that is ≤ 0), stereo triangulated.
@@ -58,17 +59,17 @@ ThesisRun run_with(Camera c, Task task, const Scenario& sc, const Pred& pred, co
   if (c == Camera::mono) {
     depth::Fixed d;
     d.z = setup.mono_depth > 0 ? setup.mono_depth : desired_depth(sc);
-    ThesisRun r = run_one(c, sc, MonoPoints<double, 4>{}, d, pred, law, cam, arm, keep_trace, trace_every);
+    ThesisRun r = run_one(c, sc, servo::MonoPoints<double, 4>{}, d, pred, law, cam, arm, keep_trace,
+                          trace_every);
     r.depth_m = d.z;
     return r;
   }
-  StereoPoints<double, 4> f;
+  servo::StereoPoints<double, 4> f;
   f.rig = rig_for(c, setup, task);
   return run_one(c, sc, f, depth::Triangulated{}, pred, law, cam, arm, keep_trace, trace_every);
 }
 
 }  // namespace detail
-
 
 namespace detail {
 /// What every moving-target run takes, bundled for the per-predictor units.
@@ -113,7 +114,8 @@ inline predict::CoordinatedTurn<double> turn_model(const MovingArgs& a) {
 /// servo's normalized coordinates.
 struct ThesisConstantVelocity : predict::ConstantVelocity<double> {
   explicit ThesisConstantVelocity(double f = 1.0)
-      : predict::ConstantVelocity<double>(0.1, predict::NoiseForm::diagonal), inv_f2(1.0 / (f * f)) {}
+      : predict::ConstantVelocity<double>(0.1, predict::NoiseForm::diagonal),
+        inv_f2(1.0 / (f * f)) {}
   double inv_f2;
   Covariance process_noise(const State&, double) const noexcept {
     Covariance q = Covariance::Zero();

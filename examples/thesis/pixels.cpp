@@ -1,4 +1,4 @@
-// Thesis §5.6 in simulation, from rendered images (libparallax_thesis; issue 12). The runs
+// Thesis §5.6 in simulation, from rendered images (libparallax_thesis). The runs
 // themselves are the §4.2 ones (run_fixed_scenario, run_moving_scenario); this unit builds
 // the §5.6 scene, cameras, true rig and front end around them.
 #include "thesis/pixels.hpp"
@@ -19,8 +19,11 @@ ThesisSetup pixel_thesis_setup(Setting s, const PixelSetup& px) {
 }
 
 CameraModel pixel_camera(const PixelSetup& px, unsigned seed) {
-  if (!(px.frame_rate > 0 && px.frame_rate <= 1000) || !(px.latency_frames >= 0 && px.latency_frames <= 100))
-    throw std::invalid_argument("parallax::sim::pixel_camera: frame_rate must be in (0, 1000] Hz, latency_frames in [0, 100]");
+  if (!(px.frame_rate > 0 && px.frame_rate <= 1000) ||
+      !(px.latency_frames >= 0 && px.latency_frames <= 100))
+    throw std::invalid_argument(
+        "parallax::sim::pixel_camera: frame_rate must be in (0, 1000] Hz, latency_frames in [0, "
+        "100]");
   CameraModel cam;
   cam.camera = PinholeCamera<double>::logitech_c270();
   cam.frame_rate = px.frame_rate;
@@ -33,10 +36,12 @@ CameraModel pixel_camera(const PixelSetup& px, unsigned seed) {
 
 StereoRig<double> true_rig(Camera c, const PixelSetup& px) {
   if (!(std::abs(px.calibration_error_deg) <= 45))
-    throw std::invalid_argument("parallax::sim::true_rig: calibration_error_deg must be in [-45, 45]");
+    throw std::invalid_argument(
+        "parallax::sim::true_rig: calibration_error_deg must be in [-45, 45]");
   StereoRig<double> rig = rig_for(c, pixel_thesis_setup(Setting::parallax, px), Task::moving);
   Pose<double> turn = Pose<double>::Identity();
-  turn.linear() = Eigen::AngleAxisd(px.calibration_error_deg * M_PI / 180, Vec3<double>::UnitZ()).toRotationMatrix();
+  turn.linear() = Eigen::AngleAxisd(px.calibration_error_deg * M_PI / 180, Vec3<double>::UnitZ())
+                      .toRotationMatrix();
   rig.right_T_sensor = turn * rig.right_T_sensor;  // the right camera turned about its own z
   rig.validate();
   return rig;
@@ -55,7 +60,8 @@ double disc_margin(Camera c, const PixelSetup& px, const ThesisSetup& setup, con
     const Vec3<double> p = s_T_t * m.position;
     const int n = c == Camera::mono ? 1 : 2;
     for (int k = 0; k < n; ++k) {
-      const Vec3<double> pc = c == Camera::mono ? p : (k == 0 ? rig.left_T_sensor : rig.right_T_sensor) * p;
+      const Vec3<double> pc =
+          c == Camera::mono ? p : (k == 0 ? rig.left_T_sensor : rig.right_T_sensor) * p;
       const Projection<double> pr = cam.camera.project(pc);
       if (pr.status != Status::ok && pr.status != Status::outside_image) return -INFINITY;
       const double r = cam.camera.fx * m.radius / pc.z();
@@ -84,8 +90,9 @@ double pixel_grasp_distance(Task task, const PixelSetup& px, const ThesisSetup& 
     s_T_t.translation() = Vec3<double>(0, 0, 0.15 + 0.005 * k);
     if (worst_margin(px, setup, cam, s_T_t) >= want) return s_T_t.translation().z();
   }
-  throw std::invalid_argument("parallax::sim::pixel_grasp_distance: no grasp distance up to 1 m leaves every marker " +
-                              std::to_string(want) + " px inside every image");
+  throw std::invalid_argument(
+      "parallax::sim::pixel_grasp_distance: no grasp distance up to 1 m leaves every marker " +
+      std::to_string(want) + " px inside every image");
 }
 
 Scenario pixel_scenario(Task task, const PixelSetup& px, const ThesisSetup& setup,
@@ -98,7 +105,8 @@ Scenario pixel_scenario(Task task, const PixelSetup& px, const ThesisSetup& setu
                        .toRotationMatrix();
   start.translation() = Vec3<double>(px.start_x, px.start_y, px.start_distance);
   if (!(worst_margin(px, setup, cam, start) >= 0))
-    throw std::invalid_argument("parallax::sim::pixel_scenario: some sensor does not see every marker at the start");
+    throw std::invalid_argument(
+        "parallax::sim::pixel_scenario: some sensor does not see every marker at the start");
   sc.sensor_T_target0 = start;
   Pose<double> grasp = Pose<double>::Identity();
   grasp.translation() = Vec3<double>(0, 0, pixel_grasp_distance(task, px, setup, cam));
@@ -121,9 +129,8 @@ Scenario pixel_scenario(Task task, const PixelSetup& px, const ThesisSetup& setu
   return sc;
 }
 
-PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed feed,
-                              unsigned seed, const PixelSetup& px, bool keep_trace,
-                              int trace_every) {
+PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed feed, unsigned seed,
+                              const PixelSetup& px, bool keep_trace, int trace_every) {
   const ThesisSetup setup = pixel_thesis_setup(s, px);
   const PredictorTuning tuning = tuning_for(s);
   const ArmModel arm;
@@ -137,8 +144,8 @@ PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed 
     render.seed = seed;
     vision::DetectorConfig detector;
     detector.method = px.method;
-    front_end = std::make_unique<PixelFrontEnd>(cam.camera, square_markers(px.target_side, px.marker_radius),
-                                                render, detector);
+    front_end = std::make_unique<PixelFrontEnd>(
+        cam.camera, square_markers(px.target_side, px.marker_radius), render, detector);
     cam.front_end = front_end.get();
   }
   PixelRun r;
@@ -150,8 +157,10 @@ PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed 
     r.run = run_fixed_scenario(c, sc, setup, cam, arm, keep_trace, trace_every);
   } else {
     if (p != Predictor::kf && p != Predictor::ekf && p != Predictor::rls)
-      throw std::invalid_argument("parallax::sim::run_pixel_experiment: the moving task takes kf, ekf or rls");
-    r.run = run_moving_scenario(c, p, MovingLaw::integral, sc, setup, tuning, cam, arm, keep_trace, trace_every);
+      throw std::invalid_argument(
+          "parallax::sim::run_pixel_experiment: the moving task takes kf, ekf or rls");
+    r.run = run_moving_scenario(c, p, MovingLaw::integral, sc, setup, tuning, cam, arm, keep_trace,
+                                trace_every);
   }
   r.run.setting = s;
   r.run.seed = seed;
@@ -161,9 +170,12 @@ PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed 
 
 const Table52Row* table_5_2(Camera c, Predictor p) {
   static const Table52Row rows[] = {
-      {Camera::mono, Predictor::kf, 8.8, 101, 42, 91},     {Camera::mono, Predictor::ekf, 6.5, 94, 32, 26},
-      {Camera::mono, Predictor::rls, 11.8, 109, 45, 110},  {Camera::verged, Predictor::kf, 7.2, 39, 19, 77},
-      {Camera::verged, Predictor::ekf, 5.5, 31, 15, 11},   {Camera::verged, Predictor::rls, 10, 41, 21, 108},
+      {Camera::mono, Predictor::kf, 8.8, 101, 42, 91},
+      {Camera::mono, Predictor::ekf, 6.5, 94, 32, 26},
+      {Camera::mono, Predictor::rls, 11.8, 109, 45, 110},
+      {Camera::verged, Predictor::kf, 7.2, 39, 19, 77},
+      {Camera::verged, Predictor::ekf, 5.5, 31, 15, 11},
+      {Camera::verged, Predictor::rls, 10, 41, 21, 108},
   };
   for (const Table52Row& r : rows)
     if (r.camera == c && r.predictor == p) return &r;

@@ -1,6 +1,6 @@
 /// @file
 /// Part of the thesis application (examples/thesis/, not installed). Thesis §5.6 in
-/// simulation (issue 12): the experiments of the thesis's lab run from rendered images
+/// simulation: the experiments of the thesis's lab run from rendered images
 /// through the marker detector, beside the same runs fed with exact projections.
 /// - The stereo rig of §5.3: two Logitech C270 at Table 5.1's calibration (320 × 240), 12 cm
 ///   apart, parallel or verged.
@@ -24,10 +24,10 @@ struct PixelSetup {
   /// Each camera turned toward the other [rad]: §5.3's "angle of about 30 degrees", read as
   /// 30° between the two optical axes (docs/simulation.md says why not 30° each).
   double verged_angle = 15 * M_PI / 180;
-  double target_side = 0.04;      ///< the square the four markers sit on [m]
-  double marker_radius = 0.005;   ///< [m]
-  double frame_rate = 30;         ///< [Hz]
-  double latency_frames = 1;      ///< capture → servo, in frames
+  double target_side = 0.04;     ///< the square the four markers sit on [m]
+  double marker_radius = 0.005;  ///< [m]
+  double frame_rate = 30;        ///< [Hz]
+  double latency_frames = 1;     ///< capture → servo, in frames
   /// The calibration error [deg]: the right camera really sits turned about its own optical
   /// axis by this from where the servo's rig (its calibration) puts it. 0: a perfect rig.
   double calibration_error_deg = 0;
@@ -94,8 +94,8 @@ double pixel_grasp_distance(Task task, const PixelSetup& px, const ThesisSetup& 
 
 /// One run: `task` with sensor `c`, predictor `p` (moving task: kf, ekf, rls; the fixed task
 /// takes none), fed by `feed`, in setting `s`, pixel-noise / motion seed `seed`.
-PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed feed,
-                              unsigned seed, const PixelSetup& px = {}, bool keep_trace = false,
+PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed feed, unsigned seed,
+                              const PixelSetup& px = {}, bool keep_trace = false,
                               int trace_every = 20);
 
 /// Thesis Table 5.2 (§5.6.2, the moving target): convergence time [s], sensor angular

@@ -1,5 +1,5 @@
 // The prediction experiment's runner, compiled once (libparallax_thesis): it instantiates all
-// five filters, which no unit that only needs the types should pay for (issue 10).
+// five filters, which no unit that only needs the types should pay for.
 #include "thesis/prediction_experiment.hpp"
 
 #include "parallax/predict/ekf.hpp"

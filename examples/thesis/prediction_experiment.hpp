@@ -1,7 +1,7 @@
 /// @file
 /// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
 /// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
-/// beside the programs that use them, not in the library (issue 10).
+/// beside the programs that use them, not in the library.
 /// The image-plane prediction experiment of `parallax_predictors` (and its tests): a point on
 /// the thesis's sinusoidal path, on a circle, or on a random smooth manoeuvre, seen at a frame
 /// rate with pixel noise and latency; each predictor forecasts where it will be a horizon
@@ -23,9 +23,9 @@ namespace parallax::sim {
 /// A true image trajectory [px] as a function of time [s].
 struct ImagePath {
   std::string name;
-  std::vector<double> t;           ///< sample times, a fine grid [s]
-  std::vector<Vec2<double>> p;     ///< true positions at those times [px]
-  double dt = 1e-3;                ///< grid step [s]
+  std::vector<double> t;        ///< sample times, a fine grid [s]
+  std::vector<Vec2<double>> p;  ///< true positions at those times [px]
+  double dt = 1e-3;             ///< grid step [s]
   Vec2<double> at(double time) const {
     const double k = time / dt;
     const std::size_t i = static_cast<std::size_t>(std::floor(k));
@@ -99,28 +99,33 @@ inline ImagePath manoeuvre_path(unsigned seed, double duration = 20) {
 enum class Predictor { raw, kf, rls, ekf, ukf };
 inline const char* to_string(Predictor p) {
   switch (p) {
-    case Predictor::raw: return "raw";
-    case Predictor::kf: return "kf";
-    case Predictor::rls: return "rls";
-    case Predictor::ekf: return "ekf";
-    case Predictor::ukf: return "ukf";
+    case Predictor::raw:
+      return "raw";
+    case Predictor::kf:
+      return "kf";
+    case Predictor::rls:
+      return "rls";
+    case Predictor::ekf:
+      return "ekf";
+    case Predictor::ukf:
+      return "ukf";
   }
   return "?";
 }
 
 /// Settings of one experiment.
 struct PredictionSetup {
-  double frame_rate = 30;    ///< [Hz]
-  double noise_px = 5;       ///< σ of each pixel coordinate
-  int latency_frames = 1;    ///< a frame captured at t arrives at t + latency
-  int horizon_frames = 1;    ///< forecast this far beyond the arrival time
-  double warmup_s = 1.0;     ///< errors are not counted before this [s]
+  double frame_rate = 30;  ///< [Hz]
+  double noise_px = 5;     ///< σ of each pixel coordinate
+  int latency_frames = 1;  ///< a frame captured at t arrives at t + latency
+  int horizon_frames = 1;  ///< forecast this far beyond the arrival time
+  double warmup_s = 1.0;   ///< errors are not counted before this [s]
   unsigned seed = 1;
   // Tuning [px, s]:
-  double kf_acceleration = 100;    ///< CV white-acceleration σ [px/s²]
-  double rls_forgetting = 0.85;    ///< λ_f
-  double ct_linear_accel = 50;     ///< CT σ_a [px/s²]
-  double ct_angular_accel = 2.0;   ///< CT σ_α [rad/s²]
+  double kf_acceleration = 100;           ///< CV white-acceleration σ [px/s²]
+  double rls_forgetting = 0.85;           ///< λ_f
+  double ct_linear_accel = 50;            ///< CT σ_a [px/s²]
+  double ct_angular_accel = 2.0;          ///< CT σ_α [rad/s²]
   double gate = predict::kChi2Dof2_p999;  ///< innovation gate (NIS); +inf disables
 };
 

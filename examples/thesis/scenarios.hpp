@@ -1,7 +1,7 @@
 /// @file
 /// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
 /// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
-/// beside the programs that use them, not in the library (issue 10).
+/// beside the programs that use them, not in the library.
 /// The thesis's simulated experiments (§4.2) as closed-loop scenarios: §4.2.1, a fixed target
 /// servoed from the initial to the desired pixels of the thesis with a mono camera, a parallel
 /// rig and a verged rig; §4.2.2, the same start with a target moving on a sinusoid at 2 cm/s
@@ -22,7 +22,7 @@ namespace parallax::sim {
 /// The three sensors compared in thesis §4.2.
 enum class Camera { mono, parallel, verged };
 
-/// The two named settings of every run (issue 11; docs/simulation.md, "Two settings"):
+/// The two named settings of every run (docs/simulation.md, "Two settings"):
 /// `thesis`, the thesis's filters, gains, depth and baselines as it writes them; `parallax`,
 /// ours (ego-motion input, tuned noises, Z*, …). Both on the same scene and grasp pose.
 enum class Setting { thesis, parallax };
@@ -31,9 +31,12 @@ inline const char* to_string(Setting s) { return s == Setting::thesis ? "thesis"
 
 inline const char* to_string(Camera c) {
   switch (c) {
-    case Camera::mono: return "mono";
-    case Camera::parallel: return "parallel";
-    case Camera::verged: return "verged";
+    case Camera::mono:
+      return "mono";
+    case Camera::parallel:
+      return "parallel";
+    case Camera::verged:
+      return "verged";
   }
   return "?";
 }
@@ -55,7 +58,7 @@ struct ThesisPixels {
 /// says why each). The defaults are the `parallax` setting; `setup_for(Setting::thesis)`
 /// changes what the thesis states.
 struct ThesisSetup {
-  double target_side = 0.05;        ///< square target [m]
+  double target_side = 0.05;  ///< square target [m]
   /// b [m] of both rigs in the fixed-target task: the thesis's §4.2.1 stereo rig ("b is
   /// chosen to be 11 cm"); it names no vergence there, so the verged rig of that task is ours.
   double fixed_baseline = 0.11;
@@ -70,22 +73,23 @@ struct ThesisSetup {
   /// The predictors' ego-motion input L̂·v of the executed twist (ours); the thesis's filters
   /// have none (false).
   bool ego_motion = true;
-  double view_margin_px = 20;       ///< §4.2.1: the grasp pose keeps every point this far inside every image [px]
+  double view_margin_px =
+      20;  ///< §4.2.1: the grasp pose keeps every point this far inside every image [px]
   double moving_view_margin_px = 100;  ///< §4.2.2: the same, with room for the tracking lag [px]
-  double fixed_gain = 0.4;          ///< λ, §4.2.1 (erratum 4: the thesis's −0.4 is λ = +0.4)
-  double moving_gain = 3.0;         ///< λ, §4.2.2
+  double fixed_gain = 0.4;   ///< λ, §4.2.1 (erratum 4: the thesis's −0.4 is λ = +0.4)
+  double moving_gain = 3.0;  ///< λ, §4.2.2
   /// μ_I [1/s², on Σ e Δt]. The thesis's 0.5 (§4.2.2) multiplies a sum over samples of a
   /// period it does not give; 2 is the per-second value chosen here (docs/simulation.md).
   double integral_gain = 2.0;
-  double target_speed = 0.02;       ///< [m/s], §4.2.2
-  double fixed_converged_px = 5;    ///< §4.2.1 convergence: max feature error below this [px]
-  double moving_converged_px = 5;   ///< §4.2.2: the same [px]
-  double sinusoid_amplitude = 0.01; ///< [m] (not in the thesis)
+  double target_speed = 0.02;         ///< [m/s], §4.2.2
+  double fixed_converged_px = 5;      ///< §4.2.1 convergence: max feature error below this [px]
+  double moving_converged_px = 5;     ///< §4.2.2: the same [px]
+  double sinusoid_amplitude = 0.01;   ///< [m] (not in the thesis)
   double sinusoid_wavelength = 0.10;  ///< [m] (not in the thesis)
-  double fixed_duration = 20;       ///< [s]
-  double moving_duration = 15;      ///< [s]
-  double control_rate = 1000;       ///< [Hz]
-  double tracking_start_s = 0.5;    ///< start of the "after start-up" tracking window [s]
+  double fixed_duration = 20;         ///< [s]
+  double moving_duration = 15;        ///< [s]
+  double control_rate = 1000;         ///< [Hz]
+  double tracking_start_s = 0.5;      ///< start of the "after start-up" tracking window [s]
 };
 
 /// Which rig a task uses.
@@ -125,7 +129,8 @@ template <int N>
 PoseFit fit_pose(const PinholeCamera<double>& camera, const Points<double, N>& target,
                  const Eigen::Matrix<double, 2, N>& px, const Pose<double>& guess) {
   Eigen::Matrix<double, 2 * N, 1> wanted;
-  for (int i = 0; i < N; ++i) wanted.template segment<2>(2 * i) = camera.to_normalized(Vec2<double>(px.col(i)));
+  for (int i = 0; i < N; ++i)
+    wanted.template segment<2>(2 * i) = camera.to_normalized(Vec2<double>(px.col(i)));
   PoseFit fit;
   fit.camera_T_target = guess;
   double last = INFINITY;
@@ -155,7 +160,7 @@ PoseFit fit_pose(const PinholeCamera<double>& camera, const Points<double, N>& t
     // off can jump behind the camera).
     // L⁺ by the library's default policy (exact for this full-rank fit): Eigen's
     // CompleteOrthogonalDecomposition here cost every unit including this header ~10 s of
-    // compile time (issue 10).
+    // compile time.
     Eigen::Matrix<double, 6, 2 * N> l_pinv;
     (void)pinv::Guarded().compute(l, l_pinv);
     const Twist<double> v = -(l_pinv * r);
@@ -209,7 +214,7 @@ inline double view_margin(Camera c, const ThesisSetup& setup, Task task, const C
   return margin;
 }
 
-/// The grasp pose of `task`, one for every sensor (issue 11): where the thesis's desired
+/// The grasp pose of `task`, one for every sensor: where the thesis's desired
 /// pixels put the mono camera, moved back along its optical axis (in 5 mm steps) until every
 /// point is at least `margin_px` inside every image of every sensor (mono, parallel and
 /// verged rigs of `task`). Returns the target in the sensor frame; `backoff` [m] says how far
@@ -222,7 +227,8 @@ inline Pose<double> grasp_pose(Task task, const ThesisSetup& setup, const Camera
   guess.translation() = Vec3<double>(0, 0, 3 * setup.target_side);
   const PoseFit fit = fit_pose<4>(cam.camera, pts, desired_px, guess);
   if (fit.status != Status::ok || fit.rms_px > 1.0)
-    throw std::invalid_argument("parallax::sim::grasp_pose: the desired pixels are not the view of a square");
+    throw std::invalid_argument(
+        "parallax::sim::grasp_pose: the desired pixels are not the view of a square");
   for (int k = 0; k <= 200; ++k) {
     Pose<double> s_T_t = fit.camera_T_target;
     s_T_t.translation().z() += 0.005 * k;
@@ -254,8 +260,11 @@ inline Scenario thesis_fixed_scenario(Camera c, const ThesisSetup& setup = {},
   sc.sensor_T_target0 = start.camera_T_target;
   if (view_margin(c, setup, Task::fixed, cam, sc.sensor_T_target0, sc.target_points) < 0)
     throw std::invalid_argument(std::string("parallax::sim::thesis_fixed_scenario: the ") +
-                                to_string(c) + " sensor does not see the whole target at the start");
-  sc.target_T_grasp = grasp_pose(Task::fixed, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px).inverse(Eigen::Isometry);
+                                to_string(c) +
+                                " sensor does not see the whole target at the start");
+  sc.target_T_grasp =
+      grasp_pose(Task::fixed, setup, cam, ThesisPixels::fixed_desired(), setup.view_margin_px)
+          .inverse(Eigen::Isometry);
   sc.duration = setup.fixed_duration;
   sc.tracking_start_s = setup.tracking_start_s;
   sc.control_rate = setup.control_rate;
@@ -272,12 +281,15 @@ inline Scenario thesis_moving_scenario(Camera c, const ThesisSetup& setup = {},
   Scenario sc = thesis_fixed_scenario(c, setup, cam);
   if (view_margin(c, setup, Task::moving, cam, sc.sensor_T_target0, sc.target_points) < 0)
     throw std::invalid_argument(std::string("parallax::sim::thesis_moving_scenario: the ") +
-                                to_string(c) + " sensor does not see the whole target at the start");
-  sc.target_T_grasp = grasp_pose(Task::moving, setup, cam, ThesisPixels::grasp_desired(), setup.moving_view_margin_px).inverse(Eigen::Isometry);
+                                to_string(c) +
+                                " sensor does not see the whole target at the start");
+  sc.target_T_grasp = grasp_pose(Task::moving, setup, cam, ThesisPixels::grasp_desired(),
+                                 setup.moving_view_margin_px)
+                          .inverse(Eigen::Isometry);
   const Mat3<double> w_R_s = (arm.arm.forward(arm.q0) * arm.flange_T_sensor).linear();
-  sc.motion = TargetMotion::sinusoid(Vec3<double>::Zero(), setup.target_speed, w_R_s.col(0), w_R_s.col(1),
-                                     setup.sinusoid_amplitude, setup.sinusoid_wavelength,
-                                     setup.moving_duration + 1);
+  sc.motion = TargetMotion::sinusoid(Vec3<double>::Zero(), setup.target_speed, w_R_s.col(0),
+                                     w_R_s.col(1), setup.sinusoid_amplitude,
+                                     setup.sinusoid_wavelength, setup.moving_duration + 1);
   sc.duration = setup.moving_duration;
   sc.control_rate = setup.control_rate;
   sc.converged_px = setup.moving_converged_px;
