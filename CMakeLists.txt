@@ -45,7 +45,7 @@ target_include_directories(parallax INTERFACE
 target_link_libraries(parallax INTERFACE Eigen3::Eigen)
 target_compile_features(parallax INTERFACE cxx_std_17)
 
-# Optional component (issue 12): OpenCV (Debian: libopencv-dev) for PNG/JPEG files and the
+# Optional component: OpenCV (Debian: libopencv-dev) for PNG/JPEG files and the
 # zero-copy cv::Mat view, <parallax/vision/opencv.hpp>. The core, its tests and the demo build
 # without it. Not exported by the install rules: a consumer links OpenCV and includes the
 # header itself (docs/vision.md).
@@ -61,7 +61,7 @@ else()
   message(STATUS "parallax: OpenCV not found (Debian: libopencv-dev): no PNG/JPEG files or cv::Mat views")
 endif()
 
-# Optional component (issue 13): calibration files, <parallax/calib/files.hpp>, on yaml-cpp
+# Optional component: calibration files, <parallax/calib/files.hpp>, on yaml-cpp
 # (Debian: libyaml-cpp-dev; docs/calibration.md says why yaml-cpp). Not exported by the
 # install rules, like parallax::opencv.
 find_package(yaml-cpp QUIET)
@@ -74,7 +74,7 @@ else()
   message(STATUS "parallax: yaml-cpp not found (Debian: libyaml-cpp-dev): no calibration files (parallax::calib)")
 endif()
 
-# Optional component (issue 13): robots from URDF, <parallax/robot/urdf.hpp>, on urdfdom
+# Optional component: robots from URDF, <parallax/robot/urdf.hpp>, on urdfdom
 # (Debian: liburdfdom-dev). Not exported by the install rules.
 find_package(urdfdom QUIET)
 if(TARGET urdfdom::urdfdom_model)

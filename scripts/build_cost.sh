@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Build cost as a benchmark (issue 10): compiles a fixed set of translation units one at a time
+# Build cost as a benchmark: compiles a fixed set of translation units one at a time
 # and prints the user CPU seconds and peak memory of each `g++ -c`, beside a fixed reference
 # unit compiled in the same run (one Eigen::JacobiSVD<Matrix<double,16,6>> solve). Ratios to
 # the reference hold across machines; absolute seconds do not. docs/performance.md keeps the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The thesis's two-PC system as three processes on this machine (issue 14): installs what is
+# The thesis's two-PC system as three processes on this machine: installs what is
 # missing, builds (Release) parallax_rc8_sim, parallax_robot and parallax_vision, runs the §5.6
 # moving-target grasp with them over loopback UDP (the simulated RC8 on b-CAP, the features from
 # rendered images), and prints it beside the in-process run of the same scene. Optional

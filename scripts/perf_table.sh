@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the ViSP side-by-side table of docs/performance.md (issue 6): installs what is
+# Regenerates the ViSP side-by-side table of docs/performance.md: installs what is
 # missing (libvisp-dev is large, ≈ 800 MB), builds the peer benchmark and the latency harness
 # in Release exactly as the README builds, runs them, and prints the Markdown table.
 #   bash scripts/perf_table.sh [REPETITIONS]      (default 5; run on an otherwise idle machine)

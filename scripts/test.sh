@@ -5,11 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/deps.sh
 parallax_require_packages "${PARALLAX_BUILD_PACKAGES[@]}"
-# python3-pil writes the images of another tool that the vision tests read (issue 12); without
+# python3-pil writes the images of another tool that the vision tests read; without
 # it those tests skip.
 parallax_require_packages python3-pil ||
   echo "parallax: python3-pil could not be installed; the PIL image tests will be skipped" >&2
-# The calibration-file component (issue 13) needs yaml-cpp; python3-opencv writes the files of
+# The calibration-file component needs yaml-cpp; python3-opencv writes the files of
 # OpenCV's own FileStorage that its tests read. Without them those parts are skipped.
 parallax_require_packages libyaml-cpp-dev ||
   echo "parallax: libyaml-cpp-dev could not be installed; parallax::calib and its tests are skipped" >&2
