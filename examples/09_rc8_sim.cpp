@@ -14,8 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <parallax/sim/rc8_sim.hpp>
 #include <parallax/io/rt_loop.hpp>
+#include <parallax/sim/rc8_sim.hpp>
 #include <string>
 
 #include "cli.hpp"

@@ -1,7 +1,7 @@
 /// @file
 /// Umbrella header of io/: the wire codecs (raw doubles, framed, DENSO b-CAP), the POSIX UDP
-/// socket, the feature channel, the joint-command writers, the b-CAP session and the fixed-rate loop
-/// (the simulated RC8 is the simulator's: parallax/sim.hpp). Separate from
+/// socket, the feature channel, the joint-command writers, the b-CAP session and the fixed-rate
+/// loop (the simulated RC8 is the simulator's: parallax/sim.hpp). Separate from
 /// `parallax/parallax.hpp` because it needs POSIX sockets.
 #pragma once
 
@@ -9,8 +9,8 @@
 #include "parallax/io/bcap_session.hpp"
 #include "parallax/io/feature_channel.hpp"
 #include "parallax/io/framed.hpp"
-#include "parallax/io/joint_writer.hpp"
 #include "parallax/io/joint_command_writer.hpp"
+#include "parallax/io/joint_writer.hpp"
 #include "parallax/io/raw_doubles.hpp"
 #include "parallax/io/rt_loop.hpp"
 #include "parallax/io/udp_socket.hpp"

@@ -3,8 +3,8 @@
 // burst resent, and the simulator's own handling of each request. The session is opened, and
 // the simulator thread started, before the count begins.
 #include <parallax/io/bcap_session.hpp>
-#include <parallax/sim/rc8_sim.hpp>
 #include <parallax/io/rt_loop.hpp>
+#include <parallax/sim/rc8_sim.hpp>
 #include <type_traits>
 
 #include "allocation/counter.hpp"

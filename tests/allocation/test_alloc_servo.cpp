@@ -55,7 +55,7 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   const auto arm = robot::denso_vp6242<S>();
   const Pose<S> f_T_s = robot::thesis_flange_T_sensor<S>();
   robot::JointLimits<S, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
-                                 Eigen::Matrix<S, 6, 1>::Constant(S(4))};
+                               Eigen::Matrix<S, 6, 1>::Constant(S(4))};
   const pinv::DampedLeastSquares dls(1e-3, 1e-3);
   Eigen::Matrix<S, 6, 1> q;
   q << S(0.1), S(0.3), S(1.6), S(0.05), S(1.1), S(0.2);

@@ -151,7 +151,7 @@ TEST(HostileProperty, JointLimitsAndKinematicsUnderRandomJoints) {
   std::mt19937_64 gen(15302);
   const auto arm = robot::denso_vp6242<double>();
   const robot::JointLimits<double, 6> lim{arm.lower(), arm.upper(), arm.max_velocity(),
-                                            J6::Constant(4.0)};
+                                          J6::Constant(4.0)};
   const Pose<double> f_T_s = robot::thesis_flange_T_sensor<double>();
   long tried = 0, violations = 0;
   std::uniform_real_distribution<double> u(0, 1);

@@ -32,10 +32,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "parallax/robot/joint_limits.hpp"
 #include "parallax/core/clock.hpp"
 #include "parallax/io/udp_socket.hpp"
 #include "parallax/io/wire.hpp"
+#include "parallax/robot/joint_limits.hpp"
 
 namespace parallax::io {
 

@@ -17,8 +17,8 @@
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/control/limits.hpp"
-#include "parallax/robot/joint_limits.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/robot/joint_limits.hpp"
 #include "parallax/robot/joint_space.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/sim/target_motion.hpp"
@@ -236,7 +236,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   const auto& arm = arm_model.arm;
   cam.camera.validate();  // the simulator stores and uses these: checked once
   const robot::JointLimits<double, kJ> limits{arm.lower(), arm.upper(), arm.max_velocity(),
-                                                arm_model.max_acceleration};
+                                              arm_model.max_acceleration};
   limits.validate();
   std::mt19937_64 gen(cam.seed);
   std::normal_distribution<double> noise(0.0, cam.noise_px > 0 ? cam.noise_px : 1.0);
