@@ -12,7 +12,8 @@ project(parallax
         DESCRIPTION "Header-only stereo image-based visual servoing on Eigen")
 
 option(PARALLAX_BUILD_TESTS "Build the Parallax test suite" ${PROJECT_IS_TOP_LEVEL})
-option(PARALLAX_BUILD_EXAMPLES "Build the Parallax examples" ${PROJECT_IS_TOP_LEVEL})
+option(PARALLAX_BUILD_EXAMPLES "Build the Parallax teaching examples (examples/)" ${PROJECT_IS_TOP_LEVEL})
+option(PARALLAX_BUILD_APPS "Build the Parallax programs (apps/: parallax_demo, parallax_stream, …)" ${PROJECT_IS_TOP_LEVEL})
 option(PARALLAX_BUILD_BENCHMARKS "Build the Parallax Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(PARALLAX_INSTALL "Generate Parallax's install and export rules" ${PROJECT_IS_TOP_LEVEL})
 option(PARALLAX_BUILD_FUZZERS "Build the libFuzzer targets of the decoders (clang only)" OFF)
@@ -121,10 +122,14 @@ if(PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
   enable_testing()
 endif()
 
-# The thesis application (examples/thesis/), shared by the examples, tests and benchmarks; the
+# The thesis application (apps/thesis/), shared by the programs, tests and benchmarks; the
 # sanitizer pass's tests do not use it (tests/CMakeLists.txt).
-if(PARALLAX_BUILD_EXAMPLES OR PARALLAX_BUILD_BENCHMARKS OR (PARALLAX_BUILD_TESTS AND NOT PARALLAX_SANITIZE))
-  add_subdirectory(examples/thesis)
+if(PARALLAX_BUILD_APPS OR PARALLAX_BUILD_BENCHMARKS OR (PARALLAX_BUILD_TESTS AND NOT PARALLAX_SANITIZE))
+  add_subdirectory(apps/thesis)
+endif()
+
+if(PARALLAX_BUILD_APPS)
+  add_subdirectory(apps)
 endif()
 
 if(PARALLAX_BUILD_EXAMPLES)

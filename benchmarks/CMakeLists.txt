@@ -4,7 +4,7 @@ function(parallax_add_benchmark name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE parallax::parallax parallax_warnings benchmark::benchmark)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                             ${PROJECT_SOURCE_DIR}/examples)  # bench_servo: examples/thesis/
+                             ${PROJECT_SOURCE_DIR}/apps)  # bench_servo: apps/thesis/
   # ctest runs each benchmark once, briefly, only to see that it works: never a timed test.
   add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.001)
 endfunction()

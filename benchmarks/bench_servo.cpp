@@ -106,16 +106,16 @@ BENCHMARK_TEMPLATE(BM_JointSpaceStep, double);
 // DENSO kinematics, DLS twist-to-joints, limits, cameras and metrics. One iteration is one
 // whole run; the `s_per_cycle` counter is the wall time per simulated control cycle.
 void BM_ClosedLoop10s(benchmark::State& state) {
-  const auto camera = static_cast<sim::Camera>(state.range(0));
-  sim::ThesisSetup setup;
+  const auto camera = static_cast<thesis::Camera>(state.range(0));
+  thesis::ThesisSetup setup;
   setup.moving_duration = 10;
-  sim::CameraModel cam;
+  thesis::CameraModel cam;
   cam.noise_px = 1;
   cam.quantize = true;
   double grasp = 0;
   for (auto _ : state) {
-    const sim::ThesisRun r = sim::run_thesis_moving(camera, sim::Predictor::kf,
-                                                    sim::MovingLaw::integral, setup, {}, cam);
+    const thesis::ThesisRun r = thesis::run_thesis_moving(
+        camera, thesis::Predictor::kf, thesis::MovingLaw::integral, setup, {}, cam);
     grasp += r.metrics.grasp_error_mm;
     benchmark::DoNotOptimize(grasp);
   }
@@ -127,8 +127,8 @@ void BM_ClosedLoop10s(benchmark::State& state) {
   state.SetLabel(to_string(camera));
 }
 BENCHMARK(BM_ClosedLoop10s)
-    ->Arg(static_cast<int>(sim::Camera::mono))
-    ->Arg(static_cast<int>(sim::Camera::parallel))
+    ->Arg(static_cast<int>(thesis::Camera::mono))
+    ->Arg(static_cast<int>(thesis::Camera::parallel))
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,14 +1,18 @@
 // 00 — the shortest path: a 4-point stereo servo stepped to convergence on a simulated
 // camera motion. Pixels in (through the camera model), twist out, 20 lines of servo.
 #include <cstdio>
+#include <cstring>
 #include <parallax/parallax.hpp>
 
-#include "cli.hpp"
-
 int main(int argc, char** argv) {
-  cli::Parser cli("parallax_servo", "",
-                  "Servos a verged stereo rig onto a 4-point target; prints the error.");
-  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  if (argc > 1) {  // a teaching program: no options
+    const bool help = std::strcmp(argv[1], "--help") == 0;
+    std::fprintf(help ? stdout : stderr, "%s",
+                 help ? "usage: parallax_servo\nServos a verged stereo rig onto a 4-point "
+                        "target; prints the error.\n"
+                      : "parallax_servo takes no arguments (--help)\n");
+    return help ? 0 : 2;
+  }
   using namespace parallax;
   using Servo =
       servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;  // default policies

@@ -4,9 +4,8 @@
 // interaction matrix with its condition number, and the mono 8 × 6 one for comparison.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <parallax/parallax.hpp>
-
-#include "cli.hpp"
 
 namespace {
 
@@ -33,12 +32,16 @@ S condition(const Eigen::Matrix<S, R, C>& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::Parser cli(
-      "parallax_geometry", "",
-      "Stereo geometry of the thesis's rigs: projects a 10 cm square with a mono camera, a\n"
-      "parallel and a verged rig, triangulates it back, and prints each interaction\n"
-      "matrix with its condition number. Takes no arguments.");
-  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  if (argc > 1) {  // a teaching program: no options
+    const bool help = std::strcmp(argv[1], "--help") == 0;
+    std::fprintf(help ? stdout : stderr, "%s",
+                 help ? "usage: parallax_geometry\nStereo geometry of the thesis's rigs: "
+                        "projects a 10 cm square with a mono camera, a\nparallel and a verged "
+                        "rig, triangulates it back, and prints each interaction\nmatrix with "
+                        "its condition number.\n"
+                      : "parallax_geometry takes no arguments (--help)\n");
+    return help ? 0 : 2;
+  }
   const auto cam = parallax::PinholeCamera<S>::thesis_simulation();
   // The target: a 10 cm square, 0.5 m ahead of the sensor, turned 20° about y and shifted.
   parallax::Points<S, 4> target;

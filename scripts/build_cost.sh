@@ -10,6 +10,7 @@
 #                time (default 1)
 #   --check      exit 1 if a target is missed (it is a benchmark: CI does not run it)
 #   --units LIST comma-separated subset: reference,umbrella,mono,stereo,kf_pi,examples
+#                (examples: every examples/*.cpp and apps/*.cpp)
 # Environment: CXX (default g++), CXXFLAGS (default "-std=c++17 -O2").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,7 +38,7 @@ parallax_require_packages time g++ libeigen3-dev
 cxx="${CXX:-g++}"
 read -r -a flags <<< "${CXXFLAGS:--std=c++17 -O2}"
 eigen_inc=/usr/include/eigen3
-inc=(-Iinclude -Iexamples -I"$eigen_inc")
+inc=(-Iinclude -Iapps -I"$eigen_inc")
 
 # name|source|cpu target (× reference, empty: none)|memory target [MB]
 list=()
@@ -47,7 +48,7 @@ list=()
 [[ ",$units," == *",stereo,"* ]] && list+=("stereo servo|benchmarks/build_cost/stereo_servo.cpp|0.5|400")
 [[ ",$units," == *",kf_pi,"* ]] && list+=("stereo KF + PI servo|benchmarks/build_cost/stereo_kf_pi_servo.cpp||")
 if [[ ",$units," == *",examples,"* ]]; then
-  for f in examples/*.cpp; do list+=("$(basename "$f")|$f|2|1000"); done
+  for f in examples/*.cpp apps/*.cpp; do list+=("$f|$f|2|1000"); done
 fi
 
 measure() {  # source -> "cpu_s rss_mb" of one compile

@@ -22,7 +22,7 @@ for ((i = 0; i < ${#args[@]}; i++)); do
   if [ "${args[$i]}" = "--out" ] && [ $((i + 1)) -lt ${#args[@]} ]; then out="${args[$((i + 1))]}"; fi
   if [ "${args[$i]}" = "--from-pixels" ]; then from_pixels=1; fi
 done
-./build/release/examples/parallax_demo "$@"
+./build/release/apps/parallax_demo "$@"
 if [ "$from_pixels" = 1 ]; then  # thesis 5.6: tables and CSVs, no figures of its own
   echo "parallax: the 5.6 tables are above; CSVs in $out/"
   exit 0

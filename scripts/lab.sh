@@ -11,4 +11,4 @@ parallax_require_packages "${PARALLAX_BUILD_PACKAGES[@]}"
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DPARALLAX_BUILD_TESTS=OFF \
       -DPARALLAX_BUILD_BENCHMARKS=OFF
 cmake --build build/release --target parallax_rc8_sim parallax_robot parallax_vision -j "$(nproc)"
-bash tests/tools/check_lab.sh build/release/examples build/release/lab 47600 grasp "${1:-1}"
+bash tests/tools/check_lab.sh build/release/apps build/release/lab 47600 grasp "${1:-1}"

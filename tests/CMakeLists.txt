@@ -6,8 +6,8 @@ function(parallax_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE parallax::parallax parallax_warnings GTest::gtest
                         GTest::gtest_main)
-  # examples/: the thesis application (examples/thesis/) that test_sim and test_predict check
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  # apps/: the thesis application (apps/thesis/) that test_sim_thesis and test_predict_thesis check
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/apps)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -90,7 +90,7 @@ parallax_add_test(test_servo servo/test_servo.cpp servo/test_servo_partial.cpp
                   servo/test_stereo_point_3d.cpp servo/test_extension.cpp)
 parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp
                   sim/test_feature_compare.cpp)
-# The thesis application's runs (examples/thesis, libparallax_thesis): the §4.2 and §5.6
+# The thesis application's runs (apps/thesis, libparallax_thesis): the §4.2 and §5.6
 # experiments, their claims over seeds and the prediction experiment. The sanitizer pass
 # (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (CI's 30 minutes): the
 # library code they drive runs there in ClosedLoop.*, Render.*, the NoAllocation* and

@@ -6,7 +6,7 @@
 
 namespace {
 
-using namespace parallax::sim;
+using namespace parallax::thesis;
 
 double rms(const PredictionRun& r, Predictor p) { return r.score[static_cast<int>(p)].rms; }
 

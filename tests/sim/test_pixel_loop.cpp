@@ -1,6 +1,6 @@
 // The closed loop fed from images: the simulator's front-end hook and true
 // rig (sim/closed_loop.hpp), the render → detect front end (sim/pixel_front_end.hpp) and the
-// §5.6 runs of the thesis application (examples/thesis/pixels.hpp).
+// §5.6 runs of the thesis application (apps/thesis/pixels.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@ namespace {
 
 using namespace parallax;
 using namespace parallax::sim;
+using namespace parallax::thesis;
 
 using Stereo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
 

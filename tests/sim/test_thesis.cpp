@@ -13,6 +13,7 @@ namespace {
 
 using namespace parallax;
 using namespace parallax::sim;
+using namespace parallax::thesis;
 
 CameraModel demo_camera() {  // the demo's default camera: 1 px noise, quantized, 30 Hz
   CameraModel cam;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The thesis's two-PC system as three processes on loopback: parallax_rc8_sim (the
 # controller), parallax_robot (the robot PC) and parallax_vision (the vision PC and the world),
-# on the §5.6 moving-target grasp of examples/lab_scene.hpp, beside the in-process run of the
+# on the §5.6 moving-target grasp of apps/lab_scene.hpp, beside the in-process run of the
 # same scene. One case per ctest, each stops by itself:
 #   check_lab.sh BIN_DIR WORK_DIR PORT CASE [SEED]
 #   grasp         the grasp, reported beside the in-process run; it must grasp

@@ -14,7 +14,7 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 rm -rf "$work"
 mkdir -p "$work"
 
-programs=(parallax_geometry parallax_predictors parallax_demo parallax_stream parallax_receive
+programs=(parallax_predictors parallax_demo parallax_stream parallax_receive
           parallax_feature_loop parallax_pixels parallax_rc8_sim parallax_vision parallax_robot
           parallax_relay)
 # Built only with its optional components (yaml-cpp, urdfdom).

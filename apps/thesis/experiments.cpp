@@ -3,7 +3,7 @@
 // experiments_<predictor>.cpp, one unit each, so that they compile in parallel.
 #include "thesis/experiments_impl.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 ThesisRun run_thesis_fixed(Camera c, const ThesisSetup& setup, const CameraModel& cam,
                            const ArmModel& arm, bool keep_trace, int trace_every) {
@@ -70,4 +70,4 @@ ThesisRun run_moving_scenario(Camera c, Predictor p, MovingLaw l, const Scenario
 
 ThesisRun detail::moving_raw(const MovingArgs& a) { return moving_with(a, predict::None{}); }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

@@ -9,7 +9,7 @@
 //   - the rig calibration error: both rigs, the fixed target and the moving target with the
 //     EKF, the right camera turned by --calibration-error-deg about its optical axis, with s*
 //     taught by showing and with s* computed from the calibrated model.
-#include "03_from_pixels.hpp"
+#include "demo_from_pixels.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -26,6 +26,7 @@ namespace parallax::demo {
 namespace {
 
 using namespace parallax::sim;
+using namespace parallax::thesis;
 
 struct PixelJob {
   Setting setting;

@@ -1,5 +1,5 @@
 /// @file
-/// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
+/// Part of the thesis application (apps/thesis/, not installed): the thesis's own scene,
 /// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
 /// beside the programs that use them, not in the library.
 /// The thesis's simulated experiments (§4.2) as closed-loop scenarios: §4.2.1, a fixed target
@@ -17,7 +17,11 @@
 #include "parallax/interaction/point.hpp"
 #include "parallax/sim/closed_loop.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
+
+// The thesis application speaks the simulator's vocabulary (Scenario, CameraModel, ArmModel,
+// Metrics, …): an application namespace, not the library's.
+using namespace parallax::sim;
 
 /// The three sensors compared in thesis §4.2.
 enum class Camera { mono, parallel, verged };
@@ -296,4 +300,4 @@ inline Scenario thesis_moving_scenario(Camera c, const ThesisSetup& setup = {},
   return sc;
 }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

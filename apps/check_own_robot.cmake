@@ -1,9 +1,9 @@
 # Runs parallax_own_robot (docs/own_robot.md) on the project's files: an OpenCV-written
-# stereo calibration (examples/data/c270_stereo.yml), a hand-eye pose and an arm from its URDF:
+# stereo calibration (apps/data/c270_stereo.yml), a hand-eye pose and an arm from its URDF:
 # the 7-joint arm with a fixed and a moving target, and the DENSO VP-6242 from its URDF with
 # the thesis's hand-eye pose. Each must grasp (exit 0). Then a bad file must exit 1 naming it,
 # and a --q0 of the wrong length exit 2.
-set(data ${SRC}/examples/data)
+set(data ${SRC}/apps/data)
 set(robots ${SRC}/robots)
 function(run expect_rc)
   execute_process(COMMAND ${EXE} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

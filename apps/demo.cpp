@@ -17,7 +17,7 @@
 //                 [--calibration-error-deg DEG] [--method hsv|rgb] [--brightness G]
 //     thesis §5.6 instead: the C270 rig of §5.3 at 320 × 240, 30 Hz, a frame of
 //     latency; every run from rendered images through the marker detector and from exact
-//     projections, Table 5.2 beside; and runs with a rig calibration error (03_from_pixels.cpp).
+//     projections, Table 5.2 beside; and runs with a rig calibration error (demo_from_pixels.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,15 +27,16 @@
 #include <string>
 #include <vector>
 
-#include "03_from_pixels.hpp"
 #include "cli.hpp"
 #include "demo_common.hpp"
+#include "demo_from_pixels.hpp"
 #include "thesis/experiments.hpp"
 
 namespace {
 
 using namespace parallax;
 using namespace parallax::sim;
+using namespace parallax::thesis;
 using namespace parallax::demo;
 
 struct Options {

@@ -1,5 +1,5 @@
 /// @file
-/// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
+/// Part of the thesis application (apps/thesis/, not installed): the thesis's own scene,
 /// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
 /// beside the programs that use them, not in the library.
 /// The image-plane prediction experiment of `parallax_predictors` (and its tests): a point on
@@ -18,7 +18,7 @@
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 /// A true image trajectory [px] as a function of time [s].
 struct ImagePath {
@@ -153,4 +153,4 @@ struct PredictionRun {
 /// 0…k) forecasts the position at arrival + horizon.
 PredictionRun run_prediction(const ImagePath& path, const PredictionSetup& setup);
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

@@ -1,5 +1,5 @@
 /// @file
-/// Part of the thesis application (examples/thesis/, not installed). Thesis §5.6 in
+/// Part of the thesis application (apps/thesis/, not installed). Thesis §5.6 in
 /// simulation: the experiments of the thesis's lab run from rendered images
 /// through the marker detector, beside the same runs fed with exact projections.
 /// - The stereo rig of §5.3: two Logitech C270 at Table 5.1's calibration (320 × 240), 12 cm
@@ -15,7 +15,7 @@
 #include "parallax/sim/pixel_front_end.hpp"
 #include "thesis/experiments.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 /// The scene, cameras and front end of the §5.6 runs. The defaults are the ones every table
 /// in docs/results.md was made with.
@@ -108,4 +108,4 @@ struct Table52Row {
 };
 const Table52Row* table_5_2(Camera c, Predictor p);
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

@@ -7,7 +7,7 @@
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 PredictionRun run_prediction(const ImagePath& path, const PredictionSetup& setup) {
   using namespace parallax::predict;
@@ -72,4 +72,4 @@ PredictionRun run_prediction(const ImagePath& path, const PredictionSetup& setup
   return run;
 }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

@@ -2,7 +2,7 @@
 // one predictor per unit).
 #include "thesis/experiments_impl.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 ThesisRun detail::moving_rls(const MovingArgs& a) {
   using namespace parallax::predict;
@@ -12,4 +12,4 @@ ThesisRun detail::moving_rls(const MovingArgs& a) {
                             a.tuning.rls_forgetting));
 }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

@@ -1,6 +1,7 @@
-// parallax_robot's servo (examples/robot_servo.hpp): the servo of the in-process run
+// parallax_robot's servo (apps/robot_servo.hpp): the servo of the in-process run
 // (thesis/experiments_impl.hpp, run_one with the coordinated-turn EKF bank and the PI law).
 #include "robot_servo.hpp"
+
 #include "thesis/experiments_impl.hpp"
 
 namespace lab {
@@ -12,22 +13,22 @@ using ServoT =
                  predict::Bank<Filter>, control::ProportionalIntegral, pinv::DampedLeastSquares>;
 
 ServoT::Config config_for(const Scene& scene) {
-  const sim::detail::MovingArgs args{sim::Camera::verged,
-                                     sim::MovingLaw::integral,
-                                     scene.sc,
-                                     scene.setup,
-                                     scene.tuning,
-                                     scene.cam,
-                                     scene.arm,
-                                     false,
-                                     1};
+  const thesis::detail::MovingArgs args{thesis::Camera::verged,
+                                        thesis::MovingLaw::integral,
+                                        scene.sc,
+                                        scene.setup,
+                                        scene.tuning,
+                                        scene.cam,
+                                        scene.arm,
+                                        false,
+                                        1};
   ServoT::Config cfg;
   cfg.features.rig = scene.rig;
-  cfg.predictor = sim::detail::make_bank<Filter>(sim::detail::turn_model(args), scene.tuning,
-                                                 scene.cam.camera.fx, scene.setup.ego_motion);
+  cfg.predictor = thesis::detail::make_bank<Filter>(thesis::detail::turn_model(args), scene.tuning,
+                                                    scene.cam.camera.fx, scene.setup.ego_motion);
   cfg.law.gain = control::Gain::constant(scene.setup.moving_gain);
   cfg.law.integral_gain = scene.setup.integral_gain;
-  cfg.desired = sim::desired_features<ServoT>(cfg, scene.cam, scene.sc);
+  cfg.desired = thesis::desired_features<ServoT>(cfg, scene.cam, scene.sc);
   cfg.min_points = 3;  // as the in-process run: "at least 3 feature points in view" (§4.2.2)
   return cfg;
 }

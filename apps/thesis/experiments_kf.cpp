@@ -2,7 +2,7 @@
 // one predictor per unit).
 #include "thesis/experiments_impl.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 ThesisRun detail::moving_kf(const MovingArgs& a) {
   using namespace parallax::predict;
@@ -16,4 +16,4 @@ ThesisRun detail::moving_kf(const MovingArgs& a) {
              ConstantVelocity<double>(a.tuning.kf_acceleration_px / f), a.tuning, f, ego));
 }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

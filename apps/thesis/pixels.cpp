@@ -5,7 +5,7 @@
 
 #include <memory>
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 ThesisSetup pixel_thesis_setup(Setting s, const PixelSetup& px) {
   ThesisSetup setup = setup_for(s);
@@ -182,4 +182,4 @@ const Table52Row* table_5_2(Camera c, Predictor p) {
   return nullptr;
 }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

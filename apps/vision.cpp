@@ -10,7 +10,7 @@
 //                   [--epoch-file F] [--duration S]
 //   parallax_vision --reference [--seed N]    the same scene in one process (run_pixel_experiment)
 //
-// The scene: examples/lab_scene.hpp (§5.6 moving target, verged C270 rig, parallax setting).
+// The scene: apps/lab_scene.hpp (§5.6 moving target, verged C270 rig, parallax setting).
 #include <cmath>
 #include <cstdio>
 #include <parallax/io/feature_channel.hpp>
@@ -31,7 +31,7 @@ struct Options {
   bool reference = false;
 };
 
-double grasp_error_mm(const lab::Scene& scene, const sim::ArmModel::Joints& q, double t) {
+double grasp_error_mm(const lab::Scene& scene, const thesis::ArmModel::Joints& q, double t) {
   const Pose<double> w_T_s = scene.arm.arm.forward(q) * scene.arm.flange_T_sensor;
   const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * scene.w_T_target(t);
   return (s_T_target.inverse(Eigen::Isometry).translation() - scene.sc.target_T_grasp.translation())
@@ -40,10 +40,10 @@ double grasp_error_mm(const lab::Scene& scene, const sim::ArmModel::Joints& q, d
 }
 
 int run_reference(const Options& o) {
-  const sim::PixelRun r = sim::run_pixel_experiment(
-      sim::Setting::parallax, sim::Task::moving, sim::Camera::verged, sim::Predictor::ekf,
-      sim::Feed::pixels, static_cast<unsigned>(o.seed));
-  const sim::Metrics& m = r.run.metrics;
+  const thesis::PixelRun r = thesis::run_pixel_experiment(
+      thesis::Setting::parallax, thesis::Task::moving, thesis::Camera::verged,
+      thesis::Predictor::ekf, thesis::Feed::pixels, static_cast<unsigned>(o.seed));
+  const thesis::Metrics& m = r.run.metrics;
   std::printf(
       "parallax_vision (in-process reference, seed %d): grasp error %.2f mm (%s); max tracking "
       "error "
@@ -56,18 +56,18 @@ int run_reference(const Options& o) {
 int run_vision(const Options& o) {
   const lab::Scene scene(static_cast<unsigned>(o.seed));
   const double duration = o.duration > 0 ? o.duration : scene.sc.duration;
-  sim::RenderConfig render = scene.px.render;
+  thesis::RenderConfig render = scene.px.render;
   render.seed = static_cast<unsigned>(o.seed);
   vision::DetectorConfig detector;
   detector.method = scene.px.method;
-  sim::PixelFrontEnd front_end(scene.cam.camera,
-                               sim::square_markers(scene.px.target_side, scene.px.marker_radius),
-                               render, detector);
+  thesis::PixelFrontEnd front_end(
+      scene.cam.camera, thesis::square_markers(scene.px.target_side, scene.px.marker_radius),
+      render, detector);
   io::UdpSocket joints_in = io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port));
   io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
   io::FeatureSender truth(o.host, static_cast<std::uint16_t>(o.truth_port));
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
-  sim::ArmModel::Joints q = scene.arm.q0;
+  thesis::ArmModel::Joints q = scene.arm.q0;
   bool have_joints = false;
   long frames = 0, joint_packets = 0, lost_points = 0;
   io::framed::StereoFeatures held, held_truth;
@@ -139,7 +139,7 @@ int run_vision(const Options& o) {
   }
   const double err = grasp_error_mm(scene, q, std::min(t, duration));
   const bool grasped = have_joints && err < scene.sc.grasp_tolerance_mm;
-  const sim::FrontEndStats& fs = front_end.stats();
+  const thesis::FrontEndStats& fs = front_end.stats();
   std::printf(
       "parallax_vision: %ld frames rendered and detected (%ld image points not found, detection "
       "error "

@@ -1,4 +1,4 @@
-// Part of parallax_demo: what both of its modes (03_thesis_demo.cpp, 03_from_pixels.cpp)
+// Part of parallax_demo: what both of its modes (demo.cpp, demo_from_pixels.cpp)
 // use: the per-case statistics they print and the pool that runs their runs on threads.
 #pragma once
 

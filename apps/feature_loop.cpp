@@ -45,14 +45,14 @@ std::int64_t now_ns() {
 
 /// What both sides know of the scene: the §4.2.1 fixed target with the parallel rig.
 struct Scene {
-  sim::ThesisSetup setup;
-  sim::CameraModel cam;
-  sim::ArmModel arm;
-  sim::Scenario sc;
+  thesis::ThesisSetup setup;
+  thesis::CameraModel cam;
+  thesis::ArmModel arm;
+  thesis::Scenario sc;
   StereoRig<double> rig;
   Scene()
-      : sc(sim::thesis_fixed_scenario(sim::Camera::parallel, setup, cam)),
-        rig(sim::rig_for(sim::Camera::parallel, setup)) {}
+      : sc(thesis::thesis_fixed_scenario(thesis::Camera::parallel, setup, cam)),
+        rig(thesis::rig_for(thesis::Camera::parallel, setup)) {}
 };
 
 using StereoServo = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
@@ -112,7 +112,7 @@ int run_robot(const Options& o) {
   StereoServo::Config cfg;
   cfg.features.rig = scene.rig;
   cfg.law.gain = control::Gain::constant(1.0);
-  cfg.desired = sim::desired_features<StereoServo>(cfg, scene.cam, scene.sc);
+  cfg.desired = thesis::desired_features<StereoServo>(cfg, scene.cam, scene.sc);
   cfg.min_points = 3;
   StereoServo servo(cfg);
   io::FeatureReceiver in(o.host, static_cast<std::uint16_t>(o.feature_port), 100'000'000);

@@ -2,7 +2,7 @@
 // one predictor per unit).
 #include "thesis/experiments_impl.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 ThesisRun detail::moving_ukf(const MovingArgs& a) {
   using namespace parallax::predict;
@@ -11,4 +11,4 @@ ThesisRun detail::moving_ukf(const MovingArgs& a) {
                             turn_model(a), a.tuning, f, a.setup.ego_motion));
 }
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

@@ -1,4 +1,4 @@
-// Part of parallax_demo (03_thesis_demo.cpp): `--from-pixels`, thesis §5.6 run from rendered
+// Part of parallax_demo (demo.cpp): `--from-pixels`, thesis §5.6 run from rendered
 // images, in a unit of its own so that the §4.2 demo does not compile the
 // renderer and the detector.
 #pragma once

@@ -89,15 +89,15 @@ int main(int argc, char** argv) {
   if (session && !cli.given("--port")) o.port = io::bcap::kDefaultPort;
   cli::install_stop_signals();
   // The simulated servo loop: every control cycle kept.
-  sim::ThesisSetup setup;
+  thesis::ThesisSetup setup;
   setup.moving_duration = std::max(1.0, o.duration);
-  sim::CameraModel cam;
+  thesis::CameraModel cam;
   cam.noise_px = 1;
   cam.quantize = true;
-  const sim::ArmModel arm;
-  const sim::ThesisRun run =
-      sim::run_thesis_moving(sim::Camera::parallel, sim::Predictor::kf, sim::MovingLaw::integral,
-                             setup, {}, cam, arm, true, 1);
+  const thesis::ArmModel arm;
+  const thesis::ThesisRun run =
+      thesis::run_thesis_moving(thesis::Camera::parallel, thesis::Predictor::kf,
+                                thesis::MovingLaw::integral, setup, {}, cam, arm, true, 1);
   std::vector<double> t;
   std::vector<io::JointCommandWriter::Joints> qdot;
   for (std::size_t k = 1; k < run.trace.size(); ++k) {

@@ -17,26 +17,26 @@ namespace lab {
 using namespace parallax;
 
 struct Scene {
-  sim::PixelSetup px;
-  sim::ThesisSetup setup;
-  sim::PredictorTuning tuning;
-  sim::CameraModel cam;
-  sim::ArmModel arm;
-  sim::Scenario sc;
+  thesis::PixelSetup px;
+  thesis::ThesisSetup setup;
+  thesis::PredictorTuning tuning;
+  thesis::CameraModel cam;
+  thesis::ArmModel arm;
+  thesis::Scenario sc;
   StereoRig<double> rig;       ///< the servo's (calibrated) rig
   StereoRig<double> true_rig;  ///< where the cameras really are (the same: no calibration error)
   unsigned seed;
 
   explicit Scene(unsigned s)
-      : setup(sim::pixel_thesis_setup(sim::Setting::parallax, px)),
-        tuning(sim::tuning_for(sim::Setting::parallax)),
-        cam(sim::pixel_camera(px, s)),
-        rig(sim::rig_for(sim::Camera::verged, setup, sim::Task::moving)),
-        true_rig(sim::true_rig(sim::Camera::verged, px)),
+      : setup(thesis::pixel_thesis_setup(thesis::Setting::parallax, px)),
+        tuning(thesis::tuning_for(thesis::Setting::parallax)),
+        cam(thesis::pixel_camera(px, s)),
+        rig(thesis::rig_for(thesis::Camera::verged, setup, thesis::Task::moving)),
+        true_rig(thesis::true_rig(thesis::Camera::verged, px)),
         seed(s) {
     cam.true_rig = true_rig;
     cam.taught_desired = px.taught_desired;
-    sc = sim::pixel_scenario(sim::Task::moving, px, setup, cam, arm, s);
+    sc = thesis::pixel_scenario(thesis::Task::moving, px, setup, cam, arm, s);
   }
 
   /// The target in the robot base at world time t [s].

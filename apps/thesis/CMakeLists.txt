@@ -5,5 +5,5 @@
 add_library(parallax_thesis STATIC
   experiments.cpp experiments_kf.cpp experiments_rls.cpp experiments_ekf.cpp
   experiments_ukf.cpp prediction_experiment.cpp pixels.cpp)
-target_include_directories(parallax_thesis PUBLIC ${PROJECT_SOURCE_DIR}/examples)
+target_include_directories(parallax_thesis PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(parallax_thesis PUBLIC parallax::parallax PRIVATE parallax_warnings)

@@ -1,5 +1,5 @@
 // parallax_robot's servo behind a small interface: the stereo EKF servo with the PI
-// law of the in-process run, built in its own unit (11_robot_servo.cpp) so that the program's
+// law of the in-process run, built in its own unit (robot_servo.cpp) so that the program's
 // loop and its I/O compile apart from the servo's templates (build cost). Not part of
 // the library: a helper of parallax_robot.
 #pragma once

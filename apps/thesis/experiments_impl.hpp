@@ -9,7 +9,7 @@
 #include "parallax/predict/ukf.hpp"
 #include "thesis/experiments.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 namespace detail {
 
@@ -133,4 +133,4 @@ ThesisRun moving_ekf(const MovingArgs& a);
 ThesisRun moving_ukf(const MovingArgs& a);
 }  // namespace detail
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

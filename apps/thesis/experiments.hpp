@@ -1,5 +1,5 @@
 /// @file
-/// Part of the thesis application (examples/thesis/, not installed): the thesis's own scene,
+/// Part of the thesis application (apps/thesis/, not installed): the thesis's own scene,
 /// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
 /// beside the programs that use them, not in the library.
 /// The runs of thesis §4.2 on the closed-loop simulator, shared by `parallax_demo`, the tests
@@ -16,7 +16,7 @@
 #include "thesis/prediction_experiment.hpp"
 #include "thesis/scenarios.hpp"
 
-namespace parallax::sim {
+namespace parallax::thesis {
 
 /// The moving-target control laws: the thesis's PI (eq 4.5) or the predictor feed-forward.
 enum class MovingLaw { integral, predictor_feedforward };
@@ -116,4 +116,4 @@ ThesisRun run_moving_scenario(Camera c, Predictor p, MovingLaw l, const Scenario
                               const CameraModel& cam, const ArmModel& arm = {},
                               bool keep_trace = false, int trace_every = 20);
 
-}  // namespace parallax::sim
+}  // namespace parallax::thesis

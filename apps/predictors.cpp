@@ -17,7 +17,7 @@
 #include "thesis/prediction_experiment.hpp"
 
 int main(int argc, char** argv) {
-  using namespace parallax::sim;
+  using namespace parallax::thesis;
   PredictionSetup setup;
   std::string out_dir;
   cli::Parser cli(

@@ -1,0 +1,102 @@
+# The shipped programs and their shared helpers (cli.hpp, codec_names.hpp, …); the thesis's
+# scenes and tables are apps/thesis/ (libparallax_thesis).
+function(parallax_add_app target source)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE parallax::parallax parallax_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # thesis/, cli.hpp
+endfunction()
+
+parallax_add_app(parallax_predictors predictors.cpp)
+parallax_add_app(parallax_demo demo.cpp)
+parallax_add_app(parallax_stream stream.cpp)
+target_link_libraries(parallax_predictors PRIVATE parallax_thesis)
+target_link_libraries(parallax_demo PRIVATE parallax_thesis)
+target_sources(parallax_demo PRIVATE demo_from_pixels.cpp)  # --from-pixels, its own unit
+target_link_libraries(parallax_stream PRIVATE parallax_thesis)
+parallax_add_app(parallax_receive receive.cpp)
+parallax_add_app(parallax_feature_loop feature_loop.cpp)
+parallax_add_app(parallax_pixels pixels.cpp)
+parallax_add_app(parallax_rc8_sim rc8_sim.cpp)
+# The thesis's two PCs as processes (with parallax_rc8_sim: three).
+parallax_add_app(parallax_vision vision.cpp)
+parallax_add_app(parallax_robot robot.cpp)
+parallax_add_app(parallax_relay relay.cpp)
+target_link_libraries(parallax_vision PRIVATE parallax_thesis)
+target_link_libraries(parallax_robot PRIVATE parallax_thesis)
+target_sources(parallax_robot PRIVATE robot_servo.cpp)  # the servo, its own unit
+if(TARGET parallax::opencv)
+  target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
+endif()
+# 08: your own cameras and robot, on the two optional components.
+if(TARGET parallax::calib AND TARGET parallax::urdf)
+  parallax_add_app(parallax_own_robot own_robot.cpp)
+  target_link_libraries(parallax_own_robot PRIVATE parallax::calib parallax::urdf)
+else()
+  message(STATUS "parallax: parallax_own_robot needs yaml-cpp and urdfdom: not built")
+endif()
+
+if(PARALLAX_BUILD_TESTS)
+  # The programs must run; the predictor program's CSV must have the documented shape.
+  add_test(NAME example_predictors_csv
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_predictors>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/predictors_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_predictors_csv.cmake)
+  add_test(NAME example_demo_csv
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo_csv.cmake)
+  # --from-pixels: the 5.6 runs from rendered images; about 20 s on one core.
+  add_test(NAME example_demo_from_pixels
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_pixels_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo_pixels.cmake)
+  add_test(NAME example_stream_receive
+           COMMAND ${CMAKE_COMMAND} -DSTREAM=$<TARGET_FILE:parallax_stream>
+                   -DRECEIVE=$<TARGET_FILE:parallax_receive> -DPORT=47613
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stream_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stream.cmake)
+  set_tests_properties(example_stream_receive PROPERTIES RUN_SERIAL TRUE)
+  add_test(NAME example_feature_loop
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_feature_loop>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/feature_loop_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_loop.cmake)
+  set_tests_properties(example_feature_loop PROPERTIES RUN_SERIAL TRUE)
+  # parallax_pixels: detect on PIL's images (tests/vision/pil_images.py, a fixture
+  # of tests/) gives PIL's centres; evaluate writes detection.csv with the issue's columns.
+  add_test(NAME example_pixels
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_pixels>
+                   -DPIL=${PROJECT_BINARY_DIR}/tests/pil -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pixels_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pixels.cmake)
+  set_tests_properties(example_pixels PROPERTIES FIXTURES_REQUIRED pil_images)
+  if(TARGET parallax_own_robot)
+    add_test(NAME example_own_robot
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_own_robot> -DSRC=${PROJECT_SOURCE_DIR}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_own_robot.cmake)
+  endif()
+  # Tool manners: --help, unknown options, bad values, --out parents, signals.
+  # parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.
+  set(bcap_port 47650)
+  foreach(case session sigint error buf_full frozen killed)
+    add_test(NAME example_bcap_${case}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_bcap_session.sh
+                     $<TARGET_FILE_DIR:parallax_stream> ${CMAKE_CURRENT_BINARY_DIR}/bcap_session ${bcap_port} ${case})
+    set_tests_properties(example_bcap_${case} PROPERTIES TIMEOUT 60
+                         PASS_REGULAR_EXPRESSION "bcap session: ${case} passed")
+    math(EXPR bcap_port "${bcap_port} + 1")
+  endforeach()
+  # The thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
+  # grasp beside the in-process run, and its faults; one case a test, ports base .. base + 4.
+  set(lab_port 47660)
+  foreach(case grasp vision_killed lossy robot_sigint rc8_killed)
+    add_test(NAME example_lab_${case}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
+                     $<TARGET_FILE_DIR:parallax_robot> ${CMAKE_CURRENT_BINARY_DIR}/lab ${lab_port} ${case})
+    set_tests_properties(example_lab_${case} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "lab: ${case} passed")
+    math(EXPR lab_port "${lab_port} + 10")
+  endforeach()
+  add_test(NAME example_tool_manners
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh
+                   $<TARGET_FILE_DIR:parallax_demo> ${CMAKE_CURRENT_BINARY_DIR}/tool_manners 47640)
+  set_tests_properties(example_tool_manners PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "tool manners: all checks passed")
+endif()
