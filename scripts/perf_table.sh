@@ -9,7 +9,7 @@ source scripts/deps.sh
 parallax_require_packages "${PARALLAX_BUILD_PACKAGES[@]}" libvisp-dev python3
 reps="${1:-5}"
 cmake -S . -B build/perf -DCMAKE_BUILD_TYPE=Release -DPARALLAX_BUILD_TESTS=OFF \
-      -DPARALLAX_BUILD_EXAMPLES=OFF >/dev/null
+      -DPARALLAX_BUILD_EXAMPLES=OFF -DPARALLAX_BUILD_APPS=OFF >/dev/null
 cmake --build build/perf --target bench_peer_visp latency_stereo -j "$(nproc)" >/dev/null
 ./build/perf/benchmarks/bench_peer_visp --benchmark_min_time=0.5 \
     --benchmark_repetitions="$reps" --benchmark_format=json --benchmark_out=build/perf/peer.json \

@@ -88,8 +88,13 @@ parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.
 parallax_add_test(test_control control/test_limits.cpp)
 parallax_add_test(test_servo servo/test_servo.cpp servo/test_servo_partial.cpp
                   servo/test_stereo_point_3d.cpp servo/test_extension.cpp)
-parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp
-                  sim/test_feature_compare.cpp)
+parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp)
+# Sweeps over seeds (the 160-run feature comparison, ≈ 16 s): left to the main build, not built
+# by the sanitizer pass; the code they run is there in ClosedLoop.*, StereoPoints3D* and
+# FeatureExtension.*.
+if(NOT PARALLAX_SANITIZE)
+  parallax_add_test(test_sim_sweeps sim/test_feature_compare.cpp)
+endif()
 # The thesis application's runs (apps/thesis, libparallax_thesis): the §4.2 and §5.6
 # experiments, their claims over seeds and the prediction experiment. The sanitizer pass
 # (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (CI's 30 minutes): the

@@ -6,8 +6,12 @@
 #pragma once
 
 #include "parallax/parallax.hpp"
+#include "parallax/sim/arm_model.hpp"
+#include "parallax/sim/camera_model.hpp"
 #include "parallax/sim/closed_loop.hpp"
+#include "parallax/sim/metrics.hpp"
 #include "parallax/sim/pixel_front_end.hpp"
 #include "parallax/sim/rc8_sim.hpp"
 #include "parallax/sim/render.hpp"
+#include "parallax/sim/scenario.hpp"
 #include "parallax/sim/target_motion.hpp"

@@ -3,7 +3,9 @@
 /// N-point target moving in the world (N = the servo's point count), simulated cameras (pixel
 /// noise, quantization, frame rate, latency, field-of-view loss), the servo at its own rate, the
 /// sensor twist mapped to joint velocities (damped least squares) within the joint limits, and the
-/// metrics of thesis Table 4.1. Not on the control path: it may allocate (traces).
+/// metrics of thesis Table 4.1. Not on the control path: it may allocate (traces). The loop
+/// and s*; its parts are headers of their own: sim/camera_model.hpp, sim/arm_model.hpp,
+/// sim/scenario.hpp, sim/metrics.hpp.
 #pragma once
 
 #include <algorithm>
@@ -15,136 +17,15 @@
 #include <string>
 #include <vector>
 
-#include "parallax/camera/pinhole.hpp"
-#include "parallax/control/limits.hpp"
-#include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_limits.hpp"
 #include "parallax/robot/joint_space.hpp"
 #include "parallax/servo/servo.hpp"
-#include "parallax/sim/target_motion.hpp"
+#include "parallax/sim/arm_model.hpp"
+#include "parallax/sim/camera_model.hpp"
+#include "parallax/sim/metrics.hpp"
+#include "parallax/sim/scenario.hpp"
 
 namespace parallax::sim {
-
-using Joints6 = Eigen::Matrix<double, 6, 1>;
-
-/// What a simulated camera frame delivers, when it is not the exact projection plus noise:
-/// e.g. `sim::PixelFrontEnd` (sim/pixel_front_end.hpp) renders the images and detects the
-/// markers in them. Called once per camera frame by `run_closed_loop`.
-class FrontEnd {
- public:
-  virtual ~FrontEnd() = default;
-  /// The frame at time `t` [s]: `camera_T_target[k]` is the true pose of the target in camera
-  /// k (`cameras` = 1: the mono camera; 2: left, right). Writes `px` and `valid` for the
-  /// `points` target points in the simulator's order (mono: p1, p2, …, 2 doubles each;
-  /// stereo: l1, r1, l2, r2, …), pixels as `PinholeCamera::project` gives them (distorted).
-  /// A point the front end did not find is `valid = false` (its pixels are then ignored).
-  virtual void measure(double t, const Pose<double>* camera_T_target, int cameras, int points,
-                       double* px, bool* valid) = 0;
-};
-
-/// The simulated cameras (every camera of the rig is this one).
-struct CameraModel {
-  PinholeCamera<double> camera = PinholeCamera<double>::thesis_simulation();
-  double noise_px = 0.0;     ///< σ of Gaussian pixel noise (exact projections only)
-  bool quantize = false;     ///< round pixels to integers (exact projections only)
-  double frame_rate = 30.0;  ///< [Hz]
-  double latency = 0.0;      ///< capture → servo [s]
-  unsigned seed = 1;
-  /// Where the rig's cameras really are, if not where the servo's calibration
-  /// (`Config::features.rig`) puts them: a calibration error (thesis §5.6.2). The
-  /// images and the metrics' true pixels come from this rig (and s*, see `taught_desired`);
-  /// the servo's interaction matrix and triangulation from its own.
-  std::optional<StereoRig<double>> true_rig;
-  /// With `true_rig`: true, s* is taught by showing (what the true cameras see at the grasp
-  /// pose); false, s* is computed from the servo's calibrated rig, as pixels written down
-  /// from the model would be.
-  bool taught_desired = true;
-  /// If set, each frame's pixels come from it, not from the exact projection (`noise_px` and
-  /// `quantize` are then not applied). Not owned; one front end per concurrent run.
-  FrontEnd* front_end = nullptr;
-};
-
-/// An arm of any chain type with N joints known at compile time: what sits between
-/// the servo and it. `Chain` is `robot::SerialChain<double, N>` or a URDF's
-/// `robot::FixedUrdfChain<N>` (robot/urdf.hpp): anything with `Joints`, `kJoints`,
-/// `forward`, `jacobian_flange`, `lower`, `upper`, `max_velocity` and `within_limits`.
-template <class Chain>
-struct ArmModelOf {
-  using Joints = typename Chain::Joints;
-  Chain arm;
-  Pose<double> flange_T_sensor =
-      Pose<double>::Identity();                     ///< the sensor in the flange (tip) frame
-  Joints q0 = Joints::Zero();                       ///< where the run starts
-  Joints max_acceleration = Joints::Constant(8.0);  ///< [rad/s²]
-  pinv::DampedLeastSquares dls = pinv::DampedLeastSquares(1e-2, 2e-2);
-  control::TwistLimits<double> twist_limits{};
-};
-
-/// The thesis's arm: the DENSO VP-6242 with the thesis's hand–eye pose.
-struct ArmModel : ArmModelOf<robot::SerialChain<double, 6>> {
-  ArmModel() : ArmModelOf<robot::SerialChain<double, 6>>{robot::denso_vp6242<double>()} {
-    flange_T_sensor = robot::thesis_flange_T_sensor<double>();
-    q0 << 0.0, 0.0, 2.3, 0.0, 0.8, 0.0;  // elbow clear of J3's limit
-  }
-};
-
-/// The task: target geometry and motion, where the sensor starts and where it should end.
-struct Scenario {
-  /// The target's points in its own frame [m], one per column, in the servo's feature order;
-  /// as many as the servo has points (checked by `run_closed_loop`).
-  Eigen::Matrix3Xd target_points;
-  Pose<double> sensor_T_target0 =
-      Pose<double>::Identity();  ///< the target as the sensor sees it at t = 0
-  Pose<double> target_T_grasp =
-      Pose<double>::Identity();  ///< the sensor pose at the grasp, in the target frame
-  TargetMotion motion = TargetMotion::fixed(Vec3<double>::Zero());  ///< displacement of the target
-  double duration = 10.0;                                           ///< [s]
-  double control_rate = 1000.0;                                     ///< [Hz]
-  double converged_px = 5.0;        ///< convergence: max feature error below this [px]
-  double grasp_tolerance_mm = 5.0;  ///< grasped: sensor within this of the grasp pose
-  /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
-  /// predictor's start-up (two frames for its first velocity, then its transient).
-  double tracking_start_s = 0.5;
-};
-
-/// Thesis Table 4.1's columns and ours.
-struct Metrics {
-  /// The first time the max feature error |s − s*| (true pixels) is below `converged_px`.
-  double convergence_time_s = INFINITY;
-  /// From then on it stays below (inf if it is above at the end, or the servo stopped).
-  double settling_time_s = INFINITY;
-  double final_error_px = INFINITY;  ///< max feature error at the end [px]
-  double steady_error_px = 0;        ///< max feature error over the last third of the run [px]
-  double angular_speed_t0_deg_s = 0, linear_speed_t0_cm_s = 0;
-  double max_tracking_error_px = 0, rms_tracking_error_px = 0;
-  /// The same max, over the cycles from `Scenario::tracking_start_s` on [px].
-  double max_tracking_error_after_start_px = 0;
-  double grasp_error_mm = INFINITY, grasp_time_s = INFINITY;
-  bool grasped = false;
-  int limit_events = 0;    ///< control cycles in which a joint limit acted
-  int stopped_cycles = 0;  ///< control cycles in which the servo answered other than ok
-  /// Camera frames in which some image point was not delivered (out of view, or not found by
-  /// the front end).
-  int lost_point_frames = 0;
-  /// The mean commanded sensor twist (after the twist limits) over the last third of the run
-  /// (vx, vy, vz [m/s], ωx, ωy, ωz [rad/s]): what persists once the servo has settled,
-  /// e.g. the ω_z a rig calibration error leaves (thesis §5.6.2).
-  Twist<double> steady_twist = Twist<double>::Zero();
-  bool limits_respected = true;  ///< no joint ever outside its position limits
-};
-
-/// One row of a run's trace.
-struct TraceRow {
-  double t;
-  Eigen::VectorXd q;             ///< joints [rad or m]
-  Vec3<double> sensor_position;  ///< in the robot base [m]
-  Twist<double> twist;           ///< sensor frame
-  Eigen::VectorXd features_px;   ///< true pixels now
-  Eigen::VectorXd predicted_px;  ///< what the servo used
-  Eigen::VectorXd error_px;      ///< e in pixels
-  Status status = Status::ok;    ///< the servo's answer this cycle
-  int visible = 0;               ///< image points in view
-};
 
 namespace detail {
 

@@ -1,0 +1,52 @@
+/// @file
+/// What a closed-loop run measures (thesis Table 4.1's columns and ours) and one row of its
+/// trace.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "parallax/core/types.hpp"
+
+namespace parallax::sim {
+
+/// Thesis Table 4.1's columns and ours.
+struct Metrics {
+  /// The first time the max feature error |s − s*| (true pixels) is below `converged_px`.
+  double convergence_time_s = INFINITY;
+  /// From then on it stays below (inf if it is above at the end, or the servo stopped).
+  double settling_time_s = INFINITY;
+  double final_error_px = INFINITY;  ///< max feature error at the end [px]
+  double steady_error_px = 0;        ///< max feature error over the last third of the run [px]
+  double angular_speed_t0_deg_s = 0, linear_speed_t0_cm_s = 0;
+  double max_tracking_error_px = 0, rms_tracking_error_px = 0;
+  /// The same max, over the cycles from `Scenario::tracking_start_s` on [px].
+  double max_tracking_error_after_start_px = 0;
+  double grasp_error_mm = INFINITY, grasp_time_s = INFINITY;
+  bool grasped = false;
+  int limit_events = 0;    ///< control cycles in which a joint limit acted
+  int stopped_cycles = 0;  ///< control cycles in which the servo answered other than ok
+  /// Camera frames in which some image point was not delivered (out of view, or not found by
+  /// the front end).
+  int lost_point_frames = 0;
+  /// The mean commanded sensor twist (after the twist limits) over the last third of the run
+  /// (vx, vy, vz [m/s], ωx, ωy, ωz [rad/s]): what persists once the servo has settled,
+  /// e.g. the ω_z a rig calibration error leaves (thesis §5.6.2).
+  Twist<double> steady_twist = Twist<double>::Zero();
+  bool limits_respected = true;  ///< no joint ever outside its position limits
+};
+
+/// One row of a run's trace.
+struct TraceRow {
+  double t;
+  Eigen::VectorXd q;             ///< joints [rad or m]
+  Vec3<double> sensor_position;  ///< in the robot base [m]
+  Twist<double> twist;           ///< sensor frame
+  Eigen::VectorXd features_px;   ///< true pixels now
+  Eigen::VectorXd predicted_px;  ///< what the servo used
+  Eigen::VectorXd error_px;      ///< e in pixels
+  Status status = Status::ok;    ///< the servo's answer this cycle
+  int visible = 0;               ///< image points in view
+};
+
+}  // namespace parallax::sim

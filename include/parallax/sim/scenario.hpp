@@ -1,0 +1,32 @@
+/// @file
+/// The task of a closed-loop run: the target's points and motion, where the sensor starts, the
+/// grasp pose, the duration and rates, and the thresholds the metrics use.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "parallax/core/types.hpp"
+#include "parallax/sim/target_motion.hpp"
+
+namespace parallax::sim {
+
+/// The task: target geometry and motion, where the sensor starts and where it should end.
+struct Scenario {
+  /// The target's points in its own frame [m], one per column, in the servo's feature order;
+  /// as many as the servo has points (checked by `run_closed_loop`).
+  Eigen::Matrix3Xd target_points;
+  Pose<double> sensor_T_target0 =
+      Pose<double>::Identity();  ///< the target as the sensor sees it at t = 0
+  Pose<double> target_T_grasp =
+      Pose<double>::Identity();  ///< the sensor pose at the grasp, in the target frame
+  TargetMotion motion = TargetMotion::fixed(Vec3<double>::Zero());  ///< displacement of the target
+  double duration = 10.0;                                           ///< [s]
+  double control_rate = 1000.0;                                     ///< [Hz]
+  double converged_px = 5.0;        ///< convergence: max feature error below this [px]
+  double grasp_tolerance_mm = 5.0;  ///< grasped: sensor within this of the grasp pose
+  /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
+  /// predictor's start-up (two frames for its first velocity, then its transient).
+  double tracking_start_s = 0.5;
+};
+
+}  // namespace parallax::sim
