@@ -1,5 +1,6 @@
 /// @file
-/// Umbrella header of sim/: target motions, the closed-loop simulator, the marker renderer and
+/// Umbrella header of sim/: target motions (and recorded ones from files), the scenario space
+/// of the catch Monte Carlo, the closed-loop simulator, the marker renderer and
 /// the simulated RC8 (which, as a b-CAP server, needs POSIX sockets).
 /// Separate from `parallax/parallax.hpp` because it is for offline runs (it allocates), not the
 /// control path.
@@ -14,4 +15,6 @@
 #include "parallax/sim/rc8_sim.hpp"
 #include "parallax/sim/render.hpp"
 #include "parallax/sim/scenario.hpp"
+#include "parallax/sim/scenario_space.hpp"
 #include "parallax/sim/target_motion.hpp"
+#include "parallax/sim/trajectory_file.hpp"

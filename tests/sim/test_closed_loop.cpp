@@ -26,8 +26,8 @@ Scenario fixed_scenario() {
 }
 
 template <class ServoT>
-Metrics run(typename ServoT::Config cfg, const Scenario& sc, double gain) {
-  const CameraModel cam;
+Metrics run(typename ServoT::Config cfg, const Scenario& sc, double gain,
+            const CameraModel& cam = {}) {
   cfg.law.gain = control::Gain::constant(gain);
   cfg.desired = desired_features<ServoT>(cfg, cam, sc);
   ServoT servo(cfg);
@@ -56,6 +56,89 @@ TEST(ClosedLoop, FixedTargetConvergesWithMonoParallelAndVergedOnTheDensoArm) {
   RecordProperty("mono_s", std::to_string(mono.convergence_time_s));
   RecordProperty("parallel_s", std::to_string(par.convergence_time_s));
   RecordProperty("verged_s", std::to_string(ver.convergence_time_s));
+}
+
+using Stereo4 = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated>;
+
+Stereo4::Config verged_config() {
+  Stereo4::Config c;
+  c.features.rig = StereoRig<double>::verged(0.11, 30 * M_PI / 180);
+  return c;
+}
+
+// A catch needs the dwell: a target already at the grasp pose is caught once the dwell has
+// passed, not at t = 0; with an orientation tolerance it cannot meet, never.
+TEST(ClosedLoop, CatchNeedsTheDwellAndTheOrientation) {
+  Scenario sc = fixed_scenario();
+  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry);
+  sc.duration = 2;
+  sc.grasp_dwell_s = 0.3;
+  const Metrics m = run<Stereo4>(verged_config(), sc, 1.0);
+  EXPECT_TRUE(m.caught);
+  EXPECT_NEAR(m.catch_time_s, 0.3, 1.5e-3);
+  EXPECT_LT(m.catch_error_mm, 0.1);
+  EXPECT_LT(m.catch_error_deg, 0.01);
+  EXPECT_EQ(m.final_status, Status::ok);
+  // Start 3° off about the optical axis, then hold the servo all but still (λ = 1e-6): within 5 mm
+  // all the time but never within 2°.
+  sc.sensor_T_target0.linear() =
+      Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Metrics off = run<Stereo4>(verged_config(), sc, 1e-6);
+  EXPECT_FALSE(off.caught);
+  EXPECT_NEAR(off.catch_error_deg, 3.0, 0.01);
+  EXPECT_LT(off.grasp_error_mm, 5.0);
+  EXPECT_TRUE(std::isinf(off.catch_time_s));
+  // The servo's own error is above converged_px at the end: not reported ok.
+  EXPECT_EQ(off.final_status, Status::not_converged);
+}
+
+// One point hidden for 1 s at 30 Hz: about 30 frames with a lost point; half the frames
+// dropped: the count within a binomial 5σ of half.
+TEST(ClosedLoop, OcclusionAndDroppedFramesAreCounted) {
+  Scenario sc = fixed_scenario();
+  sc.duration = 4;
+  CameraModel cam;
+  cam.occluded_point = 2;
+  cam.occlusion_from = 1.0;
+  cam.occlusion_to = 2.0;
+  const Metrics occ = run<Stereo4>(verged_config(), sc, 1.0, cam);
+  EXPECT_GE(occ.lost_point_frames, 29);
+  EXPECT_LE(occ.lost_point_frames, 31);
+  EXPECT_EQ(occ.dropped_frames, 0);
+  CameraModel drop;
+  drop.drop_probability = 0.5;
+  drop.latency = 1.0 / 30;
+  drop.latency_jitter = 1.0 / 60;
+  const Metrics d = run<Stereo4>(verged_config(), sc, 1.0, drop);
+  const double frames = 4 * 30 + 1, sd = std::sqrt(frames * 0.25);
+  EXPECT_NEAR(d.dropped_frames, frames / 2, 5 * sd);
+  EXPECT_LT(d.grasp_error_mm, 5.0);  // a fixed target is still reached
+  drop.drop_probability = 1.0;
+  EXPECT_THROW(run<Stereo4>(verged_config(), sc, 1.0, drop), std::invalid_argument);
+}
+
+// A recorded motion gives the target's pose in the base: the same pose as the fixed
+// scenario's start, recorded, gives the same run; moved 1 cm along the base's y, the sensor
+// follows it to the grasp pose.
+TEST(ClosedLoop, RecordedMotionPlacesTheTargetInTheBase) {
+  Scenario sc = fixed_scenario();
+  sc.duration = 12;
+  const ArmModel arm;
+  const Pose<double> w_T_t = arm.arm.forward(arm.q0) * arm.flange_T_sensor * sc.sensor_T_target0;
+  TargetMotion::Waypoint a, b;
+  a.position = b.position = w_T_t.translation();
+  a.orientation = b.orientation = Eigen::Quaterniond(w_T_t.linear());
+  b.t = 1;
+  Scenario rec = sc;
+  rec.motion = TargetMotion::recorded({a, b});
+  const Metrics fixed = run<Stereo4>(verged_config(), sc, 1.0);
+  const Metrics same = run<Stereo4>(verged_config(), rec, 1.0);
+  EXPECT_NEAR(same.grasp_error_mm, fixed.grasp_error_mm, 1e-6);
+  EXPECT_NEAR(same.convergence_time_s, fixed.convergence_time_s, 1e-9);
+  b.position.y() += 0.01;
+  rec.motion = TargetMotion::recorded({a, b});
+  const Metrics moved = run<Stereo4>(verged_config(), rec, 1.0);
+  EXPECT_LT(moved.grasp_error_mm, 1.0);  // it followed the recorded target
 }
 
 }  // namespace

@@ -35,6 +35,16 @@ struct CameraModel {
   bool quantize = false;     ///< round pixels to integers (exact projections only)
   double frame_rate = 30.0;  ///< [Hz]
   double latency = 0.0;      ///< capture → servo [s]
+  /// Each frame's latency is `latency` plus a uniform draw in [0, latency_jitter] [s]; frames
+  /// still reach the servo in capture order (a late one holds up the next).
+  double latency_jitter = 0.0;
+  double drop_probability = 0.0;  ///< each frame is lost whole with this probability
+  /// One target point hidden from every camera from `occlusion_from` to `occlusion_to` [s]
+  /// (as if a hand covered one marker); −1: none.
+  int occluded_point = -1;
+  double occlusion_from = 0.0, occlusion_to = 0.0;
+  /// The seed of the pixel noise; latency jitter, dropped frames use their own stream of it,
+  /// so that turning them on does not change the noise.
   unsigned seed = 1;
   /// Where the rig's cameras really are, if not where the servo's calibration
   /// (`Config::features.rig`) puts them: a calibration error (thesis §5.6.2). The

@@ -15,6 +15,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "parallax/robot/joint_limits.hpp"
@@ -55,6 +56,21 @@ void view(const CameraModel& cam, const RigOrNull& rig, const Pose<double>& sens
     }
   }
 }
+
+/// The q-quantile (0 ≤ q ≤ 1) of `v` by the nearest-rank rule (the ⌈q·n⌉-th smallest); 0 if
+/// `v` is empty. Reorders `v`.
+inline double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0;
+  const std::size_t n = v.size();
+  std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(n)));
+  k = k == 0 ? 0 : k - 1;
+  if (k >= n) k = n - 1;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+/// The angle of a rotation [deg].
+inline double angle_deg(const Mat3<double>& r) { return Eigen::AngleAxisd(r).angle() * 180 / M_PI; }
 
 template <int M>
 Eigen::Matrix<double, M, 1> to_normalized(const CameraModel& cam,
@@ -121,10 +137,32 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   limits.validate();
   std::mt19937_64 gen(cam.seed);
   std::normal_distribution<double> noise(0.0, cam.noise_px > 0 ? cam.noise_px : 1.0);
+  // Jitter and dropped frames draw from a stream of their own (the noise stays as it was).
+  std::mt19937_64 frame_gen(static_cast<std::uint64_t>(cam.seed) * 0x9E3779B97F4A7C15ULL + 17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (!(cam.latency >= 0 && cam.latency_jitter >= 0 && cam.drop_probability >= 0 &&
+        cam.drop_probability < 1 && cam.frame_rate > 0))
+    throw std::invalid_argument(
+        "parallax::sim::CameraModel: latency and latency_jitter must be >= 0, drop_probability "
+        "in [0, 1), frame_rate > 0");
   const double dt = 1.0 / sc.control_rate;
   const Pose<double> w_T_target0 =
       arm.forward(arm_model.q0) * arm_model.flange_T_sensor * sc.sensor_T_target0;
   const Vec3<double> start = sc.motion.state(0).position;
+  // The target's pose in the base at time t: a recorded motion gives it whole; the others
+  // displace the scenario's start.
+  const auto target_at = [&](double time) {
+    const TargetState ts = sc.motion.state(time);
+    if (sc.motion.absolute()) {
+      Pose<double> p = Pose<double>::Identity();
+      p.linear() = ts.orientation.toRotationMatrix();
+      p.translation() = ts.position;
+      return std::make_pair(p, ts.velocity);
+    }
+    Pose<double> p = w_T_target0;
+    p.translation() += ts.position - start;
+    return std::make_pair(p, ts.velocity);
+  };
   const Vec desired_px = detail::to_pixels<M>(cam, servo.desired_measurement());
   if constexpr (ServoT::kStereo) {
     if (cam.true_rig) cam.true_rig->validate();
@@ -144,15 +182,17 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   Metrics m;
   Joints q = arm_model.q0, qd = Joints::Zero();
   Twist<double> last_twist = Twist<double>::Zero();
-  double next_frame = 0, sq_sum = 0, settled_since = INFINITY;
+  double next_frame = 0, sq_sum = 0, settled_since = INFINITY, dwell_since = INFINITY;
   long tracked = 0, steady_cycles = 0;
+  std::vector<double> track_samples, feature_samples;
+  Status last_status = Status::ok;
+  double last_servo_error_px = 0;
   bool first_command = true;
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
     const Pose<double> w_T_s = arm.forward(q) * arm_model.flange_T_sensor;
-    Pose<double> w_T_target = w_T_target0;
-    w_T_target.translation() += sc.motion.state(t).position - start;
+    const auto [w_T_target, target_velocity] = target_at(t);
     const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * w_T_target;
     Vec px_true;
     typename ServoT::Mask visible;
@@ -161,7 +201,18 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     } else {
       detail::view<M, false>(cam, 0, s_T_target, sc.target_points, px_true, visible);
     }
-    if (t + 1e-12 >= next_frame) {  // a camera frame
+    const bool occluded =
+        cam.occluded_point >= 0 && t >= cam.occlusion_from && t < cam.occlusion_to;
+    if (occluded) {  // hidden in every camera: not visible, so no tracking error either
+      constexpr int kPer = ServoT::kStereo ? 2 : 1;
+      for (int j = 0; j < kPer; ++j)
+        if (kPer * cam.occluded_point + j < M / 2) visible[kPer * cam.occluded_point + j] = false;
+    }
+    if (t + 1e-12 >= next_frame && cam.drop_probability > 0 &&
+        unit(frame_gen) < cam.drop_probability) {  // a frame lost whole
+      ++m.dropped_frames;
+      next_frame += 1.0 / cam.frame_rate;
+    } else if (t + 1e-12 >= next_frame) {  // a camera frame
       Vec px = px_true;
       typename ServoT::Mask delivered = visible;
       if (cam.front_end) {
@@ -174,7 +225,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
         bool found[M / 2];
         cam.front_end->measure(t, c_T_t, kCameras, M / (2 * kCameras), px.data(), found);
         for (int i = 0; i < M / 2; ++i) {
-          delivered[i] = found[i] && std::isfinite(px(2 * i)) && std::isfinite(px(2 * i + 1));
+          delivered[i] = found[i] && !(occluded && !visible[i]) && std::isfinite(px(2 * i)) &&
+                         std::isfinite(px(2 * i + 1));
           if (!delivered[i]) px.template segment<2>(2 * i).setZero();  // carries no measurement
         }
       } else {
@@ -182,7 +234,9 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
           for (int i = 0; i < M; ++i) px(i) += noise(gen);
         if (cam.quantize) px = px.array().round().matrix();
       }
-      pending.push_back({t, t + cam.latency, detail::to_normalized<M>(cam, px), delivered});
+      const double delay =
+          cam.latency + (cam.latency_jitter > 0 ? cam.latency_jitter * unit(frame_gen) : 0.0);
+      pending.push_back({t, t + delay, detail::to_normalized<M>(cam, px), delivered});
       if (std::count(delivered.begin(), delivered.end(), false) > 0) ++m.lost_point_frames;
       next_frame += 1.0 / cam.frame_rate;
     }
@@ -192,6 +246,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     }
     Twist<double> v;
     const Status st = servo.update(t, v);
+    last_status = st;
     if (st != Status::ok) ++m.stopped_cycles;
     if (st == Status::ok) {
       if (first_command) {
@@ -203,7 +258,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
       // Over the image points the servo used: a lost point's feature is replaced by its s*
       // (Servo::update), which is no prediction, and its true pixel is out of view.
       constexpr int kPer = ServoT::kStereo ? 2 : 1;
-      double track = 0, sq = 0;
+      double track = 0, sq = 0, track_norm = 0;
       int used = 0;
       for (int i = 0; i < M / (2 * kPer); ++i) {
         bool in = true;
@@ -212,9 +267,13 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
         if (!in) continue;
         const auto d = (predicted_px - px_true).template segment<2 * kPer>(2 * kPer * i);
         track = std::max(track, d.cwiseAbs().maxCoeff());
+        for (int j = 0; j < kPer; ++j)
+          track_norm = std::max(track_norm, d.template segment<2>(2 * j).norm());
         sq += d.squaredNorm();
         used += kPer;
       }
+      if (t >= sc.tracking_start_s && used > 0) track_samples.push_back(track_norm);
+      last_servo_error_px = (predicted_px - desired_px).cwiseAbs().maxCoeff();
       m.max_tracking_error_px = std::max(m.max_tracking_error_px, track);
       if (t >= sc.tracking_start_s)
         m.max_tracking_error_after_start_px = std::max(m.max_tracking_error_after_start_px, track);
@@ -223,6 +282,12 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
         ++tracked;
       }
       const double err = (px_true - desired_px).cwiseAbs().maxCoeff();
+      if (t >= sc.feature_start_s && target_velocity.norm() > 1e-3) {
+        double fe = 0;
+        for (int i = 0; i < M / 2; ++i)
+          fe = std::max(fe, (px_true - desired_px).template segment<2>(2 * i).norm());
+        feature_samples.push_back(fe);
+      }
       m.final_error_px = err;
       if (t >= sc.duration * 2 / 3) m.steady_error_px = std::max(m.steady_error_px, err);
       if (err < sc.converged_px) {
@@ -234,12 +299,26 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     } else {
       settled_since = INFINITY;
     }
-    const double grasp_mm =
-        (s_T_target.inverse(Eigen::Isometry).translation() - sc.target_T_grasp.translation())
-            .norm() *
-        1000;
+    const Pose<double> t_T_s = s_T_target.inverse(Eigen::Isometry);
+    const double grasp_mm = (t_T_s.translation() - sc.target_T_grasp.translation()).norm() * 1000;
+    const double grasp_deg =
+        detail::angle_deg(sc.target_T_grasp.linear().transpose() * t_T_s.linear());
     m.grasp_error_mm = grasp_mm;
+    m.final_angle_deg = grasp_deg;
     if (grasp_mm < sc.grasp_tolerance_mm && !std::isfinite(m.grasp_time_s)) m.grasp_time_s = t;
+    if (!m.caught) {
+      if (grasp_mm < sc.grasp_tolerance_mm && grasp_deg < sc.grasp_tolerance_deg) {
+        if (!std::isfinite(dwell_since)) dwell_since = t;
+        if (t - dwell_since >= sc.grasp_dwell_s - 1e-9) {
+          m.caught = true;
+          m.catch_time_s = t;
+          m.catch_error_mm = grasp_mm;
+          m.catch_error_deg = grasp_deg;
+        }
+      } else {
+        dwell_since = INFINITY;
+      }
+    }
     (void)arm_model.twist_limits.limit(v, last_twist, dt);
     last_twist = v;
     if (t >= sc.duration * 2 / 3) {
@@ -270,6 +349,19 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   if (steady_cycles > 0) m.steady_twist /= static_cast<double>(steady_cycles);
   m.settling_time_s = settled_since;
   m.grasped = m.grasp_error_mm < sc.grasp_tolerance_mm;
+  if (!m.caught) {
+    m.catch_error_mm = m.grasp_error_mm;
+    m.catch_error_deg = m.final_angle_deg;
+  }
+  m.track_p50_px = detail::quantile(track_samples, 0.50);
+  m.track_p95_px = detail::quantile(track_samples, 0.95);
+  m.track_max_px = detail::quantile(track_samples, 1.0);
+  m.feature_p50_px = detail::quantile(feature_samples, 0.50);
+  m.feature_p95_px = detail::quantile(feature_samples, 0.95);
+  m.feature_max_px = detail::quantile(feature_samples, 1.0);
+  m.final_status = last_status;
+  if (last_status == Status::ok && last_servo_error_px > sc.converged_px)
+    m.final_status = Status::not_converged;
   return m;
 }
 

@@ -34,6 +34,29 @@ struct Metrics {
   /// e.g. the ω_z a rig calibration error leaves (thesis §5.6.2).
   Twist<double> steady_twist = Twist<double>::Zero();
   bool limits_respected = true;  ///< no joint ever outside its position limits
+
+  /// A catch a gripper could make: the sensor within `Scenario::grasp_tolerance_mm` and
+  /// `grasp_tolerance_deg` of the target-relative grasp pose for `grasp_dwell_s` on end, at
+  /// some time of the run.
+  bool caught = false;
+  double catch_time_s = INFINITY;  ///< when that dwell ended (the gripper closed) [s]
+  /// Position error [mm] and orientation error [deg] at `catch_time_s`, or at the end if no
+  /// catch.
+  double catch_error_mm = INFINITY, catch_error_deg = INFINITY;
+  double final_angle_deg = INFINITY;  ///< orientation error at the end [deg]
+  /// Tracking error (predicted − true image point, the larger over the points of a cycle,
+  /// Euclidean [px]) over the cycles from `Scenario::tracking_start_s` on: p50, p95, max.
+  double track_p50_px = 0, track_p95_px = 0, track_max_px = 0;
+  /// Feature error |s − s*| (true image point − desired, the larger over the points of a
+  /// cycle, Euclidean [px]) over the cycles from `Scenario::feature_start_s` on in which the
+  /// target moves: p50, p95, max (0 if there are none).
+  double feature_p50_px = 0, feature_p95_px = 0, feature_max_px = 0;
+  int dropped_frames = 0;  ///< camera frames lost whole (`CameraModel::drop_probability`)
+  /// The servo's last answer; not_converged if that is ok but the servo's own last feature
+  /// error (its predicted s − s*, the larger component over the points [px]) is above
+  /// `Scenario::converged_px`: what the servo itself knows, with no ground truth, so that a
+  /// run ending far from the grasp (more than `Scenario::miss_mm`) is not reported ok.
+  Status final_status = Status::ok;
 };
 
 /// One row of a run's trace.

@@ -62,6 +62,9 @@ struct RenderConfig {
   double blur_sigma_px = 0.0;  ///< Gaussian blur σ [px]; 0: none
   double background = 110;     ///< mean grey of the background [0, 255]
   double texture = 25;         ///< amplitude of its smooth texture [grey levels]
+  /// A lighting gradient: the brightness falls linearly from 1 + gradient/2 at the left edge to
+  /// 1 − gradient/2 at the right (× `gain`); 0: even light.
+  double gradient = 0.0;
   /// An occluder: a grey rectangle [u0, u1) × [v0, v1) [px] drawn over the markers; empty
   /// (u1 ≤ u0) by default.
   int occluder_u0 = 0, occluder_v0 = 0, occluder_u1 = 0, occluder_v1 = 0;
@@ -76,6 +79,7 @@ struct RenderConfig {
     if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) fail("blur_sigma_px must be in [0, 20]");
     if (!(background >= 0 && background <= 255)) fail("background must be in [0, 255]");
     if (!(texture >= 0 && texture <= 128)) fail("texture must be in [0, 128]");
+    if (!(gradient >= 0 && gradient <= 1)) fail("gradient must be in [0, 1]");
   }
 };
 
@@ -180,9 +184,11 @@ class MarkerRenderer {
     // Noise: a Gaussian sample per channel, picked at random (xorshift64*) from a table of
     // 65 536 N(0, 1) draws made at construction (shifted and scaled to mean 0, σ 1); a frame costs
     // O(pixels) with no call to the logarithm (a closed loop renders tens of thousands of frames).
-    const double gain = config_.gain, sigma = config_.noise;
+    const double gain = config_.gain, sigma = config_.noise, slope = config_.gradient;
+    const double du = width_ > 1 ? 1.0 / (width_ - 1) : 0.0;
     for (std::size_t k = 0; k < work_.size(); ++k) {
       double x = work_[k] * gain;
+      if (slope > 0) x *= 1 + slope * (0.5 - static_cast<double>((k / 3) % width_) * du);
       if (sigma > 0) {
         rng_ ^= rng_ >> 12;
         rng_ ^= rng_ << 25;

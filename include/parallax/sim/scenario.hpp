@@ -24,9 +24,19 @@ struct Scenario {
   double control_rate = 1000.0;                                     ///< [Hz]
   double converged_px = 5.0;        ///< convergence: max feature error below this [px]
   double grasp_tolerance_mm = 5.0;  ///< grasped: sensor within this of the grasp pose
+  /// A catch (`Metrics::caught`) also needs the sensor's orientation within this of the grasp
+  /// pose's [deg], both held for `grasp_dwell_s` [s] (a gripper's closing time).
+  double grasp_tolerance_deg = 2.0;
+  double grasp_dwell_s = 0.3;
+  /// A run that ends farther than this from the grasp pose [mm] is a miss (the catch
+  /// Monte Carlo checks that `Metrics::final_status` is then not ok).
+  double miss_mm = 20.0;
   /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
   /// predictor's start-up (two frames for its first velocity, then its transient).
   double tracking_start_s = 0.5;
+  /// The feature error percentiles (`Metrics::feature_p95_px`, …) count from this time on
+  /// [s], past the servo's approach, and only while the target moves (faster than 1 mm/s).
+  double feature_start_s = 3.0;
 };
 
 }  // namespace parallax::sim
