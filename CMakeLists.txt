@@ -126,6 +126,7 @@ endif()
 # sanitizer pass's tests do not use it (tests/CMakeLists.txt).
 if(PARALLAX_BUILD_APPS OR PARALLAX_BUILD_BENCHMARKS OR (PARALLAX_BUILD_TESTS AND NOT PARALLAX_SANITIZE))
   add_subdirectory(apps/thesis)
+  add_subdirectory(apps/catch)
 endif()
 
 if(PARALLAX_BUILD_APPS)

@@ -13,6 +13,9 @@ target_link_libraries(parallax_predictors PRIVATE parallax_thesis)
 target_link_libraries(parallax_demo PRIVATE parallax_thesis)
 target_sources(parallax_demo PRIVATE demo_from_pixels.cpp)  # --from-pixels, its own unit
 target_link_libraries(parallax_stream PRIVATE parallax_thesis)
+# The catch Monte Carlo; its runs are libparallax_catch_runs (apps/catch/).
+parallax_add_app(parallax_catch catch.cpp)
+target_link_libraries(parallax_catch PRIVATE parallax_catch_runs)
 parallax_add_app(parallax_receive receive.cpp)
 parallax_add_app(parallax_feature_loop feature_loop.cpp)
 parallax_add_app(parallax_pixels pixels.cpp)
@@ -50,6 +53,11 @@ if(PARALLAX_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_demo>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/demo_pixels_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo_pixels.cmake)
+  # The catch Monte Carlo: two shards merged equal one run, byte for byte.
+  add_test(NAME example_catch_shards
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_shards.cmake)
   add_test(NAME example_stream_receive
            COMMAND ${CMAKE_COMMAND} -DSTREAM=$<TARGET_FILE:parallax_stream>
                    -DRECEIVE=$<TARGET_FILE:parallax_receive> -DPORT=47613

@@ -169,3 +169,10 @@ endif()
 parallax_add_test(test_io io/test_codecs.cpp io/test_udp.cpp io/test_feature_channel.cpp io/test_writer.cpp)
 # The b-CAP session against the simulated RC8 (no Eigen in this target: cheap to build).
 parallax_add_test(test_bcap io/test_bcap_session.cpp io/test_rc8_sim.cpp)
+
+# The catch Monte Carlo (apps/catch, libparallax_catch_runs): its summary, shards and
+# recorded trajectories; parallax_catch's shards against one run in apps/CMakeLists.txt.
+if(TARGET parallax_catch_runs)
+  parallax_add_test(test_catch catch/test_catch.cpp)
+  target_link_libraries(test_catch PRIVATE parallax_catch_runs)
+endif()

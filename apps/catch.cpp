@@ -1,0 +1,245 @@
+// parallax_catch: the catch Monte Carlo (docs/catching.md). Scenarios drawn from the scenario
+// space (target path family and speed, start pose, size, camera rate and latency, detection
+// realism) × sensors × predictors × laws on the §5.6 scene; one CSV row per run, a summary
+// with Wilson intervals, shards for a cluster and their merge.
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "catch/catch_runs.hpp"
+#include "cli.hpp"
+#include "parallax/sim/trajectory_file.hpp"
+
+namespace {
+
+using namespace parallax;
+using namespace parallax::catching;
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string x;
+  while (std::getline(ss, x, ','))
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+/// A run's trace: per row the time, the larger feature error |s − s*| and tracking error over
+/// the image points [px] (true pixels), the points in view, the servo's status, the sensor's
+/// speed [m/s] and position in the base [m].
+bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trace) {
+  std::FILE* f = std::fopen(name.c_str(), "w");
+  if (!f) {
+    std::fprintf(stderr, "parallax_catch: cannot write %s\n", name.c_str());
+    return false;
+  }
+  std::fprintf(f, "t,feature_error_px,tracking_error_px,visible,status,speed_mps,x,y,z\n");
+  for (const sim::TraceRow& r : trace) {
+    double fe = 0, te = 0;
+    for (Eigen::Index i = 0; i + 1 < r.features_px.size(); i += 2) {
+      const Eigen::Vector2d truth = r.features_px.segment<2>(i);
+      const Eigen::Vector2d pred = r.predicted_px.segment<2>(i);
+      const Eigen::Vector2d err = r.error_px.segment<2>(i);  // predicted − desired
+      fe = std::max(fe, (err - (pred - truth)).norm());
+      te = std::max(te, (pred - truth).norm());
+    }
+    std::fprintf(f, "%.3f,%.4f,%.4f,%d,%s,%.5f,%.5f,%.5f,%.5f\n", r.t, fe, te, r.visible,
+                 to_string(r.status), r.twist.head<3>().norm(), r.sensor_position.x(),
+                 r.sensor_position.y(), r.sensor_position.z());
+  }
+  return std::fclose(f) == 0;
+}
+
+int merge_main(int argc, char** argv) {
+  std::string out_dir;
+  std::vector<std::string> shards;
+  cli::Parser cli("parallax_catch merge", "--out DIR SHARD_DIR...",
+                  "Joins the runs.csv of shard directories (parallax_catch --shard K/N) into\n"
+                  "DIR/runs.csv and DIR/summary.csv, the same bytes a single run writes.");
+  cli.text("--out", &out_dir, "DIR", "where the merged runs.csv and summary.csv go (required)");
+  cli.positionals(&shards);
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  if (out_dir.empty() || shards.empty()) {
+    std::fprintf(stderr, "parallax_catch merge: needs --out DIR and at least one SHARD_DIR\n");
+    return 2;
+  }
+  if (!cli::make_dirs("parallax_catch merge", out_dir)) return 1;
+  std::string error;
+  if (!merge_shards(shards, out_dir, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  std::printf("parallax_catch merge: %zu shards into %s/runs.csv and summary.csv\n", shards.size(),
+              out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "merge") return merge_main(argc - 1, argv + 1);
+  Plan plan;
+  std::string out_dir = "parallax_out/catch", trajectory, shard = "1/1", setting = "parallax";
+  std::string sensors = "mono,parallel,verged", predictors = "default", laws = "pi";
+  double speed_max = plan.space.speed_max, duration = plan.space.duration;
+  bool vary_camera = false;
+  int jobs = 0, trace_scenario = -1;
+  cli::Parser cli(
+      "parallax_catch",
+      "[--scenarios N] [--seed-base S] [--trajectory FILE] [--from-pixels] [--setting "
+      "parallax|thesis] [--speed-max MPS] [--shard K/N] [--out DIR] | merge --out DIR "
+      "SHARD_DIR...",
+      "The catch Monte Carlo: scenarios drawn from a seed (target path family and speed,\n"
+      "start pose, target size, camera rate and latency, detection realism) x sensors x\n"
+      "predictors x laws on the thesis's 5.6 scene. A grasp is a catch a gripper could make:\n"
+      "within 5 mm and 2 deg of the grasp pose for 0.3 s. Writes DIR/runs.csv (one row a run)\n"
+      "and DIR/summary.csv (grasp rate with its Wilson 95 % interval per case and speed band).\n"
+      "With no case flags: the default configuration on mono and both stereo rigs.");
+  cli.integer("--scenarios", &plan.scenarios, "[1, 1000000]", "how many scenarios");
+  cli.integer("--seed-base", &plan.seed_base, "[0, 4000000000]", "scenario i has seed S + i");
+  cli.text("--trajectory", &trajectory, "FILE",
+           "the target follows this recorded CSV (t,x,y,z,qx,qy,qz,qw; robot base, m, s)");
+  cli.flag("--from-pixels", &plan.from_pixels,
+           "render the images and detect the markers (default: exact projections + noise)");
+  cli.choice("--setting", &setting, {"parallax", "thesis"}, "the setting of filters and gains");
+  cli.number("--speed-max", &speed_max, "[0, 2]", "m/s", "target speeds drawn in [0, MPS]");
+  cli.text("--shard", &shard, "K/N", "run only scenarios i with i mod N = K - 1");
+  cli.text("--out", &out_dir, "DIR", "where runs.csv and summary.csv go (parents created)");
+  cli.text("--sensors", &sensors, "LIST", "of mono, parallel, verged");
+  cli.text("--predictors", &predictors, "LIST",
+           "of default, raw, kf, rls, ekf, ukf (each but default with every law of --laws)");
+  cli.text("--laws", &laws, "LIST", "of pi, ff (predictor feed-forward)");
+  cli.number("--duration", &duration, "(0, 600]", "s", "length of every run");
+  cli.flag("--vary-camera", &vary_camera,
+           "draw the frame rate from 15/30/60 Hz and the latency from 0-3 frames with jitter "
+           "(default: 30 Hz, one frame)");
+  bool no_ego = false;
+  cli.number("--gain", &plan.gain, "[0, 100]", "1/s", "lambda of the laws (0: the setting's)");
+  cli.number("--kf-accel", &plan.kf_accel_px, "[0, 1e6]", "px/s^2",
+             "the KF's white-acceleration sigma (0: the setting's)");
+  cli.flag("--no-ego-motion", &no_ego, "the predictors get no ego-motion input");
+  cli.integer("--jobs", &jobs, "[0, 256]", "worker threads (0: one per core)");
+  cli.integer("--trace", &trace_scenario, "[-1, 1000000]",
+              "also write DIR/trace_<scenario>_<sensor>_<predictor>_<law>.csv of this scenario "
+              "(every 10 ms; -1: none)");
+  if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+
+  plan.setting = setting == "thesis" ? Setting::thesis : Setting::parallax;
+  plan.space.speed_max = speed_max;
+  plan.space.duration = duration;
+  plan.jobs = jobs;
+  plan.ego_motion = !no_ego;
+  if (vary_camera) {
+    plan.space.frame_rates = {15, 30, 60};
+    plan.space.latency_frames_min = 0;
+    plan.space.latency_frames_max = 3;
+    plan.space.jitter_max_frames = 0.5;
+  }
+  {
+    const auto slash = shard.find('/');
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    const long k = slash == std::string::npos ? 0 : std::strtol(shard.c_str(), &e1, 10);
+    const long n = slash == std::string::npos ? 0 : std::strtol(shard.c_str() + slash + 1, &e2, 10);
+    if (slash == std::string::npos || e1 != shard.c_str() + slash || *e2 != '\0' || n < 1 ||
+        k < 1 || k > n || n > 100000) {
+      std::fprintf(stderr, "parallax_catch: --shard %s: must be K/N with 1 <= K <= N\n",
+                   shard.c_str());
+      return 2;
+    }
+    plan.shard = static_cast<int>(k);
+    plan.shards = static_cast<int>(n);
+  }
+  for (const std::string& s : split_list(sensors)) {
+    Camera c;
+    if (s == "mono")
+      c = Camera::mono;
+    else if (s == "parallel")
+      c = Camera::parallel;
+    else if (s == "verged")
+      c = Camera::verged;
+    else {
+      std::fprintf(stderr, "parallax_catch: --sensors: unknown sensor %s\n", s.c_str());
+      return 2;
+    }
+    for (const std::string& p : split_list(predictors)) {
+      if (p == "default") {
+        plan.cases.push_back(default_case(c));
+        continue;
+      }
+      Predictor pr;
+      if (p == "raw")
+        pr = Predictor::raw;
+      else if (p == "kf")
+        pr = Predictor::kf;
+      else if (p == "rls")
+        pr = Predictor::rls;
+      else if (p == "ekf")
+        pr = Predictor::ekf;
+      else if (p == "ukf")
+        pr = Predictor::ukf;
+      else {
+        std::fprintf(stderr, "parallax_catch: --predictors: unknown predictor %s\n", p.c_str());
+        return 2;
+      }
+      for (const std::string& l : split_list(laws)) {
+        if (l != "pi" && l != "ff" && l != "predictor_ff") {
+          std::fprintf(stderr, "parallax_catch: --laws: unknown law %s\n", l.c_str());
+          return 2;
+        }
+        plan.cases.push_back(
+            {c, p, pr, l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward});
+      }
+    }
+  }
+  if (plan.cases.empty()) {
+    std::fprintf(stderr, "parallax_catch: no case (empty --sensors or --predictors)\n");
+    return 2;
+  }
+  if (!trajectory.empty()) {
+    try {
+      plan.trajectory = sim::load_trajectory(trajectory);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
+  if (!cli::make_dirs("parallax_catch", out_dir)) return 1;
+
+  const auto start = std::chrono::steady_clock::now();
+  double last_print = -1;
+  const auto progress = [&](int done, int total) {
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (done < total && el - last_print < 1.0) return;
+    last_print = el;
+    const double eta = done > 0 ? el * (total - done) / done : 0;
+    std::fprintf(stderr, "parallax_catch: %d/%d runs, %.0f s, ETA %.0f s\n", done, total, el, eta);
+  };
+  std::vector<RunResult> results;
+  try {
+    results = run_plan(plan, progress);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "parallax_catch: %s\n", e.what());
+    return 1;
+  }
+  std::vector<std::string> rows;
+  for (const RunResult& r : results) rows.push_back(format_row(r));
+  if (trace_scenario >= 0 && trace_scenario < plan.scenarios) {
+    const sim::ScenarioDraw d = scenario_draw(plan, trace_scenario);
+    for (const Case& c : plan.cases) {
+      std::vector<sim::TraceRow> trace;
+      (void)run_one(plan, trace_scenario, d, c, &trace);
+      const std::string name = out_dir + "/trace_" + std::to_string(trace_scenario) + "_" +
+                               thesis::to_string(c.sensor) + "_" + c.name + "_" +
+                               thesis::to_string(c.law) + ".csv";
+      if (!write_trace(name, trace)) return 1;
+    }
+  }
+  if (!write_outputs(out_dir, runs_header(), rows)) return 1;
+  std::printf("parallax_catch: %zu runs (%s) in %s/runs.csv and summary.csv\n", rows.size(),
+              plan.from_pixels ? "from rendered images" : "exact projections + noise",
+              out_dir.c_str());
+  std::fputs(summary_csv(runs_header(), rows).c_str(), stdout);
+  return 0;
+}

@@ -1,0 +1,415 @@
+// The catch Monte Carlo (see catch_runs.hpp).
+#include "catch/catch_runs.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace parallax::catching {
+
+Case default_case(Camera sensor) {
+  Case c;
+  c.sensor = sensor;
+  c.name = "default";
+  c.predictor = Predictor::kf;
+  c.law = MovingLaw::predictor_feedforward;
+  c.kf_accel_px = 500;
+  return c;
+}
+
+std::vector<int> shard_scenarios(const Plan& plan) {
+  std::vector<int> out;
+  for (int i = 0; i < plan.scenarios; ++i)
+    if (i % plan.shards == plan.shard - 1) out.push_back(i);
+  return out;
+}
+
+namespace {
+
+/// The §5.6 scene of a draw: its start pose, target size, camera rate, latency and images.
+thesis::PixelSetup pixel_setup_of(const sim::ScenarioDraw& d) {
+  thesis::PixelSetup px;
+  px.start_distance = d.start_distance_m;
+  px.start_x = d.start_x_m;
+  px.start_y = d.start_y_m;
+  px.start_roll_deg = d.start_roll_deg;
+  px.start_tilt_deg = d.start_tilt_deg;
+  px.target_side = d.target_side_m;
+  px.marker_radius = d.target_side_m / 8;  // 5 mm on the §5.6 square of 4 cm
+  px.frame_rate = d.frame_rate_hz;
+  px.latency_frames = d.latency_frames;
+  px.moving_duration = d.duration_s;
+  px.render.noise = d.render_noise;
+  px.render.blur_sigma_px = d.blur_px;
+  px.render.gradient = d.gradient;
+  px.render.seed = d.seed;
+  return px;
+}
+
+/// The scenario of a draw for the simulator.
+sim::Scenario scenario_of(const Plan& plan, const sim::ScenarioDraw& d,
+                          const thesis::PixelSetup& px, const thesis::ThesisSetup& setup,
+                          const sim::CameraModel& cam, const sim::ArmModel& arm) {
+  sim::Scenario sc = thesis::pixel_scenario(thesis::Task::moving, px, setup, cam, arm, d.seed);
+  // The plane of the motion: the world's x–y plane, which faces the sensor at the start
+  // (as the §5.6 scene's random path).
+  sc.motion = plan.trajectory
+                  ? *plan.trajectory
+                  : sim::motion_of(d, plan.space, Vec3<double>::UnitX(), Vec3<double>::UnitY());
+  sc.duration = d.duration_s;
+  return sc;
+}
+
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.emplace_back();
+  return f;
+}
+
+/// The q-quantile by the nearest-rank rule (as sim::detail::quantile).
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  k = k == 0 ? 0 : k - 1;
+  return v[std::min(k, v.size() - 1)];
+}
+
+}  // namespace
+
+sim::ScenarioDraw scenario_draw(const Plan& plan, int i) {
+  const unsigned seed = plan.seed_base + static_cast<unsigned>(i);
+  sim::ScenarioDraw d = sim::draw(plan.space, seed);
+  const sim::ArmModel arm;
+  for (int k = 1; k <= 100; ++k) {
+    const thesis::PixelSetup px = pixel_setup_of(d);
+    const thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
+    const sim::CameraModel cam = thesis::pixel_camera(px, d.seed);
+    try {
+      (void)thesis::pixel_scenario(thesis::Task::moving, px, setup, cam, arm, d.seed);
+      return d;
+    } catch (const std::invalid_argument&) {
+      // Some sensor does not see every marker at this start: draw the start pose again.
+      const sim::ScenarioDraw again =
+          sim::draw(plan.space, seed + 7919u * static_cast<unsigned>(k));
+      d.start_distance_m = again.start_distance_m;
+      d.start_x_m = again.start_x_m;
+      d.start_y_m = again.start_y_m;
+      d.start_roll_deg = again.start_roll_deg;
+      d.start_tilt_deg = again.start_tilt_deg;
+    }
+  }
+  throw std::invalid_argument(
+      "parallax_catch: no start pose of the scenario space lets every sensor see every marker");
+}
+
+RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, const Case& c,
+                  std::vector<sim::TraceRow>* trace) {
+  const thesis::PixelSetup px = pixel_setup_of(d);
+  thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
+  thesis::PredictorTuning tuning = thesis::tuning_for(plan.setting);
+  if (plan.gain > 0) setup.moving_gain = plan.gain;
+  if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
+  if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;
+  if (!plan.ego_motion) setup.ego_motion = false;
+  const sim::ArmModel arm;
+  sim::CameraModel cam = thesis::pixel_camera(px, d.seed);
+  if (c.sensor != Camera::mono) cam.true_rig = thesis::true_rig(c.sensor, px);
+  cam.latency_jitter = d.jitter_s;
+  cam.drop_probability = d.drop_probability;
+  cam.occluded_point = d.occluded_marker;
+  cam.occlusion_from = d.occlusion_from_s;
+  cam.occlusion_to = d.occlusion_to_s;
+  if (!plan.from_pixels) cam.noise_px = d.noise_px;
+  const sim::Scenario sc = scenario_of(plan, d, px, setup, cam, arm);
+  std::unique_ptr<sim::PixelFrontEnd> front_end;
+  if (plan.from_pixels) {
+    vision::DetectorConfig detector;
+    detector.method = px.method;
+    front_end = std::make_unique<sim::PixelFrontEnd>(
+        cam.camera, sim::square_markers(px.target_side, px.marker_radius), px.render, detector);
+    cam.front_end = front_end.get();
+  }
+  thesis::ThesisRun run = thesis::run_moving_scenario(c.sensor, c.predictor, c.law, sc, setup,
+                                                      tuning, cam, arm, trace != nullptr, 10);
+  if (trace) *trace = std::move(run.trace);
+  RunResult r;
+  r.scenario = scenario;
+  r.draw = d;
+  r.c = c;
+  r.recorded = plan.trajectory.has_value();
+  r.from_pixels = plan.from_pixels;
+  r.setting = plan.setting;
+  r.metrics = run.metrics;
+  return r;
+}
+
+std::vector<RunResult> run_plan(const Plan& plan, const std::function<void(int, int)>& progress) {
+  plan.space.validate();
+  if (plan.shards < 1 || plan.shard < 1 || plan.shard > plan.shards)
+    throw std::invalid_argument("parallax_catch: the shard must be K/N with 1 <= K <= N");
+  if (plan.cases.empty()) throw std::invalid_argument("parallax_catch: no case to run");
+  const std::vector<int> scenarios = shard_scenarios(plan);
+  std::vector<sim::ScenarioDraw> draws;
+  for (int i : scenarios) draws.push_back(scenario_draw(plan, i));
+  const int n_cases = static_cast<int>(plan.cases.size());
+  const int total = static_cast<int>(scenarios.size()) * n_cases;
+  std::vector<RunResult> out(static_cast<std::size_t>(total));
+  std::atomic<int> next{0};
+  std::mutex lock;
+  int done = 0;
+  std::string failure;
+  auto worker = [&] {
+    for (;;) {
+      const int job = next.fetch_add(1);
+      if (job >= total) return;
+      const int s = job / n_cases, k = job % n_cases;
+      try {
+        out[static_cast<std::size_t>(job)] =
+            run_one(plan, scenarios[static_cast<std::size_t>(s)],
+                    draws[static_cast<std::size_t>(s)], plan.cases[static_cast<std::size_t>(k)]);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> g(lock);
+        if (failure.empty()) failure = e.what();
+        next = total;  // stop the others
+        return;
+      }
+      std::lock_guard<std::mutex> g(lock);
+      ++done;
+      if (progress) progress(done, total);
+    }
+  };
+  int jobs = plan.jobs > 0 ? plan.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  jobs = std::max(1, std::min(jobs, std::max(1, total)));
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (!failure.empty()) throw std::runtime_error(failure);
+  return out;
+}
+
+std::string runs_header() {
+  return "scenario,seed,sensor,predictor,law,path,speed_mps,latency_s,frame_rate_hz,jitter_s,"
+         "start_distance_m,start_x_m,start_y_m,start_roll_deg,start_tilt_deg,target_side_m,"
+         "noise_px,render_noise,blur_px,gradient,occluded_marker,occlusion_from_s,occlusion_to_s,"
+         "drop_probability,feed,setting,grasped,grasp_error_m,grasp_error_deg,time_to_grasp_s,"
+         "track_p50_px,track_p95_px,track_max_px,feature_p50_px,feature_p95_px,feature_max_px,"
+         "lost_point_frames,dropped_frames,stopped_cycles,time_at_limit_s,final_error_m,"
+         "final_status";
+}
+
+std::string format_row(const RunResult& r) {
+  const sim::ScenarioDraw& d = r.draw;
+  const sim::Metrics& m = r.metrics;
+  std::ostringstream o;
+  o << r.scenario << ',' << d.seed << ',' << thesis::to_string(r.c.sensor) << ',' << r.c.name << ','
+    << thesis::to_string(r.c.law) << ',' << (r.recorded ? "recorded" : sim::to_string(d.path))
+    << ',' << num(d.speed_mps) << ',' << num(d.latency_s()) << ',' << num(d.frame_rate_hz) << ','
+    << num(d.jitter_s) << ',' << num(d.start_distance_m) << ',' << num(d.start_x_m) << ','
+    << num(d.start_y_m) << ',' << num(d.start_roll_deg) << ',' << num(d.start_tilt_deg) << ','
+    << num(d.target_side_m) << ',' << num(d.noise_px) << ',' << num(d.render_noise) << ','
+    << num(d.blur_px) << ',' << num(d.gradient) << ',' << d.occluded_marker << ','
+    << num(d.occlusion_from_s) << ',' << num(d.occlusion_to_s) << ',' << num(d.drop_probability)
+    << ',' << (r.from_pixels ? "pixels" : "exact") << ',' << thesis::to_string(r.setting) << ','
+    << (m.caught ? 1 : 0) << ',' << num(m.catch_error_mm / 1000) << ',' << num(m.catch_error_deg)
+    << ',' << num(m.catch_time_s) << ',' << num(m.track_p50_px) << ',' << num(m.track_p95_px) << ','
+    << num(m.track_max_px) << ',' << num(m.feature_p50_px) << ',' << num(m.feature_p95_px) << ','
+    << num(m.feature_max_px) << ',' << m.lost_point_frames << ',' << m.dropped_frames << ','
+    << m.stopped_cycles << ',' << num(m.limit_events * 1e-3) << ',' << num(m.grasp_error_mm / 1000)
+    << ',' << to_string(m.final_status);
+  return o.str();
+}
+
+void wilson(long k, long n, double z, double& lo, double& hi) {
+  if (n <= 0) {
+    lo = 0;
+    hi = 1;
+    return;
+  }
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double denom = 1 + z2 / nn;
+  const double centre = (p + z2 / (2 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  lo = std::max(0.0, centre - half);
+  hi = std::min(1.0, centre + half);
+}
+
+std::string summary_csv(const std::string& header, const std::vector<std::string>& rows) {
+  const std::vector<std::string> cols = split(header);
+  auto col = [&](const char* name) {
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      if (cols[i] == name) return i;
+    throw std::invalid_argument(std::string("parallax_catch: runs.csv has no column ") + name);
+  };
+  const std::size_t c_sensor = col("sensor"), c_pred = col("predictor"), c_law = col("law"),
+                    c_speed = col("speed_mps"), c_grasped = col("grasped"),
+                    c_t50 = col("track_p50_px"), c_t95 = col("track_p95_px"),
+                    c_f95 = col("feature_p95_px"), c_final = col("final_error_m"),
+                    c_status = col("final_status");
+  struct Row {
+    double speed, t50, t95, f95, final_m;
+    bool grasped, ok;
+  };
+  std::vector<std::string> keys;
+  std::map<std::string, std::vector<Row>> groups;
+  double vmax = 0;
+  for (const std::string& line : rows) {
+    const std::vector<std::string> f = split(line);
+    if (f.size() != cols.size())
+      throw std::invalid_argument("parallax_catch: a row of runs.csv has " +
+                                  std::to_string(f.size()) + " fields, the header " +
+                                  std::to_string(cols.size()));
+    const std::string key = f[c_sensor] + "," + f[c_pred] + "," + f[c_law];
+    if (!groups.count(key)) keys.push_back(key);
+    Row r{std::strtod(f[c_speed].c_str(), nullptr),
+          std::strtod(f[c_t50].c_str(), nullptr),
+          std::strtod(f[c_t95].c_str(), nullptr),
+          std::strtod(f[c_f95].c_str(), nullptr),
+          std::strtod(f[c_final].c_str(), nullptr),
+          f[c_grasped] == "1",
+          f[c_status] == "ok"};
+    vmax = std::max(vmax, r.speed);
+    groups[key].push_back(r);
+  }
+  std::ostringstream o;
+  o << "sensor,predictor,law,speed_band,runs,grasped,grasp_rate,ci_low,ci_high,track_p50_px,"
+       "track_p95_px,feature_p95_px,misses,misses_reported_ok\n";
+  const int bands = std::max(1, static_cast<int>(std::ceil(vmax / 0.05 - 1e-9)));
+  for (const std::string& key : keys) {
+    const std::vector<Row>& g = groups[key];
+    for (int b = -1; b < bands; ++b) {
+      std::vector<double> t50, t95, f95;
+      long n = 0, k = 0, misses = 0, misses_ok = 0;
+      for (const Row& r : g) {
+        if (b >= 0) {
+          const int rb = std::min(bands - 1, static_cast<int>(std::floor(r.speed / 0.05)));
+          if (rb != b) continue;
+        }
+        ++n;
+        k += r.grasped ? 1 : 0;
+        t50.push_back(r.t50);
+        t95.push_back(r.t95);
+        f95.push_back(r.f95);
+        if (r.final_m > 0.02) {
+          ++misses;
+          misses_ok += r.ok ? 1 : 0;
+        }
+      }
+      if (n == 0) continue;
+      double lo, hi;
+      wilson(k, n, 1.96, lo, hi);
+      const std::string band =
+          b < 0 ? "all" : std::to_string(5 * b) + "-" + std::to_string(5 * b + 5) + "cm/s";
+      o << key << ',' << band << ',' << n << ',' << k << ','
+        << num(static_cast<double>(k) / static_cast<double>(n)) << ',' << num(lo) << ',' << num(hi)
+        << ',' << num(quantile(t50, 0.5)) << ',' << num(quantile(t95, 0.95)) << ','
+        << num(quantile(f95, 0.95)) << ',' << misses << ',' << misses_ok << '\n';
+    }
+  }
+  return o.str();
+}
+
+bool write_outputs(const std::string& dir, const std::string& header,
+                   const std::vector<std::string>& rows) {
+  std::string summary;
+  try {
+    summary = summary_csv(header, rows);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return false;
+  }
+  std::ofstream runs(dir + "/runs.csv", std::ios::binary);
+  std::ofstream sum(dir + "/summary.csv", std::ios::binary);
+  if (!runs || !sum) {
+    std::fprintf(stderr, "parallax_catch: cannot write in %s\n", dir.c_str());
+    return false;
+  }
+  runs << header << '\n';
+  for (const std::string& r : rows) runs << r << '\n';
+  sum << summary;
+  runs.close();
+  sum.close();
+  if (!runs || !sum) {
+    std::fprintf(stderr, "parallax_catch: writing in %s failed\n", dir.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                  std::string& error) {
+  if (shard_dirs.empty()) {
+    error = "parallax_catch merge: no shard directory given";
+    return false;
+  }
+  std::string header;
+  std::map<long, std::vector<std::string>> by_scenario;
+  std::map<long, std::string> owner;
+  for (const std::string& dir : shard_dirs) {
+    const std::string file = dir + "/runs.csv";
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+      error = "parallax_catch merge: " + file + ": cannot be opened";
+      return false;
+    }
+    std::string line;
+    if (!std::getline(in, line)) {
+      error = "parallax_catch merge: " + file + ": empty (no header)";
+      return false;
+    }
+    if (header.empty()) header = line;
+    if (line != header) {
+      error = "parallax_catch merge: " + file + ":1: its header differs from " + shard_dirs[0] +
+              "/runs.csv's";
+      return false;
+    }
+    long n = 1;
+    while (std::getline(in, line)) {
+      ++n;
+      if (line.empty()) continue;
+      char* end = nullptr;
+      const long s = std::strtol(line.c_str(), &end, 10);
+      if (end == line.c_str() || *end != ',') {
+        error = "parallax_catch merge: " + file + ":" + std::to_string(n) +
+                ": the row does not start with a scenario number";
+        return false;
+      }
+      const auto it = owner.find(s);
+      if (it != owner.end() && it->second != dir) {
+        error = "parallax_catch merge: " + file + ":" + std::to_string(n) + ": scenario " +
+                std::to_string(s) + " is also in " + it->second;
+        return false;
+      }
+      owner[s] = dir;
+      by_scenario[s].push_back(line);
+    }
+  }
+  std::vector<std::string> rows;
+  for (auto& [s, r] : by_scenario) rows.insert(rows.end(), r.begin(), r.end());
+  if (!write_outputs(out_dir, header, rows)) {
+    error = "parallax_catch merge: cannot write " + out_dir;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace parallax::catching

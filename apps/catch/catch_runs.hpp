@@ -1,0 +1,110 @@
+// The catch Monte Carlo behind parallax_catch (docs/catching.md): scenarios drawn from
+// sim::ScenarioSpace on the §5.6 scene (two C270 cameras 12 cm apart, four markers on a
+// square), each run with a sensor, a predictor and a law; one CSV row per run, a summary with
+// Wilson intervals per case, shards and their merge. Not part of the library: a helper of the
+// program and its tests.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "parallax/sim/scenario_space.hpp"
+#include "thesis/pixels.hpp"
+
+namespace parallax::catching {
+
+using thesis::Camera;
+using thesis::MovingLaw;
+using thesis::Predictor;
+using thesis::Setting;
+
+/// One case: a sensor with a predictor and a law. `name` is what the CSV's predictor column
+/// says ("default" for the default configuration).
+struct Case {
+  Camera sensor = Camera::verged;
+  std::string name = "default";
+  Predictor predictor = Predictor::kf;
+  MovingLaw law = MovingLaw::predictor_feedforward;
+  /// The KF's white-acceleration σ [px/s²] of this case (0: the setting's, or the plan's
+  /// override).
+  double kf_accel_px = 0;
+};
+
+/// The default configuration of a sensor: what parallax_catch runs with no case flags. The
+/// constant-velocity KF bank (with the ego-motion input) at σ_a = 500 px/s² and the predictor
+/// feed-forward law at the setting's λ: docs/catching.md gives the sweep it was chosen from
+/// and its check on other seeds.
+Case default_case(Camera sensor);
+
+/// What a Monte Carlo runs.
+struct Plan {
+  sim::ScenarioSpace space;
+  Setting setting = Setting::parallax;
+  bool from_pixels = false;
+  int scenarios = 100;
+  unsigned seed_base = 1;
+  int shard = 1, shards = 1;  ///< this is shard `shard` of `shards` (1-based)
+  std::vector<Case> cases;
+  /// If set, every scenario's target follows this recorded motion (the robot base frame)
+  /// instead of its drawn path; `path` is then "recorded".
+  std::optional<sim::TargetMotion> trajectory;
+  int jobs = 0;  ///< worker threads; 0: one per core
+  /// Overrides of the setting's servo (≤ 0 or unset: the setting's own): λ of both laws,
+  /// the KF's white-acceleration σ [px/s²], the predictors' ego-motion input.
+  double gain = 0, kf_accel_px = 0;
+  bool ego_motion = true;
+};
+
+/// The scenario indices of the plan's shard: i in [0, scenarios) with i mod shards = shard − 1.
+std::vector<int> shard_scenarios(const Plan& plan);
+
+/// One run's result.
+struct RunResult {
+  int scenario = 0;
+  sim::ScenarioDraw draw;
+  Case c;
+  bool recorded = false;
+  bool from_pixels = false;
+  Setting setting = Setting::parallax;
+  sim::Metrics metrics;
+};
+
+/// The scenario drawn for index `i` (seed = seed_base + i), its start pose redrawn (seed +
+/// 7919·k, k = 1, 2, …) until every sensor sees every marker at the start.
+sim::ScenarioDraw scenario_draw(const Plan& plan, int i);
+
+/// Runs one scenario with one case (thread-safe: everything is local).
+RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, const Case& c,
+                  std::vector<sim::TraceRow>* trace = nullptr);
+
+/// Every (scenario, case) of the plan's shard on `plan.jobs` threads, in scenario-then-case
+/// order; `progress(done, total)` is called after each run (from the worker that ran it, under
+/// a lock).
+std::vector<RunResult> run_plan(const Plan& plan,
+                                const std::function<void(int, int)>& progress = nullptr);
+
+/// The header of runs.csv and one row of it.
+std::string runs_header();
+std::string format_row(const RunResult& r);
+
+/// summary.csv from the rows of runs.csv (as text: a single run and a merge of shards give
+/// the same bytes): per case and speed band (all, then 5 cm/s bands up to the fastest), runs,
+/// grasps, the rate with its Wilson 95 % interval, and the error percentiles.
+std::string summary_csv(const std::string& header, const std::vector<std::string>& rows);
+
+/// Wilson score interval of k successes in n at z (1.96: 95 %); [0, 1] if n = 0.
+void wilson(long k, long n, double z, double& lo, double& hi);
+
+/// Writes DIR/runs.csv and DIR/summary.csv; false with a message on stderr if it cannot.
+bool write_outputs(const std::string& dir, const std::string& header,
+                   const std::vector<std::string>& rows);
+
+/// Joins the runs.csv of the shard directories into `out_dir` (rows in scenario order, the
+/// summary recomputed); false with a message naming the file and the reason if a shard is
+/// missing, its header differs, or two shards hold the same scenario.
+bool merge_shards(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                  std::string& error);
+
+}  // namespace parallax::catching

@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "catch/catch_runs.hpp"
+#include "parallax/sim/trajectory_file.hpp"
+
+namespace {
+
+using namespace parallax;
+using namespace parallax::catching;
+
+// Wilson score intervals at z = 1.96 against published values (Newcombe 1998, Table I:
+// 81/263 → 0.2553–0.3662; 0/10 → 0–0.2775; 10/10 → 0.7225–1).
+TEST(Catch, WilsonIntervalMatchesPublishedValues) {
+  double lo, hi;
+  wilson(81, 263, 1.96, lo, hi);
+  EXPECT_NEAR(lo, 0.2553, 5e-5);
+  EXPECT_NEAR(hi, 0.3662, 5e-5);
+  wilson(0, 10, 1.96, lo, hi);
+  EXPECT_NEAR(lo, 0.0, 1e-12);
+  EXPECT_NEAR(hi, 0.2775, 5e-5);
+  wilson(10, 10, 1.96, lo, hi);
+  EXPECT_NEAR(lo, 0.7225, 5e-5);
+  EXPECT_NEAR(hi, 1.0, 1e-12);
+  wilson(0, 0, 1.96, lo, hi);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 1.0);
+}
+
+// The summary counts what the rows say: hand-written rows, two cases, two speed bands.
+TEST(Catch, SummaryCountsTheRows) {
+  const std::string h =
+      "scenario,sensor,predictor,law,speed_mps,grasped,track_p50_px,track_p95_px,feature_p95_px,"
+      "final_error_m,final_status";
+  const std::vector<std::string> rows = {
+      "0,verged,default,ff,0.01,1,1,2,3,0.001,ok",
+      "0,mono,default,ff,0.01,0,5,6,7,0.05,not_converged",
+      "1,verged,default,ff,0.07,0,2,4,9,0.03,ok",
+      "1,mono,default,ff,0.07,1,1,1,1,0.002,ok",
+  };
+  const std::string s = summary_csv(h, rows);
+  EXPECT_NE(s.find("verged,default,ff,all,2,1,0.5,"), std::string::npos) << s;
+  EXPECT_NE(s.find("verged,default,ff,0-5cm/s,1,1,1,"), std::string::npos) << s;
+  EXPECT_NE(s.find("verged,default,ff,5-10cm/s,1,0,0,"), std::string::npos) << s;
+  // The verged miss at 30 mm said ok: counted in misses_reported_ok.
+  EXPECT_NE(s.find("verged,default,ff,all,2,1,0.5,0.0945287,0.905471,1,4,9,1,1"), std::string::npos)
+      << s;
+  EXPECT_NE(s.find("mono,default,ff,all,2,1,0.5,"), std::string::npos) << s;
+  EXPECT_THROW(summary_csv(h, {"0,verged"}), std::invalid_argument);
+  EXPECT_THROW(summary_csv("a,b", rows), std::invalid_argument);
+}
+
+// A recorded trajectory written here drives a grasp: the target's pose in the base at the
+// drawn start, then a slow straight line (1 cm/s along the base's y for 4 s, then still).
+TEST(Catch, RecordedTrajectoryFileDrivesAGrasp) {
+  Plan plan;
+  plan.scenarios = 1;
+  plan.space.duration = 12;
+  const sim::ScenarioDraw d = scenario_draw(plan, 0);
+  thesis::PixelSetup px;
+  const sim::ArmModel arm;
+  Pose<double> start = Pose<double>::Identity();
+  start.linear() = (Eigen::AngleAxisd(d.start_tilt_deg * M_PI / 180, Vec3<double>::UnitX()) *
+                    Eigen::AngleAxisd(d.start_roll_deg * M_PI / 180, Vec3<double>::UnitZ()))
+                       .toRotationMatrix();
+  start.translation() = Vec3<double>(d.start_x_m, d.start_y_m, d.start_distance_m);
+  const Pose<double> w_T_t = arm.arm.forward(arm.q0) * arm.flange_T_sensor * start;
+  const Eigen::Quaterniond q(w_T_t.linear());
+  const std::string file = ::testing::TempDir() + "/parallax_catch_trajectory.csv";
+  {
+    std::ofstream out(file);
+    out << "t,x,y,z,qx,qy,qz,qw\n";
+    char line[200];
+    for (int k = 0; k <= 40; ++k) {
+      const double t = 0.1 * k;
+      const Vec3<double> p = w_T_t.translation() + Vec3<double>(0, 0.01 * t, 0);
+      std::snprintf(line, sizeof line, "%.3f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", t, p.x(),
+                    p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+      out << line;
+    }
+  }
+  plan.trajectory = sim::load_trajectory(file);
+  const RunResult r = run_one(plan, 0, d, default_case(Camera::verged));
+  EXPECT_TRUE(r.recorded);
+  EXPECT_TRUE(r.metrics.caught) << "error " << r.metrics.grasp_error_mm << " mm";
+  EXPECT_LT(r.metrics.grasp_error_mm, 2.0);
+  EXPECT_NE(format_row(r).find(",recorded,"), std::string::npos);
+  std::remove(file.c_str());
+}
+
+TEST(Catch, MergeRefusesMissingAndOverlappingShards) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(::testing::TempDir()) / "parallax_catch_merge";
+  fs::remove_all(root);
+  fs::create_directories(root / "a");
+  fs::create_directories(root / "b");
+  fs::create_directories(root / "out");
+  const std::string h =
+      "scenario,sensor,predictor,law,speed_mps,grasped,track_p50_px,track_p95_px,feature_p95_px,"
+      "final_error_m,final_status";
+  std::ofstream(root / "a" / "runs.csv") << h << "\n1,verged,default,ff,0.01,1,1,2,3,0.001,ok\n";
+  std::ofstream(root / "b" / "runs.csv") << h << "\n0,verged,default,ff,0.02,0,1,2,3,0.03,ok\n";
+  std::string error;
+  ASSERT_TRUE(
+      merge_shards({(root / "a").string(), (root / "b").string()}, (root / "out").string(), error))
+      << error;
+  std::ifstream merged(root / "out" / "runs.csv");
+  std::string l0, l1, l2;
+  std::getline(merged, l0);
+  std::getline(merged, l1);
+  std::getline(merged, l2);
+  EXPECT_EQ(l1.substr(0, 2), "0,");  // scenario order, not shard order
+  EXPECT_EQ(l2.substr(0, 2), "1,");
+  EXPECT_FALSE(merge_shards({(root / "a").string(), (root / "a").string() + "x"},
+                            (root / "out").string(), error));
+  EXPECT_NE(error.find("cannot be opened"), std::string::npos) << error;
+  fs::create_directories(root / "c");
+  std::ofstream(root / "c" / "runs.csv") << h << "\n1,mono,default,ff,0.01,1,1,2,3,0.001,ok\n";
+  EXPECT_FALSE(
+      merge_shards({(root / "a").string(), (root / "c").string()}, (root / "out").string(), error));
+  EXPECT_NE(error.find("scenario 1 is also in"), std::string::npos) << error;
+  fs::create_directories(root / "d");
+  std::ofstream(root / "d" / "runs.csv") << "scenario,other\n";
+  EXPECT_FALSE(
+      merge_shards({(root / "a").string(), (root / "d").string()}, (root / "out").string(), error));
+  EXPECT_NE(error.find("header differs"), std::string::npos) << error;
+  fs::remove_all(root);
+}
+
+}  // namespace
