@@ -58,6 +58,12 @@ if(PARALLAX_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_shards.cmake)
+  # The catch targets the default servo meets, on 200 scenarios a rig (≈ 30 s of CPU).
+  add_test(NAME example_catch_targets
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_targets_out
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_targets.cmake)
+  set_tests_properties(example_catch_targets PROPERTIES PROCESSORS 2)
   add_test(NAME example_stream_receive
            COMMAND ${CMAKE_COMMAND} -DSTREAM=$<TARGET_FILE:parallax_stream>
                    -DRECEIVE=$<TARGET_FILE:parallax_receive> -DPORT=47613

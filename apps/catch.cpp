@@ -107,13 +107,16 @@ int main(int argc, char** argv) {
   cli.text("--out", &out_dir, "DIR", "where runs.csv and summary.csv go (parents created)");
   cli.text("--sensors", &sensors, "LIST", "of mono, parallel, verged");
   cli.text("--predictors", &predictors, "LIST",
-           "of default, raw, kf, rls, ekf, ukf (each but default with every law of --laws)");
+           "of default, raw, kf, ca, rls, ekf, ukf (each but default with every law of --laws)");
   cli.text("--laws", &laws, "LIST", "of pi, ff (predictor feed-forward)");
   cli.number("--duration", &duration, "(0, 600]", "s", "length of every run");
   cli.flag("--vary-camera", &vary_camera,
            "draw the frame rate from 15/30/60 Hz and the latency from 0-3 frames with jitter "
            "(default: 30 Hz, one frame)");
   bool no_ego = false;
+  double jerk = 0;
+  cli.number("--jerk", &jerk, "[0, 1e9]", "px/s^3",
+             "the constant-acceleration KF's white-jerk sigma (0: 5000)");
   cli.number("--gain", &plan.gain, "[0, 100]", "1/s", "lambda of the laws (0: the setting's)");
   cli.number("--kf-accel", &plan.kf_accel_px, "[0, 1e6]", "px/s^2",
              "the KF's white-acceleration sigma (0: the setting's)");
@@ -167,8 +170,11 @@ int main(int argc, char** argv) {
         plan.cases.push_back(default_case(c));
         continue;
       }
-      Predictor pr;
-      if (p == "raw")
+      Predictor pr = Predictor::kf;
+      const bool ca = p == "ca";
+      if (ca)
+        pr = Predictor::kf;
+      else if (p == "raw")
         pr = Predictor::raw;
       else if (p == "kf")
         pr = Predictor::kf;
@@ -187,8 +193,14 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "parallax_catch: --laws: unknown law %s\n", l.c_str());
           return 2;
         }
-        plan.cases.push_back(
-            {c, p, pr, l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward});
+        Case k;
+        k.sensor = c;
+        k.name = p;
+        k.predictor = pr;
+        k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
+        k.constant_acceleration = ca;
+        if (ca && jerk > 0) k.jerk_px = jerk;
+        plan.cases.push_back(k);
       }
     }
   }

@@ -131,6 +131,11 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
   if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;
   if (!plan.ego_motion) setup.ego_motion = false;
+  // The features' age just before a frame arrives is the latency, its jitter and a frame
+  // period (two, if one is dropped): the servo waits that long, with a frame of margin, before
+  // it calls them stale (the servo's own 0.25 s stops a 15 Hz camera with 3 frames of
+  // latency between every two frames).
+  setup.stale_timeout = std::max(0.25, d.latency_s() + d.jitter_s + 3 / d.frame_rate_hz);
   const sim::ArmModel arm;
   sim::CameraModel cam = thesis::pixel_camera(px, d.seed);
   if (c.sensor != Camera::mono) cam.true_rig = thesis::true_rig(c.sensor, px);
@@ -149,8 +154,11 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
         cam.camera, sim::square_markers(px.target_side, px.marker_radius), px.render, detector);
     cam.front_end = front_end.get();
   }
-  thesis::ThesisRun run = thesis::run_moving_scenario(c.sensor, c.predictor, c.law, sc, setup,
-                                                      tuning, cam, arm, trace != nullptr, 10);
+  thesis::ThesisRun run =
+      c.constant_acceleration
+          ? run_constant_acceleration(c, sc, setup, tuning, cam, arm, trace != nullptr)
+          : thesis::run_moving_scenario(c.sensor, c.predictor, c.law, sc, setup, tuning, cam, arm,
+                                        trace != nullptr, 10);
   if (trace) *trace = std::move(run.trace);
   RunResult r;
   r.scenario = scenario;

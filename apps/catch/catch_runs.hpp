@@ -30,7 +30,18 @@ struct Case {
   /// The KF's white-acceleration σ [px/s²] of this case (0: the setting's, or the plan's
   /// override).
   double kf_accel_px = 0;
+  /// Instead of `predictor`: the constant-acceleration KF bank (predict::ConstantAcceleration)
+  /// with white-jerk σ `jerk_px` [px/s³].
+  bool constant_acceleration = false;
+  double jerk_px = 5000;
 };
+
+/// A run of case `c` (with `c.constant_acceleration`) on `sc` (catch_ca.cpp).
+thesis::ThesisRun run_constant_acceleration(const Case& c, const sim::Scenario& sc,
+                                            const thesis::ThesisSetup& setup,
+                                            const thesis::PredictorTuning& tuning,
+                                            const sim::CameraModel& cam, const sim::ArmModel& arm,
+                                            bool keep_trace);
 
 /// The default configuration of a sensor: what parallax_catch runs with no case flags. The
 /// constant-velocity KF bank (with the ego-motion input) at σ_a = 500 px/s² and the predictor

@@ -94,6 +94,8 @@ struct ThesisSetup {
   double moving_duration = 15;        ///< [s]
   double control_rate = 1000;         ///< [Hz]
   double tracking_start_s = 0.5;      ///< start of the "after start-up" tracking window [s]
+  /// The servo's `stale_timeout` [s]: features older than this stop it (its default, 0.25 s).
+  double stale_timeout = 0.25;
 };
 
 /// Which rig a task uses.
