@@ -1,11 +1,12 @@
 # The catch targets this servo meets, asserted on 200 scenarios per stereo rig (seeds 1-200,
 # target speeds 0-5 cm/s, exact projections + noise, 30 Hz, one frame of latency; the default
 # configuration). Measured at this size: 200/200 grasps per rig, tracking error median of the
-# runs' p50 0.57 px (docs/catching.md).
+# runs' p50 0.56 px, p95 over the runs' p95 3.7 px (docs/catching.md).
 # - grasps >= 196/200: the threshold is 4 below the measured count. If the true rate were
 #   99.5 %, 5 or more misses in 200 have probability 0.0036 (binomial), so the test fails
 #   by chance that rarely; a servo change that costs 2 % of the grasps fails it.
-# - tracking error median of p50 <= 2 px (the target), with no miss reported ok.
+# - tracking error median of p50 <= 2 px and p95 <= 5 px (the targets), with no miss
+#   reported ok.
 file(REMOVE_RECURSE ${OUT})
 execute_process(COMMAND ${EXE} --scenarios 200 --speed-max 0.05 --sensors parallel,verged
                         --jobs 2 --out ${OUT} RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -18,22 +19,26 @@ foreach(rig parallel verged)
   foreach(line IN LISTS lines)
     # sensor,predictor,law,speed_band,runs,grasped,grasp_rate,ci_low,ci_high,track_p50_px,
     # track_p95_px,feature_p95_px,misses,misses_reported_ok
-    if(line MATCHES "^${rig},default,[a-z_]+,all,([0-9]+),([0-9]+),[^,]+,[^,]+,[^,]+,([^,]+),[^,]+,[^,]+,([0-9]+),([0-9]+)$")
+    if(line MATCHES "^${rig},default,[a-z_]+,all,([0-9]+),([0-9]+),[^,]+,[^,]+,[^,]+,([^,]+),([^,]+),[^,]+,([0-9]+),([0-9]+)$")
       set(found TRUE)
       set(runs ${CMAKE_MATCH_1})
       set(grasped ${CMAKE_MATCH_2})
       set(p50 ${CMAKE_MATCH_3})
-      set(misses_ok ${CMAKE_MATCH_5})
+      set(p95 ${CMAKE_MATCH_4})
+      set(misses_ok ${CMAKE_MATCH_6})
       if(NOT runs EQUAL 200 OR grasped LESS 196)
         message(FATAL_ERROR "${rig}: ${grasped}/${runs} grasps, the target is >= 196/200")
       endif()
       if(p50 GREATER 2)
         message(FATAL_ERROR "${rig}: tracking error median ${p50} px, the target is <= 2 px")
       endif()
+      if(p95 GREATER 5)
+        message(FATAL_ERROR "${rig}: tracking error p95 ${p95} px, the target is <= 5 px")
+      endif()
       if(NOT misses_ok EQUAL 0)
         message(FATAL_ERROR "${rig}: ${misses_ok} runs ended > 20 mm off with status ok")
       endif()
-      message(STATUS "${rig}: ${grasped}/${runs} grasps, tracking p50 ${p50} px")
+      message(STATUS "${rig}: ${grasped}/${runs} grasps, tracking p50 ${p50} px, p95 ${p95} px")
     endif()
   endforeach()
   if(NOT found)

@@ -21,7 +21,11 @@ Case default_case(Camera sensor) {
   c.name = "default";
   c.predictor = Predictor::kf;
   c.law = MovingLaw::predictor_feedforward;
-  c.kf_accel_px = 500;
+  // Mono servos at a constant depth (Z*) and lag more: the gentler tuning holds there
+  // (docs/catching.md, "The default configuration").
+  c.kf_accel_px = sensor == Camera::mono ? 500 : 1000;
+  c.gain = sensor == Camera::mono ? 3 : 6;
+  c.integrate_ego_motion = true;
   return c;
 }
 
@@ -127,10 +131,13 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   const thesis::PixelSetup px = pixel_setup_of(d);
   thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
   thesis::PredictorTuning tuning = thesis::tuning_for(plan.setting);
+  if (c.gain > 0) setup.moving_gain = c.gain;
   if (plan.gain > 0) setup.moving_gain = plan.gain;
   if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
   if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;
   if (!plan.ego_motion) setup.ego_motion = false;
+  setup.integrate_ego_motion =
+      plan.integrate_ego_motion < 0 ? c.integrate_ego_motion : plan.integrate_ego_motion == 1;
   // The features' age just before a frame arrives is the latency, its jitter and a frame
   // period (two, if one is dropped): the servo waits that long, with a frame of margin, before
   // it calls them stale (the servo's own 0.25 s stops a 15 Hz camera with 3 frames of

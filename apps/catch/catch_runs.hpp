@@ -30,6 +30,8 @@ struct Case {
   /// The KF's white-acceleration σ [px/s²] of this case (0: the setting's, or the plan's
   /// override).
   double kf_accel_px = 0;
+  bool integrate_ego_motion = false;  ///< the servo's latency compensation by executed motion
+  double gain = 0;                    ///< λ of the law [1/s] (0: the setting's)
   /// Instead of `predictor`: the constant-acceleration KF bank (predict::ConstantAcceleration)
   /// with white-jerk σ `jerk_px` [px/s³].
   bool constant_acceleration = false;
@@ -44,9 +46,9 @@ thesis::ThesisRun run_constant_acceleration(const Case& c, const sim::Scenario& 
                                             bool keep_trace);
 
 /// The default configuration of a sensor: what parallax_catch runs with no case flags. The
-/// constant-velocity KF bank (with the ego-motion input) at σ_a = 500 px/s² and the predictor
-/// feed-forward law at the setting's λ: docs/catching.md gives the sweep it was chosen from
-/// and its check on other seeds.
+/// constant-velocity KF bank (with the ego-motion input, integrated over the frame's age) at
+/// σ_a = 1000 px/s² and the predictor feed-forward law at λ = 6 s⁻¹ (mono: 500 px/s², 3 s⁻¹):
+/// docs/catching.md gives the sweep it was chosen from and its check on other seeds.
 Case default_case(Camera sensor);
 
 /// What a Monte Carlo runs.
@@ -66,6 +68,9 @@ struct Plan {
   /// the KF's white-acceleration σ [px/s²], the predictors' ego-motion input.
   double gain = 0, kf_accel_px = 0;
   bool ego_motion = true;
+  /// The servo's latency compensation by the executed motion (`integrate_ego_motion`):
+  /// 1 on, 0 off, −1 the case's own (on for the default configuration).
+  int integrate_ego_motion = -1;
 };
 
 /// The scenario indices of the plan's shard: i in [0, scenarios) with i mod shards = shard − 1.

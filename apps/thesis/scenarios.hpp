@@ -96,6 +96,8 @@ struct ThesisSetup {
   double tracking_start_s = 0.5;      ///< start of the "after start-up" tracking window [s]
   /// The servo's `stale_timeout` [s]: features older than this stop it (its default, 0.25 s).
   double stale_timeout = 0.25;
+  /// The servo's `integrate_ego_motion` (latency compensation by the executed motion).
+  bool integrate_ego_motion = false;
 };
 
 /// Which rig a task uses.

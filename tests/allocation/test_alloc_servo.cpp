@@ -69,7 +69,7 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   partial[6] = false;
   S sink = S(0);
   const long n = allocations_in([&] {
-    for (int k = 0; k < 100; ++k) {
+    for (int k = 0; k < 600; ++k) {
       const S t = S(k) * S(0.01);
       Twist<S> v;
       if (k >= 50) {
@@ -119,6 +119,7 @@ TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
       S(0.5), S(0.5);
   for (int i = 0; i < 4; ++i) c.desired.template segment<3>(3 * i) = pts.col(i) * S(0.8);
   c.min_points = 3;
+  c.integrate_ego_motion = true;  // its history ring wraps within the 600 cycles
   ServoT servo(c);
   Eigen::Matrix<S, 16, 1> m;
   (void)c.features.rig.project(pts, m);
@@ -128,12 +129,12 @@ TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
   static_assert(noexcept(servo.update(S(0), std::declval<Twist<S>&>())));
   S sink = S(0);
   const long n = allocations_in([&] {
-    for (int k = 0; k < 100; ++k) {
+    for (int k = 0; k < 600; ++k) {
       const S t = S(k) * S(0.01);
       Twist<S> v;
       (void)servo.observe(
           t, m,
-          k >= 50 ? partial : std::array<bool, 8>{true, true, true, true, true, true, true, true});
+          k >= 300 ? partial : std::array<bool, 8>{true, true, true, true, true, true, true, true});
       (void)servo.update(t, v);
       (void)servo.set_executed_twist(v);
       sink += v.sum();

@@ -16,6 +16,7 @@
 #include "parallax/core/pinv.hpp"
 #include "parallax/interaction/choice.hpp"
 #include "parallax/predict/feature_bank.hpp"
+#include "parallax/servo/ego_history.hpp"
 #include "parallax/servo/feature.hpp"
 #include "parallax/servo/image_points.hpp"
 
@@ -91,6 +92,13 @@ class Servo {
     Pinv pinv{};
     FeatureVector desired = FeatureVector::Zero();  ///< s* (normalized for image points)
     double stale_timeout = 0.25;  ///< features older than this [s] give a zero twist
+    /// Latency compensation by what the arm did: true, a frame captured a latency ago is
+    /// predicted to now (and the filters from frame to frame) by the image motion the executed
+    /// twists caused over that time, integrated over the last 512 updates
+    /// (servo/ego_history.hpp); false, by the last executed twist's image velocity held over
+    /// the whole interval (0.1's behaviour, the default in 0.2). Only for a predictor with an
+    /// ego-motion input.
+    bool integrate_ego_motion = false;
     /// The fewest points (stereo: seen by both cameras) the servo goes on with: the rows of
     /// lost points are left out of e and L̂ (the thesis keeps "at least 3 feature points in
     /// view", §4.2.2). In [min(3, N), N]; the default N stops as soon as any point is lost.
@@ -137,7 +145,7 @@ class Servo {
   Status observe(S t_capture, const Measurement& m, const Mask& valid) noexcept {
     ImagePoints z;
     for (int i = 0; i < kImagePoints; ++i) z.col(i) = m.template segment<2>(2 * i);
-    const Status st = predictor_.observe(t_capture, z, valid, ego_);
+    const Status st = predictor_.observe(t_capture, z, valid, ego_over(t_capture));
     if (st == Status::ok) {
       observed_ = true;
       last_capture_ = t_capture;
@@ -164,6 +172,10 @@ class Servo {
     ServoState<S, kDim, kMeasurementDim>& st = state_;
     if (have_last_ && is_finite(t_now) && t_now < last_update_)
       return fail(Status::invalid_argument, twist);
+    if constexpr (PredictorRuntime::kUsesEgoMotion) {
+      // The executed ego motion since the last update, before anything can return.
+      if (config_.integrate_ego_motion) ego_history_.advance(t_now, ego_);
+    }
     if (!observed_ || !is_finite(t_now) || t_now - last_capture_ > S(config_.stale_timeout) ||
         t_now < last_capture_ - S(config_.stale_timeout)) {
       return fail(Status::stale_input, twist);
@@ -175,7 +187,7 @@ class Servo {
       n_used += used_[i] ? 1 : 0;
     }
     if (n_used < config_.min_points) return fail(Status::degenerate, twist);
-    const ImagePoints p = predictor_.positions_at(t_now, ego_);
+    const ImagePoints p = predictor_.positions_at(t_now, ego_over(t_now));
     const ImagePoints v = predictor_.velocities();
     for (int i = 0; i < kImagePoints; ++i) {
       st.measurement.template segment<2>(2 * i) = p.col(i);
@@ -281,6 +293,17 @@ class Servo {
     return a;
   }
 
+  /// The ego-motion velocity to predict the predictor from its last frame to `t` with: the
+  /// mean over that interval of the executed motion (`integrate_ego_motion`), or the last one.
+  ImagePoints ego_over(S t) const noexcept {
+    if constexpr (PredictorRuntime::kUsesEgoMotion) {
+      if (config_.integrate_ego_motion)
+        return ego_history_.mean_velocity(predictor_.time(), t, ego_);
+    }
+    (void)t;
+    return ego_;
+  }
+
   Status fail(Status why, Twist<S>& twist) noexcept {
     twist.setZero();
     state_.twist.setZero();
@@ -312,6 +335,7 @@ class Servo {
   Measurement desired_m_ = Measurement::Zero();
   Measurement m_rate_ = Measurement::Zero();
   ImagePoints ego_ = ImagePoints::Zero();
+  EgoHistory<S, kImagePoints, PredictorRuntime::kUsesEgoMotion ? 512 : 2> ego_history_;
   GroupMask used_{};
   S last_capture_ = S(0);
   S last_update_ = S(0);
