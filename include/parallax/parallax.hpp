@@ -39,6 +39,7 @@
 #include "parallax/robot/joint_space.hpp"
 #include "parallax/robot/puma_260.hpp"
 #include "parallax/robot/serial_chain.hpp"
+#include "parallax/servo/ego_history.hpp"
 #include "parallax/servo/feature.hpp"
 #include "parallax/servo/image_points.hpp"
 #include "parallax/servo/servo.hpp"
