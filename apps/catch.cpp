@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
   cli.number("--kf-accel", &plan.kf_accel_px, "[0, 1e6]", "px/s^2",
              "the KF's white-acceleration sigma (0: the setting's)");
   cli.flag("--no-ego-motion", &no_ego, "the predictors get no ego-motion input");
+  cli.integer("--max-missing", &plan.max_missing_frames, "[-1, 1000]",
+              "frames a point is predicted unmeasured before the servo leaves it out (-1: the "
+              "case's own)");
   cli.integer("--integrate-ego", &plan.integrate_ego_motion, "[-1, 1]",
               "latency compensation by the executed motion: 1 on, 0 off, -1 the case's own");
   cli.integer("--jobs", &jobs, "[0, 256]", "worker threads (0: one per core)");

@@ -134,6 +134,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   if (c.gain > 0) setup.moving_gain = c.gain;
   if (plan.gain > 0) setup.moving_gain = plan.gain;
   if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
+  if (c.max_missing_frames >= 0) tuning.max_missing_frames = c.max_missing_frames;
+  if (plan.max_missing_frames >= 0) tuning.max_missing_frames = plan.max_missing_frames;
   if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;
   if (!plan.ego_motion) setup.ego_motion = false;
   setup.integrate_ego_motion =

@@ -32,6 +32,7 @@ struct Case {
   double kf_accel_px = 0;
   bool integrate_ego_motion = false;  ///< the servo's latency compensation by executed motion
   double gain = 0;                    ///< λ of the law [1/s] (0: the setting's)
+  int max_missing_frames = -1;        ///< the bank's (−1: the setting's, 15)
   /// Instead of `predictor`: the constant-acceleration KF bank (predict::ConstantAcceleration)
   /// with white-jerk σ `jerk_px` [px/s³].
   bool constant_acceleration = false;
@@ -71,6 +72,7 @@ struct Plan {
   /// The servo's latency compensation by the executed motion (`integrate_ego_motion`):
   /// 1 on, 0 off, −1 the case's own (on for the default configuration).
   int integrate_ego_motion = -1;
+  int max_missing_frames = -1;  ///< overrides every case's (−1: none)
 };
 
 /// The scenario indices of the plan's shard: i in [0, scenarios) with i mod shards = shard − 1.

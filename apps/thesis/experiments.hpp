@@ -55,6 +55,9 @@ struct PredictorTuning {
   double rls_forgetting = 0.85;     ///< λ_f (1: the thesis's eq 3.20, no forgetting)
   double ct_linear_accel_px = 50;   ///< CT σ_a [px/s²] (the thesis: 5 px/s, §4.2.2)
   double ct_angular_accel = 2.0;    ///< CT σ_α [rad/s²] (the thesis: 10°/s)
+  /// Frames a point may go unmeasured (predicted, and used by the servo) before the bank
+  /// calls it lost and the servo leaves it out (`predict::Bank::max_missing_frames`).
+  int max_missing_frames = 15;
 };
 
 /// The scene and gains of `s`: `parallax` is `ThesisSetup{}`; `thesis` changes the mono depth

@@ -22,6 +22,7 @@ predict::Bank<F> make_bank(const typename F::Model& model, const PredictorTuning
   b.config.measurement_sigma = t.measurement_sigma_px / f;
   b.config.initial_variance = t.initial_variance_px2 / (f * f);
   b.config.forgetting = forgetting;
+  b.max_missing_frames = t.max_missing_frames;
   return b;
 }
 

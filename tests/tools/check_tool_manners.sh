@@ -16,7 +16,7 @@ mkdir -p "$work"
 
 programs=(parallax_predictors parallax_demo parallax_stream parallax_receive
           parallax_feature_loop parallax_pixels parallax_rc8_sim parallax_vision parallax_robot
-          parallax_relay)
+          parallax_relay parallax_catch)
 # Built only with its optional components (yaml-cpp, urdfdom).
 [ -x "$bin/parallax_own_robot" ] && programs+=(parallax_own_robot)
 for p in "${programs[@]}"; do
