@@ -114,7 +114,9 @@ int main(int argc, char** argv) {
            "draw the frame rate from 15/30/60 Hz and the latency from 0-3 frames with jitter "
            "(default: 30 Hz, one frame)");
   bool no_ego = false;
-  double jerk = 0;
+  double jerk = 0, gain_per_rate = -1;
+  cli.number("--gain-per-rate", &gain_per_rate, "[-1, 100]", "",
+             "lambda at most this x the frame rate (-1: the case's own; 0: no bound)");
   cli.number("--jerk", &jerk, "[0, 1e9]", "px/s^3",
              "the constant-acceleration KF's white-jerk sigma (0: 5000)");
   cli.number("--gain", &plan.gain, "[0, 100]", "1/s", "lambda of the laws (0: the setting's)");
@@ -173,6 +175,7 @@ int main(int argc, char** argv) {
     for (const std::string& p : split_list(predictors)) {
       if (p == "default") {
         plan.cases.push_back(default_case(c));
+        if (gain_per_rate >= 0) plan.cases.back().gain_per_frame_rate = gain_per_rate;
         continue;
       }
       Predictor pr = Predictor::kf;
@@ -205,6 +208,7 @@ int main(int argc, char** argv) {
         k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
         k.constant_acceleration = ca;
         if (ca && jerk > 0) k.jerk_px = jerk;
+        k.gain_per_frame_rate = std::max(0.0, gain_per_rate);
         plan.cases.push_back(k);
       }
     }

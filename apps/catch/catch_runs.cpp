@@ -25,6 +25,7 @@ Case default_case(Camera sensor) {
   // (docs/catching.md, "The default configuration").
   c.kf_accel_px = sensor == Camera::mono ? 500 : 1000;
   c.gain = sensor == Camera::mono ? 3 : 6;
+  c.gain_per_frame_rate = 0.2;  // λ ≤ 0.2 × frame rate: 3 s⁻¹ at 15 Hz
   c.integrate_ego_motion = true;
   return c;
 }
@@ -132,6 +133,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
   thesis::PredictorTuning tuning = thesis::tuning_for(plan.setting);
   if (c.gain > 0) setup.moving_gain = c.gain;
+  if (c.gain_per_frame_rate > 0)
+    setup.moving_gain = std::min(setup.moving_gain, c.gain_per_frame_rate * d.frame_rate_hz);
   if (plan.gain > 0) setup.moving_gain = plan.gain;
   if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
   if (c.max_missing_frames >= 0) tuning.max_missing_frames = c.max_missing_frames;

@@ -32,7 +32,10 @@ struct Case {
   double kf_accel_px = 0;
   bool integrate_ego_motion = false;  ///< the servo's latency compensation by executed motion
   double gain = 0;                    ///< λ of the law [1/s] (0: the setting's)
-  int max_missing_frames = -1;        ///< the bank's (−1: the setting's, 15)
+  /// If > 0, λ is at most this × the camera's frame rate (features refreshed less often need a
+  /// slower loop).
+  double gain_per_frame_rate = 0;
+  int max_missing_frames = -1;  ///< the bank's (−1: the setting's, 15)
   /// Instead of `predictor`: the constant-acceleration KF bank (predict::ConstantAcceleration)
   /// with white-jerk σ `jerk_px` [px/s³].
   bool constant_acceleration = false;
@@ -48,7 +51,8 @@ thesis::ThesisRun run_constant_acceleration(const Case& c, const sim::Scenario& 
 
 /// The default configuration of a sensor: what parallax_catch runs with no case flags. The
 /// constant-velocity KF bank (with the ego-motion input, integrated over the frame's age) at
-/// σ_a = 1000 px/s² and the predictor feed-forward law at λ = 6 s⁻¹ (mono: 500 px/s², 3 s⁻¹):
+/// σ_a = 1000 px/s² and the predictor feed-forward law at λ = 6 s⁻¹ (mono: 500 px/s², 3 s⁻¹),
+/// λ at most 0.2 × the frame rate:
 /// docs/catching.md gives the sweep it was chosen from and its check on other seeds.
 Case default_case(Camera sensor);
 
