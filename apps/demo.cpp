@@ -231,23 +231,26 @@ const ThesisRow* thesis_row(const Job& j) {
 }
 
 void run_all(std::vector<Job>& jobs, const Options& o) {
-  run_parallel(jobs.size(), o.jobs, [&](std::size_t k) {
-    Job& j = jobs[k];
-    CameraModel cam = o.cam;
-    cam.seed = j.seed;
-    try {
-      const ThesisSetup setup = setup_of(j.setting, o);
-      if (j.task == Task::fixed) {
-        j.run = run_thesis_fixed(j.camera, setup, cam, ArmModel(), j.trace, 20);
-      } else {
-        j.run = run_thesis_moving(j.camera, j.predictor, j.law, setup, tuning_for(j.setting), cam,
-                                  ArmModel(), j.trace, 20);
-      }
-      j.run.setting = j.setting;
-    } catch (const std::exception& e) {
-      j.error = e.what();
-    }
-  });
+  run_parallel(
+      jobs.size(), o.jobs,
+      [&](std::size_t k) {
+        Job& j = jobs[k];
+        CameraModel cam = o.cam;
+        cam.seed = j.seed;
+        try {
+          const ThesisSetup setup = setup_of(j.setting, o);
+          if (j.task == Task::fixed) {
+            j.run = run_thesis_fixed(j.camera, setup, cam, ArmModel(), j.trace, 20);
+          } else {
+            j.run = run_thesis_moving(j.camera, j.predictor, j.law, setup, tuning_for(j.setting),
+                                      cam, ArmModel(), j.trace, 20);
+          }
+          j.run.setting = j.setting;
+        } catch (const std::exception& e) {
+          j.error = e.what();
+        }
+      },
+      "parallax_demo");
 }
 
 }  // namespace

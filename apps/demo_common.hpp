@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,12 +49,27 @@ inline std::string cell(const Stats& s, int digits) {
 }
 
 /// Calls `run(k)` for k in [0, count) on `jobs` threads (0: one per hardware thread), each k
-/// once, in no set order. `run` must not throw.
+/// once, in no set order. `run` must not throw. With a `label`, a progress line with an ETA
+/// goes to stderr every 2 s or so ("label: 12/60 runs, 14 s, ETA 56 s").
 template <class F>
-void run_parallel(std::size_t count, int jobs, F run) {
-  std::atomic<std::size_t> next{0};
+void run_parallel(std::size_t count, int jobs, F run, const char* label = nullptr) {
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  const auto start = std::chrono::steady_clock::now();
+  double last = 0;
   auto worker = [&]() {
-    for (std::size_t k = next++; k < count; k = next++) run(k);
+    for (std::size_t k = next++; k < count; k = next++) {
+      run(k);
+      const std::size_t d = ++done;
+      if (!label) continue;
+      std::lock_guard<std::mutex> g(print);
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (el - last < 2 && d < count) continue;
+      last = el;
+      std::fprintf(stderr, "%s: %zu/%zu runs, %.0f s, ETA %.0f s\n", label, d, count, el,
+                   el * static_cast<double>(count - d) / static_cast<double>(d));
+    }
   };
   int n = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   n = std::min<int>(n, static_cast<int>(count));

@@ -129,18 +129,21 @@ int run_from_pixels(const PixelOptions& o) {
       px.baseline * 100, px.verged_angle * 180 / M_PI, px.frame_rate, px.latency_frames,
       o.method.c_str(), px.render.gain, px.render.noise, fixed_d, moving_d, jobs.size(), o.seeds,
       o.first_seed);
-  run_parallel(jobs.size(), o.jobs, [&](std::size_t k) {
-    PixelJob& j = jobs[k];
-    try {
-      PixelSetup mine = px;
-      mine.calibration_error_deg = j.error_deg;
-      mine.taught_desired = j.taught;
-      j.result =
-          run_pixel_experiment(j.setting, j.task, j.camera, j.predictor, j.feed, j.seed, mine);
-    } catch (const std::exception& e) {
-      j.error = e.what();
-    }
-  });
+  run_parallel(
+      jobs.size(), o.jobs,
+      [&](std::size_t k) {
+        PixelJob& j = jobs[k];
+        try {
+          PixelSetup mine = px;
+          mine.calibration_error_deg = j.error_deg;
+          mine.taught_desired = j.taught;
+          j.result =
+              run_pixel_experiment(j.setting, j.task, j.camera, j.predictor, j.feed, j.seed, mine);
+        } catch (const std::exception& e) {
+          j.error = e.what();
+        }
+      },
+      "parallax_demo --from-pixels");
   for (const PixelJob& j : jobs)
     if (!j.error.empty()) {
       std::fprintf(stderr, "parallax_demo: %s %s %s seed %u: %s\n", to_string(j.setting),
