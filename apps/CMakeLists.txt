@@ -76,7 +76,7 @@ if(PARALLAX_BUILD_TESTS)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_loop.cmake)
   set_tests_properties(example_feature_loop PROPERTIES RUN_SERIAL TRUE)
   # parallax_pixels: detect on PIL's images (tests/vision/pil_images.py, a fixture
-  # of tests/) gives PIL's centres; evaluate writes detection.csv with the issue's columns.
+  # of tests/) gives PIL's centres; evaluate writes detection.csv with the documented columns.
   add_test(NAME example_pixels
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_pixels>
                    -DPIL=${PROJECT_BINARY_DIR}/tests/pil -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pixels_out

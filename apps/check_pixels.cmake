@@ -2,7 +2,7 @@
 # 1. `detect` on markers.ppm written by PIL (tests/vision/pil_images.py) prints the header
 #    image,marker,found,u_px,v_px,area_px and, for both methods, PIL's centres (markers.csv)
 #    to the printed precision; a file that is not there exits 1 naming it.
-# 2. `evaluate --out OUT --poses 40` writes OUT/detection.csv with exactly the issue's columns and
+# 2. `evaluate --out OUT --poses 40` writes OUT/detection.csv with exactly the documented columns and
 #    12 rows; noise-free at brightness 1.0 both methods find every whole marker within 0.1 px;
 #    at brightness 0.6 HSV finds every marker and more than RGB.
 file(REMOVE_RECURSE ${OUT})
@@ -71,7 +71,7 @@ file(STRINGS ${OUT}/detection.csv lines)
 list(LENGTH lines n)
 list(GET lines 0 header)
 if(NOT header STREQUAL "method,brightness,noise_px,mean_error_px,max_error_px,detected_fraction" OR NOT n EQUAL 13)
-  message(FATAL_ERROR "detection.csv: header '${header}', ${n} lines (want the issue's columns, 12 rows)")
+  message(FATAL_ERROR "detection.csv: header '${header}', ${n} lines (want the documented columns, 12 rows)")
 endif()
 foreach(line IN LISTS lines)
   if(line MATCHES "^(rgb|hsv),1\\.0,0,")

@@ -1,5 +1,5 @@
 // The scene both processes of the thesis's two-PC system know: the §5.6 moving
-// target of the pixels issue — the C270 rig verged 15° per camera, 30 Hz with one frame of
+// target from images — the C270 rig verged 15° per camera, 30 Hz with one frame of
 // latency, the random planar target motion of `seed`, the parallax setting's stereo EKF bank
 // and PI law — exactly as the in-process run `run_pixel_experiment(parallax, moving, verged,
 // ekf, pixels, seed)` builds it, so that the three-process run stands beside that one.

@@ -72,7 +72,7 @@ TEST(Triangulate, NoiseMatchesTheFirstOrderCovariance) {
         mse += (t.point.z() - p.z()) * (t.point.z() - p.z()) / n;
       }
       // Sampling error of a mean of 10⁴ squared Gaussians: ~1.4 %; second-order bias at the
-      // smallest disparity here (~2 % relative depth noise): < 1 %. 20 % is the bound.
+      // smallest disparity here (~2 % relative depth noise): < 1 %. 20 % is the bound.
       EXPECT_NEAR(mse / predicted, 1.0, 0.2) << "theta=" << rc.theta << " Z=" << p.z();
     }
   }

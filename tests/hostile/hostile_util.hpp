@@ -1,4 +1,4 @@
-// Generators of hostile inputs for the issue-15 property tests: values a careless or hostile
+// Generators of hostile inputs for the hostile-input property tests: values a careless or hostile
 // integrator passes — NaN, ±inf, the largest and smallest finite doubles, denormals, negative
 // zero, huge and tiny magnitudes — mixed with ordinary ones, from a seeded generator.
 #pragma once

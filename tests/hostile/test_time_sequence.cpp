@@ -1,5 +1,5 @@
 // Hostile inputs against time and sequence (io/, control/Watchdog, the laws): each
-// numbered case of the issue as a named test asserting the safe result and the status, and a
+// numbered hostile case as a named test asserting the safe result and the status, and a
 // randomized property test per module (fixed seed, >= 1e5 hostile inputs). Run in the
 // ASan + UBSan pass of .ci/run like every test, so a signed overflow fails it.
 #include <gtest/gtest.h>

@@ -61,7 +61,7 @@ TEST(MarkerRenderer, DetectedCentresMatchTheDrawnOnesWithinATenthOfAPixel) {
     const double e = worst_error(m, RenderConfig(), 50, 1);
     RecordProperty(std::string("worst_px_") + to_string(m), std::to_string(e));
     EXPECT_GE(e, 0) << to_string(m) << ": a visible marker was not found";
-    EXPECT_LT(e, 0.05) << to_string(m);  // the issue asks 0.1; measured 0.015
+    EXPECT_LT(e, 0.05) << to_string(m);  // the target is 0.1; measured 0.015
   }
 }
 

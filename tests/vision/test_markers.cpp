@@ -93,7 +93,7 @@ TEST(ColorTest, InvalidColoursAreRefusedByName) {
   EXPECT_THROW(ColorTest(bad, ColorMethod::hsv), std::invalid_argument);
 }
 
-// What the issue must show: without noise at brightness 1.0 both methods find every marker
+// The target: without noise at brightness 1.0 both methods find every marker
 // within 0.1 px of the drawn centre (the chroma-weighted centroid; eq 5.1–5.2's plain mean is
 // bounded looser, its threshold cuts edge pixels unevenly); at brightness 0.6 HSV still finds
 // every marker, where the fixed RGB tolerance finds none of the primaries. (Measured: weighted
