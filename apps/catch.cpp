@@ -4,6 +4,8 @@
 // with Wilson intervals, shards for a cluster and their merge.
 #include <chrono>
 #include <cstdio>
+#include <initializer_list>
+#include <optional>
 #include <sstream>
 
 #include "catch/catch_runs.hpp"
@@ -14,6 +16,14 @@ namespace {
 
 using namespace parallax;
 using namespace parallax::catching;
+
+/// The value of `choices` whose `to_string` is `name`, if any.
+template <class E>
+std::optional<E> by_name(const std::string& name, std::initializer_list<E> choices) {
+  for (E e : choices)
+    if (name == thesis::to_string(e)) return e;
+  return std::nullopt;
+}
 
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
@@ -161,38 +171,24 @@ int main(int argc, char** argv) {
     plan.shards = static_cast<int>(n);
   }
   for (const std::string& s : split_list(sensors)) {
-    Camera c;
-    if (s == "mono")
-      c = Camera::mono;
-    else if (s == "parallel")
-      c = Camera::parallel;
-    else if (s == "verged")
-      c = Camera::verged;
-    else {
+    const auto c = by_name(s, {Camera::mono, Camera::parallel, Camera::verged});
+    if (!c) {
       std::fprintf(stderr, "parallax_catch: --sensors: unknown sensor %s\n", s.c_str());
       return 2;
     }
     for (const std::string& p : split_list(predictors)) {
       if (p == "default") {
-        plan.cases.push_back(default_case(c));
+        plan.cases.push_back(default_case(*c));
         if (gain_per_rate >= 0) plan.cases.back().gain_per_frame_rate = gain_per_rate;
         continue;
       }
-      Predictor pr = Predictor::kf;
+      // "ca" is the catch program's own constant-acceleration bank; the rest are the thesis
+      // application's predictors by their names.
       const bool ca = p == "ca";
-      if (ca)
-        pr = Predictor::kf;
-      else if (p == "raw")
-        pr = Predictor::raw;
-      else if (p == "kf")
-        pr = Predictor::kf;
-      else if (p == "rls")
-        pr = Predictor::rls;
-      else if (p == "ekf")
-        pr = Predictor::ekf;
-      else if (p == "ukf")
-        pr = Predictor::ukf;
-      else {
+      const auto pr = ca ? std::optional<Predictor>(Predictor::kf)
+                         : by_name(p, {Predictor::raw, Predictor::kf, Predictor::rls,
+                                       Predictor::ekf, Predictor::ukf});
+      if (!pr) {
         std::fprintf(stderr, "parallax_catch: --predictors: unknown predictor %s\n", p.c_str());
         return 2;
       }
@@ -202,9 +198,9 @@ int main(int argc, char** argv) {
           return 2;
         }
         Case k;
-        k.sensor = c;
+        k.sensor = *c;
         k.name = p;
-        k.predictor = pr;
+        k.predictor = *pr;
         k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
         k.constant_acceleration = ca;
         if (ca && jerk > 0) k.jerk_px = jerk;

@@ -90,15 +90,6 @@ std::vector<std::string> split(const std::string& line) {
   return f;
 }
 
-/// The q-quantile by the nearest-rank rule (as sim::detail::quantile).
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  k = k == 0 ? 0 : k - 1;
-  return v[std::min(k, v.size() - 1)];
-}
-
 }  // namespace
 
 sim::ScenarioDraw scenario_draw(const Plan& plan, int i) {
@@ -341,8 +332,9 @@ std::string summary_csv(const std::string& header, const std::vector<std::string
           b < 0 ? "all" : std::to_string(5 * b) + "-" + std::to_string(5 * b + 5) + "cm/s";
       o << key << ',' << band << ',' << n << ',' << k << ','
         << num(static_cast<double>(k) / static_cast<double>(n)) << ',' << num(lo) << ',' << num(hi)
-        << ',' << num(quantile(t50, 0.5)) << ',' << num(quantile(t95, 0.95)) << ','
-        << num(quantile(f95, 0.95)) << ',' << misses << ',' << misses_ok << '\n';
+        << ',' << num(sim::detail::quantile(t50, 0.5)) << ','
+        << num(sim::detail::quantile(t95, 0.95)) << ',' << num(sim::detail::quantile(f95, 0.95))
+        << ',' << misses << ',' << misses_ok << '\n';
     }
   }
   return o.str();
