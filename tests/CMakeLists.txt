@@ -82,7 +82,7 @@ if(NOT PARALLAX_SANITIZE)
   add_subdirectory(consumer)
 endif()
 
-parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp
+parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp predict/test_imm.cpp
                   predict/test_feature_bank.cpp)
 parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.cpp)
 parallax_add_test(test_control control/test_limits.cpp)

@@ -31,6 +31,7 @@
 #include "parallax/predict/feature_bank.hpp"
 #include "parallax/predict/filter.hpp"
 #include "parallax/predict/filters.hpp"
+#include "parallax/predict/imm.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"

@@ -20,6 +20,8 @@ TYPED_TEST(NoAllocationPredict, PredictorsAndTheFeatureBank) {
   RecursiveLeastSquares<ConstantVelocity<S>> rls;
   ExtendedKalmanFilter<CoordinatedTurn<S>> ekf;
   UnscentedKalmanFilter<CoordinatedTurn<S>> ukf;
+  ImmFilter<ConstantVelocity<S>> imm(manoeuvring_pair(S(100), S(5000)));
+  FeatureBank<ImmFilter<ConstantVelocity<S>>, 4> imm_bank(manoeuvring_pair(S(100), S(5000)));
   FeatureBank<ExtendedKalmanFilter<CoordinatedTurn<S>>, 8> bank;
   typename decltype(bank)::Mask mask;
   mask.fill(true);
@@ -40,10 +42,14 @@ TYPED_TEST(NoAllocationPredict, PredictorsAndTheFeatureBank) {
       step(rls);
       step(ekf);
       step(ukf);
+      step(imm);
+      (void)imm.update(Vec2<S>(S(1e30), S(0)));  // an outlier: rejection path
       (void)kf.update(Vec2<S>(std::numeric_limits<S>::quiet_NaN(), S(0)));  // rejection path
       z.row(0).array() += S(1);
       (void)bank.observe(S(k) * S(0.033), z, mask);
       sink += bank.positions_at(S(k) * S(0.033) + S(0.07)).sum();
+      (void)imm_bank.observe(S(k) * S(0.033), z.template leftCols<4>(), {true, true, false, true});
+      sink += imm_bank.positions_at(S(k) * S(0.033) + S(0.07)).sum() + imm_bank.velocities().sum();
     }
   });
   EXPECT_EQ(n, 0);

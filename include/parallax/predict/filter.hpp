@@ -43,6 +43,57 @@ inline constexpr double kChi2Dof2_p999 = 13.815510557964274;
 inline constexpr double kChi2Dof2_p025 = 0.050635615968579795;
 inline constexpr double kChi2Dof2_p975 = 7.377758908227871;
 
+namespace detail {
+
+/// The innovation of an image-point measurement under a prior of covariance `p` (H = [I₂ 0]):
+/// S = H P Hᵀ + R, its closed-form inverse (no factorization, no blocking workspace) and
+/// determinant, and the NIS νᵀ S⁻¹ ν computed without overflow — ν scaled by its largest
+/// component m, NIS = m² · ν̂ᵀ S⁻¹ ν̂ — so that a jump so large that ν or the NIS overflows gives
+/// +inf (an outlier, never a degenerate filter). False: S is not positive definite.
+template <class S, int N>
+bool innovation_statistics(const Vec2<S>& nu, const Eigen::Matrix<S, N, N>& p, const Mat2<S>& r,
+                           Mat2<S>& s_inv, S& det, S& nis) noexcept {
+  const Mat2<S> s = p.template topLeftCorner<2, 2>() + r;
+  det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+  if (!(s(0, 0) > S(0) && det > S(0))) return false;
+  s_inv << s(1, 1) / det, -s(0, 1) / det, -s(1, 0) / det, s(0, 0) / det;
+  if (!all_finite(s_inv)) return false;
+  nis = std::numeric_limits<S>::infinity();
+  const S m = std::max(std::abs(nu(0)), std::abs(nu(1)));
+  if (is_finite(m)) {
+    const Vec2<S> u = m > S(0) ? Vec2<S>(nu / m) : Vec2<S>::Zero();
+    nis = (m * m) * u.dot(s_inv * u);
+    if (!is_finite(nis)) nis = std::numeric_limits<S>::infinity();
+  }
+  return true;
+}
+
+/// The Kalman update of (x, P) by the innovation ν of an image point (H = [I₂ 0]):
+/// K = P Hᵀ S⁻¹ (eq 3.14 / 3.41), x += K ν, and the Joseph form
+/// P = (I − KH) P (I − KH)ᵀ + K R Kᵀ, symmetrized. The caller checks the result is finite.
+template <class S, int N>
+void joseph_update(const Vec2<S>& nu, const Mat2<S>& s_inv, const Mat2<S>& r,
+                   Eigen::Matrix<S, N, 1>& x, Eigen::Matrix<S, N, N>& p) noexcept {
+  using Covariance = Eigen::Matrix<S, N, N>;
+  const Eigen::Matrix<S, N, 2> k = p.template leftCols<2>() * s_inv;
+  x += k * nu;
+  Covariance ikh = Covariance::Identity();
+  ikh.template leftCols<2>() -= k;
+  Covariance joseph = ikh * p * ikh.transpose() + k * r * k.transpose();
+  p = (S(0.5) * (joseph + joseph.transpose())).eval();  // eval: joseph appears transposed
+}
+
+/// The two-point start's joint covariance of position z and velocity (z − z₀)/T for
+/// measurements of covariance R: Var z = R, Cov(z, v) = R/T, Var v = 2R/T².
+template <class S>
+Eigen::Matrix<S, 4, 4> two_point_covariance(const Mat2<S>& r, S t) noexcept {
+  Eigen::Matrix<S, 4, 4> c;
+  c << r, r / t, r / t, S(2) * r / (t * t);
+  return c;
+}
+
+}  // namespace detail
+
 /// Settings shared by every filter. Units are those of the measurements (pixels in the
 /// thesis's tuning, or normalized coordinates) and seconds.
 template <class S>
@@ -100,6 +151,76 @@ struct FilterConfig {
   }
 };
 
+namespace detail {
+
+/// What an image-point filter counts about itself since its last reset, and the rules that
+/// move the counts: the time and ego-motion displacement since the reset (for the two-point
+/// start), coasting out, the NIS band (divergence), outliers in a row and re-initializations.
+/// A base of `GaussianFilter` and `ImmFilter`.
+template <class S>
+class FilterHealth {
+ public:
+  /// Normalized innovation squared of the last update (0 before any).
+  S nis() const noexcept { return last_nis_; }
+  /// How many times gating re-initialized the filter since the last reset.
+  int reinitializations() const noexcept { return reinitializations_; }
+  /// True after predict() coasted past `max_variance`; the next update restarts the filter.
+  bool coasted_out() const noexcept { return coasted_out_; }
+
+ protected:
+  void clear_counters() noexcept {
+    coasted_out_ = false;
+    since_reset_ = S(0);
+    ego_since_reset_.setZero();
+    last_nis_ = S(0);
+    out_of_band_ = 0;
+    consecutive_outliers_ = 0;
+    reinitializations_ = 0;
+  }
+  /// Keeps an update's NIS and counts the updates in a row outside [divergence_low,
+  /// divergence_high].
+  void record_nis(S nis, const FilterConfig<S>& c) noexcept {
+    last_nis_ = is_finite(nis) ? nis : std::numeric_limits<S>::max();
+    if (nis < c.divergence_low || nis > c.divergence_high) {
+      if (out_of_band_ < c.divergence_steps) ++out_of_band_;
+    } else {
+      out_of_band_ = 0;
+    }
+  }
+  /// Whether predict(dt, ego) may step: dt outside [min_dt, max_dt] (with dt > 0) or
+  /// non-finite is invalid_argument, a non-finite `ego` non_finite_input, a filter that
+  /// coasted out stale_input; else ok.
+  Status check_step(S dt, const Vec2<S>& ego, const FilterConfig<S>& c) const noexcept {
+    if (!(is_finite(dt) && dt > S(0) && dt >= c.min_dt && dt <= c.max_dt))
+      return Status::invalid_argument;
+    if (!all_finite(ego)) return Status::non_finite_input;
+    return coasted_out_ ? Status::stale_input : Status::ok;
+  }
+  /// A step of dt [s] under ego-motion image velocity `ego` was taken.
+  void advance_clock(S dt, const Vec2<S>& ego) noexcept {
+    since_reset_ += dt;
+    ego_since_reset_ += ego * dt;
+  }
+  bool diverged_for(const FilterConfig<S>& c) const noexcept {
+    return out_of_band_ >= c.divergence_steps;
+  }
+  /// Counts an outlier; true when it is the `max_consecutive_outliers`-th in a row, and the
+  /// filter must start again at the measurement.
+  bool outlier_in_a_row(const FilterConfig<S>& c) noexcept {
+    return ++consecutive_outliers_ >= c.max_consecutive_outliers;
+  }
+
+  Vec2<S> ego_since_reset_ = Vec2<S>::Zero();
+  S since_reset_ = S(0);
+  S last_nis_ = S(0);
+  bool coasted_out_ = false;
+  int out_of_band_ = 0;
+  int consecutive_outliers_ = 0;
+  int reinitializations_ = 0;
+};
+
+}  // namespace detail
+
 /// The shared part of a Gaussian filter of one image point under model `M`; `Derived`
 /// supplies `bool propagate(S dt, const State& x0, const Covariance& p0, State& x,
 /// Covariance& p) const noexcept` — its prediction of mean and covariance over dt, without the
@@ -107,7 +228,7 @@ struct FilterConfig {
 /// Every call after construction is `noexcept` and allocation-free. On a rejected call the
 /// state is left exactly as it was.
 template <class Derived, class M>
-class GaussianFilter {
+class GaussianFilter : public detail::FilterHealth<typename M::Scalar> {
  public:
   using Model = M;
   using Scalar = typename M::Scalar;
@@ -139,7 +260,7 @@ class GaussianFilter {
     p_ = Covariance::Identity() * config_.initial_variance;  // thesis eq 4.8: P0 = 100 I
     first_z_ = z0;
     awaiting_second_ = true;
-    clear_counters();
+    this->clear_counters();
     return Status::ok;
   }
 
@@ -154,7 +275,7 @@ class GaussianFilter {
     model_.normalize(x_);
     p_ = S(0.5) * (p0 + p0.transpose());  // p0 is not p_: no aliasing
     awaiting_second_ = false;
-    clear_counters();
+    this->clear_counters();
     return Status::ok;
   }
 
@@ -164,10 +285,7 @@ class GaussianFilter {
   /// (non_finite_input), and a step that would make the state non-finite (degenerate). A
   /// filter that has coasted past `max_variance` returns stale_input and is not propagated.
   Status predict(S dt, const Vec2<S>& ego = Vec2<S>::Zero()) noexcept {
-    if (!(is_finite(dt) && dt > S(0) && dt >= config_.min_dt && dt <= config_.max_dt))
-      return Status::invalid_argument;
-    if (!all_finite(ego)) return Status::non_finite_input;
-    if (coasted_out_) return Status::stale_input;
+    if (const Status s = this->check_step(dt, ego, config_); s != Status::ok) return s;
     State x = x_;
     Covariance p = p_;
     if (!static_cast<const Derived&>(*this).propagate(dt, x_, p_, x, p)) return Status::degenerate;
@@ -177,13 +295,12 @@ class GaussianFilter {
     if (!all_finite(x) || !all_finite(p)) return Status::degenerate;
     model_.bound_covariance(p);
     if (p.diagonal().maxCoeff() > config_.max_variance) {  // coasted too long: lost
-      coasted_out_ = true;
+      this->coasted_out_ = true;
       return Status::stale_input;
     }
     x_ = x;
     p_ = p;
-    since_reset_ += dt;
-    ego_since_reset_ += ego * dt;
+    this->advance_clock(dt, ego);
     return Status::ok;
   }
 
@@ -192,24 +309,21 @@ class GaussianFilter {
   /// in a row); non_finite_input; or degenerate (a singular innovation covariance).
   Status update(const Measurement& z) noexcept {
     if (!all_finite(z)) return Status::non_finite_input;
-    if (coasted_out_) {  // lost by coasting: start again here
-      const int keep = reinitializations_ + 1;
-      reset(z);
-      reinitializations_ = keep;
+    if (this->coasted_out_) {  // lost by coasting: start again here
+      restart_at(z);
       return Status::ok;
     }
     if (awaiting_second_) {
-      if (!(since_reset_ > S(0))) {  // a second measurement at the same instant: average
+      if (!(this->since_reset_ > S(0))) {  // a second measurement at the same instant: average
         first_z_ = S(0.5) * first_z_ + S(0.5) * z;  // halves first: no overflow of the sum
         x_.template head<2>() = first_z_;
         return Status::ok;
       }
       // Two-point start: position z, velocity (z − z0 − ego displacement)/T, with the
       // covariance of that difference quotient: Var v = 2R/T², Cov(z, v) = R/T.
-      const S t = since_reset_;
-      const Vec2<S> v = (z - first_z_ - ego_since_reset_) / t;
-      Eigen::Matrix<S, 4, 4> c;
-      c << r_, r_ / t, r_ / t, S(2) * r_ / (t * t);
+      const S t = this->since_reset_;
+      const Vec2<S> v = (z - first_z_ - this->ego_since_reset_) / t;
+      const Eigen::Matrix<S, 4, 4> c = detail::two_point_covariance(r_, t);
       State x;
       Covariance p;
       model_.from_position_velocity(z, v, c, config_.initial_variance, x, p);
@@ -220,41 +334,19 @@ class GaussianFilter {
       return Status::ok;
     }
     const Vec2<S> nu = z - model_.position(x_);
-    const Mat2<S> s = p_.template topLeftCorner<2, 2>() + r_;  // H P Hᵀ + R with H = [I 0]
-    const S det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
-    if (!(s(0, 0) > S(0) && det > S(0))) return Status::degenerate;  // not positive definite
-    Mat2<S> s_inv;  // closed-form 2 × 2 inverse: no factorization, no blocking workspace
-    s_inv << s(1, 1) / det, -s(0, 1) / det, -s(1, 0) / det, s(0, 0) / det;
-    if (!all_finite(s_inv)) return Status::degenerate;
-    // NIS without overflow: ν scaled by its largest component m, NIS = m² · ν̂ᵀ S⁻¹ ν̂. A jump
-    // so large that ν or the NIS overflows is an outlier, never a degenerate filter.
-    S nis = std::numeric_limits<S>::infinity();
-    const S m = std::max(std::abs(nu(0)), std::abs(nu(1)));
-    if (is_finite(m)) {
-      const Vec2<S> u = m > S(0) ? Vec2<S>(nu / m) : Vec2<S>::Zero();
-      nis = (m * m) * u.dot(s_inv * u);
-      if (!is_finite(nis)) nis = std::numeric_limits<S>::infinity();
-    }
-    last_nis_ = is_finite(nis) ? nis : std::numeric_limits<S>::max();
-    track_divergence(nis);
+    Mat2<S> s_inv;
+    S det, nis;
+    if (!detail::innovation_statistics(nu, p_, r_, s_inv, det, nis)) return Status::degenerate;
+    this->record_nis(nis, config_);
     if (nis > config_.gate || !is_finite(nis)) {
-      if (++consecutive_outliers_ >= config_.max_consecutive_outliers) {
-        ++reinitializations_;
-        const int keep = reinitializations_;
-        reset(z);
-        reinitializations_ = keep;
-      }
+      if (this->outlier_in_a_row(config_)) restart_at(z);
       return Status::outlier;
     }
-    consecutive_outliers_ = 0;
-    // K = P Hᵀ S⁻¹ (eq 3.14 / 3.41); Joseph form P = (I − KH) P (I − KH)ᵀ + K R Kᵀ.
-    const KalmanGain k = p_.template leftCols<2>() * s_inv;
-    State x = x_ + k * nu;
+    this->consecutive_outliers_ = 0;
+    State x = x_;
+    Covariance p = p_;
+    detail::joseph_update(nu, s_inv, r_, x, p);  // eqs 3.14–3.17 / 3.41–3.42
     model_.normalize(x);
-    Covariance ikh = Covariance::Identity();
-    ikh.template leftCols<2>() -= k;
-    Covariance p = ikh * p_ * ikh.transpose() + k * r_ * k.transpose();
-    p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
     if (!all_finite(x) || !all_finite(p)) return Status::degenerate;
     x_ = x;
     p_ = p;
@@ -279,16 +371,10 @@ class GaussianFilter {
   const Covariance& covariance() const noexcept { return p_; }
   const M& model() const noexcept { return model_; }
   const FilterConfig<S>& config() const noexcept { return config_; }
-  /// Normalized innovation squared of the last update (0 before any).
-  S nis() const noexcept { return last_nis_; }
   /// True while the NIS has been outside its band for `divergence_steps` updates in a row.
-  bool diverged() const noexcept { return out_of_band_ >= config_.divergence_steps; }
-  /// How many times gating re-initialized the filter since the last reset.
-  int reinitializations() const noexcept { return reinitializations_; }
+  bool diverged() const noexcept { return this->diverged_for(config_); }
   /// True until the second measurement after `reset(z0)` has set the velocity.
   bool initializing() const noexcept { return awaiting_second_; }
-  /// True after predict() coasted past `max_variance`; the next update restarts the filter.
-  bool coasted_out() const noexcept { return coasted_out_; }
 
  private:
   /// Symmetric to rounding, smallest eigenvalue ≥ −√ε ‖P‖ (‖·‖ the largest |entry| times the
@@ -306,22 +392,11 @@ class GaussianFilter {
     return lambda.minCoeff() >= -tol * S(kStateDim);
   }
 
-  void clear_counters() noexcept {
-    coasted_out_ = false;
-    since_reset_ = S(0);
-    ego_since_reset_.setZero();
-    last_nis_ = S(0);
-    out_of_band_ = 0;
-    consecutive_outliers_ = 0;
-    reinitializations_ = 0;
-  }
-
-  void track_divergence(S nis) noexcept {
-    if (nis < config_.divergence_low || nis > config_.divergence_high) {
-      if (out_of_band_ < config_.divergence_steps) ++out_of_band_;
-    } else {
-      out_of_band_ = 0;
-    }
+  /// Starts again at z, counting a re-initialization (after coasting out, or outliers).
+  void restart_at(const Measurement& z) noexcept {
+    const int keep = this->reinitializations_ + 1;
+    reset(z);
+    this->reinitializations_ = keep;
   }
 
   M model_;
@@ -330,14 +405,7 @@ class GaussianFilter {
   State x_;
   Covariance p_;
   Vec2<S> first_z_ = Vec2<S>::Zero();
-  Vec2<S> ego_since_reset_ = Vec2<S>::Zero();
-  S since_reset_ = S(0);
-  S last_nis_ = S(0);
   bool awaiting_second_ = true;
-  bool coasted_out_ = false;
-  int out_of_band_ = 0;
-  int consecutive_outliers_ = 0;
-  int reinitializations_ = 0;
 };
 
 }  // namespace parallax::predict
