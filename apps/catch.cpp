@@ -116,19 +116,43 @@ int main(int argc, char** argv) {
   cli.text("--shard", &shard, "K/N", "run only scenarios i with i mod N = K - 1");
   cli.text("--out", &out_dir, "DIR", "where runs.csv and summary.csv go (parents created)");
   cli.text("--sensors", &sensors, "LIST", "of mono, parallel, verged");
-  cli.text("--predictors", &predictors, "LIST",
-           "of default, raw, kf, ca, rls, ekf, ukf (each but default with every law of --laws)");
+  cli.text(
+      "--predictors", &predictors, "LIST",
+      "of default, raw, kf, ca, imm, rls, ekf, ukf (each but default with every law of --laws)");
   cli.text("--laws", &laws, "LIST", "of pi, ff (predictor feed-forward)");
   cli.number("--duration", &duration, "(0, 600]", "s", "length of every run");
   cli.flag("--vary-camera", &vary_camera,
            "draw the frame rate from 15/30/60 Hz and the latency from 0-3 frames with jitter "
            "(default: 30 Hz, one frame)");
+  double frame_rate = 0, noise_max = -1;
+  int latency_frames = -1;
+  cli.number("--frame-rate", &frame_rate, "[0, 1000]", "Hz",
+             "every camera at this rate (0: 30 Hz, or drawn with --vary-camera)");
+  cli.integer("--latency-frames", &latency_frames, "[-1, 100]",
+              "every camera this many frames late, no jitter (-1: 1, or drawn with --vary-camera)");
+  cli.number("--noise-max", &noise_max, "[-1, 100]", "px",
+             "exact feed: pixel noise sigma drawn in [0, PX] (-1: 0.5)");
   bool no_ego = false;
   double jerk = 0, gain_per_rate = -1;
   cli.number("--gain-per-rate", &gain_per_rate, "[-1, 100]", "",
              "lambda at most this x the frame rate (-1: the case's own; 0: no bound)");
   cli.number("--jerk", &jerk, "[0, 1e9]", "px/s^3",
              "the constant-acceleration KF's white-jerk sigma (0: 5000)");
+  double imm_quiet = 0, imm_manoeuvre = 0, imm_sojourn[2] = {0, 0};
+  cli.number("--imm-quiet", &imm_quiet, "[0, 1e7]", "px/s^2",
+             "the IMM's quiet white-acceleration sigma (0: 100)");
+  cli.number("--imm-manoeuvre", &imm_manoeuvre, "[0, 1e7]", "px/s^2",
+             "the IMM's manoeuvring white-acceleration sigma (0: 10000)");
+  cli.number("--imm-quiet-sojourn", &imm_sojourn[0], "[0, 1000]", "s",
+             "mean time in the IMM's quiet regime (0: 2)");
+  cli.number("--imm-manoeuvre-sojourn", &imm_sojourn[1], "[0, 1000]", "s",
+             "mean time in the IMM's manoeuvring regime (0: 0.3)");
+  cli.number("--joint-speed", &plan.joint_speed, "[0, 100]", "rad/s",
+             "the arm's joint speed limit on every joint (0: the arm model's, 1)");
+  cli.number("--joint-accel", &plan.joint_accel, "[0, 10000]", "rad/s^2",
+             "the arm's joint acceleration limit on every joint (0: the arm model's, 8)");
+  cli.number("--sigma", &plan.measurement_sigma_px, "[0, 100]", "px",
+             "the filters' measurement sigma, R = sigma^2 I (0: the case's own)");
   cli.number("--gain", &plan.gain, "[0, 100]", "1/s", "lambda of the laws (0: the setting's)");
   cli.number("--kf-accel", &plan.kf_accel_px, "[0, 1e6]", "px/s^2",
              "the KF's white-acceleration sigma (0: the setting's)");
@@ -155,6 +179,13 @@ int main(int argc, char** argv) {
     plan.space.latency_frames_max = 3;
     plan.space.jitter_max_frames = 0.5;
   }
+  // These change only the drawn values they name: every other parameter of a seed stays.
+  if (frame_rate > 0) plan.space.frame_rates = {frame_rate};
+  if (latency_frames >= 0) {
+    plan.space.latency_frames_min = plan.space.latency_frames_max = latency_frames;
+    plan.space.jitter_max_frames = 0;
+  }
+  if (noise_max >= 0) plan.space.noise_px_max = noise_max;
   {
     const auto slash = shard.find('/');
     char* e1 = nullptr;
@@ -182,12 +213,12 @@ int main(int argc, char** argv) {
         if (gain_per_rate >= 0) plan.cases.back().gain_per_frame_rate = gain_per_rate;
         continue;
       }
-      // "ca" is the catch program's own constant-acceleration bank; the rest are the thesis
-      // application's predictors by their names.
-      const bool ca = p == "ca";
-      const auto pr = ca ? std::optional<Predictor>(Predictor::kf)
-                         : by_name(p, {Predictor::raw, Predictor::kf, Predictor::rls,
-                                       Predictor::ekf, Predictor::ukf});
+      // "ca" and "imm" are the catch program's own banks (constant acceleration, the IMM);
+      // the rest are the thesis application's predictors by their names.
+      const bool ca = p == "ca", imm = p == "imm";
+      const auto pr = ca || imm ? std::optional<Predictor>(Predictor::kf)
+                                : by_name(p, {Predictor::raw, Predictor::kf, Predictor::rls,
+                                              Predictor::ekf, Predictor::ukf});
       if (!pr) {
         std::fprintf(stderr, "parallax_catch: --predictors: unknown predictor %s\n", p.c_str());
         return 2;
@@ -202,8 +233,14 @@ int main(int argc, char** argv) {
         k.name = p;
         k.predictor = *pr;
         k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
-        k.constant_acceleration = ca;
+        k.own_bank = ca    ? Case::OwnBank::constant_acceleration
+                     : imm ? Case::OwnBank::imm
+                           : Case::OwnBank::none;
         if (ca && jerk > 0) k.jerk_px = jerk;
+        if (imm_quiet > 0) k.imm_quiet_px = imm_quiet;
+        if (imm_manoeuvre > 0) k.imm_manoeuvre_px = imm_manoeuvre;
+        if (imm_sojourn[0] > 0) k.imm_sojourn_s[0] = imm_sojourn[0];
+        if (imm_sojourn[1] > 0) k.imm_sojourn_s[1] = imm_sojourn[1];
         k.gain_per_frame_rate = std::max(0.0, gain_per_rate);
         plan.cases.push_back(k);
       }

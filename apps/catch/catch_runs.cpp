@@ -30,6 +30,14 @@ Case default_case(Camera sensor) {
   return c;
 }
 
+sim::ArmModel arm_of(const Plan& plan) {
+  sim::ArmModel arm;
+  if (plan.joint_speed > 0)
+    for (int i = 0; i < 6; ++i) arm.arm.set_max_velocity(i, plan.joint_speed);
+  if (plan.joint_accel > 0) arm.max_acceleration.setConstant(plan.joint_accel);
+  return arm;
+}
+
 std::vector<int> shard_scenarios(const Plan& plan) {
   std::vector<int> out;
   for (int i = 0; i < plan.scenarios; ++i)
@@ -95,7 +103,7 @@ std::vector<std::string> split(const std::string& line) {
 sim::ScenarioDraw scenario_draw(const Plan& plan, int i) {
   const unsigned seed = plan.seed_base + static_cast<unsigned>(i);
   sim::ScenarioDraw d = sim::draw(plan.space, seed);
-  const sim::ArmModel arm;
+  const sim::ArmModel arm = arm_of(plan);
   for (int k = 1; k <= 100; ++k) {
     const thesis::PixelSetup px = pixel_setup_of(d);
     const thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
@@ -131,6 +139,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   if (c.max_missing_frames >= 0) tuning.max_missing_frames = c.max_missing_frames;
   if (plan.max_missing_frames >= 0) tuning.max_missing_frames = plan.max_missing_frames;
   if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;
+  if (c.measurement_sigma_px > 0) tuning.measurement_sigma_px = c.measurement_sigma_px;
+  if (plan.measurement_sigma_px > 0) tuning.measurement_sigma_px = plan.measurement_sigma_px;
   if (!plan.ego_motion) setup.ego_motion = false;
   setup.integrate_ego_motion =
       plan.integrate_ego_motion < 0 ? c.integrate_ego_motion : plan.integrate_ego_motion == 1;
@@ -139,7 +149,7 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   // it calls them stale (the servo's own 0.25 s stops a 15 Hz camera with 3 frames of
   // latency between every two frames).
   setup.stale_timeout = std::max(0.25, d.latency_s() + d.jitter_s + 3 / d.frame_rate_hz);
-  const sim::ArmModel arm;
+  const sim::ArmModel arm = arm_of(plan);
   sim::CameraModel cam = thesis::pixel_camera(px, d.seed);
   if (c.sensor != Camera::mono) cam.true_rig = thesis::true_rig(c.sensor, px);
   cam.latency_jitter = d.jitter_s;
@@ -157,11 +167,13 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
         cam.camera, sim::square_markers(px.target_side, px.marker_radius), px.render, detector);
     cam.front_end = front_end.get();
   }
-  thesis::ThesisRun run =
-      c.constant_acceleration
-          ? run_constant_acceleration(c, sc, setup, tuning, cam, arm, trace != nullptr)
-          : thesis::run_moving_scenario(c.sensor, c.predictor, c.law, sc, setup, tuning, cam, arm,
-                                        trace != nullptr, 10);
+  const bool keep = trace != nullptr;
+  thesis::ThesisRun run = c.own_bank == Case::OwnBank::constant_acceleration
+                              ? run_constant_acceleration(c, sc, setup, tuning, cam, arm, keep)
+                          : c.own_bank == Case::OwnBank::imm
+                              ? run_imm(c, sc, setup, tuning, cam, arm, keep)
+                              : thesis::run_moving_scenario(c.sensor, c.predictor, c.law, sc, setup,
+                                                            tuning, cam, arm, keep, 10);
   if (trace) *trace = std::move(run.trace);
   RunResult r;
   r.scenario = scenario;

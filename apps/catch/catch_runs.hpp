@@ -36,18 +36,33 @@ struct Case {
   /// slower loop).
   double gain_per_frame_rate = 0;
   int max_missing_frames = -1;  ///< the bank's (−1: the setting's, 15)
-  /// Instead of `predictor`: the constant-acceleration KF bank (predict::ConstantAcceleration)
-  /// with white-jerk σ `jerk_px` [px/s³].
-  bool constant_acceleration = false;
-  double jerk_px = 5000;
+  /// The filters' measurement σ [px] (R = σ² I; 0: the setting's, 5 px as the thesis's R = 25).
+  double measurement_sigma_px = 0;
+  /// Instead of `predictor`, a bank the thesis application does not have (`OwnBank`).
+  enum class OwnBank {
+    none,
+    /// the constant-acceleration KF (predict::ConstantAcceleration), white-jerk σ `jerk_px`
+    constant_acceleration,
+    /// the IMM of a quiet and a manoeuvring CV model (predict::ImmFilter), white-acceleration
+    /// σ `imm_quiet_px` and `imm_manoeuvre_px` [px/s²], mean sojourns `imm_sojourn_s`
+    imm,
+  } own_bank = OwnBank::none;
+  double jerk_px = 5000;                 ///< [px/s³]
+  double imm_quiet_px = 100;             ///< [px/s²]
+  double imm_manoeuvre_px = 10000;       ///< [px/s²]
+  double imm_sojourn_s[2] = {2.0, 0.3};  ///< quiet, manoeuvring [s]
 };
 
-/// A run of case `c` (with `c.constant_acceleration`) on `sc` (catch_ca.cpp).
+/// A run of case `c` (with `c.own_bank` constant_acceleration) on `sc` (catch_ca.cpp).
 thesis::ThesisRun run_constant_acceleration(const Case& c, const sim::Scenario& sc,
                                             const thesis::ThesisSetup& setup,
                                             const thesis::PredictorTuning& tuning,
                                             const sim::CameraModel& cam, const sim::ArmModel& arm,
                                             bool keep_trace);
+/// A run of case `c` (with `c.own_bank` imm) on `sc` (catch_imm.cpp).
+thesis::ThesisRun run_imm(const Case& c, const sim::Scenario& sc, const thesis::ThesisSetup& setup,
+                          const thesis::PredictorTuning& tuning, const sim::CameraModel& cam,
+                          const sim::ArmModel& arm, bool keep_trace);
 
 /// The default configuration of a sensor: what parallax_catch runs with no case flags. The
 /// constant-velocity KF bank (with the ego-motion input, integrated over the frame's age) at
@@ -76,8 +91,15 @@ struct Plan {
   /// The servo's latency compensation by the executed motion (`integrate_ego_motion`):
   /// 1 on, 0 off, −1 the case's own (on for the default configuration).
   int integrate_ego_motion = -1;
-  int max_missing_frames = -1;  ///< overrides every case's (−1: none)
+  int max_missing_frames = -1;      ///< overrides every case's (−1: none)
+  double measurement_sigma_px = 0;  ///< overrides every case's filter σ [px] (0: none)
+  /// The simulated arm's joint speed limit [rad/s] on every joint and acceleration limit
+  /// [rad/s²] (0: the arm model's, 1 rad/s and 8 rad/s²): what-ifs for a faster arm.
+  double joint_speed = 0, joint_accel = 0;
 };
+
+/// The simulated arm of a plan: sim::ArmModel with the plan's joint limits.
+sim::ArmModel arm_of(const Plan& plan);
 
 /// The scenario indices of the plan's shard: i in [0, scenarios) with i mod shards = shard − 1.
 std::vector<int> shard_scenarios(const Plan& plan);
