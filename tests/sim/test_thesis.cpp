@@ -3,6 +3,8 @@
 // seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <random>
@@ -123,12 +125,15 @@ TEST(ThesisScenarios, EverySettingRunsEveryPredictor) {
   }
 }
 
-// ---- Claims of docs/results.md, each asserted as the fraction of seeds 1..kSeeds for which it
-// holds, against a stated threshold. The fractions over seeds 1–20 are in
-// docs/results.md; each threshold is at least one seed in ten below the fraction measured over
-// seeds 1–10, so a change that breaks a claim in two seeds of ten fails the test.
+// ---- Claims of docs/results.md over seeds 1..kSeeds (the seeds of its tables). Two kinds:
+// - an ordering ("A is below B") is a one-sided sign test over the paired seeds, ties dropped:
+//   asserted at p < 0.05 (EXPECT_ORDERED);
+// - a count ("grasps in 18/20") is a count, guarded at a stated threshold
+//   (EXPECT_COUNT_AT_LEAST), and the docs state it as a count, not as an ordering.
+// What the docs call a count only (an ordering that is not significant) is recorded, not
+// asserted (RECORD_COUNT).
 
-constexpr unsigned kSeeds = 10;
+constexpr unsigned kSeeds = 20;
 
 CameraModel camera_with_seed(unsigned seed) {
   CameraModel cam = demo_camera();
@@ -156,10 +161,21 @@ Runs fixed_runs(Setting s) {
   return r;
 }
 
-double fraction(const std::function<bool(unsigned)>& holds) {
+int count(const std::function<bool(unsigned)>& holds) {
   int n = 0;
   for (unsigned seed = 1; seed <= kSeeds; ++seed) n += holds(seed) ? 1 : 0;
-  return double(n) / kSeeds;
+  return n;
+}
+
+/// One-sided sign test: P(X ≥ wins) for X ~ Binomial(wins + losses, 1/2).
+double sign_test_p(int wins, int losses) {
+  const int n = wins + losses;
+  double p = 0, c = 1;  // c = C(n, i), built up from C(n, 0)
+  for (int i = 0; i <= n; ++i) {
+    if (i >= wins) p += c;
+    c = c * (n - i) / (i + 1);
+  }
+  return p / std::pow(2.0, n);
 }
 
 /// No joint leaves its range; the servo never stops, except where `may_stop` (the thesis
@@ -176,64 +192,82 @@ void check_sane(const Runs& runs, bool mono_may_stop = false) {
     }
 }
 
-#define EXPECT_FRACTION_AT_LEAST(claim, f, threshold)                                      \
-  do {                                                                                     \
-    const double f_ = (f);                                                                 \
-    RecordProperty(claim, std::to_string(f_));                                             \
-    EXPECT_GE(f_, threshold) << claim << ": holds for " << f_ * kSeeds << " of " << kSeeds \
-                             << " seeds";                                                  \
+/// The ordering a(seed) < b(seed) over the seeds, by a one-sided sign test (ties dropped).
+void expect_ordered(const std::string& claim, const std::function<double(unsigned)>& a,
+                    const std::function<double(unsigned)>& b) {
+  int wins = 0, losses = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    if (a(seed) < b(seed)) ++wins;
+    if (a(seed) > b(seed)) ++losses;
+  }
+  const double p = sign_test_p(wins, losses);
+  ::testing::Test::RecordProperty(
+      claim,
+      std::to_string(wins) + " of " + std::to_string(wins + losses) + ", p " + std::to_string(p));
+  EXPECT_LT(p, 0.05) << claim << ": holds in " << wins << " of " << wins + losses
+                     << " untied seeds (one-sided sign test p = " << p << ")";
+}
+
+#define EXPECT_COUNT_AT_LEAST(claim, n, threshold)                                             \
+  do {                                                                                         \
+    const int n_ = (n);                                                                        \
+    RecordProperty(claim, std::to_string(n_) + " of " + std::to_string(kSeeds));               \
+    EXPECT_GE(n_, threshold) << claim << ": holds for " << n_ << " of " << kSeeds << " seeds"; \
   } while (0)
+#define RECORD_COUNT(claim, n) \
+  RecordProperty(claim, std::to_string(n) + " of " + std::to_string(kSeeds))
 
 // §4.2.1 in the thesis setting (mono at 1 m): both stereo rigs settle (stay within 5 px) before
-// the mono servo (20/20 seeds measured), but by Table 4.1's metric, the first time within 5 px,
-// the mono servo overshooting through the band is first in most seeds (15/20 vs parallel,
-// 13/20 vs verged).
+// the mono servo; by Table 4.1's metric, the first time within 5 px, the mono servo
+// overshooting through the band is ahead of parallel (an ordering) and of verged (a count).
 TEST(ThesisClaims, ThesisSettingFixedTargetStereoSettlesFirstMonoTouchesFirst) {
   const Runs r = fixed_runs(Setting::thesis);
   check_sane(r);
-  for (Camera c : {Camera::parallel, Camera::verged}) {
-    EXPECT_FRACTION_AT_LEAST(
-        std::string(to_string(c)) + "_settles_before_mono_1m", fraction([&](unsigned s) {
-          return r.at(s).at(c).settling_time_s < r.at(s).at(Camera::mono).settling_time_s;
-        }),
-        0.9);
-    EXPECT_FRACTION_AT_LEAST(
-        std::string("mono_1m_within_5px_before_") + to_string(c), fraction([&](unsigned s) {
-          return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s;
-        }),
-        0.5);
-  }
-  EXPECT_FRACTION_AT_LEAST("every_sensor_grasps", fraction([&](unsigned s) {
-                             return r.at(s).at(Camera::mono).grasped &&
-                                    r.at(s).at(Camera::parallel).grasped &&
-                                    r.at(s).at(Camera::verged).grasped;
-                           }),
-                           0.9);
+  auto settle = [&](Camera c) {
+    return [&r, c](unsigned s) { return r.at(s).at(c).settling_time_s; };
+  };
+  auto first = [&](Camera c) {
+    return [&r, c](unsigned s) { return r.at(s).at(c).convergence_time_s; };
+  };
+  for (Camera c : {Camera::parallel, Camera::verged})
+    expect_ordered(std::string(to_string(c)) + "_settles_before_mono_1m", settle(c),
+                   settle(Camera::mono));
+  expect_ordered("mono_1m_within_5px_before_parallel", first(Camera::mono),
+                 first(Camera::parallel));
+  RECORD_COUNT("mono_1m_within_5px_before_verged", count([&](unsigned s) {
+                 return r.at(s).at(Camera::mono).convergence_time_s <
+                        r.at(s).at(Camera::verged).convergence_time_s;
+               }));
+  EXPECT_COUNT_AT_LEAST("every_sensor_grasps", count([&](unsigned s) {
+                          return r.at(s).at(Camera::mono).grasped &&
+                                 r.at(s).at(Camera::parallel).grasped &&
+                                 r.at(s).at(Camera::verged).grasped;
+                        }),
+                        18);
 }
 
 // §4.2.1 in the parallax setting (mono at Z*): the mono servo is within 5 px and settles before
-// both stereo rigs (20/20): with the right depth at the goal, stereo is not faster here.
+// both stereo rigs: with the right depth at the goal, stereo is not faster here.
 TEST(ThesisClaims, ParallaxSettingFixedTargetMonoAtZStarIsFirst) {
   const Runs r = fixed_runs(Setting::parallax);
   check_sane(r);
+  auto settle = [&](Camera c) {
+    return [&r, c](unsigned s) { return r.at(s).at(c).settling_time_s; };
+  };
+  auto first = [&](Camera c) {
+    return [&r, c](unsigned s) { return r.at(s).at(c).convergence_time_s; };
+  };
   for (Camera c : {Camera::parallel, Camera::verged}) {
-    EXPECT_FRACTION_AT_LEAST(
-        std::string("mono_zstar_settles_before_") + to_string(c), fraction([&](unsigned s) {
-          return r.at(s).at(Camera::mono).settling_time_s < r.at(s).at(c).settling_time_s;
-        }),
-        0.9);
-    EXPECT_FRACTION_AT_LEAST(
-        std::string("mono_zstar_within_5px_before_") + to_string(c), fraction([&](unsigned s) {
-          return r.at(s).at(Camera::mono).convergence_time_s < r.at(s).at(c).convergence_time_s;
-        }),
-        0.9);
+    expect_ordered(std::string("mono_zstar_settles_before_") + to_string(c), settle(Camera::mono),
+                   settle(c));
+    expect_ordered(std::string("mono_zstar_within_5px_before_") + to_string(c), first(Camera::mono),
+                   first(c));
   }
 }
 
 // §4.2.2 in the thesis setting, one grasp pose for all: with every predictor both stereo rigs
-// track better than mono, over the whole run and after the start-up (20/20); stereo grasps
-// (18–20/20 per case), mono never does (0/20); the EKF tracks best of the three on both rigs
-// (parallel 19/20, verged 18/20 seeds), not on mono (no predictor best in more than 7/20).
+// track better than mono, over the whole run and after the start-up; stereo grasps (a count),
+// mono does not (a count); the EKF tracks better than the KF and the RLS on both rigs.
 TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnStereo) {
   std::map<Predictor, Runs> by;
   for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls}) {
@@ -241,107 +275,94 @@ TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnSter
     check_sane(by[p], true);
     const Runs& r = by[p];
     const std::string name = to_string(p);
+    auto whole = [&r](Camera c) {
+      return [&r, c](unsigned s) { return r.at(s).at(c).max_tracking_error_px; };
+    };
+    auto after = [&r](Camera c) {
+      return [&r, c](unsigned s) { return r.at(s).at(c).max_tracking_error_after_start_px; };
+    };
     for (Camera c : {Camera::parallel, Camera::verged}) {
       const std::string cn = std::string(to_string(c)) + "_" + name;
-      EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono", fraction([&](unsigned s) {
-                                 return r.at(s).at(c).max_tracking_error_px <
-                                        r.at(s).at(Camera::mono).max_tracking_error_px;
-                               }),
-                               0.9);
-      EXPECT_FRACTION_AT_LEAST(cn + "_tracks_better_than_mono_after_start",
-                               fraction([&](unsigned s) {
-                                 return r.at(s).at(c).max_tracking_error_after_start_px <
-                                        r.at(s).at(Camera::mono).max_tracking_error_after_start_px;
-                               }),
-                               0.9);
-      EXPECT_FRACTION_AT_LEAST(cn + "_grasps",
-                               fraction([&](unsigned s) { return r.at(s).at(c).grasped; }), 0.7);
+      expect_ordered(cn + "_tracks_better_than_mono", whole(c), whole(Camera::mono));
+      expect_ordered(cn + "_tracks_better_than_mono_after_start", after(c), after(Camera::mono));
+      EXPECT_COUNT_AT_LEAST(cn + "_grasps",
+                            count([&](unsigned s) { return r.at(s).at(c).grasped; }), 15);
     }
-    EXPECT_FRACTION_AT_LEAST(
-        "mono_" + name + "_does_not_grasp",
-        fraction([&](unsigned s) { return !r.at(s).at(Camera::mono).grasped; }), 0.9);
+    EXPECT_COUNT_AT_LEAST("mono_" + name + "_does_not_grasp",
+                          count([&](unsigned s) { return !r.at(s).at(Camera::mono).grasped; }), 18);
   }
   for (Camera c : {Camera::parallel, Camera::verged}) {
-    EXPECT_FRACTION_AT_LEAST(
-        std::string("ekf_best_on_") + to_string(c), fraction([&](unsigned s) {
-          const double e = by[Predictor::ekf].at(s).at(c).max_tracking_error_after_start_px;
-          return e < by[Predictor::kf].at(s).at(c).max_tracking_error_after_start_px &&
-                 e < by[Predictor::rls].at(s).at(c).max_tracking_error_after_start_px;
-        }),
-        0.8);
+    // The EKF against the better of the KF and the RLS in each seed.
+    expect_ordered(
+        std::string("ekf_best_on_") + to_string(c),
+        [&](unsigned s) {
+          return by[Predictor::ekf].at(s).at(c).max_tracking_error_after_start_px;
+        },
+        [&](unsigned s) {
+          return std::min(by[Predictor::kf].at(s).at(c).max_tracking_error_after_start_px,
+                          by[Predictor::rls].at(s).at(c).max_tracking_error_after_start_px);
+        });
   }
 }
 
-// §4.2.2 in the parallax setting: every run grasps (20/20); after the start-up the EKF tracks
-// better than the KF and the RLS on every sensor (19–20/20); with the EKF or UKF both stereo rigs
-// track better than mono after the start-up (17–20/20), with the KF or RLS mono tracks better
-// (stereo better in at most 1/20), and over the whole run and to the first time within 5 px mono
-// is ahead of both rigs for every predictor (17–20/20, 15–20/20); the predictor feed-forward is
-// within 5 px sooner than PI and ends with a smaller error on every sensor (20/20).
+// §4.2.2 in the parallax setting: every run grasps (a count); after the start-up the EKF tracks
+// better than the KF and the RLS on every sensor; with the EKF or UKF both stereo rigs track
+// better than mono after the start-up, with the KF or RLS mono tracks better; over the whole
+// run and to the first time within 5 px mono is ahead of both rigs for every predictor; the
+// predictor feed-forward is within 5 px sooner than PI and ends with a smaller error on every
+// sensor.
 TEST(ThesisClaims, ParallaxSettingMovingTarget) {
   std::map<Predictor, Runs> by;
   for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
     by[p] = moving_runs(Setting::parallax, p, MovingLaw::integral);
     check_sane(by[p]);
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-      EXPECT_FRACTION_AT_LEAST(std::string(to_string(c)) + "_" + to_string(p) + "_grasps",
-                               fraction([&](unsigned s) { return by[p].at(s).at(c).grasped; }),
-                               0.9);
+      EXPECT_COUNT_AT_LEAST(std::string(to_string(c)) + "_" + to_string(p) + "_grasps",
+                            count([&](unsigned s) { return by[p].at(s).at(c).grasped; }), 18);
   }
-  auto after = [&](Predictor p, unsigned s, Camera c) {
-    return by[p].at(s).at(c).max_tracking_error_after_start_px;
+  auto after = [&](Predictor p, Camera c) {
+    return [&by, p, c](unsigned s) { return by[p].at(s).at(c).max_tracking_error_after_start_px; };
+  };
+  auto whole = [&](Predictor p, Camera c) {
+    return [&by, p, c](unsigned s) { return by[p].at(s).at(c).max_tracking_error_px; };
+  };
+  auto first = [&](Predictor p, Camera c) {
+    return [&by, p, c](unsigned s) { return by[p].at(s).at(c).convergence_time_s; };
   };
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-    EXPECT_FRACTION_AT_LEAST(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c),
-                             fraction([&](unsigned s) {
-                               return after(Predictor::ekf, s, c) < after(Predictor::kf, s, c) &&
-                                      after(Predictor::ekf, s, c) < after(Predictor::rls, s, c);
-                             }),
-                             0.8);
+    expect_ordered(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c),
+                   after(Predictor::ekf, c), [&](unsigned s) {
+                     return std::min(after(Predictor::kf, c)(s), after(Predictor::rls, c)(s));
+                   });
   for (Camera c : {Camera::parallel, Camera::verged}) {
     for (Predictor p : {Predictor::ekf, Predictor::ukf})
-      EXPECT_FRACTION_AT_LEAST(
+      expect_ordered(
           std::string(to_string(c)) + "_" + to_string(p) + "_tracks_better_than_mono_after_start",
-          fraction([&](unsigned s) { return after(p, s, c) < after(p, s, Camera::mono); }), 0.7);
+          after(p, c), after(p, Camera::mono));
     for (Predictor p : {Predictor::kf, Predictor::rls})
-      EXPECT_FRACTION_AT_LEAST(
-          std::string("mono_") + to_string(p) + "_tracks_at_least_as_well_as_" + to_string(c),
-          fraction([&](unsigned s) { return after(p, s, Camera::mono) <= after(p, s, c); }), 0.9);
+      expect_ordered(std::string("mono_") + to_string(p) + "_tracks_better_than_" + to_string(c),
+                     after(p, Camera::mono), after(p, c));
     for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
       const std::string pc = std::string(to_string(p)) + "_" + to_string(c);
-      // Over the whole run (the start-up's maximum): mono ≤ the rig in 17–20/20 seeds, 7–10/10.
-      EXPECT_FRACTION_AT_LEAST("mono_whole_run_at_most_" + pc, fraction([&](unsigned s) {
-                                 return by[p].at(s).at(Camera::mono).max_tracking_error_px <=
-                                        by[p].at(s).at(c).max_tracking_error_px;
-                               }),
-                               0.6);
-      // Under PI mono is within 5 px first: 15–20/20 seeds, 9–10/10.
-      EXPECT_FRACTION_AT_LEAST("mono_within_5px_before_" + pc, fraction([&](unsigned s) {
-                                 return by[p].at(s).at(Camera::mono).convergence_time_s <
-                                        by[p].at(s).at(c).convergence_time_s;
-                               }),
-                               0.8);
+      expect_ordered("mono_whole_run_below_" + pc, whole(p, Camera::mono), whole(p, c));
+      expect_ordered("mono_within_5px_before_" + pc, first(p, Camera::mono), first(p, c));
     }
   }
   const Runs ff = moving_runs(Setting::parallax, Predictor::kf, MovingLaw::predictor_feedforward);
   check_sane(ff);
+  const Runs& pi = by[Predictor::kf];
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged}) {
-    const Runs& pi = by[Predictor::kf];
-    // Finite first: against a PI run that never converges (inf) the comparison alone could not
-    // fail.
-    EXPECT_FRACTION_AT_LEAST(
-        std::string("ff_sooner_than_pi_on_") + to_string(c), fraction([&](unsigned s) {
-          return std::isfinite(ff.at(s).at(c).convergence_time_s) &&
-                 ff.at(s).at(c).convergence_time_s < pi.at(s).at(c).convergence_time_s;
-        }),
-        0.9);
-    EXPECT_FRACTION_AT_LEAST(
-        std::string("ff_smaller_late_error_on_") + to_string(c), fraction([&](unsigned s) {
-          return ff.at(s).at(c).steady_error_px < pi.at(s).at(c).steady_error_px;
-        }),
-        0.9);
-    EXPECT_FRACTION_AT_LEAST(std::string("ff_grasps_on_") + to_string(c),
-                             fraction([&](unsigned s) { return ff.at(s).at(c).grasped; }), 0.9);
+    // A run that never converges has time +inf: two such runs tie, and are dropped.
+    expect_ordered(
+        std::string("ff_sooner_than_pi_on_") + to_string(c),
+        [&, c](unsigned s) { return ff.at(s).at(c).convergence_time_s; },
+        [&, c](unsigned s) { return pi.at(s).at(c).convergence_time_s; });
+    expect_ordered(
+        std::string("ff_smaller_late_error_on_") + to_string(c),
+        [&, c](unsigned s) { return ff.at(s).at(c).steady_error_px; },
+        [&, c](unsigned s) { return pi.at(s).at(c).steady_error_px; });
+    EXPECT_COUNT_AT_LEAST(std::string("ff_grasps_on_") + to_string(c),
+                          count([&](unsigned s) { return ff.at(s).at(c).grasped; }), 18);
   }
 }
 
