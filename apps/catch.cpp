@@ -140,13 +140,13 @@ int main(int argc, char** argv) {
              "the constant-acceleration KF's white-jerk sigma (0: 5000)");
   double imm_quiet = 0, imm_manoeuvre = 0, imm_sojourn[2] = {0, 0};
   cli.number("--imm-quiet", &imm_quiet, "[0, 1e7]", "px/s^2",
-             "the IMM's quiet white-acceleration sigma (0: 100)");
+             "the IMM's quiet white-acceleration sigma (0: the default KF's, 1000; mono 500)");
   cli.number("--imm-manoeuvre", &imm_manoeuvre, "[0, 1e7]", "px/s^2",
-             "the IMM's manoeuvring white-acceleration sigma (0: 10000)");
+             "the IMM's manoeuvring white-acceleration sigma (0: 5000)");
   cli.number("--imm-quiet-sojourn", &imm_sojourn[0], "[0, 1000]", "s",
              "mean time in the IMM's quiet regime (0: 2)");
   cli.number("--imm-manoeuvre-sojourn", &imm_sojourn[1], "[0, 1000]", "s",
-             "mean time in the IMM's manoeuvring regime (0: 0.3)");
+             "mean time in the IMM's manoeuvring regime (0: 0.1)");
   cli.number("--joint-speed", &plan.joint_speed, "[0, 100]", "rad/s",
              "the arm's joint speed limit on every joint (0: the arm model's, 1)");
   cli.number("--joint-accel", &plan.joint_accel, "[0, 10000]", "rad/s^2",
@@ -228,7 +228,10 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "parallax_catch: --laws: unknown law %s\n", l.c_str());
           return 2;
         }
-        Case k;
+        // "imm" is the default configuration with the IMM bank in place of the CV KF (its
+        // gain, its bound by the frame rate, its latency compensation); the others run with
+        // the setting's parameters.
+        Case k = imm ? default_case(*c) : Case();
         k.sensor = *c;
         k.name = p;
         k.predictor = *pr;
@@ -237,11 +240,12 @@ int main(int argc, char** argv) {
                      : imm ? Case::OwnBank::imm
                            : Case::OwnBank::none;
         if (ca && jerk > 0) k.jerk_px = jerk;
+        if (imm) k.imm_quiet_px = k.kf_accel_px;  // the default KF's σ_a as the quiet model's
         if (imm_quiet > 0) k.imm_quiet_px = imm_quiet;
         if (imm_manoeuvre > 0) k.imm_manoeuvre_px = imm_manoeuvre;
         if (imm_sojourn[0] > 0) k.imm_sojourn_s[0] = imm_sojourn[0];
         if (imm_sojourn[1] > 0) k.imm_sojourn_s[1] = imm_sojourn[1];
-        k.gain_per_frame_rate = std::max(0.0, gain_per_rate);
+        if (!imm || gain_per_rate >= 0) k.gain_per_frame_rate = std::max(0.0, gain_per_rate);
         plan.cases.push_back(k);
       }
     }

@@ -48,9 +48,9 @@ struct Case {
     imm,
   } own_bank = OwnBank::none;
   double jerk_px = 5000;                 ///< [px/s³]
-  double imm_quiet_px = 100;             ///< [px/s²]
-  double imm_manoeuvre_px = 10000;       ///< [px/s²]
-  double imm_sojourn_s[2] = {2.0, 0.3};  ///< quiet, manoeuvring [s]
+  double imm_quiet_px = 1000;            ///< [px/s²]
+  double imm_manoeuvre_px = 5000;        ///< [px/s²]
+  double imm_sojourn_s[2] = {2.0, 0.1};  ///< quiet, manoeuvring [s]
 };
 
 /// A run of case `c` (with `c.own_bank` constant_acceleration) on `sc` (catch_ca.cpp).
