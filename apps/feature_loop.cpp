@@ -89,7 +89,7 @@ int run_vision(const Options& o) {
     std::array<bool, 8> visible;
     sim::detail::view<16, true>(scene.cam, scene.rig, s_T_target, scene.sc.target_points, px,
                                 visible);
-    io::framed::StereoFeatures f;
+    io::framed::StereoPixels f;
     f.count = 4;
     f.capture_ns = static_cast<std::uint64_t>(now_ns());
     for (int i = 0; i < 4; ++i) {
@@ -135,7 +135,7 @@ int run_robot(const Options& o) {
     const std::int64_t t_ns = now_ns();
     const double t = 1e-9 * static_cast<double>(t_ns);
     if (in.poll(0, t_ns) > 0) {
-      const io::framed::StereoFeatures& f = in.latest();
+      const io::framed::StereoPixels& f = in.latest();
       Eigen::Matrix<double, 16, 1> px;  // [u_l, v_l, u_r, v_r] per point, for the error report
       PixelPoints<double, 4> left_px, right_px;
       for (int i = 0; i < 4; ++i) {

@@ -109,7 +109,7 @@ int run(const Options& o) {
     const double t = 1e-9 * static_cast<double>(now - epoch);
     if (t > duration) break;
     if (features.poll(0, now) > 0) {
-      const io::framed::StereoFeatures& f = features.latest();
+      const io::framed::StereoPixels& f = features.latest();
       const std::int64_t capture = static_cast<std::int64_t>(f.capture_ns);
       if (capture <= last_capture) ++older_acted;  // the gate must make this impossible
       last_capture = capture;
@@ -134,7 +134,7 @@ int run(const Options& o) {
     }
     // The exact pixels of each frame against what the servo predicted at its capture cycle.
     if (truth.poll(0, now) > 0) {
-      const io::framed::StereoFeatures& f = truth.latest();
+      const io::framed::StereoPixels& f = truth.latest();
       const double tc = 1e-9 * static_cast<double>(static_cast<std::int64_t>(f.capture_ns) - epoch);
       const Prediction& p =
           ring[static_cast<std::size_t>(std::llround(std::max(tc, 0.0) * o.rate)) % ring.size()];

@@ -70,7 +70,7 @@ int run_vision(const Options& o) {
   thesis::ArmModel::Joints q = scene.arm.q0;
   bool have_joints = false;
   long frames = 0, joint_packets = 0, lost_points = 0;
-  io::framed::StereoFeatures held, held_truth;
+  io::framed::StereoPixels held, held_truth;
   bool holding = false;
   io::PeriodicLoop loop(static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate)));
   // Start on the world's frame grid: frame k at epoch + k / 30 s.

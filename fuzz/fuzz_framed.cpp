@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::memcmp(again, data, size) != 0)
       __builtin_trap();
   }
-  framed::StereoFeatures f;
+  framed::StereoPixels f;
   if (framed::decode(data, size, f) == WireStatus::ok) {
     if (framed::encode(f, again, sizeof again, &written) != WireStatus::ok || written != size ||
         std::memcmp(again, data, size) != 0)

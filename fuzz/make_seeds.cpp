@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   framed::JointCommand j;
   ok = ok && framed::encode(j, b, sizeof b, &n) == WireStatus::ok &&
        write(dir + "/framed/joints", b, n);
-  framed::StereoFeatures f;
+  framed::StereoPixels f;
   f.left_valid[0] = f.right_valid[1] = true;
   ok = ok && framed::encode(f, b, sizeof b, &n) == WireStatus::ok &&
        write(dir + "/framed/features", b, n);

@@ -154,7 +154,7 @@ TEST(NoAllocationIo, EncodeAndDecodeEveryCodec) {
   double out[9];
   framed::JointCommand jc, jo;
   jc.count = 6;
-  framed::StereoFeatures fs, fo;
+  framed::StereoPixels fs, fo;
   bcap::SlvMove sm;
   bcap::Reply rep;
   std::size_t n = 0;

@@ -13,7 +13,8 @@ endif()
 foreach(expected "parallax/servo/servo.hpp" "parallax::servo::Servo" "parallax::servo::StereoPoints"
                  "parallax::servo::MonoPoints" "parallax::servo::ServoState"
                  "name the filter class: KalmanFilter" "use KalmanGain" "use ImagePoints"
-                 "parallax::robot::JointLimits" "use parallax::depth::Fixed" "parallax/sim/rc8_sim.hpp" "parallax::sim::Rc8Sim" "name codecs in the program" "parse codec names in the program")
+                 "parallax::robot::JointLimits" "use parallax::depth::Fixed" "parallax/sim/rc8_sim.hpp" "parallax::sim::Rc8Sim" "name codecs in the program" "parse codec names in the program"
+                 "framed::StereoFeatures is now StereoPixels")
   string(FIND "${out}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "no deprecation warning names ${expected}:\n${out}")

@@ -1,6 +1,7 @@
 // Code written against Parallax 0.1, with its spellings: it must still build against 0.2, with
 // a deprecation warning that names each new spelling (tests/compat/check_compat.cmake).
 #include <parallax/control/servo.hpp>
+#include <parallax/io/framed.hpp>
 #include <parallax/io/joint_command_writer.hpp>
 #include <parallax/io/rc8_sim.hpp>
 #include <parallax/parallax.hpp>
@@ -25,9 +26,10 @@ int main() {
   const depth::FixedDepth<double> z(1.0);
   const control::JointLimits<double, 6> limits{};
   (void)limits;
+  const io::framed::StereoFeatures message{};
   using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
   const Kf::Gain gain = Kf::Gain::Zero();
   const predict::FeatureBank<Kf, 4>::Points points = predict::FeatureBank<Kf, 4>::Points::Zero();
   return static_cast<int>(state.features(0) + kf.position()(0) + mono.state().features(0) +
-                          gain(0, 0) + points(0, 0) + parsed + z.depth());
+                          gain(0, 0) + points(0, 0) + parsed + z.depth() + message.count);
 }

@@ -233,7 +233,7 @@ TEST(HostileCase04, CaptureAnHourAheadIsRefusedAsFuture) {
 TEST(HostileCase04, ReceiverRefusesAWireCaptureOf2To63) {
   FeatureReceiver rx("127.0.0.1", 0);
   UdpSocket tx = UdpSocket::connect("127.0.0.1", rx.port());
-  framed::StereoFeatures m;
+  framed::StereoPixels m;
   m.sequence = 1;
   m.capture_ns = std::uint64_t(1) << 63;
   m.count = 1;
@@ -250,7 +250,7 @@ TEST(HostileCase04, ReceiverRefusesAWireCaptureOf2To63) {
 TEST(HostileCase04, ReceiverOwnClockPollStampsReceipt) {
   FeatureReceiver rx("127.0.0.1", 0);
   FeatureSender tx("127.0.0.1", rx.port());
-  framed::StereoFeatures m;
+  framed::StereoPixels m;
   m.count = 1;
   m.capture_ns = static_cast<std::uint64_t>(FeatureReceiver::monotonic_ns());
   ASSERT_EQ(tx.send(m, FeatureReceiver::monotonic_ns()), IoStatus::ok);

@@ -130,7 +130,7 @@ TEST(Framed, RoundTripOfAMillionRandomPackets) {
       ASSERT_EQ(out.count, in.count);
       for (std::uint32_t i = 0; i < in.count; ++i) ASSERT_TRUE(same_bits(in.q[i], out.q[i]));
     } else {
-      framed::StereoFeatures in, out;
+      framed::StereoPixels in, out;
       in.sequence = static_cast<std::uint32_t>(rng());
       in.timestamp_ns = rng();
       in.capture_ns = rng();
@@ -162,7 +162,7 @@ void reseal(Bytes& b) {
 }
 
 TEST(Framed, MalformedPacketsAreRejectedWithTheirStatus) {
-  framed::StereoFeatures m;
+  framed::StereoPixels m;
   m.count = 4;
   for (std::uint32_t i = 0; i < 4; ++i) {
     m.px[i] = {100.0 + i, 200.0, 90.0 + i, 200.0};
@@ -172,7 +172,7 @@ TEST(Framed, MalformedPacketsAreRejectedWithTheirStatus) {
   std::size_t n = 0;
   ASSERT_EQ(framed::encode(m, buf, sizeof buf, &n), WireStatus::ok);
   const Bytes good(buf, buf + n);
-  framed::StereoFeatures out;
+  framed::StereoPixels out;
   auto decode = [&](const Bytes& b) { return framed::decode(b.data(), b.size(), out); };
   ASSERT_EQ(decode(good), WireStatus::ok);
 

@@ -69,7 +69,7 @@ TEST(FeatureChannel, ThroughALossyRelayTheReceiverNeverActsOnAnOlderPacket) {
   };
   for (int k = 0; k < 3000; ++k) {
     const std::int64_t now = 1'000'000'000LL + 1'000'000LL * k;
-    framed::StereoFeatures m;
+    framed::StereoPixels m;
     m.count = 4;
     m.capture_ns = static_cast<std::uint64_t>(now);
     for (std::uint32_t i = 0; i < 4; ++i) m.px[i] = {100.0 + i, 200.0 + k * 0.01, 90.0, 200.0};
@@ -115,7 +115,7 @@ TEST(FeatureChannel, LatePacketsAreRejectedAndTheAgeFeedsTheWatchdog) {
   FeatureSender tx("127.0.0.1", rx.port());
   EXPECT_FALSE(rx.has_features());
   EXPECT_EQ(rx.age_s(0), std::numeric_limits<double>::infinity());
-  framed::StereoFeatures m;
+  framed::StereoPixels m;
   m.capture_ns = 1'000'000'000;
   ASSERT_EQ(tx.send(m, 1'010'000'000), IoStatus::ok);
   EXPECT_EQ(rx.poll(1000, 1'020'000'000), 1);  // 20 ms old: fine

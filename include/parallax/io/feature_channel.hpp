@@ -183,7 +183,7 @@ class FeatureSender {
   /// Sends `m` with the next sequence number (the caller's `m.sequence` is overwritten) and
   /// `timestamp_ns` = `now_ns`. Returns the codec's status as an IoStatus::error if it
   /// refused the message (`last_wire_status` says why).
-  IoStatus send(framed::StereoFeatures m, std::int64_t now_ns) noexcept {
+  IoStatus send(framed::StereoPixels m, std::int64_t now_ns) noexcept {
     m.sequence = ++sequence_;
     m.timestamp_ns = static_cast<std::uint64_t>(now_ns);
     std::size_t n = 0;
@@ -243,7 +243,7 @@ class FeatureReceiver {
         reject(Rejection::truncated);
         continue;
       }
-      framed::StereoFeatures m;
+      framed::StereoPixels m;
       last_wire_ = framed::decode(buffer_.data(), n, m);
       if (last_wire_ != WireStatus::ok) {
         reject(Rejection::malformed);
@@ -268,7 +268,7 @@ class FeatureReceiver {
 
  public:
   /// The newest accepted feature set (valid once `has_features()`).
-  const framed::StereoFeatures& latest() const noexcept { return latest_; }
+  const framed::StereoPixels& latest() const noexcept { return latest_; }
   bool has_features() const noexcept { return gate_.has_accepted(); }
   /// Age [s] of the newest accepted features at `now_ns` on the receiver's clock, for the
   /// servo's watchdog (`Servo::Config::stale_timeout`): `SequenceGate::age_s`; +inf before
@@ -292,7 +292,7 @@ class FeatureReceiver {
   UdpSocket socket_;
   SequenceGate gate_;
   std::array<std::uint8_t, framed::kMaxPacketSize> buffer_{};
-  framed::StereoFeatures latest_{};
+  framed::StereoPixels latest_{};
   std::array<long, static_cast<std::size_t>(Rejection::count_)> rejected_{};
   Rejection last_rejection_ = Rejection::malformed;
   WireStatus last_wire_ = WireStatus::ok;

@@ -46,7 +46,9 @@ struct JointCommand {
   std::array<double, kMaxJoints> q{};  ///< the first `count` are sent [rad, or rad/s]
 };
 
-struct StereoFeatures {
+/// A stereo frame's marker pixels on the wire: what the vision process sends and the servo
+/// process receives (the servo's features are formed from them on arrival).
+struct StereoPixels {
   std::uint32_t sequence = 0;
   std::uint64_t timestamp_ns = 0;  ///< when sent
   std::uint64_t capture_ns = 0;    ///< when the images were captured
@@ -55,6 +57,9 @@ struct StereoFeatures {
   std::array<bool, kMaxPoints> left_valid{};
   std::array<bool, kMaxPoints> right_valid{};
 };
+/// 0.1's name of `StereoPixels` (it collided with the Eigen vector `parallax::StereoFeatures`).
+using StereoFeatures [[deprecated("parallax::io::framed::StereoFeatures is now StereoPixels")]] =
+    StereoPixels;
 
 constexpr std::size_t padded(std::size_t n) noexcept { return (n + 7) / 8 * 8; }
 
@@ -142,7 +147,7 @@ inline WireStatus decode(const std::uint8_t* p, std::size_t size, JointCommand& 
   return WireStatus::ok;
 }
 
-inline WireStatus encode(const StereoFeatures& m, std::uint8_t* out, std::size_t cap,
+inline WireStatus encode(const StereoPixels& m, std::uint8_t* out, std::size_t cap,
                          std::size_t* written) noexcept {
   if (written) *written = 0;
   if (m.count == 0 || m.count > kMaxPoints) return WireStatus::bad_count;
@@ -168,7 +173,7 @@ inline WireStatus encode(const StereoFeatures& m, std::uint8_t* out, std::size_t
   return WireStatus::ok;
 }
 
-inline WireStatus decode(const std::uint8_t* p, std::size_t size, StereoFeatures& m) noexcept {
+inline WireStatus decode(const std::uint8_t* p, std::size_t size, StereoPixels& m) noexcept {
   std::uint32_t n = 0;
   const WireStatus st = detail::check_frame(p, size, Type::stereo_features, kMaxPoints, &n);
   if (st != WireStatus::ok) return st;
