@@ -11,17 +11,15 @@
 #include <stdexcept>
 
 #include "parallax/core/types.hpp"
+#include "parallax/detail/require.hpp"
 #include "parallax/detail/small_matrix.hpp"
 
 namespace parallax::control {
 
 namespace detail {
-inline void require(bool ok, const char* law, const char* what, double value) {
-  if (!ok) {
-    std::ostringstream m;
-    m << "parallax::control::" << law << ": " << what << ", got " << value;
-    throw std::invalid_argument(m.str());
-  }
+/// The scope of a law's messages: "parallax::control::<law>: ".
+inline std::string scope(const char* law) {
+  return std::string("parallax::control::") + law + ": ";
 }
 /// v = L̂⁺ r for a feature-space vector r. The laws build r and the twist with loops rather
 /// than expression templates (build cost, docs/performance.md).
@@ -44,13 +42,13 @@ struct Gain {
   static Gain adaptive(double l0, double linf, double slope0) { return Gain{l0, linf, slope0}; }
 
   void validate(const char* law) const {
-    detail::require(std::isfinite(at_zero) && at_zero > 0, law,
-                    "gain at zero error must be finite and > 0 (erratum 4: positive gains)",
-                    at_zero);
-    detail::require(std::isfinite(at_infinity) && at_infinity > 0, law,
-                    "gain at infinity must be finite and > 0", at_infinity);
-    detail::require(std::isfinite(slope) && slope >= 0, law, "gain slope must be finite and >= 0",
-                    slope);
+    parallax::detail::require(
+        detail::scope(law), std::isfinite(at_zero) && at_zero > 0,
+        "gain at zero error must be finite and > 0 (erratum 4: positive gains)", at_zero);
+    parallax::detail::require(detail::scope(law), std::isfinite(at_infinity) && at_infinity > 0,
+                              "gain at infinity must be finite and > 0", at_infinity);
+    parallax::detail::require(detail::scope(law), std::isfinite(slope) && slope >= 0,
+                              "gain slope must be finite and >= 0", slope);
   }
 
   /// λ(‖e‖) for the error vector `e`; a constant gain does not compute the norm.
@@ -107,10 +105,12 @@ struct ProportionalIntegral {
   double max_integral = 1.0;   ///< bound on ‖Σ e Δt‖ [feature units · s]
   void validate() const {
     gain.validate("ProportionalIntegral");
-    detail::require(std::isfinite(integral_gain) && integral_gain >= 0, "ProportionalIntegral",
-                    "integral_gain must be finite and >= 0 (erratum 4)", integral_gain);
-    detail::require(std::isfinite(max_integral) && max_integral > 0, "ProportionalIntegral",
-                    "max_integral must be finite and > 0", max_integral);
+    parallax::detail::require(detail::scope("ProportionalIntegral"),
+                              std::isfinite(integral_gain) && integral_gain >= 0,
+                              "integral_gain must be finite and >= 0 (erratum 4)", integral_gain);
+    parallax::detail::require(detail::scope("ProportionalIntegral"),
+                              std::isfinite(max_integral) && max_integral > 0,
+                              "max_integral must be finite and > 0", max_integral);
   }
   template <class S, int M>
   struct Memory {
@@ -147,8 +147,9 @@ struct FeedForward {
   double smoothing = 0.1;  ///< time constant of the ∂e/∂t smoothing [s], ≥ 0
   void validate() const {
     gain.validate("FeedForward");
-    detail::require(std::isfinite(smoothing) && smoothing >= 0, "FeedForward",
-                    "smoothing must be finite and >= 0 [s]", smoothing);
+    parallax::detail::require(detail::scope("FeedForward"),
+                              std::isfinite(smoothing) && smoothing >= 0,
+                              "smoothing must be finite and >= 0 [s]", smoothing);
   }
   template <class S, int M>
   struct Memory {
