@@ -24,6 +24,10 @@ Case default_case(Camera sensor) {
   // Mono servos at a constant depth (Z*) and lag more: the gentler tuning holds there
   // (docs/catching.md, "The default configuration").
   c.kf_accel_px = sensor == Camera::mono ? 500 : 1000;
+  // From rendered images the detector's error is far below the exact feed's drawn noise: a
+  // filter this fast follows the target without passing noise to the arm (docs/catching.md,
+  // failure class 6). Mono keeps its gentler tuning.
+  c.kf_accel_px_from_pixels = sensor == Camera::mono ? 0 : 30000;
   c.gain = sensor == Camera::mono ? 3 : 6;
   c.gain_per_frame_rate = 0.2;  // λ ≤ 0.2 × frame rate: 3 s⁻¹ at 15 Hz
   c.integrate_ego_motion = true;
@@ -136,6 +140,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
     setup.moving_gain = std::min(setup.moving_gain, c.gain_per_frame_rate * d.frame_rate_hz);
   if (plan.gain > 0) setup.moving_gain = plan.gain;
   if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
+  if (plan.from_pixels && c.kf_accel_px_from_pixels > 0)
+    tuning.kf_acceleration_px = c.kf_accel_px_from_pixels;
   if (c.max_missing_frames >= 0) tuning.max_missing_frames = c.max_missing_frames;
   if (plan.max_missing_frames >= 0) tuning.max_missing_frames = plan.max_missing_frames;
   if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;

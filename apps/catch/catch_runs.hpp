@@ -30,6 +30,8 @@ struct Case {
   /// The KF's white-acceleration σ [px/s²] of this case (0: the setting's, or the plan's
   /// override).
   double kf_accel_px = 0;
+  /// The same when the features come from rendered images (`--from-pixels`; 0: `kf_accel_px`).
+  double kf_accel_px_from_pixels = 0;
   bool integrate_ego_motion = false;  ///< the servo's latency compensation by executed motion
   double gain = 0;                    ///< λ of the law [1/s] (0: the setting's)
   /// If > 0, λ is at most this × the camera's frame rate (features refreshed less often need a
@@ -67,8 +69,10 @@ thesis::ThesisRun run_imm(const Case& c, const sim::Scenario& sc, const thesis::
 /// The default configuration of a sensor: what parallax_catch runs with no case flags. The
 /// constant-velocity KF bank (with the ego-motion input, integrated over the frame's age) at
 /// σ_a = 1000 px/s² and the predictor feed-forward law at λ = 6 s⁻¹ (mono: 500 px/s², 3 s⁻¹),
-/// λ at most 0.2 × the frame rate:
-/// docs/catching.md gives the sweep it was chosen from and its check on other seeds.
+/// λ at most 0.2 × the frame rate. The stereo KF's σ_a follows the noise of the feed: 30 000
+/// px/s² from rendered images, whose detector is far more precise than the exact feed's
+/// 0–0.5 px noise. docs/catching.md gives the sweeps they were chosen from and their checks on
+/// other seeds.
 Case default_case(Camera sensor);
 
 /// What a Monte Carlo runs.
