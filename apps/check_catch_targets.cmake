@@ -7,9 +7,23 @@
 #   by chance that rarely; a servo change that costs 2 % of the grasps fails it.
 # - tracking error median of p50 <= 2 px and p95 <= 5 px (the targets), with no miss
 #   reported ok.
+# With -DFROM_PIXELS=ON -DSCENARIOS=16 -DMIN_GRASPED=15: the same from rendered images on 16
+# scenarios a rig (the default from images; measured 16/16 a rig, tracking p50 0.06 px and
+# p95 0.6-0.7 px). 15/16: for a true rate of 99.5 %, 2 or more misses in 16 have probability
+# 0.0028.
+if(NOT DEFINED SCENARIOS)
+  set(SCENARIOS 200)
+endif()
+if(NOT DEFINED MIN_GRASPED)
+  set(MIN_GRASPED 196)
+endif()
+set(feed "")
+if(FROM_PIXELS)
+  set(feed --from-pixels)
+endif()
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${EXE} --scenarios 200 --speed-max 0.05 --sensors parallel,verged
-                        --jobs 2 --out ${OUT} RESULT_VARIABLE rc OUTPUT_QUIET)
+execute_process(COMMAND ${EXE} --scenarios ${SCENARIOS} --speed-max 0.05 --sensors parallel,verged
+                        ${feed} --jobs 2 --out ${OUT} RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "parallax_catch failed: ${rc}")
 endif()
@@ -26,8 +40,9 @@ foreach(rig parallel verged)
       set(p50 ${CMAKE_MATCH_3})
       set(p95 ${CMAKE_MATCH_4})
       set(misses_ok ${CMAKE_MATCH_6})
-      if(NOT runs EQUAL 200 OR grasped LESS 196)
-        message(FATAL_ERROR "${rig}: ${grasped}/${runs} grasps, the target is >= 196/200")
+      if(NOT runs EQUAL SCENARIOS OR grasped LESS MIN_GRASPED)
+        message(FATAL_ERROR
+                "${rig}: ${grasped}/${runs} grasps, the target is >= ${MIN_GRASPED}/${SCENARIOS}")
       endif()
       if(p50 GREATER 2)
         message(FATAL_ERROR "${rig}: tracking error median ${p50} px, the target is <= 2 px")
