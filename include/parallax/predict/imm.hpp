@@ -139,17 +139,16 @@ class ImmFilter : public detail::FilterHealth<typename MA::Scalar> {
       const State d0 = model_.first.difference(x_[0], mixed);
       const State d1 = model_.first.difference(x_[1], mixed);
       const Covariance pm = w0 * (p_[0] + d0 * d0.transpose()) + w1 * (p_[1] + d1 * d1.transpose());
-      if (j == 0)
-        propagate(model_.first, dt, mixed, pm, x[j], p[j]);
-      else
-        propagate(model_.second, dt, mixed, pm, x[j], p[j]);
-    }
-    for (int j = 0; j < kModels; ++j) {
-      if (j == 0) {
-        finish_prediction(model_.first, ego * dt, x[j], p[j]);
-      } else {
-        finish_prediction(model_.second, ego * dt, x[j], p[j]);
-      }
+      with_model(j, [&](const auto& m) {
+        const Covariance f = m.jacobian(mixed, dt);
+        x[j] = m.propagate(mixed, dt);
+        p[j] = f * pm * f.transpose();
+        p[j] += m.process_noise(mixed, dt);
+        m.add_position(x[j], ego * dt);
+        m.normalize(x[j]);
+        p[j] = (S(0.5) * (p[j] + p[j].transpose())).eval();  // eval: p appears transposed
+        m.bound_covariance(p[j]);
+      });
       if (!all_finite(x[j]) || !all_finite(p[j])) return Status::degenerate;
       if (p[j].diagonal().maxCoeff() > config_.max_variance) {  // coasted too long: lost
         this->coasted_out_ = true;
@@ -179,7 +178,7 @@ class ImmFilter : public detail::FilterHealth<typename MA::Scalar> {
     std::array<Vec2<S>, kModels> nu;
     std::array<S, kModels> det, nis, log_l;
     for (int j = 0; j < kModels; ++j) {
-      nu[j] = z - (j == 0 ? model_.first.position(x_[j]) : model_.second.position(x_[j]));
+      with_model(j, [&](const auto& m) { nu[j] = z - m.position(x_[j]); });
       if (!detail::innovation_statistics(nu[j], p_[j], r_, s_inv[j], det[j], nis[j]))
         return Status::degenerate;
       log_l[j] = -S(0.5) * nis[j] - S(0.5) * std::log(det[j]);  // log N(ν; 0, S) + log 2π
@@ -188,7 +187,7 @@ class ImmFilter : public detail::FilterHealth<typename MA::Scalar> {
     {
       Mat2<S> si;
       S d;
-      const Vec2<S> nu_c = z - position();
+      const Vec2<S> nu_c = mu_[0] * nu[0] + mu_[1] * nu[1];  // z − position(): Σ μ_j = 1
       if (!detail::innovation_statistics(nu_c, covariance(), r_, si, d, combined_nis))
         combined_nis = std::numeric_limits<S>::infinity();
     }
@@ -211,10 +210,7 @@ class ImmFilter : public detail::FilterHealth<typename MA::Scalar> {
     std::array<Covariance, kModels> p = p_;
     for (int j = 0; j < kModels; ++j) {
       detail::joseph_update(nu[j], s_inv[j], r_, x[j], p[j]);
-      if (j == 0)
-        model_.first.normalize(x[j]);
-      else
-        model_.second.normalize(x[j]);
+      with_model(j, [&](const auto& m) { m.normalize(x[j]); });
       if (!all_finite(x[j]) || !all_finite(p[j])) return Status::degenerate;
     }
     x_ = x;
@@ -276,21 +272,13 @@ class ImmFilter : public detail::FilterHealth<typename MA::Scalar> {
   bool initializing() const noexcept { return awaiting_second_; }
 
  private:
-  template <class M>
-  static void propagate(const M& m, S dt, const State& x0, const Covariance& p0, State& x,
-                        Covariance& p) noexcept {
-    const Covariance f = m.jacobian(x0, dt);
-    x = m.propagate(x0, dt);
-    p = f * p0 * f.transpose();
-    p += m.process_noise(x0, dt);
-  }
-  template <class M>
-  static void finish_prediction(const M& m, const Vec2<S>& shift, State& x,
-                                Covariance& p) noexcept {
-    m.add_position(x, shift);
-    m.normalize(x);
-    p = (S(0.5) * (p + p.transpose())).eval();  // eval: p appears transposed on the right
-    m.bound_covariance(p);
+  /// Calls f with model j (0 the first, 1 the second): the two may be of different types.
+  template <class F>
+  void with_model(int j, F&& f) const noexcept {
+    if (j == 0)
+      f(model_.first);
+    else
+      f(model_.second);
   }
 
   /// The two-point start of both models (as `GaussianFilter::update`'s).
