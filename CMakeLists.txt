@@ -121,6 +121,14 @@ endif()
 if(PARALLAX_BUILD_TESTS OR PARALLAX_BUILD_BENCHMARKS)
   enable_testing()
 endif()
+# The tools the tests compare with (python3-opencv, python3-pil, ...) run on Debian's python3
+# first: another one earlier on PATH may lack them.
+if(PARALLAX_BUILD_TESTS)
+  find_program(PARALLAX_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT PARALLAX_PYTHON3)
+    find_program(PARALLAX_PYTHON3 python3)
+  endif()
+endif()
 
 # The thesis application (apps/thesis/), shared by the programs, tests and benchmarks; the
 # sanitizer pass's tests do not use it (tests/CMakeLists.txt).

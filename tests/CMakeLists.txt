@@ -114,11 +114,7 @@ parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estim
 parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp vision/test_marker_set.cpp)
 # Images written by another tool (PIL): the script runs first, as a ctest fixture; without
 # python3-pil it exits 77 (skipped) and the tests skip too.
-# Debian's python3 first: another one earlier on PATH may lack python3-pil.
-find_program(PARALLAX_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT PARALLAX_PYTHON3)
-  find_program(PARALLAX_PYTHON3 python3)
-endif()
+# PARALLAX_PYTHON3 is Debian's python3 (the top-level CMakeLists.txt).
 # A fixture: NAME runs SCRIPT ARGS... with Debian's python3 before the tests that require
 # FIXTURE; exit code 77 means skipped (its tool is not installed).
 function(parallax_tool_fixture name script fixture)
@@ -132,6 +128,12 @@ target_link_libraries(test_vision_pil PRIVATE parallax::parallax parallax_warnin
 target_compile_definitions(test_vision_pil PRIVATE PARALLAX_PIL_DIR="${CMAKE_CURRENT_BINARY_DIR}/pil")
 parallax_tool_fixture(vision_pil_images vision/pil_images.py pil_images ${CMAKE_CURRENT_BINARY_DIR}/pil)
 gtest_discover_tests(test_vision_pil DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED pil_images)
+# OpenCV's distortion models against the numbers python3-opencv computes (skipped without it).
+add_executable(test_camera_opencv camera/test_opencv_distortion.cpp)
+target_link_libraries(test_camera_opencv PRIVATE parallax::parallax parallax_warnings GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_camera_opencv PRIVATE PARALLAX_OPENCV_DISTORTION_DIR="${CMAKE_CURRENT_BINARY_DIR}/opencv_distortion")
+parallax_tool_fixture(camera_opencv_distortion camera/opencv_distortion.py opencv_distortion ${CMAKE_CURRENT_BINARY_DIR}/opencv_distortion)
+gtest_discover_tests(test_camera_opencv DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED opencv_distortion)
 # The optional OpenCV component, where OpenCV is installed (CI installs it).
 if(TARGET parallax::opencv)
   add_executable(test_vision_opencv vision/test_opencv.cpp)

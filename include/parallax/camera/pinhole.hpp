@@ -1,6 +1,7 @@
 /// @file
 /// The pinhole camera: intrinsics, pixel ↔ normalized conversion, projection of camera-frame
-/// points (thesis eqs 2.10–2.11, 2.26–2.29), with optional Brown–Conrady distortion.
+/// points (thesis eqs 2.10–2.11, 2.26–2.29), with optional lens distortion: OpenCV's
+/// Brown–Conrady model (plumb_bob, rational, thin prism, tilt) or the equidistant fisheye.
 #pragma once
 
 #include <cmath>
@@ -29,7 +30,8 @@ struct PinholeCamera {
   S fx = S(1), fy = S(1);     ///< focal lengths [px]
   S cx = S(0), cy = S(0);     ///< principal point [px]
   int width = 0, height = 0;  ///< image size [px]; 0 × 0 means unbounded (no outside_image)
-  std::optional<BrownConrady<S>> distortion;  ///< none: ideal pinhole
+  std::optional<BrownConrady<S>> distortion;  ///< OpenCV's model; none: ideal pinhole
+  std::optional<Equidistant<S>> fisheye;      ///< the fisheye model instead (not both)
 
   /// Throws `std::invalid_argument` naming the bad parameter.
   void validate() const {
@@ -41,13 +43,16 @@ struct PinholeCamera {
       throw std::invalid_argument("parallax::PinholeCamera: cx and cy must be finite [px]");
     if (width < 0 || height < 0)
       throw std::invalid_argument("parallax::PinholeCamera: width and height must be >= 0 [px]");
-    if (distortion) {
-      const BrownConrady<S>& d = *distortion;
-      if (!is_finite(d.k1) || !is_finite(d.k2) || !is_finite(d.p1) || !is_finite(d.p2) ||
-          !is_finite(d.k3))
-        throw std::invalid_argument(
-            "parallax::PinholeCamera: distortion coefficients k1, k2, p1, p2, k3 must be finite");
-    }
+    if (distortion && !distortion->finite())
+      throw std::invalid_argument(
+          "parallax::PinholeCamera: distortion coefficients (k1 ... k6, p1, p2, s1 ... s4, "
+          "tau_x, tau_y) must be finite");
+    if (fisheye && !fisheye->finite())
+      throw std::invalid_argument(
+          "parallax::PinholeCamera: fisheye coefficients k1 ... k4 must be finite");
+    if (distortion && fisheye)
+      throw std::invalid_argument(
+          "parallax::PinholeCamera: set distortion or fisheye, not both (one lens model)");
   }
 
   /// Pixel → ideal normalized point; undistorts when a model is set. On failure (non-finite
@@ -83,19 +88,27 @@ struct PinholeCamera {
       xy.setZero();
       return Status::non_finite_input;
     }
-    if (!distortion) {
+    if (!distortion && !fisheye) {
       xy = xd;
       return Status::ok;
     }
-    const Undistorted<S> u = distortion->undistort(xd);
+    const Undistorted<S> u = distortion ? distortion->undistort(xd) : fisheye->undistort(xd);
     xy = u.xy;
     return u.status;
   }
 
   /// Ideal normalized point → pixel; distorts when a model is set.
   Vec2<S> to_pixel(const Vec2<S>& xy) const noexcept {
-    const Vec2<S> xd = distortion ? distortion->distort(xy) : xy;
+    const Vec2<S> xd = distortion ? distortion->distort(xy) : fisheye ? fisheye->distort(xy) : xy;
     return Vec2<S>(fx * xd.x() + cx, fy * xd.y() + cy);
+  }
+
+  /// True when the ideal normalized point is inside the lens model's one-to-one range
+  /// (`BrownConrady::physical`, `Equidistant::physical`; always true without a model).
+  bool physical(const Vec2<S>& xy) const noexcept {
+    if (distortion) return distortion->physical(xy);
+    if (fisheye) return fisheye->physical(xy);
+    return true;
   }
 
   /// A camera-frame point [m] → pixel. Points with Z ≤ `min_depth` [m] are `behind_camera`
@@ -103,11 +116,11 @@ struct PinholeCamera {
   /// flagged `outside_image`; a finite point whose X/Z (or pixel) overflows is `invalid_depth`;
   /// a point beyond the distortion model's monotonic range (`BrownConrady::physical`: past
   /// the fold, where the polynomial turns back) is `degenerate`, with no pixel; unusable
-  /// intrinsics give `invalid_argument`.
+  /// intrinsics or a negative `min_depth` give `invalid_argument`.
   Projection<S> project(const Vec3<S>& p_camera, S min_depth = S(1e-6)) const noexcept {
     Projection<S> out;
-    if (!usable()) {
-      out.status = Status::invalid_argument;
+    if (!usable() || !(min_depth >= S(0))) {  // a negative (or NaN) min_depth would let
+      out.status = Status::invalid_argument;  // a point behind the camera through
       return out;
     }
     if (!all_finite(p_camera)) {
@@ -119,7 +132,7 @@ struct PinholeCamera {
       return out;
     }
     out.xy = p_camera.template head<2>() / p_camera.z();
-    if (distortion && all_finite(out.xy) && !distortion->physical(out.xy)) {
+    if (all_finite(out.xy) && !physical(out.xy)) {
       out.xy.setZero();
       out.status = Status::degenerate;
       return out;
