@@ -30,6 +30,13 @@ target_sources(parallax_robot PRIVATE robot_servo.cpp)  # the servo, its own uni
 if(TARGET parallax::opencv)
   target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
 endif()
+# Calibration steps on files (hand-eye), on the calibration-file component.
+if(TARGET parallax::calib)
+  parallax_add_app(parallax_calibrate calibrate.cpp)
+  target_link_libraries(parallax_calibrate PRIVATE parallax::calib)
+else()
+  message(STATUS "parallax: parallax_calibrate needs yaml-cpp: not built")
+endif()
 # 08: your own cameras and robot, on the two optional components.
 if(TARGET parallax::calib AND TARGET parallax::urdf)
   parallax_add_app(parallax_own_robot own_robot.cpp)
@@ -93,6 +100,16 @@ if(PARALLAX_BUILD_TESTS)
     add_test(NAME example_own_robot
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_own_robot> -DSRC=${PROJECT_SOURCE_DIR}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/check_own_robot.cmake)
+  endif()
+  # parallax_calibrate hand-eye on the stations of tests/calib/opencv_hand_eye.py: the pose it
+  # writes equals cv2.calibrateHandEye's (Park-Martin) to 1e-9.
+  if(TARGET parallax_calibrate AND PARALLAX_PYTHON3)
+    add_test(NAME example_calibrate_hand_eye
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_calibrate>
+                     -DIN=${PROJECT_BINARY_DIR}/tests/hand_eye_files
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/calibrate_out -DPY=${PARALLAX_PYTHON3}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_calibrate.cmake)
+    set_tests_properties(example_calibrate_hand_eye PROPERTIES FIXTURES_REQUIRED hand_eye_files)
   endif()
   # Tool manners: --help, unknown options, bad values, --out parents, signals.
   # parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.

@@ -1,6 +1,7 @@
 // The examples' one option parser ("tool manners"): every program declares its
 // options once, with their meaning, default and accepted range, and gets from that table
 //   --help / -h      usage with each option's meaning and default, on stdout, exit 0;
+//   --version        "<program> (parallax X.Y.Z)" on stdout, exit 0;
 //   unknown option   "unknown option --x", exit 2;
 //   bad value        "--port 0: must be an integer in [1, 65535]", exit 2;
 //   stray argument   "unexpected argument x", exit 2 (unless the program takes positionals);
@@ -19,6 +20,8 @@
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include "parallax/version.hpp"
 
 namespace cli {
 
@@ -135,6 +138,10 @@ class Parser {
         print_help(stdout);
         return 0;
       }
+      if (a == "--version") {
+        std::printf("%s (parallax %s)\n", program_.c_str(), PARALLAX_VERSION_STRING);
+        return 0;
+      }
       if (a.size() > 1 && a[0] == '-') {
         const Option* o = find(a);
         if (!o) return fail("unknown option " + a);
@@ -171,6 +178,8 @@ class Parser {
                    o.default_text.c_str());
     }
     std::fprintf(f, "  %-28s %s\n", "-h, --help", "this text, then exit 0");
+    std::fprintf(f, "  %-28s %s\n", "--version",
+                 "the program's and the library's version, then exit 0");
   }
 
  private:

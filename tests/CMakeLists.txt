@@ -12,6 +12,7 @@ function(parallax_add_test name)
 endfunction()
 
 parallax_add_test(test_core core/test_twist.cpp core/test_pinv.cpp core/test_small_matrix.cpp core/test_finite.cpp)
+parallax_add_test(test_hand_eye calib/test_hand_eye.cpp)
 parallax_add_test(test_camera camera/test_pinhole.cpp camera/test_distortion.cpp camera/test_features.cpp
                   camera/test_stereo_rig.cpp)
 parallax_add_test(test_interaction interaction/test_point.cpp interaction/test_stereo.cpp
@@ -148,9 +149,13 @@ if(TARGET parallax::calib)
   add_executable(test_calib calib/test_files.cpp)
   target_link_libraries(test_calib PRIVATE parallax::calib parallax_warnings GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_calib PRIVATE PARALLAX_CALIB_DIR="${CMAKE_CURRENT_BINARY_DIR}/calib_files"
+                             PARALLAX_REAL_DIR="${PROJECT_SOURCE_DIR}/../shared/real"
                              PARALLAX_PYTHON3="${PARALLAX_PYTHON3}")
   parallax_tool_fixture(calib_tool_files calib/tool_files.py calib_files ${CMAKE_CURRENT_BINARY_DIR}/calib_files)
-  gtest_discover_tests(test_calib DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED calib_files)
+  # Hand-eye stations and cv2.calibrateHandEye's solutions of them.
+  parallax_tool_fixture(calib_hand_eye_files calib/opencv_hand_eye.py hand_eye_files ${CMAKE_CURRENT_BINARY_DIR}/hand_eye_files)
+  target_compile_definitions(test_calib PRIVATE PARALLAX_HAND_EYE_DIR="${CMAKE_CURRENT_BINARY_DIR}/hand_eye_files")
+  gtest_discover_tests(test_calib DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED "calib_files;hand_eye_files")
 endif()
 # The optional URDF component, where urdfdom is installed (CI installs it). The
 # fixtures compute forward kinematics from the XML with numpy, independently of urdfdom.

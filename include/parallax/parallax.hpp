@@ -1,6 +1,7 @@
 /// @file
 /// Umbrella header of the library proper: every public header of core/, camera/, depth/,
-/// interaction/, predict/, control/ and robot/, and version.hpp. Two groups are left out on
+/// interaction/, predict/, control/ and robot/, calib/hand_eye.hpp (Eigen only, unlike the
+/// file loaders of calib/), and version.hpp. Two groups are left out on
 /// purpose and have umbrellas of their own:
 /// - `parallax/io.hpp` — the wire codecs and the UDP links (io/): POSIX sockets, not portable
 ///   C++, and not needed by a program that only computes twists;
@@ -11,6 +12,7 @@
 /// `tests/CMakeLists.txt` checks that every public header is reached by exactly these four.
 #pragma once
 
+#include "parallax/calib/hand_eye.hpp"
 #include "parallax/camera/distortion.hpp"
 #include "parallax/camera/features.hpp"
 #include "parallax/camera/pinhole.hpp"

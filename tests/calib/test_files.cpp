@@ -1,8 +1,10 @@
 // Calibration files (<parallax/calib/files.hpp>): files written by the real tools
 // (OpenCV's FileStorage from python3-opencv, ROS camera_calibration's layout; written by the
 // fixture tests/calib/tool_files.py), OpenCV's stereo convention X_r = R·X_l + T checked
-// against a rig built here independently, round trips, OpenCV reading our files, and every
-// bad-input case giving FileError naming the file and the key.
+// against a rig built here independently, round trips, OpenCV reading our files, the two
+// files of OpenCV's stereo_calib sample with the unit of T, ROS stereo pairs, the real files of
+// ../shared/real when that folder exists, and every bad-input case giving FileError naming the
+// file and the key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +14,7 @@
 #include <string>
 
 #include "parallax/calib/files.hpp"
+#include "parallax/calib/hand_eye.hpp"
 
 namespace {
 
@@ -274,8 +277,13 @@ TEST(CalibFileErrors, ANonPositiveFocalLength) {
 }
 
 TEST(CalibFileErrors, AnUnknownDistortionModel) {
-  const std::string p = scratch("model.yaml", replaced(kGoodRos, "plumb_bob", "equidistant"));
-  expect_file_error([&] { load_camera(p); }, p, "distortion_model", "equidistant");
+  const std::string p = scratch("model.yaml", replaced(kGoodRos, "plumb_bob", "kannala_brandt"));
+  expect_file_error([&] { load_camera(p); }, p, "distortion_model", "kannala_brandt");
+  const std::string f = scratch("fisheye5.yaml", replaced(kGoodRos, "plumb_bob", "equidistant"));
+  expect_file_error([&] { load_camera(f); }, f, "distortion_coefficients", "4 coefficients");
+  const std::string r =
+      scratch("rational5.yaml", replaced(kGoodRos, "plumb_bob", "rational_polynomial"));
+  expect_file_error([&] { load_camera(r); }, r, "distortion_coefficients", "8 coefficients");
   const std::string q =
       scratch("rational.yaml", replaced(replaced(kGoodRos, "cols: 5", "cols: 8"), "[0, 0, 0, 0, 0]",
                                         "[0, 0, 0, 0, 0, 0.1, 0, 0]"));
@@ -323,6 +331,291 @@ TEST(CalibFileErrors, AFailedLoadChangesNothing) {
   EXPECT_THROW(cam = load_camera(p), FileError);
   EXPECT_EQ(cam.fx, 400);
   EXPECT_EQ(cam.width, 320);
+}
+
+// ---- Stereo files as labs have them ------------------------------------------------------
+
+double rig_difference(const StereoRig<double>& a, const StereoRig<double>& b) {
+  return std::max((a.left_T_sensor.matrix() - b.left_T_sensor.matrix()).cwiseAbs().maxCoeff(),
+                  (a.right_T_sensor.matrix() - b.right_T_sensor.matrix()).cwiseAbs().maxCoeff());
+}
+
+// stereo_calib.cpp's two files, T in millimetres, 8-coefficient rational vectors.
+TEST(CalibStereoFiles, TheTwoFilesOfStereoCalibWithTheUnitOfT) {
+  REQUIRE_TOOL_FILE(intr, "intrinsics.yml");
+  REQUIRE_TOOL_FILE(extr, "extrinsics.yml");
+  const StereoCalibration s = load_stereo(intr, extr, 0.001);
+  EXPECT_LT(rig_difference(s.rig, expected_rig()), 1e-12);
+  EXPECT_NEAR(s.rig.baseline(), 0.12, 1e-12);
+  ASSERT_TRUE(s.left.distortion.has_value());
+  EXPECT_EQ(s.left.distortion->k6, -0.9257);
+  EXPECT_EQ(s.right.distortion->k6, -1.7445);
+  EXPECT_EQ(s.left.distortion->opencv_size(), 8);
+  EXPECT_EQ(s.left.width, 0);  // stereo_calib.cpp stores no image size
+  // In metres the same file says 120 m: refused, and the message says what to give.
+  expect_file_error([&] { load_stereo(intr, extr, 1.0); }, extr, "T", "metres_per_unit");
+  expect_file_error([&] { load_stereo(intr, extr, 1e-7); }, extr, "T", "outside [0.001, 3] m");
+  expect_file_error([&] { load_stereo(intr, extr, -1.0); }, extr, "T", "metres_per_unit");
+  expect_file_error([&] { load_stereo(intr, extr, NAN); }, extr, "T", "metres_per_unit");
+  // The intrinsics file given twice: no R in it, and the error names that file.
+  expect_file_error([&] { load_stereo(intr, intr, 0.001); }, intr, "R", "missing");
+}
+
+TEST(CalibStereoFiles, TAsAPlainListAndTheOneFileFormWithAUnit) {
+  const std::string text = stereo_text("[1, 0, 0, 0, 1, 0, 0, 0, 1]");
+  const std::string seq = scratch(
+      "stereo_seq.yml",
+      replaced(text, "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [-0.1, 0, 0]",
+               "T: [-100, 0, 0]"));
+  const StereoCalibration s = load_stereo(seq, 0.001);
+  EXPECT_NEAR(s.rig.baseline(), 0.1, 1e-15);
+  EXPECT_LT(rig_difference(s.rig, StereoRig<double>::parallel(0.1)), 1e-15);
+  expect_file_error([&] { load_stereo(seq); }, seq, "T", "100 units = 100 m");
+  const std::string two =
+      scratch("stereo_seq2.yml", replaced(text, "[-0.1, 0, 0]\n", "[-0.1, 0]\n"));
+  expect_file_error([&] { load_stereo(two); }, two, "T", "rows x cols");
+  const std::string bad = scratch(
+      "stereo_seq_bad.yml",
+      replaced(text, "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [-0.1, 0, 0]",
+               "T: [-0.1, zero, 0]"));
+  expect_file_error([&] { load_stereo(bad); }, bad, "T", "not a number");
+}
+
+// A ROS camera_calibration pair whose rectification OpenCV's stereoRectify computed from the
+// rig the fixture describes: the loaded rig is that rig, to the 5–8 digits the layout prints.
+TEST(CalibStereoFiles, ARosPairIsTheRigOpenCvRectified) {
+  REQUIRE_TOOL_FILE(left, "ros_left.yaml");
+  REQUIRE_TOOL_FILE(right, "ros_right.yaml");
+  const StereoCalibration s = load_stereo_ros(left, right);
+  EXPECT_LT(rig_difference(s.rig, expected_rig()), 2e-6);
+  EXPECT_NEAR(s.rig.baseline(), 0.12, 2e-6);
+  expect_c270(s.left, 1e-9);
+  EXPECT_NEAR(s.right.fx, 410.5, 1e-9);
+  EXPECT_NEAR(s.right.distortion->k3, 0.01, 1e-9);
+  // Swapped files: the left one must have Tx = 0.
+  expect_file_error([&] { load_stereo_ros(right, left); }, right, "projection_matrix",
+                    "right camera");
+}
+
+TEST(CalibStereoFiles, ARosPairsBadCasesNameTheFileAndKey) {
+  REQUIRE_TOOL_FILE(left, "ros_left.yaml");
+  REQUIRE_TOOL_FILE(right, "ros_right.yaml");
+  std::ifstream in(right);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A rectification matrix that is no rotation even to 1e-5.
+  const std::string r = scratch("ros_right_r.yaml", replaced(text, "0.96588905", "0.97588905"));
+  expect_file_error([&] { load_stereo_ros(left, r); }, r, "rectification_matrix", "rotation");
+  // A projection matrix that is not a rectified camera's.
+  const std::string p = scratch("ros_right_p.yaml", replaced(text, "0.     ,   1.     ,   0.     ]",
+                                                             "0.     ,   1.     ,   5.     ]"));
+  expect_file_error([&] { load_stereo_ros(left, p); }, p, "projection_matrix", "last row");
+  // Tx = 0 in the right file too: no baseline.
+  const std::string z = scratch("ros_right_z.yaml", replaced(text, "-53.4109", "0."));
+  expect_file_error([&] { load_stereo_ros(left, z); }, z, "projection_matrix", "baseline");
+  // The same layout in millimetres (Tx = −f′·B with B in mm): refused by the baseline range.
+  const std::string mm = scratch("ros_right_mm.yaml", replaced(text, "-53.4109", "-53410.9"));
+  expect_file_error([&] { load_stereo_ros(left, mm); }, mm, "projection_matrix", "outside");
+}
+
+TEST(CalibStereoFiles, RationalPrismTiltAndFisheyeCamerasRoundTrip) {
+  const double c[14] = {-0.31, 0.12,   0.001,   -0.0006, -0.02,  0.05,  0.01,
+                        0.004, 0.0021, -0.0004, -0.0017, 0.0003, 0.012, -0.008};
+  for (int n : {8, 12, 14}) {
+    PinholeCamera<double> cam = PinholeCamera<double>::logitech_c270();
+    cam.distortion = BrownConrady<double>::from_opencv(c, n);
+    const std::string o = scratch("cam_opencv_" + std::to_string(n) + ".yml", "");
+    save_camera(o, cam, CameraFormat::opencv);
+    const PinholeCamera<double> back = load_camera(o);
+    for (int i = 0; i < 14; ++i) EXPECT_EQ(back.distortion->opencv(i), cam.distortion->opencv(i));
+    const std::string r = scratch("cam_ros_" + std::to_string(n) + ".yaml", "");
+    if (n == 8) {
+      save_camera(r, cam, CameraFormat::ros);
+      std::ifstream in(r);
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      EXPECT_NE(text.find("distortion_model: rational_polynomial"), std::string::npos);
+      EXPECT_EQ(load_camera(r).distortion->k6, 0.004);
+    } else {
+      EXPECT_THROW(save_camera(r, cam, CameraFormat::ros), std::invalid_argument);
+    }
+  }
+  PinholeCamera<double> fish = PinholeCamera<double>::logitech_c270();
+  fish.distortion.reset();
+  fish.fisheye = Equidistant<double>{0.031, -0.012, 0.0043, -0.0011};
+  for (CameraFormat f : {CameraFormat::ros, CameraFormat::opencv}) {
+    const std::string p = scratch(f == CameraFormat::ros ? "fish.yaml" : "fish.yml", "");
+    save_camera(p, fish, f);
+    const PinholeCamera<double> back = load_camera(p);
+    ASSERT_TRUE(back.fisheye.has_value());
+    EXPECT_FALSE(back.distortion.has_value());
+    EXPECT_EQ(back.fisheye->k4, -0.0011);
+  }
+  StereoCalibration s{fish, fish, StereoRig<double>::verged(0.12, 0.2)};
+  const std::string sp = scratch("fish_stereo.yml", "");
+  save_stereo(sp, s);
+  const StereoCalibration sb = load_stereo(sp);
+  EXPECT_TRUE(sb.left.fisheye.has_value() && sb.right.fisheye.has_value());
+  EXPECT_LT(rig_difference(sb.rig, s.rig), 1e-12);
+  s.right = PinholeCamera<double>::logitech_c270();
+  EXPECT_THROW(save_stereo(sp, s), std::invalid_argument);
+}
+
+// ---- The real files of ../shared/real (written by other people; see its PROVENANCE.md) ----
+
+#define REQUIRE_REAL_FILE(var, name)                                   \
+  const std::string var = std::string(PARALLAX_REAL_DIR) + "/" + name; \
+  if (!std::filesystem::exists(var))                                   \
+    GTEST_SKIP() << var << " not found: the shared real files are not beside this clone";
+
+// TheDarkPhoenix/HexapodStereovision's stereo_calib.cpp output: 14-coefficient vectors with
+// k6, T in chessboard squares (|T| = 7.1376) whose size was not recorded.
+TEST(CalibRealFiles, AStereoCalibPairWithFourteenCoefficientsAndTInSquares) {
+  REQUIRE_REAL_FILE(intr, "calib/thedarkphoenix_hexapod_intrinsics.yml");
+  REQUIRE_REAL_FILE(extr, "calib/thedarkphoenix_hexapod_extrinsics.yml");
+  expect_file_error([&] { load_stereo(intr, extr, 1.0); }, extr, "T", "7.137");
+  const StereoCalibration s = load_stereo(intr, extr, 0.025);  // were the squares 25 mm
+  const double squares = std::sqrt(7.1373723983390196 * 7.1373723983390196 +
+                                   0.011632815733784030 * 0.011632815733784030 +
+                                   0.050933374348946348 * 0.050933374348946348);  // |T|
+  EXPECT_NEAR(s.rig.baseline(), squares * 0.025, 1e-12);
+  EXPECT_NEAR(s.left.fx, 637.34782461382213, 1e-12);
+  EXPECT_NEAR(s.right.cy, 257.93062162130525, 1e-12);
+  EXPECT_EQ(s.left.distortion->k6, -9.2566083569128121e-01);
+  EXPECT_EQ(s.right.distortion->k1, 1.3548059374199758e-01);
+  // Against the file's own R and T, and against its rectification: R1, R2 from the same
+  // stereoRectify make the two optical rows equal, so a point maps to one row in P1 and P2.
+  const YAML::Node e = YAML::LoadFile(extr);
+  const auto mat = [&](const char* key, int rows, int cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (int i = 0; i < rows * cols; ++i) m(i / cols, i % cols) = e[key]["data"][i].as<double>();
+    return m;
+  };
+  const Pose<double> right_T_left =
+      s.rig.right_T_sensor * s.rig.left_T_sensor.inverse(Eigen::Isometry);
+  EXPECT_LT((right_T_left.linear() - mat("R", 3, 3)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((right_T_left.translation() - 0.025 * mat("T", 3, 1)).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::MatrixXd r1 = mat("R1", 3, 3), r2 = mat("R2", 3, 3);
+  const Eigen::MatrixXd p1 = mat("P1", 3, 4), p2 = mat("P2", 3, 4);
+  for (const Vec3<double>& x_l : {Vec3<double>(0.1, -0.05, 1.0), Vec3<double>(-0.2, 0.1, 2.5)}) {
+    // P1, P2 are in the file's units (squares): rectified left and right points in squares.
+    // P2 maps the rectified left frame into the right image (OpenCV's and ROS's convention);
+    // the right camera's own point, rotated by R2, must land on the same pixel.
+    const Vec3<double> xl = r1 * (x_l / 0.025);
+    const Vec3<double> xr = r2 * ((right_T_left * x_l) / 0.025);
+    const Eigen::Vector3d ul = p1 * xl.homogeneous(), ur = p2 * xl.homogeneous();
+    const Eigen::Vector3d ur_own = p2.leftCols<3>() * xr;
+    EXPECT_NEAR(ul.y() / ul.z(), ur.y() / ur.z(), 1e-9);
+    EXPECT_NEAR(ur.x() / ur.z(), ur_own.x() / ur_own.z(), 1e-6);
+    EXPECT_NEAR(ur.y() / ur.z(), ur_own.y() / ur_own.z(), 1e-6);
+  }
+}
+
+// hyaguchijsk/ps4eye_tegra's ROS camera_calibration pair: baseline −Tx / f′ = 0.080181 m.
+TEST(CalibRealFiles, ARosCameraCalibrationStereoPair) {
+  REQUIRE_REAL_FILE(left, "calib/ps4eye_left.yaml");
+  REQUIRE_REAL_FILE(right, "calib/ps4eye_right.yaml");
+  const StereoCalibration s = load_stereo_ros(left, right);
+  EXPECT_NEAR(s.rig.baseline(), 34.364882 / 428.591565, 1e-9);
+  EXPECT_NEAR(s.left.fx, 425.075706, 1e-12);
+  EXPECT_NEAR(s.right.fy, 424.168846, 1e-12);
+  EXPECT_EQ(s.left.width, 640);
+  EXPECT_EQ(s.left.height, 400);
+  // The rectification property, computed from the files' R1, R2, P1, P2 read here: a point
+  // seen through the loaded rig lands on the same row of both rectified images, and its
+  // disparity is f′·B / Z.
+  const auto mat = [](const std::string& path, const char* key, int rows, int cols) {
+    const YAML::Node n = YAML::LoadFile(path);
+    Eigen::MatrixXd m(rows, cols);
+    for (int i = 0; i < rows * cols; ++i) m(i / cols, i % cols) = n[key]["data"][i].as<double>();
+    return m;
+  };
+  const Eigen::MatrixXd r1 = mat(left, "rectification_matrix", 3, 3);
+  const Eigen::MatrixXd r2 = mat(right, "rectification_matrix", 3, 3);
+  const Eigen::MatrixXd p1 = mat(left, "projection_matrix", 3, 4);
+  const Eigen::MatrixXd p2 = mat(right, "projection_matrix", 3, 4);
+  const Pose<double> right_T_left =
+      s.rig.right_T_sensor * s.rig.left_T_sensor.inverse(Eigen::Isometry);
+  for (const Vec3<double>& x_l : {Vec3<double>(0.1, -0.05, 1.0), Vec3<double>(-0.3, 0.2, 2.0)}) {
+    // P2 maps the rectified left frame into the right image (ROS's CameraInfo definition);
+    // the right camera's own point, rotated by R2, must land on the same pixel.
+    const Eigen::Vector3d xl = r1 * x_l, xr = r2 * (right_T_left * x_l);
+    const Eigen::Vector3d ul = p1 * xl.homogeneous(), ur = p2 * xl.homogeneous();
+    const Eigen::Vector3d ur_own = p2.leftCols<3>() * xr;
+    EXPECT_NEAR(ul.y() / ul.z(), ur.y() / ur.z(), 1e-9);
+    EXPECT_NEAR(ul.x() / ul.z() - ur.x() / ur.z(), 34.364882 / xl.z(), 1e-9);
+    // The files' rotations are printed to 6 decimals, hence the loose bound.
+    EXPECT_NEAR(ur.x() / ur.z(), ur_own.x() / ur_own.z(), 1e-3);
+    EXPECT_NEAR(ur.y() / ur.z(), ur_own.y() / ur_own.z(), 1e-3);
+  }
+}
+
+// ---- Hand-eye: the stations file, and the solver against cv2.calibrateHandEye ------------
+
+/// X from a line "label r00 ... r22 tx ty tz" of opencv_hand_eye.py's output.
+Pose<double> opencv_x(const std::string& path, const std::string& label) {
+  std::ifstream in(path);
+  std::string word;
+  while (in >> word) {
+    Pose<double> x = Pose<double>::Identity();
+    double v[12];
+    for (double& d : v) in >> d;
+    if (word != label) continue;
+    x.linear() << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+    x.translation() = Vec3<double>(v[9], v[10], v[11]);
+    return x;
+  }
+  ADD_FAILURE() << label << " not in " << path;
+  return Pose<double>::Identity();
+}
+
+#define REQUIRE_HAND_EYE_FILE(var, name)                                   \
+  const std::string var = std::string(PARALLAX_HAND_EYE_DIR) + "/" + name; \
+  if (!std::filesystem::exists(var))                                       \
+    GTEST_SKIP() << name << " not written (python3-opencv missing?)";
+
+TEST(CalibHandEye, EqualsOpenCvsParkMartinOnNoisyStations) {
+  for (const std::string set : {"exact", "noisy"}) {
+    SCOPED_TRACE(set);
+    REQUIRE_HAND_EYE_FILE(stations_path, "hand_eye_" + set + ".yaml");
+    const std::string cv = std::string(PARALLAX_HAND_EYE_DIR) + "/hand_eye_" + set + "_opencv.txt";
+    const HandEyeStations st = load_hand_eye_stations(stations_path);
+    ASSERT_EQ(st.base_T_flange.size(), 12u);
+    const HandEye he = solve_hand_eye(st.base_T_flange, st.sensor_T_target);
+    const Pose<double> park = opencv_x(cv, "park"), tsai = opencv_x(cv, "tsai"),
+                       truth = opencv_x(cv, "truth");
+    const double to_park = (he.flange_T_sensor.matrix() - park.matrix()).cwiseAbs().maxCoeff();
+    const double to_tsai = (he.flange_T_sensor.matrix() - tsai.matrix()).cwiseAbs().maxCoeff();
+    const double to_truth = (he.flange_T_sensor.matrix() - truth.matrix()).cwiseAbs().maxCoeff();
+    std::printf("hand-eye %s: |X - OpenCV Park| %.1e, |X - OpenCV Tsai| %.1e, |X - truth| %.1e\n",
+                set.c_str(), to_park, to_tsai, to_truth);
+    EXPECT_LT(to_park, 1e-9);
+    if (set == "exact") {
+      EXPECT_LT(to_truth, 1e-9);
+    } else {
+      // The noise moves X by far more than rounding: the agreement with Park is the method's,
+      // not the data's (Tsai's solution of the same stations is farther).
+      EXPECT_GT(to_tsai, 100 * to_park);
+      EXPECT_LT(to_truth, 0.01);
+    }
+  }
+}
+
+TEST(CalibHandEye, AStationsFileWithABadStationNamesIt) {
+  const std::string ok_pose = "{rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1], translation: [0, 0, 0.3]}";
+  const std::string p = scratch("stations_bad.yaml", "stations:\n  - base_T_flange: " + ok_pose +
+                                                         "\n    sensor_T_target: " + ok_pose +
+                                                         "\n  - base_T_flange: " + ok_pose + "\n");
+  expect_file_error([&] { load_hand_eye_stations(p); }, p, "stations[1].sensor_T_target",
+                    "missing");
+  const std::string q = scratch("stations_empty.yaml", "stations: []\n");
+  expect_file_error([&] { load_hand_eye_stations(q); }, q, "stations", "non-empty");
+  const std::string r = scratch(
+      "stations_rot.yaml",
+      "stations:\n  - base_T_flange: {rotation: [2, 0, 0, 0, 1, 0, 0, 0, 1], translation: [0, 0, "
+      "0]}\n    sensor_T_target: " +
+          ok_pose + "\n");
+  expect_file_error([&] { load_hand_eye_stations(r); }, r, "stations[0].base_T_flange.rotation",
+                    "not a rotation");
 }
 
 }  // namespace

@@ -75,6 +75,28 @@ if cv2 is not None:
     for name, value in (("M1", K), ("D1", D), ("M2", K2), ("D2", D2), ("R", R), ("T", T)):
         fs.write(name, value)
     fs.release()
+    # The two files of OpenCV's samples/cpp/stereo_calib.cpp: intrinsics (M1 D1 M2 D2, here
+    # 8-coefficient rational vectors as CALIB_RATIONAL_MODEL gives) and extrinsics (R T R1 R2
+    # P1 P2 Q from cv2.stereoRectify), T in millimetres as a calibration with 1 mm squares
+    # would give it.
+    D8 = np.array([[0.0371, -0.4591, 0.0008, -0.0011, 0.0, 0.0, 0.0, -0.9257]])
+    D8b = np.array([[0.1355, -0.9803, -0.0004, 0.0007, 0.0, 0.0, 0.0, -1.7445]])
+    fs = cv2.FileStorage(os.path.join(out, "intrinsics.yml"), cv2.FILE_STORAGE_WRITE)
+    for name, value in (("M1", K), ("D1", D8), ("M2", K2), ("D2", D8b)):
+        fs.write(name, value)
+    fs.release()
+    T_mm = T * 1000.0
+    R1, R2, P1, P2, Q, _, _ = cv2.stereoRectify(K, D8, K2, D8b, (320, 240), R, T_mm, flags=0,
+                                                alpha=-1)
+    fs = cv2.FileStorage(os.path.join(out, "extrinsics.yml"), cv2.FILE_STORAGE_WRITE)
+    for name, value in (("R", R), ("T", T_mm), ("R1", R1), ("R2", R2), ("P1", P1), ("P2", P2),
+                        ("Q", Q)):
+        fs.write(name, value)
+    fs.release()
+    # A ROS stereo pair as camera_calibration writes it (left.yaml, right.yaml): the raw
+    # intrinsics, and the rectification OpenCV's stereoRectify computes, in metres.
+    R1, R2, P1, P2, _, _, _ = cv2.stereoRectify(K, D, K2, D2, (320, 240), R, T, flags=0, alpha=0)
+    ros_pair = (R1, R2, P1, P2)
 
 
 def format_mat(x, precision):
@@ -108,6 +130,27 @@ ros = "\n".join([
 ])
 with open(os.path.join(out, "ros_camera.yaml"), "w") as f:
     f.write(ros)
+
+
+def ros_text(name, k, model, d, r, p):
+    return "\n".join([
+        "image_width: 320", "image_height: 240", "camera_name: " + name,
+        "camera_matrix:", "  rows: 3", "  cols: 3", "  data: " + format_mat(k.reshape(-1), 5),
+        "distortion_model: " + model, "distortion_coefficients:", "  rows: 1",
+        "  cols: %d" % d.size, "  data: [%s]" % ", ".join("%8f" % x for x in d.reshape(-1)),
+        "rectification_matrix:", "  rows: 3", "  cols: 3",
+        "  data: " + format_mat(r.reshape(-1), 8),
+        "projection_matrix:", "  rows: 3", "  cols: 4", "  data: " + format_mat(p.reshape(-1), 5),
+        ""])
+
+
+if cv2 is not None:
+    R1, R2, P1, P2 = ros_pair
+    with open(os.path.join(out, "ros_left.yaml"), "w") as f:
+        f.write(ros_text("narrow_stereo/left", K, "plumb_bob", D, R1, P1))
+    with open(os.path.join(out, "ros_right.yaml"), "w") as f:
+        f.write(ros_text("narrow_stereo/right", K2, "plumb_bob", D2, R2, P2))
+    np.savetxt(os.path.join(out, "ros_pair_projections.txt"), np.vstack([P1, P2]), fmt="%.17g")
 
 if cv2 is None:
     print("tool_files.py: cv2 missing (python3-opencv); OpenCV files not written; skipped")

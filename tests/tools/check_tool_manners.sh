@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Tool manners of every example program, one ctest. Usage:
 #   check_tool_manners.sh BIN_DIR WORK_DIR PORT
-# For each program: --help prints usage to stdout and exits 0; an unknown option says
+# For each program: --help prints usage to stdout and exits 0; --version prints
+# "<program> (parallax X.Y.Z)" and exits 0; an unknown option says
 # "unknown option --x" on stderr and exits 2; a bad value names the option; a stray argument
 # is refused. Then: --out creates missing parents; SIGINT / SIGTERM to a long-running tool
 # gives its summary and exit 130 / 143; a receiver that got no packet exits non-zero.
@@ -19,6 +20,7 @@ programs=(parallax_predictors parallax_demo parallax_stream parallax_receive
           parallax_relay parallax_catch)
 # Built only with its optional components (yaml-cpp, urdfdom).
 [ -x "$bin/parallax_own_robot" ] && programs+=(parallax_own_robot)
+[ -x "$bin/parallax_calibrate" ] && programs+=(parallax_calibrate)
 for p in "${programs[@]}"; do
   exe="$bin/$p"
   [ -x "$exe" ] || { fail "$p not built at $exe"; continue; }
@@ -27,6 +29,10 @@ for p in "${programs[@]}"; do
   [ "$rc" -eq 0 ] || fail "$p --help exit $rc (want 0)"
   grep -q "^usage: $p" "$work/out" || fail "$p --help: no usage line on stdout"
   [ -s "$work/err" ] && fail "$p --help wrote to stderr: $(head -c 200 "$work/err")"
+  "$exe" --version > "$work/out" 2> "$work/err"
+  rc=$?
+  [ "$rc" -eq 0 ] || fail "$p --version exit $rc (want 0)"
+  grep -qE "^$p \(parallax [0-9]+\.[0-9]+\.[0-9]+\)$" "$work/out" || fail "$p --version: $(cat "$work/out")"
   "$exe" --no-such-option > "$work/out" 2> "$work/err"
   rc=$?
   [ "$rc" -eq 2 ] || fail "$p --no-such-option exit $rc (want 2)"
