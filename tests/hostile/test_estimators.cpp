@@ -21,6 +21,27 @@ using namespace parallax::predict;
 using Kf = KalmanFilter<ConstantVelocity<double>>;
 using V2 = Vec2<double>;
 
+// ---- case 16: a capture gap beyond max_dt is not ok ------------------------------------
+
+TEST(HostileCase16, APointRestartedAfterAGapBeyondMaxDtSaysSo) {
+  FeatureBank<Kf, 2> bank;
+  FeatureBank<Kf, 2>::ImagePoints z;
+  z << 0.1, 0.3, 0.2, 0.4;  // point 0 at (0.1, 0.2), point 1 at (0.3, 0.4)
+  FeatureBank<Kf, 2>::Mask both{true, true};
+  ASSERT_EQ(bank.observe(0.0, z, both), Status::ok);
+  ASSERT_EQ(bank.observe(0.033, z, both), Status::ok);
+  EXPECT_EQ(bank.point_status(0), Status::ok);
+  // 60 s later (max_dt 10 s): the points start again from the measurement, and say why.
+  ASSERT_EQ(bank.observe(60.0, z, both), Status::ok);
+  EXPECT_EQ(bank.point_status(0), Status::invalid_argument);
+  EXPECT_EQ(bank.point_status(1), Status::invalid_argument);
+  EXPECT_FALSE(bank.missing(0));
+  EXPECT_EQ(bank.positions_at(60.0).col(0), V2(0.1, 0.2));
+  // The next frame is an ordinary update again.
+  ASSERT_EQ(bank.observe(60.033, z, both), Status::ok);
+  EXPECT_EQ(bank.point_status(0), Status::ok);
+}
+
 // ---- case 5: a two-point start over a vanishing interval ---------------------------------
 
 TEST(HostileCase05, KalmanTwoPointStartOverOneNanosecondIsRefused) {

@@ -245,6 +245,60 @@ TEST(HostileCase15, RigBaselineMustBePhysical) {
   EXPECT_THROW(StereoRig<double>::from_extrinsics(l, r), std::invalid_argument);
 }
 
+// ---- case 16: the last wrong statuses of the public API ----------------------------------
+
+TEST(HostileCase16, ANegativeMinDepthIsRefusedNotAPassForPointsBehind) {
+  const PinholeCamera<double> cam = PinholeCamera<double>::thesis_simulation();
+  EXPECT_EQ(cam.project(V3(0, 0, -1), -2.0).status, Status::invalid_argument);
+  EXPECT_EQ(cam.project(V3(0, 0, 1), std::nan("")).status, Status::invalid_argument);
+  EXPECT_EQ(cam.project(V3(0, 0, -1)).status, Status::behind_camera);
+}
+
+TEST(HostileCase16, ADefaultRigHasNoBaselineAndSaysSo) {
+  const StereoRig<double> rig;  // both cameras at the sensor's origin
+  const Triangulation<double> t = triangulate(rig, V2(0.1, 0), V2(0.05, 0));
+  EXPECT_EQ(t.status, Status::invalid_argument);
+  EXPECT_FALSE(t.valid);
+  EXPECT_EQ(t.point, V3::Zero());
+}
+
+TEST(HostileCase16, ATinyOrDenormalDepthIsAnInvalidDepth) {
+  Eigen::Matrix<double, 2, 6> l;
+  for (double z : {1e-300, 1e-200, 1e-7, kDenorm}) {
+    EXPECT_EQ(point_interaction(0.1, 0.1, z, l), Status::invalid_depth) << z;
+    EXPECT_EQ(l, (Eigen::Matrix<double, 2, 6>::Zero()));
+    EXPECT_EQ(point_interaction(1e10, 0.1, z, l), Status::invalid_depth) << z;  // x·(1/Z) overflows
+  }
+  EXPECT_EQ(point_interaction(0.1, 0.1, 1e-6, l), Status::ok);  // the floor itself: 1 µm
+  // Through the stereo matrix: a point 1e-300 m in front of a camera.
+  const StereoRig<double> rig = StereoRig<double>::parallel(0.1);
+  Eigen::Matrix<double, 4, 6> ls;
+  EXPECT_EQ(stereo_point_interaction(rig, V3(-0.05, 0, 1e-300), ls), Status::invalid_depth);
+}
+
+TEST(HostileCase16, SvdAndNormalEquationsKeepAScaledMatrixUntilItsInverseOverflows) {
+  Eigen::Matrix<double, 8, 6> l = Eigen::Matrix<double, 8, 6>::Zero();
+  l.topRows<6>() = Eigen::Matrix<double, 6, 6>::Identity() * 2;
+  l(6, 0) = 0.5;
+  l(7, 3) = -0.25;
+  for (double k : {1e-300, 1e-307}) {  // A⁺ ~ 1/k representable: ok
+    Eigen::Matrix<double, 6, 8> x;
+    EXPECT_EQ(pinv::Svd().compute(Eigen::Matrix<double, 8, 6>(l * k), x).status, Status::ok) << k;
+    EXPECT_EQ(pinv::NormalEquations().compute(Eigen::Matrix<double, 8, 6>(l * k), x).status,
+              Status::ok)
+        << k;
+  }
+  // Denormal entries: A⁺ would be ~1e310, beyond double: zero and degenerate (the floor).
+  Eigen::Matrix<double, 6, 8> x;
+  const pinv::Info<double> si = pinv::Svd().compute(Eigen::Matrix<double, 8, 6>(l * 1e-310), x);
+  EXPECT_EQ(si.status, Status::degenerate);
+  EXPECT_TRUE(x.isZero(0));
+  const pinv::Info<double> ni =
+      pinv::NormalEquations().compute(Eigen::Matrix<double, 8, 6>(l * 1e-310), x);
+  EXPECT_EQ(ni.status, Status::degenerate);
+  EXPECT_TRUE(x.isZero(0));
+}
+
 // ---- property tests ---------------------------------------------------------------------
 
 TEST(HostileProperty, CameraUnderRandomPointsPixelsAndIntrinsics) {

@@ -173,6 +173,9 @@ void fill_spectrum(const Vec& sigma, S relative_threshold, Info<S>& info) noexce
 /// `parallax::detail::thin_svd`, fixed size; a wide A is decomposed through Aᵀ).
 /// Singular values below `threshold · σ_max` are treated as zero (ViSP's default 1e-6).
 /// The accurate, slowest policy; reports rank and condition number exactly.
+/// Range: A is scaled by a power of two first, so any well-conditioned A whose A⁺ is
+/// representable is ok. The floor is A⁺'s own: when 1/σ_min would overflow (A's entries of
+/// denormal size, e.g. a unit-scale L times 1e-310), the result is zero and `degenerate`.
 class Svd {
  public:
   /// @param threshold relative singular-value cut-off, in [0, 1) (ViSP default 1e-6). The cut
@@ -339,7 +342,8 @@ class DampedLeastSquares {
 /// square of the condition number). Pivots below `threshold² · D_max` are dropped, so a
 /// rank-deficient A gives a bounded result and `Status::degenerate` — but not the minimum-norm
 /// pseudo-inverse; use `Svd` or `DampedLeastSquares` where rank loss is expected. The reported
-/// condition number is an estimate, `sqrt(D_max / D_min)` of the pivots.
+/// condition number is an estimate, `sqrt(D_max / D_min)` of the pivots. Range: as `Svd`'s
+/// (scaled first; zero and `degenerate` only where A⁺ itself would overflow).
 class NormalEquations {
  public:
   /// @param threshold relative singular-value cut, in [0, 1); pivots of the Gram matrix below

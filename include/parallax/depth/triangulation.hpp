@@ -22,7 +22,8 @@ template <class S>
 struct Triangulation {
   Vec3<S> point = Vec3<S>::Zero();
   bool valid = false;
-  Status status = Status::degenerate;  ///< ok, behind_camera, degenerate, non_finite_input, outlier
+  Status status = Status::degenerate;  ///< ok, behind_camera, degenerate, non_finite_input,
+                                       ///< outlier, invalid_argument (no baseline)
   /// How far the two rays miss each other: the length of their common perpendicular divided
   /// by the mean depth of its ends — unitless, about the disagreement of the two images in
   /// normalized coordinates (a pixel offset δ off the epipolar line gives ≈ δ/f). Set
@@ -79,6 +80,12 @@ Midpoint<S> midpoint(const StereoRig<S>& rig, const Vec2<S>& xy_l, const Vec2<S>
   const auto dot = [](const Vec3<S>& u, const Vec3<S>& w) {
     return u(0) * w(0) + u(1) * w(1) + u(2) * w(2);
   };
+  // Coincident centres (a default-constructed rig): no baseline, so no rig to triangulate with.
+  const S bmin = StereoRig<S>::min_baseline();
+  if (!(dot(m.w0, m.w0) >= bmin * bmin)) {
+    m.status = Status::invalid_argument;
+    return m;
+  }
   m.a = dot(m.dl, m.dl);
   m.b = dot(m.dl, m.dr);
   m.c = dot(m.dr, m.dr);
@@ -121,6 +128,11 @@ Triangulation<S> invalid(Status st) noexcept {
 /// on non-finite input; `outlier` (with `residual` set) when the rays miss each other by more
 /// than `max_residual` (see `Triangulation::residual`: the pair is not one point — off the
 /// epipolar line, a mismatched marker). The servo's `depth::Triangulated` passes 0.05.
+/// Which calls check the epipolar agreement: called directly with the default `max_residual`
+/// (∞), none — a pair 240 px off the epipolar line is `ok`, with its `residual` telling; the
+/// servo's triangulated depth (0.05) and the marker path (`vision::stereo_marker_features`,
+/// 0.05) do. A rig whose optical centres coincide (closer than
+/// `StereoRig::min_baseline`, e.g. default-constructed) is `invalid_argument`.
 template <class S>
 Triangulation<S> triangulate(const StereoRig<S>& rig, const Vec2<S>& xy_left,
                              const Vec2<S>& xy_right, S min_depth = S(1e-6),

@@ -12,6 +12,13 @@ namespace parallax {
 template <class S, int N>
 using MonoFeatures = Eigen::Matrix<S, 2 * N, 1>;
 
+/// The smallest depth an interaction matrix is formed at [m]: 1 µm, as `PinholeCamera::project`'s
+/// default `min_depth`. Below it 1/Z (up to 1e300 for Z = 1e-300) makes L's rows meaningless.
+template <class S>
+constexpr S min_interaction_depth() noexcept {
+  return S(1e-6);
+}
+
 namespace detail {
 /// Eq 2.21 from 1/Z, without checks: for callers that validated x, y and Z once for many
 /// points (the servo's fixed-depth path).
@@ -36,7 +43,8 @@ void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
 /// `L` of eq 2.21 written into `l` (see the value-returning overload below), with `l` zero
 /// unless ok. The status names the cause: non_finite_input for a NaN or infinite
 /// x, y or Z = NaN, and for a finite x, y so large that a row overflows (x² beyond the range);
-/// invalid_depth for Z ≤ 0, Z = +inf, or Z so small (e.g. denormal) that 1/Z overflows.
+/// invalid_depth for Z below `min_interaction_depth` (1 µm, the projection's own `min_depth`:
+/// also Z ≤ 0 and denormal Z, whose 1/Z would overflow or swamp the rows) and Z = +inf.
 template <class S>
 Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
   if (!is_finite(x) || !is_finite(y) || Z != Z) {
@@ -44,7 +52,7 @@ Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
     return Status::non_finite_input;
   }
   const S iz = S(1) / Z;
-  if (!(Z > S(0)) || !is_finite(Z) || !is_finite(iz)) {
+  if (!(Z >= min_interaction_depth<S>()) || !is_finite(Z) || !is_finite(iz)) {
     l.setZero();
     return Status::invalid_depth;
   }
@@ -60,8 +68,8 @@ Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
 /// normalized (x, y) and depth Z [m] (eq 2.21):
 ///   [ −1/Z   0    x/Z   xy      −(1+x²)   y ]
 ///   [  0   −1/Z   y/Z   1+y²    −xy      −x ]
-/// Z must be finite and > 0; otherwise the result is zero. Use the overload that returns a
-/// `Status` to tell.
+/// Z must be finite and ≥ 1 µm (`min_interaction_depth`); otherwise the result is zero. Use
+/// the overload that returns a `Status` to tell.
 template <class S>
 Eigen::Matrix<S, 2, 6> point_interaction(S x, S y, S Z) noexcept {
   Eigen::Matrix<S, 2, 6> l;

@@ -75,12 +75,16 @@ class FeatureBank {
     // prediction over a vanishing interval, and the bank's clock stays where the filters are.
     const bool advance = dt >= filters_[0].config().min_dt && dt > S(0);
     for (int i = 0; i < N; ++i) {
+      Status gap = Status::ok;
       if (advance) {
         const Status ps = filters_[i].predict(dt, Vec2<S>(ego.col(i)));
         if (ps != Status::ok) status_[i] = ps;
         // Not propagated (a gap beyond max_dt, a step that would overflow): what it holds is
         // of another time, so the point starts again at its next measurement.
-        if (ps != Status::ok && ps != Status::stale_input) missing_[i] = max_missing_ + 1;
+        if (ps != Status::ok && ps != Status::stale_input) {
+          missing_[i] = max_missing_ + 1;
+          gap = ps;
+        }
       }
       const Vec2<S> zi = z.col(i);
       if (!valid[i] || !all_finite(zi)) {
@@ -90,7 +94,11 @@ class FeatureBank {
       }
       if (missing_[i] > max_missing_) {  // lost (or never seen): start again here
         filters_[i].reset(zi);
-        status_[i] = Status::ok;
+        // Restarted because the gap could not be bridged: say so (the point holds the
+        // measurement, its velocity is lost), not ok.
+        status_[i] = gap;
+        missing_[i] = 0;
+        continue;
       } else {
         status_[i] = filters_[i].update(zi);
       }
@@ -130,7 +138,9 @@ class FeatureBank {
     for (int i = 0; i < N; ++i) n += lost(i) ? 0 : 1;
     return n;
   }
-  /// The outcome of point i in the last frame.
+  /// The outcome of point i in the last frame: ok, the update's status, stale_input (not
+  /// measured), non_finite_input, or the prediction's failure (invalid_argument for a gap
+  /// beyond `max_dt`) when the point had to start again from its measurement.
   Status point_status(int i) const noexcept { return status_[i]; }
   const F& filter(int i) const noexcept { return filters_[i]; }
 

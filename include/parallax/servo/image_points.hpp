@@ -36,7 +36,7 @@ struct MonoPoints : Feature<MonoPoints<S, N>> {
     // Eq 2.21 row by row, 1/Z once. The servo has checked s finite; a huge (finite) s that
     // overflows here is caught by the pseudo-inverse as non-finite input.
     const S iz = S(1) / static_cast<S>(d.z);
-    if (!(is_finite(iz) && iz > S(0))) {
+    if (!(static_cast<S>(d.z) >= min_interaction_depth<S>() && is_finite(iz))) {
       l.setZero();
       return Status::invalid_depth;
     }
