@@ -48,14 +48,15 @@ target_compile_features(parallax INTERFACE cxx_std_17)
 
 # Optional component: OpenCV (Debian: libopencv-dev) for PNG/JPEG files and the
 # zero-copy cv::Mat view, <parallax/vision/opencv.hpp>. The core, its tests and the demo build
-# without it. Not exported by the install rules: a consumer links OpenCV and includes the
-# header itself (docs/vision.md).
+# without it. Installed as the component `opencv`: find_package(parallax COMPONENTS opencv).
 find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
 if(OpenCV_FOUND)
   add_library(parallax_opencv INTERFACE)
   add_library(parallax::opencv ALIAS parallax_opencv)
+  set_target_properties(parallax_opencv PROPERTIES EXPORT_NAME opencv)
   target_link_libraries(parallax_opencv INTERFACE parallax ${OpenCV_LIBS})
-  target_include_directories(parallax_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+  # OpenCV's imported targets carry their include directories where it is installed.
+  target_include_directories(parallax_opencv SYSTEM INTERFACE $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
   target_compile_definitions(parallax_opencv INTERFACE PARALLAX_HAVE_OPENCV=1)
   message(STATUS "parallax: OpenCV ${OpenCV_VERSION} found: parallax::opencv (PNG/JPEG files, cv::Mat views)")
 else()
@@ -63,12 +64,13 @@ else()
 endif()
 
 # Optional component: calibration files, <parallax/calib/files.hpp>, on yaml-cpp
-# (Debian: libyaml-cpp-dev; docs/calibration.md says why yaml-cpp). Not exported by the
-# install rules, like parallax::opencv.
+# (Debian: libyaml-cpp-dev; docs/calibration.md says why yaml-cpp). Installed as the
+# component `calib`.
 find_package(yaml-cpp QUIET)
 if(TARGET yaml-cpp)
   add_library(parallax_calib INTERFACE)
   add_library(parallax::calib ALIAS parallax_calib)
+  set_target_properties(parallax_calib PROPERTIES EXPORT_NAME calib)
   target_link_libraries(parallax_calib INTERFACE parallax yaml-cpp)
   message(STATUS "parallax: yaml-cpp ${yaml-cpp_VERSION} found: parallax::calib (ROS / OpenCV calibration files)")
 else()
@@ -76,11 +78,12 @@ else()
 endif()
 
 # Optional component: robots from URDF, <parallax/robot/urdf.hpp>, on urdfdom
-# (Debian: liburdfdom-dev). Not exported by the install rules.
+# (Debian: liburdfdom-dev). Installed as the component `urdf`.
 find_package(urdfdom QUIET)
 if(TARGET urdfdom::urdfdom_model)
   add_library(parallax_urdf INTERFACE)
   add_library(parallax::urdf ALIAS parallax_urdf)
+  set_target_properties(parallax_urdf PROPERTIES EXPORT_NAME urdf)
   target_link_libraries(parallax_urdf INTERFACE parallax urdfdom::urdfdom_model)
   message(STATUS "parallax: urdfdom found: parallax::urdf (robots from URDF)")
 else()
@@ -98,6 +101,15 @@ if(PARALLAX_INSTALL)
   install(DIRECTORY include/parallax DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(PARALLAX_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/parallax)
   install(EXPORT parallaxTargets NAMESPACE parallax:: DESTINATION ${PARALLAX_CMAKE_DIR})
+  # The optional components, each its own export set: parallaxConfig.cmake finds a component's
+  # dependency for the consumer before it includes the component's targets.
+  foreach(component opencv calib urdf)
+    if(TARGET parallax_${component})
+      install(TARGETS parallax_${component} EXPORT parallax_${component}Targets)
+      install(EXPORT parallax_${component}Targets NAMESPACE parallax::
+              DESTINATION ${PARALLAX_CMAKE_DIR})
+    endif()
+  endforeach()
   configure_package_config_file(cmake/parallaxConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/parallaxConfig.cmake
     INSTALL_DESTINATION ${PARALLAX_CMAKE_DIR})
@@ -115,6 +127,36 @@ if(PARALLAX_INSTALL)
   string(REGEX REPLACE "/$" "" PARALLAX_PC_PREFIX "${PARALLAX_PC_PREFIX}")
   configure_file(cmake/parallax.pc.in ${CMAKE_CURRENT_BINARY_DIR}/parallax.pc @ONLY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/parallax.pc DESTINATION ${PARALLAX_PC_DIR})
+
+  # `cpack -G DEB` in the build directory: one package, parallax, with the headers, the CMake
+  # package (and its components) and the programs in /usr/bin. Depends: what the headers and
+  # the installed components need to build a consumer (Eigen, yaml-cpp, urdfdom), and the
+  # shared libraries the programs link, found by dpkg-shlibdeps. OpenCV's headers are a
+  # Recommends: the opencv component wants them, the rest does not.
+  set(CPACK_PACKAGE_NAME parallax)
+  set(CPACK_PACKAGE_VENDOR "The Parallax developers")
+  set(CPACK_PACKAGE_CONTACT "The Parallax developers <parallax@localhost>")
+  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+  set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+  set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+  set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+  set(CPACK_DEBIAN_PACKAGE_SECTION science)
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev (>= 3.4)")
+  if(TARGET parallax_calib)
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libyaml-cpp-dev")
+  endif()
+  if(TARGET parallax_urdf)
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", liburdfdom-dev")
+  endif()
+  if(TARGET parallax_opencv)
+    set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev")
+  endif()
+  find_program(PARALLAX_DPKG_SHLIBDEPS dpkg-shlibdeps)
+  if(PARALLAX_DPKG_SHLIBDEPS)
+    set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  endif()
+  set(CPACK_GENERATOR DEB)
+  include(CPack)
 endif()
 
 # Before any add_test: the examples' and benchmarks' smoke tests register only once testing is on.

@@ -4,6 +4,9 @@ function(parallax_add_app target source)
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE parallax::parallax parallax_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # thesis/, cli.hpp
+  if(PARALLAX_INSTALL)
+    install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endfunction()
 
 parallax_add_app(parallax_predictors predictors.cpp)

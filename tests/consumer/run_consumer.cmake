@@ -8,6 +8,70 @@ endfunction()
 
 file(REMOVE_RECURSE ${WORK_DIR})
 set(extra "")
+if(MODE STREQUAL "components" OR MODE STREQUAL "deb")
+  # The optional components from an installation: `cmake --install` into a staging prefix,
+  # or the .deb that `cpack -G DEB` makes, unpacked as dpkg would install it.
+  if(MODE STREQUAL "components")
+    set(prefix ${WORK_DIR}/stage)
+    run(${CMAKE_COMMAND} --install ${PARALLAX_BINARY_DIR} --prefix ${prefix})
+  else()
+    run(${CPACK_COMMAND} -G DEB --config ${PARALLAX_BINARY_DIR}/CPackConfig.cmake -B ${WORK_DIR}/pkg)
+    file(GLOB debs ${WORK_DIR}/pkg/parallax_*.deb)
+    list(LENGTH debs n)
+    if(NOT n EQUAL 1)
+      message(FATAL_ERROR "cpack -G DEB made ${n} packages in ${WORK_DIR}/pkg, expected 1")
+    endif()
+    execute_process(COMMAND dpkg-deb --field ${debs} Package Version Depends OUTPUT_VARIABLE fields)
+    message(STATUS "${debs}:\n${fields}")
+    if(NOT fields MATCHES "Version: ${EXPECTED_VERSION}" OR NOT fields MATCHES "libeigen3-dev")
+      message(FATAL_ERROR "unexpected control fields:\n${fields}")
+    endif()
+    run(dpkg-deb -x ${debs} ${WORK_DIR}/root)
+    set(prefix ${WORK_DIR}/root/usr)
+    # The programs are in it and answer --version.
+    execute_process(COMMAND ${prefix}/bin/parallax_demo --version OUTPUT_VARIABLE v RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0 OR NOT v MATCHES "parallax_demo \\(parallax ${EXPECTED_VERSION}\\)")
+      message(FATAL_ERROR "the packaged parallax_demo --version: exit ${rc}, '${v}'")
+    endif()
+  endif()
+  foreach(f share/cmake/parallax/parallax_calibTargets.cmake share/cmake/parallax/parallax_urdfTargets.cmake
+            bin/parallax_calibrate include/parallax/calib/files.hpp)
+    if(NOT EXISTS ${prefix}/${f})
+      message(FATAL_ERROR "the installation has no ${f}")
+    endif()
+  endforeach()
+  run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${prefix}
+      -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+  execute_process(COMMAND ${WORK_DIR}/build/consumer WORKING_DIRECTORY ${WORK_DIR}/build RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the components consumer failed (${rc})")
+  endif()
+  # A component whose dependency the consumer cannot find fails, naming the Debian package; a
+  # name that is no component fails, naming the components.
+  file(WRITE ${WORK_DIR}/missing/CMakeLists.txt
+       "cmake_minimum_required(VERSION 3.21)\nproject(missing LANGUAGES CXX)\n"
+       "find_package(parallax REQUIRED COMPONENTS \${WANT})\n")
+  foreach(case "calib;-DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=TRUE;apt-get install libyaml-cpp-dev"
+               "urdf;-DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=TRUE;apt-get install liburdfdom-dev"
+               "nosuch;-DUNUSED=1;'nosuch' is not a parallax component")
+    list(GET case 0 want)
+    list(GET case 1 flag)
+    list(GET case 2 expect)
+    file(REMOVE_RECURSE ${WORK_DIR}/missing/build)
+    execute_process(COMMAND ${CMAKE_COMMAND} -S ${WORK_DIR}/missing -B ${WORK_DIR}/missing/build
+                            -DCMAKE_PREFIX_PATH=${prefix} -DWANT=${want} ${flag}
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    string(REPLACE "\n" " " err_line "${err}")
+    string(REGEX REPLACE " +" " " err_line "${err_line}")
+    if(rc EQUAL 0 OR NOT err_line MATCHES "${expect}")
+      message(FATAL_ERROR "find_package(parallax COMPONENTS ${want}) with ${flag}: exit ${rc}, "
+                          "expected a failure naming '${expect}':\n${err}")
+    endif()
+  endforeach()
+  message(STATUS "consumer ${MODE}: passed")
+  return()
+endif()
 if(MODE STREQUAL "find_package")
   set(stage ${WORK_DIR}/stage)
   run(${CMAKE_COMMAND} --install ${PARALLAX_BINARY_DIR} --prefix ${stage})

@@ -1,0 +1,26 @@
+// A downstream program on the installed calib and urdf components: it writes a camera and a
+// two-joint URDF, reads them back through parallax, and exits 0 when both agree.
+#include <cstdio>
+#include <fstream>
+#include <parallax/calib/files.hpp>
+#include <parallax/robot/urdf.hpp>
+
+int main() {
+  const parallax::PinholeCamera<double> cam = parallax::PinholeCamera<double>::logitech_c270();
+  parallax::calib::save_camera("consumer_camera.yaml", cam);
+  const parallax::PinholeCamera<double> back = parallax::calib::load_camera("consumer_camera.yaml");
+  std::ofstream("consumer_arm.urdf") << R"(<?xml version="1.0"?>
+<robot name="two">
+  <link name="base"/><link name="l1"/><link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="tip"/>
+    <origin xyz="0.2 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>)";
+  const parallax::robot::UrdfChain arm =
+      parallax::robot::load_urdf("consumer_arm.urdf", "base", "tip");
+  const bool ok = back.fx == cam.fx && arm.joints() == 2;
+  std::printf("consumer (calib, urdf): camera fx %.5f, %d joints: %s\n", back.fx, arm.joints(),
+              ok ? "ok" : "WRONG");
+  return ok ? 0 : 1;
+}
