@@ -49,6 +49,9 @@ else()
 endif()
 
 if(PARALLAX_BUILD_TESTS)
+  # The multi-process tests use fixed loopback ports 27600-27699: below Linux's ephemeral range
+  # (32768-60999), so that no socket another test opens (port 0, a client's source port) can
+  # take one of them while they run.
   # The programs must run; the predictor program's CSV must have the documented shape.
   add_test(NAME example_predictors_csv
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_predictors>
@@ -83,7 +86,7 @@ if(PARALLAX_BUILD_TESTS)
   set_tests_properties(example_catch_targets_pixels PROPERTIES PROCESSORS 2)
   add_test(NAME example_stream_receive
            COMMAND ${CMAKE_COMMAND} -DSTREAM=$<TARGET_FILE:parallax_stream>
-                   -DRECEIVE=$<TARGET_FILE:parallax_receive> -DPORT=47613
+                   -DRECEIVE=$<TARGET_FILE:parallax_receive> -DPORT=27613
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stream_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stream.cmake)
   set_tests_properties(example_stream_receive PROPERTIES RUN_SERIAL TRUE)
@@ -116,7 +119,7 @@ if(PARALLAX_BUILD_TESTS)
   endif()
   # Tool manners: --help, unknown options, bad values, --out parents, signals.
   # parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.
-  set(bcap_port 47650)
+  set(bcap_port 27650)
   foreach(case session sigint error buf_full frozen killed)
     add_test(NAME example_bcap_${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_bcap_session.sh
@@ -127,7 +130,7 @@ if(PARALLAX_BUILD_TESTS)
   endforeach()
   # The thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
   # grasp beside the in-process run, and its faults; one case a test, ports base .. base + 4.
-  set(lab_port 47660)
+  set(lab_port 27660)
   foreach(case grasp vision_killed lossy robot_sigint rc8_killed)
     add_test(NAME example_lab_${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
@@ -137,7 +140,7 @@ if(PARALLAX_BUILD_TESTS)
   endforeach()
   add_test(NAME example_tool_manners
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh
-                   $<TARGET_FILE_DIR:parallax_demo> ${CMAKE_CURRENT_BINARY_DIR}/tool_manners 47640)
+                   $<TARGET_FILE_DIR:parallax_demo> ${CMAKE_CURRENT_BINARY_DIR}/tool_manners 27640)
   set_tests_properties(example_tool_manners PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "tool manners: all checks passed")
 endif()

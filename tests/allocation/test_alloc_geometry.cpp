@@ -33,6 +33,33 @@ TYPED_TEST(NoAllocationGeometry, PixelsToFeatures) {
   EXPECT_TRUE(mono.allFinite() && stereo.allFinite());
 }
 
+// OpenCV's full model (rational, thin prism, tilt) and the fisheye: projection and
+// undistortion of every frame stay allocation-free.
+TYPED_TEST(NoAllocationGeometry, FullDistortionAndFisheyeModels) {
+  using S = TypeParam;
+  using namespace parallax;
+  const S c[14] = {S(-0.31), S(0.12),   S(0.001),   S(-0.0006), S(-0.02),  S(0.05),  S(0.01),
+                   S(0.004), S(0.0021), S(-0.0004), S(-0.0017), S(0.0003), S(0.012), S(-0.008)};
+  PinholeCamera<S> full = PinholeCamera<S>::thesis_simulation();
+  full.distortion = BrownConrady<S>::from_opencv(c, 14);
+  PinholeCamera<S> fish = PinholeCamera<S>::thesis_simulation();
+  fish.fisheye = Equidistant<S>{S(0.031), S(-0.012), S(0.0043), S(-0.0011)};
+  S sink = 0;
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 1000; ++k) {
+      const Vec3<S> p(S(0.001) * S(k % 100), S(-0.05), S(0.5));
+      for (const PinholeCamera<S>* cam : {&full, &fish}) {
+        const Projection<S> pr = cam->project(p);
+        Vec2<S> xy;
+        (void)cam->to_normalized(pr.uv, xy);
+        sink += xy.x();
+      }
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
 TYPED_TEST(NoAllocationGeometry, GeometryInteractionTriangulationAndPinv) {
   using S = TypeParam;
   using namespace parallax;
