@@ -120,7 +120,7 @@ if(PARALLAX_BUILD_TESTS)
   # Tool manners: --help, unknown options, bad values, --out parents, signals.
   # parallax_stream's b-CAP session against parallax_rc8_sim, one fault a test.
   set(bcap_port 27650)
-  foreach(case session sigint error buf_full frozen killed)
+  foreach(case session sigint error buf_full frozen killed tcp_session tcp_killed denso_python)
     add_test(NAME example_bcap_${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_bcap_session.sh
                      $<TARGET_FILE_DIR:parallax_stream> ${CMAKE_CURRENT_BINARY_DIR}/bcap_session ${bcap_port} ${case})

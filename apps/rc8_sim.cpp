@@ -1,10 +1,11 @@
-// 09 — parallax_rc8_sim: a simulated DENSO RC8 controller on UDP. It answers b-CAP
+// 09 — parallax_rc8_sim: a simulated DENSO RC8 controller on UDP or TCP. It answers b-CAP
 // as the controller of a VP-6242 would (parallax/sim/rc8_sim.hpp says what it plays and
 // docs/io.md, "The simulated RC8", what is DENSO's and what is ours) and logs every request it
 // took or refused. It is the controller of parallax_stream's and parallax_robot's tests, and a
 // safe first target for a lab's own b-CAP code.
 //
-//   parallax_rc8_sim [--host 127.0.0.1] [--port 5007] [--log FILE] [--duration S]
+//   parallax_rc8_sim [--transport udp|tcp] [--host 127.0.0.1] [--port 5007] [--log FILE]
+//   [--duration S]
 //                    [--cycle-ms 8] [--missed-cycles 3] [--buffer 4]
 //                    [--buf-full-after N --buf-full-count K] [--error-after N [--error-code HEX]]
 //                    [--freeze-after N] [--exit-on-service-stop]
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <parallax/io/rt_loop.hpp>
 #include <parallax/sim/rc8_sim.hpp>
 #include <string>
@@ -29,6 +31,8 @@ using parallax::sim::Rc8Config;
 using parallax::sim::Rc8LogEntry;
 using parallax::sim::Rc8Sim;
 using parallax::sim::serve_one;
+using parallax::sim::serve_one_tcp;
+using parallax::sim::TcpServe;
 
 void write_log(std::FILE* f, const Rc8LogEntry& e) {
   if (!f) return;
@@ -48,22 +52,25 @@ void write_log(std::FILE* f, const Rc8LogEntry& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string host = "127.0.0.1", log_path, error_code = "0xA0000107";
+  std::string host = "127.0.0.1", log_path, error_code = "0xA0000107", transport = "udp";
   int port = kDefaultPort, missed = 3, buffer = 4, buf_full_count = 0;
   long buf_full_after = -1, error_after = -1, freeze_after = -1;
   double duration = 0, cycle_ms = 8;
   bool exit_on_stop = false;
   cli::Parser cli(
       "parallax_rc8_sim",
-      "[--host H] [--port P] [--log FILE] [--duration S] [--cycle-ms MS] [--missed-cycles N]\n"
+      "[--transport udp|tcp] [--host H] [--port P] [--log FILE] [--duration S] [--cycle-ms MS]\n"
+      "       [--missed-cycles N]"
       "       [--buffer N] [--buf-full-after N --buf-full-count K] [--error-after N [--error-code "
       "HEX]]\n"
       "       [--freeze-after N] [--exit-on-service-stop]",
-      "A simulated DENSO RC8 that answers b-CAP over UDP: the session state machine,\n"
+      "A simulated DENSO RC8 that answers b-CAP over UDP or TCP: the session state machine,\n"
       "slave mode (J type) with its buffer and 8 ms cycle, the VP-6242's joint limits and a\n"
       "joint speed, E_BUF_FULL, and a log of every request it accepted or refused.");
+  cli.choice("--transport", &transport, {"udp", "tcp"},
+             "b-CAP over UDP datagrams or a TCP stream (one client at a time)");
   cli.text("--host", &host, "H", "address to listen on");
-  cli.integer("--port", &port, "[1, 65535]", "UDP port (DENSO's b-CAP port is 5007)");
+  cli.integer("--port", &port, "[1, 65535]", "UDP or TCP port (DENSO's b-CAP port is 5007)");
   cli.text("--log", &log_path, "FILE", "write one line per request to FILE");
   cli.number("--duration", &duration, "[0, 3600]", "s",
              "stop after this long (0: run until a signal)");
@@ -111,17 +118,24 @@ int main(int argc, char** argv) {
   const RealtimeReport rt = try_realtime(85);
   std::printf("parallax_rc8_sim: %s\n", rt.notice.c_str());
   try {
-    UdpSocket socket = UdpSocket::bind(host, static_cast<std::uint16_t>(port));
+    const bool tcp = transport == "tcp";
+    UdpSocket socket;
+    TcpListener listener;
+    std::optional<TcpStream> conn;
+    if (tcp)
+      listener = TcpListener::bind(host, static_cast<std::uint16_t>(port));
+    else
+      socket = UdpSocket::bind(host, static_cast<std::uint16_t>(port));
     Rc8Sim sim(c);
     const auto start = std::chrono::steady_clock::now();
     auto now = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
     std::printf(
-        "parallax_rc8_sim: listening on %s (cycle %.1f ms, buffer %d, %d missed cycles "
+        "parallax_rc8_sim: listening on %s %s (cycle %.1f ms, buffer %d, %d missed cycles "
         "tolerated)\n",
-        Endpoint::describe(host, static_cast<std::uint16_t>(port)).c_str(), cycle_ms, buffer,
-        missed);
+        tcp ? "TCP" : "UDP", Endpoint::describe(host, static_cast<std::uint16_t>(port)).c_str(),
+        cycle_ms, buffer, missed);
     std::fflush(stdout);
     long requests = 0, refused = 0, dropped = 0;
     bool frozen = false, stopped = false;
@@ -133,14 +147,35 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         if (log) std::fprintf(log, "%.6f frozen: no more answers\n", now());
       }
+      if (tcp && !conn) {
+        conn = listener.accept(5);
+        if (conn && log) std::fprintf(log, "%.6f TCP connection accepted\n", now());
+        continue;
+      }
       if (frozen) {
         std::uint8_t buf[1024];
         std::size_t n = 0;
-        if (socket.receive(buf, sizeof buf, &n, 5) == IoStatus::ok) ++dropped;
+        if (tcp) {
+          if (conn->receive_exact(buf, 1, 5) == IoStatus::ok) ++dropped;  // bytes, over TCP
+        } else if (socket.receive(buf, sizeof buf, &n, 5) == IoStatus::ok) {
+          ++dropped;
+        }
         continue;
       }
       Rc8LogEntry e;
-      if (!serve_one(socket, sim, now, 2, &e)) continue;
+      if (tcp) {
+        const TcpServe served = serve_one_tcp(*conn, sim, now, 2, &e);
+        if (served == TcpServe::idle) continue;
+        if (served != TcpServe::served) {
+          if (log)
+            std::fprintf(log, "%.6f TCP connection %s\n", now(),
+                         served == TcpServe::garbled ? "closed: not b-CAP framing" : "closed");
+          conn.reset();
+          continue;
+        }
+      } else if (!serve_one(socket, sim, now, 2, &e)) {
+        continue;
+      }
       ++requests;
       if (!e.malformed && e.hresult < 0) ++refused;
       write_log(log, e);

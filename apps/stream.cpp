@@ -16,6 +16,7 @@
 //
 //   parallax_stream [--host H] [--port P] [--codec raw|framed|bcap] [--rate HZ] [--duration S]
 //                   [--bcap-handle N] [--no-session] [--timeout-ms MS] [--attempts N]
+//                   [--bcap-transport udp|tcp]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -46,7 +47,19 @@ struct Options {
   std::int32_t handle = 0;
   bool no_session = false;
   int timeout_ms = 200, attempts = 3;
+  std::string bcap_transport = "udp";
 };
+
+/// The b-CAP client over the transport asked for (TCP connects here, within the timeout).
+parallax::io::bcap::Client bcap_client(const Options& o) {
+  const auto port = static_cast<std::uint16_t>(o.port);
+  if (o.bcap_transport == "tcp")
+    return parallax::io::bcap::Client(
+        parallax::io::TcpStream::connect(o.host, port, o.timeout_ms < 1000 ? 1000 : o.timeout_ms),
+        {o.timeout_ms, o.attempts});
+  return parallax::io::bcap::Client(parallax::io::UdpSocket::connect(o.host, port),
+                                    {o.timeout_ms, o.attempts});
+}
 
 void print_jitter(const parallax::io::PeriodicLoop& loop, double elapsed) {
   const parallax::io::JitterStats j = loop.stats();
@@ -81,7 +94,9 @@ int main(int argc, char** argv) {
   cli.integer("--timeout-ms", &o.timeout_ms, "[1, 60000]",
               "bcap session: per attempt of a request");
   cli.integer("--attempts", &o.attempts, "[1, 7]",
-              "bcap session: attempts per request (DENSO: 1 to 7)");
+              "bcap session: attempts per request (DENSO: 1 to 7; UDP only)");
+  cli.choice("--bcap-transport", &o.bcap_transport, {"udp", "tcp"},
+             "bcap session: over UDP datagrams or a TCP stream (both port 5007)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   io::Codec codec = io::Codec::framed;
   (void)cli::parse_codec_name(o.codec, &codec);
@@ -125,8 +140,7 @@ int main(int argc, char** argv) {
     if (session) {
       // The whole b-CAP session: the writer integrates and limits, the session sends each
       // point and reads its reply.
-      io::bcap::Client client(io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.port)),
-                              {o.timeout_ms, o.attempts});
+      io::bcap::Client client = bcap_client(o);
       io::bcap::Session bcap(client);
       if (!bcap_report::open("parallax_stream", bcap, o.host, o.port)) return 1;
       io::JointCommandWriter::Joints q0;

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -269,7 +270,7 @@ TEST(BcapSession, AWholeSessionOpensStreamsWithRepliesAndClosesInOrder) {
   }
   // Every reply carried the joints: the arm follows the stream a few cycles behind.
   ASSERT_EQ(moves.size(), 50u);
-  EXPECT_EQ(moves.back().count, 6u);
+  EXPECT_EQ(moves.back().count, 8u);  // J1…J8 (DENSO's J layout; J7, J8 zero)
   EXPECT_GT(moves.back().joints_deg[0], 3.0);
   EXPECT_LE(moves.back().joints_deg[0], 5.0 + 1e-9);
   std::vector<std::string> want = expected_open();
@@ -282,6 +283,64 @@ TEST(BcapSession, AWholeSessionOpensStreamsWithRepliesAndClosesInOrder) {
     EXPECT_EQ(sim.accepted_moves(), 50);
     return 0;
   });
+}
+
+TEST(BcapSession, AWholeSessionOverTcpIsTheSameSessionWithReservedZero) {
+  ptest_bcap::SimThread rc8(ptest_bcap::relaxed(), Transport::tcp);
+  Client client(TcpStream::connect("127.0.0.1", rc8.port()), {200, 3});
+  EXPECT_EQ(client.transport(), Transport::tcp);
+  EXPECT_EQ(client.config().attempts, 1);  // the stream does not lose a request
+  {
+    Session s(client);
+    ASSERT_TRUE(s.open({})) << to_string(s.report().failed_step);
+    EXPECT_EQ(stream(s, 50), 50);
+    s.close();
+    EXPECT_EQ(s.report().shutdown_failures, 0);
+  }
+  std::vector<std::string> want = expected_open();
+  for (int k = 0; k < 50; ++k) want.push_back("slvMove");
+  for (const auto& c : expected_close()) want.push_back(c);
+  EXPECT_EQ(rc8.calls(), want);
+  std::uint16_t serial = 1;
+  for (const Rc8LogEntry& e : rc8.log()) {
+    EXPECT_EQ(e.reserved, 0);  // TCP: DENSO's Python client sends 0
+    EXPECT_EQ(e.serial, serial);
+    serial = next_serial(serial);
+    EXPECT_FALSE(e.retry);
+  }
+  EXPECT_EQ(client.stats().retries, 0);
+}
+
+TEST(BcapSession, OverTcpABrokenConnectionFailsTheCallAtOnceAndEveryCallAfterIt) {
+  auto rc8 = std::make_unique<ptest_bcap::SimThread>(ptest_bcap::relaxed(), Transport::tcp);
+  Client client(TcpStream::connect("127.0.0.1", rc8->port()), {500, 3});
+  const CallResult ok = client.call(kServiceStart, [](PacketWriter& w) noexcept { w.bstr(""); });
+  EXPECT_TRUE(ok.ok());
+  rc8.reset();  // the controller goes away: its end of the connection closes
+  const auto t0 = std::chrono::steady_clock::now();
+  const CallResult gone = client.call(kServiceStop, [](PacketWriter&) noexcept {});
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(gone.io, IoStatus::error);
+  EXPECT_LT(ms, 400.0);  // the closed connection is seen, not a 500 ms timeout waited out
+  EXPECT_FALSE(client.stream().is_open());
+  EXPECT_EQ(client.call(kServiceStop, [](PacketWriter&) noexcept {}).io, IoStatus::error);
+}
+
+TEST(BcapSession, OverTcpAStreamThatIsNotBcapIsClosedAndTheNextClientIsServed) {
+  ptest_bcap::SimThread rc8(ptest_bcap::relaxed(), Transport::tcp);
+  {
+    TcpStream junk = TcpStream::connect("127.0.0.1", rc8.port());
+    const std::uint8_t garbage[16] = {'G', 'E', 'T', ' ', '/', ' ', 'H', 'T', 'T', 'P'};
+    ASSERT_EQ(junk.send_all(garbage, sizeof garbage, 100), IoStatus::ok);
+    std::uint8_t b[1];
+    EXPECT_EQ(junk.receive_exact(b, 1, 1000), IoStatus::error);  // the simulator hung up
+  }
+  for (int i = 0; i < 200 && rc8.closed_connections() < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(rc8.closed_connections(), 1);
+  Client client(TcpStream::connect("127.0.0.1", rc8.port()), {200, 1});
+  EXPECT_TRUE(client.call(kServiceStart, [](PacketWriter& w) noexcept { w.bstr(""); }).ok());
 }
 
 TEST(BcapSession, AnEBufFullBurstIsAnsweredWithTheSamePointAgain) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/sim/rc8_sim.hpp"
 
 namespace {
@@ -96,6 +97,13 @@ class Rc8 {
   std::uint16_t serial = 1;
 };
 
+/// Many missed cycles tolerated: these tests step the clock by a second at a time.
+Rc8Config ptest_relaxed() {
+  Rc8Config c;
+  c.missed_cycles = 1000000;
+  return c;
+}
+
 const double kStart[6] = {0, 0, 131.78029288008932, 0, 45.836623610465864, 0};
 
 TEST(Rc8Sim, RefusesRequestsOutOfOrderUnknownHandlesAndUnknownFunctions) {
@@ -177,8 +185,10 @@ TEST(Rc8Sim, TheBufferFillsAnswersEBufFullAndDrainsOnePointEveryCycle) {
   EXPECT_EQ(c.sim.buffered(), 3u);
   const Reply later = c.move(q, 6, 0.0081);  // one cycle later: one point taken, room for one
   EXPECT_EQ(later.hresult, kSBufFull);
-  ASSERT_EQ(later.count, 6u);
+  ASSERT_EQ(later.count, 8u);              // J1…J8, as DENSO's driver reads the J format
   EXPECT_DOUBLE_EQ(later.values[0], 0.1);  // the arm is at the first point
+  EXPECT_EQ(later.values[6], 0.0);         // J7, J8 of a 6-axis arm
+  EXPECT_EQ(later.values[7], 0.0);
   EXPECT_DOUBLE_EQ(later.values[2], kStart[2]);
   c.sim.advance(0.0081 + 4 * 0.008);
   EXPECT_DOUBLE_EQ(c.sim.joints_deg()[0], 0.4);
@@ -252,6 +262,187 @@ TEST(Rc8Sim, ARetryIsAnsweredFromTheStoredReplyAndNotExecutedTwice) {
   EXPECT_EQ(c.sim.accepted_moves(), 1);  // taken once
   EXPECT_EQ(c.sim.buffered(), 1u);
   EXPECT_EQ(c.sim.retries(), 1);
+}
+
+// ---- The forms DENSO's clients send, and the reply layouts DENSO's driver reads ----------
+
+/// The raw reply of one Robot_Execute, decoded as a request (its arguments as views).
+struct RawReply {
+  std::uint8_t bytes[1024];
+  Request r;
+  std::int32_t hresult = 0;
+};
+
+template <class Fill>
+void execute_raw(Rc8& c, const char* cmd, Fill&& param, RawReply& out) {
+  std::uint8_t req[512];
+  PacketWriter w(req, sizeof req);
+  const std::uint16_t s = c.serial;
+  c.serial = next_serial(c.serial);
+  w.begin(s, s, kRobotExecute);
+  w.i4(Rc8Sim::kRobotHandle);
+  w.bstr(cmd);
+  param(w);
+  std::size_t n = 0;
+  ASSERT_EQ(w.finish(&n), WireStatus::ok);
+  const std::size_t m = c.sim.handle(req, n, c.now, out.bytes, sizeof out.bytes, &c.last);
+  ASSERT_GT(m, 0u);
+  // A reply has the request's frame with the HRESULT where the function id is.
+  ASSERT_EQ(decode_request(out.bytes, m, out.r), WireStatus::ok);
+  out.hresult = out.r.function;
+}
+
+TEST(Rc8Sim, MotorAndTakeArmInTheFormsDensosClientsSendThem) {
+  Rc8 c;
+  c.open_to_robot();
+  RawReply out;
+  const std::int32_t list[2] = {0, 0};
+  execute_raw(
+      c, "TakeArm", [&](PacketWriter& w) { w.i4_array(list, 2); }, out);  // [0, 0]
+  EXPECT_EQ(out.hresult, kSOk);
+  const std::int32_t on[2] = {1, 0};
+  execute_raw(
+      c, "Motor", [&](PacketWriter& w) { w.i4_array(on, 2); }, out);  // Python: [1, 0]
+  EXPECT_EQ(out.hresult, kSOk);
+  EXPECT_TRUE(c.sim.motor());
+  execute_raw(
+      c, "Motor",
+      [&](PacketWriter& w) {  // C / C++: a VARIANT array [VT_I4 0, VT_I4 0]
+        w.variant_array(2);
+        w.variant_i4(0);
+        w.variant_i4(0);
+      },
+      out);
+  EXPECT_EQ(out.hresult, kSOk);
+  EXPECT_FALSE(c.sim.motor());
+  EXPECT_EQ(c.exec("Motor", 1).hresult, kSOk);  // a scalar, as the session sends it
+  EXPECT_TRUE(c.sim.motor());
+  // Refused: a state that is not 0 or 1, three values, a double.
+  const std::int32_t two[2] = {2, 0};
+  execute_raw(
+      c, "Motor", [&](PacketWriter& w) { w.i4_array(two, 2); }, out);
+  EXPECT_EQ(out.hresult, kEInvalidArg);
+  const std::int32_t three[3] = {1, 0, 0};
+  execute_raw(
+      c, "Motor", [&](PacketWriter& w) { w.i4_array(three, 3); }, out);
+  EXPECT_EQ(out.hresult, kEInvalidArg);
+  const double one = 1.0;
+  execute_raw(
+      c, "Motor", [&](PacketWriter& w) { w.r8_array(&one, 1); }, out);
+  EXPECT_EQ(out.hresult, kEInvalidArg);
+}
+
+/// P from the reply against the arm's forward kinematics, with R = Rz·Ry·Rx.
+void expect_p_is_the_flange(const double* p, const double* q_deg) {
+  Eigen::Matrix<double, 6, 1> q;
+  for (int i = 0; i < 6; ++i) q(i) = q_deg[i] * M_PI / 180.0;
+  parallax::Pose<double> f;
+  ASSERT_EQ(parallax::robot::denso_vp6242<double>().forward(q, f), parallax::Status::ok);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(p[i], 1000.0 * f.translation()(i), 1e-9);
+  const double d = M_PI / 180.0;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(p[5] * d, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(p[4] * d, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(p[3] * d, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  EXPECT_LT((r - f.linear()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(p[6], -1.0);  // FIG: not modelled
+}
+
+TEST(Rc8Sim, SlvMoveRepliesInTheLayoutOfSlvRecvFormat) {
+  const double q[6] = {0.3, 0, 131.78029288008932, 0, 45.836623610465864, 0};  // one step away
+  const auto move_raw = [&](Rc8& c, RawReply& out) {
+    execute_raw(
+        c, "slvMove", [&](PacketWriter& w) { w.r8_array(q, 6); }, out);
+    c.sim.advance(c.now + 1.0);  // the point is taken: the next reply shows it
+    c.now += 1.0;
+    execute_raw(
+        c, "slvMove", [&](PacketWriter& w) { w.r8_array(q, 6); }, out);
+  };
+  const auto slave = [](Rc8& c, std::int32_t format) {
+    c.open_to_robot();
+    EXPECT_EQ(c.exec("TakeArm", 0).hresult, kSOk);
+    EXPECT_EQ(c.exec("Motor", 1).hresult, kSOk);
+    if (format >= 0) {
+      EXPECT_EQ(c.exec("slvRecvFormat", format).hresult, kSOk);
+    }
+    EXPECT_EQ(c.exec("slvChangeMode", kSlaveModeJ2).hresult, kSOk);
+  };
+  RawReply out;
+  double values[15];
+  const auto r8 = [&](const ArgView& a, std::size_t want) {
+    std::size_t n = 0;
+    EXPECT_EQ(a.type, kVtR8 | kVtArray);
+    EXPECT_TRUE(arg_r8_array(a, values, 15, &n));
+    EXPECT_EQ(n, want);
+  };
+  {  // No slvRecvFormat: the controller's default, P (7 values: X Y Z RX RY RZ FIG).
+    Rc8 c(ptest_relaxed());
+    slave(c, -1);
+    move_raw(c, out);
+    ASSERT_EQ(out.r.argc, 1);
+    r8(out.r.args[0], 7);
+    expect_p_is_the_flange(values, q);
+  }
+  {  // J: J1…J8.
+    Rc8 c(ptest_relaxed());
+    slave(c, kRecvPoseJ);
+    move_raw(c, out);
+    r8(out.r.args[0], 8);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(values[i], q[i]);
+    EXPECT_EQ(values[6], 0.0);
+    EXPECT_EQ(values[7], 0.0);
+  }
+  {  // 0x0124, denso_robot_ros's: [P+J (15), mini I/O, hand I/O] as a VARIANT array.
+    Rc8 c(ptest_relaxed());
+    slave(c, kRecvPosePJ | kRecvMiniIo | kRecvHandIo);
+    move_raw(c, out);
+    ASSERT_EQ(out.r.argc, 1);
+    const ArgView& a = out.r.args[0];
+    ASSERT_EQ(a.type, kVtVariant | kVtArray);
+    ASSERT_EQ(a.count, 3u);
+    // Element 0: VT_R8 | VT_ARRAY, 15 values; then two VT_I4.
+    ASSERT_GE(a.size, 6u + 15 * 8 + 2 * 10);
+    EXPECT_EQ(wire::get_uint<std::uint16_t>(a.data), kVtR8 | kVtArray);
+    EXPECT_EQ(wire::get_uint<std::uint32_t>(a.data + 2), 15u);
+    double pj[15];
+    for (int i = 0; i < 15; ++i) pj[i] = wire::get_f64(a.data + 6 + 8 * i);
+    expect_p_is_the_flange(pj, q);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(pj[7 + i], q[i]);
+    const std::uint8_t* e = a.data + 6 + 15 * 8;
+    EXPECT_EQ(wire::get_uint<std::uint16_t>(e), kVtI4);
+    EXPECT_EQ(wire::get_uint<std::uint16_t>(e + 10), kVtI4);
+    EXPECT_EQ(a.size, 6u + 15 * 8 + 2 * 10);
+  }
+  {  // Time first, then the pose, then the 8 currents (DENSO's order).
+    Rc8 c(ptest_relaxed());
+    slave(c, kRecvPoseJ | kRecvTime | kRecvCurrent);
+    move_raw(c, out);
+    const ArgView& a = out.r.args[0];
+    ASSERT_EQ(a.count, 3u);
+    EXPECT_EQ(wire::get_uint<std::uint16_t>(a.data), kVtI4);
+    EXPECT_EQ(wire::get_i32(a.data + 6), static_cast<std::int32_t>(std::floor(c.now * 1000)));
+    EXPECT_EQ(wire::get_uint<std::uint16_t>(a.data + 10), kVtR8 | kVtArray);
+    EXPECT_EQ(wire::get_uint<std::uint32_t>(a.data + 12), 8u);
+    EXPECT_EQ(wire::get_uint<std::uint16_t>(a.data + 16 + 64), kVtR8 | kVtArray);
+    EXPECT_EQ(wire::get_uint<std::uint32_t>(a.data + 18 + 64), 8u);
+  }
+  {  // Not modelled: T, T+J, user I/O; a bad time format. Refused, the format unchanged.
+    Rc8 c(ptest_relaxed());
+    c.open_to_robot();
+    EXPECT_EQ(c.exec("TakeArm", 0).hresult, kSOk);
+    EXPECT_EQ(c.exec("slvRecvFormat", kRecvPoseT).hresult, kEInvalidArg);
+    EXPECT_EQ(c.exec("slvRecvFormat", kRecvPoseTJ).hresult, kEInvalidArg);
+    EXPECT_EQ(c.exec("slvRecvFormat", kRecvPoseJ | kRecvUserIo).hresult, kEInvalidArg);
+    EXPECT_EQ(c.exec("slvRecvFormat", 0).hresult, kEInvalidArg);
+    const std::int32_t with_time[2] = {kRecvPoseJ, 1};  // µs time stamps: accepted
+    execute_raw(
+        c, "slvRecvFormat", [&](PacketWriter& w) { w.i4_array(with_time, 2); }, out);
+    EXPECT_EQ(out.hresult, kSOk);
+    const std::int32_t bad_time[2] = {kRecvPoseJ, 7};
+    execute_raw(
+        c, "slvRecvFormat", [&](PacketWriter& w) { w.i4_array(bad_time, 2); }, out);
+    EXPECT_EQ(out.hresult, kEInvalidArg);
+  }
 }
 
 }  // namespace

@@ -8,6 +8,11 @@
 #   buf_full  an E_BUF_FULL burst: the same point again, every point still taken, exit 0
 #   frozen    the controller stops answering: the client times out within its bound, exit 1
 #   killed    the controller is killed: the same, and the stream reports no answer
+#   tcp_session   the whole session over TCP (--transport tcp, --bcap-transport tcp)
+#   tcp_killed    the TCP controller is killed mid-stream: the closed connection stops the
+#                 stream at once (no timeout to wait out), exit 1
+#   denso_python  a client written as DENSO's Python client behaves (TCP, lists as arrays,
+#                 the default P format, then denso_robot_ros's 0x0124) against the simulator
 # The simulator tolerates 25 missed cycles (200 ms) here, not its default 3: on a loaded CI
 # machine the streamer may be held up longer than 24 ms, and these cases are not about that
 # (Rc8Sim.MissedCycles* is).
@@ -127,6 +132,51 @@ $got"
     # slvMove, then 6 shutdown requests that time out too (1.2 s).
     [ "$ms" -lt 6000 ] || fail "took $ms ms"
     echo "$case: the client timed out (2 x 100 ms), tried the shutdown and exited 1; run $ms ms in all"
+    ;;
+  tcp_session)
+    start_rc8 --transport tcp
+    stream --bcap-transport tcp --duration 1.5
+    rc=$?
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "parallax_stream over TCP exit $rc (want 0)"
+    grep -q "TCP connection accepted" "$log" || fail "no TCP connection in the log"
+    grep -v "TCP connection" "$log" > "$work/calls.log"
+    log="$work/calls.log"
+    moves=$(grep -c "slvMove -> S_OK\|slvMove -> S_BUF_FULL" "$log")
+    [ "$moves" -ge 180 ] || fail "only $moves slvMove accepted in 1.5 s at 125 Hz over TCP"
+    grep -q "refused" "$log" && fail "the simulator refused a request"
+    grep -q "reserved=0 Service_Start" "$log" || fail "the reserved word over TCP is not 0"
+    check_shutdown
+    echo "tcp_session: $moves points accepted over TCP; $(grep 'wake-up lateness' "$work/stream.txt")"
+    ;;
+  tcp_killed)
+    start_rc8 --transport tcp
+    t0=$(date +%s%N)
+    stream --bcap-transport tcp --duration 10 &
+    pid=$!
+    sleep 1
+    kill -KILL "$rc8"
+    wait "$pid"
+    rc=$?
+    t1=$(date +%s%N)
+    wait "$rc8" 2> /dev/null
+    [ "$rc" -eq 1 ] || fail "parallax_stream exit $rc (want 1)"
+    grep -q "stopped at Robot_Execute slvMove" "$work/stream.txt" || fail "the failed step was not named"
+    ms=$(( (t1 - t0) / 1000000 ))
+    [ "$ms" -lt 3000 ] || fail "took $ms ms"
+    echo "tcp_killed: the closed connection stopped the stream; run $ms ms in all"
+    ;;
+  denso_python)
+    py=/usr/bin/python3
+    [ -x "$py" ] || py=python3
+    start_rc8 --transport tcp
+    "$py" "$(dirname "$0")/bcap_denso_style_client.py" 127.0.0.1 "$port" > "$work/stream.txt" 2>&1
+    rc=$?
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "the DENSO-style client exit $rc"
+    grep -q "denso-style client: passed" "$work/stream.txt" || fail "no pass line"
+    grep -v "TCP connection" "$log" | grep -q "refused" && fail "the simulator refused a request"
+    cat "$work/stream.txt"
     ;;
   *)
     echo "unknown case $case"

@@ -33,6 +33,7 @@
 #include <string>
 
 #include "parallax/io/bcap.hpp"
+#include "parallax/io/tcp_socket.hpp"
 #include "parallax/io/udp_socket.hpp"
 
 namespace parallax::io::bcap {
@@ -48,9 +49,17 @@ inline constexpr std::int32_t kRobotRelease = 84;
 
 inline constexpr std::uint16_t kVtEmpty = 0;
 inline constexpr std::uint16_t kVtI2 = 2;
+inline constexpr std::uint16_t kVtBool = 11;
+inline constexpr std::uint16_t kVtVariant = 12;
 
 inline constexpr std::int32_t kSlaveModeJ2 = 0x202;  ///< slave mode 2 (sync), joint positions
 inline constexpr std::int32_t kRecvFormatJoints = 0x0002;
+/// slvRecvFormat's values (DENSO's denso_robot_core: RECVFMT_*): the pose part (low 4 bits)
+/// and the extra words.
+inline constexpr std::int32_t kRecvPoseP = 0x0001, kRecvPoseJ = 0x0002, kRecvPoseT = 0x0003,
+                              kRecvPosePJ = 0x0004, kRecvPoseTJ = 0x0005, kRecvTime = 0x0010,
+                              kRecvHandIo = 0x0020, kRecvCurrent = 0x0040, kRecvMiniIo = 0x0100,
+                              kRecvUserIo = 0x0200;
 
 constexpr std::int32_t hr(std::uint32_t v) noexcept { return static_cast<std::int32_t>(v); }
 inline constexpr std::int32_t kSBufFull = hr(0x0F200501u);
@@ -134,6 +143,7 @@ class PacketWriter {
   void begin(std::uint16_t serial, std::uint16_t reserved, std::int32_t function) noexcept {
     pos_ = 0;
     argc_ = 0;
+    variant_at_ = 0;
     status_ = cap_ < 16 ? WireStatus::buffer_too_small : WireStatus::ok;
     if (serial == 0) status_ = WireStatus::bad_value;
     if (status_ != WireStatus::ok) return;
@@ -169,8 +179,27 @@ class PacketWriter {
       pos_ += 2;
     }
   }
+  /// A VT_VARIANT array of `n` elements, written next by `variant_i4` / `variant_r8_array`
+  /// (each element its type, count and data, as DENSO's clients lay them out). Its length is
+  /// set when the next argument starts or the packet finishes.
+  void variant_array(std::size_t n) noexcept {
+    if (header(kVtVariant | kVtArray, n, 0)) variant_at_ = pos_ - 10;
+  }
+  void variant_i4(std::int32_t v) noexcept {
+    if (element(kVtI4, 1, 4)) put_i32(v);
+  }
+  void variant_r8_array(const double* v, std::size_t n) noexcept {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!wire::finite_f64(v[i])) status_ = WireStatus::non_finite;
+    if (element(kVtR8 | kVtArray, n, 8 * n))
+      for (std::size_t i = 0; i < n; ++i) {
+        wire::put_f64(out_ + pos_, v[i]);
+        pos_ += 8;
+      }
+  }
   WireStatus finish(std::size_t* written) noexcept {
     if (written) *written = 0;
+    close_variant();
     if (status_ == WireStatus::ok && pos_ + 1 > cap_) status_ = WireStatus::buffer_too_small;
     if (status_ != WireStatus::ok) return status_;
     out_[pos_++] = kEot;
@@ -181,7 +210,25 @@ class PacketWriter {
   }
 
  private:
+  bool element(std::uint16_t type, std::size_t count, std::size_t data) noexcept {
+    if (status_ != WireStatus::ok) return false;
+    if (variant_at_ == 0 || pos_ + 6 + data + 1 > cap_) {
+      status_ = variant_at_ == 0 ? WireStatus::bad_type : WireStatus::buffer_too_small;
+      return false;
+    }
+    wire::put_uint<std::uint16_t>(out_ + pos_, type);
+    wire::put_uint<std::uint32_t>(out_ + pos_ + 2, static_cast<std::uint32_t>(count));
+    pos_ += 6;
+    return true;
+  }
+  void close_variant() noexcept {
+    if (variant_at_ == 0) return;
+    wire::put_uint<std::uint32_t>(out_ + variant_at_,
+                                  static_cast<std::uint32_t>(pos_ - variant_at_ - 4));
+    variant_at_ = 0;
+  }
   bool header(std::uint16_t type, std::size_t count, std::size_t data) noexcept {
+    close_variant();
     if (status_ != WireStatus::ok) return false;
     if (pos_ + 10 + data + 1 > cap_ || count > 0xFFFFFFFFu) {
       status_ = WireStatus::buffer_too_small;
@@ -202,6 +249,7 @@ class PacketWriter {
   std::size_t cap_;
   std::size_t pos_ = 0;
   std::uint16_t argc_ = 0;
+  std::size_t variant_at_ = 0;  ///< where the open VARIANT array's length is, 0 if none
   WireStatus status_ = WireStatus::ok;
 };
 
@@ -258,6 +306,54 @@ inline bool arg_int(const ArgView& a, std::int32_t* v) noexcept {
     return true;
   }
   return false;
+}
+
+/// Integers in any of the forms DENSO's clients send a command's parameters in: a scalar
+/// (VT_I2, VT_I4, VT_UI4, or VT_BOOL as 1/0), an array of VT_I2 or VT_I4 (DENSO's Python client
+/// sends a list of ints so: `Motor [1, 0]`), or a VT_VARIANT array of such scalars (the C and
+/// C++ clients' `[state, nowait]`). Up to `cap` values into `out`; false on any other form.
+inline bool arg_ints(const ArgView& a, std::int32_t* out, std::size_t cap,
+                     std::size_t* n) noexcept {
+  const auto scalar = [](std::uint16_t type, const std::uint8_t* d, std::size_t size,
+                         std::int32_t* v) {
+    if ((type == kVtI4 || type == kVtUi4) && size >= 4) {
+      *v = wire::get_i32(d);
+      return std::size_t(4);
+    }
+    if ((type == kVtI2 || type == kVtBool) && size >= 2) {
+      const auto x = static_cast<std::int16_t>(wire::get_uint<std::uint16_t>(d));
+      *v = type == kVtBool ? (x != 0 ? 1 : 0) : x;
+      return std::size_t(2);
+    }
+    return std::size_t(0);
+  };
+  if (a.count < 1 || a.count > cap) return false;
+  if (!(a.type & kVtArray)) {
+    if (a.count != 1 || scalar(a.type, a.data, a.size, out) != a.size) return false;
+    *n = 1;
+    return true;
+  }
+  const std::uint16_t element = a.type & ~kVtArray;
+  std::size_t at = 0;
+  for (std::uint32_t i = 0; i < a.count; ++i) {
+    std::size_t used = 0;
+    if (element == kVtVariant) {  // each element: type (2), count (4), data
+      if (a.size - at < 6) return false;
+      const std::uint16_t t = wire::get_uint<std::uint16_t>(a.data + at);
+      if (wire::get_uint<std::uint32_t>(a.data + at + 2) != 1) return false;
+      used = scalar(t, a.data + at + 6, a.size - at - 6, &out[i]);
+      if (used == 0) return false;
+      used += 6;
+    } else {
+      if (element == kVtBool) return false;  // not a form DENSO's clients send
+      used = scalar(element, a.data + at, a.size - at, &out[i]);
+      if (used == 0) return false;
+    }
+    at += used;
+  }
+  if (at != a.size) return false;
+  *n = a.count;
+  return true;
 }
 
 /// A BSTR as ASCII into `out` (capacity `cap`, NUL-terminated); false if it is not a BSTR,
@@ -331,13 +427,29 @@ inline const char* describe(const CallResult& r, char* out, std::size_t cap) noe
   return describe_hresult(r.hresult, out, cap);
 }
 
-/// A b-CAP client over a connected UDP socket. Each request gets `timeout_ms` per attempt and
-/// `attempts` attempts (1…7, as DENSO's client allows), with the serial/reserved rule above.
+/// The two transports b-CAP runs over (DENSO's port 5007 for both).
+enum class Transport : std::uint8_t { udp, tcp };
+
+constexpr const char* to_string(Transport t) noexcept {
+  return t == Transport::udp ? "udp" : "tcp";
+}
+
+/// A b-CAP client over a connected UDP socket or a TCP stream.
+/// - UDP: each request gets `timeout_ms` per attempt and `attempts` attempts (1…7, as DENSO's
+///   client allows), with the serial/reserved rule above.
+/// - TCP: one attempt (the stream does not lose a request), the reserved word 0, and the
+///   stream framing of DENSO's clients: read SOH and the 4-byte length, then the rest of the
+///   packet; a reply with another serial, or S_EXECUTING, is skipped, as over UDP. A timeout
+///   before any byte of the reply keeps the connection (a late reply is skipped by its
+///   serial); a timeout inside a packet, a malformed header or a closed connection leaves the
+///   stream out of step, so it is closed and every later call fails at once
+///   (`IoStatus::error`). There is no automatic reconnect: DENSO's Python client has none,
+///   and a new connection would need a new session on the controller.
 class Client {
  public:
   struct Config {
-    int timeout_ms = 200;  ///< per attempt
-    int attempts = 3;      ///< 1…7
+    int timeout_ms = 200;  ///< per attempt (UDP), per request (TCP)
+    int attempts = 3;      ///< 1…7 (UDP); TCP takes one
   };
 
   struct Stats {
@@ -346,11 +458,13 @@ class Client {
   };
 
   Client(UdpSocket socket, const Config& config) : socket_(std::move(socket)), config_(config) {
-    if (config_.attempts < 1 || config_.attempts > 7)
-      throw std::invalid_argument(
-          "parallax::io::bcap::Client: attempts must be 1 to 7 (DENSO's range)");
-    if (config_.timeout_ms < 1 || config_.timeout_ms > 60000)
-      throw std::invalid_argument("parallax::io::bcap::Client: timeout_ms must be 1 to 60000");
+    check(config_);
+  }
+  /// Over TCP (`TcpStream::connect(host, 5007)`).
+  Client(TcpStream stream, const Config& config) : tcp_(std::move(stream)), config_(config) {
+    check(config_);
+    config_.attempts = 1;
+    transport_ = Transport::tcp;
   }
 
   /// Sends a request that `fill(PacketWriter&)` writes its arguments into, and waits for its
@@ -360,12 +474,14 @@ class Client {
     CallResult r;
     PacketWriter w(request_, sizeof request_);
     const std::uint16_t first = serial_;
-    w.begin(first, first, function);  // UDP: reserved = the first attempt's serial
+    // UDP: reserved = the first attempt's serial; TCP: 0, as DENSO's Python client sends.
+    w.begin(first, transport_ == Transport::udp ? first : 0, function);
     fill(w);
     std::size_t n = 0;
     r.wire = w.finish(&n);
     if (r.wire != WireStatus::ok) return r;
     ++stats_.requests;
+    if (transport_ == Transport::tcp) return call_tcp(n, r);
     for (int attempt = 0; attempt < config_.attempts; ++attempt) {
       const std::uint16_t serial = serial_;
       serial_ = next_serial(serial_);
@@ -387,9 +503,99 @@ class Client {
   std::uint16_t next_serial_to_send() const noexcept { return serial_; }
   const Stats& stats() const noexcept { return stats_; }
   const Config& config() const noexcept { return config_; }
+  Transport transport() const noexcept { return transport_; }
   UdpSocket& socket() noexcept { return socket_; }
+  /// The TCP stream (closed when the client is UDP, or after the stream broke).
+  TcpStream& stream() noexcept { return tcp_; }
 
  private:
+  static void check(const Config& c) {
+    if (c.attempts < 1 || c.attempts > 7)
+      throw std::invalid_argument(
+          "parallax::io::bcap::Client: attempts must be 1 to 7 (DENSO's range)");
+    if (c.timeout_ms < 1 || c.timeout_ms > 60000)
+      throw std::invalid_argument("parallax::io::bcap::Client: timeout_ms must be 1 to 60000");
+  }
+
+  CallResult& call_tcp(std::size_t n, CallResult& r) noexcept {
+    const std::uint16_t serial = serial_;
+    serial_ = next_serial(serial_);
+    r.attempts = 1;
+    if (!tcp_.is_open()) {
+      r.io = IoStatus::error;
+      return r;
+    }
+    r.io = tcp_.send_all(request_, n, config_.timeout_ms);
+    if (r.io != IoStatus::ok) {  // part of a request may be on the wire: out of step
+      ++stats_.timeouts;
+      tcp_.close();
+      return r;
+    }
+    r.io = await_tcp(serial, r.reply);
+    if (r.io == IoStatus::ok) {
+      r.hresult = r.reply.hresult;
+      return r;
+    }
+    if (r.io == IoStatus::timeout) ++stats_.timeouts;
+    if (r.io == IoStatus::error) tcp_.close();
+    return r;
+  }
+
+  /// The next packet of the stream into `reply_`: SOH, the length, the rest.
+  IoStatus read_packet(std::size_t* n, std::chrono::steady_clock::time_point deadline) noexcept {
+    using Clock = std::chrono::steady_clock;
+    const auto left = [&] {
+      const auto ms =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      return ms < 0 ? 0 : static_cast<int>(ms);
+    };
+    IoStatus io = tcp_.receive_exact(reply_, 1, left());
+    if (io != IoStatus::ok) return io;  // a timeout here has read nothing: still in step
+    io = tcp_.receive_exact(reply_ + 1, 4, left());
+    if (io == IoStatus::timeout) return IoStatus::error;  // inside a packet: out of step
+    if (io != IoStatus::ok) return io;
+    const std::uint32_t len = wire::get_uint<std::uint32_t>(reply_ + 1);
+    if (reply_[0] != 0x01 || len < 16 || len > sizeof reply_) {
+      ++stats_.malformed_replies;
+      return IoStatus::error;  // not b-CAP framing: the stream cannot be followed
+    }
+    io = tcp_.receive_exact(reply_ + 5, len - 5, left());
+    if (io == IoStatus::timeout) return IoStatus::error;
+    *n = len;
+    return io;
+  }
+
+  IoStatus await_tcp(std::uint16_t serial, Reply& reply) noexcept {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(config_.timeout_ms);
+    for (;;) {
+      std::size_t n = 0;
+      const IoStatus io = read_packet(&n, deadline);
+      if (io != IoStatus::ok) return io;
+      if (is_answer(serial, n, reply)) return IoStatus::ok;  // else skipped: still in step
+    }
+  }
+
+  /// Whether the `n` bytes in `reply_` are the answer to `serial` (then in `reply`); counts
+  /// what it skips: a malformed packet, another serial's answer, S_EXECUTING.
+  bool is_answer(std::uint16_t serial, std::size_t n, Reply& reply) noexcept {
+    Reply got;
+    if (decode_reply(reply_, n, got) != WireStatus::ok) {
+      ++stats_.malformed_replies;
+      return false;
+    }
+    if (got.serial != serial) {
+      ++stats_.stale_replies;  // the answer to an earlier attempt or request
+      return false;
+    }
+    if (got.hresult == kSExecuting) {
+      ++stats_.executing_replies;
+      return false;
+    }
+    reply = got;
+    return true;
+  }
+
   IoStatus await(std::uint16_t serial, Reply& reply) noexcept {
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + std::chrono::milliseconds(config_.timeout_ms);
@@ -410,25 +616,13 @@ class Client {
         }
         continue;
       }
-      Reply got;
-      if (decode_reply(reply_, n, got) != WireStatus::ok) {
-        ++stats_.malformed_replies;
-        continue;
-      }
-      if (got.serial != serial) {
-        ++stats_.stale_replies;  // the answer to an earlier attempt or request
-        continue;
-      }
-      if (got.hresult == kSExecuting) {
-        ++stats_.executing_replies;
-        continue;
-      }
-      reply = got;
-      return IoStatus::ok;
+      if (is_answer(serial, n, reply)) return IoStatus::ok;
     }
   }
 
   UdpSocket socket_;
+  TcpStream tcp_;
+  Transport transport_ = Transport::udp;
   Config config_;
   std::uint16_t serial_ = 1;
   Stats stats_;

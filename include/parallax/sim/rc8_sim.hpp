@@ -1,7 +1,8 @@
 /// @file
 /// A simulated DENSO RC8 controller that answers b-CAP requests: the logic of
 /// `parallax_rc8_sim` and the test double of every b-CAP test. It takes request bytes and the
-/// time, and gives reply bytes and a log entry; the program puts UDP around it.
+/// time, and gives reply bytes and a log entry; the program puts UDP or TCP around it
+/// (`serve_one`, `serve_one_tcp`).
 ///
 /// What it plays (docs/io.md, "The simulated RC8", says what is ours and what is DENSO's):
 /// - the session state machine: Service_Start → Controller_Connect → Controller_GetRobot →
@@ -17,7 +18,16 @@
 ///   controller in error — never clamped;
 /// - a controller in error refuses slvMove, TakeArm, Motor 1 and slvChangeMode ≠ 0 with
 ///   E_SIM_CONTROLLER_IN_ERROR until the next Service_Start, and takes the shutdown requests;
-/// - replies to slvMove carry the current joints [deg] when slvRecvFormat was 0x0002;
+/// - replies to slvMove in the layout slvRecvFormat chose, as DENSO's driver
+///   (denso_robot_core's ParseRecvParameter) reads them: pose P (0x0001: X, Y, Z [mm], RX, RY,
+///   RZ [deg], FIG — 7 values, the default), J (0x0002: J1…J8 [deg] — 8 values), P+J
+///   (0x0004: 15); alone an R8 array, with any of time (0x0010), hand I/O (0x0020), current
+///   (0x0040, 8 values) and mini I/O (0x0100) a VARIANT array in DENSO's order (time, pose,
+///   mini I/O, hand I/O, current). T and T+J (0x0003, 0x0005) and user I/O (0x0200) are not
+///   modelled: refused with E_INVALIDARG;
+/// - the argument forms DENSO's clients use: `Motor` and `TakeArm` as a scalar, an I4 array
+///   (`[1, 0]`, DENSO's Python client) or a VARIANT array; `slvRecvFormat` with or without
+///   its time format;
 /// - the UDP retry rule: a request whose reserved word equals the last request's and whose
 ///   serial differs is a retry; it is answered with the stored reply, not executed again;
 /// - faults for tests: an E_BUF_FULL burst, an error HRESULT, after the n-th slvMove.
@@ -30,6 +40,7 @@
 #include <cstring>
 
 #include "parallax/io/bcap_session.hpp"
+#include "parallax/robot/denso_vp6242.hpp"
 
 namespace parallax::sim {
 
@@ -124,6 +135,7 @@ class Rc8Sim {
   std::size_t handle(const std::uint8_t* p, std::size_t n, double now, std::uint8_t* out,
                      std::size_t cap, Rc8LogEntry* log = nullptr) noexcept {
     advance(now);
+    now_ = now;
     Rc8LogEntry e;
     e.t = now;
     Request r;
@@ -246,13 +258,12 @@ class Rc8Sim {
     const bool has_param = r.argc >= 3 && r.args[2].type != kVtEmpty;
     std::int32_t v = 0;
     if (same_command(cmd, "slvMove")) return slv_move(r, w);
-    if (same_command(cmd, "TakeArm")) {
+    std::int32_t ints[2] = {};
+    std::size_t n_ints = 0;
+    const bool int_param = has_param && arg_ints(r.args[2], ints, 2, &n_ints);
+    if (same_command(cmd, "TakeArm")) {  // [arm group[, keep]], or none
       if (error_) return kESimInError;
-      if (has_param) {
-        std::int32_t a[2];
-        std::size_t n = 0;
-        if (!arg_i4_array(r.args[2], a, 2, &n) && !arg_int(r.args[2], &a[0])) return kEInvalidArg;
-      }
+      if (has_param && !int_param) return kEInvalidArg;
       arm_ = true;
       return kSOk;
     }
@@ -261,24 +272,29 @@ class Rc8Sim {
       arm_ = false;
       return kSOk;
     }
-    if (same_command(cmd, "Motor")) {
-      if (!has_param || !arg_int(r.args[2], &v) || (v != 0 && v != 1)) return kEInvalidArg;
+    if (same_command(cmd, "Motor")) {  // state[, nowait]
+      v = ints[0];
+      if (!int_param || (v != 0 && v != 1)) return kEInvalidArg;
       if (!arm_) return kESimNoArm;
       if (v == 1 && error_) return kESimInError;
       if (v == 0 && slave_) return kEAccessDenied;  // leave slave mode first
       motor_ = v == 1;
       return kSOk;
     }
-    if (same_command(cmd, "slvRecvFormat")) {
-      if (!has_param || !arg_int(r.args[2], &v)) return kEInvalidArg;
+    if (same_command(cmd, "slvRecvFormat")) {  // format[, time format]
+      v = ints[0];
+      if (!int_param || !supported_recv_format(v)) return kEInvalidArg;
+      if (n_ints == 2 && ints[1] != 0 && ints[1] != 1) return kEInvalidArg;  // ms or µs
       if (slave_) return kEAccessDenied;
       recv_format_ = v;
+      time_us_ = n_ints == 2 && ints[1] == 1;
       return kSOk;
     }
     if (same_command(cmd, "slvGetMode")) return reply_i4(r, w, slave_ ? mode_ : 0);
     if (same_command(cmd, "CurJnt")) return reply_joints(r, w, kSOk, 6);
     if (same_command(cmd, "slvChangeMode")) {
-      if (!has_param || !arg_int(r.args[2], &v)) return kEInvalidArg;
+      v = ints[0];
+      if (!int_param || n_ints != 1) return kEInvalidArg;
       if (v == 0) {
         slave_ = false;
         count_ = 0;
@@ -309,7 +325,7 @@ class Rc8Sim {
       return h;
     }
     const std::int32_t ok = count_ == config_.buffer ? kSBufFull : kSOk;
-    return reply_joints(r, w, ok, move_count_);
+    return reply_move(r, w, ok);
   }
 
   std::int32_t check_move(const Request& r) noexcept {
@@ -369,6 +385,69 @@ class Rc8Sim {
     reply_kind_ = ReplyData::written;
     return h;
   }
+  /// The formats of the class comment: pose P, J or P+J, and the time, hand I/O, current and
+  /// mini I/O words.
+  static bool supported_recv_format(std::int32_t f) noexcept {
+    const std::int32_t pose = f & 0xF, flags = f & ~0xF;
+    if (pose != kRecvPoseP && pose != kRecvPoseJ && pose != kRecvPosePJ) return false;
+    return (flags & ~(kRecvTime | kRecvHandIo | kRecvCurrent | kRecvMiniIo)) == 0;
+  }
+
+  /// slvMove's reply: the pose of `recv_format_`, alone or with its extra words.
+  std::int32_t reply_move(const Request& r, PacketWriter& w, std::int32_t h) noexcept {
+    w.begin(r.serial, r.reserved, h);
+    double pose[15] = {};
+    std::size_t n = 0;
+    const std::int32_t kind = recv_format_ & 0xF;
+    if (kind == kRecvPoseP || kind == kRecvPosePJ) {
+      pose_p(pose);
+      n = 7;
+    }
+    if (kind == kRecvPoseJ || kind == kRecvPosePJ) {
+      for (int i = 0; i < 6; ++i) pose[n + i] = q_[i];  // J7, J8: 0 on a 6-axis arm
+      n += 8;
+    }
+    const std::int32_t flags = recv_format_ & ~0xF;
+    if (flags == 0) {
+      w.r8_array(pose, n);
+    } else {
+      const int items = 1 + !!(flags & kRecvTime) + !!(flags & kRecvMiniIo) +
+                        !!(flags & kRecvHandIo) + !!(flags & kRecvCurrent);
+      w.variant_array(static_cast<std::size_t>(items));
+      if (flags & kRecvTime) {
+        const double t = time_us_ ? now_ * 1e6 : now_ * 1e3;
+        w.variant_i4(static_cast<std::int32_t>(std::fmod(t, 2147483648.0)));
+      }
+      w.variant_r8_array(pose, n);
+      if (flags & kRecvMiniIo) w.variant_i4(0);
+      if (flags & kRecvHandIo) w.variant_i4(0);
+      if (flags & kRecvCurrent) {
+        const double current[8] = {};
+        w.variant_r8_array(current, 8);
+      }
+    }
+    reply_kind_ = ReplyData::written;
+    return h;
+  }
+
+  /// P-type pose of the flange: X, Y, Z [mm] in the robot base of the library's VP-6242
+  /// model, RX, RY, RZ [deg] with R = Rz(RZ)·Ry(RY)·Rx(RX) (rotations about the base's fixed
+  /// X, then Y, then Z), and FIG −1 (the figure is not modelled).
+  void pose_p(double* p) const noexcept {
+    Eigen::Matrix<double, 6, 1> q;
+    for (int i = 0; i < 6; ++i) q(i) = q_[i] * M_PI / 180.0;
+    Pose<double> f = Pose<double>::Identity();
+    if (robot::denso_vp6242<double>().forward(q, f) != Status::ok) return;
+    const Mat3<double> m = f.linear();
+    const double ry = std::atan2(-m(2, 0), std::hypot(m(0, 0), m(1, 0)));
+    const double rx = std::atan2(m(2, 1), m(2, 2)), rz = std::atan2(m(1, 0), m(0, 0));
+    for (int i = 0; i < 3; ++i) p[i] = f.translation()(i) * 1000.0;
+    p[3] = rx * 180.0 / M_PI;
+    p[4] = ry * 180.0 / M_PI;
+    p[5] = rz * 180.0 / M_PI;
+    p[6] = -1;
+  }
+
   void release_robot() noexcept {
     robot_ = arm_ = motor_ = slave_ = false;
     count_ = 0;
@@ -376,13 +455,16 @@ class Rc8Sim {
   void reset_session() noexcept {
     service_ = connected_ = false;
     release_robot();
-    recv_format_ = 1;
+    recv_format_ = kRecvPoseP;
+    time_us_ = false;
   }
 
   Rc8Config config_;
   bool service_ = false, connected_ = false, robot_ = false, arm_ = false, motor_ = false,
        slave_ = false;
-  std::int32_t error_ = 0, mode_ = 0, recv_format_ = 1;
+  std::int32_t error_ = 0, mode_ = 0, recv_format_ = kRecvPoseP;
+  bool time_us_ = false;
+  double now_ = 0;
   double q_[6] = {};
   double buffer_[kMaxBuffer][6] = {};
   std::size_t head_ = 0, count_ = 0, move_count_ = 6;
@@ -415,6 +497,37 @@ bool serve_one(UdpSocket& socket, Rc8Sim& sim, Now&& now, int timeout_ms,
   return true;
 }
 
+/// What `serve_one_tcp` did.
+enum class TcpServe : std::uint8_t {
+  served,   ///< one request read and answered (or logged as malformed)
+  idle,     ///< nothing arrived in time
+  closed,   ///< the client closed the connection, or it broke: accept the next one
+  garbled,  ///< not b-CAP framing (no SOH, or a length out of range): the stream was closed
+};
+
+/// The TCP side of the simulator: reads one request from `stream` with DENSO's framing (SOH,
+/// the 4-byte length, the rest), runs the cycles due, and answers it on the stream.
+template <class Now>
+TcpServe serve_one_tcp(TcpStream& stream, Rc8Sim& sim, Now&& now, int timeout_ms,
+                       Rc8LogEntry* log = nullptr) noexcept {
+  std::uint8_t in[1024], out[1024];
+  IoStatus io = stream.receive_exact(in, 1, timeout_ms);
+  sim.advance(now());
+  if (io == IoStatus::timeout) return TcpServe::idle;
+  if (io != IoStatus::ok) return TcpServe::closed;
+  io = stream.receive_exact(in + 1, 4, 1000);  // the rest of a request is on its way
+  if (io != IoStatus::ok) return TcpServe::closed;
+  const std::uint32_t len = wire::get_uint<std::uint32_t>(in + 1);
+  if (in[0] != 0x01 || len < 16 || len > sizeof in) {
+    stream.close();
+    return TcpServe::garbled;
+  }
+  if (stream.receive_exact(in + 5, len - 5, 1000) != IoStatus::ok) return TcpServe::closed;
+  const std::size_t reply = sim.handle(in, len, now(), out, sizeof out, log);
+  if (reply > 0 && stream.send_all(out, reply, 100) != IoStatus::ok) return TcpServe::closed;
+  return TcpServe::served;
+}
+
 }  // namespace rc8_detail
 
 using rc8_detail::function_name;
@@ -422,5 +535,7 @@ using rc8_detail::Rc8Config;
 using rc8_detail::Rc8LogEntry;
 using rc8_detail::Rc8Sim;
 using rc8_detail::serve_one;
+using rc8_detail::serve_one_tcp;
+using rc8_detail::TcpServe;
 
 }  // namespace parallax::sim
