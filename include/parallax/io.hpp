@@ -1,7 +1,7 @@
 /// @file
 /// Umbrella header of io/: the wire codecs (raw doubles, framed, DENSO b-CAP), the POSIX UDP and
-/// TCP sockets, the feature channel, the joint-command writers, the b-CAP session and the fixed-rate
-/// loop (the simulated RC8 is the simulator's: parallax/sim.hpp). Separate from
+/// TCP sockets, the feature channel, the joint-command writers, the b-CAP session and the
+/// fixed-rate loop (the simulated RC8 is the simulator's: parallax/sim.hpp). Separate from
 /// `parallax/parallax.hpp` because it needs POSIX sockets.
 #pragma once
 

@@ -437,7 +437,7 @@ class Rc8Sim {
     Eigen::Matrix<double, 6, 1> q;
     for (int i = 0; i < 6; ++i) q(i) = q_[i] * M_PI / 180.0;
     Pose<double> f = Pose<double>::Identity();
-    if (robot::denso_vp6242<double>().forward(q, f) != Status::ok) return;
+    if (arm_model_.forward(q, f) != Status::ok) return;
     const Mat3<double> m = f.linear();
     const double ry = std::atan2(-m(2, 0), std::hypot(m(0, 0), m(1, 0)));
     const double rx = std::atan2(m(2, 1), m(2, 2)), rz = std::atan2(m(1, 0), m(0, 0));
@@ -460,6 +460,7 @@ class Rc8Sim {
   }
 
   Rc8Config config_;
+  robot::SerialChain<double, 6> arm_model_ = robot::denso_vp6242<double>();  ///< for P poses
   bool service_ = false, connected_ = false, robot_ = false, arm_ = false, motor_ = false,
        slave_ = false;
   std::int32_t error_ = 0, mode_ = 0, recv_format_ = kRecvPoseP;
