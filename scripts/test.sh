@@ -19,6 +19,9 @@ parallax_require_packages liburdfdom-dev python3-numpy ||
   echo "parallax: liburdfdom-dev could not be installed; parallax::urdf and its tests are skipped" >&2
 parallax_require_packages python3-opencv ||
   echo "parallax: python3-opencv could not be installed; the tests on OpenCV-written files will be skipped" >&2
+# dpkg-dev's dpkg-shlibdeps gives the .deb (consumer_deb) the shared libraries its programs link.
+parallax_require_packages dpkg-dev ||
+  echo "parallax: dpkg-dev could not be installed; the .deb will not depend on its programs' libraries" >&2
 cmake -S . -B build/test -DCMAKE_BUILD_TYPE=Release
 cmake --build build/test -j "$(nproc)"
 ctest --test-dir build/test --output-on-failure -j "$(nproc)"
