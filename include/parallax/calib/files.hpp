@@ -29,7 +29,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -293,17 +292,11 @@ inline Mat3<double> rotation(const std::vector<double>& r, const std::string& pa
   return m;
 }
 
-/// The nearest rotation (in the Frobenius norm) to a matrix that is one to printing
-/// precision, as camera_calibration's 6-decimal rectification matrices are.
+/// A matrix that is a rotation to printing precision (camera_calibration prints its
+/// rectification matrices to 6–8 decimals) made one exactly, through its unit quaternion: for
+/// such a matrix this is the nearest rotation to second order in the printing error.
 inline Mat3<double> nearest_rotation(const Mat3<double>& m) {
-  const Eigen::JacobiSVD<Mat3<double>> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3<double> r = svd.matrixU() * svd.matrixV().transpose();
-  if (r.determinant() < 0) {
-    Mat3<double> u = svd.matrixU();
-    u.col(2) = -u.col(2);
-    r = u * svd.matrixV().transpose();
-  }
-  return r;
+  return Eigen::Quaterniond(m).normalized().toRotationMatrix();
 }
 
 /// T (3 numbers) from a matrix node or a plain YAML sequence `[x, y, z]`, scaled to metres.
@@ -506,7 +499,7 @@ inline StereoCalibration load_stereo(const std::string& intrinsics_path,
 /// X_r = R₂ᵀ (R₁ X_l + t′), t′ = (Tx / f′ₓ, Ty / f′ᵧ, 0) [m], that is OpenCV's R = R₂ᵀR₁,
 /// T = R₂ᵀ t′, and the rig follows as for `load_stereo`. The rectification matrices are printed
 /// to 6–8 decimals by camera_calibration: they are accepted as rotations to 1e-5 and replaced
-/// by the nearest rotation. Throws `FileError` naming the file and the key.
+/// by the rotation of their unit quaternion. Throws `FileError` naming the file and the key.
 inline StereoCalibration load_stereo_ros(const std::string& left_path,
                                          const std::string& right_path) {
   const YAML::Node left = detail::parse(left_path);

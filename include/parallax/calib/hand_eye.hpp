@@ -11,13 +11,14 @@
 /// (tested to 1e-9 on noisy poses).
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "parallax/core/types.hpp"
@@ -38,8 +39,9 @@ struct HandEye {
 namespace detail {
 
 /// The rotation vector (axis × angle, angle in [0, π]) of a rotation matrix.
-inline Vec3<double> rotation_log(const Mat3<double>& r) {
-  const Eigen::AngleAxisd aa(r);
+template <class S>
+Vec3<S> rotation_log(const Mat3<S>& r) {
+  const Eigen::AngleAxis<S> aa(r);
   return aa.axis() * aa.angle();
 }
 
@@ -52,8 +54,12 @@ inline Vec3<double> rotation_log(const Mat3<double>& r) {
 /// R_X t_B − t_A stacked over the motions (eq. 15). Throws std::invalid_argument when fewer than
 /// three stations are given, the sizes differ, a pose is not finite or not rigid, or the
 /// rotations do not span two axes (MᵀM singular: X's rotation is not observable).
-inline HandEye solve_hand_eye(const std::vector<Pose<double>>& base_T_flange,
-                              const std::vector<Pose<double>>& sensor_T_target) {
+/// A template on the scalar only so that a unit including this header pays for it only where it
+/// calls it (double is the one instantiated; the poses' type deduces it).
+template <class S>
+HandEye solve_hand_eye(const std::vector<Pose<S>>& base_T_flange,
+                       const std::vector<Pose<S>>& sensor_T_target) {
+  static_assert(std::is_same_v<S, double>, "parallax::calib::solve_hand_eye: double poses");
   const std::size_t n = base_T_flange.size();
   if (sensor_T_target.size() != n)
     throw std::invalid_argument("parallax::calib::solve_hand_eye: " + std::to_string(n) +
@@ -89,7 +95,8 @@ inline HandEye solve_hand_eye(const std::vector<Pose<double>>& base_T_flange,
       Motion mo;
       mo.a = base_T_flange[j].inverse(Eigen::Isometry) * base_T_flange[i];
       mo.b = sensor_T_target[j] * sensor_T_target[i].inverse(Eigen::Isometry);
-      m += detail::rotation_log(mo.b.linear()) * detail::rotation_log(mo.a.linear()).transpose();
+      m += detail::rotation_log<double>(mo.b.linear()) *
+           detail::rotation_log<double>(mo.a.linear()).transpose();
       motions.push_back(mo);
     }
   const Eigen::SelfAdjointEigenSolver<Mat3<double>> eig(m.transpose() * m);
@@ -104,15 +111,18 @@ inline HandEye solve_hand_eye(const std::vector<Pose<double>>& base_T_flange,
                                 eig.eigenvectors().transpose();
   const Mat3<double> r_x = inv_sqrt * m.transpose();
 
-  const Eigen::Index rows = static_cast<Eigen::Index>(3 * motions.size());
-  Eigen::MatrixXd c(rows, 3);
-  Eigen::VectorXd d(rows);
-  for (std::size_t k = 0; k < motions.size(); ++k) {
-    const Eigen::Index at = static_cast<Eigen::Index>(3 * k);
-    c.middleRows<3>(at) = motions[k].a.linear() - Mat3<double>::Identity();
-    d.segment<3>(at) = r_x * motions[k].b.translation() - motions[k].a.translation();
+  // The stacked system C t = d (3 rows a motion) by its normal equations CᵀC t = Cᵀd, summed
+  // motion by motion: the same least-squares solution as OpenCV's SVD solve where C has full
+  // rank (checked above through the rotations), without a dynamic matrix.
+  Mat3<double> ctc = Mat3<double>::Zero();
+  Vec3<double> ctd = Vec3<double>::Zero();
+  for (const Motion& mo : motions) {
+    const Mat3<double> c = mo.a.linear() - Mat3<double>::Identity();
+    const Vec3<double> d = r_x * mo.b.translation() - mo.a.translation();
+    ctc += c.transpose() * c;
+    ctd += c.transpose() * d;
   }
-  const Vec3<double> t_x = c.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(d);
+  const Vec3<double> t_x = ctc.ldlt().solve(ctd);
 
   HandEye out;
   out.flange_T_sensor.linear() = r_x;

@@ -38,8 +38,8 @@ struct NoDistortion {
 /// Converged when ‖distort(x) − x_d‖ ≤ tolerance and x is in the model's physical range;
 /// anything else is `not_converged` with a zero point.
 template <class S, class Model>
-Undistorted<S> newton_undistort(const Model& m, const Vec2<S>& xd, Vec2<S> x, int max_iterations,
-                                S tolerance) noexcept {
+[[gnu::noinline]] Undistorted<S> newton_undistort(const Model& m, const Vec2<S>& xd, Vec2<S> x,
+                                                  int max_iterations, S tolerance) noexcept {
   Undistorted<S> out;
   if (!all_finite(xd) || !all_finite(x)) {
     out.status = Status::non_finite_input;
@@ -223,7 +223,7 @@ struct BrownConrady {
 
  private:
   /// The whole model, and its Jacobian into `j` when given.
-  Vec2<S> distort_full(const Vec2<S>& xy, Mat2<S>* j) const noexcept {
+  [[gnu::noinline]] Vec2<S> distort_full(const Vec2<S>& xy, Mat2<S>* j) const noexcept {
     const S x = xy.x(), y = xy.y();
     const S r2 = x * x + y * y;
     const S a = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
@@ -317,8 +317,9 @@ struct Equidistant {
   /// Inverts `distort`: θ from θ_d = ‖x_d‖ by Newton's method in one variable, then
   /// x = (tan θ / θ_d) x_d. `not_converged` with a zero point when θ_d has no preimage in the
   /// model's monotonic range, θ < π/2.
-  Undistorted<S> undistort(const Vec2<S>& xd, int max_iterations = 20,
-                           S tolerance = undistort_tolerance<S>()) const noexcept {
+  [[gnu::noinline]] Undistorted<S> undistort(
+      const Vec2<S>& xd, int max_iterations = 20,
+      S tolerance = undistort_tolerance<S>()) const noexcept {
     Undistorted<S> out;
     if (!all_finite(xd)) {
       out.status = Status::non_finite_input;
@@ -348,7 +349,7 @@ struct Equidistant {
   }
 
   /// True when θ_d(θ) increases on [0, θ] (checked at 16 evenly spaced θ) for θ = atan ‖xy‖.
-  bool physical(const Vec2<S>& xy) const noexcept {
+  [[gnu::noinline]] bool physical(const Vec2<S>& xy) const noexcept {
     const S r = xy.norm();
     if (!is_finite(r)) return false;
     const S t = std::atan(r);
