@@ -81,8 +81,9 @@ constexpr S undistort_tolerance() noexcept {
 /// M = [[R₃₃, 0, −R₁₃], [0, R₃₃, −R₂₃], [0, 0, 1]] · R and R = R_y(τy) · R_x(τx) as OpenCV
 /// defines them (`cv::calibrateCamera`'s documentation). With only k1 k2 p1 p2 k3 set this is
 /// plumb_bob (Brown–Conrady, Bouguet's `kc`), computed by the short path it always had; the
-/// extra terms cost one test of nine zeros on that path. Coordinates are normalized (x = X/Z).
-/// Checked against `cv2.projectPoints` / `cv2.undistortPointsIter` (tests/camera).
+/// extra terms cost a test of nine zeros per call on that path (docs/performance.md). Coordinates
+/// are normalized (x = X/Z). Checked against `cv2.projectPoints` / `cv2.undistortPointsIter`
+/// (tests/camera).
 template <class S>
 struct BrownConrady {
   S k1 = S(0), k2 = S(0), p1 = S(0), p2 = S(0), k3 = S(0);
@@ -129,40 +130,26 @@ struct BrownConrady {
 
   /// The distorted normalized point of an ideal one.
   Vec2<S> distort(const Vec2<S>& xy) const noexcept {
-    if (extended()) return distort_full(xy, nullptr);
-    const S x = xy.x(), y = xy.y();
-    const S r2 = x * x + y * y;
-    const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
-    return Vec2<S>(x * radial + S(2) * p1 * x * y + p2 * (r2 + S(2) * x * x),
-                   y * radial + p1 * (r2 + S(2) * y * y) + S(2) * p2 * x * y);
+    return extended() ? distort_full(xy, nullptr) : distort_plumb(xy);
   }
 
   /// ∂ distort / ∂ (x, y).
   Mat2<S> jacobian(const Vec2<S>& xy) const noexcept {
-    if (extended()) {
-      Mat2<S> j;
-      distort_full(xy, &j);
-      return j;
-    }
-    const S x = xy.x(), y = xy.y();
-    const S r2 = x * x + y * y;
-    const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const S dradial_dr2 = k1 + r2 * (S(2) * k2 + S(3) * r2 * k3);
+    if (!extended()) return jacobian_plumb(xy);
     Mat2<S> j;
-    j(0, 0) = radial + S(2) * x * x * dradial_dr2 + S(2) * p1 * y + S(6) * p2 * x;
-    j(0, 1) = S(2) * x * y * dradial_dr2 + S(2) * p1 * x + S(2) * p2 * y;
-    j(1, 0) = S(2) * x * y * dradial_dr2 + S(2) * p1 * x + S(2) * p2 * y;
-    j(1, 1) = radial + S(2) * y * y * dradial_dr2 + S(6) * p1 * y + S(2) * p2 * x;
+    distort_full(xy, &j);
     return j;
   }
 
   /// Inverts `distort` by Newton's method from x = x_d. Converged when the residual
   /// ‖distort(x) − x_d‖ is below `tolerance` (normalized units; 1e-12 is ~1e-9 px at
   /// f = 800 px). Anything else — a singular Jacobian, divergence, the iteration cap — returns
-  /// `Status::not_converged` with a zero point, never a silently wrong one.
+  /// `Status::not_converged` with a zero point, never a silently wrong one. Which model runs
+  /// is decided once, not at every iteration.
   Undistorted<S> undistort(const Vec2<S>& xd, int max_iterations = 20,
                            S tolerance = default_tolerance()) const noexcept {
-    return newton_undistort<S>(*this, xd, xd, max_iterations, tolerance);
+    if (extended()) return newton_undistort<S>(Full{*this}, xd, xd, max_iterations, tolerance);
+    return newton_undistort<S>(Plumb{*this}, xd, xd, max_iterations, tolerance);
   }
 
   /// True inside the model's monotonic range: the radial map r ↦ r·κ(r) is strictly
@@ -175,22 +162,24 @@ struct BrownConrady {
   bool physical(const Vec2<S>& xy) const noexcept {
     const S r2 = xy.squaredNorm();
     if (!is_finite(r2)) return false;
-    if (k4 != S(0) || k5 != S(0) || k6 != S(0)) {
-      for (int i = 1; i <= 16; ++i) {
-        const S u = r2 * S(i) / S(16);
-        const S a = S(1) + u * (k1 + u * (k2 + u * k3));
-        const S b = S(1) + u * (k4 + u * (k5 + u * k6));
-        const S da = k1 + u * (S(2) * k2 + u * S(3) * k3);
-        const S db = k4 + u * (S(2) * k5 + u * S(3) * k6);
-        // d(r κ)/dr = κ + 2u κ′(u), κ′ = (a′b − ab′)/b²; times b² > 0:
-        if (!(b > S(0)) || !(a > S(0)) || !(a * b + S(2) * u * (da * b - a * db) > S(0)))
-          return false;
-      }
-    } else {
-      const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
-      if (!(radial > S(0)) || !monotonic_to(r2)) return false;
-    }
-    return jacobian(xy).determinant() > S(0);
+    if (!extended()) return physical_plumb(xy);
+    return physical_extended(xy, r2);
+  }
+
+  /// The plumb_bob paths alone, for a caller that has checked `!extended()` once for several
+  /// calls (`PinholeCamera::project`, Newton's loop).
+  bool physical_plumb(const Vec2<S>& xy) const noexcept {
+    const S r2 = xy.squaredNorm();
+    if (!is_finite(r2)) return false;
+    const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
+    return radial > S(0) && monotonic_to(r2) && jacobian_plumb(xy).determinant() > S(0);
+  }
+  Vec2<S> distort_plumb(const Vec2<S>& xy) const noexcept {
+    const S x = xy.x(), y = xy.y();
+    const S r2 = x * x + y * y;
+    const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
+    return Vec2<S>(x * radial + S(2) * p1 * x * y + p2 * (r2 + S(2) * x * x),
+                   y * radial + p1 * (r2 + S(2) * y * y) + S(2) * p2 * x * y);
   }
 
   /// True when d(r κ(r))/dr = g(u) = 1 + 3 k1 u + 5 k2 u² + 7 k3 u³ (u = r²) is positive on
@@ -222,6 +211,59 @@ struct BrownConrady {
   static constexpr S default_tolerance() noexcept { return undistort_tolerance<S>(); }
 
  private:
+  /// `physical` for the extended model (r2 = ‖xy‖², finite).
+  [[gnu::noinline]] bool physical_extended(const Vec2<S>& xy, S r2) const noexcept {
+    if (k4 != S(0) || k5 != S(0) || k6 != S(0)) {
+      for (int i = 1; i <= 16; ++i) {
+        const S u = r2 * S(i) / S(16);
+        const S a = S(1) + u * (k1 + u * (k2 + u * k3));
+        const S b = S(1) + u * (k4 + u * (k5 + u * k6));
+        const S da = k1 + u * (S(2) * k2 + u * S(3) * k3);
+        const S db = k4 + u * (S(2) * k5 + u * S(3) * k6);
+        // d(r κ)/dr = κ + 2u κ′(u), κ′ = (a′b − ab′)/b²; times b² > 0:
+        if (!(b > S(0)) || !(a > S(0)) || !(a * b + S(2) * u * (da * b - a * db) > S(0)))
+          return false;
+      }
+    } else {
+      const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
+      if (!(radial > S(0)) || !monotonic_to(r2)) return false;
+    }
+    Mat2<S> j;
+    distort_full(xy, &j);
+    return j.determinant() > S(0);
+  }
+
+  /// plumb_bob's Jacobian alone.
+  Mat2<S> jacobian_plumb(const Vec2<S>& xy) const noexcept {
+    const S x = xy.x(), y = xy.y();
+    const S r2 = x * x + y * y;
+    const S radial = S(1) + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const S dradial_dr2 = k1 + r2 * (S(2) * k2 + S(3) * r2 * k3);
+    Mat2<S> j;
+    j(0, 0) = radial + S(2) * x * x * dradial_dr2 + S(2) * p1 * y + S(6) * p2 * x;
+    j(0, 1) = S(2) * x * y * dradial_dr2 + S(2) * p1 * x + S(2) * p2 * y;
+    j(1, 0) = S(2) * x * y * dradial_dr2 + S(2) * p1 * x + S(2) * p2 * y;
+    j(1, 1) = radial + S(2) * y * y * dradial_dr2 + S(6) * p1 * y + S(2) * p2 * x;
+    return j;
+  }
+  /// The two models as Newton sees them.
+  struct Plumb {
+    const BrownConrady& d;
+    Vec2<S> distort(const Vec2<S>& x) const noexcept { return d.distort_plumb(x); }
+    Mat2<S> jacobian(const Vec2<S>& x) const noexcept { return d.jacobian_plumb(x); }
+    bool physical(const Vec2<S>& x) const noexcept { return d.physical_plumb(x); }
+  };
+  struct Full {
+    const BrownConrady& d;
+    Vec2<S> distort(const Vec2<S>& x) const noexcept { return d.distort_full(x, nullptr); }
+    Mat2<S> jacobian(const Vec2<S>& x) const noexcept {
+      Mat2<S> j;
+      d.distort_full(x, &j);
+      return j;
+    }
+    bool physical(const Vec2<S>& x) const noexcept { return d.physical(x); }
+  };
+
   /// The whole model, and its Jacobian into `j` when given.
   [[gnu::noinline]] Vec2<S> distort_full(const Vec2<S>& xy, Mat2<S>* j) const noexcept {
     const S x = xy.x(), y = xy.y();

@@ -88,13 +88,18 @@ struct PinholeCamera {
       xy.setZero();
       return Status::non_finite_input;
     }
-    if (!distortion && !fisheye) {
-      xy = xd;
-      return Status::ok;
+    if (distortion) {
+      const Undistorted<S> u = distortion->undistort(xd);
+      xy = u.xy;
+      return u.status;
     }
-    const Undistorted<S> u = distortion ? distortion->undistort(xd) : fisheye->undistort(xd);
-    xy = u.xy;
-    return u.status;
+    if (fisheye) {
+      const Undistorted<S> u = fisheye->undistort(xd);
+      xy = u.xy;
+      return u.status;
+    }
+    xy = xd;
+    return Status::ok;
   }
 
   /// Ideal normalized point → pixel; distorts when a model is set.
@@ -132,12 +137,19 @@ struct PinholeCamera {
       return out;
     }
     out.xy = p_camera.template head<2>() / p_camera.z();
-    if (all_finite(out.xy) && !physical(out.xy)) {
+    // plumb_bob (the common case) is told apart once for both calls below.
+    const bool plumb = distortion && !distortion->extended();
+    if (all_finite(out.xy) && !(plumb ? distortion->physical_plumb(out.xy) : physical(out.xy))) {
       out.xy.setZero();
       out.status = Status::degenerate;
       return out;
     }
-    out.uv = to_pixel(out.xy);
+    if (plumb) {
+      const Vec2<S> xd = distortion->distort_plumb(out.xy);
+      out.uv = Vec2<S>(fx * xd.x() + cx, fy * xd.y() + cy);
+    } else {
+      out.uv = to_pixel(out.xy);
+    }
     if (!all_finite(out.uv) || !all_finite(out.xy)) {  // X/Z overflowed: depth too small
       out.uv.setZero();
       out.xy.setZero();
