@@ -416,8 +416,8 @@ struct CallResult {
 /// What went wrong with a request, for a log line: no answer, an encoding error, or the HRESULT.
 inline const char* describe(const CallResult& r, char* out, std::size_t cap) noexcept {
   if (r.io != IoStatus::ok) {
-    std::snprintf(out, cap, "no answer from the controller (%s after %d attempts)", to_string(r.io),
-                  r.attempts);
+    std::snprintf(out, cap, "no answer from the controller (%s after %d attempt%s)",
+                  to_string(r.io), r.attempts, r.attempts == 1 ? "" : "s");
     return out;
   }
   if (r.wire != WireStatus::ok) {
