@@ -160,10 +160,9 @@ struct BrownConrady {
   /// exact (at r² and the roots of the derivative's derivative); with the rational terms it
   /// is checked at 16 evenly spaced r² in (0, r²], the denominator positive at each.
   bool physical(const Vec2<S>& xy) const noexcept {
-    const S r2 = xy.squaredNorm();
-    if (!is_finite(r2)) return false;
     if (!extended()) return physical_plumb(xy);
-    return physical_extended(xy, r2);
+    const S r2 = xy.squaredNorm();
+    return is_finite(r2) && physical_extended(xy, r2);
   }
 
   /// The plumb_bob paths alone, for a caller that has checked `!extended()` once for several

@@ -104,8 +104,7 @@ struct PinholeCamera {
 
   /// Ideal normalized point → pixel; distorts when a model is set.
   Vec2<S> to_pixel(const Vec2<S>& xy) const noexcept {
-    const Vec2<S> xd = distortion ? distortion->distort(xy) : fisheye ? fisheye->distort(xy) : xy;
-    return Vec2<S>(fx * xd.x() + cx, fy * xd.y() + cy);
+    return pixel_of(distortion ? distortion->distort(xy) : fisheye ? fisheye->distort(xy) : xy);
   }
 
   /// True when the ideal normalized point is inside the lens model's one-to-one range
@@ -144,12 +143,7 @@ struct PinholeCamera {
       out.status = Status::degenerate;
       return out;
     }
-    if (plumb) {
-      const Vec2<S> xd = distortion->distort_plumb(out.xy);
-      out.uv = Vec2<S>(fx * xd.x() + cx, fy * xd.y() + cy);
-    } else {
-      out.uv = to_pixel(out.xy);
-    }
+    out.uv = plumb ? pixel_of(distortion->distort_plumb(out.xy)) : to_pixel(out.xy);
     if (!all_finite(out.uv) || !all_finite(out.xy)) {  // X/Z overflowed: depth too small
       out.uv.setZero();
       out.xy.setZero();
@@ -203,6 +197,12 @@ struct PinholeCamera {
     kc.k3 = S(0.0);
     c.distortion = kc;
     return c;
+  }
+
+ private:
+  /// A distorted normalized point → pixel.
+  Vec2<S> pixel_of(const Vec2<S>& xd) const noexcept {
+    return Vec2<S>(fx * xd.x() + cx, fy * xd.y() + cy);
   }
 };
 

@@ -527,7 +527,7 @@ class Client {
     }
     r.io = tcp_.send_all(request_, n, config_.timeout_ms);
     if (r.io != IoStatus::ok) {  // part of a request may be on the wire: out of step
-      ++stats_.timeouts;
+      if (r.io == IoStatus::timeout) ++stats_.timeouts;
       tcp_.close();
       return r;
     }
