@@ -44,6 +44,7 @@
 #include "parallax/robot/serial_chain.hpp"
 #include "parallax/servo/ego_history.hpp"
 #include "parallax/servo/feature.hpp"
+#include "parallax/servo/feature_stack.hpp"
 #include "parallax/servo/image_points.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/servo/stereo_point_3d.hpp"

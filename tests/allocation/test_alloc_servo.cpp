@@ -104,6 +104,30 @@ TYPED_TEST(NoAllocationServo, ServoLimitsAndJointSpace) {
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 
+// 600 cycles of a 4-point stereo servo on the measurement `m` (observe, update, the executed
+// twist), the last image point lost from cycle 300 on; the allocations they made, and the sum
+// of the twists in `sink`.
+template <class ServoT, class S>
+long partial_loop_allocations(ServoT& servo, const Eigen::Matrix<S, 16, 1>& m, S& sink) {
+  using parallax::Twist;
+  std::array<bool, 8> partial;
+  partial.fill(true);
+  partial[7] = false;
+  static_assert(noexcept(servo.update(S(0), std::declval<Twist<S>&>())));
+  return allocations_in([&] {
+    for (int k = 0; k < 600; ++k) {
+      const S t = S(k) * S(0.01);
+      Twist<S> v;
+      (void)servo.observe(
+          t, m,
+          k >= 300 ? partial : std::array<bool, 8>{true, true, true, true, true, true, true, true});
+      (void)servo.update(t, v);
+      (void)servo.set_executed_twist(v);
+      sink += v.sum();
+    }
+  });
+}
+
 // The triangulated 3-D point feature with a predictor bank (ego-motion through its own
 // measurement_rate) and the predictor feed-forward law (its feature_rate), lost points included.
 TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
@@ -123,26 +147,42 @@ TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
   ServoT servo(c);
   Eigen::Matrix<S, 16, 1> m;
   (void)c.features.rig.project(pts, m);
-  std::array<bool, 8> partial;
-  partial.fill(true);
-  partial[7] = false;
-  static_assert(noexcept(servo.update(S(0), std::declval<Twist<S>&>())));
   S sink = S(0);
-  const long n = allocations_in([&] {
-    for (int k = 0; k < 600; ++k) {
-      const S t = S(k) * S(0.01);
-      Twist<S> v;
-      (void)servo.observe(
-          t, m,
-          k >= 300 ? partial : std::array<bool, 8>{true, true, true, true, true, true, true, true});
-      (void)servo.update(t, v);
-      (void)servo.set_executed_twist(v);
-      sink += v.sum();
-    }
-  });
-  EXPECT_EQ(n, 0);
+  EXPECT_EQ(partial_loop_allocations(servo, m, sink), 0);
   EXPECT_TRUE(servo.predictor().lost(7));
   EXPECT_EQ(servo.state().status, Status::ok);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
+// A stack of stereo image points and triangulated points (the rows differ by group), with a
+// predictor bank and the predictor feed-forward law, lost points included.
+TYPED_TEST(NoAllocationServo, FeatureStackServo) {
+  using S = TypeParam;
+  using namespace parallax;
+  using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<S>>>;
+  using Stack = servo::FeatureStack<servo::StereoPoints<S, 2>, servo::StereoPoints3D<S, 2>>;
+  using ServoT = servo::Servo<Stack, depth::Triangulated, interaction::Current, Bank,
+                              control::PredictorFeedForward>;
+  typename ServoT::Config c;
+  const StereoRig<S> rig = StereoRig<S>::verged(S(0.1), S(0.2));
+  c.features.template part<0>().rig = rig;
+  c.features.template part<1>().rig = rig;
+  Points<S, 4> pts;
+  pts << S(-0.05), S(0.05), S(0.05), S(-0.05), S(-0.05), S(-0.05), S(0.05), S(0.05), S(0.5), S(0.5),
+      S(0.5), S(0.5);
+  Eigen::Matrix<S, 16, 1> m, m_goal;
+  (void)rig.project(pts, m);
+  (void)rig.project(Points<S, 4>(pts * S(0.8)), m_goal);
+  typename ServoT::GroupMask all;
+  all.fill(true);
+  ASSERT_EQ(c.features.features(depth::Triangulated{}, m_goal, all, c.desired), Status::ok);
+  c.min_points = 3;
+  ServoT servo(c);
+  S sink = S(0);
+  EXPECT_EQ(partial_loop_allocations(servo, m, sink), 0);
+  EXPECT_TRUE(servo.predictor().lost(7));
+  EXPECT_EQ(servo.state().status, Status::ok);
+  EXPECT_TRUE(servo.state().interaction.template bottomRows<3>().isZero(0));  // its rows out
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 

@@ -4,6 +4,7 @@
 // in the library's predictor bank) and a robot (a Cartesian gantry with a Z-Y-X wrist, in the
 // simulator). docs/extending.md walks through each.
 #include "parallax/predict/kalman.hpp"
+#include "parallax/servo/feature_stack.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/sim/closed_loop.hpp"
 #include "servo_util.hpp"
@@ -102,10 +103,9 @@ TEST(FeatureExtension, AHostOverATestLocalFeatureConverges) {
   EXPECT_LT((pose.translation() - goal.translation()).norm(), 2e-3);
 }
 
-// The same feature in the closed-loop simulator on the DENSO arm: the simulator, too, knows no
-// feature type (it forms s* through the feature's own `features`).
-TEST(FeatureExtension, TheSimulatorRunsATestLocalFeature) {
-  using ServoT = servo::Servo<PixelFeature<double, 4>, depth::Fixed>;
+/// A 10 cm square target 0.4 m in front, yawed 0.2 rad and offset 1 cm; the grasp 0.25 m in
+/// front of it; 15 s.
+sim::Scenario square_scenario() {
   sim::Scenario sc;
   sc.target_points.resize(3, 4);
   sc.target_points << -0.05, 0.05, 0.05, -0.05, -0.05, -0.05, 0.05, 0.05, 0, 0, 0, 0;
@@ -114,6 +114,14 @@ TEST(FeatureExtension, TheSimulatorRunsATestLocalFeature) {
   sc.sensor_T_target0.translation() = Eigen::Vector3d(0.01, -0.01, 0.4);
   sc.target_T_grasp.translation() = Eigen::Vector3d(0, 0, -0.25);
   sc.duration = 15;
+  return sc;
+}
+
+// The same feature in the closed-loop simulator on the DENSO arm: the simulator, too, knows no
+// feature type (it forms s* through the feature's own `features`).
+TEST(FeatureExtension, TheSimulatorRunsATestLocalFeature) {
+  using ServoT = servo::Servo<PixelFeature<double, 4>, depth::Fixed>;
+  const sim::Scenario sc = square_scenario();
   const sim::CameraModel cam;
   ServoT::Config c;
   c.depth.z = 0.25;
@@ -123,6 +131,33 @@ TEST(FeatureExtension, TheSimulatorRunsATestLocalFeature) {
   c.features.cy = cam.camera.cy;
   c.law = control::Proportional{control::Gain::constant(1.0)};
   c.desired = sim::desired_features<ServoT>(c, cam, sc);
+  ServoT servo(c);
+  const sim::Metrics m = sim::run_closed_loop(servo, cam, sim::ArmModel(), sc);
+  EXPECT_LT(m.convergence_time_s, 10.0);
+  EXPECT_LT(m.grasp_error_mm, 1.0);
+  EXPECT_EQ(m.stopped_cycles, 0);
+}
+
+// The test-local feature stacked beside the library's mono points (two points each): the
+// stack, too, is a feature type the host and the simulator run unchanged.
+TEST(FeatureExtension, ATestLocalFeatureStacksWithALibraryOne) {
+  using Stack = servo::FeatureStack<servo::MonoPoints<double, 2>, PixelFeature<double, 2>>;
+  static_assert(Stack::kRowsPerGroup == 2 && Stack::kGroups == 4);
+  using ServoT = servo::Servo<Stack, depth::Fixed>;
+  const sim::Scenario sc = square_scenario();
+  const sim::CameraModel cam;
+  ServoT::Config c;
+  c.depth.z = 0.25;
+  PixelFeature<double, 2>& px = c.features.part<1>();
+  px.fx = cam.camera.fx;
+  px.fy = cam.camera.fy;
+  px.cx = cam.camera.cx;
+  px.cy = cam.camera.cy;
+  c.law = control::Proportional{control::Gain::constant(1.0)};
+  c.desired = sim::desired_features<ServoT>(c, cam, sc);
+  // The last two points' s* is in pixels, the first two's normalized.
+  EXPECT_GT(c.desired.tail<4>().cwiseAbs().minCoeff(), 10.0);
+  EXPECT_LT(c.desired.head<4>().cwiseAbs().maxCoeff(), 1.0);
   ServoT servo(c);
   const sim::Metrics m = sim::run_closed_loop(servo, cam, sim::ArmModel(), sc);
   EXPECT_LT(m.convergence_time_s, 10.0);

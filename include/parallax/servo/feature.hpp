@@ -2,7 +2,8 @@
 /// The feature as the servo's unit of extension: a static concept (CRTP base + traits, checked
 /// at compile time) that every feature type models. A feature type owns
 /// - its sizes: `kGroups` groups (a point: seen, lost and masked together), `kRowsPerGroup`
-///   rows of s per group, and `kCameras` image points measured per group (1 mono, 2 stereo);
+///   rows of s per group (or 0 and `row_offset(g)` when they differ), and `kCameras` image
+///   points measured per group (1 mono, 2 stereo);
 /// - its measurement model: what the cameras and the predictors see is always normalized
 ///   image points, `kGroups · kCameras` of them stacked group after group (H = [I₂ 0] per
 ///   point in each filter, predict/filter.hpp); the feature maps that measurement m to s
@@ -25,11 +26,36 @@
 
 namespace parallax::servo {
 
-/// The sizes and vector types of a feature type F, read from its constants.
+namespace detail {
+template <class F, class = void>
+struct has_row_offset : std::false_type {};
+template <class F>
+struct has_row_offset<F, std::void_t<decltype(std::integral_constant<int, F::row_offset(0)>{})>>
+    : std::true_type {};
+template <class F, class = void>
+struct has_rig_member : std::false_type {};
+template <class F>
+struct has_rig_member<F, std::void_t<decltype(&F::rig)>>
+    : std::bool_constant<std::is_member_object_pointer_v<decltype(&F::rig)>> {};
+}  // namespace detail
+
+/// The sizes and vector types of a feature type F, read from its constants. A feature whose
+/// groups have different numbers of rows (a stack, servo/feature_stack.hpp) declares
+/// `kRowsPerGroup = 0` and `static constexpr int row_offset(int g)`, the first row of group g
+/// (`row_offset(kGroups)` = the rows of s).
 template <class F>
 struct FeatureTypes {
   using S = typename F::Scalar;
-  static constexpr int kDim = F::kGroups * F::kRowsPerGroup;  ///< rows of s
+  static constexpr bool kUniformRows = F::kRowsPerGroup > 0;
+  /// The first row of s that group `g` fills, for 0 ≤ g ≤ kGroups.
+  static constexpr int row_offset(int g) {
+    if constexpr (kUniformRows)
+      return g * F::kRowsPerGroup;
+    else
+      return F::row_offset(g);
+  }
+  static constexpr int rows_of(int g) { return row_offset(g + 1) - row_offset(g); }
+  static constexpr int kDim = row_offset(F::kGroups);         ///< rows of s
   static constexpr int kChannels = F::kGroups * F::kCameras;  ///< image points measured
   static constexpr int kMeasurementDim = 2 * kChannels;       ///< rows of m
   using Vector = Eigen::Matrix<S, kDim, 1>;
@@ -95,9 +121,21 @@ template <class F>
 struct is_feature<F, std::void_t<typename F::Scalar, decltype(F::kGroups),
                                  decltype(F::kRowsPerGroup), decltype(F::kCameras)>>
     : std::bool_constant<std::is_base_of_v<Feature<F>, F> && (F::kGroups >= 1) &&
-                         (F::kRowsPerGroup >= 1) && (F::kCameras >= 1)> {};
+                         (F::kRowsPerGroup >= 1 ||
+                          (F::kRowsPerGroup == 0 && detail::has_row_offset<F>::value)) &&
+                         (F::kCameras >= 1)> {};
 template <class F>
 inline constexpr bool is_feature_v = is_feature<F>::value;
+
+/// The stereo rig a stereo feature type is measured with: its `rig` member, or what its
+/// `rig()` returns (a stack of stereo features, servo/feature_stack.hpp).
+template <class F>
+const auto& rig_of(const F& f) noexcept {
+  if constexpr (detail::has_rig_member<F>::value)
+    return f.rig;
+  else
+    return f.rig();
+}
 
 #if defined(__cpp_concepts) && __cpp_concepts >= 201907L
 /// The C++20 spelling of the same check.

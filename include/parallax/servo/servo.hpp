@@ -193,8 +193,7 @@ class Servo {
       st.measurement.template segment<2>(2 * i) = p.col(i);
       m_rate_.template segment<2>(2 * i) = v.col(i);
     }
-    constexpr int kMRows = 2 * kCameras;            // measurement rows per point
-    constexpr int kRows = Features::kRowsPerGroup;  // feature rows per point
+    constexpr int kMRows = 2 * kCameras;  // measurement rows per point
     for (int i = 0; i < kPoints; ++i) {
       if (used_[i]) continue;  // a lost point: no error, no velocity, no rows
       st.measurement.template segment<kMRows>(kMRows * i) =
@@ -209,9 +208,8 @@ class Servo {
     config_.features.feature_rate(config_.depth, st.features, used_, m_rate_, st.target_velocity);
     for (int i = 0; i < kPoints; ++i) {
       if (used_[i]) continue;
-      st.features.template segment<kRows>(kRows * i) =
-          config_.desired.template segment<kRows>(kRows * i);
-      st.target_velocity.template segment<kRows>(kRows * i).setZero();
+      group_rows(st.features, i) = group_rows(config_.desired, i);
+      group_rows(st.target_velocity, i).setZero();
     }
     if (!all_finite(st.features) || !all_finite(st.target_velocity))
       return fail(Status::non_finite_input, twist);
@@ -224,7 +222,7 @@ class Servo {
     Choice::select(current_l_, desired_l_, st.interaction);
     if (n_used < kPoints)
       for (int i = 0; i < kPoints; ++i)
-        if (!used_[i]) st.interaction.template middleRows<kRows>(kRows * i).setZero();
+        if (!used_[i]) group_rows(st.interaction, i).setZero();
     st.pinv = config_.pinv.compute(st.interaction, st.pseudo_inverse);
     if (st.pinv.status == Status::non_finite_input ||
         (st.pinv.status == Status::degenerate && !(st.pinv.damping > S(0)))) {
@@ -287,6 +285,18 @@ class Servo {
   }
 
  private:
+  /// The rows of s (or of L) that group `i` fills: a fixed-size block when every group has the
+  /// same rows, a sized one otherwise (a stack of feature types). `M` may be const.
+  template <class M>
+  static auto group_rows(M& m, int i) noexcept {
+    if constexpr (Types::kUniformRows) {
+      constexpr int kRows = Features::kRowsPerGroup;
+      return m.template middleRows<kRows>(kRows * i);
+    } else {
+      return m.middleRows(Types::row_offset(i), Types::rows_of(i));
+    }
+  }
+
   static GroupMask all_groups() noexcept {
     GroupMask a;
     a.fill(true);

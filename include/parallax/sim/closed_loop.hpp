@@ -104,9 +104,10 @@ typename ServoT::FeatureVector desired_features(const typename ServoT::Config& c
   std::array<bool, M / 2> valid;
   const Pose<double> grasp_T_target = sc.target_T_grasp.inverse(Eigen::Isometry);
   if constexpr (ServoT::kStereo) {
-    detail::view<M, true>(cam,
-                          cam.true_rig && cam.taught_desired ? *cam.true_rig : cfg.features.rig,
-                          grasp_T_target, sc.target_points, px, valid);
+    detail::view<M, true>(
+        cam,
+        cam.true_rig && cam.taught_desired ? *cam.true_rig : parallax::servo::rig_of(cfg.features),
+        grasp_T_target, sc.target_points, px, valid);
   } else {
     detail::view<M, false>(cam, 0, grasp_T_target, sc.target_points, px, valid);
   }
@@ -169,7 +170,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   }
   const StereoRig<double> true_rig = [&] {
     if constexpr (ServoT::kStereo)
-      return cam.true_rig ? *cam.true_rig : servo.config().features.rig;
+      return cam.true_rig ? *cam.true_rig : parallax::servo::rig_of(servo.config().features);
     else
       return StereoRig<double>::parallel(0.1);  // unused by a mono servo
   }();
