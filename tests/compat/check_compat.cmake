@@ -14,7 +14,8 @@ foreach(expected "parallax/servo/servo.hpp" "parallax::servo::Servo" "parallax::
                  "parallax::servo::MonoPoints" "parallax::servo::ServoState"
                  "name the filter class: KalmanFilter" "use KalmanGain" "use ImagePoints"
                  "parallax::robot::JointLimits" "use parallax::depth::Fixed" "parallax/sim/rc8_sim.hpp" "parallax::sim::Rc8Sim" "name codecs in the program" "parse codec names in the program"
-                 "framed::StereoFeatures is now StereoPixels")
+                 "framed::StereoFeatures is now StereoPixels"
+                 "parallax::depth::stereo_marker_features" "parallax::depth::PairStatus")
   string(FIND "${out}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "no deprecation warning names ${expected}:\n${out}")

@@ -5,6 +5,7 @@
 #include <parallax/io/joint_command_writer.hpp>
 #include <parallax/io/rc8_sim.hpp>
 #include <parallax/parallax.hpp>
+#include <parallax/vision.hpp>
 
 int main() {
   using namespace parallax;
@@ -30,6 +31,13 @@ int main() {
   using Kf = predict::KalmanFilter<predict::ConstantVelocity<double>>;
   const Kf::Gain gain = Kf::Gain::Zero();
   const predict::FeatureBank<Kf, 4>::Points points = predict::FeatureBank<Kf, 4>::Points::Zero();
+  Eigen::Matrix<double, 8, 1> pair_s;
+  std::array<bool, 4> pair_valid{};
+  vision::PairStatus<2> pair_status{};
+  const Status pair_st = vision::stereo_marker_features<2>(
+      {}, {}, PinholeCamera<double>{}, PinholeCamera<double>{}, StereoRig<double>::parallel(0.1),
+      pair_s, pair_valid, pair_status);
   return static_cast<int>(state.features(0) + kf.position()(0) + mono.state().features(0) +
-                          gain(0, 0) + points(0, 0) + parsed + z.depth() + message.count);
+                          gain(0, 0) + points(0, 0) + parsed + z.depth() + message.count +
+                          (pair_st == Status::ok));
 }

@@ -4,6 +4,7 @@
 // images, another object of the colour) is refused by the rig check while the others are used.
 #include <gtest/gtest.h>
 
+#include "parallax/depth/marker_pairs.hpp"
 #include "parallax/vision/marker_set.hpp"
 
 namespace {
@@ -56,14 +57,14 @@ TEST(MarkerSet, StereoPairsAreCheckedAgainstTheRig) {
   std::vector<Blob> r = blobs_of(cam, rig.right_T_sensor, target());
   Eigen::Matrix<double, 16, 1> s, truth;
   std::array<bool, 8> valid{};
-  PairStatus<4> pairs{};
+  depth::PairStatus<4> pairs{};
   ASSERT_EQ(rig.project(target(), truth), Status::ok);
-  ASSERT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
+  ASSERT_EQ(depth::stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
   EXPECT_LT((s - truth).cwiseAbs().maxCoeff(), 1e-12);
   for (bool v : valid) EXPECT_TRUE(v);
   // Markers 0 and 3 swapped in the right image: neither pair meets; 1 and 2 are still used.
   std::swap(r[0], r[3]);
-  EXPECT_NE(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
+  EXPECT_NE(depth::stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
   for (int i : {0, 3}) {
     EXPECT_NE(pairs[static_cast<std::size_t>(i)], Status::ok) << i;
     EXPECT_FALSE(valid[static_cast<std::size_t>(2 * i)] ||
@@ -80,17 +81,19 @@ TEST(MarkerSet, StereoPairsAreCheckedAgainstTheRig) {
   // beyond a tighter 0.002 (≈ 1.6 px).
   std::swap(r[0], r[3]);
   r[1].v_weighted += 60;
-  EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::outlier);
+  EXPECT_EQ(depth::stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs),
+            Status::outlier);
   EXPECT_EQ(pairs[1], Status::outlier);
   EXPECT_EQ(pairs[0], Status::ok);
   r[1].v_weighted -= 56;
-  EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
-  EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs, 0.002),
+  EXPECT_EQ(depth::stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::ok);
+  EXPECT_EQ(depth::stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs, 0.002),
             Status::outlier);
   EXPECT_EQ(pairs[1], Status::outlier);
   // Not found on one side.
   r[1] = Blob();
-  EXPECT_EQ(stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs), Status::stale_input);
+  EXPECT_EQ(depth::stereo_marker_features<4>(l, r, cam, cam, rig, s, valid, pairs),
+            Status::stale_input);
   EXPECT_EQ(pairs[1], Status::stale_input);
   EXPECT_FALSE(valid[2] || valid[3]);
   EXPECT_TRUE(s.allFinite());

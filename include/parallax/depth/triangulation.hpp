@@ -130,7 +130,7 @@ Triangulation<S> invalid(Status st) noexcept {
 /// epipolar line, a mismatched marker). The servo's `depth::Triangulated` passes 0.05.
 /// Which calls check the epipolar agreement: called directly with the default `max_residual`
 /// (∞), none — a pair 240 px off the epipolar line is `ok`, with its `residual` telling; the
-/// servo's triangulated depth (0.05) and the marker path (`vision::stereo_marker_features`,
+/// servo's triangulated depth (0.05) and the marker path (`depth::stereo_marker_features`,
 /// 0.05) do. A rig whose optical centres coincide (closer than
 /// `StereoRig::min_baseline`, e.g. default-constructed) is `invalid_argument`.
 template <class S>
