@@ -201,6 +201,20 @@ class FilterHealth {
     since_reset_ += dt;
     ego_since_reset_ += ego * dt;
   }
+  /// The two-point start, at the second measurement `z` after `reset(first_z)`: false at the
+  /// same instant as the first (`first_z` becomes the mean of the two, halves first so that
+  /// the sum cannot overflow); else true, with the velocity v = (z − z0 − ego displacement)/T
+  /// and the covariance of (z, v), that difference quotient's: Var v = 2R/T², Cov(z, v) = R/T.
+  bool second_point(const Vec2<S>& z, const Mat2<S>& r, Vec2<S>& first_z, Vec2<S>& v,
+                    Eigen::Matrix<S, 4, 4>& c) const noexcept {
+    if (!(since_reset_ > S(0))) {
+      first_z = S(0.5) * first_z + S(0.5) * z;
+      return false;
+    }
+    v = (z - first_z - ego_since_reset_) / since_reset_;
+    c = detail::two_point_covariance(r, since_reset_);
+    return true;
+  }
   bool diverged_for(const FilterConfig<S>& c) const noexcept {
     return out_of_band_ >= c.divergence_steps;
   }
@@ -314,16 +328,12 @@ class GaussianFilter : public detail::FilterHealth<typename M::Scalar> {
       return Status::ok;
     }
     if (awaiting_second_) {
-      if (!(this->since_reset_ > S(0))) {  // a second measurement at the same instant: average
-        first_z_ = S(0.5) * first_z_ + S(0.5) * z;  // halves first: no overflow of the sum
+      Vec2<S> v;
+      Eigen::Matrix<S, 4, 4> c;
+      if (!this->second_point(z, r_, first_z_, v, c)) {  // the same instant: averaged
         x_.template head<2>() = first_z_;
         return Status::ok;
       }
-      // Two-point start: position z, velocity (z − z0 − ego displacement)/T, with the
-      // covariance of that difference quotient: Var v = 2R/T², Cov(z, v) = R/T.
-      const S t = this->since_reset_;
-      const Vec2<S> v = (z - first_z_ - this->ego_since_reset_) / t;
-      const Eigen::Matrix<S, 4, 4> c = detail::two_point_covariance(r_, t);
       State x;
       Covariance p;
       model_.from_position_velocity(z, v, c, config_.initial_variance, x, p);

@@ -283,14 +283,12 @@ class ImmFilter : public detail::FilterHealth<typename MA::Scalar> {
 
   /// The two-point start of both models (as `GaussianFilter::update`'s).
   Status start_from_two_points(const Measurement& z) noexcept {
-    if (!(this->since_reset_ > S(0))) {  // a second measurement at the same instant: average
-      first_z_ = S(0.5) * first_z_ + S(0.5) * z;
+    Vec2<S> v;
+    Eigen::Matrix<S, 4, 4> c;
+    if (!this->second_point(z, r_, first_z_, v, c)) {  // the same instant: averaged
       for (int j = 0; j < kModels; ++j) x_[j].template head<2>() = first_z_;
       return Status::ok;
     }
-    const S t = this->since_reset_;
-    const Vec2<S> v = (z - first_z_ - this->ego_since_reset_) / t;
-    const Eigen::Matrix<S, 4, 4> c = detail::two_point_covariance(r_, t);
     std::array<State, kModels> x;
     std::array<Covariance, kModels> p;
     MA::from_position_velocity(z, v, c, config_.initial_variance, x[0], p[0]);
