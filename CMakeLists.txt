@@ -49,7 +49,7 @@ target_compile_features(parallax INTERFACE cxx_std_17)
 # Optional component: OpenCV (Debian: libopencv-dev) for PNG/JPEG files and the
 # zero-copy cv::Mat view, <parallax/vision/opencv.hpp>. The core, its tests and the demo build
 # without it. Installed as the component `opencv`: find_package(parallax COMPONENTS opencv).
-find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs videoio)
 if(OpenCV_FOUND)
   add_library(parallax_opencv INTERFACE)
   add_library(parallax::opencv ALIAS parallax_opencv)
@@ -58,7 +58,7 @@ if(OpenCV_FOUND)
   # OpenCV's imported targets carry their include directories where it is installed.
   target_include_directories(parallax_opencv SYSTEM INTERFACE $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
   target_compile_definitions(parallax_opencv INTERFACE PARALLAX_HAVE_OPENCV=1)
-  message(STATUS "parallax: OpenCV ${OpenCV_VERSION} found: parallax::opencv (PNG/JPEG files, cv::Mat views)")
+  message(STATUS "parallax: OpenCV ${OpenCV_VERSION} found: parallax::opencv (PNG/JPEG files, cv::Mat views, cameras and video)")
 else()
   message(STATUS "parallax: OpenCV not found (Debian: libopencv-dev): no PNG/JPEG files or cv::Mat views")
 endif()

@@ -39,7 +39,8 @@ if(NOT PARALLAX_SANITIZE)
     if(header MATCHES "/detail/")
       continue()
     endif()
-    if(header STREQUAL "parallax/vision/opencv.hpp" AND NOT TARGET parallax::opencv)
+    if((header STREQUAL "parallax/vision/opencv.hpp" OR header STREQUAL "parallax/vision/opencv_capture.hpp")
+       AND NOT TARGET parallax::opencv)
       continue()  # the optional OpenCV component, checked only where OpenCV is installed
     endif()
     if(header STREQUAL "parallax/calib/files.hpp" AND NOT TARGET parallax::calib)
@@ -113,7 +114,8 @@ endif()
 parallax_add_test(test_hostile hostile/test_time_sequence.cpp hostile/test_estimators.cpp
                   hostile/test_geometry.cpp hostile/test_control.cpp)
 # Images and marker detection.
-parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp vision/test_marker_set.cpp)
+parallax_add_test(test_vision vision/test_markers.cpp vision/test_pnm.cpp vision/test_marker_set.cpp
+                  vision/test_stereo_pairing.cpp)
 # Images written by another tool (PIL): the script runs first, as a ctest fixture; without
 # python3-pil it exits 77 (skipped) and the tests skip too.
 # PARALLAX_PYTHON3 is Debian's python3 (the top-level CMakeLists.txt).
@@ -130,6 +132,14 @@ target_link_libraries(test_vision_pil PRIVATE parallax::parallax parallax_warnin
 target_compile_definitions(test_vision_pil PRIVATE PARALLAX_PIL_DIR="${CMAKE_CURRENT_BINARY_DIR}/pil")
 parallax_tool_fixture(vision_pil_images vision/pil_images.py pil_images ${CMAKE_CURRENT_BINARY_DIR}/pil)
 gtest_discover_tests(test_vision_pil DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED pil_images)
+# Recordings written by OpenCV (python3-opencv): image sequences in the EuRoC layout, read by
+# the core; the video files by the OpenCV component below. Skipped without python3-opencv.
+add_executable(test_frame_source vision/test_frame_source.cpp)
+target_link_libraries(test_frame_source PRIVATE parallax::parallax parallax_warnings GTest::gtest GTest::gtest_main)
+target_include_directories(test_frame_source PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_frame_source PRIVATE PARALLAX_RECORDINGS_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")
+parallax_tool_fixture(vision_recordings vision/recordings.py recordings ${CMAKE_CURRENT_BINARY_DIR}/recordings)
+gtest_discover_tests(test_frame_source DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED recordings)
 # OpenCV's distortion models against the numbers python3-opencv computes (skipped without it).
 add_executable(test_camera_opencv camera/test_opencv_distortion.cpp)
 target_link_libraries(test_camera_opencv PRIVATE parallax::parallax parallax_warnings GTest::gtest GTest::gtest_main)
@@ -142,6 +152,11 @@ if(TARGET parallax::opencv)
   target_link_libraries(test_vision_opencv PRIVATE parallax::opencv parallax_warnings GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_vision_opencv PRIVATE PARALLAX_PIL_DIR="${CMAKE_CURRENT_BINARY_DIR}/pil")
   gtest_discover_tests(test_vision_opencv DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED pil_images)
+  add_executable(test_vision_capture vision/test_capture.cpp)
+  target_link_libraries(test_vision_capture PRIVATE parallax::opencv parallax_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(test_vision_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_vision_capture PRIVATE PARALLAX_RECORDINGS_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")
+  gtest_discover_tests(test_vision_capture DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED recordings)
 endif()
 # The optional calibration-file component, where yaml-cpp is installed (CI installs
 # it). Files written by OpenCV's own FileStorage (python3-opencv) and in camera_calibration's

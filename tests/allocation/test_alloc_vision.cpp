@@ -7,6 +7,7 @@
 #include "allocation/counter.hpp"
 #include "parallax/sim/pixel_front_end.hpp"
 #include "parallax/vision/markers.hpp"
+#include "parallax/vision/stereo_pairing.hpp"
 
 namespace {
 
@@ -72,6 +73,25 @@ TEST(NoAllocationVision, PixelFrontEndPerFrameAfterTheFirst) {
   for (bool v : valid) EXPECT_TRUE(v);
   EXPECT_EQ(fe.stats().images, 22);
   EXPECT_EQ(fe.stats().whole_not_found, 0);
+}
+
+// Stereo pairing by capture time: push and pop move frames through fixed rings.
+TEST(StereoPairing, PushAndPopAllocateNothing) {
+  parallax::vision::StereoPairer<int> p = parallax::vision::StereoPairer<int>::for_frame_rate(30);
+  static_assert(noexcept(p.push(parallax::vision::Side::left, 0, 0)));
+  parallax::vision::StereoPair<int> out;
+  static_assert(noexcept(p.pop(out)));
+  long made = 0;
+  const long n = ptest_alloc::allocations_in([&] {
+    for (int k = 0; k < 1000; ++k) {
+      const std::int64_t t = k * 33'333'333LL;
+      p.push(parallax::vision::Side::left, t, k);
+      if (k % 7 != 3) p.push(parallax::vision::Side::right, t + 5'000'000, k);
+      while (p.pop(out)) ++made;
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(made, 800);
 }
 
 }  // namespace
