@@ -90,6 +90,20 @@ else()
   message(STATUS "parallax: urdfdom not found (Debian: liburdfdom-dev): no robots from URDF (parallax::urdf)")
 endif()
 
+# Optional component: AprilTag targets, <parallax/vision/apriltag.hpp>, on the AprilTag
+# library (Debian: libapriltag-dev). Installed as the component `apriltag`.
+find_package(apriltag QUIET CONFIG)
+if(TARGET apriltag::apriltag)
+  add_library(parallax_apriltag INTERFACE)
+  add_library(parallax::apriltag ALIAS parallax_apriltag)
+  set_target_properties(parallax_apriltag PROPERTIES EXPORT_NAME apriltag)
+  target_link_libraries(parallax_apriltag INTERFACE parallax apriltag::apriltag)
+  target_compile_definitions(parallax_apriltag INTERFACE PARALLAX_HAVE_APRILTAG=1)
+  message(STATUS "parallax: AprilTag ${apriltag_VERSION} found: parallax::apriltag (AprilTag targets)")
+else()
+  message(STATUS "parallax: AprilTag not found (Debian: libapriltag-dev): no AprilTag targets (parallax::apriltag)")
+endif()
+
 # Warnings for the project's own targets (never imposed on consumers).
 add_library(parallax_warnings INTERFACE)
 target_compile_options(parallax_warnings INTERFACE
@@ -103,7 +117,7 @@ if(PARALLAX_INSTALL)
   install(EXPORT parallaxTargets NAMESPACE parallax:: DESTINATION ${PARALLAX_CMAKE_DIR})
   # The optional components, each its own export set: parallaxConfig.cmake finds a component's
   # dependency for the consumer before it includes the component's targets.
-  foreach(component opencv calib urdf)
+  foreach(component opencv calib urdf apriltag)
     if(TARGET parallax_${component})
       install(TARGETS parallax_${component} EXPORT parallax_${component}Targets)
       install(EXPORT parallax_${component}Targets NAMESPACE parallax::
@@ -147,6 +161,9 @@ if(PARALLAX_INSTALL)
   endif()
   if(TARGET parallax_urdf)
     string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", liburdfdom-dev")
+  endif()
+  if(TARGET parallax_apriltag)
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libapriltag-dev")
   endif()
   if(TARGET parallax_opencv)
     set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev")

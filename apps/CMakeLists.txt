@@ -33,6 +33,13 @@ target_sources(parallax_robot PRIVATE robot_servo.cpp)  # the servo, its own uni
 if(TARGET parallax::opencv)
   target_link_libraries(parallax_pixels PRIVATE parallax::opencv)  # PNG, JPEG, ...
 endif()
+if(TARGET parallax::apriltag)
+  target_link_libraries(parallax_pixels PRIVATE parallax::apriltag)  # --target apriltag
+  target_link_libraries(parallax_vision PRIVATE parallax::apriltag)
+endif()
+if(TARGET parallax::opencv)
+  target_link_libraries(parallax_vision PRIVATE parallax::opencv)  # video and V4L2 sources
+endif()
 # Calibration steps on files (hand-eye), on the calibration-file component.
 if(TARGET parallax::calib)
   parallax_add_app(parallax_calibrate calibrate.cpp)
@@ -102,6 +109,15 @@ if(PARALLAX_BUILD_TESTS)
                    -DPIL=${PROJECT_BINARY_DIR}/tests/pil -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pixels_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pixels.cmake)
   set_tests_properties(example_pixels PROPERTIES FIXTURES_REQUIRED pil_images)
+  # parallax_pixels detect --target apriltag on the tags drawn by tests/vision/apriltag_images.py:
+  # the header, every drawn tag and corner within 0.25 px of the truth, a bad family refused.
+  if(TARGET parallax::apriltag AND PARALLAX_PYTHON3)
+    add_test(NAME example_pixels_apriltag
+             COMMAND ${PARALLAX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_pixels_apriltag.py
+                     $<TARGET_FILE:parallax_pixels> ${PROJECT_BINARY_DIR}/tests/apriltag)
+    set_tests_properties(example_pixels_apriltag PROPERTIES FIXTURES_REQUIRED apriltag_images
+                         SKIP_RETURN_CODE 77)
+  endif()
   if(TARGET parallax_own_robot)
     add_test(NAME example_own_robot
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_own_robot> -DSRC=${PROJECT_SOURCE_DIR}
@@ -129,14 +145,15 @@ if(PARALLAX_BUILD_TESTS)
     math(EXPR bcap_port "${bcap_port} + 1")
   endforeach()
   # The thesis's two-PC system as three processes (rc8 simulator, robot, vision), the
-  # grasp beside the in-process run, and its faults; one case a test, ports base .. base + 4.
+  # grasp beside the in-process run, its faults, and the grasp from a recording of the rendered
+  # cameras; one case a test, ports base .. base + 4.
   set(lab_port 27660)
-  foreach(case grasp vision_killed lossy robot_sigint rc8_killed)
+  foreach(case grasp vision_killed lossy robot_sigint rc8_killed replay)
     add_test(NAME example_lab_${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
                      $<TARGET_FILE_DIR:parallax_robot> ${CMAKE_CURRENT_BINARY_DIR}/lab ${lab_port} ${case})
     set_tests_properties(example_lab_${case} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "lab: ${case} passed")
-    math(EXPR lab_port "${lab_port} + 10")
+    math(EXPR lab_port "${lab_port} + 6")
   endforeach()
   add_test(NAME example_tool_manners
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_tool_manners.sh

@@ -5,6 +5,11 @@
 //       and marker (markers numbered from 1 in their order; default red, green, blue, yellow).
 //       Images: binary PPM (P6) or PGM (P5), and PNG, JPEG, … where OpenCV is installed. A file
 //       that cannot be read exits 1 naming it.
+//   parallax_pixels detect --target apriltag [--family F] IMAGE...
+//       prints image,tag_id,corner,u_px,v_px: per tag found, its corners 0–3 in the AprilTag
+//       library's order (counter-clockwise: the tag's bottom-left, bottom-right, top-right,
+//       top-left) and its centre as corner c, in this library's pixel convention (a build with
+//       the AprilTag component).
 //   parallax_pixels evaluate --out DIR [--poses N] [--seed N]
 //       renders four markers at N random poses in the thesis's C270 camera (Table 5.1, 320 ×
 //       240) for method ∈ {rgb, hsv} × brightness ∈ {1.0, 0.6, 1.4} × noise ∈ {0, 2} and
@@ -23,6 +28,9 @@
 #ifdef PARALLAX_HAVE_OPENCV
 #include "parallax/vision/opencv.hpp"
 #endif
+#ifdef PARALLAX_HAVE_APRILTAG
+#include "parallax/vision/apriltag.hpp"
+#endif
 
 namespace {
 
@@ -30,18 +38,81 @@ using namespace parallax;
 using namespace parallax::vision;
 
 const char* kUsage =
-    "detect [--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE... | evaluate "
-    "--out DIR [--poses N] [--seed N]";
+    "detect [--target markers|apriltag] [--method rgb|hsv] [--markers FILE] [--centroid "
+    "weighted|mean] [--family F] IMAGE... | evaluate --out DIR [--poses N] [--seed N]";
 const char* kSummary =
-    "Colour-marker detection (thesis 5.5): 'detect' prints the markers found in PPM/PGM images as\n"
-    "CSV; 'evaluate' measures detection against the renderer's ground truth.";
+    "Colour-marker detection (thesis 5.5): 'detect' prints the markers (or AprilTags) found in\n"
+    "PPM/PGM images as CSV; 'evaluate' measures detection against the renderer's ground truth.";
+
+/// Reads `path` into `img` (PNG, JPEG, … with OpenCV; PPM/PGM always); false, with the
+/// reason on stderr, if it cannot.
+bool read_any(const std::string& path, Image& img) {
+  try {
+#ifdef PARALLAX_HAVE_OPENCV
+    img = read_image(path);  // the optional OpenCV component
+#else
+    img = read_pnm(path);
+#endif
+    return true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "parallax_pixels: %s\n", e.what());
+    return false;
+  }
+}
+
+int detect_tags(const std::vector<std::string>& images, const std::string& family) {
+#ifdef PARALLAX_HAVE_APRILTAG
+  TagDetectorConfig cfg;
+  if (!parse_tag_family(family, &cfg.family)) {
+    std::fprintf(stderr,
+                 "parallax_pixels detect: --family: '%s' is not one of tag36h11, tag25h9, "
+                 "tag16h5, tagStandard41h12\n",
+                 family.c_str());
+    return 2;
+  }
+  TagDetector det(cfg);
+  std::printf("image,tag_id,corner,u_px,v_px\n");
+  for (const std::string& path : images) {
+    Image img;
+    if (!read_any(path, img)) return 1;
+    if (const Status st = det.detect(img.view()); st != Status::ok) {
+      std::fprintf(stderr, "parallax_pixels: %s: detection failed (%s)\n", path.c_str(),
+                   to_string(st));
+      return 1;
+    }
+    for (const TagDetection& t : det.detections()) {
+      for (int k = 0; k < 4; ++k) {
+        const Vec2<double>& c = t.corners[static_cast<std::size_t>(k)];
+        std::printf("%s,%d,%d,%.4f,%.4f\n", path.c_str(), t.id, k, c.x(), c.y());
+      }
+      std::printf("%s,%d,c,%.4f,%.4f\n", path.c_str(), t.id, t.center.x(), t.center.y());
+    }
+  }
+  return 0;
+#else
+  (void)images;
+  (void)family;
+  std::fprintf(stderr,
+               "parallax_pixels detect: --target apriltag needs the AprilTag component, which "
+               "this build does not have (Debian: libapriltag-dev)\n");
+  return 2;
+#endif
+}
 
 int detect(int argc, char** argv) {
-  std::string method = "hsv", markers_file, centroid = "weighted";
+  std::string method = "hsv", markers_file, centroid = "weighted", target = "markers",
+              family = "tag36h11";
   std::vector<std::string> images;
   cli::Parser p("parallax_pixels detect",
-                "[--method rgb|hsv] [--markers FILE] [--centroid weighted|mean] IMAGE...",
-                "Prints image,marker,found,u_px,v_px,area_px for every image and marker.");
+                "[--target markers|apriltag] [--method rgb|hsv] [--markers FILE] [--centroid "
+                "weighted|mean] [--family F] IMAGE...",
+                "Prints image,marker,found,u_px,v_px,area_px for every image and marker; with\n"
+                "--target apriltag, image,tag_id,corner,u_px,v_px for every tag's corners 0-3\n"
+                "(the AprilTag library's counter-clockwise order) and centre c.");
+  p.choice("--target", &target, {"markers", "apriltag"},
+           "colour markers (thesis 5.5) or AprilTags");
+  p.text("--family", &family, "F",
+         "AprilTag family: tag36h11 (default), tag25h9, tag16h5, tagStandard41h12");
   p.choice("--method", &method, {"rgb", "hsv"},
            "colour test (thesis 5.5.1 RGB tolerance, 5.5.2 HSV band)");
   p.text("--markers", &markers_file, "FILE",
@@ -55,6 +126,7 @@ int detect(int argc, char** argv) {
     std::fprintf(stderr, "parallax_pixels detect: no image given\n");
     return 2;
   }
+  if (target == "apriltag") return detect_tags(images, family);
   std::vector<MarkerColor> colors = default_markers();
   try {
     if (!markers_file.empty()) colors = read_marker_colors(markers_file);
@@ -67,16 +139,7 @@ int detect(int argc, char** argv) {
   std::printf("image,marker,found,u_px,v_px,area_px\n");
   for (const std::string& path : images) {
     Image img;
-    try {
-#ifdef PARALLAX_HAVE_OPENCV
-      img = read_image(path);  // PNG, JPEG, PPM, … (the optional OpenCV component)
-#else
-      img = read_pnm(path);
-#endif
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "parallax_pixels: %s\n", e.what());
-      return 1;
-    }
+    if (!read_any(path, img)) return 1;
     MarkerDetector det(img.width, img.height, colors, cfg);
     const Status st = det.detect(img.view());
     if (st != Status::ok) {

@@ -7,14 +7,35 @@
 // the servo never reads it). At the end it prints the grasp error at the measured joints.
 //
 //   parallax_vision [--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--seed N]
-//                   [--epoch-file F] [--duration S]
+//                   [--epoch-file F] [--duration S] [--source SOURCE] [--target markers|apriltag]
+//                   [--family F] [--tags IDS] [--record DIR] [--log-sent FILE]
 //   parallax_vision --reference [--seed N]    the same scene in one process (run_pixel_experiment)
 //
+// --source render (the default) renders the scene from the joints; a recorded or live stereo
+// pair instead: images:DIR (DIR/cam0 and DIR/cam1 in the EuRoC layout), video:LEFT,RIGHT (each
+// video's capture times from the file beside it with the extension .csv, if there is one), or
+// v4l2:DEV,DEV (two cameras). Left and right frames are paired by capture time (half a frame
+// period); a recording is sent at its own pace, its first frame at world time 0, each pair one
+// frame period after its capture. --target apriltag finds AprilTags instead of the colour
+// markers, --tags naming the four points: "0,1,2,3" the centres of those tags (the default),
+// "corners:ID" one tag's corners. --record DIR writes the rendered frames as such a recording.
+//
 // The scene: apps/lab_scene.hpp (§5.6 moving target, verged C270 rig, parallax setting).
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <parallax/io/feature_channel.hpp>
+#include <parallax/vision/frame_source.hpp>
+#include <parallax/vision/stereo_pairing.hpp>
 #include <string>
+#ifdef PARALLAX_HAVE_OPENCV
+#include <parallax/vision/opencv_capture.hpp>
+#endif
+#ifdef PARALLAX_HAVE_APRILTAG
+#include <parallax/vision/apriltag.hpp>
+#endif
 
 #include "cli.hpp"
 #include "lab_scene.hpp"
@@ -29,7 +50,222 @@ struct Options {
   int seed = 1;
   double duration = 0;  // 0: the scenario's
   bool reference = false;
+  std::string source = "render", target = "markers", family = "tag36h11", tags = "0,1,2,3", record,
+              log_sent;
 };
+
+/// --log-sent FILE: every feature message sent, as CSV (world time of capture [ns], then per
+/// point left u, v, right u, v [px] and the two valid flags).
+class SentLog {
+ public:
+  explicit SentLog(const std::string& path) {
+    if (path.empty()) return;
+    f_ = std::fopen(path.c_str(), "w");
+    if (f_ == nullptr) throw std::runtime_error("--log-sent: cannot write " + path);
+    std::fprintf(f_, "capture_world_ns");
+    for (int i = 0; i < 4; ++i)
+      std::fprintf(f_, ",lu%d,lv%d,ru%d,rv%d,lvalid%d,rvalid%d", i, i, i, i, i, i);
+    std::fprintf(f_, "\n");
+  }
+  ~SentLog() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  SentLog(const SentLog&) = delete;
+  SentLog& operator=(const SentLog&) = delete;
+  void write(const io::framed::StereoPixels& m, std::int64_t epoch) {
+    if (f_ == nullptr) return;
+    std::fprintf(f_, "%lld",
+                 static_cast<long long>(static_cast<std::int64_t>(m.capture_ns) - epoch));
+    for (std::size_t i = 0; i < 4; ++i)
+      std::fprintf(f_, ",%.6f,%.6f,%.6f,%.6f,%d,%d", m.px[i][0], m.px[i][1], m.px[i][2], m.px[i][3],
+                   m.left_valid[i] ? 1 : 0, m.right_valid[i] ? 1 : 0);
+    std::fprintf(f_, "\n");
+  }
+
+ private:
+  std::FILE* f_ = nullptr;
+};
+
+/// `text` split at commas.
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', at);
+    out.push_back(text.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (comma == std::string::npos) return out;
+    at = comma + 1;
+  }
+}
+
+vision::Image read_frame_image(const std::string& path) {
+#ifdef PARALLAX_HAVE_OPENCV
+  return vision::read_image(path);  // PNG, JPEG, PPM, …
+#else
+  return vision::read_pnm(path);
+#endif
+}
+
+/// --record DIR: the rendered frames as a stereo recording in the EuRoC layout (PNG with
+/// OpenCV, else PPM), times in ns of world time.
+class Recorder {
+ public:
+  explicit Recorder(const std::string& dir) {
+    for (int k = 0; k < 2; ++k) {
+      const std::string cam = dir + (k == 0 ? "/cam0" : "/cam1");
+      for (const std::string& d : {dir, cam, cam + "/data"})
+        if (::mkdir(d.c_str(), 0755) != 0 && errno != EEXIST)
+          throw std::runtime_error("--record: cannot create " + d);
+      dirs_[k] = cam;
+      csv_[k] = std::fopen((cam + "/data.csv").c_str(), "w");
+      if (csv_[k] == nullptr)
+        throw std::runtime_error("--record: cannot write " + cam + "/data.csv");
+      std::fprintf(csv_[k], "#timestamp [ns],filename\n");
+    }
+  }
+  ~Recorder() {
+    for (std::FILE* f : csv_)
+      if (f != nullptr) std::fclose(f);
+  }
+  void write(int k, std::int64_t world_ns, const vision::Image& img) {
+#ifdef PARALLAX_HAVE_OPENCV
+    const char* ext = "png";
+#else
+    const char* ext = "ppm";
+#endif
+    const std::string name = std::to_string(world_ns) + "." + ext;
+#ifdef PARALLAX_HAVE_OPENCV
+    vision::write_image(dirs_[k] + "/data/" + name, img.view());
+#else
+    vision::write_pnm(dirs_[k] + "/data/" + name, img.view());
+#endif
+    std::fprintf(csv_[k], "%lld,%s\n", static_cast<long long>(world_ns), name.c_str());
+  }
+
+ private:
+  std::string dirs_[2];
+  std::FILE* csv_[2] = {nullptr, nullptr};
+};
+
+/// The four image points of one image: the colour markers of the scene, or AprilTags.
+class PointFinder {
+ public:
+  PointFinder(const Options& o, vision::DetectorConfig markers) : markers_cfg_(markers) {
+    tags_ = o.target == "apriltag";
+#ifdef PARALLAX_HAVE_APRILTAG
+    if (tags_) {
+      vision::TagDetectorConfig c;
+      if (!vision::parse_tag_family(o.family, &c.family))
+        throw std::invalid_argument("--family: '" + o.family +
+                                    "' is not tag36h11, tag25h9, tag16h5 or tagStandard41h12");
+      tag_detector_ = std::make_unique<vision::TagDetector>(c);
+      if (o.tags.rfind("corners:", 0) == 0) {
+        tag_target_ = vision::TagTarget<4>::corners(std::stoi(o.tags.substr(8)));
+      } else {
+        const std::vector<std::string> ids = split(o.tags);
+        if (ids.size() != 4) throw std::invalid_argument("--tags: four tag ids, or corners:ID");
+        tag_target_ = vision::TagTarget<4>::centres(
+            {std::stoi(ids[0]), std::stoi(ids[1]), std::stoi(ids[2]), std::stoi(ids[3])});
+      }
+    }
+#else
+    if (tags_)
+      throw std::invalid_argument(
+          "--target apriltag needs the AprilTag component, which this build does not have "
+          "(Debian: libapriltag-dev)");
+#endif
+  }
+  /// uv[i] and found[i] of point i; false if the image was refused.
+  bool find(const vision::Image& img, double uv[4][2], bool found[4]) {
+    for (int i = 0; i < 4; ++i) found[i] = false;
+#ifdef PARALLAX_HAVE_APRILTAG
+    if (tags_) {
+      if (tag_detector_->detect(img.view()) != Status::ok) return false;
+      PixelPoints<double, 4> px;
+      std::array<bool, 4> f;
+      (void)vision::tag_pixels<4>(tag_detector_->detections(), tag_target_, px, f);
+      for (int i = 0; i < 4; ++i) {
+        found[i] = f[static_cast<std::size_t>(i)];
+        uv[i][0] = px(0, i);
+        uv[i][1] = px(1, i);
+      }
+      return true;
+    }
+#endif
+    if (!markers_ || img.width > max_w_ || img.height > max_h_) {  // sized for the images
+      max_w_ = img.width;
+      max_h_ = img.height;
+      markers_ = std::make_unique<vision::MarkerDetector>(max_w_, max_h_, vision::default_markers(),
+                                                          markers_cfg_);
+    }
+    if (markers_->detect(img.view()) != Status::ok) return false;
+    for (int i = 0; i < 4; ++i) {
+      const vision::Blob& b = markers_->blobs()[static_cast<std::size_t>(i)];
+      found[i] = b.found;
+      uv[i][0] = b.u_weighted;
+      uv[i][1] = b.v_weighted;
+    }
+    return true;
+  }
+
+ private:
+  vision::DetectorConfig markers_cfg_;
+  std::unique_ptr<vision::MarkerDetector> markers_;
+  int max_w_ = 0, max_h_ = 0;
+  bool tags_ = false;
+#ifdef PARALLAX_HAVE_APRILTAG
+  std::unique_ptr<vision::TagDetector> tag_detector_;
+  vision::TagTarget<4> tag_target_;
+#endif
+};
+
+/// The two cameras of --source (not render).
+struct StereoSource {
+  std::unique_ptr<vision::FrameSource> left, right;
+  bool live = false;
+};
+
+StereoSource open_source(const std::string& spec) {
+  StereoSource s;
+  const std::size_t colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (kind == "images" && !rest.empty()) {
+    s.left = std::make_unique<vision::ImageSequence>(rest + "/cam0", read_frame_image);
+    s.right = std::make_unique<vision::ImageSequence>(rest + "/cam1", read_frame_image);
+    return s;
+  }
+  const std::vector<std::string> two = split(rest);
+  if ((kind == "video" || kind == "v4l2") && (two.size() != 2 || two[0].empty() || two[1].empty()))
+    throw std::invalid_argument("--source " + kind + ": two " +
+                                (kind == "video" ? "files" : "devices") + ", comma-separated");
+#ifdef PARALLAX_HAVE_OPENCV
+  if (kind == "video") {
+    for (int k = 0; k < 2; ++k) {
+      const std::string& v = two[static_cast<std::size_t>(k)];
+      const std::size_t dot = v.rfind('.');
+      const std::string times = (dot == std::string::npos ? v : v.substr(0, dot)) + ".csv";
+      struct stat st;
+      auto src = vision::VideoSource::file(v, ::stat(times.c_str(), &st) == 0 ? times : "");
+      (k == 0 ? s.left : s.right) = std::move(src);
+    }
+    return s;
+  }
+  if (kind == "v4l2") {
+    s.left = vision::VideoSource::device(two[0]);
+    s.right = vision::VideoSource::device(two[1]);
+    s.live = true;
+    return s;
+  }
+#else
+  if (kind == "video" || kind == "v4l2")
+    throw std::invalid_argument("--source " + kind +
+                                " needs the OpenCV component, which this build does not have "
+                                "(Debian: libopencv-dev)");
+#endif
+  throw std::invalid_argument("--source: '" + spec +
+                              "' is not render, images:DIR, video:LEFT,RIGHT or v4l2:DEV,DEV");
+}
 
 double grasp_error_mm(const lab::Scene& scene, const thesis::ArmModel::Joints& q, double t) {
   const Pose<double> w_T_s = scene.arm.arm.forward(q) * scene.arm.flange_T_sensor;
@@ -66,6 +302,9 @@ int run_vision(const Options& o) {
   io::UdpSocket joints_in = io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port));
   io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
   io::FeatureSender truth(o.host, static_cast<std::uint16_t>(o.truth_port));
+  std::unique_ptr<Recorder> recorder;
+  if (!o.record.empty()) recorder = std::make_unique<Recorder>(o.record);
+  SentLog sent(o.log_sent);
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
   thesis::ArmModel::Joints q = scene.arm.q0;
   bool have_joints = false;
@@ -90,6 +329,7 @@ int run_vision(const Options& o) {
     if (t > duration) break;
     if (holding) {  // the frame captured one period ago: one frame of latency
       (void)out.send(held, now);
+      sent.write(held, epoch);
       (void)truth.send(held_truth, now);
       holding = false;
     }
@@ -111,6 +351,8 @@ int run_vision(const Options& o) {
     double px[16];
     bool found[8];
     front_end.measure(t, c_T_t, 2, 4, px, found);
+    if (recorder)
+      for (int k = 0; k < 2; ++k) recorder->write(k, now - epoch, front_end.image(k));
     Eigen::Matrix<double, 16, 1> exact;
     std::array<bool, 8> visible;
     sim::detail::view<16, true>(scene.cam, scene.true_rig, s_T_target, scene.sc.target_points,
@@ -152,6 +394,128 @@ int run_vision(const Options& o) {
   return cli::exit_code(0);
 }
 
+/// --source other than render: a recorded or live stereo pair, paired by time, its points
+/// found in each image and sent as the renderer's are.
+int run_replay(const Options& o) {
+  const lab::Scene scene(static_cast<unsigned>(o.seed));
+  StereoSource src = open_source(o.source);
+  vision::DetectorConfig detector;
+  detector.method = scene.px.method;
+  PointFinder finder(o, detector);
+  io::UdpSocket joints_in = io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port));
+  io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
+  SentLog sent(o.log_sent);
+  const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
+  const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate));
+  auto pairer = vision::StereoPairer<vision::Frame>::for_frame_rate(scene.cam.frame_rate);
+  thesis::ArmModel::Joints q = scene.arm.q0;
+  bool have_joints = false;
+  long joint_packets = 0, pairs_sent = 0, lost_points = 0;
+  std::uint8_t buf[io::framed::kMaxPacketSize];
+  auto drain_joints = [&] {
+    for (;;) {
+      std::size_t n = 0;
+      if (joints_in.receive(buf, sizeof buf, &n, 0) != io::IoStatus::ok) return;
+      io::framed::JointCommand j;
+      if (io::framed::decode(buf, n, j) == io::WireStatus::ok && j.count == 6) {
+        for (int i = 0; i < 6; ++i) q(i) = j.q[static_cast<std::size_t>(i)];
+        have_joints = true;
+        ++joint_packets;
+      }
+    }
+  };
+  bool failed = false;
+  auto pull = [&](vision::FrameSource& s, vision::Frame& f) {
+    const vision::SourceStatus st = s.next(f);
+    if (st == vision::SourceStatus::failed) {
+      std::fprintf(stderr, "parallax_vision: %s\n", s.error().c_str());
+      failed = true;
+    }
+    return st == vision::SourceStatus::ok;
+  };
+  std::printf("parallax_vision: %s, %s, frames paired within %.1f ms\n", o.source.c_str(),
+              o.target == "apriltag" ? "AprilTags" : "colour markers",
+              1e-6 * static_cast<double>(pairer.tolerance_ns()));
+  std::fflush(stdout);
+  vision::Frame fl, fr;
+  bool more_l = pull(*src.left, fl), more_r = pull(*src.right, fr);
+  bool have_first = false;
+  std::int64_t first_ns = 0;
+  double t = 0;
+  const double duration = o.duration > 0 ? o.duration : 1e9;
+  while ((more_l || more_r) && !failed && !cli::stop_requested() && t <= duration) {
+    const bool take_left = !more_r || (more_l && fl.capture_ns <= fr.capture_ns);
+    if (take_left) {
+      const std::int64_t c = fl.capture_ns;
+      pairer.push(vision::Side::left, c, std::move(fl));
+      more_l = pull(*src.left, fl);
+    } else {
+      const std::int64_t c = fr.capture_ns;
+      pairer.push(vision::Side::right, c, std::move(fr));
+      more_r = pull(*src.right, fr);
+    }
+    vision::StereoPair<vision::Frame> pair;
+    while (pairer.pop(pair)) {
+      double uv[2][4][2];
+      bool found[2][4];
+      const bool ok_l = finder.find(pair.left.image, uv[0], found[0]);
+      const bool ok_r = finder.find(pair.right.image, uv[1], found[1]);
+      // A recording keeps its own pace, its first pair at world time 0, sent a frame after its
+      // capture (the renderer's latency); a live pair is sent now, at its driver's time.
+      std::int64_t capture = pair.capture_ns, send_at = io::monotonic_ns();
+      if (!src.live) {
+        if (!have_first) {
+          first_ns = pair.capture_ns;
+          have_first = true;
+        }
+        capture = epoch + (pair.capture_ns - first_ns);
+        send_at = capture + period;
+        t = 1e-9 * static_cast<double>(capture - epoch);
+        if (t > duration) break;
+      }
+      io::framed::StereoPixels m{};
+      m.count = 4;
+      m.capture_ns = static_cast<std::uint64_t>(capture);
+      for (std::size_t i = 0; i < 4; ++i) {
+        for (int k = 0; k < 2; ++k) {
+          const bool f = (k == 0 ? ok_l : ok_r) && found[k][i] && std::isfinite(uv[k][i][0]) &&
+                         std::isfinite(uv[k][i][1]);
+          m.px[i][2 * k] = f ? uv[k][i][0] : 0.0;
+          m.px[i][2 * k + 1] = f ? uv[k][i][1] : 0.0;
+          (k == 0 ? m.left_valid[i] : m.right_valid[i]) = f;
+          lost_points += !f;
+        }
+      }
+      while (!cli::stop_requested()) {  // to the pair's send time, reading joints meanwhile
+        drain_joints();
+        const std::int64_t left_ns = send_at - io::monotonic_ns();
+        if (left_ns <= 0) break;
+        timespec ts{0, static_cast<long>(std::min<std::int64_t>(left_ns, 5'000'000))};
+        nanosleep(&ts, nullptr);
+      }
+      (void)out.send(m, io::monotonic_ns());
+      sent.write(m, epoch);
+      ++pairs_sent;
+    }
+  }
+  drain_joints();
+  const vision::PairingStats& ps = pairer.stats();
+  std::printf(
+      "parallax_vision: %ld pairs sent (%ld left and %ld right frames unpaired, skew mean %.2f ms, "
+      "max %.2f ms), %ld image points not found, %ld joint states received\n",
+      pairs_sent, ps.dropped_left, ps.dropped_right, 1e-6 * ps.mean_skew_ns(),
+      1e-6 * static_cast<double>(ps.max_skew_ns), lost_points, joint_packets);
+  if (have_joints && !src.live) {
+    const double err = grasp_error_mm(scene, q, t);
+    std::printf(
+        "parallax_vision: at t = %.2f s the measured joints put the sensor %.2f mm from the grasp "
+        "pose: %s\n",
+        t, err, err < scene.sc.grasp_tolerance_mm ? "grasped" : "NOT grasped");
+  }
+  if (failed) return 1;
+  return cli::exit_code(0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -160,7 +524,9 @@ int main(int argc, char** argv) {
       "parallax_vision",
       "[--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--seed N] [--epoch-file "
       "F]\n"
-      "       [--duration S] | --reference [--seed N]",
+      "       [--duration S] [--source SOURCE] [--target markers|apriltag] [--family F] [--tags "
+      "IDS]\n"
+      "       [--record DIR] [--log-sent FILE] | --reference [--seed N]",
       "The vision PC of the thesis's two-PC system: renders the §5.6 moving target at 30 Hz\n"
       "from the joint state it is sent, detects the markers and sends the features to\n"
       "parallax_robot. --reference runs the same scene in one process instead.");
@@ -177,10 +543,33 @@ int main(int argc, char** argv) {
              "world time to run to (0: the scenario's 15 s)");
   cli.flag("--reference", &o.reference,
            "run the in-process simulation of the same scene and print it");
+  cli.text("--source", &o.source, "SOURCE",
+           "render (default), images:DIR (DIR/cam0, DIR/cam1, EuRoC layout), video:LEFT,RIGHT or "
+           "v4l2:DEV,DEV");
+  cli.choice("--target", &o.target, {"markers", "apriltag"},
+             "colour markers (default) or AprilTags (not with render)");
+  cli.text("--family", &o.family, "F", "AprilTag family (tag36h11)");
+  cli.text("--tags", &o.tags, "IDS",
+           "the four points: 'A,B,C,D' the centres of those tags (0,1,2,3), or 'corners:ID'");
+  cli.text("--record", &o.record, "DIR", "write the rendered frames to DIR as a recording");
+  cli.text("--log-sent", &o.log_sent, "FILE", "write every feature message sent to FILE (CSV)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
+  if (o.source == "render" && o.target != "markers") {
+    std::fprintf(stderr,
+                 "parallax_vision: the rendered scene has colour markers: --target "
+                 "apriltag needs a recorded or live --source\n");
+    return 2;
+  }
+  if (o.source != "render" && !o.record.empty()) {
+    std::fprintf(stderr,
+                 "parallax_vision: --record writes rendered frames: only with --source "
+                 "render\n");
+    return 2;
+  }
   cli::install_stop_signals();
   try {
-    return o.reference ? run_reference(o) : run_vision(o);
+    if (o.reference) return run_reference(o);
+    return o.source == "render" ? run_vision(o) : run_replay(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "parallax_vision: %s\n", e.what());
     return 1;

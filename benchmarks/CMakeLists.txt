@@ -18,6 +18,10 @@ parallax_add_benchmark(bench_vision)
 if(TARGET parallax::opencv)
   target_link_libraries(bench_vision PRIVATE parallax::opencv)
 endif()
+if(TARGET parallax::apriltag)
+  # beside AprilTag detection; apriltag-utils has image_u8_destroy, for the drawn tags
+  target_link_libraries(bench_vision PRIVATE parallax::apriltag apriltag::apriltag-utils)
+endif()
 
 # Worst-case latency harness (steady clock, not Google Benchmark): ctest runs it briefly.
 add_executable(latency_stereo latency_stereo.cpp)

@@ -1,12 +1,14 @@
 // Detecting 4 colour markers in one frame: Parallax's MarkerDetector (HSV,
-// one pass, buffers sized at construction) at the thesis cameras' full 1280 × 720 and at
-// 320 × 240, and — where OpenCV is installed — the same job done the usual OpenCV way in the
+// one pass, buffers sized at construction) at the thesis cameras' full 1280 × 720, at 640 × 480
+// and at 320 × 240, and — where OpenCV is installed — the same job done the usual OpenCV way in the
 // same program on the same frames: cvtColor to HSV, inRange per colour (two ranges for red),
 // connectedComponentsWithStats, the largest component's centroid; single thread
 // (cv::setNumThreads(1)), output Mats reused across frames. Before timing, both must find every
 // marker and agree on each centroid (Parallax's eqs 5.1–5.2 mean against OpenCV's) to 0.5 px;
 // the program exits 1 if not. Counters: frames per second on the one core (items_per_second),
-// and Parallax's heap allocations per frame (operator new, counted here).
+// and Parallax's heap allocations per frame (operator new, counted here). Where the AprilTag
+// component is built, AprilTag detection on a 640 × 480 frame of four tags beside them (it
+// must find all four before timing).
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -17,6 +19,13 @@
 
 #include "parallax/sim/render.hpp"
 #include "parallax/vision/markers.hpp"
+#ifdef PARALLAX_HAVE_APRILTAG
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "parallax/vision/apriltag.hpp"
+#endif
 #ifdef PARALLAX_HAVE_OPENCV
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -68,8 +77,8 @@ struct Frame {
 };
 
 const Frame& frame(int which) {
-  static const Frame small(320, 240), large(1280, 720);
-  return which == 0 ? small : large;
+  static const Frame small(320, 240), large(1280, 720), vga(640, 480);
+  return which == 0 ? small : (which == 1 ? large : vga);
 }
 
 void BM_Detect_Parallax(benchmark::State& state) {
@@ -89,7 +98,49 @@ void BM_Detect_Parallax(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(std::to_string(f.width) + "x" + std::to_string(f.height));
 }
-BENCHMARK(BM_Detect_Parallax)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Detect_Parallax)->Arg(0)->Arg(2)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+#ifdef PARALLAX_HAVE_APRILTAG
+/// A 640 × 480 grey frame with four tag36h11 tags (ids 0–3), each the library's own drawing of
+/// its code word scaled to 120 px, on a mid-grey background with noise σ 2.
+const Image& tag_frame() {
+  static const Image img = [] {
+    Image g(640, 480, PixelFormat::gray8, 140);
+    apriltag_family_t* fam = tag36h11_create();
+    const int at[4][2] = {{100, 60}, {420, 60}, {420, 300}, {100, 300}};
+    for (int id = 0; id < 4; ++id) {
+      image_u8_t* bm = apriltag_to_image(fam, id);
+      for (int v = 0; v < 120; ++v)
+        for (int u = 0; u < 120; ++u)
+          g.row(at[id][1] + v)[at[id][0] + u] =
+              bm->buf[(v * bm->height / 120) * bm->stride + u * bm->width / 120];
+      image_u8_destroy(bm);
+    }
+    tag36h11_destroy(fam);
+    std::mt19937 rng(1);
+    std::normal_distribution<double> n(0, 2);
+    for (std::uint8_t& p : g.pixels)
+      p = static_cast<std::uint8_t>(std::clamp(std::lround(p + n(rng)), 0L, 255L));
+    return g;
+  }();
+  return img;
+}
+
+/// AprilTag detection (tag36h11, one thread) on the 640 × 480 tag frame, at the library's
+/// default decimation 2 (Arg 2) and at full resolution (Arg 1). No allocation counter: the
+/// AprilTag library allocates with C's malloc, which the operator new counter does not see.
+void BM_Detect_AprilTag(benchmark::State& state) {
+  TagDetectorConfig c;
+  c.decimate = static_cast<float>(state.range(0));
+  TagDetector det(c);
+  const ImageView v = tag_frame().view();
+  (void)det.detect(v);
+  for (auto _ : state) benchmark::DoNotOptimize(det.detect(v));
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("640x480, decimate " + std::to_string(state.range(0)));
+}
+BENCHMARK(BM_Detect_AprilTag)->Arg(2)->Arg(1)->Unit(benchmark::kMicrosecond);
+#endif
 
 #ifdef PARALLAX_HAVE_OPENCV
 /// The usual OpenCV pipeline, its Mats kept across frames.
@@ -168,10 +219,27 @@ void BM_Detect_ParallaxOnMat(benchmark::State& state) {
 BENCHMARK(BM_Detect_ParallaxOnMat)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 #endif
 
-/// Both find every marker, and agree to 0.5 px, on both frames.
+/// Both find every marker, and agree to 0.5 px, on every frame; and the tag detector finds the
+/// four tags of its frame.
 bool same_centroids() {
   bool ok = true;
-  for (int which = 0; which < 2; ++which) {
+#ifdef PARALLAX_HAVE_APRILTAG
+  for (float decimate : {1.0f, 2.0f}) {
+    TagDetectorConfig c;
+    c.decimate = decimate;
+    TagDetector tags(c);
+    int mask = 0;
+    if (tags.detect(tag_frame().view()) == Status::ok)
+      for (const TagDetection& d : tags.detections())
+        if (d.id >= 0 && d.id < 4) mask |= 1 << d.id;
+    if (mask != 15 || tags.detections().size() != 4) {
+      std::fprintf(stderr, "bench_vision: the tag detector (decimate %.0f) missed a tag\n",
+                   static_cast<double>(decimate));
+      ok = false;
+    }
+  }
+#endif
+  for (int which = 0; which < 3; ++which) {
     const Frame& f = frame(which);
     MarkerDetector det(f.width, f.height, default_markers());
     if (det.detect(f.rgb.view()) != Status::ok) return false;

@@ -17,6 +17,9 @@ parallax_require_packages libyaml-cpp-dev ||
 # independently for the tests.
 parallax_require_packages liburdfdom-dev python3-numpy ||
   echo "parallax: liburdfdom-dev could not be installed; parallax::urdf and its tests are skipped" >&2
+# The AprilTag library (parallax::apriltag); python3-apriltag detects the test tags too.
+parallax_require_packages libapriltag-dev python3-apriltag ||
+  echo "parallax: libapriltag-dev could not be installed; parallax::apriltag and its tests are skipped" >&2
 parallax_require_packages python3-opencv ||
   echo "parallax: python3-opencv could not be installed; the tests on OpenCV-written files will be skipped" >&2
 # dpkg-dev's dpkg-shlibdeps gives the .deb (consumer_deb) the shared libraries its programs link.

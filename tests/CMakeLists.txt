@@ -43,6 +43,9 @@ if(NOT PARALLAX_SANITIZE)
        AND NOT TARGET parallax::opencv)
       continue()  # the optional OpenCV component, checked only where OpenCV is installed
     endif()
+    if(header STREQUAL "parallax/vision/apriltag.hpp" AND NOT TARGET parallax::apriltag)
+      continue()  # the optional AprilTag component
+    endif()
     if(header STREQUAL "parallax/calib/files.hpp" AND NOT TARGET parallax::calib)
       continue()  # the optional calibration-file component (yaml-cpp)
     endif()
@@ -65,6 +68,9 @@ if(NOT PARALLAX_SANITIZE)
   endif()
   if(TARGET parallax::urdf)
     target_link_libraries(parallax_header_check PRIVATE parallax::urdf)
+  endif()
+  if(TARGET parallax::apriltag)
+    target_link_libraries(parallax_header_check PRIVATE parallax::apriltag)
   endif()
   # Built with `all`; the test rebuilds it, so it fails if any header stops compiling alone.
   add_test(NAME header_self_containment
@@ -157,6 +163,16 @@ if(TARGET parallax::opencv)
   target_include_directories(test_vision_capture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_vision_capture PRIVATE PARALLAX_RECORDINGS_DIR="${CMAKE_CURRENT_BINARY_DIR}/recordings")
   gtest_discover_tests(test_vision_capture DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED recordings)
+endif()
+# The optional AprilTag component, where libapriltag-dev is installed (CI installs it): tags
+# drawn from the family's code words and detected by python3-apriltag too (a fixture script;
+# skipped without python3-apriltag).
+if(TARGET parallax::apriltag)
+  add_executable(test_vision_apriltag vision/test_apriltag.cpp)
+  target_link_libraries(test_vision_apriltag PRIVATE parallax::apriltag parallax_warnings GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_vision_apriltag PRIVATE PARALLAX_APRILTAG_DIR="${CMAKE_CURRENT_BINARY_DIR}/apriltag")
+  parallax_tool_fixture(vision_apriltag_images vision/apriltag_images.py apriltag_images ${CMAKE_CURRENT_BINARY_DIR}/apriltag)
+  gtest_discover_tests(test_vision_apriltag DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED apriltag_images)
 endif()
 # The optional calibration-file component, where yaml-cpp is installed (CI installs
 # it). Files written by OpenCV's own FileStorage (python3-opencv) and in camera_calibration's

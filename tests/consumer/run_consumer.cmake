@@ -52,9 +52,16 @@ if(MODE STREQUAL "components" OR MODE STREQUAL "deb")
   file(WRITE ${WORK_DIR}/missing/CMakeLists.txt
        "cmake_minimum_required(VERSION 3.21)\nproject(missing LANGUAGES CXX)\n"
        "find_package(parallax REQUIRED COMPONENTS \${WANT})\n")
-  foreach(case "calib;-DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=TRUE;apt-get install libyaml-cpp-dev"
-               "urdf;-DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=TRUE;apt-get install liburdfdom-dev"
-               "nosuch;-DUNUSED=1;'nosuch' is not a parallax component")
+  # Each case: component|flag|what the failure must name.
+  set(cases "calib|-DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=TRUE|apt-get install libyaml-cpp-dev"
+            "urdf|-DCMAKE_DISABLE_FIND_PACKAGE_urdfdom=TRUE|apt-get install liburdfdom-dev"
+            "nosuch|-DUNUSED=1|'nosuch' is not a parallax component")
+  if(EXISTS ${prefix}/share/cmake/parallax/parallax_apriltagTargets.cmake)
+    list(APPEND cases
+         "apriltag|-DCMAKE_DISABLE_FIND_PACKAGE_apriltag=TRUE|apt-get install libapriltag-dev")
+  endif()
+  foreach(case_text IN LISTS cases)
+    string(REPLACE "|" ";" case "${case_text}")
     list(GET case 0 want)
     list(GET case 1 flag)
     list(GET case 2 expect)

@@ -12,6 +12,10 @@
 #   robot_sigint  SIGINT to parallax_robot mid-run: the controller's log shows the orderly shutdown
 #   rc8_killed    the controller killed mid-run: the robot's b-CAP client times out (2 attempts of
 #                 200 ms), stops, reports, exits 1
+#   replay        a grasp run that records both cameras (--record), then a new controller and
+#                 robot fed from that recording (--source images:DIR): the first must grasp, the
+#                 replay must send the same features at the same capture times (its grasp is
+#                 reported: a recording cannot answer the arm's motion)
 # ROBOT_RATE (environment, default 1000) is parallax_robot's control rate [Hz].
 # PORT .. PORT+4 are used. The simulator tolerates 25 missed cycles (200 ms), not its default 3:
 # on a loaded machine (CI) the robot process may be held up longer than 24 ms, and these cases
@@ -174,6 +178,46 @@ $got"
     # The slvMove's 2 x 200 ms, then 6 shutdown requests that time out too: 2.8 s in all.
     [ "$ms" -le 3500 ] || fail "the robot took $ms ms to stop"
     echo "rc8 killed: the robot reported the timeout and exited 1, $ms ms after the kill (bound 2 x 200 ms, then 6 x 2 x 200 ms of shutdown requests)"
+    ;;
+  replay)
+    start_rc8
+    start_robot "$feature_port"
+    vision vision.txt --feature-port "$feature_port" --record "$work/recording" \
+      --log-sent "$work/sent_rendered.csv" || fail "parallax_vision --record failed"
+    wait "$robot"
+    rc=$?
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "parallax_robot exit $rc (recording run)"
+    grep -q ": grasped" "$work/vision.txt" || fail "the recording run did not grasp"
+    frames=$(($(wc -l < "$work/recording/cam0/data.csv") - 1))
+    [ "$frames" -gt 300 ] || fail "the recording has $frames frames"
+    mv "$work/robot.txt" "$work/robot_recording.txt"
+    rm -f "$epoch"  # a new world for the replay
+    start_rc8
+    start_robot "$feature_port"
+    vision vision2.txt --feature-port "$feature_port" --source "images:$work/recording" \
+      --log-sent "$work/sent_replayed.csv" || fail "parallax_vision --source images: failed"
+    wait "$robot"
+    rc=$?
+    wait "$rc8"
+    [ "$rc" -eq 0 ] || fail "parallax_robot exit $rc (replay)"
+    grep -q "(0 left and 0 right frames unpaired" "$work/vision2.txt" || fail "frames went unpaired"
+    # The replay sends what the renderer sent: the same pixels and flags, frame for frame, at the
+    # same capture times (the recording's first frame at world time 0). The renderer holds its
+    # last frame unsent when the run ends; the replay sends every recorded frame.
+    a=$(tail -n +2 "$work/sent_rendered.csv")
+    sent=$(echo "$a" | wc -l)
+    [ "$sent" -ge $((frames - 1)) ] || fail "the rendered run sent $sent of $frames frames"
+    b=$(tail -n +2 "$work/sent_replayed.csv" | head -n "$sent")
+    [ "$(echo "$a" | cut -d, -f2-)" = "$(echo "$b" | cut -d, -f2-)" ] ||
+      fail "the replayed features differ from the rendered ones"
+    first=$(echo "$a" | head -n 1 | cut -d, -f1)
+    [ "$(echo "$a" | awk -F, -v f="$first" '{printf "%.0f\n", $1 - f}')" = "$(echo "$b" | cut -d, -f1)" ] ||
+      fail "the replayed capture times differ from the rendered ones"
+    echo "rendered and recorded ($frames frame pairs): $(line vision.txt 'the measured joints put the sensor')"
+    echo "replayed: $(line vision2.txt 'pairs sent')"
+    echo "  the same $sent feature messages as the rendered run, at the same capture times"
+    echo "  (open loop, for the report only) $(line vision2.txt 'the measured joints put the sensor')"
     ;;
   *)
     echo "unknown case $case"

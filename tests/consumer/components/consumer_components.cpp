@@ -1,9 +1,13 @@
-// A downstream program on the installed calib and urdf components: it writes a camera and a
-// two-joint URDF, reads them back through parallax, and exits 0 when both agree.
+// A downstream program on the installed calib and urdf components (and apriltag, where the
+// installation has it): it writes a camera and a two-joint URDF, reads them back through
+// parallax, runs the tag detector on a blank image, and exits 0 when all agree.
 #include <cstdio>
 #include <fstream>
 #include <parallax/calib/files.hpp>
 #include <parallax/robot/urdf.hpp>
+#ifdef CONSUMER_APRILTAG
+#include <parallax/vision/apriltag.hpp>
+#endif
 
 int main() {
   const parallax::PinholeCamera<double> cam = parallax::PinholeCamera<double>::logitech_c270();
@@ -19,7 +23,13 @@ int main() {
 </robot>)";
   const parallax::robot::UrdfChain arm =
       parallax::robot::load_urdf("consumer_arm.urdf", "base", "tip");
-  const bool ok = back.fx == cam.fx && arm.joints() == 2;
+  bool ok = back.fx == cam.fx && arm.joints() == 2;
+#ifdef CONSUMER_APRILTAG
+  parallax::vision::TagDetector tags;
+  const parallax::vision::Image blank(64, 48, parallax::vision::PixelFormat::gray8, 200);
+  ok = ok && tags.detect(blank.view()) == parallax::Status::ok && tags.detections().empty();
+  std::printf("consumer (apriltag): no tag in a blank image\n");
+#endif
   std::printf("consumer (calib, urdf): camera fx %.5f, %d joints: %s\n", back.fx, arm.joints(),
               ok ? "ok" : "WRONG");
   return ok ? 0 : 1;
