@@ -109,6 +109,14 @@ if(PARALLAX_BUILD_TESTS)
                    -DPIL=${PROJECT_BINARY_DIR}/tests/pil -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pixels_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pixels.cmake)
   set_tests_properties(example_pixels PROPERTIES FIXTURES_REQUIRED pil_images)
+  # parallax_vision from two Motion-JPEG videos that cv2.VideoWriter made of its own recording:
+  # every pair sent at the recorded times, the points within 0.5 px of the rendered run's.
+  if(TARGET parallax::opencv AND PARALLAX_PYTHON3)
+    add_test(NAME example_vision_video
+             COMMAND ${PARALLAX_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/tools/check_vision_video.py
+                     $<TARGET_FILE:parallax_vision> ${CMAKE_CURRENT_BINARY_DIR}/vision_video 27620)
+    set_tests_properties(example_vision_video PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  endif()
   # parallax_pixels detect --target apriltag on the tags drawn by tests/vision/apriltag_images.py:
   # the header, every drawn tag and corner within 0.25 px of the truth, a bad family refused.
   if(TARGET parallax::apriltag AND PARALLAX_PYTHON3)

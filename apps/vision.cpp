@@ -23,6 +23,7 @@
 // The scene: apps/lab_scene.hpp (§5.6 moving target, verged C270 rig, parallax setting).
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -441,6 +442,7 @@ int run_replay(const Options& o) {
   bool more_l = pull(*src.left, fl), more_r = pull(*src.right, fr);
   bool have_first = false;
   std::int64_t first_ns = 0;
+  std::int64_t find_sum_ns = 0, find_max_ns = 0, latency_sum_ns = 0, latency_max_ns = 0;
   double t = 0;
   const double duration = o.duration > 0 ? o.duration : 1e9;
   while ((more_l || more_r) && !failed && !cli::stop_requested() && t <= duration) {
@@ -458,8 +460,12 @@ int run_replay(const Options& o) {
     while (pairer.pop(pair)) {
       double uv[2][4][2];
       bool found[2][4];
+      const std::int64_t t_pair = io::monotonic_ns();
       const bool ok_l = finder.find(pair.left.image, uv[0], found[0]);
       const bool ok_r = finder.find(pair.right.image, uv[1], found[1]);
+      const std::int64_t find_ns = io::monotonic_ns() - t_pair;
+      find_sum_ns += find_ns;
+      find_max_ns = std::max(find_max_ns, find_ns);
       // A recording keeps its own pace, its first pair at world time 0, sent a frame after its
       // capture (the renderer's latency); a live pair is sent now, at its driver's time.
       std::int64_t capture = pair.capture_ns, send_at = io::monotonic_ns();
@@ -493,9 +499,15 @@ int run_replay(const Options& o) {
         timespec ts{0, static_cast<long>(std::min<std::int64_t>(left_ns, 5'000'000))};
         nanosleep(&ts, nullptr);
       }
-      (void)out.send(m, io::monotonic_ns());
+      const std::int64_t sent_at = io::monotonic_ns();
+      (void)out.send(m, sent_at);
       sent.write(m, epoch);
       ++pairs_sent;
+      if (src.live) {  // capture (the driver's clock) to the wire
+        const std::int64_t lat = sent_at - capture;
+        latency_sum_ns += lat;
+        latency_max_ns = std::max(latency_max_ns, lat);
+      }
     }
   }
   drain_joints();
@@ -505,6 +517,16 @@ int run_replay(const Options& o) {
       "max %.2f ms), %ld image points not found, %ld joint states received\n",
       pairs_sent, ps.dropped_left, ps.dropped_right, 1e-6 * ps.mean_skew_ns(),
       1e-6 * static_cast<double>(ps.max_skew_ns), lost_points, joint_packets);
+  if (pairs_sent > 0) {
+    const double n = static_cast<double>(pairs_sent);
+    std::printf("parallax_vision: finding the points of a pair took mean %.2f ms, max %.2f ms\n",
+                1e-6 * static_cast<double>(find_sum_ns) / n,
+                1e-6 * static_cast<double>(find_max_ns));
+    if (src.live)
+      std::printf("parallax_vision: capture to the wire: mean %.2f ms, max %.2f ms\n",
+                  1e-6 * static_cast<double>(latency_sum_ns) / n,
+                  1e-6 * static_cast<double>(latency_max_ns));
+  }
   if (have_joints && !src.live) {
     const double err = grasp_error_mm(scene, q, t);
     std::printf(
