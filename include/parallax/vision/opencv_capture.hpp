@@ -19,6 +19,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 #include <string>
 #include <vector>
 
@@ -77,8 +78,11 @@ class VideoSource : public FrameSource {
                                            const std::string& timestamps = "") {
     std::unique_ptr<VideoSource> s(new VideoSource("video:" + path, false));
     if (!exists(path)) throw SourceError(s->name_, "the file does not exist");
-    // FFmpeg first (it decodes what cv2.VideoWriter writes); then whatever else OpenCV has.
-    if (!s->cap_.open(path, cv::CAP_FFMPEG) && !s->cap_.open(path, cv::CAP_ANY))
+    // FFmpeg (it decodes what cv2.VideoWriter writes); any other backend only where OpenCV
+    // has no FFmpeg, since probing them all (GStreamer, FireWire, gPhoto2, …) is slow and noisy.
+    const int backend =
+        cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+    if (!s->cap_.open(path, backend))
       throw SourceError(s->name_, "cannot be opened as a video (a format OpenCV does not decode)");
     if (!timestamps.empty()) s->times_ = read_timestamps(s->name_, timestamps);
     s->read_granted();
