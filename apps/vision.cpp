@@ -562,7 +562,7 @@ int main(int argc, char** argv) {
   cli.integer("--seed", &o.seed, "[1, 1000000]", "the target's motion and the image noise");
   cli.text("--epoch-file", &o.epoch_file, "F", "world time 0, shared with a restarted process");
   cli.number("--duration", &o.duration, "[0, 600]", "s",
-             "world time to run to (0: the scenario's 15 s)");
+             "world time to run to (0: the scenario's 15 s; from a recording, all of it)");
   cli.flag("--reference", &o.reference,
            "run the in-process simulation of the same scene and print it");
   cli.text("--source", &o.source, "SOURCE",

@@ -19,8 +19,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 namespace parallax::vision {
@@ -56,6 +56,10 @@ struct StereoPair {
 template <class T, std::size_t Capacity = 8>
 class StereoPairer {
   static_assert(Capacity >= 1, "parallax::vision::StereoPairer: Capacity must be at least 1");
+  static_assert(std::is_nothrow_move_constructible_v<T> && std::is_nothrow_move_assignable_v<T> &&
+                    std::is_nothrow_default_constructible_v<T>,
+                "parallax::vision::StereoPairer: frames move through noexcept push and pop, so T "
+                "must move (and default-construct) without throwing");
 
  public:
   /// `tolerance_ns` > 0: the largest |t_left − t_right| of a pair.
