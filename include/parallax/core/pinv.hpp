@@ -16,6 +16,7 @@
 #include <string>
 
 #include "parallax/core/types.hpp"
+#include "parallax/detail/require.hpp"
 #include "parallax/detail/small_matrix.hpp"
 
 namespace parallax::pinv {
@@ -33,10 +34,6 @@ struct Info {
 };
 
 namespace detail {
-
-inline void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(what);
-}
 
 template <class S, int R, int C>
 Info<S> reject_non_finite(Eigen::Matrix<S, C, R>& out) noexcept {
@@ -181,9 +178,11 @@ class Svd {
   /// @param threshold relative singular-value cut-off, in [0, 1) (ViSP default 1e-6). The cut
   ///        actually used is at least `min(R, C) · ε` of the scalar type.
   explicit Svd(double threshold = 1e-6) : threshold_(threshold) {
-    detail::require(std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
-                    "parallax::pinv::Svd: threshold must be finite and in [0, 1), relative to the "
-                    "largest singular value");
+    parallax::detail::require(
+        "parallax::pinv::Svd: ", std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
+        "threshold must be finite and in [0, 1), relative to the largest "
+        "singular value",
+        threshold);
   }
   double threshold() const noexcept { return threshold_; }
 
@@ -253,13 +252,14 @@ class DampedLeastSquares {
                               double activation = std::numeric_limits<double>::infinity(),
                               double threshold = 1e-6)
       : damping_(damping), activation_(activation), threshold_(threshold) {
-    detail::require(std::isfinite(damping) && damping >= 0.0,
-                    "parallax::pinv::DampedLeastSquares: damping must be finite and >= 0");
-    detail::require(!std::isnan(activation) && activation > 0.0,
-                    "parallax::pinv::DampedLeastSquares: activation must be > 0 (or +inf for "
-                    "constant damping)");
-    detail::require(std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
-                    "parallax::pinv::DampedLeastSquares: threshold must be finite and in [0, 1)");
+    constexpr const char* scope = "parallax::pinv::DampedLeastSquares: ";
+    parallax::detail::require(scope, std::isfinite(damping) && damping >= 0.0,
+                              "damping must be finite and >= 0", damping);
+    parallax::detail::require(scope, !std::isnan(activation) && activation > 0.0,
+                              "activation must be > 0 (or +inf for constant damping)", activation);
+    parallax::detail::require(scope,
+                              std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
+                              "threshold must be finite and in [0, 1)", threshold);
   }
   double damping() const noexcept { return damping_; }
   double activation() const noexcept { return activation_; }
@@ -349,8 +349,9 @@ class NormalEquations {
   /// @param threshold relative singular-value cut, in [0, 1); pivots of the Gram matrix below
   ///        `threshold² · D_max` count as zero
   explicit NormalEquations(double threshold = 1e-6) : threshold_(threshold) {
-    detail::require(std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
-                    "parallax::pinv::NormalEquations: threshold must be finite and in [0, 1)");
+    parallax::detail::require("parallax::pinv::NormalEquations: ",
+                              std::isfinite(threshold) && threshold >= 0.0 && threshold < 1.0,
+                              "threshold must be finite and in [0, 1)", threshold);
   }
   double threshold() const noexcept { return threshold_; }
 
@@ -505,11 +506,13 @@ class Guarded {
   }
 
   static void check(double damping, double activation) {
-    detail::require(std::isfinite(damping) && damping > 0.0,
-                    "parallax::pinv::Guarded: damping must be finite and > 0 (it bounds the "
-                    "output at a singularity)");
-    detail::require(std::isfinite(activation) && activation > damping,
-                    "parallax::pinv::Guarded: activation must be finite and > damping");
+    constexpr const char* scope = "parallax::pinv::Guarded: ";
+    parallax::detail::require(scope, std::isfinite(damping) && damping > 0.0,
+                              "damping must be finite and > 0 (it bounds the output at a "
+                              "singularity)",
+                              damping);
+    parallax::detail::require(scope, std::isfinite(activation) && activation > damping,
+                              "activation must be finite and > damping", activation);
   }
   DampedLeastSquares fallback_;
 };
