@@ -105,6 +105,51 @@ TEST(ImageSequence, AStereoRecordingPairsByTime) {
   }
 }
 
+/// A frame source of this test only: `n` grey frames of 8 × 6 pixels whose value is the frame
+/// number, `period` apart from `start` — a new source is one class, no edit elsewhere.
+class CountingSource : public FrameSource {
+ public:
+  CountingSource(int n, std::int64_t start, std::int64_t period)
+      : n_(n), start_(start), period_(period) {}
+  SourceStatus next(Frame& out) override {
+    if (k_ >= n_) return SourceStatus::end_of_stream;
+    out.image = Image(8, 6, PixelFormat::gray8, static_cast<std::uint8_t>(k_));
+    out.capture_ns = start_ + k_ * period_;
+    out.index = k_++;
+    return SourceStatus::ok;
+  }
+  const std::string& name() const noexcept override { return name_; }
+
+ private:
+  int n_, k_ = 0;
+  std::int64_t start_, period_;
+  std::string name_ = "counting";
+};
+
+// Two test-local sources through the same pairing as the library's: every frame pairs with
+// the other camera's frame of the same number.
+TEST(FrameSourceExtension, ATestLocalSourcePairsLikeTheLibrarys) {
+  CountingSource left(20, 0, 33'333'333), right(20, 4'000'000, 33'333'333);
+  std::vector<FrameSource*> cams{&left, &right};
+  StereoPairer<Frame> pairer = StereoPairer<Frame>::for_frame_rate(30);
+  Frame f[2];
+  bool more[2] = {cams[0]->next(f[0]) == SourceStatus::ok, cams[1]->next(f[1]) == SourceStatus::ok};
+  int pairs = 0;
+  while (more[0] || more[1]) {
+    const int k = !more[1] || (more[0] && f[0].capture_ns <= f[1].capture_ns) ? 0 : 1;
+    const std::int64_t t = f[k].capture_ns;
+    pairer.push(k == 0 ? Side::left : Side::right, t, std::move(f[k]));
+    more[k] = cams[static_cast<std::size_t>(k)]->next(f[k]) == SourceStatus::ok;
+    StereoPair<Frame> p;
+    while (pairer.pop(p)) {
+      EXPECT_EQ(p.left.image.pixels[0], p.right.image.pixels[0]);
+      EXPECT_EQ(p.capture_ns, p.right_ns);
+      ++pairs;
+    }
+  }
+  EXPECT_EQ(pairs, 20);
+}
+
 // A scratch recording whose data.csv is `csv` and whose data/ holds `files` (empty PGMs).
 std::string scratch(const std::string& name, const std::string& csv,
                     const std::vector<std::string>& files) {
