@@ -268,6 +268,28 @@ StereoSource open_source(const std::string& spec) {
                               "' is not render, images:DIR, video:LEFT,RIGHT or v4l2:DEV,DEV");
 }
 
+/// The measured joint state parallax_robot sends: the newest one, read without waiting.
+struct JointsIn {
+  io::UdpSocket socket;
+  thesis::ArmModel::Joints q;
+  bool have = false;
+  long packets = 0;
+  /// Reads every packet waiting; keeps the last valid 6-joint state.
+  void drain() {
+    std::uint8_t buf[io::framed::kMaxPacketSize];
+    for (;;) {
+      std::size_t n = 0;
+      if (socket.receive(buf, sizeof buf, &n, 0) != io::IoStatus::ok) return;
+      io::framed::JointCommand j;
+      if (io::framed::decode(buf, n, j) == io::WireStatus::ok && j.count == 6) {
+        for (int i = 0; i < 6; ++i) q(i) = j.q[static_cast<std::size_t>(i)];
+        have = true;
+        ++packets;
+      }
+    }
+  }
+};
+
 double grasp_error_mm(const lab::Scene& scene, const thesis::ArmModel::Joints& q, double t) {
   const Pose<double> w_T_s = scene.arm.arm.forward(q) * scene.arm.flange_T_sensor;
   const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * scene.w_T_target(t);
@@ -300,16 +322,15 @@ int run_vision(const Options& o) {
   thesis::PixelFrontEnd front_end(
       scene.cam.camera, thesis::square_markers(scene.px.target_side, scene.px.marker_radius),
       render, detector);
-  io::UdpSocket joints_in = io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port));
+  JointsIn joints{io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port)),
+                  scene.arm.q0};
   io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
   io::FeatureSender truth(o.host, static_cast<std::uint16_t>(o.truth_port));
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) recorder = std::make_unique<Recorder>(o.record);
   SentLog sent(o.log_sent);
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
-  thesis::ArmModel::Joints q = scene.arm.q0;
-  bool have_joints = false;
-  long frames = 0, joint_packets = 0, lost_points = 0;
+  long frames = 0, lost_points = 0;
   io::framed::StereoPixels held, held_truth;
   bool holding = false;
   io::PeriodicLoop loop(static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate)));
@@ -323,7 +344,6 @@ int run_vision(const Options& o) {
   std::fflush(stdout);
   loop.start();
   double t = 0;
-  std::uint8_t buf[io::framed::kMaxPacketSize];
   while (!cli::stop_requested()) {
     const std::int64_t now = loop.wait();
     t = 1e-9 * static_cast<double>(now - epoch);
@@ -334,18 +354,9 @@ int run_vision(const Options& o) {
       (void)truth.send(held_truth, now);
       holding = false;
     }
-    for (;;) {  // the newest measured joints
-      std::size_t n = 0;
-      if (joints_in.receive(buf, sizeof buf, &n, 0) != io::IoStatus::ok) break;
-      io::framed::JointCommand j;
-      if (io::framed::decode(buf, n, j) == io::WireStatus::ok && j.count == 6) {
-        for (int i = 0; i < 6; ++i) q(i) = j.q[static_cast<std::size_t>(i)];
-        have_joints = true;
-        ++joint_packets;
-      }
-    }
+    joints.drain();       // the newest measured joints
     if (t < 0) continue;  // before world time 0
-    const Pose<double> w_T_s = scene.arm.arm.forward(q) * scene.arm.flange_T_sensor;
+    const Pose<double> w_T_s = scene.arm.arm.forward(joints.q) * scene.arm.flange_T_sensor;
     const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * scene.w_T_target(t);
     const Pose<double> c_T_t[2] = {scene.true_rig.left_T_sensor * s_T_target,
                                    scene.true_rig.right_T_sensor * s_T_target};
@@ -380,14 +391,14 @@ int run_vision(const Options& o) {
     holding = true;
     ++frames;
   }
-  const double err = grasp_error_mm(scene, q, std::min(t, duration));
-  const bool grasped = have_joints && err < scene.sc.grasp_tolerance_mm;
+  const double err = grasp_error_mm(scene, joints.q, std::min(t, duration));
+  const bool grasped = joints.have && err < scene.sc.grasp_tolerance_mm;
   const thesis::FrontEndStats& fs = front_end.stats();
   std::printf(
       "parallax_vision: %ld frames rendered and detected (%ld image points not found, detection "
       "error "
       "mean %.3f px), %ld joint states received\n",
-      frames, lost_points, fs.mean_error_px, joint_packets);
+      frames, lost_points, fs.mean_error_px, joints.packets);
   std::printf(
       "parallax_vision: at t = %.2f s the measured joints put the sensor %.2f mm from the grasp "
       "pose: %s\n",
@@ -403,28 +414,14 @@ int run_replay(const Options& o) {
   vision::DetectorConfig detector;
   detector.method = scene.px.method;
   PointFinder finder(o, detector);
-  io::UdpSocket joints_in = io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port));
+  JointsIn joints{io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port)),
+                  scene.arm.q0};
   io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
   SentLog sent(o.log_sent);
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate));
   auto pairer = vision::StereoPairer<vision::Frame>::for_frame_rate(scene.cam.frame_rate);
-  thesis::ArmModel::Joints q = scene.arm.q0;
-  bool have_joints = false;
-  long joint_packets = 0, pairs_sent = 0, lost_points = 0;
-  std::uint8_t buf[io::framed::kMaxPacketSize];
-  auto drain_joints = [&] {
-    for (;;) {
-      std::size_t n = 0;
-      if (joints_in.receive(buf, sizeof buf, &n, 0) != io::IoStatus::ok) return;
-      io::framed::JointCommand j;
-      if (io::framed::decode(buf, n, j) == io::WireStatus::ok && j.count == 6) {
-        for (int i = 0; i < 6; ++i) q(i) = j.q[static_cast<std::size_t>(i)];
-        have_joints = true;
-        ++joint_packets;
-      }
-    }
-  };
+  long pairs_sent = 0, lost_points = 0;
   bool failed = false;
   auto pull = [&](vision::FrameSource& s, vision::Frame& f) {
     const vision::SourceStatus st = s.next(f);
@@ -493,7 +490,7 @@ int run_replay(const Options& o) {
         }
       }
       while (!cli::stop_requested()) {  // to the pair's send time, reading joints meanwhile
-        drain_joints();
+        joints.drain();
         const std::int64_t left_ns = send_at - io::monotonic_ns();
         if (left_ns <= 0) break;
         timespec ts{0, static_cast<long>(std::min<std::int64_t>(left_ns, 5'000'000))};
@@ -510,13 +507,13 @@ int run_replay(const Options& o) {
       }
     }
   }
-  drain_joints();
+  joints.drain();
   const vision::PairingStats& ps = pairer.stats();
   std::printf(
       "parallax_vision: %ld pairs sent (%ld left and %ld right frames unpaired, skew mean %.2f ms, "
       "max %.2f ms), %ld image points not found, %ld joint states received\n",
       pairs_sent, ps.dropped_left, ps.dropped_right, 1e-6 * ps.mean_skew_ns(),
-      1e-6 * static_cast<double>(ps.max_skew_ns), lost_points, joint_packets);
+      1e-6 * static_cast<double>(ps.max_skew_ns), lost_points, joints.packets);
   if (pairs_sent > 0) {
     const double n = static_cast<double>(pairs_sent);
     std::printf("parallax_vision: finding the points of a pair took mean %.2f ms, max %.2f ms\n",
@@ -527,8 +524,8 @@ int run_replay(const Options& o) {
                   1e-6 * static_cast<double>(latency_sum_ns) / n,
                   1e-6 * static_cast<double>(latency_max_ns));
   }
-  if (have_joints && !src.live) {
-    const double err = grasp_error_mm(scene, q, t);
+  if (joints.have && !src.live) {
+    const double err = grasp_error_mm(scene, joints.q, t);
     std::printf(
         "parallax_vision: at t = %.2f s the measured joints put the sensor %.2f mm from the grasp "
         "pose: %s\n",
