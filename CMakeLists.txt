@@ -104,6 +104,19 @@ else()
   message(STATUS "parallax: AprilTag not found (Debian: libapriltag-dev): no AprilTag targets (parallax::apriltag)")
 endif()
 
+# Optional component: ROS 2 topics over DDS, <parallax/ros2/...>, on Eclipse Cyclone DDS
+# (Debian: cyclonedds-dev, and cyclonedds-tools for idlc). Installed as the component `ros2`;
+# the one component with a compiled part (the C that idlc generates from ros2/idl).
+find_package(CycloneDDS QUIET CONFIG)
+find_program(PARALLAX_IDLC idlc)
+if(TARGET CycloneDDS::ddsc AND PARALLAX_IDLC)
+  enable_language(C)
+  add_subdirectory(ros2)
+  message(STATUS "parallax: Cyclone DDS ${CycloneDDS_VERSION} found: parallax::ros2 (ROS 2 topics over DDS)")
+else()
+  message(STATUS "parallax: Cyclone DDS or idlc not found (Debian: cyclonedds-dev cyclonedds-tools): no ROS 2 topics (parallax::ros2)")
+endif()
+
 # Warnings for the project's own targets (never imposed on consumers).
 add_library(parallax_warnings INTERFACE)
 target_compile_options(parallax_warnings INTERFACE
@@ -117,7 +130,7 @@ if(PARALLAX_INSTALL)
   install(EXPORT parallaxTargets NAMESPACE parallax:: DESTINATION ${PARALLAX_CMAKE_DIR})
   # The optional components, each its own export set: parallaxConfig.cmake finds a component's
   # dependency for the consumer before it includes the component's targets.
-  foreach(component opencv calib urdf apriltag)
+  foreach(component opencv calib urdf apriltag ros2)
     if(TARGET parallax_${component})
       install(TARGETS parallax_${component} EXPORT parallax_${component}Targets)
       install(EXPORT parallax_${component}Targets NAMESPACE parallax::
@@ -164,6 +177,9 @@ if(PARALLAX_INSTALL)
   endif()
   if(TARGET parallax_apriltag)
     string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libapriltag-dev")
+  endif()
+  if(TARGET parallax_ros2)
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", cyclonedds-dev")
   endif()
   if(TARGET parallax_opencv)
     set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev")

@@ -20,6 +20,9 @@ parallax_require_packages liburdfdom-dev python3-numpy ||
 # The AprilTag library (parallax::apriltag); python3-apriltag detects the test tags too.
 parallax_require_packages libapriltag-dev python3-apriltag ||
   echo "parallax: libapriltag-dev could not be installed; parallax::apriltag and its tests are skipped" >&2
+# Cyclone DDS and its IDL compiler (parallax::ros2: ROS 2 topics over DDS).
+parallax_require_packages cyclonedds-dev cyclonedds-tools ||
+  echo "parallax: cyclonedds-dev could not be installed; parallax::ros2 and its tests are skipped" >&2
 parallax_require_packages python3-opencv ||
   echo "parallax: python3-opencv could not be installed; the tests on OpenCV-written files will be skipped" >&2
 # dpkg-dev's dpkg-shlibdeps gives the .deb (consumer_deb) the shared libraries its programs link.

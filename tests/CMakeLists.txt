@@ -46,6 +46,9 @@ if(NOT PARALLAX_SANITIZE)
     if(header STREQUAL "parallax/vision/apriltag.hpp" AND NOT TARGET parallax::apriltag)
       continue()  # the optional AprilTag component
     endif()
+    if(header MATCHES "^parallax/ros2/" AND NOT TARGET parallax::ros2)
+      continue()  # the optional ROS 2 component (Cyclone DDS)
+    endif()
     if(header STREQUAL "parallax/calib/files.hpp" AND NOT TARGET parallax::calib)
       continue()  # the optional calibration-file component (yaml-cpp)
     endif()
@@ -71,6 +74,9 @@ if(NOT PARALLAX_SANITIZE)
   endif()
   if(TARGET parallax::apriltag)
     target_link_libraries(parallax_header_check PRIVATE parallax::apriltag)
+  endif()
+  if(TARGET parallax::ros2)
+    target_link_libraries(parallax_header_check PRIVATE parallax::ros2)
   endif()
   # Built with `all`; the test rebuilds it, so it fails if any header stops compiling alone.
   add_test(NAME header_self_containment
@@ -173,6 +179,30 @@ if(TARGET parallax::apriltag)
   target_compile_definitions(test_vision_apriltag PRIVATE PARALLAX_APRILTAG_DIR="${CMAKE_CURRENT_BINARY_DIR}/apriltag")
   parallax_tool_fixture(vision_apriltag_images vision/apriltag_images.py apriltag_images ${CMAKE_CURRENT_BINARY_DIR}/apriltag)
   gtest_discover_tests(test_vision_apriltag DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED apriltag_images)
+endif()
+# The optional ROS 2 component, where Cyclone DDS is installed (CI installs it). Each test
+# program runs in its own DDS domain on loopback only (cyclonedds_loopback.xml), so parallel
+# tests cannot cross-talk and nothing leaves the machine.
+if(TARGET parallax::ros2)
+  set(PARALLAX_ROS2_TEST_ENV "CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/ros2/cyclonedds_loopback.xml")
+  add_executable(test_ros2 ros2/test_ros2_names.cpp ros2/test_ros2_cdr.cpp ros2/test_ros2_topics.cpp
+                         ros2/test_ros2_convert.cpp)
+  target_link_libraries(test_ros2 PRIVATE parallax::ros2 parallax_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(test_ros2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(test_ros2 DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=61")
+  # Two processes on one topic: Parallax's writer, and a reader that decodes the bytes with
+  # the .msg layout only.
+  add_executable(ros2_peer ros2/ros2_peer.cpp)
+  target_link_libraries(ros2_peer PRIVATE parallax::ros2 parallax_warnings)
+  target_include_directories(ros2_peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(PARALLAX_PYTHON3)
+    add_test(NAME ros2_two_processes
+             COMMAND ${PARALLAX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/ros2/check_two_processes.py
+                     $<TARGET_FILE:ros2_peer>)
+    set_tests_properties(ros2_two_processes PROPERTIES TIMEOUT 120
+                         ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=62")
+  endif()
 endif()
 # The optional calibration-file component, where yaml-cpp is installed (CI installs
 # it). Files written by OpenCV's own FileStorage (python3-opencv) and in camera_calibration's

@@ -10,14 +10,14 @@ foreach(u parallax.hpp io.hpp sim.hpp vision.hpp)
 endforeach()
 set(missing "")
 foreach(h IN LISTS headers)
-  # opencv.hpp, opencv_capture.hpp, apriltag.hpp, calib/files.hpp and robot/urdf.hpp are optional
-  # components (OpenCV, yaml-cpp,
-  # urdfdom): no umbrella may include them.
+  # opencv.hpp, opencv_capture.hpp, apriltag.hpp, calib/files.hpp, robot/urdf.hpp and ros2/ are
+  # optional components (OpenCV, AprilTag, yaml-cpp, urdfdom, Cyclone DDS): no umbrella may
+  # include them.
   if(h MATCHES "/detail/" OR h MATCHES "^parallax/(parallax|io|sim|vision)\\.hpp$" OR
      h STREQUAL "parallax/vision/opencv.hpp" OR h STREQUAL "parallax/vision/opencv_capture.hpp" OR
      h STREQUAL "parallax/vision/apriltag.hpp" OR
      h STREQUAL "parallax/calib/files.hpp" OR
-     h STREQUAL "parallax/robot/urdf.hpp")
+     h STREQUAL "parallax/robot/urdf.hpp" OR h MATCHES "^parallax/ros2/")
     continue()
   endif()
   file(READ ${INCLUDE_DIR}/${h} header_text)

@@ -60,6 +60,10 @@ if(MODE STREQUAL "components" OR MODE STREQUAL "deb")
     list(APPEND cases
          "apriltag|-DCMAKE_DISABLE_FIND_PACKAGE_apriltag=TRUE|apt-get install libapriltag-dev")
   endif()
+  if(EXISTS ${prefix}/share/cmake/parallax/parallax_ros2Targets.cmake)
+    list(APPEND cases
+         "ros2|-DCMAKE_DISABLE_FIND_PACKAGE_CycloneDDS=TRUE|apt-get install cyclonedds-dev")
+  endif()
   foreach(case_text IN LISTS cases)
     string(REPLACE "|" ";" case "${case_text}")
     list(GET case 0 want)

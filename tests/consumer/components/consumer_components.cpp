@@ -1,12 +1,17 @@
-// A downstream program on the installed calib and urdf components (and apriltag, where the
-// installation has it): it writes a camera and a two-joint URDF, reads them back through
-// parallax, runs the tag detector on a blank image, and exits 0 when all agree.
+// A downstream program on the installed calib and urdf components (and apriltag and ros2,
+// where the installation has them): it writes a camera and a two-joint URDF, reads them back
+// through parallax, runs the tag detector on a blank image, names a ROS 2 message's DDS type
+// from the installed descriptors, and exits 0 when all agree.
 #include <cstdio>
 #include <fstream>
 #include <parallax/calib/files.hpp>
 #include <parallax/robot/urdf.hpp>
 #ifdef CONSUMER_APRILTAG
 #include <parallax/vision/apriltag.hpp>
+#endif
+#ifdef CONSUMER_ROS2
+#include <cstring>
+#include <parallax/ros2/dds.hpp>
 #endif
 
 int main() {
@@ -29,6 +34,13 @@ int main() {
   const parallax::vision::Image blank(64, 48, parallax::vision::PixelFormat::gray8, 200);
   ok = ok && tags.detect(blank.view()) == parallax::Status::ok && tags.detections().empty();
   std::printf("consumer (apriltag): no tag in a blank image\n");
+#endif
+#ifdef CONSUMER_ROS2
+  const char* type =
+      parallax::ros2::MessageType<parallax::ros2::msg::TwistStamped>::descriptor()->m_typename;
+  ok = ok && std::strcmp(type, "geometry_msgs::msg::dds_::TwistStamped_") == 0 &&
+       parallax::ros2::dds_topic_name("/parallax/twist") == "rt/parallax/twist";
+  std::printf("consumer (ros2): %s on rt/parallax/twist\n", type);
 #endif
   std::printf("consumer (calib, urdf): camera fx %.5f, %d joints: %s\n", back.fx, arm.joints(),
               ok ? "ok" : "WRONG");
