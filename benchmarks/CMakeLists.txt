@@ -23,6 +23,15 @@ if(TARGET parallax::apriltag)
   target_link_libraries(bench_vision PRIVATE parallax::apriltag apriltag::apriltag-utils)
 endif()
 
+# Publish → receive latency over DDS beside the UDP link, where the ROS 2 component is built;
+# the smoke run on loopback only, in its own DDS domain.
+if(TARGET parallax::ros2)
+  parallax_add_benchmark(bench_ros2)
+  target_link_libraries(bench_ros2 PRIVATE parallax::ros2)
+  set_tests_properties(bench_ros2_smoke PROPERTIES ENVIRONMENT
+    "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/ros2/cyclonedds_loopback.xml;ROS_DOMAIN_ID=63")
+endif()
+
 # Worst-case latency harness (steady clock, not Google Benchmark): ctest runs it briefly.
 add_executable(latency_stereo latency_stereo.cpp)
 target_link_libraries(latency_stereo PRIVATE parallax::parallax parallax_warnings)
