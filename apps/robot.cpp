@@ -14,7 +14,11 @@
 //
 //   parallax_robot [--host H] [--feature-port P] [--joint-port P] [--truth-port P]
 //                  [--rc8-host H] [--rc8-port P] [--rate HZ] [--seed N] [--epoch-file F]
-//                  [--duration S] [--timeout-ms MS] [--attempts N]
+//                  [--duration S] [--timeout-ms MS] [--attempts N] [--transport udp|dds]
+//
+// With --transport dds the features come on /parallax/features and the joints go out on
+// /joint_states (ROS 2 topics over DDS, lab_links.hpp), and the process also publishes its
+// twist on /parallax/twist and its status on /parallax/status.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +29,7 @@
 
 #include "bcap_report.hpp"
 #include "cli.hpp"
+#include "lab_links.hpp"
 #include "lab_scene.hpp"
 #include "robot_servo.hpp"
 
@@ -33,7 +38,7 @@ namespace {
 using namespace parallax;
 
 struct Options {
-  std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file;
+  std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file, transport = "udp";
   int feature_port = 47700, joint_port = 47701, truth_port = 47702,
       rc8_port = io::bcap::kDefaultPort;
   int rate = 1000, seed = 1, timeout_ms = 200, attempts = 3;
@@ -56,10 +61,9 @@ int run(const Options& o) {
   lab::RobotServo servo(scene);  // the servo of the in-process run (robot_servo.hpp)
   const auto& arm = scene.arm.arm;
 
-  io::FeatureReceiver features(o.host, static_cast<std::uint16_t>(o.feature_port));
+  const std::unique_ptr<lab::RobotLinks> links =
+      lab::robot_links(o.transport, o.host, o.feature_port, o.joint_port);
   io::FeatureReceiver truth(o.host, static_cast<std::uint16_t>(o.truth_port));
-  io::UdpSocket joints_out =
-      io::UdpSocket::connect(o.host, static_cast<std::uint16_t>(o.joint_port));
 
   const io::RealtimeReport rt = io::try_realtime();
   std::printf("parallax_robot: %s\n", rt.notice.c_str());
@@ -108,8 +112,8 @@ int run(const Options& o) {
     const std::int64_t now = loop.wait();
     const double t = 1e-9 * static_cast<double>(now - epoch);
     if (t > duration) break;
-    if (features.poll(0, now) > 0) {
-      const io::framed::StereoPixels& f = features.latest();
+    if (links->poll_features(now) > 0) {
+      const io::framed::StereoPixels& f = links->features();
       const std::int64_t capture = static_cast<std::int64_t>(f.capture_ns);
       if (capture <= last_capture) ++older_acted;  // the gate must make this impossible
       last_capture = capture;
@@ -168,12 +172,24 @@ int run(const Options& o) {
     Prediction& here =
         ring[static_cast<std::size_t>(std::llround(std::max(t, 0.0) * o.rate)) % ring.size()];
     here.t = -1;
+    lab::ServoReport report;
+    report.status = st;
+    report.holding = st != Status::ok;
+    report.feature_age_s = last_capture > 0 ? 1e-9 * static_cast<double>(now - last_capture) : 0;
     if (st == Status::ok && t >= 0) {
       here.t = t;
       servo.predicted(here.px, here.used);
+      for (int i = 0; i < 4; ++i) {
+        if (!here.used[i]) continue;
+        ++report.points_used;
+        for (int c = 0; c < 4; ++c)
+          report.feature_error_px = std::max(report.feature_error_px,
+                                             std::abs(here.px[4 * i + c] - desired_px(4 * i + c)));
+      }
     }
     (void)scene.arm.twist_limits.limit(v, last_twist, dt);
     last_twist = v;
+    links->publish_servo(v, last_capture, report);
     io::JointCommandWriter::Joints qd_cmd;
     (void)robot::twist_to_joints(arm, writer.position(), scene.arm.flange_T_sensor, v,
                                  scene.arm.dls, qd_cmd);
@@ -207,10 +223,7 @@ int run(const Options& o) {
         for (std::size_t i = 0; i < 6; ++i) state.q[i] = m.joints_deg[i] * (M_PI / 180.0);
         state.timestamp_ns = static_cast<std::uint64_t>(now);
         ++state.sequence;
-        std::uint8_t buf[io::framed::kMaxPacketSize];
-        std::size_t n = 0;
-        if (io::framed::encode(state, buf, sizeof buf, &n) == io::WireStatus::ok)
-          (void)joints_out.send(buf, n, 0);
+        links->send_joints(state, now);
       }
     }
   }
@@ -223,9 +236,9 @@ int run(const Options& o) {
   std::printf(
       "parallax_robot: features accepted %ld; rejected %ld late, %ld duplicate, %ld reordered, %ld "
       "malformed, %ld out of window; %ld observed, %ld older than the one before (must be 0)\n",
-      features.accepted(), features.rejected(io::Rejection::late),
-      features.rejected(io::Rejection::duplicate), features.rejected(io::Rejection::reordered),
-      features.rejected(io::Rejection::malformed), features.rejected(io::Rejection::out_of_window),
+      links->accepted(), links->rejected(io::Rejection::late),
+      links->rejected(io::Rejection::duplicate), links->rejected(io::Rejection::reordered),
+      links->rejected(io::Rejection::malformed), links->rejected(io::Rejection::out_of_window),
       observed, older_acted);
   std::printf(
       "parallax_robot: servo ok %ld cycles, stopped %ld; feature gaps %ld, resumed %ld; longest "
@@ -249,7 +262,8 @@ int main(int argc, char** argv) {
       "[--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--rc8-host H] [--rc8-port "
       "P]\n"
       "       [--rate HZ] [--seed N] [--epoch-file F] [--duration S] [--timeout-ms MS] [--attempts "
-      "N]",
+      "N]\n"
+      "       [--transport udp|dds]",
       "The robot PC of the thesis's two-PC system: reads features from parallax_vision, runs the\n"
       "stereo EKF servo in a real-time loop and streams the joints to the RC8 over b-CAP\n"
       "(parallax_rc8_sim or a real controller); sends the controller's joints back to vision.");
@@ -269,6 +283,9 @@ int main(int argc, char** argv) {
              "world time to run to (0: the scenario's 15 s)");
   cli.integer("--timeout-ms", &o.timeout_ms, "[1, 60000]", "b-CAP: per attempt of a request");
   cli.integer("--attempts", &o.attempts, "[1, 7]", "b-CAP: attempts per request (DENSO: 1 to 7)");
+  cli.text("--transport", &o.transport, "udp|dds",
+           "features in and joints out over UDP, or over ROS 2 topics on DDS (domain: "
+           "ROS_DOMAIN_ID), with the twist and status published too");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.rate != 125 && o.rate != 250 && o.rate != 500 && o.rate != 1000) {
     std::fprintf(stderr,

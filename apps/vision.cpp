@@ -9,6 +9,7 @@
 //   parallax_vision [--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--seed N]
 //                   [--epoch-file F] [--duration S] [--source SOURCE] [--target markers|apriltag]
 //                   [--family F] [--tags IDS] [--record DIR] [--log-sent FILE]
+//                   [--transport udp|dds]
 //   parallax_vision --reference [--seed N]    the same scene in one process (run_pixel_experiment)
 //
 // --source render (the default) renders the scene from the joints; a recorded or live stereo
@@ -19,6 +20,8 @@
 // frame period after its capture. --target apriltag finds AprilTags instead of the colour
 // markers, --tags naming the four points: "0,1,2,3" the centres of those tags (the default),
 // "corners:ID" one tag's corners. --record DIR writes the rendered frames as such a recording.
+// --transport dds sends the features on /parallax/features and reads the joints on
+// /joint_states (ROS 2 topics over DDS, lab_links.hpp); the exact pixels stay on UDP.
 //
 // The scene: apps/lab_scene.hpp (§5.6 moving target, verged C270 rig, parallax setting).
 #include <sys/stat.h>
@@ -39,6 +42,7 @@
 #endif
 
 #include "cli.hpp"
+#include "lab_links.hpp"
 #include "lab_scene.hpp"
 
 namespace {
@@ -46,7 +50,7 @@ namespace {
 using namespace parallax;
 
 struct Options {
-  std::string host = "127.0.0.1", epoch_file;
+  std::string host = "127.0.0.1", epoch_file, transport = "udp";
   int feature_port = 47700, joint_port = 47701, truth_port = 47702;
   int seed = 1;
   double duration = 0;  // 0: the scenario's
@@ -270,22 +274,17 @@ StereoSource open_source(const std::string& spec) {
 
 /// The measured joint state parallax_robot sends: the newest one, read without waiting.
 struct JointsIn {
-  io::UdpSocket socket;
+  lab::VisionLinks& links;
   thesis::ArmModel::Joints q;
   bool have = false;
   long packets = 0;
-  /// Reads every packet waiting; keeps the last valid 6-joint state.
+  /// Reads every state waiting; keeps the last valid 6-joint one.
   void drain() {
-    std::uint8_t buf[io::framed::kMaxPacketSize];
-    for (;;) {
-      std::size_t n = 0;
-      if (socket.receive(buf, sizeof buf, &n, 0) != io::IoStatus::ok) return;
-      io::framed::JointCommand j;
-      if (io::framed::decode(buf, n, j) == io::WireStatus::ok && j.count == 6) {
-        for (int i = 0; i < 6; ++i) q(i) = j.q[static_cast<std::size_t>(i)];
-        have = true;
-        ++packets;
-      }
+    double a[6];
+    if (const int n = links.drain_joints(a); n > 0) {
+      for (int i = 0; i < 6; ++i) q(i) = a[i];
+      have = true;
+      packets += n;
     }
   }
 };
@@ -322,9 +321,9 @@ int run_vision(const Options& o) {
   thesis::PixelFrontEnd front_end(
       scene.cam.camera, thesis::square_markers(scene.px.target_side, scene.px.marker_radius),
       render, detector);
-  JointsIn joints{io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port)),
-                  scene.arm.q0};
-  io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
+  const std::unique_ptr<lab::VisionLinks> links =
+      lab::vision_links(o.transport, o.host, o.feature_port, o.joint_port);
+  JointsIn joints{*links, scene.arm.q0};
   io::FeatureSender truth(o.host, static_cast<std::uint16_t>(o.truth_port));
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) recorder = std::make_unique<Recorder>(o.record);
@@ -349,7 +348,7 @@ int run_vision(const Options& o) {
     t = 1e-9 * static_cast<double>(now - epoch);
     if (t > duration) break;
     if (holding) {  // the frame captured one period ago: one frame of latency
-      (void)out.send(held, now);
+      links->send_features(held, now);
       sent.write(held, epoch);
       (void)truth.send(held_truth, now);
       holding = false;
@@ -414,9 +413,9 @@ int run_replay(const Options& o) {
   vision::DetectorConfig detector;
   detector.method = scene.px.method;
   PointFinder finder(o, detector);
-  JointsIn joints{io::UdpSocket::bind(o.host, static_cast<std::uint16_t>(o.joint_port)),
-                  scene.arm.q0};
-  io::FeatureSender out(o.host, static_cast<std::uint16_t>(o.feature_port));
+  const std::unique_ptr<lab::VisionLinks> links =
+      lab::vision_links(o.transport, o.host, o.feature_port, o.joint_port);
+  JointsIn joints{*links, scene.arm.q0};
   SentLog sent(o.log_sent);
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate));
@@ -497,7 +496,7 @@ int run_replay(const Options& o) {
         nanosleep(&ts, nullptr);
       }
       const std::int64_t sent_at = io::monotonic_ns();
-      (void)out.send(m, sent_at);
+      links->send_features(m, sent_at);
       sent.write(m, epoch);
       ++pairs_sent;
       if (src.live) {  // capture (the driver's clock) to the wire
@@ -545,7 +544,7 @@ int main(int argc, char** argv) {
       "F]\n"
       "       [--duration S] [--source SOURCE] [--target markers|apriltag] [--family F] [--tags "
       "IDS]\n"
-      "       [--record DIR] [--log-sent FILE] | --reference [--seed N]",
+      "       [--record DIR] [--log-sent FILE] [--transport udp|dds] | --reference [--seed N]",
       "The vision PC of the thesis's two-PC system: renders the §5.6 moving target at 30 Hz\n"
       "from the joint state it is sent, detects the markers and sends the features to\n"
       "parallax_robot. --reference runs the same scene in one process instead.");
@@ -572,6 +571,9 @@ int main(int argc, char** argv) {
            "the four points: 'A,B,C,D' the centres of those tags (0,1,2,3), or 'corners:ID'");
   cli.text("--record", &o.record, "DIR", "write the rendered frames to DIR as a recording");
   cli.text("--log-sent", &o.log_sent, "FILE", "write every feature message sent to FILE (CSV)");
+  cli.text("--transport", &o.transport, "udp|dds",
+           "features out and joints in over UDP, or over ROS 2 topics on DDS (domain: "
+           "ROS_DOMAIN_ID)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.source == "render" && o.target != "markers") {
     std::fprintf(stderr,

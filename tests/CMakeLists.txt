@@ -186,7 +186,7 @@ endif()
 if(TARGET parallax::ros2)
   set(PARALLAX_ROS2_TEST_ENV "CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/ros2/cyclonedds_loopback.xml")
   add_executable(test_ros2 ros2/test_ros2_names.cpp ros2/test_ros2_cdr.cpp ros2/test_ros2_topics.cpp
-                         ros2/test_ros2_convert.cpp)
+                         ros2/test_ros2_convert.cpp ros2/test_ros2_lab_topics.cpp)
   target_link_libraries(test_ros2 PRIVATE parallax::ros2 parallax_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(test_ros2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(test_ros2 DISCOVERY_TIMEOUT 60
@@ -202,6 +202,24 @@ if(TARGET parallax::ros2)
                      $<TARGET_FILE:ros2_peer>)
     set_tests_properties(ros2_two_processes PROPERTIES TIMEOUT 120
                          ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=62")
+  endif()
+  # The lab's three-process grasp and its vision-killed fault with the features and joints
+  # as ROS 2 topics (apps/: the UDP cases are example_lab_*), ros2_peer reading the robot's
+  # twist; each case its own ports and DDS domain.
+  if(TARGET parallax_robot)
+    # case|ports base (base .. base + 4, free in 27600-27699)|DDS domain
+    foreach(case_text "grasp_dds|27605|65" "vision_killed_dds|27623|66")
+      string(REPLACE "|" ";" case_fields "${case_text}")
+      list(GET case_fields 0 case)
+      list(GET case_fields 1 port)
+      list(GET case_fields 2 domain)
+      add_test(NAME example_lab_${case}
+               COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
+                       $<TARGET_FILE_DIR:parallax_robot> ${PROJECT_BINARY_DIR}/apps/lab ${port} ${case})
+      set_tests_properties(example_lab_${case} PROPERTIES TIMEOUT 120
+        PASS_REGULAR_EXPRESSION "lab: ${case} passed"
+        ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=${domain};ROS2_PEER=$<TARGET_FILE:ros2_peer>")
+    endforeach()
   endif()
 endif()
 # The optional calibration-file component, where yaml-cpp is installed (CI installs

@@ -12,6 +12,12 @@
 #   robot_sigint  SIGINT to parallax_robot mid-run: the controller's log shows the orderly shutdown
 #   rc8_killed    the controller killed mid-run: the robot's b-CAP client times out (2 attempts of
 #                 200 ms), stops, reports, exits 1
+#   grasp_dds, vision_killed_dds
+#                 the same with the features and joints as ROS 2 topics over DDS (--transport
+#                 dds; CYCLONEDDS_URI and ROS_DOMAIN_ID from the environment): the same grasp,
+#                 the same hold and resumption after rediscovery; where ROS2_PEER names
+#                 tests/ros2_peer, a separate subscriber joining late must read the robot's
+#                 /parallax/twist, decoded from the .msg layout, moving the arm
 #   replay        a grasp run that records both cameras (--record), then a new controller and
 #                 robot fed from that recording (--source images:DIR): the first must grasp, the
 #                 replay must send the same features at the same capture times (its grasp is
@@ -46,10 +52,12 @@ start_rc8() {
   pids+=("$rc8")
   sleep 0.3
 }
-start_robot() {  # feature port to read
-  "$bin/parallax_robot" --rc8-port "$rc8_port" --feature-port "$1" --joint-port "$joint_port" \
+start_robot() {  # feature port to read, then options
+  local fp="$1"
+  shift
+  "$bin/parallax_robot" --rc8-port "$rc8_port" --feature-port "$fp" --joint-port "$joint_port" \
     --truth-port "$truth_port" --seed "$seed" --epoch-file "$epoch" --rate "${ROBOT_RATE:-1000}" \
-    --attempts 2 > "$work/robot.txt" 2>&1 &
+    --attempts 2 "$@" > "$work/robot.txt" 2>&1 &
   robot=$!
   pids+=("$robot")
   sleep 0.2
@@ -81,11 +89,23 @@ report() {
   echo "max tracking error after 0.5 s: three processes $a px (at the 30 Hz frames), one process $b px (every 1 ms cycle); difference $(awk -v a="$a" -v b="$b" 'BEGIN {printf "%+.2f", a - b}') px"
 }
 
+# CASE_dds: the same case with the features and joints as ROS 2 topics over DDS.
+transport=()
 case "$case" in
+  *_dds) transport=(--transport dds) ;;
+esac
+case "${case%_dds}" in
   grasp)
     start_rc8
-    start_robot "$feature_port"
-    vision vision.txt --feature-port "$feature_port" || fail "parallax_vision failed"
+    if [ ${#transport[@]} -gt 0 ] && [ -n "${ROS2_PEER:-}" ]; then
+      # a ROS 2 subscriber of the twist, built from the .msg only, joining late (world time
+      # ≈ 3.5 s), when the servo moves the arm
+      (sleep 4 && exec "$ROS2_PEER" echo-twist /parallax/twist 100) > "$work/peer.txt" 2>&1 &
+      peer=$!
+      pids+=("$peer")
+    fi
+    start_robot "$feature_port" "${transport[@]}"
+    vision vision.txt --feature-port "$feature_port" "${transport[@]}" || fail "parallax_vision failed"
     wait "$robot"
     rc=$?
     wait "$rc8"
@@ -93,18 +113,30 @@ case "$case" in
     grep -q ": grasped" "$work/vision.txt" || fail "the three-process run did not grasp"
     grep -q "older than the one before (must be 0)" "$work/robot.txt" && ! grep -q " [1-9][0-9]* older than" "$work/robot.txt" ||
       fail "an older feature was acted on"
+    accepted=$(grep -o "features accepted [0-9]*" "$work/robot.txt" | awk '{print $3}')
+    [ "${accepted:-0}" -gt 300 ] || fail "only ${accepted:-0} features accepted"
+    if [ -n "${peer:-}" ]; then
+      wait "$peer" || fail "the twist subscriber failed"
+      n=$(grep -c "^twist .* frame=parallax_sensor " "$work/peer.txt")
+      [ "$n" -eq 100 ] || fail "the twist subscriber decoded $n of 100 samples"
+      grep "^twist" "$work/peer.txt" | grep -q -v "linear=0.000000,0.000000,0.000000 angular=0.000000,0.000000,0.000000" ||
+        fail "every twist the subscriber read was zero (the servo did not move the arm)"
+      echo "a separate subscriber read 100 TwistStamped on /parallax/twist: $(grep '^twist' "$work/peer.txt" | tail -n 1)"
+    fi
+    echo "features: $(line robot.txt 'features accepted')"
     report
     ;;
   vision_killed)
     start_rc8
-    start_robot "$feature_port"
-    vision_bg vision.txt --feature-port "$feature_port"
+    start_robot "$feature_port" "${transport[@]}"
+    vision_bg vision.txt --feature-port "$feature_port" "${transport[@]}"
     v=$vpid
     sleep 5.5  # world time ≈ 5 s (the world starts 0.5 s after the first process)
     kill -KILL "$v"
     wait "$v" 2> /dev/null
     sleep 2
-    vision vision2.txt --feature-port "$feature_port" || fail "the restarted parallax_vision failed"
+    vision vision2.txt --feature-port "$feature_port" "${transport[@]}" ||
+      fail "the restarted parallax_vision failed"
     wait "$robot"
     rc=$?
     wait "$rc8"
