@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <parallax/io/feature_channel.hpp>
 #include <stdexcept>
@@ -61,6 +62,9 @@ class RobotLinks {
   /// The twist of one cycle and the servo's report (DDS only: the UDP lab has no such link).
   virtual void publish_servo(const Twist<double>&, std::int64_t /*capture_ns*/,
                              const ServoReport&) {}
+  /// What keeps the links from matching their peers, in words ("" if nothing; DDS only: a
+  /// type or QoS mismatch, by name). Allocates: a health check, not for every cycle.
+  virtual std::string problems() const { return ""; }
 };
 
 class UdpRobotLinks : public RobotLinks {
@@ -92,6 +96,8 @@ class VisionLinks {
   /// Reads every joint state waiting; keeps the last valid 6-joint one in `q`; returns how
   /// many valid ones there were.
   virtual int drain_joints(double q[6]) = 0;
+  /// As `RobotLinks::problems`.
+  virtual std::string problems() const { return ""; }
 };
 
 class UdpVisionLinks : public VisionLinks {
@@ -122,6 +128,14 @@ class UdpVisionLinks : public VisionLinks {
 };
 
 #ifdef PARALLAX_HAVE_ROS2
+/// The non-empty of `parts`, joined by "; ".
+inline std::string joined(std::initializer_list<std::string> parts) {
+  std::string out;
+  for (const std::string& p : parts)
+    if (!p.empty()) out += (out.empty() ? "" : "; ") + p;
+  return out;
+}
+
 class DdsRobotLinks : public RobotLinks {
  public:
   DdsRobotLinks()
@@ -163,6 +177,10 @@ class DdsRobotLinks : public RobotLinks {
     status_sample_.points_total = r.points_total;
     (void)status_.write(status_sample_);
   }
+  std::string problems() const override {
+    return joined(
+        {features_.reader().mismatch(), joints_.mismatch(), twist_.mismatch(), status_.mismatch()});
+  }
 
  private:
   ros2::Participant node_;
@@ -195,6 +213,9 @@ class DdsVisionLinks : public VisionLinks {
       }
     }
     return got;
+  }
+  std::string problems() const override {
+    return joined({features_.writer().mismatch(), joints_.mismatch()});
   }
 
  private:

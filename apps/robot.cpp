@@ -107,6 +107,7 @@ int run(const Options& o) {
   double max_track = 0, sum_sq = 0, max_hold_ms = 0, final_err = INFINITY;
   long n_sq = 0;
   bool in_gap = false, held = false;
+  std::string link_problems;
   loop.start();
   for (long k = 0; !cli::stop_requested() && bcap.streaming(); ++k) {
     const std::int64_t now = loop.wait();
@@ -213,6 +214,15 @@ int run(const Options& o) {
           "feature)\n",
           since_ms, since_ms);
       std::fflush(stdout);
+    }
+    // Once a second: a type or QoS mismatch on the links, said once each time it changes.
+    if (k % o.rate == 0) {
+      std::string p = links->problems();
+      if (p != link_problems) {
+        std::printf("parallax_robot: links: %s\n", p.empty() ? "no mismatch" : p.c_str());
+        std::fflush(stdout);
+        link_problems = std::move(p);
+      }
     }
     if (k % send_every == 0) {
       double deg[io::bcap::kMaxJoints] = {};

@@ -289,6 +289,16 @@ struct JointsIn {
   }
 };
 
+/// Every 30th frame: a type or QoS mismatch on the links, said once each time it changes.
+void report_links(const lab::VisionLinks& links, long frame, std::string& last) {
+  if (frame % 30 != 0) return;
+  std::string p = links.problems();
+  if (p == last) return;
+  std::printf("parallax_vision: links: %s\n", p.empty() ? "no mismatch" : p.c_str());
+  std::fflush(stdout);
+  last = std::move(p);
+}
+
 double grasp_error_mm(const lab::Scene& scene, const thesis::ArmModel::Joints& q, double t) {
   const Pose<double> w_T_s = scene.arm.arm.forward(q) * scene.arm.flange_T_sensor;
   const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * scene.w_T_target(t);
@@ -332,6 +342,7 @@ int run_vision(const Options& o) {
   long frames = 0, lost_points = 0;
   io::framed::StereoPixels held, held_truth;
   bool holding = false;
+  std::string link_problems;
   io::PeriodicLoop loop(static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate)));
   // Start on the world's frame grid: frame k at epoch + k / 30 s.
   while (io::monotonic_ns() < epoch - loop.period_ns() && !cli::stop_requested()) {
@@ -353,7 +364,8 @@ int run_vision(const Options& o) {
       (void)truth.send(held_truth, now);
       holding = false;
     }
-    joints.drain();       // the newest measured joints
+    joints.drain();  // the newest measured joints
+    report_links(*links, frames, link_problems);
     if (t < 0) continue;  // before world time 0
     const Pose<double> w_T_s = scene.arm.arm.forward(joints.q) * scene.arm.flange_T_sensor;
     const Pose<double> s_T_target = w_T_s.inverse(Eigen::Isometry) * scene.w_T_target(t);

@@ -203,12 +203,13 @@ if(TARGET parallax::ros2)
     set_tests_properties(ros2_two_processes PROPERTIES TIMEOUT 120
                          ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=62")
   endif()
-  # The lab's three-process grasp and its vision-killed fault with the features and joints
-  # as ROS 2 topics (apps/: the UDP cases are example_lab_*), ros2_peer reading the robot's
-  # twist; each case its own ports and DDS domain.
+  # The lab's three-process grasp, its vision-killed fault and a writer of the wrong type
+  # with the features and joints as ROS 2 topics (apps/: the UDP cases are example_lab_*),
+  # ros2_peer reading the robot's twist or offering the wrong type; each case its own ports
+  # and DDS domain.
   if(TARGET parallax_robot)
     # case|ports base (base .. base + 4, free in 27600-27699)|DDS domain
-    foreach(case_text "grasp_dds|27605|65" "vision_killed_dds|27623|66")
+    foreach(case_text "grasp_dds|27605|65" "vision_killed_dds|27623|66" "type_mismatch_dds|27642|67")
       string(REPLACE "|" ";" case_fields "${case_text}")
       list(GET case_fields 0 case)
       list(GET case_fields 1 port)

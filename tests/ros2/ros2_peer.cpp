@@ -6,6 +6,9 @@
 //                                         matched: sample i has stamp (i s, 1000 i ns), frame
 //                                         "parallax_sensor", linear (0.001 i, -0.002 i, 0.5),
 //                                         angular (0, 0, -0.01 i).
+//   ros2_peer offer-twist TOPIC SECONDS   publishes TwistStamped on TOPIC every 10 ms for
+//                                         SECONDS, matched or not (a wrong-type publisher for
+//                                         the mismatch tests).
 //   ros2_peer echo-twist TOPIC COUNT      takes COUNT samples as their serialised bytes and
 //                                         decodes them with the CDR layout of
 //                                         geometry_msgs/msg/TwistStamped.msg (cdr.hpp), not
@@ -50,6 +53,19 @@ int publish(const std::string& topic, int count) {
   return 0;
 }
 
+int offer(const std::string& topic, int seconds) {
+  ros2::Participant p;
+  ros2::Writer<ros2::msg::TwistStamped> w(p, topic);
+  char frame[] = "wrong_type";
+  ros2::msg::TwistStamped m{};
+  m.header.frame_id = frame;
+  for (int i = 0; i < 100 * seconds; ++i) {
+    (void)w.write(m);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return 0;
+}
+
 int echo(const std::string& topic, int count) {
   ros2::Participant p;
   ros2::Reader<ros2::msg::TwistStamped> r(p, topic);  // for the topic; samples taken raw
@@ -86,7 +102,7 @@ int echo(const std::string& topic, int count) {
 
 int main(int argc, char** argv) {
   if (argc != 4) {
-    std::fprintf(stderr, "usage: ros2_peer publish-twist|echo-twist TOPIC COUNT\n");
+    std::fprintf(stderr, "usage: ros2_peer publish-twist|offer-twist|echo-twist TOPIC N\n");
     return 2;
   }
   const std::string mode = argv[1];
@@ -94,6 +110,7 @@ int main(int argc, char** argv) {
   try {
     if (mode == "publish-twist") return publish(argv[2], count);
     if (mode == "echo-twist") return echo(argv[2], count);
+    if (mode == "offer-twist") return offer(argv[2], count);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ros2_peer: %s\n", e.what());
     return 1;

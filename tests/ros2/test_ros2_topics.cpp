@@ -127,3 +127,47 @@ TEST(Ros2Topics, SetupErrorsNameTheTopicAndTheRule) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Ros2Topics, ATypeMismatchOnATopicIsReportedByTypeName) {
+  ros2::Participant a, b;  // as two processes would be
+  ros2::Writer<ros2::msg::TwistStamped> w(a, "/topics/wrong_type");
+  ros2::Reader<ros2::msg::StereoPixels> r(b, "/topics/wrong_type");
+  std::string seen_by_reader, seen_by_writer;
+  ASSERT_TRUE(wait_for([&] {
+    seen_by_reader = r.mismatch();
+    seen_by_writer = w.mismatch();
+    return !seen_by_reader.empty() && !seen_by_writer.empty();
+  }));
+  EXPECT_EQ(r.status().matched, 0u);
+  EXPECT_NE(seen_by_reader.find("rt/topics/wrong_type (parallax_msgs/msg/StereoPixels): not "
+                                "matched, another type: a writer of "
+                                "geometry_msgs::msg::dds_::TwistStamped_ (participant "),
+            std::string::npos)
+      << seen_by_reader;
+  EXPECT_NE(seen_by_reader.find("this side is parallax_msgs::msg::dds_::StereoPixels_"),
+            std::string::npos)
+      << seen_by_reader;
+  EXPECT_NE(seen_by_writer.find("a reader of parallax_msgs::msg::dds_::StereoPixels_"),
+            std::string::npos)
+      << seen_by_writer;
+  // a matched pair reports nothing
+  ros2::Writer<ros2::msg::TwistStamped> w2(a, "/topics/right_type");
+  ros2::Reader<ros2::msg::TwistStamped> r2(b, "/topics/right_type");
+  ASSERT_TRUE(wait_for([&] { return r2.status().matched == 1; }));
+  EXPECT_EQ(r2.mismatch(), "");
+  EXPECT_EQ(w2.mismatch(), "");
+}
+
+TEST(Ros2Topics, AQosRefusalIsReportedByPolicyName) {
+  ros2::Participant a, b;
+  ros2::Writer<ros2::msg::TwistStamped> w(a, "/topics/qos_words", ros2::Qos::sensor_data());
+  ros2::Reader<ros2::msg::TwistStamped> r(b, "/topics/qos_words", ros2::Qos::default_profile());
+  ASSERT_TRUE(wait_for([&] { return r.status().incompatible_qos > 0; }));
+  EXPECT_EQ(r.mismatch(),
+            "rt/topics/qos_words (geometry_msgs/msg/TwistStamped): 1 writer refused for QoS "
+            "policy 'reliability'");
+}
+
+}  // namespace

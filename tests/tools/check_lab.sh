@@ -18,6 +18,9 @@
 #                 the same hold and resumption after rediscovery; where ROS2_PEER names
 #                 tests/ros2_peer, a separate subscriber joining late must read the robot's
 #                 /parallax/twist, decoded from the .msg layout, moving the arm
+#   type_mismatch_dds
+#                 no vision process; ROS2_PEER publishes TwistStamped on /parallax/features:
+#                 the robot must say which type it met there and which it expects, and hold
 #   replay        a grasp run that records both cameras (--record), then a new controller and
 #                 robot fed from that recording (--source images:DIR): the first must grasp, the
 #                 replay must send the same features at the same capture times (its grasp is
@@ -125,6 +128,23 @@ case "${case%_dds}" in
     fi
     echo "features: $(line robot.txt 'features accepted')"
     report
+    ;;
+  type_mismatch)
+    [ -n "${ROS2_PEER:-}" ] || fail "ROS2_PEER (tests/ros2_peer) is needed"
+    "$ROS2_PEER" offer-twist /parallax/features 6 > "$work/peer.txt" 2>&1 &
+    peer=$!
+    pids+=("$peer")
+    start_rc8
+    start_robot "$feature_port" "${transport[@]}" --duration 3
+    wait "$robot"
+    rc=$?
+    wait "$rc8"
+    kill "$peer" 2> /dev/null
+    [ "$rc" -eq 0 ] || fail "parallax_robot exit $rc"
+    expect="links: rt/parallax/features (parallax_msgs/msg/StereoPixels): not matched, another type: a writer of geometry_msgs::msg::dds_::TwistStamped_"
+    grep -qF "$expect" "$work/robot.txt" || fail "the robot did not name the type mismatch"
+    grep -q "features accepted 0;" "$work/robot.txt" || fail "features were accepted from a writer of another type"
+    echo "type mismatch: $(line robot.txt 'links: ')"
     ;;
   vision_killed)
     start_rc8

@@ -14,6 +14,7 @@
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -55,8 +56,12 @@ struct Qos {
 /// it), e.g. "reliability"; "policy <id>" for one not listed.
 inline std::string qos_policy_name(std::uint32_t id) {
   switch (id) {
+    case DDS_USERDATA_QOS_POLICY_ID:
+      return "user_data";
     case DDS_DURABILITY_QOS_POLICY_ID:
       return "durability";
+    case DDS_PRESENTATION_QOS_POLICY_ID:
+      return "presentation";
     case DDS_DEADLINE_QOS_POLICY_ID:
       return "deadline";
     case DDS_LATENCYBUDGET_QOS_POLICY_ID:
@@ -65,12 +70,19 @@ inline std::string qos_policy_name(std::uint32_t id) {
       return "ownership";
     case DDS_LIVELINESS_QOS_POLICY_ID:
       return "liveliness";
+    case DDS_PARTITION_QOS_POLICY_ID:
+      return "partition";
     case DDS_RELIABILITY_QOS_POLICY_ID:
       return "reliability";
     case DDS_DESTINATIONORDER_QOS_POLICY_ID:
       return "destination_order";
-    case DDS_PRESENTATION_QOS_POLICY_ID:
-      return "presentation";
+    case DDS_HISTORY_QOS_POLICY_ID:
+      return "history";
+    case DDS_RESOURCELIMITS_QOS_POLICY_ID:
+      return "resource_limits";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID:
+      // Cyclone's count for endpoints whose types (both with type information) differ
+      return "type_consistency (the types differ)";
     case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
       return "data_representation";
     default:
@@ -169,6 +181,31 @@ struct MatchStatus {
 
 namespace detail {
 
+/// The endpoints DDS has discovered on `dds_topic` (its builtin DCPSPublication or
+/// DCPSSubscription reader `builtin`) whose type name is not `type_name`, in words: "a writer
+/// of <type> (participant <first 4 bytes of its GUID>…)", separated by "; ".
+inline std::string type_conflicts(dds_entity_t builtin, const std::string& dds_topic,
+                                  const char* type_name, const char* kind) {
+  std::string out;
+  void* samples[64] = {};
+  dds_sample_info_t infos[64];
+  const dds_return_t n = dds_read(builtin, samples, infos, 64, 64);
+  for (dds_return_t i = 0; i < n; ++i) {
+    if (!infos[i].valid_data) continue;
+    const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+    if (e->topic_name == nullptr || e->type_name == nullptr || dds_topic != e->topic_name ||
+        std::string_view(type_name) == e->type_name)
+      continue;
+    char prefix[9];
+    std::snprintf(prefix, sizeof prefix, "%02x%02x%02x%02x", e->participant_key.v[0],
+                  e->participant_key.v[1], e->participant_key.v[2], e->participant_key.v[3]);
+    out += std::string(out.empty() ? "" : "; ") + "a " + kind + " of " + e->type_name +
+           " (participant " + prefix + "…)";
+  }
+  if (n > 0) (void)dds_return_loan(builtin, samples, n);
+  return out;
+}
+
 template <class M>
 class Endpoint {
  public:
@@ -178,7 +215,7 @@ class Endpoint {
 
  protected:
   Endpoint(Participant& p, std::string_view ros_topic, const Qos& qos)
-      : dds_topic_(dds_topic_name(ros_topic)) {
+      : participant_(p.handle()), dds_topic_(dds_topic_name(ros_topic)) {
     if (qos.depth < 1)
       throw NameError(describe() + ": history depth must be >= 1, got " +
                       std::to_string(qos.depth));
@@ -186,8 +223,33 @@ class Endpoint {
                                              dds_topic_.c_str(), nullptr, nullptr),
                             describe() + ": cannot create the topic"));
   }
+
+  /// What keeps this endpoint from matching others on its topic, in words ("" if nothing):
+  /// endpoints of the other side (`other`: DDS_BUILTIN_TOPIC_DCPSPUBLICATION for a reader,
+  /// DCPSSUBSCRIPTION for a writer) with another type name, and refusals for QoS.
+  std::string problems(dds_entity_t other, const char* kind, const MatchStatus& m) const {
+    if (builtin_.get() <= 0)
+      builtin_ = Entity(dds_create_reader(participant_, other, nullptr, nullptr));
+    std::string out;
+    if (builtin_.get() > 0) {
+      const std::string c = type_conflicts(builtin_.get(), dds_topic_,
+                                           MessageType<M>::descriptor()->m_typename, kind);
+      if (!c.empty())
+        out = describe() + ": not matched, another type: " + c + "; this side is " +
+              MessageType<M>::descriptor()->m_typename;
+    }
+    if (m.incompatible_qos > 0)
+      out += std::string(out.empty() ? "" : "; ") + describe() + ": " +
+             std::to_string(m.incompatible_qos) + " " + kind +
+             (m.incompatible_qos == 1 ? "" : "s") + " refused for QoS policy '" +
+             qos_policy_name(m.last_policy_id) + "'";
+    return out;
+  }
+
+  dds_entity_t participant_;
   std::string dds_topic_;
   Entity topic_;
+  mutable Entity builtin_;
 };
 
 }  // namespace detail
@@ -224,6 +286,11 @@ class Writer : public detail::Endpoint<M> {
       s.last_policy_id = q.last_policy_id;
     }
     return s;
+  }
+  /// Why readers on this topic do not match, in words ("" if nothing): readers of another
+  /// type, readers refused for QoS. For health checks (allocates), not the cyclic path.
+  std::string mismatch() const {
+    return this->problems(DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, "reader", status());
   }
   dds_entity_t handle() const noexcept { return writer_.get(); }
 
@@ -288,6 +355,11 @@ class Reader : public detail::Endpoint<M> {
       s.last_policy_id = q.last_policy_id;
     }
     return s;
+  }
+  /// Why writers on this topic do not match, in words ("" if nothing): writers of another
+  /// type, writers refused for QoS. For health checks (allocates), not the cyclic path.
+  std::string mismatch() const {
+    return this->problems(DDS_BUILTIN_TOPIC_DCPSPUBLICATION, "writer", status());
   }
   dds_entity_t handle() const noexcept { return reader_.get(); }
 

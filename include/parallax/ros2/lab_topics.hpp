@@ -55,6 +55,7 @@ class FeaturePublisher {
   }
   std::uint32_t sequence() const noexcept { return sequence_; }
   Writer<msg::StereoPixels>& writer() noexcept { return writer_; }
+  const Writer<msg::StereoPixels>& writer() const noexcept { return writer_; }
 
  private:
   Writer<msg::StereoPixels> writer_;
@@ -110,6 +111,7 @@ class FeatureSubscriber {
   /// The problem of the last malformed sample.
   SampleCheck last_check() const noexcept { return last_check_; }
   Reader<msg::StereoPixels>& reader() noexcept { return reader_; }
+  const Reader<msg::StereoPixels>& reader() const noexcept { return reader_; }
 
  private:
   void reject(io::Rejection r) noexcept { ++rejected_[static_cast<std::size_t>(r)]; }
