@@ -26,8 +26,10 @@ endif()
 # Publish → receive latency over DDS beside the UDP link, where the ROS 2 component is built;
 # the smoke run on loopback only, in its own DDS domain.
 if(TARGET parallax::ros2)
-  parallax_add_benchmark(bench_ros2)
-  target_link_libraries(bench_ros2 PRIVATE parallax::ros2)
+  add_executable(bench_ros2 bench_ros2.cpp)
+  target_link_libraries(bench_ros2 PRIVATE parallax::ros2 parallax_warnings benchmark::benchmark)
+  # paced runs of fixed sample counts: the smoke run takes --quick's 100 twists and 10 pairs
+  add_test(NAME bench_ros2_smoke COMMAND bench_ros2 --quick)
   set_tests_properties(bench_ros2_smoke PROPERTIES ENVIRONMENT
     "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/ros2/cyclonedds_loopback.xml;ROS_DOMAIN_ID=63")
 endif()

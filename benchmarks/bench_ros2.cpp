@@ -258,14 +258,36 @@ void BM_Twist_Udp(benchmark::State& state) {
 
 // Paced runs: a fixed number of samples (3 s of twists at 1 kHz, 5 s of pairs at 30 Hz), not
 // Google Benchmark's time-driven count, which a 1 kHz pace would stretch to minutes.
-BENCHMARK(BM_Twist_Dds)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Twist_Udp)->UseManualTime()->Iterations(3000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StereoImages_Dds_SensorData)
-    ->UseManualTime()
-    ->Iterations(150)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StereoImages_Dds_Default)
-    ->UseManualTime()
-    ->Iterations(150)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
+// --quick (the smoke test): 100 twists and 10 pairs, to see that it works.
+int main(int argc, char** argv) {
+  bool quick = false;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0)
+      quick = true;
+    else
+      argv[kept++] = argv[i];
+  }
+  argc = kept;
+  const benchmark::IterationCount twists = quick ? 100 : 3000, pairs = quick ? 10 : 150;
+  benchmark::RegisterBenchmark("BM_Twist_Dds", BM_Twist_Dds)
+      ->UseManualTime()
+      ->Iterations(twists)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Twist_Udp", BM_Twist_Udp)
+      ->UseManualTime()
+      ->Iterations(twists)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_StereoImages_Dds_SensorData", BM_StereoImages_Dds_SensorData)
+      ->UseManualTime()
+      ->Iterations(pairs)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_StereoImages_Dds_Default", BM_StereoImages_Dds_Default)
+      ->UseManualTime()
+      ->Iterations(pairs)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
