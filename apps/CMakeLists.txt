@@ -30,6 +30,10 @@ parallax_add_app(parallax_relay relay.cpp)
 target_link_libraries(parallax_vision PRIVATE parallax_thesis)
 target_link_libraries(parallax_robot PRIVATE parallax_thesis)
 target_sources(parallax_robot PRIVATE robot_servo.cpp)  # the servo, its own unit
+if(TARGET parallax::calib)  # --params: a servo parameter file (yaml-cpp)
+  target_link_libraries(parallax_robot PRIVATE parallax::calib)
+  target_compile_definitions(parallax_robot PRIVATE PARALLAX_ROBOT_PARAMS=1)
+endif()
 if(TARGET parallax::ros2)  # --transport dds: the lab's links as ROS 2 topics
   target_link_libraries(parallax_vision PRIVATE parallax::ros2)
   target_link_libraries(parallax_robot PRIVATE parallax::ros2)

@@ -39,6 +39,13 @@ inline bool use_dds(const std::string& transport) {
   return true;
 }
 
+/// The topics and the twist's frame (a servo parameter file's `topics` and `frames`).
+struct TopicNames {
+  std::string features = "/parallax/features", joint_states = "/joint_states",
+              twist = "/parallax/twist", status = "/parallax/status",
+              twist_frame = "parallax_sensor";
+};
+
 /// What the servo did at one cycle, for /parallax/status.
 struct ServoReport {
   Status status = Status::ok;
@@ -138,14 +145,15 @@ inline std::string joined(std::initializer_list<std::string> parts) {
 
 class DdsRobotLinks : public RobotLinks {
  public:
-  DdsRobotLinks()
-      : features_(node_),
-        joints_(node_, "/joint_states"),
-        twist_(node_, "/parallax/twist"),
-        status_(node_, "/parallax/status"),
+  explicit DdsRobotLinks(const TopicNames& t)
+      : features_(node_, t.features),
+        joints_(node_, t.joint_states),
+        twist_(node_, t.twist),
+        status_(node_, t.status),
         joint_sample_(kJointNames),
-        twist_sample_("parallax_sensor") {
-    status_sample_.header.frame_id = sensor_frame_;
+        twist_sample_(t.twist_frame),
+        sensor_frame_(t.twist_frame) {
+    status_sample_.header.frame_id = sensor_frame_.data();
   }
   int poll_features(std::int64_t now) override { return features_.poll(now); }
   const io::framed::StereoPixels& features() const override { return features_.latest(); }
@@ -191,7 +199,7 @@ class DdsRobotLinks : public RobotLinks {
   ros2::JointStateSample<6> joint_sample_;
   ros2::TwistStampedSample twist_sample_;
   ros2::msg::ServoStatus status_sample_{};
-  char sensor_frame_[16] = "parallax_sensor";
+  std::string sensor_frame_;
   long cycle_ = 0;
   Status last_status_ = Status::ok;
   bool last_holding_ = false;
@@ -227,11 +235,12 @@ class DdsVisionLinks : public VisionLinks {
 
 inline std::unique_ptr<RobotLinks> robot_links(const std::string& transport,
                                                const std::string& host, int feature_port,
-                                               int joint_port) {
+                                               int joint_port, const TopicNames& topics = {}) {
 #ifdef PARALLAX_HAVE_ROS2
-  if (use_dds(transport)) return std::make_unique<DdsRobotLinks>();
+  if (use_dds(transport)) return std::make_unique<DdsRobotLinks>(topics);
 #else
   (void)use_dds(transport);
+  (void)topics;
 #endif
   return std::make_unique<UdpRobotLinks>(host, feature_port, joint_port);
 }

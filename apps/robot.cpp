@@ -15,10 +15,14 @@
 //   parallax_robot [--host H] [--feature-port P] [--joint-port P] [--truth-port P]
 //                  [--rc8-host H] [--rc8-port P] [--rate HZ] [--seed N] [--epoch-file F]
 //                  [--duration S] [--timeout-ms MS] [--attempts N] [--transport udp|dds]
+//                  [--params FILE]
 //
 // With --transport dds the features come on /parallax/features and the joints go out on
 // /joint_states (ROS 2 topics over DDS, lab_links.hpp), and the process also publishes its
-// twist on /parallax/twist and its status on /parallax/status.
+// twist on /parallax/twist and its status on /parallax/status. --params FILE takes the control
+// rate, the law's gains, the watchdog, the fewest points, the twist limits, the topics and
+// the twist's frame from a servo parameter file (calib/servo_params.hpp; the rig and the
+// filter stay the scene's: the file must name the filter this servo runs).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +30,9 @@
 #include <parallax/io/feature_channel.hpp>
 #include <parallax/io/joint_command_writer.hpp>
 #include <string>
+#ifdef PARALLAX_ROBOT_PARAMS
+#include <parallax/calib/servo_params.hpp>
+#endif
 
 #include "bcap_report.hpp"
 #include "cli.hpp"
@@ -38,7 +45,7 @@ namespace {
 using namespace parallax;
 
 struct Options {
-  std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file, transport = "udp";
+  std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file, transport = "udp", params;
   int feature_port = 47700, joint_port = 47701, truth_port = 47702,
       rc8_port = io::bcap::kDefaultPort;
   int rate = 1000, seed = 1, timeout_ms = 200, attempts = 3;
@@ -53,16 +60,74 @@ struct Prediction {
   bool used[4] = {};
 };
 
-int run(const Options& o) {
-  const lab::Scene scene(static_cast<unsigned>(o.seed));
+/// What --params sets: the servo's tuning, the twist limits, the topics, the rate.
+struct FromParams {
+  bool given = false;
+  lab::RobotServo::Tuning tuning{};
+  control::TwistLimits<double> limits;
+  lab::TopicNames topics;
+  int rate = 0;
+};
+
+FromParams read_params(const Options& o, const lab::Scene& scene) {
+  FromParams f;
+  f.limits = scene.arm.twist_limits;
+  if (o.params.empty()) return f;
+#ifdef PARALLAX_ROBOT_PARAMS
+  const calib::ServoParams p = calib::load_servo_params(o.params, {/*rig=*/false});
+  const auto refuse = [&](const std::string& key, const std::string& what) {
+    throw std::invalid_argument("--params " + o.params + ": " + key + ": " + what);
+  };
+  if (p.filter != calib::ServoParams::Filter::ekf_coordinated_turn)
+    refuse("filter.kind", std::string("parallax_robot's servo runs ekf_coordinated_turn, the "
+                                      "file says ") +
+                              to_string(p.filter));
+  if (p.min_points > 4)
+    refuse("control.min_points",
+           "the servo tracks 4 points, the file says " + std::to_string(p.min_points));
+  const int rate = static_cast<int>(p.rate_hz);
+  if (rate != p.rate_hz || (rate != 125 && rate != 250 && rate != 500 && rate != 1000))
+    refuse("control.rate_hz", "must be 125, 250, 500 or 1000 (a whole number of cycles in 8 ms)");
+  f.given = true;
+  f.rate = rate;
+  f.tuning = {p.gain, p.integral_gain, p.stale_timeout_s, p.min_points};
+  f.limits.max_linear = p.max_linear_speed;
+  f.limits.max_angular = p.max_angular_speed;
+  f.limits.max_linear_acceleration = p.max_linear_acceleration;
+  f.limits.max_angular_acceleration = p.max_angular_acceleration;
+  f.topics = {p.topics.features, p.topics.joint_states, p.topics.twist, p.topics.status,
+              p.twist_frame};
+  return f;
+#else
+  (void)scene;
+  throw std::invalid_argument(
+      "--params needs the calibration-file component (yaml-cpp), which this build does not "
+      "have (Debian: libyaml-cpp-dev)");
+#endif
+}
+
+int run(const Options& o_in) {
+  const lab::Scene scene(static_cast<unsigned>(o_in.seed));
+  const FromParams from = read_params(o_in, scene);
+  Options o = o_in;
+  if (from.given) o.rate = from.rate;
   const double duration = o.duration > 0 ? o.duration : scene.sc.duration;
   const double dt = 1.0 / o.rate;
   const int send_every = static_cast<int>(std::lround(0.008 * o.rate));  // b-CAP: every 8 ms
-  lab::RobotServo servo(scene);  // the servo of the in-process run (robot_servo.hpp)
+  // the servo of the in-process run (robot_servo.hpp), tuned by --params when given
+  lab::RobotServo servo(scene, from.given ? &from.tuning : nullptr);
+  const control::TwistLimits<double>& twist_limits = from.limits;
   const auto& arm = scene.arm.arm;
+  if (from.given)
+    std::printf(
+        "parallax_robot: parameters from %s: %d Hz, gain %g, integral gain %g, watchdog %g s, "
+        "at least %d points, twist within %g m/s and %g rad/s\n",
+        o.params.c_str(), o.rate, from.tuning.gain, from.tuning.integral_gain,
+        from.tuning.stale_timeout_s, from.tuning.min_points, twist_limits.max_linear,
+        twist_limits.max_angular);
 
   const std::unique_ptr<lab::RobotLinks> links =
-      lab::robot_links(o.transport, o.host, o.feature_port, o.joint_port);
+      lab::robot_links(o.transport, o.host, o.feature_port, o.joint_port, from.topics);
   io::FeatureReceiver truth(o.host, static_cast<std::uint16_t>(o.truth_port));
 
   const io::RealtimeReport rt = io::try_realtime();
@@ -188,7 +253,7 @@ int run(const Options& o) {
                                              std::abs(here.px[4 * i + c] - desired_px(4 * i + c)));
       }
     }
-    (void)scene.arm.twist_limits.limit(v, last_twist, dt);
+    (void)twist_limits.limit(v, last_twist, dt);
     last_twist = v;
     links->publish_servo(v, last_capture, report);
     io::JointCommandWriter::Joints qd_cmd;
@@ -273,7 +338,7 @@ int main(int argc, char** argv) {
       "P]\n"
       "       [--rate HZ] [--seed N] [--epoch-file F] [--duration S] [--timeout-ms MS] [--attempts "
       "N]\n"
-      "       [--transport udp|dds]",
+      "       [--transport udp|dds] [--params FILE]",
       "The robot PC of the thesis's two-PC system: reads features from parallax_vision, runs the\n"
       "stereo EKF servo in a real-time loop and streams the joints to the RC8 over b-CAP\n"
       "(parallax_rc8_sim or a real controller); sends the controller's joints back to vision.");
@@ -296,6 +361,8 @@ int main(int argc, char** argv) {
   cli.text("--transport", &o.transport, "udp|dds",
            "features in and joints out over UDP, or over ROS 2 topics on DDS (domain: "
            "ROS_DOMAIN_ID), with the twist and status published too");
+  cli.text("--params", &o.params, "FILE",
+           "a servo parameter file: rate, gains, watchdog, fewest points, twist limits, topics");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.rate != 125 && o.rate != 250 && o.rate != 500 && o.rate != 1000) {
     std::fprintf(stderr,

@@ -12,7 +12,7 @@ using ServoT =
     servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current,
                  predict::Bank<Filter>, control::ProportionalIntegral, pinv::DampedLeastSquares>;
 
-ServoT::Config config_for(const Scene& scene) {
+ServoT::Config config_for(const Scene& scene, const RobotServo::Tuning* tuning) {
   const thesis::detail::MovingArgs args{thesis::Camera::verged,
                                         thesis::MovingLaw::integral,
                                         scene.sc,
@@ -30,21 +30,28 @@ ServoT::Config config_for(const Scene& scene) {
   cfg.law.integral_gain = scene.setup.integral_gain;
   cfg.desired = thesis::desired_features<ServoT>(cfg, scene.cam, scene.sc);
   cfg.min_points = 3;  // as the in-process run: "at least 3 feature points in view" (§4.2.2)
+  if (tuning != nullptr) {
+    cfg.law.gain = control::Gain::constant(tuning->gain);
+    cfg.law.integral_gain = tuning->integral_gain;
+    cfg.stale_timeout = tuning->stale_timeout_s;
+    cfg.min_points = tuning->min_points;
+  }
   return cfg;
 }
 }  // namespace
 
 struct RobotServo::Impl {
-  explicit Impl(const Scene& s)
+  Impl(const Scene& s, const RobotServo::Tuning* tuning)
       : camera(s.cam.camera),
-        servo(config_for(s)),
+        servo(config_for(s, tuning)),
         desired(sim::detail::to_pixels<16>(s.cam, servo.config().desired)) {}
   PinholeCamera<double> camera;
   ServoT servo;
   Eigen::Matrix<double, 16, 1> desired;
 };
 
-RobotServo::RobotServo(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+RobotServo::RobotServo(const Scene& scene, const Tuning* tuning)
+    : impl_(std::make_unique<Impl>(scene, tuning)) {}
 RobotServo::~RobotServo() = default;
 
 void RobotServo::observe(double t_capture, const double left_px[4][2], const double right_px[4][2],

@@ -12,7 +12,14 @@ namespace lab {
 
 class RobotServo {
  public:
-  explicit RobotServo(const Scene& scene);
+  /// What a servo parameter file may set (the rest is the scene's): the PI law's gains, the
+  /// watchdog and the fewest points.
+  struct Tuning {
+    double gain, integral_gain, stale_timeout_s;
+    int min_points;
+  };
+  /// The in-process run's servo; with `tuning`, its law, watchdog and fewest points instead.
+  explicit RobotServo(const Scene& scene, const Tuning* tuning = nullptr);
   ~RobotServo();
   RobotServo(const RobotServo&) = delete;
   RobotServo& operator=(const RobotServo&) = delete;

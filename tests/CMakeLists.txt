@@ -49,7 +49,8 @@ if(NOT PARALLAX_SANITIZE)
     if(header MATCHES "^parallax/ros2/" AND NOT TARGET parallax::ros2)
       continue()  # the optional ROS 2 component (Cyclone DDS)
     endif()
-    if(header STREQUAL "parallax/calib/files.hpp" AND NOT TARGET parallax::calib)
+    if((header STREQUAL "parallax/calib/files.hpp" OR header STREQUAL "parallax/calib/servo_params.hpp")
+       AND NOT TARGET parallax::calib)
       continue()  # the optional calibration-file component (yaml-cpp)
     endif()
     if(header STREQUAL "parallax/robot/urdf.hpp" AND NOT TARGET parallax::urdf)
@@ -217,9 +218,13 @@ if(TARGET parallax::ros2)
       add_test(NAME example_lab_${case}
                COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_lab.sh
                        $<TARGET_FILE_DIR:parallax_robot> ${PROJECT_BINARY_DIR}/apps/lab ${port} ${case})
+      set(lab_env "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=${domain};ROS2_PEER=$<TARGET_FILE:ros2_peer>")
+      if(case STREQUAL "grasp_dds" AND TARGET parallax::calib)
+        # the robot's servo from the lab's parameter file (the scene's own values)
+        list(APPEND lab_env "LAB_PARAMS=${PROJECT_SOURCE_DIR}/apps/data/lab_servo.yaml")
+      endif()
       set_tests_properties(example_lab_${case} PROPERTIES TIMEOUT 120
-        PASS_REGULAR_EXPRESSION "lab: ${case} passed"
-        ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=${domain};ROS2_PEER=$<TARGET_FILE:ros2_peer>")
+        PASS_REGULAR_EXPRESSION "lab: ${case} passed" ENVIRONMENT "${lab_env}")
     endforeach()
   endif()
 endif()
@@ -227,7 +232,7 @@ endif()
 # it). Files written by OpenCV's own FileStorage (python3-opencv) and in camera_calibration's
 # layout come from a fixture script; without python3-opencv it exits 77 and those tests skip.
 if(TARGET parallax::calib)
-  add_executable(test_calib calib/test_files.cpp)
+  add_executable(test_calib calib/test_files.cpp calib/test_servo_params.cpp)
   target_link_libraries(test_calib PRIVATE parallax::calib parallax_warnings GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_calib PRIVATE PARALLAX_CALIB_DIR="${CMAKE_CURRENT_BINARY_DIR}/calib_files"
                              PARALLAX_REAL_DIR="${PROJECT_SOURCE_DIR}/../shared/real"

@@ -16,7 +16,7 @@ foreach(h IN LISTS headers)
   if(h MATCHES "/detail/" OR h MATCHES "^parallax/(parallax|io|sim|vision)\\.hpp$" OR
      h STREQUAL "parallax/vision/opencv.hpp" OR h STREQUAL "parallax/vision/opencv_capture.hpp" OR
      h STREQUAL "parallax/vision/apriltag.hpp" OR
-     h STREQUAL "parallax/calib/files.hpp" OR
+     h STREQUAL "parallax/calib/files.hpp" OR h STREQUAL "parallax/calib/servo_params.hpp" OR
      h STREQUAL "parallax/robot/urdf.hpp" OR h MATCHES "^parallax/ros2/")
     continue()
   endif()

@@ -25,7 +25,8 @@
 #                 robot fed from that recording (--source images:DIR): the first must grasp, the
 #                 replay must send the same features at the same capture times (its grasp is
 #                 reported: a recording cannot answer the arm's motion)
-# ROBOT_RATE (environment, default 1000) is parallax_robot's control rate [Hz].
+# ROBOT_RATE (environment, default 1000) is parallax_robot's control rate [Hz]; LAB_PARAMS a
+# servo parameter file it takes (--params).
 # PORT .. PORT+4 are used. The simulator tolerates 25 missed cycles (200 ms), not its default 3:
 # on a loaded machine (CI) the robot process may be held up longer than 24 ms, and these cases
 # are not about that (Rc8Sim.MissedCycles* is).
@@ -97,6 +98,9 @@ transport=()
 case "$case" in
   *_dds) transport=(--transport dds) ;;
 esac
+# LAB_PARAMS (environment): a servo parameter file for parallax_robot (--params)
+robot_params=()
+[ -n "${LAB_PARAMS:-}" ] && robot_params=(--params "$LAB_PARAMS")
 case "${case%_dds}" in
   grasp)
     start_rc8
@@ -107,7 +111,7 @@ case "${case%_dds}" in
       peer=$!
       pids+=("$peer")
     fi
-    start_robot "$feature_port" "${transport[@]}"
+    start_robot "$feature_port" "${transport[@]}" "${robot_params[@]}"
     vision vision.txt --feature-port "$feature_port" "${transport[@]}" || fail "parallax_vision failed"
     wait "$robot"
     rc=$?
@@ -125,6 +129,10 @@ case "${case%_dds}" in
       grep "^twist" "$work/peer.txt" | grep -q -v "linear=0.000000,0.000000,0.000000 angular=0.000000,0.000000,0.000000" ||
         fail "every twist the subscriber read was zero (the servo did not move the arm)"
       echo "a separate subscriber read 100 TwistStamped on /parallax/twist: $(grep '^twist' "$work/peer.txt" | tail -n 1)"
+    fi
+    if [ ${#robot_params[@]} -gt 0 ]; then
+      grep -q "parameters from $LAB_PARAMS" "$work/robot.txt" || fail "the parameter file was not used"
+      echo "$(line robot.txt 'parameters from')"
     fi
     echo "features: $(line robot.txt 'features accepted')"
     report

@@ -51,6 +51,22 @@ grep -q -- "--port 0: must be an integer in \[1, 65535\]" "$work/err" || fail "b
 "$bin/parallax_demo" --duration 1 > /dev/null 2> "$work/err"
 grep -q -- "--duration 1: must be a number in (1, 60\] s" "$work/err" || fail "demo range message: $(cat "$work/err")"
 
+# A servo parameter file parallax_robot cannot honour is refused before anything starts,
+# naming the file and the key (where the build has the calibration-file component).
+if "$bin/parallax_robot" --help 2>&1 | grep -q -- "--params"; then
+  sed 's/kind: ekf_coordinated_turn/kind: kf_constant_velocity/' \
+    "$(dirname "$0")/../../apps/data/lab_servo.yaml" > "$work/params.yaml"
+  "$bin/parallax_robot" --params "$work/params.yaml" > /dev/null 2> "$work/err"
+  rc=$?
+  [ "$rc" -eq 1 ] || fail "parallax_robot --params (another filter) exit $rc (want 1)"
+  grep -q "params.yaml: filter.kind: parallax_robot's servo runs ekf_coordinated_turn, the file says kf_constant_velocity" \
+    "$work/err" || fail "--params filter message: $(cat "$work/err")"
+  printf 'rig:\n  calibration: stereo.yml\n' >> "$work/params.yaml"
+  "$bin/parallax_robot" --params "$work/params.yaml" > /dev/null 2> "$work/err"
+  grep -q "params.yaml: rig: this program takes no rig section" "$work/err" ||
+    fail "--params rig message: $(cat "$work/err")"
+fi
+
 # --out creates missing parents.
 "$bin/parallax_predictors" --out "$work/a/b/c" > "$work/out" 2>&1 || fail "parallax_predictors --out a/b/c failed: $(tail -n 3 "$work/out")"
 [ -f "$work/a/b/c/prediction_errors.csv" ] || fail "--out did not create its missing parents"

@@ -1,0 +1,260 @@
+/// @file
+/// The servo parameter file: one YAML file for everything that moves the arm — the control
+/// rate and watchdog, the law and its gains, the filter, the twist limits, the stereo rig's
+/// calibration — and the ROS 2 topics and frame it speaks on. Part of the component
+/// `parallax::calib` (yaml-cpp). Docs: docs/ros2.md, "The servo parameter file".
+///
+/// No default for anything: every key of every section the program reads must be there, and
+/// every key there must be known. A missing key, an unknown key, a value of the wrong kind or
+/// out of its range throws `FileError` naming the file, the key and the problem, and nothing
+/// is half-loaded. A program that does not read a section (parallax_robot servos the simulated
+/// scene's rig, so it reads no `rig`) says so in `ServoParamSections`, and the section is then
+/// refused if present, so a file never holds a value that is silently ignored.
+///
+/// ```yaml
+/// parallax_servo_params: 1          # the format's version
+/// control:
+///   rate_hz: 1000                   # control rate [Hz], 1 … 10000
+///   stale_timeout_s: 0.25           # features older than this stop the arm [s], (0, 10]
+///   min_points: 3                   # fewest points in both images to go on, 3 … 8
+/// law:
+///   kind: proportional_integral     # proportional | proportional_integral
+///   gain: 0.8                       # λ [1/s], (0, 100]
+///   integral_gain: 0.05             # [1/s²], [0, 100]; only with proportional_integral
+/// filter:
+///   kind: ekf_coordinated_turn      # none | kf_constant_velocity | ekf_coordinated_turn
+/// limits:
+///   max_linear_speed: 0.25          # [m/s], (0, 10]
+///   max_angular_speed: 1.0          # [rad/s], (0, 100]
+///   max_linear_acceleration: 1.0    # [m/s²], (0, +inf]: .inf says "unlimited"
+///   max_angular_acceleration: 4.0   # [rad/s²], (0, +inf]
+/// rig:
+///   calibration: stereo.yaml        # calib::load_stereo's file, relative to this file
+/// topics:                           # ROS 2 names (absolute)
+///   twist: /parallax/twist
+///   status: /parallax/status
+///   features: /parallax/features
+///   joint_states: /joint_states
+/// frames:
+///   twist: parallax_sensor          # the twist's header.frame_id
+/// ```
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "parallax/calib/files.hpp"
+#include "parallax/ros2/names.hpp"
+
+namespace parallax::calib {
+
+/// Which optional sections a program reads (the others always are).
+struct ServoParamSections {
+  bool rig = true;  ///< false: the program has its own rig; a `rig` section is refused
+};
+
+/// The values of a servo parameter file (see the file comment for the keys and ranges).
+struct ServoParams {
+  double rate_hz = 0;
+  double stale_timeout_s = 0;
+  int min_points = 0;
+
+  enum class Law { proportional, proportional_integral };
+  Law law = Law::proportional;
+  double gain = 0;
+  double integral_gain = 0;  ///< 0 with the proportional law
+
+  enum class Filter { none, kf_constant_velocity, ekf_coordinated_turn };
+  Filter filter = Filter::none;
+
+  double max_linear_speed = 0, max_angular_speed = 0;
+  double max_linear_acceleration = 0, max_angular_acceleration = 0;
+
+  bool has_rig = false;
+  StereoCalibration rig;  ///< when `has_rig`
+  std::string rig_file;   ///< the calibration file as resolved
+
+  struct Topics {
+    std::string twist, status, features, joint_states;
+  } topics;
+  std::string twist_frame;
+};
+
+constexpr const char* to_string(ServoParams::Law l) noexcept {
+  return l == ServoParams::Law::proportional ? "proportional" : "proportional_integral";
+}
+constexpr const char* to_string(ServoParams::Filter f) noexcept {
+  switch (f) {
+    case ServoParams::Filter::none:
+      return "none";
+    case ServoParams::Filter::kf_constant_velocity:
+      return "kf_constant_velocity";
+    case ServoParams::Filter::ekf_coordinated_turn:
+      return "ekf_coordinated_turn";
+  }
+  return "unknown";
+}
+
+namespace detail {
+
+/// The mapping `key` of `root`, every one of its keys in `known` (else "unknown key").
+inline YAML::Node section(const YAML::Node& root, const std::string& path, const std::string& key,
+                          const std::vector<std::string>& known) {
+  const YAML::Node n = need(root, path, key);
+  if (n.IsNull()) return YAML::Node(YAML::NodeType::Map);  // "key:" alone: each key missing
+  if (!n.IsMap()) fail(path, key, "not a mapping of keys");
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const std::string& c : known) ok = ok || c == k;
+    if (!ok) {
+      std::string list;
+      for (const std::string& c : known) list += (list.empty() ? "" : ", ") + c;
+      fail(path, key + "." + k, "unknown key (" + key + " has: " + list + ")");
+    }
+  }
+  return n;
+}
+
+/// `v` with the fewest digits that read back as `v` ("0.8", not "0.80000000000000004").
+inline std::string shortest(double v) {
+  char buf[32];
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+inline double in_range(const YAML::Node& sec, const std::string& path, const std::string& key,
+                       const std::string& name, double lo, bool lo_open, double hi) {
+  const YAML::Node n = sec[name];
+  if (!n) fail(path, key + "." + name, "missing");
+  const double v = number(n, path, key + "." + name);
+  if (std::isnan(v) || (lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi))
+    fail(path, key + "." + name,
+         std::string("must be in ") + (lo_open ? "(" : "[") + shortest(lo) + ", " + shortest(hi) +
+             "], got " + shortest(v));
+  return v;
+}
+
+inline std::string word(const YAML::Node& sec, const std::string& path, const std::string& key) {
+  if (!sec || !sec.IsScalar()) fail(path, key, sec ? "not a word" : "missing");
+  return sec.Scalar();
+}
+
+}  // namespace detail
+
+/// Reads a servo parameter file (see the file comment); throws `FileError` on any problem.
+inline ServoParams load_servo_params(const std::string& path, ServoParamSections read = {}) {
+  using detail::fail;
+  const YAML::Node root = detail::parse(path);
+  std::vector<std::string> top = {
+      "parallax_servo_params", "control", "law", "filter", "limits", "topics", "frames"};
+  if (read.rig) top.push_back("rig");
+  for (const auto& kv : root) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const std::string& c : top) ok = ok || c == k;
+    if (!ok) {
+      if (k == "rig") fail(path, k, "this program takes no rig section (it has its own rig)");
+      std::string list;
+      for (const std::string& c : top) list += (list.empty() ? "" : ", ") + c;
+      fail(path, k, "unknown key (the file has: " + list + ")");
+    }
+  }
+  const YAML::Node version = detail::need(root, path, "parallax_servo_params");
+  if (!version.IsScalar() || version.Scalar() != "1")
+    fail(path, "parallax_servo_params",
+         "this is version 1 of the format, got '" +
+             (version.IsScalar() ? version.Scalar() : std::string("(not a scalar)")) + "'");
+
+  ServoParams p;
+  const YAML::Node control =
+      detail::section(root, path, "control", {"rate_hz", "stale_timeout_s", "min_points"});
+  p.rate_hz = detail::in_range(control, path, "control", "rate_hz", 1, false, 10000);
+  p.stale_timeout_s = detail::in_range(control, path, "control", "stale_timeout_s", 0, true, 10);
+  const double mp = detail::in_range(control, path, "control", "min_points", 3, false, 8);
+  if (mp != std::floor(mp))
+    fail(path, "control.min_points", "not a whole number: " + detail::shortest(mp));
+  p.min_points = static_cast<int>(mp);
+
+  const YAML::Node law = detail::section(root, path, "law", {"kind", "gain", "integral_gain"});
+  const std::string kind = detail::word(law["kind"], path, "law.kind");
+  if (kind == "proportional")
+    p.law = ServoParams::Law::proportional;
+  else if (kind == "proportional_integral")
+    p.law = ServoParams::Law::proportional_integral;
+  else
+    fail(path, "law.kind", "'" + kind + "' is not proportional or proportional_integral");
+  p.gain = detail::in_range(law, path, "law", "gain", 0, true, 100);
+  if (p.law == ServoParams::Law::proportional_integral)
+    p.integral_gain = detail::in_range(law, path, "law", "integral_gain", 0, false, 100);
+  else if (law["integral_gain"])
+    fail(path, "law.integral_gain", "only with law.kind proportional_integral");
+
+  const YAML::Node filter = detail::section(root, path, "filter", {"kind"});
+  const std::string fk = detail::word(filter["kind"], path, "filter.kind");
+  if (fk == "none")
+    p.filter = ServoParams::Filter::none;
+  else if (fk == "kf_constant_velocity")
+    p.filter = ServoParams::Filter::kf_constant_velocity;
+  else if (fk == "ekf_coordinated_turn")
+    p.filter = ServoParams::Filter::ekf_coordinated_turn;
+  else
+    fail(path, "filter.kind",
+         "'" + fk + "' is not none, kf_constant_velocity or ekf_coordinated_turn");
+
+  const YAML::Node limits =
+      detail::section(root, path, "limits",
+                      {"max_linear_speed", "max_angular_speed", "max_linear_acceleration",
+                       "max_angular_acceleration"});
+  p.max_linear_speed = detail::in_range(limits, path, "limits", "max_linear_speed", 0, true, 10);
+  p.max_angular_speed = detail::in_range(limits, path, "limits", "max_angular_speed", 0, true, 100);
+  p.max_linear_acceleration =
+      detail::in_range(limits, path, "limits", "max_linear_acceleration", 0, true, INFINITY);
+  p.max_angular_acceleration =
+      detail::in_range(limits, path, "limits", "max_angular_acceleration", 0, true, INFINITY);
+
+  if (read.rig) {
+    const YAML::Node rig = detail::section(root, path, "rig", {"calibration"});
+    std::string file = detail::word(rig["calibration"], path, "rig.calibration");
+    if (!file.empty() && file.front() != '/') {
+      const std::size_t slash = path.rfind('/');
+      if (slash != std::string::npos) file = path.substr(0, slash + 1) + file;
+    }
+    try {
+      p.rig = load_stereo(file);
+    } catch (const FileError& e) {
+      fail(path, "rig.calibration", std::string("the calibration cannot be read: ") + e.what());
+    }
+    p.rig_file = file;
+    p.has_rig = true;
+  }
+
+  const YAML::Node topics =
+      detail::section(root, path, "topics", {"twist", "status", "features", "joint_states"});
+  const auto topic = [&](const std::string& name) {
+    const std::string t = detail::word(topics[name], path, "topics." + name);
+    const std::string why = ros2::topic_name_problem(t);
+    if (!why.empty()) fail(path, "topics." + name, "'" + t + "' " + why);
+    return t;
+  };
+  p.topics.twist = topic("twist");
+  p.topics.status = topic("status");
+  p.topics.features = topic("features");
+  p.topics.joint_states = topic("joint_states");
+
+  const YAML::Node frames = detail::section(root, path, "frames", {"twist"});
+  p.twist_frame = detail::word(frames["twist"], path, "frames.twist");
+  if (p.twist_frame.empty()) fail(path, "frames.twist", "empty");
+  return p;
+}
+
+}  // namespace parallax::calib

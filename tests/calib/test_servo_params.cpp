@@ -1,0 +1,181 @@
+// The servo parameter file (calib/servo_params.hpp): a complete file read whole, with the rig
+// from a stereo calibration OpenCV wrote; every missing key, unknown key, wrong kind and
+// out-of-range value refused with the file, the key and the problem; a section the program
+// does not read refused rather than ignored.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <parallax/calib/servo_params.hpp>
+#include <regex>
+#include <string>
+
+namespace {
+
+using namespace parallax::calib;
+
+const std::string kDir = PARALLAX_CALIB_DIR;
+
+std::string write(const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(kDir + "/scratch_params");
+  const std::string p = kDir + "/scratch_params/" + name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+/// A complete file; the rig is OpenCV's stereo calibration, relative to the file.
+std::string complete(bool with_rig = true) {
+  return std::string(R"(parallax_servo_params: 1
+control:
+  rate_hz: 500
+  stale_timeout_s: 0.25
+  min_points: 3
+law:
+  kind: proportional_integral
+  gain: 0.8
+  integral_gain: 0.05
+filter:
+  kind: ekf_coordinated_turn
+limits:
+  max_linear_speed: 0.25
+  max_angular_speed: 1.0
+  max_linear_acceleration: 1.5
+  max_angular_acceleration: 4.0
+)") + (with_rig ? "rig:\n  calibration: ../opencv_stereo.yml\n" : "") +
+         R"(topics:
+  twist: /arm/servo/twist
+  status: /parallax/status
+  features: /parallax/features
+  joint_states: /joint_states
+frames:
+  twist: camera_rig
+)";
+}
+
+/// The message of the FileError `text` gives (with `sections`), or "accepted".
+std::string refusal(const std::string& text, ServoParamSections sections = {}) {
+  const std::string p = write("case.yaml", text);
+  try {
+    (void)load_servo_params(p, sections);
+  } catch (const FileError& e) {
+    return std::regex_replace(e.what(), std::regex(p), "FILE");
+  }
+  return "accepted";
+}
+
+std::string replaced(const std::string& from, const std::string& to, bool with_rig = true) {
+  std::string s = complete(with_rig);
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+bool have_opencv_stereo() { return std::filesystem::exists(kDir + "/opencv_stereo.yml"); }
+
+TEST(ServoParams, ACompleteFileIsReadWhole) {
+  if (!have_opencv_stereo()) GTEST_SKIP() << "opencv_stereo.yml not written (python3-opencv?)";
+  const ServoParams p = load_servo_params(write("complete.yaml", complete()));
+  EXPECT_EQ(p.rate_hz, 500);
+  EXPECT_EQ(p.stale_timeout_s, 0.25);
+  EXPECT_EQ(p.min_points, 3);
+  EXPECT_EQ(p.law, ServoParams::Law::proportional_integral);
+  EXPECT_EQ(p.gain, 0.8);
+  EXPECT_EQ(p.integral_gain, 0.05);
+  EXPECT_EQ(p.filter, ServoParams::Filter::ekf_coordinated_turn);
+  EXPECT_EQ(p.max_linear_speed, 0.25);
+  EXPECT_EQ(p.max_angular_speed, 1.0);
+  EXPECT_EQ(p.max_linear_acceleration, 1.5);
+  EXPECT_EQ(p.max_angular_acceleration, 4.0);
+  EXPECT_EQ(p.topics.twist, "/arm/servo/twist");
+  EXPECT_EQ(p.topics.joint_states, "/joint_states");
+  EXPECT_EQ(p.twist_frame, "camera_rig");
+  ASSERT_TRUE(p.has_rig);
+  // the rig is the one load_stereo reads from the same file
+  const StereoCalibration direct = load_stereo(kDir + "/opencv_stereo.yml");
+  EXPECT_EQ(p.rig.left.fx, direct.left.fx);
+  EXPECT_TRUE(p.rig.rig.right_T_sensor.isApprox(direct.rig.right_T_sensor, 0));
+}
+
+TEST(ServoParams, EveryKeyIsRequired) {
+  for (const char* key :
+       {"  rate_hz: 500\n", "  stale_timeout_s: 0.25\n", "  min_points: 3\n", "  gain: 0.8\n",
+        "  integral_gain: 0.05\n", "  max_angular_acceleration: 4.0\n",
+        "  joint_states: /joint_states\n", "  twist: camera_rig\n"}) {
+    const std::string r = refusal(replaced(key, "", false), {false});
+    EXPECT_NE(r.find(": missing"), std::string::npos) << key << " → " << r;
+  }
+  EXPECT_EQ(refusal(replaced("  rate_hz: 500\n", "", false), {false}),
+            "parallax::calib: FILE: control.rate_hz: missing");
+  EXPECT_EQ(refusal(replaced("frames:\n  twist: camera_rig\n", "", false), {false}),
+            "parallax::calib: FILE: frames: missing");
+  EXPECT_EQ(refusal(replaced("parallax_servo_params: 1\n", "", false), {false}),
+            "parallax::calib: FILE: parallax_servo_params: missing");
+  // with a rig the program reads, a file without one is refused too
+  EXPECT_EQ(refusal(complete(false)), "parallax::calib: FILE: rig: missing");
+}
+
+TEST(ServoParams, UnknownKeysAreRefusedNamingTheKnownOnes) {
+  EXPECT_EQ(refusal(replaced("  gain: 0.8\n", "  gain: 0.8\n  gian: 0.9\n", false), {false}),
+            "parallax::calib: FILE: law.gian: unknown key (law has: kind, gain, integral_gain)");
+  EXPECT_EQ(refusal(complete(false) + "extras:\n  a: 1\n", {false}),
+            "parallax::calib: FILE: extras: unknown key (the file has: parallax_servo_params, "
+            "control, law, filter, limits, topics, frames)");
+  // a section the program does not read is refused, not ignored
+  EXPECT_EQ(refusal(complete(true), {false}),
+            "parallax::calib: FILE: rig: this program takes no rig section (it has its own rig)");
+}
+
+TEST(ServoParams, ValuesOutOfRangeOrOfTheWrongKindAreRefused) {
+  const auto bad = [](const std::string& from, const std::string& to) {
+    return refusal(replaced(from, to, false), {false});
+  };
+  EXPECT_EQ(bad("rate_hz: 500", "rate_hz: 0"),
+            "parallax::calib: FILE: control.rate_hz: must be in [1, 10000], got 0");
+  EXPECT_EQ(bad("stale_timeout_s: 0.25", "stale_timeout_s: .nan"),
+            "parallax::calib: FILE: control.stale_timeout_s: must be in (0, 10], got nan");
+  EXPECT_EQ(bad("min_points: 3", "min_points: 3.5"),
+            "parallax::calib: FILE: control.min_points: not a whole number: 3.5");
+  EXPECT_EQ(bad("min_points: 3", "min_points: 9"),
+            "parallax::calib: FILE: control.min_points: must be in [3, 8], got 9");
+  EXPECT_EQ(bad("gain: 0.8", "gain: fast"),
+            "parallax::calib: FILE: law.gain: not a number: 'fast'");
+  EXPECT_EQ(bad("gain: 0.8", "gain: -0.8"),
+            "parallax::calib: FILE: law.gain: must be in (0, 100], got -0.8");
+  EXPECT_EQ(bad("kind: proportional_integral", "kind: pid"),
+            "parallax::calib: FILE: law.kind: 'pid' is not proportional or proportional_integral");
+  EXPECT_EQ(bad("kind: proportional_integral", "kind: proportional"),
+            "parallax::calib: FILE: law.integral_gain: only with law.kind proportional_integral");
+  EXPECT_EQ(bad("kind: ekf_coordinated_turn", "kind: ukf"),
+            "parallax::calib: FILE: filter.kind: 'ukf' is not none, kf_constant_velocity or "
+            "ekf_coordinated_turn");
+  // unlimited accelerations are said as .inf; an unlimited speed cannot be
+  EXPECT_EQ(bad("max_linear_acceleration: 1.5", "max_linear_acceleration: .inf"), "accepted");
+  EXPECT_EQ(bad("max_angular_speed: 1.0", "max_angular_speed: .inf"),
+            "parallax::calib: FILE: limits.max_angular_speed: must be in (0, 100], got inf");
+  EXPECT_EQ(bad("max_linear_acceleration: 1.5", "max_linear_acceleration: -.inf"),
+            "parallax::calib: FILE: limits.max_linear_acceleration: must be in (0, inf], got "
+            "-inf");
+  EXPECT_EQ(bad("max_linear_speed: 0.25", "max_linear_speed: [1, 2]"),
+            "parallax::calib: FILE: limits.max_linear_speed: not a number");
+  EXPECT_EQ(bad("twist: /arm/servo/twist", "twist: arm/twist"),
+            "parallax::calib: FILE: topics.twist: 'arm/twist' must start with '/' (a fully "
+            "qualified name)");
+  EXPECT_EQ(bad("parallax_servo_params: 1", "parallax_servo_params: 2"),
+            "parallax::calib: FILE: parallax_servo_params: this is version 1 of the format, got "
+            "'2'");
+  EXPECT_EQ(
+      bad("control:\n  rate_hz: 500\n  stale_timeout_s: 0.25\n  min_points: 3\n", "control: 500\n"),
+      "parallax::calib: FILE: control: not a mapping of keys");
+}
+
+TEST(ServoParams, AnUnreadableRigIsNamedWithItsOwnReason) {
+  const std::string r = refusal(replaced("../opencv_stereo.yml", "no_such_stereo.yml"));
+  EXPECT_NE(r.find("parallax::calib: FILE: rig.calibration: the calibration cannot be read: "),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("no_such_stereo.yml: cannot open the file"), std::string::npos) << r;
+  EXPECT_EQ(refusal("{}"), "parallax::calib: FILE: parallax_servo_params: missing");
+  EXPECT_NE(refusal("- a\n- b\n").find("not a YAML mapping"), std::string::npos);
+}
+
+}  // namespace
