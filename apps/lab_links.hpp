@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #ifdef PARALLAX_HAVE_ROS2
+#include <parallax/ros2/graph.hpp>
 #include <parallax/ros2/lab_topics.hpp>
 #endif
 
@@ -152,8 +153,14 @@ class DdsRobotLinks : public RobotLinks {
         status_(node_, t.status),
         joint_sample_(kJointNames),
         twist_sample_(t.twist_frame),
-        sensor_frame_(t.twist_frame) {
+        sensor_frame_(t.twist_frame),
+        graph_(node_, "parallax_robot") {
     status_sample_.header.frame_id = sensor_frame_.data();
+    graph_.add(features_.reader());
+    graph_.add(joints_);
+    graph_.add(twist_);
+    graph_.add(status_);
+    (void)graph_.publish();  // `ros2 node list` shows /parallax_robot
   }
   int poll_features(std::int64_t now) override { return features_.poll(now); }
   const io::framed::StereoPixels& features() const override { return features_.latest(); }
@@ -200,6 +207,7 @@ class DdsRobotLinks : public RobotLinks {
   ros2::TwistStampedSample twist_sample_;
   ros2::msg::ServoStatus status_sample_{};
   std::string sensor_frame_;
+  ros2::NodeGraphEntry graph_;
   long cycle_ = 0;
   Status last_status_ = Status::ok;
   bool last_holding_ = false;
@@ -207,7 +215,12 @@ class DdsRobotLinks : public RobotLinks {
 
 class DdsVisionLinks : public VisionLinks {
  public:
-  DdsVisionLinks() : features_(node_), joints_(node_, "/joint_states") {}
+  DdsVisionLinks()
+      : features_(node_), joints_(node_, "/joint_states"), graph_(node_, "parallax_vision") {
+    graph_.add(features_.writer());
+    graph_.add(joints_);
+    (void)graph_.publish();  // `ros2 node list` shows /parallax_vision
+  }
   void send_features(const io::framed::StereoPixels& m, std::int64_t) override {
     (void)features_.send(m);
   }
@@ -230,6 +243,7 @@ class DdsVisionLinks : public VisionLinks {
   ros2::Participant node_;
   ros2::FeaturePublisher features_;
   ros2::Reader<ros2::msg::JointState> joints_;
+  ros2::NodeGraphEntry graph_;
 };
 #endif
 

@@ -187,7 +187,8 @@ endif()
 if(TARGET parallax::ros2)
   set(PARALLAX_ROS2_TEST_ENV "CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/ros2/cyclonedds_loopback.xml")
   add_executable(test_ros2 ros2/test_ros2_names.cpp ros2/test_ros2_cdr.cpp ros2/test_ros2_topics.cpp
-                         ros2/test_ros2_convert.cpp ros2/test_ros2_lab_topics.cpp)
+                         ros2/test_ros2_convert.cpp ros2/test_ros2_lab_topics.cpp
+                         ros2/test_ros2_graph.cpp)
   target_link_libraries(test_ros2 PRIVATE parallax::ros2 parallax_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(test_ros2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(test_ros2 DISCOVERY_TIMEOUT 60

@@ -91,7 +91,15 @@ class In {
     for (auto& x : v) x = f64();
     return v;
   }
+  /// `n` octets (an array of uint8 / char: no alignment).
+  std::vector<std::uint8_t> octets(std::size_t n) {
+    if (at_ + n > n_) throw std::runtime_error("CDR buffer too short");
+    std::vector<std::uint8_t> v(p_ + at_, p_ + at_ + n);
+    at_ += n;
+    return v;
+  }
   std::size_t offset() const { return at_; }
+  std::size_t size() const { return n_; }
 
  private:
   void raw(void* v, std::size_t n) {

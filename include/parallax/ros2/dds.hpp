@@ -160,9 +160,14 @@ class Participant {
     if (domain < 0 || domain > kMaxDomainId)
       throw NameError("DDS domain " + std::to_string(domain) + " is not in [0, " +
                       std::to_string(kMaxDomainId) + "]");
-    pp_ = detail::Entity(detail::checked(
-        dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-        "cannot join DDS domain " + std::to_string(domain)));
+    // rmw's participant user data: the security enclave, "/" when security is off
+    dds_qos_t* q = dds_create_qos();
+    if (q == nullptr) throw Error("cannot allocate a DDS QoS");
+    static constexpr char kEnclave[] = "enclave=/;";
+    dds_qset_userdata(q, kEnclave, sizeof kEnclave - 1);
+    const dds_entity_t h = dds_create_participant(static_cast<dds_domainid_t>(domain), q, nullptr);
+    dds_delete_qos(q);
+    pp_ = detail::Entity(detail::checked(h, "cannot join DDS domain " + std::to_string(domain)));
   }
   dds_entity_t handle() const noexcept { return pp_.get(); }
   int domain() const noexcept { return domain_; }
@@ -214,8 +219,9 @@ class Endpoint {
   std::string describe() const { return dds_topic_ + " (" + MessageType<M>::ros_name + ")"; }
 
  protected:
-  Endpoint(Participant& p, std::string_view ros_topic, const Qos& qos)
-      : participant_(p.handle()), dds_topic_(dds_topic_name(ros_topic)) {
+  Endpoint(Participant& p, std::string_view ros_topic, const Qos& qos, bool raw_topic)
+      : participant_(p.handle()),
+        dds_topic_(raw_topic ? std::string(ros_topic) : dds_topic_name(ros_topic)) {
     if (qos.depth < 1)
       throw NameError(describe() + ": history depth must be >= 1, got " +
                       std::to_string(qos.depth));
@@ -258,8 +264,11 @@ class Endpoint {
 template <class M>
 class Writer : public detail::Endpoint<M> {
  public:
-  Writer(Participant& p, std::string_view ros_topic, const Qos& qos = Qos::default_profile())
-      : detail::Endpoint<M>(p, ros_topic, qos) {
+  /// `raw_topic`: `ros_topic` is the DDS topic itself, without ROS 2's `rt` prefix (rmw's own
+  /// topics, such as ros_discovery_info).
+  Writer(Participant& p, std::string_view ros_topic, const Qos& qos = Qos::default_profile(),
+         bool raw_topic = false)
+      : detail::Endpoint<M>(p, ros_topic, qos, raw_topic) {
     const detail::QosObject q(qos);
     writer_ = detail::Entity(
         detail::checked(dds_create_writer(p.handle(), this->topic_.get(), q.get(), nullptr),
@@ -303,8 +312,10 @@ class Writer : public detail::Endpoint<M> {
 template <class M>
 class Reader : public detail::Endpoint<M> {
  public:
-  Reader(Participant& p, std::string_view ros_topic, const Qos& qos = Qos::default_profile())
-      : detail::Endpoint<M>(p, ros_topic, qos) {
+  /// `raw_topic` as for `Writer`.
+  Reader(Participant& p, std::string_view ros_topic, const Qos& qos = Qos::default_profile(),
+         bool raw_topic = false)
+      : detail::Endpoint<M>(p, ros_topic, qos, raw_topic) {
     const detail::QosObject q(qos);
     reader_ = detail::Entity(
         detail::checked(dds_create_reader(p.handle(), this->topic_.get(), q.get(), nullptr),

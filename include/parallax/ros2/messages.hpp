@@ -15,6 +15,7 @@
 #include <geometry_msgs/msg/TwistStamped.h>
 #include <parallax_msgs/msg/ServoStatus.h>
 #include <parallax_msgs/msg/StereoPixels.h>
+#include <rmw_dds_common/msg/ParticipantEntitiesInfo.h>
 #include <sensor_msgs/msg/CameraInfo.h>
 #include <sensor_msgs/msg/Image.h>
 #include <sensor_msgs/msg/JointState.h>
@@ -44,6 +45,9 @@ using JointTrajectoryPoint = trajectory_msgs_msg_dds__JointTrajectoryPoint_;
 using JointTrajectory = trajectory_msgs_msg_dds__JointTrajectory_;
 using StereoPixels = parallax_msgs_msg_dds__StereoPixels_;
 using ServoStatus = parallax_msgs_msg_dds__ServoStatus_;
+using Gid = rmw_dds_common_msg_dds__Gid_;
+using NodeEntitiesInfo = rmw_dds_common_msg_dds__NodeEntitiesInfo_;
+using ParticipantEntitiesInfo = rmw_dds_common_msg_dds__ParticipantEntitiesInfo_;
 }  // namespace msg
 
 /// What DDS needs to know of a message type: `descriptor()` (idlc's topic descriptor) and
@@ -72,6 +76,8 @@ PARALLAX_ROS2_MESSAGE(StereoPixels, parallax_msgs_msg_dds__StereoPixels_,
                       "parallax_msgs/msg/StereoPixels");
 PARALLAX_ROS2_MESSAGE(ServoStatus, parallax_msgs_msg_dds__ServoStatus_,
                       "parallax_msgs/msg/ServoStatus");
+PARALLAX_ROS2_MESSAGE(ParticipantEntitiesInfo, rmw_dds_common_msg_dds__ParticipantEntitiesInfo_,
+                      "rmw_dds_common/msg/ParticipantEntitiesInfo");
 #undef PARALLAX_ROS2_MESSAGE
 
 /// `builtin_interfaces/Time` of a nanosecond count (see `stamp_from_ns`).
