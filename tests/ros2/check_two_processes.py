@@ -1,7 +1,10 @@
 """Two processes on one ROS 2 topic over DDS (loopback): ros2_peer publish-twist writes
 TwistStamped samples through Parallax's writer; ros2_peer echo-twist, started first or
 second (a late joiner), decodes their bytes with the .msg layout only. Every sample's fields
-must arrive as they were written.
+must arrive as they were written. Both sides are reliable and transient local: the writer
+may match the reader before the reader has matched the writer, and with volatile durability
+DDS may then drop the first sample (its documented semantics, not a fault of the test's
+subject).
 
     check_two_processes.py ROS2_PEER
 """
@@ -23,8 +26,10 @@ def run(peer, topic, echo_first):
     if not echo_first:
         order.reverse()
     for mode, t in order:
-        procs.append(subprocess.Popen([peer, mode, t, str(COUNT)], stdout=subprocess.PIPE,
-                                      stderr=subprocess.STDOUT, text=True))
+        extra = ["transient_local"] if mode == "echo-twist" else []
+        procs.append(subprocess.Popen([peer, mode, t, str(COUNT)] + extra,
+                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                      text=True))
     outs = {}
     for (mode, _), p in zip(order, procs):
         out, _ = p.communicate(timeout=60)

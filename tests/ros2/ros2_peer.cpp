@@ -5,14 +5,19 @@
 //                                         parallax::ros2::Writer at 100 Hz once a reader has
 //                                         matched: sample i has stamp (i s, 1000 i ns), frame
 //                                         "parallax_sensor", linear (0.001 i, -0.002 i, 0.5),
-//                                         angular (0, 0, -0.01 i).
+//                                         angular (0, 0, -0.01 i). Reliable and transient
+//                                         local (keep last COUNT): the writer may see the
+//                                         reader before the reader has matched the writer, and
+//                                         a volatile reader would then miss the first sample.
 //   ros2_peer offer-twist TOPIC SECONDS   publishes TwistStamped on TOPIC every 10 ms for
 //                                         SECONDS, matched or not (a wrong-type publisher for
 //                                         the mismatch tests).
-//   ros2_peer echo-twist TOPIC COUNT      takes COUNT samples as their serialised bytes and
+//   ros2_peer echo-twist TOPIC COUNT [transient_local]
+//                                         takes COUNT samples as their serialised bytes and
 //                                         decodes them with the CDR layout of
 //                                         geometry_msgs/msg/TwistStamped.msg (cdr.hpp), not
 //                                         with Parallax's IDL; prints one line per sample.
+//                                         Default QoS, or reliable and transient local.
 //
 // Both give up after 20 s (exit 3). DDS configuration and domain from the environment
 // (CYCLONEDDS_URI, ROS_DOMAIN_ID).
@@ -31,9 +36,13 @@ namespace {
 
 using namespace parallax;
 
+ros2::Qos history(int depth) {
+  return {ros2::Qos::Reliability::reliable, ros2::Qos::Durability::transient_local, depth};
+}
+
 int publish(const std::string& topic, int count) {
   ros2::Participant p;
-  ros2::Writer<ros2::msg::TwistStamped> w(p, topic);
+  ros2::Writer<ros2::msg::TwistStamped> w(p, topic, history(count));
   if (!ros2_test::wait_for([&] { return w.status().matched > 0; }, 20.0)) {
     std::fprintf(stderr, "publish-twist: no reader matched on %s within 20 s\n", w.topic().c_str());
     return 3;
@@ -66,9 +75,11 @@ int offer(const std::string& topic, int seconds) {
   return 0;
 }
 
-int echo(const std::string& topic, int count) {
+int echo(const std::string& topic, int count, bool transient_local) {
   ros2::Participant p;
-  ros2::Reader<ros2::msg::TwistStamped> r(p, topic);  // for the topic; samples taken raw
+  // for the topic; samples taken raw
+  ros2::Reader<ros2::msg::TwistStamped> r(
+      p, topic, transient_local ? history(count) : ros2::Qos::default_profile());
   std::printf("echo: subscribed to %s\n", r.topic().c_str());
   std::fflush(stdout);
   for (int i = 0; i < count; ++i) {
@@ -101,15 +112,17 @@ int echo(const std::string& topic, int count) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: ros2_peer publish-twist|offer-twist|echo-twist TOPIC N\n");
+  if (argc != 4 && !(argc == 5 && std::strcmp(argv[4], "transient_local") == 0)) {
+    std::fprintf(stderr,
+                 "usage: ros2_peer publish-twist|offer-twist|echo-twist TOPIC N "
+                 "[transient_local]\n");
     return 2;
   }
   const std::string mode = argv[1];
   const int count = std::atoi(argv[3]);
   try {
     if (mode == "publish-twist") return publish(argv[2], count);
-    if (mode == "echo-twist") return echo(argv[2], count);
+    if (mode == "echo-twist") return echo(argv[2], count, argc == 5);
     if (mode == "offer-twist") return offer(argv[2], count);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ros2_peer: %s\n", e.what());
