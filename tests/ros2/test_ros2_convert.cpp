@@ -11,6 +11,7 @@
 #include <parallax/ros2/convert.hpp>
 #include <parallax/ros2/dds.hpp>
 #include <string>
+#include <vector>
 
 #include "ros2/ros2_test_util.hpp"
 
@@ -154,6 +155,169 @@ TEST(Ros2Convert, TheCyclicCallsAllocateNothing) {
   }
   EXPECT_EQ(g_news.load() - before, 0);
   EXPECT_TRUE(std::isfinite(v(0)));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Ros2Convert, AnImageIsViewedInPlaceOrRefusedWhole) {
+  std::vector<std::uint8_t> px(4 * 3 * 3 + 8, 7);  // 4 × 3 rgb8, rows of 12 bytes padded to 14
+  char enc[] = "rgb8";
+  ros2::msg::Image m{};
+  m.width = 4;
+  m.height = 3;
+  m.step = 14;
+  m.encoding = enc;
+  m.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(),
+            false};
+  px.resize(14 * 3);
+  m.data._length = 14 * 3;
+  m.data._buffer = px.data();
+  vision::ImageView v;
+  ASSERT_TRUE(ros2::image_view_of(m, v).ok());
+  EXPECT_EQ(v.data, px.data());  // no copy
+  EXPECT_EQ(v.width, 4);
+  EXPECT_EQ(v.height, 3);
+  EXPECT_EQ(v.stride, 14);
+  EXPECT_EQ(v.format, vision::PixelFormat::rgb8);
+  EXPECT_EQ(v.check(), Status::ok);
+  char mono[] = "mono8", bgr[] = "bgr8";
+  m.encoding = mono;
+  ASSERT_TRUE(ros2::image_view_of(m, v).ok());
+  EXPECT_EQ(v.format, vision::PixelFormat::gray8);
+  m.encoding = bgr;
+  ASSERT_TRUE(ros2::image_view_of(m, v).ok());
+  EXPECT_EQ(v.format, vision::PixelFormat::bgr8);
+  const auto refused = [&](ros2::msg::Image bad) {
+    vision::ImageView out;
+    out.width = -5;
+    const ros2::SampleCheck c = ros2::image_view_of(bad, out);
+    if (!c.ok()) {
+      EXPECT_EQ(out.width, -5);  // untouched
+    }
+    return c.ok() ? std::string("accepted") : std::string(c.what);
+  };
+  ros2::msg::Image bad = m;
+  char rgba[] = "rgba8";
+  bad.encoding = rgba;
+  EXPECT_EQ(refused(bad), "an encoding other than rgb8, bgr8 or mono8");
+  bad = m;
+  bad.encoding = enc;
+  bad.step = 11;
+  EXPECT_EQ(refused(bad), "a step shorter than a row");
+  bad = m;
+  bad.encoding = enc;
+  bad.data._length = 14 * 3 - 1;
+  EXPECT_EQ(refused(bad), "fewer data bytes than step times height");
+  bad = m;
+  bad.width = 0;
+  EXPECT_EQ(refused(bad), "a width or height of 0 or above 32768");
+  bad = m;
+  bad.encoding = nullptr;
+  EXPECT_EQ(refused(bad), "no encoding");
+  bad = m;
+  bad.encoding = enc;
+  bad.height = 70000;
+  EXPECT_EQ(refused(bad), "a width or height of 0 or above 32768");
+}
+
+ros2::msg::CameraInfo c270_info(char* model, double* d, std::uint32_t n) {
+  ros2::msg::CameraInfo m{};
+  m.width = 640;
+  m.height = 480;
+  m.distortion_model = model;
+  m.d = {n, n, d, false};
+  const double k[9] = {810.5, 0, 319.2, 0, 811.25, 241.7, 0, 0, 1};
+  for (int i = 0; i < 9; ++i) m.k[i] = k[i];
+  return m;
+}
+
+TEST(Ros2Convert, CameraInfoGivesTheCameraOfItsKAndD) {
+  char plumb[] = "plumb_bob";
+  double d5[] = {-0.1, 0.02, 0.001, -0.002, 0.003};
+  PinholeCamera<double> cam;
+  ASSERT_TRUE(ros2::camera_from(c270_info(plumb, d5, 5), cam).ok());
+  PinholeCamera<double> ref;
+  ref.fx = 810.5;
+  ref.fy = 811.25;
+  ref.cx = 319.2;
+  ref.cy = 241.7;
+  ref.width = 640;
+  ref.height = 480;
+  ref.distortion = BrownConrady<double>::from_opencv(d5, 5);
+  ref.validate();
+  for (const Vec2<double>& xy : {Vec2<double>(0.1, -0.2), Vec2<double>(-0.3, 0.25)}) {
+    EXPECT_EQ(cam.to_pixel(xy), ref.to_pixel(xy));
+  }
+  EXPECT_EQ(cam.distortion->k1, -0.1);
+  EXPECT_EQ(cam.distortion->p2, -0.002);
+  EXPECT_EQ(cam.distortion->k3, 0.003);
+  char fish[] = "equidistant", none[] = "";
+  double d4[] = {0.1, -0.01, 0.001, -0.0001};
+  ASSERT_TRUE(ros2::camera_from(c270_info(fish, d4, 4), cam).ok());
+  ASSERT_TRUE(cam.fisheye.has_value());
+  EXPECT_FALSE(cam.distortion.has_value());
+  EXPECT_EQ(cam.fisheye->k4, -0.0001);
+  ASSERT_TRUE(ros2::camera_from(c270_info(none, nullptr, 0), cam).ok());
+  EXPECT_FALSE(cam.distortion.has_value() || cam.fisheye.has_value());
+}
+
+TEST(Ros2Convert, ACameraInfoThatDoesNotFitIsRefusedWhole) {
+  char plumb[] = "plumb_bob", rational[] = "rational_polynomial", other[] = "fov";
+  double d5[] = {-0.1, 0.02, 0.001, -0.002, 0.003};
+  const auto refused = [](const ros2::msg::CameraInfo& m) {
+    PinholeCamera<double> out;
+    out.fx = 123;
+    const ros2::SampleCheck c = ros2::camera_from(m, out);
+    if (!c.ok()) {
+      EXPECT_EQ(out.fx, 123);  // untouched
+    }
+    return c.ok() ? std::string("accepted") : std::string(c.what);
+  };
+  EXPECT_EQ(refused(c270_info(plumb, d5, 4)), "plumb_bob with a D of other than 5");
+  EXPECT_EQ(refused(c270_info(rational, d5, 5)), "rational_polynomial with a D of other than 8");
+  EXPECT_EQ(refused(c270_info(other, d5, 5)),
+            "a distortion_model other than plumb_bob, rational_polynomial or equidistant");
+  ros2::msg::CameraInfo m = c270_info(plumb, d5, 5);
+  m.k[1] = 0.5;
+  EXPECT_EQ(refused(m), "a skew (K[1]) other than 0");
+  m = c270_info(plumb, d5, 5);
+  m.k[4] = 0;
+  EXPECT_EQ(refused(m), "fx or fy not > 0");
+  m = c270_info(plumb, d5, 5);
+  m.k[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(refused(m), "a non-finite K");
+  m = c270_info(plumb, d5, 5);
+  m.k[8] = 2;
+  EXPECT_EQ(refused(m), "K's last row not [0 0 1] or K[3] not 0");
+  m = c270_info(plumb, d5, 5);
+  m.binning_x = 2;
+  EXPECT_EQ(refused(m), "binning");
+  m = c270_info(plumb, d5, 5);
+  m.roi = {10, 10, 100, 100, false};
+  EXPECT_EQ(refused(m), "a region of interest other than the full image");
+  m = c270_info(plumb, d5, 5);
+  m.roi = {0, 0, 480, 640, false};  // the full image (x_offset, y_offset, height, width)
+  EXPECT_EQ(refused(m), "accepted");
+  double d_nan[] = {-0.1, std::numeric_limits<double>::quiet_NaN(), 0, 0, 0};
+  EXPECT_EQ(refused(c270_info(plumb, d_nan, 5)), "a non-finite D");
+  m = c270_info(plumb, d5, 5);
+  m.height = 0;
+  EXPECT_EQ(refused(m), "a width or height of 0 or above 32768");
+}
+
+TEST(Ros2Convert, JointCommandsAreDataAloneForForwardCommandController) {
+  ros2::JointCommandSample<6> s;
+  Eigen::Matrix<double, 6, 1> q;
+  q << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6;
+  const long before = g_news.load();
+  s.set(q);
+  EXPECT_EQ(g_news.load() - before, 0);
+  ASSERT_EQ(s.msg().data._length, 6u);
+  EXPECT_EQ(s.msg().data._buffer[5], 0.6);
+  EXPECT_EQ(s.msg().layout.dim._length, 0u);
+  EXPECT_EQ(s.msg().layout.data_offset, 0u);
 }
 
 }  // namespace

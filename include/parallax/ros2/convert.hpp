@@ -7,11 +7,14 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 
+#include "parallax/camera/pinhole.hpp"
 #include "parallax/core/types.hpp"
 #include "parallax/io/framed.hpp"
 #include "parallax/ros2/messages.hpp"
+#include "parallax/vision/image.hpp"
 
 namespace parallax::ros2 {
 
@@ -126,5 +129,104 @@ inline SampleCheck stereo_pixels_from(const msg::StereoPixels& m,
   }
   return {};
 }
+
+/// A received `sensor_msgs/Image` as a view of its pixels, without a copy (the view lives as
+/// long as the sample). Encodings `rgb8`, `bgr8` and `mono8`; the size > 0, `step` at least a
+/// row, and `data` at least `step · height` bytes. Refused whole, `out` untouched, otherwise.
+inline SampleCheck image_view_of(const msg::Image& m, vision::ImageView& out) noexcept {
+  if (m.encoding == nullptr) return {Status::invalid_argument, "no encoding"};
+  vision::PixelFormat f;
+  if (std::strcmp(m.encoding, "rgb8") == 0)
+    f = vision::PixelFormat::rgb8;
+  else if (std::strcmp(m.encoding, "bgr8") == 0)
+    f = vision::PixelFormat::bgr8;
+  else if (std::strcmp(m.encoding, "mono8") == 0)
+    f = vision::PixelFormat::gray8;
+  else
+    return {Status::invalid_argument, "an encoding other than rgb8, bgr8 or mono8"};
+  if (m.width == 0 || m.height == 0 || m.width > 32768 || m.height > 32768)
+    return {Status::invalid_argument, "a width or height of 0 or above 32768"};
+  const std::uint64_t row = std::uint64_t{m.width} * std::uint64_t(vision::channels(f));
+  if (m.step < row) return {Status::invalid_argument, "a step shorter than a row"};
+  if (m.data._buffer == nullptr || std::uint64_t{m.data._length} < std::uint64_t{m.step} * m.height)
+    return {Status::invalid_argument, "fewer data bytes than step times height"};
+  out = vision::ImageView{m.data._buffer, static_cast<int>(m.width), static_cast<int>(m.height),
+                          static_cast<std::ptrdiff_t>(m.step), f};
+  return {};
+}
+
+/// A received `sensor_msgs/CameraInfo` as a camera: K, the size, and D by `distortion_model`
+/// (`plumb_bob`: 5 coefficients k1 k2 p1 p2 k3; `rational_polynomial`: 8; `equidistant`: 4; an
+/// empty model with an empty D: no distortion), as the ROS camera_calibration writes them.
+/// Refused whole, `out` untouched, when the size is 0, K is not finite, has fx or fy ≤ 0, a
+/// skew or a last row other than [0 0 1], D does not fit its model or is not finite, or the
+/// binning or the region of interest is not the full image (not supported).
+inline SampleCheck camera_from(const msg::CameraInfo& m, PinholeCamera<double>& out) noexcept {
+  if (m.width == 0 || m.height == 0 || m.width > 32768 || m.height > 32768)
+    return {Status::invalid_argument, "a width or height of 0 or above 32768"};
+  for (double k : m.k)
+    if (!std::isfinite(k)) return {Status::non_finite_input, "a non-finite K"};
+  if (!(m.k[0] > 0) || !(m.k[4] > 0)) return {Status::invalid_argument, "fx or fy not > 0"};
+  if (m.k[1] != 0) return {Status::invalid_argument, "a skew (K[1]) other than 0"};
+  if (m.k[3] != 0 || m.k[6] != 0 || m.k[7] != 0 || m.k[8] != 1)
+    return {Status::invalid_argument, "K's last row not [0 0 1] or K[3] not 0"};
+  if (m.binning_x > 1 || m.binning_y > 1) return {Status::invalid_argument, "binning"};
+  if (!(m.roi.width == 0 && m.roi.height == 0) &&
+      !(m.roi.x_offset == 0 && m.roi.y_offset == 0 && m.roi.width == m.width &&
+        m.roi.height == m.height))
+    return {Status::invalid_argument, "a region of interest other than the full image"};
+  const std::uint32_t n = m.d._length;
+  if (n > 0 && m.d._buffer == nullptr) return {Status::invalid_argument, "D without its buffer"};
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (!std::isfinite(m.d._buffer[i])) return {Status::non_finite_input, "a non-finite D"};
+  const char* model = m.distortion_model == nullptr ? "" : m.distortion_model;
+  PinholeCamera<double> cam;
+  cam.fx = m.k[0];
+  cam.fy = m.k[4];
+  cam.cx = m.k[2];
+  cam.cy = m.k[5];
+  cam.width = static_cast<int>(m.width);
+  cam.height = static_cast<int>(m.height);
+  if (std::strcmp(model, "plumb_bob") == 0) {
+    if (n != 5) return {Status::invalid_argument, "plumb_bob with a D of other than 5"};
+    cam.distortion = BrownConrady<double>::from_opencv(m.d._buffer, 5);
+  } else if (std::strcmp(model, "rational_polynomial") == 0) {
+    if (n != 8) return {Status::invalid_argument, "rational_polynomial with a D of other than 8"};
+    cam.distortion = BrownConrady<double>::from_opencv(m.d._buffer, 8);
+  } else if (std::strcmp(model, "equidistant") == 0) {
+    if (n != 4) return {Status::invalid_argument, "equidistant with a D of other than 4"};
+    Equidistant<double> f;
+    f.k1 = m.d._buffer[0];
+    f.k2 = m.d._buffer[1];
+    f.k3 = m.d._buffer[2];
+    f.k4 = m.d._buffer[3];
+    cam.fisheye = f;
+  } else if (model[0] != '\0' || n != 0) {
+    return {Status::invalid_argument,
+            "a distortion_model other than plumb_bob, rational_polynomial or equidistant"};
+  }
+  if (!cam.usable()) return {Status::invalid_argument, "unusable intrinsics"};
+  out = cam;
+  return {};
+}
+
+/// A `std_msgs/Float64MultiArray` of N joint commands [rad or rad/s] with fixed storage:
+/// ros2_control's `forward_command_controller` reads `data` alone (the layout stays empty).
+template <int N>
+class JointCommandSample {
+ public:
+  JointCommandSample() { msg_.data = {N, N, data_.data(), false}; }
+  JointCommandSample(const JointCommandSample&) = delete;
+  JointCommandSample& operator=(const JointCommandSample&) = delete;
+  template <class Vec>
+  void set(const Vec& q) noexcept {
+    for (int i = 0; i < N; ++i) data_[static_cast<std::size_t>(i)] = q(i);
+  }
+  const msg::Float64MultiArray& msg() const noexcept { return msg_; }
+
+ private:
+  std::array<double, N> data_{};
+  msg::Float64MultiArray msg_{};
+};
 
 }  // namespace parallax::ros2
