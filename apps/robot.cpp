@@ -20,9 +20,10 @@
 // With --transport dds the features come on /parallax/features and the joints go out on
 // /joint_states (ROS 2 topics over DDS, lab_links.hpp), and the process also publishes its
 // twist on /parallax/twist and its status on /parallax/status. --params FILE takes the control
-// rate, the law's gains, the watchdog, the fewest points, the twist limits, the topics and
-// the twist's frame from a servo parameter file (calib/servo_params.hpp; the rig and the
-// filter stay the scene's: the file must name the filter this servo runs).
+// rate, the law's gains, the watchdog, the fewest points, the filter's noise, the twist
+// limits, the topics and the twist's frame from a servo parameter file
+// (calib/servo_params.hpp; the rig and the goal stay the scene's, and the file must name the
+// filter this servo runs).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -90,7 +91,15 @@ FromParams read_params(const Options& o, const lab::Scene& scene) {
     refuse("control.rate_hz", "must be 125, 250, 500 or 1000 (a whole number of cycles in 8 ms)");
   f.given = true;
   f.rate = rate;
-  f.tuning = {p.gain, p.integral_gain, p.stale_timeout_s, p.min_points};
+  f.tuning = {p.gain,
+              p.integral_gain,
+              p.stale_timeout_s,
+              p.min_points,
+              p.measurement_sigma_px,
+              p.initial_variance_px2,
+              p.max_missing_frames,
+              p.linear_acceleration_px,
+              p.angular_acceleration};
   f.limits.max_linear = p.max_linear_speed;
   f.limits.max_angular = p.max_angular_speed;
   f.limits.max_linear_acceleration = p.max_linear_acceleration;

@@ -13,18 +13,26 @@ using ServoT =
                  predict::Bank<Filter>, control::ProportionalIntegral, pinv::DampedLeastSquares>;
 
 ServoT::Config config_for(const Scene& scene, const RobotServo::Tuning* tuning) {
+  thesis::PredictorTuning noise = scene.tuning;
+  if (tuning != nullptr) {
+    noise.measurement_sigma_px = tuning->measurement_sigma_px;
+    noise.initial_variance_px2 = tuning->initial_variance_px2;
+    noise.max_missing_frames = tuning->max_missing_frames;
+    noise.ct_linear_accel_px = tuning->linear_acceleration_px;
+    noise.ct_angular_accel = tuning->angular_acceleration;
+  }
   const thesis::detail::MovingArgs args{thesis::Camera::verged,
                                         thesis::MovingLaw::integral,
                                         scene.sc,
                                         scene.setup,
-                                        scene.tuning,
+                                        noise,
                                         scene.cam,
                                         scene.arm,
                                         false,
                                         1};
   ServoT::Config cfg;
   cfg.features.rig = scene.rig;
-  cfg.predictor = thesis::detail::make_bank<Filter>(thesis::detail::turn_model(args), scene.tuning,
+  cfg.predictor = thesis::detail::make_bank<Filter>(thesis::detail::turn_model(args), noise,
                                                     scene.cam.camera.fx, scene.setup.ego_motion);
   cfg.law.gain = control::Gain::constant(scene.setup.moving_gain);
   cfg.law.integral_gain = scene.setup.integral_gain;

@@ -13,10 +13,13 @@ namespace lab {
 class RobotServo {
  public:
   /// What a servo parameter file may set (the rest is the scene's): the PI law's gains, the
-  /// watchdog and the fewest points.
+  /// watchdog, the fewest points and the coordinated-turn EKF's noise [px, px², px/s², rad/s²].
   struct Tuning {
     double gain, integral_gain, stale_timeout_s;
     int min_points;
+    double measurement_sigma_px, initial_variance_px2;
+    int max_missing_frames;
+    double linear_acceleration_px, angular_acceleration;
   };
   /// The in-process run's servo; with `tuning`, its law, watchdog and fewest points instead.
   explicit RobotServo(const Scene& scene, const Tuning* tuning = nullptr);

@@ -1,8 +1,10 @@
 # The servo parameters of the lab's robot process (parallax_robot --params), the values its
 # scene uses without the file: the parallax setting of apps/thesis (PI at λ = 3 1/s,
 # μ_I = 2 1/s², the 0.25 s watchdog, at least 3 points) and the arm model's twist limits
-# (0.25 m/s, 1 rad/s, accelerations unlimited: the joint limits brake). parallax_robot has its
-# own rig (the simulated scene's), so this file has no rig section.
+# (0.25 m/s, 1 rad/s, accelerations unlimited: the joint limits brake), and its filter's
+# noise (apps/thesis PredictorTuning: 5 px, 100 px², 15 frames, 50 px/s², 2 rad/s²).
+# parallax_robot has its own rig and goal (the simulated scene's), so this file has no rig
+# or goal section.
 parallax_servo_params: 1
 control:
   rate_hz: 1000
@@ -14,6 +16,11 @@ law:
   integral_gain: 2.0
 filter:
   kind: ekf_coordinated_turn
+  measurement_sigma_px: 5
+  initial_variance_px2: 100
+  max_missing_frames: 15
+  linear_acceleration_px: 50
+  angular_acceleration: 2
 limits:
   max_linear_speed: 0.25
   max_angular_speed: 1.0

@@ -36,6 +36,11 @@ law:
   integral_gain: 0.05
 filter:
   kind: ekf_coordinated_turn
+  measurement_sigma_px: 5
+  initial_variance_px2: 100
+  max_missing_frames: 15
+  linear_acceleration_px: 50
+  angular_acceleration: 2
 limits:
   max_linear_speed: 0.25
   max_angular_speed: 1.0
@@ -82,6 +87,12 @@ TEST(ServoParams, ACompleteFileIsReadWhole) {
   EXPECT_EQ(p.gain, 0.8);
   EXPECT_EQ(p.integral_gain, 0.05);
   EXPECT_EQ(p.filter, ServoParams::Filter::ekf_coordinated_turn);
+  EXPECT_EQ(p.measurement_sigma_px, 5);
+  EXPECT_EQ(p.initial_variance_px2, 100);
+  EXPECT_EQ(p.max_missing_frames, 15);
+  EXPECT_EQ(p.linear_acceleration_px, 50);
+  EXPECT_EQ(p.angular_acceleration, 2);
+  EXPECT_TRUE(p.desired_px.empty());  // no goal read
   EXPECT_EQ(p.max_linear_speed, 0.25);
   EXPECT_EQ(p.max_angular_speed, 1.0);
   EXPECT_EQ(p.max_linear_acceleration, 1.5);
@@ -123,6 +134,32 @@ TEST(ServoParams, UnknownKeysAreRefusedNamingTheKnownOnes) {
   // a section the program does not read is refused, not ignored
   EXPECT_EQ(refusal(complete(true), {false}),
             "parallax::calib: FILE: rig: this program takes no rig section (it has its own rig)");
+  EXPECT_EQ(refusal(complete(false) + "goal:\n  desired_px: []\n", {false}),
+            "parallax::calib: FILE: goal: this program takes no goal section (it has its own "
+            "goal)");
+}
+
+TEST(ServoParams, AGoalIsThreeToEightPointsOfFourPixels) {
+  ServoParamSections with_goal{false, true};
+  const std::string goal =
+      "goal:\n  desired_px:\n    - [1, 2, 3, 4]\n    - [5, 6, 7, 8]\n    - [9, 10, 11, 12.5]\n";
+  const ServoParams p = load_servo_params(write("goal.yaml", complete(false) + goal), with_goal);
+  ASSERT_EQ(p.desired_px.size(), 3u);
+  EXPECT_EQ(p.desired_px[2][3], 12.5);
+  EXPECT_EQ(refusal(complete(false), with_goal), "parallax::calib: FILE: goal: missing");
+  EXPECT_EQ(refusal(complete(false) + "goal:\n  desired_px:\n    - [1, 2, 3, 4]\n", with_goal),
+            "parallax::calib: FILE: goal.desired_px: must be a list of 3 to 8 points");
+  EXPECT_EQ(refusal(complete(false) +
+                        "goal:\n  desired_px:\n    - [1, 2, 3]\n    - [5, 6, 7, 8]\n    - [9, "
+                        "10, 11, 12]\n",
+                    with_goal),
+            "parallax::calib: FILE: goal.desired_px[0]: must be [u_left, v_left, u_right, "
+            "v_right]");
+  EXPECT_EQ(refusal(complete(false) +
+                        "goal:\n  desired_px:\n    - [1, 2, 3, .nan]\n    - [5, 6, 7, 8]\n    "
+                        "- [9, 10, 11, 12]\n",
+                    with_goal),
+            "parallax::calib: FILE: goal.desired_px[0]: has a non-finite pixel");
 }
 
 TEST(ServoParams, ValuesOutOfRangeOrOfTheWrongKindAreRefused) {
@@ -145,6 +182,15 @@ TEST(ServoParams, ValuesOutOfRangeOrOfTheWrongKindAreRefused) {
             "parallax::calib: FILE: law.kind: 'pid' is not proportional or proportional_integral");
   EXPECT_EQ(bad("kind: proportional_integral", "kind: proportional"),
             "parallax::calib: FILE: law.integral_gain: only with law.kind proportional_integral");
+  // a filter's noise keys follow its kind: the EKF's angular key is unknown to the KF
+  EXPECT_EQ(bad("kind: ekf_coordinated_turn", "kind: kf_constant_velocity"),
+            "parallax::calib: FILE: filter.linear_acceleration_px: unknown key (filter has: "
+            "kind, measurement_sigma_px, initial_variance_px2, max_missing_frames, "
+            "acceleration_px)");
+  EXPECT_EQ(bad("  max_missing_frames: 15\n", "  max_missing_frames: 1.5\n"),
+            "parallax::calib: FILE: filter.max_missing_frames: not a whole number: 1.5");
+  EXPECT_EQ(bad("  angular_acceleration: 2\n", ""),
+            "parallax::calib: FILE: filter.angular_acceleration: missing");
   EXPECT_EQ(bad("kind: ekf_coordinated_turn", "kind: ukf"),
             "parallax::calib: FILE: filter.kind: 'ukf' is not none, kf_constant_velocity or "
             "ekf_coordinated_turn");

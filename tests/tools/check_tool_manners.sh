@@ -54,12 +54,13 @@ grep -q -- "--duration 1: must be a number in (1, 60\] s" "$work/err" || fail "d
 # A servo parameter file parallax_robot cannot honour is refused before anything starts,
 # naming the file and the key (where the build has the calibration-file component).
 if "$bin/parallax_robot" --help 2>&1 | grep -q -- "--params"; then
-  sed 's/kind: ekf_coordinated_turn/kind: kf_constant_velocity/' \
+  sed -e 's/kind: ekf_coordinated_turn/kind: none/' \
+    -e '/^  \(measurement_sigma_px\|initial_variance_px2\|max_missing_frames\|linear_acceleration_px\|angular_acceleration\):/d' \
     "$(dirname "$0")/../../apps/data/lab_servo.yaml" > "$work/params.yaml"
   "$bin/parallax_robot" --params "$work/params.yaml" > /dev/null 2> "$work/err"
   rc=$?
   [ "$rc" -eq 1 ] || fail "parallax_robot --params (another filter) exit $rc (want 1)"
-  grep -q "params.yaml: filter.kind: parallax_robot's servo runs ekf_coordinated_turn, the file says kf_constant_velocity" \
+  grep -q "params.yaml: filter.kind: parallax_robot's servo runs ekf_coordinated_turn, the file says none" \
     "$work/err" || fail "--params filter message: $(cat "$work/err")"
   printf 'rig:\n  calibration: stereo.yml\n' >> "$work/params.yaml"
   "$bin/parallax_robot" --params "$work/params.yaml" > /dev/null 2> "$work/err"

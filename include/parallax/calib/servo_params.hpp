@@ -23,6 +23,13 @@
 ///   integral_gain: 0.05             # [1/s²], [0, 100]; only with proportional_integral
 /// filter:
 ///   kind: ekf_coordinated_turn      # none | kf_constant_velocity | ekf_coordinated_turn
+///   # with a filter (not none): the noise, in pixels of the left camera
+///   measurement_sigma_px: 5         # σ of each measured coordinate [px], (0, 1000]
+///   initial_variance_px2: 100       # P0 of the states a measurement does not set, (0, 1e8]
+///   max_missing_frames: 15          # frames a point may go unseen before it is lost, 0 … 1000
+///   # kf_constant_velocity:  acceleration_px: 100        σ of the acceleration [px/s²]
+///   # ekf_coordinated_turn:  linear_acceleration_px: 50  σ_a [px/s²], (0, 1e6]
+///   #                        angular_acceleration: 2     σ_α [rad/s²], (0, 1000]
 /// limits:
 ///   max_linear_speed: 0.25          # [m/s], (0, 10]
 ///   max_angular_speed: 1.0          # [rad/s], (0, 100]
@@ -37,9 +44,13 @@
 ///   joint_states: /joint_states
 /// frames:
 ///   twist: parallax_sensor          # the twist's header.frame_id
+/// goal:                             # only for a program that reads it (ServoParamSections)
+///   desired_px:                     # s*: per point [u_left, v_left, u_right, v_right] [px]
+///     - [150.2, 110.9, 170.3, 111.0]  # 3 … 8 points
 /// ```
 #pragma once
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -52,7 +63,8 @@ namespace parallax::calib {
 
 /// Which optional sections a program reads (the others always are).
 struct ServoParamSections {
-  bool rig = true;  ///< false: the program has its own rig; a `rig` section is refused
+  bool rig = true;    ///< false: the program has its own rig; a `rig` section is refused
+  bool goal = false;  ///< true: the program takes s* from the file; else `goal` is refused
 };
 
 /// The values of a servo parameter file (see the file comment for the keys and ranges).
@@ -68,6 +80,11 @@ struct ServoParams {
 
   enum class Filter { none, kf_constant_velocity, ekf_coordinated_turn };
   Filter filter = Filter::none;
+  /// The filter's noise (not with `none`): pixels of the left camera.
+  double measurement_sigma_px = 0, initial_variance_px2 = 0;
+  int max_missing_frames = 0;
+  double acceleration_px = 0;                                   ///< kf_constant_velocity
+  double linear_acceleration_px = 0, angular_acceleration = 0;  ///< ekf_coordinated_turn
 
   double max_linear_speed = 0, max_angular_speed = 0;
   double max_linear_acceleration = 0, max_angular_acceleration = 0;
@@ -80,6 +97,9 @@ struct ServoParams {
     std::string twist, status, features, joint_states;
   } topics;
   std::string twist_frame;
+
+  /// s* per point: u_left, v_left, u_right, v_right [px] (when the program reads `goal`).
+  std::vector<std::array<double, 4>> desired_px;
 };
 
 constexpr const char* to_string(ServoParams::Law l) noexcept {
@@ -158,12 +178,14 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
   std::vector<std::string> top = {
       "parallax_servo_params", "control", "law", "filter", "limits", "topics", "frames"};
   if (read.rig) top.push_back("rig");
+  if (read.goal) top.push_back("goal");
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
     for (const std::string& c : top) ok = ok || c == k;
     if (!ok) {
       if (k == "rig") fail(path, k, "this program takes no rig section (it has its own rig)");
+      if (k == "goal") fail(path, k, "this program takes no goal section (it has its own goal)");
       std::string list;
       for (const std::string& c : top) list += (list.empty() ? "" : ", ") + c;
       fail(path, k, "unknown key (the file has: " + list + ")");
@@ -199,8 +221,8 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
   else if (law["integral_gain"])
     fail(path, "law.integral_gain", "only with law.kind proportional_integral");
 
-  const YAML::Node filter = detail::section(root, path, "filter", {"kind"});
-  const std::string fk = detail::word(filter["kind"], path, "filter.kind");
+  const YAML::Node filter_node = detail::need(root, path, "filter");
+  const std::string fk = detail::word(filter_node["kind"], path, "filter.kind");
   if (fk == "none")
     p.filter = ServoParams::Filter::none;
   else if (fk == "kf_constant_velocity")
@@ -210,6 +232,34 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
   else
     fail(path, "filter.kind",
          "'" + fk + "' is not none, kf_constant_velocity or ekf_coordinated_turn");
+  {
+    std::vector<std::string> keys = {"kind"};
+    if (p.filter != ServoParams::Filter::none)
+      keys.insert(keys.end(),
+                  {"measurement_sigma_px", "initial_variance_px2", "max_missing_frames"});
+    if (p.filter == ServoParams::Filter::kf_constant_velocity) keys.push_back("acceleration_px");
+    if (p.filter == ServoParams::Filter::ekf_coordinated_turn)
+      keys.insert(keys.end(), {"linear_acceleration_px", "angular_acceleration"});
+    const YAML::Node f = detail::section(root, path, "filter", keys);
+    if (p.filter != ServoParams::Filter::none) {
+      p.measurement_sigma_px =
+          detail::in_range(f, path, "filter", "measurement_sigma_px", 0, true, 1000);
+      p.initial_variance_px2 =
+          detail::in_range(f, path, "filter", "initial_variance_px2", 0, true, 1e8);
+      const double mm = detail::in_range(f, path, "filter", "max_missing_frames", 0, false, 1000);
+      if (mm != std::floor(mm))
+        fail(path, "filter.max_missing_frames", "not a whole number: " + detail::shortest(mm));
+      p.max_missing_frames = static_cast<int>(mm);
+    }
+    if (p.filter == ServoParams::Filter::kf_constant_velocity)
+      p.acceleration_px = detail::in_range(f, path, "filter", "acceleration_px", 0, true, 1e6);
+    if (p.filter == ServoParams::Filter::ekf_coordinated_turn) {
+      p.linear_acceleration_px =
+          detail::in_range(f, path, "filter", "linear_acceleration_px", 0, true, 1e6);
+      p.angular_acceleration =
+          detail::in_range(f, path, "filter", "angular_acceleration", 0, true, 1000);
+    }
+  }
 
   const YAML::Node limits =
       detail::section(root, path, "limits",
@@ -254,6 +304,25 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
   const YAML::Node frames = detail::section(root, path, "frames", {"twist"});
   p.twist_frame = detail::word(frames["twist"], path, "frames.twist");
   if (p.twist_frame.empty()) fail(path, "frames.twist", "empty");
+
+  if (read.goal) {
+    const YAML::Node goal = detail::section(root, path, "goal", {"desired_px"});
+    const YAML::Node d = goal["desired_px"];
+    if (!d) fail(path, "goal.desired_px", "missing");
+    if (!d.IsSequence() || d.size() < 3 || d.size() > 8)
+      fail(path, "goal.desired_px", "must be a list of 3 to 8 points");
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const std::string key = "goal.desired_px[" + std::to_string(i) + "]";
+      if (!d[i].IsSequence() || d[i].size() != 4)
+        fail(path, key, "must be [u_left, v_left, u_right, v_right]");
+      std::array<double, 4> pt{};
+      for (std::size_t c = 0; c < 4; ++c) {
+        pt[c] = detail::number(d[i][c], path, key);
+        if (!std::isfinite(pt[c])) fail(path, key, "has a non-finite pixel");
+      }
+      p.desired_px.push_back(pt);
+    }
+  }
   return p;
 }
 
