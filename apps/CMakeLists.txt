@@ -34,6 +34,13 @@ if(TARGET parallax::calib)  # --params: a servo parameter file (yaml-cpp)
   target_link_libraries(parallax_robot PRIVATE parallax::calib)
   target_compile_definitions(parallax_robot PRIVATE PARALLAX_ROBOT_PARAMS=1)
 endif()
+# The servo as a ROS 2 node: needs both the ROS 2 and the calibration-file components.
+if(TARGET parallax::ros2 AND TARGET parallax::calib)
+  parallax_add_app(parallax_servo_node servo_node.cpp)
+  target_link_libraries(parallax_servo_node PRIVATE parallax::ros2 parallax::calib)
+else()
+  message(STATUS "parallax: parallax_servo_node needs Cyclone DDS and yaml-cpp: not built")
+endif()
 if(TARGET parallax::ros2)  # --transport dds: the lab's links as ROS 2 topics
   target_link_libraries(parallax_vision PRIVATE parallax::ros2)
   target_link_libraries(parallax_robot PRIVATE parallax::ros2)

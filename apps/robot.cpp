@@ -46,7 +46,8 @@ namespace {
 using namespace parallax;
 
 struct Options {
-  std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file, transport = "udp", params;
+  std::string host = "127.0.0.1", rc8_host = "127.0.0.1", epoch_file, transport = "udp", params,
+              write_params;
   int feature_port = 47700, joint_port = 47701, truth_port = 47702,
       rc8_port = io::bcap::kDefaultPort;
   int rate = 1000, seed = 1, timeout_ms = 200, attempts = 3;
@@ -112,6 +113,63 @@ FromParams read_params(const Options& o, const lab::Scene& scene) {
   throw std::invalid_argument(
       "--params needs the calibration-file component (yaml-cpp), which this build does not "
       "have (Debian: libyaml-cpp-dev)");
+#endif
+}
+
+/// --write-params DIR: the scene as files a servo node takes: DIR/lab_stereo.yml (the rig's
+/// calibration, calib::save_stereo) and DIR/servo_node.yaml (the servo parameters this
+/// process runs with, and the goal s* in pixels).
+int write_params(const Options& o) {
+#ifdef PARALLAX_ROBOT_PARAMS
+  const lab::Scene scene(static_cast<unsigned>(o.seed));
+  const lab::RobotServo servo(scene);
+  calib::StereoCalibration c;
+  c.left = c.right = scene.cam.camera;
+  c.rig = scene.rig;
+  calib::save_stereo(o.write_params + "/lab_stereo.yml", c);
+  const thesis::PredictorTuning& t = scene.tuning;
+  const control::TwistLimits<double>& l = scene.arm.twist_limits;
+  const auto num = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    std::string s = b;
+    if (s == "inf") s = ".inf";
+    return s;
+  };
+  std::string y =
+      "# The lab scene's servo (parallax_robot --write-params, seed " + std::to_string(o.seed) +
+      ") for parallax_servo_node.\n"
+      "parallax_servo_params: 1\ncontrol:\n  rate_hz: 1000\n  stale_timeout_s: 0.25\n"
+      "  min_points: 3\nlaw:\n  kind: proportional_integral\n  gain: " +
+      num(scene.setup.moving_gain) + "\n  integral_gain: " + num(scene.setup.integral_gain) +
+      "\nfilter:\n  kind: ekf_coordinated_turn\n  measurement_sigma_px: " +
+      num(t.measurement_sigma_px) + "\n  initial_variance_px2: " + num(t.initial_variance_px2) +
+      "\n  max_missing_frames: " + std::to_string(t.max_missing_frames) +
+      "\n  linear_acceleration_px: " + num(t.ct_linear_accel_px) +
+      "\n  angular_acceleration: " + num(t.ct_angular_accel) +
+      "\nlimits:\n  max_linear_speed: " + num(l.max_linear) +
+      "\n  max_angular_speed: " + num(l.max_angular) +
+      "\n  max_linear_acceleration: " + num(l.max_linear_acceleration) +
+      "\n  max_angular_acceleration: " + num(l.max_angular_acceleration) +
+      "\nrig:\n  calibration: lab_stereo.yml\ntopics:\n  twist: /parallax/twist\n"
+      "  status: /parallax/status\n  features: /parallax/features\n  joint_states: "
+      "/joint_states\nframes:\n  twist: parallax_sensor\ngoal:\n  desired_px:\n";
+  const double* d = servo.desired_px();
+  for (int i = 0; i < 4; ++i)
+    y += "    - [" + num(d[4 * i]) + ", " + num(d[4 * i + 1]) + ", " + num(d[4 * i + 2]) + ", " +
+         num(d[4 * i + 3]) + "]\n";
+  const std::string path = o.write_params + "/servo_node.yaml";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr || std::fputs(y.c_str(), f) < 0 || std::fclose(f) != 0)
+    throw std::runtime_error("cannot write " + path);
+  std::printf("parallax_robot: wrote %s/lab_stereo.yml and %s\n", o.write_params.c_str(),
+              path.c_str());
+  return 0;
+#else
+  (void)o;
+  throw std::invalid_argument(
+      "--write-params needs the calibration-file component (yaml-cpp), which this build does "
+      "not have (Debian: libyaml-cpp-dev)");
 #endif
 }
 
@@ -347,7 +405,7 @@ int main(int argc, char** argv) {
       "P]\n"
       "       [--rate HZ] [--seed N] [--epoch-file F] [--duration S] [--timeout-ms MS] [--attempts "
       "N]\n"
-      "       [--transport udp|dds] [--params FILE]",
+      "       [--transport udp|dds] [--params FILE] | --write-params DIR [--seed N]",
       "The robot PC of the thesis's two-PC system: reads features from parallax_vision, runs the\n"
       "stereo EKF servo in a real-time loop and streams the joints to the RC8 over b-CAP\n"
       "(parallax_rc8_sim or a real controller); sends the controller's joints back to vision.");
@@ -372,6 +430,9 @@ int main(int argc, char** argv) {
            "ROS_DOMAIN_ID), with the twist and status published too");
   cli.text("--params", &o.params, "FILE",
            "a servo parameter file: rate, gains, watchdog, fewest points, twist limits, topics");
+  cli.text("--write-params", &o.write_params, "DIR",
+           "write the scene's rig calibration and servo parameters (with its goal) for "
+           "parallax_servo_node to DIR, and exit");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.rate != 125 && o.rate != 250 && o.rate != 500 && o.rate != 1000) {
     std::fprintf(stderr,
@@ -382,6 +443,7 @@ int main(int argc, char** argv) {
   }
   cli::install_stop_signals();
   try {
+    if (!o.write_params.empty()) return write_params(o);
     return run(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "parallax_robot: %s\n", e.what());

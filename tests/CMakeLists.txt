@@ -205,6 +205,16 @@ if(TARGET parallax::ros2)
     set_tests_properties(ros2_two_processes PROPERTIES TIMEOUT 120
                          ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=62")
   endif()
+  # parallax_servo_node between parallax_vision and a subscriber built from the .msg only.
+  if(TARGET parallax_servo_node)
+    add_test(NAME example_servo_node
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_servo_node.sh
+                     $<TARGET_FILE_DIR:parallax_robot> $<TARGET_FILE:ros2_peer>
+                     ${PROJECT_BINARY_DIR}/apps/servo_node 27647)
+    set_tests_properties(example_servo_node PROPERTIES TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "servo node: passed"
+      ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=68")
+  endif()
   # The lab's three-process grasp, its vision-killed fault and a writer of the wrong type
   # with the features and joints as ROS 2 topics (apps/: the UDP cases are example_lab_*),
   # ros2_peer reading the robot's twist or offering the wrong type; each case its own ports
