@@ -44,9 +44,9 @@ using NodeServo = servo::Servo<Features, depth::Triangulated, interaction::Curre
 
 /// The servo's features of four points' pixels (left and right per point) and which were seen.
 template <class ServoT>
-Status features_of(const calib::StereoCalibration& c, const double px[4][4],
-                   const bool left_ok[4], const bool right_ok[4],
-                   typename ServoT::FeatureVector& s, typename ServoT::Mask& valid) {
+Status features_of(const calib::StereoCalibration& c, const double px[4][4], const bool left_ok[4],
+                   const bool right_ok[4], typename ServoT::FeatureVector& s,
+                   typename ServoT::Mask& valid) {
   PixelPoints<double, 4> left, right;
   for (int i = 0; i < 4; ++i) {
     left.col(i) << px[i][0], px[i][1];
@@ -78,8 +78,7 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
     typename ServoT::Mask valid;
     bool every = features_of<ServoT>(p.rig, px, all, all, cfg.desired, valid) == Status::ok;
     for (bool b : valid) every = every && b;
-    if (!every)
-      throw std::invalid_argument("goal.desired_px: a point does not map to the cameras");
+    if (!every) throw std::invalid_argument("goal.desired_px: a point does not map to the cameras");
   }
   ServoT servo(cfg);
   control::TwistLimits<double> limits;
@@ -112,9 +111,9 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
   std::printf(
       "parallax_servo_node: %s: %g Hz, %s law (gain %g, integral %g), filter %s, watchdog %g s; "
       "features on %s, twist on %s (%s), status on %s; DDS domain %d\n",
-      o.params.c_str(), p.rate_hz, to_string(p.law), p.gain, p.integral_gain,
-      to_string(p.filter), p.stale_timeout_s, p.topics.features.c_str(), p.topics.twist.c_str(),
-      p.twist_frame.c_str(), p.topics.status.c_str(), node.domain());
+      o.params.c_str(), p.rate_hz, to_string(p.law), p.gain, p.integral_gain, to_string(p.filter),
+      p.stale_timeout_s, p.topics.features.c_str(), p.topics.twist.c_str(), p.twist_frame.c_str(),
+      p.topics.status.c_str(), node.domain());
   std::fflush(stdout);
   Twist<double> last = Twist<double>::Zero();
   std::int64_t capture = 0, stamp = 0;
@@ -172,10 +171,9 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
       "parallax_servo_node: %ld cycles (%ld ok), %ld twists published; features accepted %ld, "
       "rejected %ld late, %ld duplicate, %ld reordered, %ld malformed; wake-up lateness p50 %.0f "
       "us, p99 %.0f us\n",
-      cycles, ok_cycles, published, features.accepted(),
-      features.rejected(io::Rejection::late), features.rejected(io::Rejection::duplicate),
-      features.rejected(io::Rejection::reordered), features.rejected(io::Rejection::malformed),
-      j.p50_us, j.p99_us);
+      cycles, ok_cycles, published, features.accepted(), features.rejected(io::Rejection::late),
+      features.rejected(io::Rejection::duplicate), features.rejected(io::Rejection::reordered),
+      features.rejected(io::Rejection::malformed), j.p50_us, j.p99_us);
   const std::string problems = features.reader().mismatch() + twist_out.mismatch();
   if (!problems.empty()) std::printf("parallax_servo_node: links: %s\n", problems.c_str());
   return cli::exit_code(0);
@@ -190,7 +188,8 @@ int main(int argc, char** argv) {
                   "TwistStamped and ServoStatus out, everything that moves the arm from a servo\n"
                   "parameter file (docs/ros2.md). DDS domain: ROS_DOMAIN_ID.");
   cli.text("--params", &o.params, "FILE", "the servo parameter file (with rig and goal)");
-  cli.number("--duration", &o.duration, "[0, 86400]", "s", "stop after this long (0: until SIGINT)");
+  cli.number("--duration", &o.duration, "[0, 86400]", "s",
+             "stop after this long (0: until SIGINT)");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.params.empty()) {
     std::fprintf(stderr, "parallax_servo_node: --params FILE is required\n");
@@ -219,8 +218,8 @@ int main(int argc, char** argv) {
       }
       case calib::ServoParams::Filter::ekf_coordinated_turn: {
         predict::Bank<predict::ExtendedKalmanFilter<predict::CoordinatedTurn<double>>> b;
-        b.model = predict::CoordinatedTurn<double>(p.linear_acceleration_px / f,
-                                                   p.angular_acceleration);
+        b.model =
+            predict::CoordinatedTurn<double>(p.linear_acceleration_px / f, p.angular_acceleration);
         b.config.measurement_sigma = p.measurement_sigma_px / f;
         b.config.initial_variance = p.initial_variance_px2 / (f * f);
         b.max_missing_frames = p.max_missing_frames;
