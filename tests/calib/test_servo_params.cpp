@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <parallax/calib/servo_params.hpp>
-#include <regex>
 #include <string>
 
 namespace {
@@ -63,7 +62,10 @@ std::string refusal(const std::string& text, ServoParamSections sections = {}) {
   try {
     (void)load_servo_params(p, sections);
   } catch (const FileError& e) {
-    return std::regex_replace(e.what(), std::regex(p), "FILE");
+    std::string m = e.what();  // the path as FILE (no std::regex: it warns under ASan at -O1)
+    for (std::size_t at = m.find(p); at != std::string::npos; at = m.find(p, at))
+      m.replace(at, p.size(), "FILE");
+    return m;
   }
   return "accepted";
 }
