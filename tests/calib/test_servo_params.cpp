@@ -56,9 +56,11 @@ frames:
 )";
 }
 
-/// The message of the FileError `text` gives (with `sections`), or "accepted".
+/// The message of the FileError `text` gives (with `sections`), or "accepted". Each test
+/// writes its own file: ctest runs the tests of this program in parallel.
 std::string refusal(const std::string& text, ServoParamSections sections = {}) {
-  const std::string p = write("case.yaml", text);
+  const std::string p = write(
+      std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".yaml", text);
   try {
     (void)load_servo_params(p, sections);
   } catch (const FileError& e) {
