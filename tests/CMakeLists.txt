@@ -21,7 +21,7 @@ parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
 
 # The allocation test defines EIGEN_RUNTIME_NO_MALLOC and needs Eigen's assertions on.
 parallax_add_test(test_nonfinite test_nonfinite.cpp)
-parallax_add_test(test_allocation test_allocation.cpp allocation/test_alloc_geometry.cpp
+parallax_add_test(test_allocation test_allocation.cpp allocation/new_counter.cpp allocation/test_alloc_geometry.cpp
                   allocation/test_alloc_predict.cpp allocation/test_alloc_servo.cpp
                   allocation/test_alloc_vision.cpp allocation/test_alloc_bcap.cpp)
 target_compile_options(test_allocation PRIVATE -UNDEBUG)
@@ -187,7 +187,7 @@ endif()
 if(TARGET parallax::ros2)
   set(PARALLAX_ROS2_TEST_ENV "CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/ros2/cyclonedds_loopback.xml")
   add_executable(test_ros2 ros2/test_ros2_names.cpp ros2/test_ros2_cdr.cpp ros2/test_ros2_topics.cpp
-                         ros2/test_ros2_convert.cpp ros2/test_ros2_lab_topics.cpp
+                         ros2/test_ros2_convert.cpp ros2/test_ros2_lab_topics.cpp allocation/new_counter.cpp
                          ros2/test_ros2_graph.cpp)
   target_link_libraries(test_ros2 PRIVATE parallax::ros2 parallax_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(test_ros2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

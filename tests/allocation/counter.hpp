@@ -1,7 +1,7 @@
 // The allocation tests' shared part (test_allocation: split into units that build
 // in parallel). Every unit of the target is compiled with EIGEN_RUNTIME_NO_MALLOC and
 // without NDEBUG (tests/CMakeLists.txt), so Eigen's runtime malloc check is armed in all of
-// them alike; the global operator new counter is defined once, in test_allocation.cpp.
+// them alike; the global operator new counter is allocation/new_counter.cpp.
 #pragma once
 
 #if !defined(EIGEN_RUNTIME_NO_MALLOC) || defined(NDEBUG)
@@ -13,10 +13,9 @@
 #include <Eigen/Core>
 #include <atomic>
 
-namespace ptest_alloc {
+#include "allocation/new_counter.hpp"
 
-/// operator new / new[] calls of the process so far.
-std::atomic<long>& allocation_count();
+namespace ptest_alloc {
 
 /// Runs `f` with Eigen's allocation forbidden; returns how many operator-new calls it made.
 template <class F>

@@ -1,6 +1,6 @@
 // Parallax's values as ROS 2 samples and back (convert.hpp): the twist and the stereo pixels
 // through DDS as they were set, every malformed StereoPixels refused whole with its problem
-// named, and the cyclic calls without an allocation (global operator new counted).
+// named, and the cyclic calls without an allocation (allocation/new_counter.cpp).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -13,31 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "allocation/new_counter.hpp"
 #include "ros2/ros2_test_util.hpp"
-
-namespace {
-std::atomic<long> g_news{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_news;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_news;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// GCC 12 reports these replacement pairs as mismatched when it inlines them into a caller
-// that allocates (a false positive: both sides are malloc/free here).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -146,14 +123,14 @@ TEST(Ros2Convert, TheCyclicCallsAllocateNothing) {
   const io::framed::StereoPixels f = four_points();
   io::framed::StereoPixels out;
   Twist<double> v = Twist<double>::Constant(0.1);
-  const long before = g_news.load();
+  const long before = ptest_alloc::allocation_count().load();
   for (int i = 0; i < 100; ++i) {
     t.set(v, i);
     s.set(f);
     (void)ros2::stereo_pixels_from(s.msg(), out);
     v += ros2::twist_of(t.msg()) * 1e-3;
   }
-  EXPECT_EQ(g_news.load() - before, 0);
+  EXPECT_EQ(ptest_alloc::allocation_count().load() - before, 0);
   EXPECT_TRUE(std::isfinite(v(0)));
 }
 
@@ -311,9 +288,9 @@ TEST(Ros2Convert, JointCommandsAreDataAloneForForwardCommandController) {
   ros2::JointCommandSample<6> s;
   Eigen::Matrix<double, 6, 1> q;
   q << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6;
-  const long before = g_news.load();
+  const long before = ptest_alloc::allocation_count().load();
   s.set(q);
-  EXPECT_EQ(g_news.load() - before, 0);
+  EXPECT_EQ(ptest_alloc::allocation_count().load() - before, 0);
   ASSERT_EQ(s.msg().data._length, 6u);
   EXPECT_EQ(s.msg().data._buffer[5], 0.6);
   EXPECT_EQ(s.msg().layout.dim._length, 0u);
