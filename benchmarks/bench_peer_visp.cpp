@@ -140,8 +140,7 @@ Eigen::Matrix<double, 6, R> explicit_pinv(const Eigen::Matrix<double, R, 6>& l) 
   return lp;
 }
 
-Eigen::Matrix<double, 6, 1> eigen_baseline(const Eigen::Matrix<double, 8, 1>& s,
-                                           const Eigen::Matrix<double, 8, 1>& s_star) {
+Eigen::Matrix<double, 8, 6> mono_interaction(const Eigen::Matrix<double, 8, 1>& s) {
   Eigen::Matrix<double, 8, 6> l;
   const double iz = 1.0 / kDepth;
   for (int i = 0; i < 4; ++i) {
@@ -149,7 +148,24 @@ Eigen::Matrix<double, 6, 1> eigen_baseline(const Eigen::Matrix<double, 8, 1>& s,
     l.row(2 * i) << -iz, 0, x * iz, x * y, -(1 + x * x), y;
     l.row(2 * i + 1) << 0, -iz, y * iz, 1 + y * y, -x * y, -x;
   }
-  return -kLambda * (explicit_pinv<8>(l) * (s - s_star));
+  return l;
+}
+
+/// v = −λ L⁺ e with L⁺ formed explicitly, as ViSP does.
+Eigen::Matrix<double, 6, 1> eigen_baseline(const Eigen::Matrix<double, 8, 1>& s,
+                                           const Eigen::Matrix<double, 8, 1>& s_star) {
+  return -kLambda * (explicit_pinv<8>(mono_interaction(s)) * (s - s_star));
+}
+
+/// v = −λ (LᵀL)⁻¹ Lᵀ e by a Cholesky solve, no L⁺ formed: the floor of a servo that applies
+/// L⁺ by a solve, as Parallax's default policies do.
+Eigen::Matrix<double, 6, 1> eigen_baseline_solve(const Eigen::Matrix<double, 8, 1>& s,
+                                                 const Eigen::Matrix<double, 8, 1>& s_star) {
+  const Eigen::Matrix<double, 8, 6> l = mono_interaction(s);
+  Eigen::Matrix<double, 6, 6> g;
+  g.noalias() = l.transpose().lazyProduct(l);
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(g);
+  return -kLambda * llt.solve(l.transpose() * (s - s_star));
 }
 
 /// Allocations per step over `n` calls of `f`.
@@ -211,19 +227,23 @@ void BM_MonoStep_ParallaxSvd(benchmark::State& state) {
   time_servo(state, servo, t.s);
 }
 
-void BM_MonoStep_EigenBaseline(benchmark::State& state) {
+template <bool kSolve>
+void mono_floor(benchmark::State& state) {
   const Task t;
   Eigen::Matrix<double, 8, 1> s = t.s;
   double sign = 1;
   auto step = [&] {
     s(0) += sign * 1e-7;
     sign = -sign;
-    const Eigen::Matrix<double, 6, 1> v = eigen_baseline(s, t.s_star);
+    const Eigen::Matrix<double, 6, 1> v =
+        kSolve ? eigen_baseline_solve(s, t.s_star) : eigen_baseline(s, t.s_star);
     benchmark::DoNotOptimize(v.data());
   };
   pbench::run_with_worst_case(state, step);
   state.counters["allocs_per_step"] = allocations_per_step(step);
 }
+void BM_MonoStep_EigenBaseline(benchmark::State& state) { mono_floor<false>(state); }
+void BM_MonoStep_EigenBaselineSolve(benchmark::State& state) { mono_floor<true>(state); }
 
 // The full stereo 4-point step with the default policies: triangulation of the 4 points on
 // the thesis's verged rig (b = 11 cm, θ = 30°), the 16 × 6 stacked L, Guarded, P law.
@@ -334,6 +354,7 @@ BENCHMARK(BM_MonoStep_ViSP);
 BENCHMARK(BM_MonoStep_Parallax);
 BENCHMARK(BM_MonoStep_ParallaxSvd);
 BENCHMARK(BM_MonoStep_EigenBaseline);
+BENCHMARK(BM_MonoStep_EigenBaselineSolve);
 BENCHMARK(BM_StereoStep_Parallax);
 BENCHMARK(BM_StereoStep_EigenBaseline);
 BENCHMARK(BM_StereoStep_EigenBaselineExplicitPinv);
@@ -349,7 +370,9 @@ bool same_outputs() {
   const Status st = servo.update(0.0, v_par);
   const Eigen::Matrix<double, 6, 1> v_base = eigen_baseline(t.s, t.s_star);
   const double d_par = (v_par - v_visp).cwiseAbs().maxCoeff();
-  const double d_base = (v_base - v_visp).cwiseAbs().maxCoeff();
+  const double d_base =
+      std::max((v_base - v_visp).cwiseAbs().maxCoeff(),
+               (eigen_baseline_solve(t.s, t.s_star) - v_visp).cwiseAbs().maxCoeff());
   std::printf("bench_peer_visp: twist ViSP      [%s]\n", "vx vy vz wx wy wz");
   std::printf("  ViSP      %+.12f %+.12f %+.12f %+.12f %+.12f %+.12f\n", v_visp(0), v_visp(1),
               v_visp(2), v_visp(3), v_visp(4), v_visp(5));

@@ -1,6 +1,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>  // an independent reference for the gain checks
 #include <random>
+#include <type_traits>
 
 #include "parallax/core/pinv.hpp"
 #include "parallax/interaction/point.hpp"
@@ -307,6 +308,71 @@ TYPED_TEST(AnyPinv, ZeroMatrixGivesZero) {
   EXPECT_EQ(info.status, Status::degenerate);
   EXPECT_TRUE(p.allFinite());
   EXPECT_TRUE(p.isZero());
+}
+
+// pinv::solve (x = A⁺ r without forming A⁺, as the servo applies every law) against A⁺ from
+// `compute` times r: across the spectrum (both of Guarded's paths), far outside the safe scale
+// range (the full scale pass), rank loss, zero, non-finite entries, float and a wide A. The
+// Info must be the same to the bit; x the same to rounding.
+TYPED_TEST(AnyPinv, SolveIsThePseudoInverseTimesTheVector) {
+  const auto policy = TypeParam::make();
+  auto check = [&](const auto& a, const auto& r, const char* what) {
+    using A = std::decay_t<decltype(a)>;
+    using Sc = typename A::Scalar;
+    Eigen::Matrix<Sc, A::ColsAtCompileTime, A::RowsAtCompileTime> p;
+    const auto ip = policy.compute(a, p);
+    Eigen::Matrix<Sc, A::ColsAtCompileTime, 1> x =
+        Eigen::Matrix<Sc, A::ColsAtCompileTime, 1>::Constant(Sc(7));  // stale
+    const auto ix = parallax::pinv::solve(policy, a, r, x);
+    EXPECT_EQ(ix.status, ip.status) << what;
+    EXPECT_EQ(ix.rank, ip.rank) << what;
+    EXPECT_EQ(ix.damping, ip.damping) << what;
+    EXPECT_EQ(ix.sigma_min, ip.sigma_min) << what;
+    EXPECT_EQ(ix.sigma_max, ip.sigma_max) << what;
+    const Eigen::Matrix<Sc, A::ColsAtCompileTime, 1> ref = p * r;
+    ASSERT_TRUE(x.allFinite()) << what;
+    const double tol = std::is_same_v<Sc, float> ? 1e-4 : 1e-10;
+    EXPECT_LE(static_cast<double>((x - ref).norm()),
+              tol * static_cast<double>(p.norm() * r.norm()) + 1e-300)
+        << what;
+  };
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Matrix<double, 6, 1> s;
+    for (int k = 0; k < 5; ++k) s(k) = ptest::uniform(0.2, 5.0);
+    s(5) = std::pow(10.0, ptest::uniform(-7.0, 0.0));
+    const Eigen::Matrix<double, 16, 6> a = with_singular_values<16, 6>(s);
+    const Eigen::Matrix<double, 16, 1> r = Eigen::Matrix<double, 16, 1>::Random();
+    check(a, r, "16 x 6 across the spectrum");
+    if (i % 20 == 0) {
+      check(Eigen::Matrix<double, 16, 6>(a * 1e160), r, "scaled by 1e160");
+      check(Eigen::Matrix<double, 16, 6>(a * 1e-200), r, "scaled by 1e-200");
+    }
+  }
+  Eigen::Matrix<double, 8, 6> deficient = Eigen::Matrix<double, 8, 6>::Random();
+  deficient.col(5) = deficient.col(0);
+  const Eigen::Matrix<double, 8, 1> r8 = Eigen::Matrix<double, 8, 1>::Random();
+  check(deficient, r8, "rank 5");
+  check(Eigen::Matrix<double, 8, 6>::Zero().eval(), r8, "zero");
+  check(Eigen::Matrix<float, 8, 6>(Eigen::Matrix<float, 8, 6>::Random()),
+        Eigen::Matrix<float, 8, 1>(Eigen::Matrix<float, 8, 1>::Random()), "float");
+  check(Eigen::Matrix<double, 4, 6>(Eigen::Matrix<double, 4, 6>::Random()),
+        Eigen::Matrix<double, 4, 1>(Eigen::Matrix<double, 4, 1>::Random()), "wide 4 x 6");
+  for (const double bad : {std::nan(""), kInf}) {
+    Eigen::Matrix<double, 16, 6> a = Eigen::Matrix<double, 16, 6>::Random();
+    a(3, 4) = bad;
+    Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Constant(7.0);
+    const auto info =
+        parallax::pinv::solve(policy, a, Eigen::Matrix<double, 16, 1>::Random().eval(), x);
+    EXPECT_EQ(info.status, Status::non_finite_input);
+    EXPECT_TRUE(x.isZero()) << "no stale or non-finite result";
+  }
+}
+
+TEST(PinvSolve, TheCheapPoliciesSolveWithoutFormingThePseudoInverse) {
+  using parallax::pinv::has_solve;
+  EXPECT_TRUE((has_solve<parallax::pinv::Guarded, double, 16, 6>::value));
+  EXPECT_TRUE((has_solve<parallax::pinv::DampedLeastSquares, float, 8, 6>::value));
+  EXPECT_FALSE((has_solve<parallax::pinv::Svd, double, 16, 6>::value));  // A⁺ formed, then A⁺ r
 }
 
 TEST(PinvConfig, BadParametersThrowNamingThem) {

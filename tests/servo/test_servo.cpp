@@ -79,6 +79,51 @@ TEST(Servo, MonoAndBothStereoRigsConverge) {
   EXPECT_NEAR(t_stereo[1], std::log(240.0) / 0.5, 1.5);
 }
 
+// The built-in laws give v = L̂⁺ r by the pseudo-inverse's solve, without forming L̂⁺; state()
+// forms it when asked. It must be exactly the policy's L̂⁺ of the reported L̂, and the twist
+// −λ L̂⁺ e to rounding — for mono and stereo, and after a failed update (then of the last L̂).
+TEST(Servo, StateFormsThePseudoInverseOfTheReportedInteraction) {
+  const auto target = ptest::square_target();
+  const auto goal = ptest::view(0.35, 0.0, 0.0, 0.0);
+  const auto start = ptest::view(0.5, 0.1, 0.05, -0.05, 0.1);
+  StereoServo::Config c;
+  c.features.rig = StereoRig<double>::verged(0.11, 30 * M_PI / 180);
+  c.law.gain = control::Gain::constant(0.7);
+  c.desired = ptest::stereo_features(c.features.rig, goal, target);
+  StereoServo servo(c);
+  EXPECT_TRUE(servo.state().pseudo_inverse.isZero()) << "nothing before the first update";
+  Pose<double> pose = start;
+  for (int k = 0; k < 20; ++k) {
+    const double t = k * kDt;
+    ASSERT_EQ(servo.observe(t, ptest::stereo_features(c.features.rig, pose, target)), Status::ok);
+    Twist<double> v;
+    ASSERT_EQ(servo.update(t, v), Status::ok);
+    const auto& st = servo.state();
+    Eigen::Matrix<double, 6, 16> p;
+    (void)c.pinv.compute(st.interaction, p);
+    ASSERT_EQ(st.pseudo_inverse, p) << "step " << k;
+    const Twist<double> expected = -0.7 * (p * st.error);
+    EXPECT_LT((v - expected).norm(), 1e-12 * (1 + expected.norm())) << "step " << k;
+    pose = pose * twist_exp(v, kDt);
+  }
+  const Eigen::Matrix<double, 6, 16> last = servo.state().pseudo_inverse;
+  Twist<double> v;
+  EXPECT_EQ(servo.update(10.0, v), Status::stale_input);  // fails before any new L̂
+  EXPECT_EQ(servo.state().pseudo_inverse, last);
+
+  MonoServo::Config mc;
+  mc.depth.z = 0.4;
+  mc.desired = ptest::mono_features(goal, target);
+  MonoServo mono(mc);
+  ASSERT_EQ(mono.observe(0.0, ptest::mono_features(start, target)), Status::ok);
+  ASSERT_EQ(mono.update(0.0, v), Status::ok);
+  Eigen::Matrix<double, 6, 8> pm;
+  (void)mc.pinv.compute(mono.state().interaction, pm);
+  EXPECT_EQ(mono.state().pseudo_inverse, pm);
+  const Twist<double> expected = -0.5 * (pm * mono.state().error);
+  EXPECT_LT((v - expected).norm(), 1e-12 * (1 + expected.norm()));
+}
+
 TEST(Servo, StaleOrMissingFeaturesGiveAZeroTwist) {
   const auto target = ptest::square_target();
   StereoServo::Config sc;

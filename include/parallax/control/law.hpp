@@ -9,6 +9,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include "parallax/core/types.hpp"
 #include "parallax/detail/require.hpp"
@@ -69,6 +71,13 @@ struct Gain {
 };
 
 /// What a law sees each cycle. M is the feature dimension.
+///
+/// A law is `validate()`, `Memory<S, M>` and `compute(in, memory)`, which returns the twist.
+/// A law whose twist is v = L̂⁺ r may also declare `feature_velocity(in, memory)`, which
+/// returns r, the feature velocity it asks for: the servo then applies L̂⁺ to r by its
+/// pseudo-inverse's `solve`, without forming L̂⁺ (cheaper), and calls `feature_velocity`
+/// instead of `compute`. That function must not read `pseudo_inverse`, which the servo
+/// forms only when asked (`Servo::state()`). Every law of this header does both.
 template <class S, int M>
 struct LawInput {
   const Eigen::Matrix<S, M, 1>& error;           ///< e = s − s*
@@ -79,6 +88,16 @@ struct LawInput {
   const Eigen::Matrix<S, M, 1>& target_velocity;  ///< ṡ of the target alone (predictors), or 0
 };
 
+/// Whether `Law` declares `feature_velocity` (see LawInput).
+template <class Law, class S, int M, class = void>
+struct has_feature_velocity : std::false_type {};
+template <class Law, class S, int M>
+struct has_feature_velocity<Law, S, M,
+                            std::void_t<decltype(std::declval<const Law&>().feature_velocity(
+                                std::declval<const LawInput<S, M>&>(),
+                                std::declval<typename Law::template Memory<S, M>&>()))>>
+    : std::true_type {};
+
 /// v = −λ L̂⁺ e (eq 2.4).
 struct Proportional {
   Gain gain = Gain::constant(0.5);
@@ -87,12 +106,17 @@ struct Proportional {
   struct Memory {
     void reset() noexcept {}
   };
+  /// The feature velocity asked for, r = −λ e (v = L̂⁺ r).
   template <class S, int M>
-  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
+  Eigen::Matrix<S, M, 1> feature_velocity(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
     const S g = gain.at(in.error);
     Eigen::Matrix<S, M, 1> r;
     for (int i = 0; i < M; ++i) r(i) = -g * in.error(i);
-    return detail::apply_pinv(in.pseudo_inverse, r);
+    return r;
+  }
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+    return detail::apply_pinv(in.pseudo_inverse, feature_velocity(in, mem));
   }
 };
 
@@ -117,8 +141,10 @@ struct ProportionalIntegral {
     Eigen::Matrix<S, M, 1> sum = Eigen::Matrix<S, M, 1>::Zero();
     void reset() noexcept { sum.setZero(); }
   };
+  /// The feature velocity asked for, r = −λ e − μ_I Σ e_i Δt_i (v = L̂⁺ r); advances the sum.
   template <class S, int M>
-  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+  Eigen::Matrix<S, M, 1> feature_velocity(const LawInput<S, M>& in,
+                                          Memory<S, M>& mem) const noexcept {
     // Eq 2.8 sums e_0 … e_{k−1}: the integral used now excludes the current error. A dt that
     // is negative, zero or non-finite adds nothing: time going back never runs it in reverse.
     const S g = gain.at(in.error), mu = static_cast<S>(integral_gain);
@@ -135,7 +161,11 @@ struct ProportionalIntegral {
       const S k = static_cast<S>(max_integral) / n;
       for (int i = 0; i < M; ++i) mem.sum(i) *= k;
     }
-    return detail::apply_pinv(in.pseudo_inverse, r);
+    return r;
+  }
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+    return detail::apply_pinv(in.pseudo_inverse, feature_velocity(in, mem));
   }
 };
 
@@ -162,8 +192,10 @@ struct FeedForward {
       primed = false;
     }
   };
+  /// The feature velocity asked for, r = −λ e − ∂ê/∂t (v = L̂⁺ r); advances the estimate.
   template <class S, int M>
-  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+  Eigen::Matrix<S, M, 1> feature_velocity(const LawInput<S, M>& in,
+                                          Memory<S, M>& mem) const noexcept {
     if (mem.primed && is_finite(in.dt) && in.dt > S(0)) {  // no difference over dt ≤ 0
       Eigen::Matrix<S, M, 1> lv;                           // L̂ v_{k−1}
       parallax::detail::mul(in.interaction, in.last_twist, lv);
@@ -179,7 +211,11 @@ struct FeedForward {
     const S g = gain.at(in.error);
     Eigen::Matrix<S, M, 1> r;
     for (int i = 0; i < M; ++i) r(i) = -g * in.error(i) - mem.estimate(i);
-    return detail::apply_pinv(in.pseudo_inverse, r);
+    return r;
+  }
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+    return detail::apply_pinv(in.pseudo_inverse, feature_velocity(in, mem));
   }
 };
 
@@ -193,12 +229,17 @@ struct PredictorFeedForward {
   struct Memory {
     void reset() noexcept {}
   };
+  /// The feature velocity asked for, r = −λ e − ṡ_target (v = L̂⁺ r).
   template <class S, int M>
-  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
+  Eigen::Matrix<S, M, 1> feature_velocity(const LawInput<S, M>& in, Memory<S, M>&) const noexcept {
     const S g = gain.at(in.error);
     Eigen::Matrix<S, M, 1> r;
     for (int i = 0; i < M; ++i) r(i) = -g * in.error(i) - in.target_velocity(i);
-    return detail::apply_pinv(in.pseudo_inverse, r);
+    return r;
+  }
+  template <class S, int M>
+  Twist<S> compute(const LawInput<S, M>& in, Memory<S, M>& mem) const noexcept {
+    return detail::apply_pinv(in.pseudo_inverse, feature_velocity(in, mem));
   }
 };
 

@@ -14,6 +14,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "parallax/core/types.hpp"
 #include "parallax/detail/require.hpp"
@@ -99,6 +101,50 @@ int scale_exponent(const Eigen::Matrix<S, R, C>& a, bool* finite) noexcept {
   // Safe when max|A| is within 2^±(max_exponent/8): the Gram matrix (~max²) and the squares
   // its eigensolver forms (~max⁴) neither overflow nor underflow.
   return (e > kSafe || e < -kSafe) ? e : 0;
+}
+
+/// Whether a tall A whose Gram matrix G = AᵀA is `gram` needs no equilibration (the e = 0 of
+/// `scale_exponent`), decided from G's diagonal alone: max|a|² ≤ max G_jj ≤ R·max|a|², so a
+/// diagonal within 2^±(2·max_exponent/8), with a factor of two to spare for rounding, proves
+/// max|A| inside the safe range. A non-finite entry of A makes its column's G_jj inf or NaN
+/// (squares do not cancel), so true also proves A finite. False decides nothing: the caller
+/// takes the full scale pass.
+template <class S, int R, int K>
+bool gram_in_safe_range(const Eigen::Matrix<S, K, K>& gram) noexcept {
+  constexpr int kSafe = std::numeric_limits<S>::max_exponent / 8;
+  const S lo = std::ldexp(S(R), -2 * kSafe);
+  const S hi = std::ldexp(S(1), 2 * kSafe - 1);
+  S g = S(0);
+  bool ok = true;
+  for (int j = 0; j < K; ++j) {
+    ok = ok && gram(j, j) < hi;  // false for NaN and inf
+    g = gram(j, j) > g ? gram(j, j) : g;
+  }
+  return ok && g >= lo;
+}
+
+/// For a tall A: its Gram matrix into `gram`, and whether it proves A finite and inside the
+/// safe range (gram_in_safe_range). False for a wide A (`gram` then unset).
+template <class S, int R, int C>
+bool safe_tall_gram(const Eigen::Matrix<S, R, C>& a, Eigen::Matrix<S, C, C>& gram) noexcept {
+  if constexpr (R >= C) {
+    parallax::detail::gram_tn(a, gram);
+    return gram_in_safe_range<S, R>(gram);
+  } else {
+    (void)a;
+    (void)gram;
+    return false;
+  }
+}
+
+/// x = A⁺ r by forming A⁺ with the policy's `compute` (its full scale pass, any shape).
+template <class Policy, class S, int R, int C>
+Info<S> solve_by_forming(const Policy& policy, const Eigen::Matrix<S, R, C>& a,
+                         const Eigen::Matrix<S, R, 1>& r, Eigen::Matrix<S, C, 1>& x) noexcept {
+  Eigen::Matrix<S, C, R> p;
+  const Info<S> info = policy.compute(a, p);
+  parallax::detail::mul(p, r, x);
+  return info;
 }
 
 /// The policy `impl(Â, e, out)` on the equilibrated matrix. `impl` writes A⁺ in the units of
@@ -274,6 +320,16 @@ class DampedLeastSquares {
         });
   }
 
+  /// x = A⁺ r for a tall A without forming A⁺: V diag(w) Vᵀ (Aᵀ r). The same A⁺ as `compute`,
+  /// applied in another order (so equal to rounding); `Info` is the same.
+  template <class S, int R, int C>
+  Info<S> solve(const Eigen::Matrix<S, R, C>& a, const Eigen::Matrix<S, R, 1>& r,
+                Eigen::Matrix<S, C, 1>& x) const noexcept {
+    Eigen::Matrix<S, C, C> gram;
+    if (detail::safe_tall_gram(a, gram)) return solve_with_gram(a, gram, r, x);
+    return detail::solve_by_forming(*this, a, r, x);
+  }
+
   /// The policy on A = 2^e · `a` (detail::equilibrated): μ and ε act as 2^−e μ, 2^−e ε on `a`.
   template <class S, int R, int C>
   Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e,
@@ -286,10 +342,49 @@ class DampedLeastSquares {
     } else {
       parallax::detail::gram_nt(a, gram);
     }
+    Eigen::Matrix<S, K, K> v;
+    Eigen::Matrix<S, K, 1> w;
+    Info<S> info = spectrum(gram, e, v, w);
+    Eigen::Matrix<S, K, K> vw, inner;
+    for (int j = 0; j < K; ++j)
+      for (int i = 0; i < K; ++i) vw(i, j) = v(i, j) * w(j);
+    parallax::detail::mul_nt(vw, v, inner);  // V diag(w) Vᵀ
+    if constexpr (kTall) {
+      parallax::detail::mul_nt(inner, a, a_pinv);
+    } else {
+      parallax::detail::mul_tn(a, inner, a_pinv);
+    }
+    if (!all_finite(a_pinv)) {  // an undamped A⁺ beyond the range
+      a_pinv.setZero();
+      info.status = Status::degenerate;
+    }
+    return info;
+  }
+
+  /// `solve` for a tall A inside the safe range (e = 0), its Gram matrix already formed.
+  template <class S, int R, int C>
+  Info<S> solve_with_gram(const Eigen::Matrix<S, R, C>& a, const Eigen::Matrix<S, C, C>& gram,
+                          const Eigen::Matrix<S, R, 1>& r,
+                          Eigen::Matrix<S, C, 1>& x) const noexcept {
+    Eigen::Matrix<S, C, C> v;
+    Eigen::Matrix<S, C, 1> w, y, t;
+    const Info<S> info = spectrum(gram, 0, v, w);
+    parallax::detail::mul_tn(a, r, y);  // Aᵀ r
+    parallax::detail::mul_tn(v, y, t);  // Vᵀ Aᵀ r
+    for (int i = 0; i < C; ++i) t(i) *= w(i);
+    parallax::detail::mul(v, t, x);
+    return info;
+  }
+
+ private:
+  /// The eigen-decomposition G = V diag(λ) Vᵀ of the Gram matrix of Â (A = 2^e Â) and the
+  /// weights w of A⁺ = V diag(w) Vᵀ Âᵀ, in the units of A; the Info of A.
+  template <class S, int K>
+  Info<S> spectrum(const Eigen::Matrix<S, K, K>& gram, int e, Eigen::Matrix<S, K, K>& v,
+                   Eigen::Matrix<S, K, 1>& w) const noexcept {
     // Cyclic Jacobi (parallax::detail::symmetric_eigen): Eigen's SelfAdjointEigenSolver costs
     // seconds of compile time per unit at 6 × 6 (docs/performance.md, "Build cost").
     Eigen::Matrix<S, K, 1> lambda;
-    Eigen::Matrix<S, K, K> v;
     parallax::detail::symmetric_eigen(gram, lambda, v);
     lambda = lambda.cwiseMax(S(0));  // σ²
     const Eigen::Matrix<S, K, 1> sigma = lambda.cwiseSqrt();
@@ -309,29 +404,14 @@ class DampedLeastSquares {
     // w′ = 1/(2^e λ̂ + 2^−e μ²) damped, 1/(2^e λ̂) undamped — each term representable, so
     // a tiny A under a large damping gives ≈ Aᵀ/μ², not 0.
     const S mu2 = std::ldexp(mu_max * mu_max * f, -e);  // 2^−e μ²; +inf: w′ = 0
-    Eigen::Matrix<S, K, 1> w;
     for (int i = 0; i < K; ++i) {
       const S lam = std::ldexp(lambda(i), e);
       w(i) = f > S(0) ? S(1) / (lam + mu2) : (sigma(i) > rel * info.sigma_max ? S(1) / lam : S(0));
     }
-    Eigen::Matrix<S, K, K> vw, inner;
-    for (int j = 0; j < K; ++j)
-      for (int i = 0; i < K; ++i) vw(i, j) = v(i, j) * w(j);
-    parallax::detail::mul_nt(vw, v, inner);  // V diag(w) Vᵀ
-    if constexpr (kTall) {
-      parallax::detail::mul_nt(inner, a, a_pinv);
-    } else {
-      parallax::detail::mul_tn(a, inner, a_pinv);
-    }
     info.status = info.rank < K ? Status::degenerate : Status::ok;
-    if (!all_finite(a_pinv)) {  // an undamped A⁺ beyond the range
-      a_pinv.setZero();
-      info.status = Status::degenerate;
-    }
     return info;
   }
 
- private:
   double damping_;
   double activation_;
   double threshold_;
@@ -451,7 +531,67 @@ class Guarded {
         });
   }
 
+  /// x = A⁺ r for a tall A without forming A⁺ — what a law needs, since every v = L̂⁺ r: on
+  /// the fast path C⁻ᵀ (C⁻¹ (Aᵀ r)) with the C⁻¹ the certificate forms anyway (2K² + RK
+  /// products instead of the K²R of A⁺ itself). The same A⁺ as `compute` applied in another
+  /// order, so equal to rounding, with the same `Info`; the range check reads the Gram
+  /// diagonal instead of a pass over A (detail::gram_in_safe_range).
+  template <class S, int R, int C>
+  Info<S> solve(const Eigen::Matrix<S, R, C>& a, const Eigen::Matrix<S, R, 1>& r,
+                Eigen::Matrix<S, C, 1>& x) const noexcept {
+    Eigen::Matrix<S, C, C> gram;
+    if (!detail::safe_tall_gram(a, gram)) return detail::solve_by_forming(*this, a, r, x);
+    Eigen::Matrix<S, C, C> ci;
+    Info<S> info;
+    if (!certify(gram, 0, ci, info)) return fallback_.solve_with_gram(a, gram, r, x);
+    Eigen::Matrix<S, C, 1> y, z;
+    parallax::detail::mul_tn(a, r, y);  // Aᵀ r
+    for (int i = 0; i < C; ++i) {       // z = C⁻¹ y (lower triangular)
+      S sum = S(0);
+      for (int k = 0; k <= i; ++k) sum += ci(i, k) * y(k);
+      z(i) = sum;
+    }
+    for (int i = 0; i < C; ++i) {  // x = C⁻ᵀ z (upper triangular)
+      S sum = S(0);
+      for (int k = i; k < C; ++k) sum += ci(k, i) * z(k);
+      x(i) = sum;
+    }
+    return info;
+  }
+
  private:
+  /// The fast path's test on the Gram matrix of Â (A = 2^e Â): true, with C⁻¹ (G = C Cᵀ) and
+  /// the bounds in `info`, when σ_min ≥ ε is proven.
+  template <class S, int K>
+  bool certify(const Eigen::Matrix<S, K, K>& gram, int e, Eigen::Matrix<S, K, K>& ci,
+               Info<S>& info) const noexcept {
+    // G = C Cᵀ (C lower triangular), C⁻¹ by forward substitution, G⁻¹ = C⁻ᵀ C⁻¹ and
+    // trace(G⁻¹) = ‖C⁻¹‖²_F — by hand (parallax::detail): Eigen's LLT and its triangular
+    // solve take blocked paths that are slower at 6 × 6 and cost seconds to compile.
+    Eigen::Matrix<S, K, K> c = gram;
+    if (!parallax::detail::cholesky_in_place(c)) return false;
+    parallax::detail::lower_inverse(c, ci);
+    S tr_inv = S(0), tr = S(0);
+    for (int j = 0; j < K; ++j) {
+      tr += gram(j, j);
+      for (int i = j; i < K; ++i) tr_inv += ci(i, j) * ci(i, j);
+    }
+    if (!(tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr))) return false;
+    const S rel = detail::gram_rank_cut<S>(fallback_.threshold());
+    const S sigma_lb = S(1) / std::sqrt(tr_inv);
+    const S sigma_ub = std::sqrt(tr);
+    if (!(sigma_lb >= std::ldexp(static_cast<S>(fallback_.activation()), -e) &&
+          sigma_lb > rel * sigma_ub))
+      return false;
+    info.status = Status::ok;
+    info.rank = K;
+    info.sigma_min = sigma_lb;
+    info.sigma_max = sigma_ub;
+    info.condition = sigma_ub / sigma_lb;
+    info.damping = S(0);
+    return true;
+  }
+
   template <class S, int R, int C>
   Info<S> impl(const Eigen::Matrix<S, R, C>& a, int e,
                Eigen::Matrix<S, C, R>& a_pinv) const noexcept {
@@ -465,44 +605,20 @@ class Guarded {
     } else {
       parallax::detail::gram_nt(a, gram);
     }
-    // G = C Cᵀ (C lower triangular), C⁻¹ by forward substitution, G⁻¹ = C⁻ᵀ C⁻¹ and
-    // trace(G⁻¹) = ‖C⁻¹‖²_F — by hand (parallax::detail): Eigen's LLT and its triangular
-    // solve take blocked paths that are slower at 6 × 6 and cost seconds to compile.
-    Eigen::Matrix<S, K, K> c = gram;
-    if (parallax::detail::cholesky_in_place(c)) {
-      Eigen::Matrix<S, K, K> ci;
-      parallax::detail::lower_inverse(c, ci);
-      S tr_inv = S(0), tr = S(0);
-      for (int j = 0; j < K; ++j) {
-        tr += gram(j, j);
-        for (int i = j; i < K; ++i) tr_inv += ci(i, j) * ci(i, j);
-      }
-      const S rel = detail::gram_rank_cut<S>(fallback_.threshold());
-      if (tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr)) {
-        const S sigma_lb = S(1) / std::sqrt(tr_inv);
-        const S sigma_ub = std::sqrt(tr);
-        if (sigma_lb >= std::ldexp(static_cast<S>(fallback_.activation()), -e) &&
-            sigma_lb > rel * sigma_ub) {
-          Eigen::Matrix<S, K, K> inv;
-          parallax::detail::gram_tn(ci, inv);  // G⁻¹ = C⁻ᵀ C⁻¹
-          if constexpr (kTall) {
-            parallax::detail::mul_nt(inv, a, a_pinv);
-          } else {
-            parallax::detail::mul_tn(a, inv, a_pinv);
-          }
-          // Finite by construction: |A_ij| ≤ σ_ub and |G⁻¹_ij| ≤ 1/σ_lb², so every entry of
-          // G⁻¹Aᵀ is at most K σ_ub/σ_lb² < K/(rel² σ_ub) — with σ_ub ≥ ε, no overflow.
-          Info<S> info;
-          info.rank = K;
-          info.sigma_min = sigma_lb;
-          info.sigma_max = sigma_ub;
-          info.condition = sigma_ub / sigma_lb;
-          detail::unscale<S, R, C>(a_pinv, e, info);
-          return info;
-        }
-      }
+    Eigen::Matrix<S, K, K> ci;
+    Info<S> info;
+    if (!certify(gram, e, ci, info)) return fallback_.impl(a, e, a_pinv);
+    Eigen::Matrix<S, K, K> inv;
+    parallax::detail::gram_tn(ci, inv);  // G⁻¹ = C⁻ᵀ C⁻¹
+    if constexpr (kTall) {
+      parallax::detail::mul_nt(inv, a, a_pinv);
+    } else {
+      parallax::detail::mul_tn(a, inv, a_pinv);
     }
-    return fallback_.impl(a, e, a_pinv);
+    // Finite by construction: |A_ij| ≤ σ_ub and |G⁻¹_ij| ≤ 1/σ_lb², so every entry of
+    // G⁻¹Aᵀ is at most K σ_ub/σ_lb² < K/(rel² σ_ub) — with σ_ub ≥ ε, no overflow.
+    detail::unscale<S, R, C>(a_pinv, e, info);
+    return info;
   }
 
   static void check(double damping, double activation) {
@@ -516,5 +632,27 @@ class Guarded {
   }
   DampedLeastSquares fallback_;
 };
+
+/// Whether a pseudo-inverse policy applies A⁺ to a vector without forming it (`solve`).
+template <class P, class S, int R, int C, class = void>
+struct has_solve : std::false_type {};
+template <class P, class S, int R, int C>
+struct has_solve<
+    P, S, R, C,
+    std::void_t<decltype(std::declval<const P&>().solve(
+        std::declval<const Eigen::Matrix<S, R, C>&>(),
+        std::declval<const Eigen::Matrix<S, R, 1>&>(), std::declval<Eigen::Matrix<S, C, 1>&>()))>>
+    : std::true_type {};
+
+/// x = A⁺ r by any policy: its `solve` when it has one, else A⁺ from `compute` times r.
+template <class Policy, class S, int R, int C>
+Info<S> solve(const Policy& policy, const Eigen::Matrix<S, R, C>& a,
+              const Eigen::Matrix<S, R, 1>& r, Eigen::Matrix<S, C, 1>& x) noexcept {
+  if constexpr (has_solve<Policy, S, R, C>::value) {
+    return policy.solve(a, r, x);
+  } else {
+    return detail::solve_by_forming(policy, a, r, x);
+  }
+}
 
 }  // namespace parallax::pinv

@@ -55,55 +55,92 @@ struct Midpoint {
   Vec3<S> cl, cr, dl, dr, w0;
   S a, b, c, d, e, denom, s, t;
   Status status = Status::degenerate;
+  /// A failed midpoint: everything zero but the status.
+  static Midpoint failed(Status why) noexcept {
+    Midpoint m;
+    m.cl.setZero();
+    m.cr.setZero();
+    m.dl.setZero();
+    m.dr.setZero();
+    m.w0.setZero();
+    m.a = m.b = m.c = m.d = m.e = m.denom = m.s = m.t = S(0);
+    m.status = why;
+    return m;
+  }
+};
+
+/// What the midpoint needs of the rig alone, formed once for all the points of one rig: the
+/// optical centres in {S} (c_c = −Rᵀ t for c_T_s = [R t]) and their difference. `status` is
+/// non_finite_input for a non-finite rig, invalid_argument for coincident centres (closer than
+/// `StereoRig::min_baseline`, e.g. a default-constructed rig), else ok.
+template <class S>
+struct RayOrigins {
+  Vec3<S> cl, cr, w0;
+  Status status = Status::invalid_argument;
 };
 
 template <class S>
-Midpoint<S> midpoint(const StereoRig<S>& rig, const Vec2<S>& xy_l, const Vec2<S>& xy_r,
-                     S min_depth) noexcept {
-  Midpoint<S> m;
-  if (!all_finite(xy_l) || !all_finite(xy_r) || !all_finite(rig.left_T_sensor.matrix()) ||
-      !all_finite(rig.right_T_sensor.matrix())) {
-    m.status = Status::non_finite_input;
-    return m;
+RayOrigins<S> ray_origins(const StereoRig<S>& rig) noexcept {
+  RayOrigins<S> o;
+  if (!all_finite(rig.left_T_sensor.matrix()) || !all_finite(rig.right_T_sensor.matrix())) {
+    o.status = Status::non_finite_input;
+    return o;
   }
-  // Ray of camera c in {S}: c_c + λ d_c with d_c = s_R_c (x, y, 1); λ is the depth in camera c.
-  // With c_T_s = [R t]: s_R_c = Rᵀ and c_c = −Rᵀ t. Scalar loops (build cost).
   const Eigen::Matrix<S, 4, 4>& ml = rig.left_T_sensor.matrix();
   const Eigen::Matrix<S, 4, 4>& mr = rig.right_T_sensor.matrix();
   for (int i = 0; i < 3; ++i) {
-    m.cl(i) = -(ml(0, i) * ml(0, 3) + ml(1, i) * ml(1, 3) + ml(2, i) * ml(2, 3));
-    m.cr(i) = -(mr(0, i) * mr(0, 3) + mr(1, i) * mr(1, 3) + mr(2, i) * mr(2, 3));
+    o.cl(i) = -(ml(0, i) * ml(0, 3) + ml(1, i) * ml(1, 3) + ml(2, i) * ml(2, 3));
+    o.cr(i) = -(mr(0, i) * mr(0, 3) + mr(1, i) * mr(1, 3) + mr(2, i) * mr(2, 3));
+    o.w0(i) = o.cl(i) - o.cr(i);
+  }
+  const S bmin = StereoRig<S>::min_baseline();
+  const S w2 = o.w0(0) * o.w0(0) + o.w0(1) * o.w0(1) + o.w0(2) * o.w0(2);
+  o.status = w2 >= bmin * bmin ? Status::ok : Status::invalid_argument;
+  return o;
+}
+
+/// The midpoint of one pair on a rig whose `origins` are ok (the rig is then finite).
+template <class S>
+Midpoint<S> midpoint(const StereoRig<S>& rig, const RayOrigins<S>& origins, const Vec2<S>& xy_l,
+                     const Vec2<S>& xy_r, S min_depth) noexcept {
+  if (!all_finite(xy_l) || !all_finite(xy_r)) return Midpoint<S>::failed(Status::non_finite_input);
+  Midpoint<S> m;
+  // Ray of camera c in {S}: c_c + λ d_c with d_c = s_R_c (x, y, 1); λ is the depth in camera c.
+  // With c_T_s = [R t]: s_R_c = Rᵀ. Scalar loops (build cost).
+  const Eigen::Matrix<S, 4, 4>& ml = rig.left_T_sensor.matrix();
+  const Eigen::Matrix<S, 4, 4>& mr = rig.right_T_sensor.matrix();
+  m.cl = origins.cl;
+  m.cr = origins.cr;
+  m.w0 = origins.w0;
+  for (int i = 0; i < 3; ++i) {
     m.dl(i) = ml(0, i) * xy_l(0) + ml(1, i) * xy_l(1) + ml(2, i);
     m.dr(i) = mr(0, i) * xy_r(0) + mr(1, i) * xy_r(1) + mr(2, i);
-    m.w0(i) = m.cl(i) - m.cr(i);
   }
   const auto dot = [](const Vec3<S>& u, const Vec3<S>& w) {
     return u(0) * w(0) + u(1) * w(1) + u(2) * w(2);
   };
-  // Coincident centres (a default-constructed rig): no baseline, so no rig to triangulate with.
-  const S bmin = StereoRig<S>::min_baseline();
-  if (!(dot(m.w0, m.w0) >= bmin * bmin)) {
-    m.status = Status::invalid_argument;
-    return m;
-  }
   m.a = dot(m.dl, m.dl);
   m.b = dot(m.dl, m.dr);
   m.c = dot(m.dr, m.dr);
   m.d = dot(m.dl, m.w0);
   m.e = dot(m.dr, m.w0);
   m.denom = m.a * m.c - m.b * m.b;  // |d_l|² |d_r|² sin²(angle)
-  if (!(m.denom > parallel_ray_tolerance<S>() * m.a * m.c)) {
-    m.status = Status::degenerate;
-    return m;
-  }
+  if (!(m.denom > parallel_ray_tolerance<S>() * m.a * m.c))
+    return Midpoint<S>::failed(Status::degenerate);
   m.s = (m.b * m.e - m.c * m.d) / m.denom;
   m.t = (m.a * m.e - m.b * m.d) / m.denom;
-  if (!(m.s > min_depth) || !(m.t > min_depth)) {
-    m.status = Status::behind_camera;
-    return m;
-  }
+  if (!(m.s > min_depth) || !(m.t > min_depth)) return Midpoint<S>::failed(Status::behind_camera);
   m.status = Status::ok;
   return m;
+}
+
+template <class S>
+Midpoint<S> midpoint(const StereoRig<S>& rig, const Vec2<S>& xy_l, const Vec2<S>& xy_r,
+                     S min_depth) noexcept {
+  if (!all_finite(xy_l) || !all_finite(xy_r)) return Midpoint<S>::failed(Status::non_finite_input);
+  const RayOrigins<S> o = ray_origins(rig);
+  if (o.status != Status::ok) return Midpoint<S>::failed(o.status);
+  return midpoint(rig, o, xy_l, xy_r, min_depth);
 }
 
 template <class S>
@@ -113,6 +150,32 @@ Triangulation<S> invalid(Status st) noexcept {
   return t;
 }
 
+}  // namespace detail
+
+namespace detail {
+/// `triangulate` from its midpoint.
+template <class S>
+Triangulation<S> triangulate_from(const Midpoint<S>& m, S max_residual) noexcept {
+  if (m.status != Status::ok) return invalid<S>(m.status);
+  Triangulation<S> out;
+  S gap2 = S(0);
+  for (int i = 0; i < 3; ++i) {
+    const S pl = m.cl(i) + m.s * m.dl(i), pr = m.cr(i) + m.t * m.dr(i);
+    out.point(i) = S(0.5) * (pl + pr);
+    gap2 += (pl - pr) * (pl - pr);
+  }
+  if (!all_finite(out.point) || !is_finite(gap2)) return invalid<S>(Status::degenerate);
+  const S residual = std::sqrt(gap2) / (S(0.5) * (m.s + m.t));
+  if (!(residual <= max_residual)) {  // also refuses a NaN max_residual
+    Triangulation<S> bad = invalid<S>(Status::outlier);
+    bad.residual = is_finite(residual) ? residual : std::numeric_limits<S>::max();
+    return bad;
+  }
+  out.residual = residual;
+  out.valid = true;
+  out.status = Status::ok;
+  return out;
+}
 }  // namespace detail
 
 /// Triangulates one point seen at ideal normalized coordinates `xy_left`, `xy_right` by a
@@ -137,26 +200,8 @@ template <class S>
 Triangulation<S> triangulate(const StereoRig<S>& rig, const Vec2<S>& xy_left,
                              const Vec2<S>& xy_right, S min_depth = S(1e-6),
                              S max_residual = std::numeric_limits<S>::infinity()) noexcept {
-  const detail::Midpoint<S> m = detail::midpoint(rig, xy_left, xy_right, min_depth);
-  if (m.status != Status::ok) return detail::invalid<S>(m.status);
-  Triangulation<S> out;
-  S gap2 = S(0);
-  for (int i = 0; i < 3; ++i) {
-    const S pl = m.cl(i) + m.s * m.dl(i), pr = m.cr(i) + m.t * m.dr(i);
-    out.point(i) = S(0.5) * (pl + pr);
-    gap2 += (pl - pr) * (pl - pr);
-  }
-  if (!all_finite(out.point) || !is_finite(gap2)) return detail::invalid<S>(Status::degenerate);
-  const S residual = std::sqrt(gap2) / (S(0.5) * (m.s + m.t));
-  if (!(residual <= max_residual)) {  // also refuses a NaN max_residual
-    Triangulation<S> bad = detail::invalid<S>(Status::outlier);
-    bad.residual = is_finite(residual) ? residual : std::numeric_limits<S>::max();
-    return bad;
-  }
-  out.residual = residual;
-  out.valid = true;
-  out.status = Status::ok;
-  return out;
+  return detail::triangulate_from(detail::midpoint(rig, xy_left, xy_right, min_depth),
+                                  max_residual);
 }
 
 /// First-order covariance of `triangulate`'s point: `Σ = J diag(σ²) Jᵀ`, with J its exact
@@ -359,8 +404,25 @@ struct Triangulated {
   template <class S>
   Status point(const StereoRig<S>& rig, const Vec2<S>& xy_left, const Vec2<S>& xy_right,
                Vec3<S>& p) const noexcept {
-    const Triangulation<S> t = triangulate(rig, xy_left, xy_right, static_cast<S>(min_depth),
-                                           static_cast<S>(max_residual));
+    return result(triangulate(rig, xy_left, xy_right, static_cast<S>(min_depth),
+                              static_cast<S>(max_residual)),
+                  p);
+  }
+  /// `point` for one of several pairs on the same rig, its `origins` formed once
+  /// (`parallax::detail::ray_origins(rig)`, status ok). The same arithmetic, the same result.
+  template <class S>
+  Status point(const StereoRig<S>& rig, const parallax::detail::RayOrigins<S>& origins,
+               const Vec2<S>& xy_left, const Vec2<S>& xy_right, Vec3<S>& p) const noexcept {
+    return result(
+        parallax::detail::triangulate_from(
+            parallax::detail::midpoint(rig, origins, xy_left, xy_right, static_cast<S>(min_depth)),
+            static_cast<S>(max_residual)),
+        p);
+  }
+
+ private:
+  template <class S>
+  static Status result(const Triangulation<S>& t, Vec3<S>& p) noexcept {
     if (!t.valid)
       return t.status == Status::non_finite_input || t.status == Status::outlier
                  ? t.status

@@ -45,9 +45,12 @@ void lower_inverse(const Eigen::Matrix<S, K, K>& c, Eigen::Matrix<S, K, K>& ci) 
   ci.setZero();
   // K divisions, not K(K+1)/2: each row multiplies by its diagonal's reciprocal (a division
   // costs several multiplications).
+  // Row by row: the entries of one row depend only on the rows above, not on each other, so
+  // their sums run side by side instead of as one chain per column (the same sums, in the
+  // same order, as column by column).
   for (int j = 0; j < K; ++j) ci(j, j) = S(1) / c(j, j);
-  for (int j = 0; j < K; ++j) {
-    for (int i = j + 1; i < K; ++i) {
+  for (int i = 1; i < K; ++i) {
+    for (int j = 0; j < i; ++j) {
       S sum = S(0);
       for (int k = j; k < i; ++k) sum += c(i, k) * ci(k, j);
       ci(i, j) = -sum * ci(i, i);

@@ -33,8 +33,18 @@ Status camera_rows(const Pose<S>& c_T_s, const Mat6<S>& c_V_s, const Vec3<S>& p_
     rows.setZero();
     return Status::behind_camera;
   }
+  // point_interaction(X/Z, Y/Z, Z) with one division: x = X · (1/Z).
+  const S z = p_c.z(), iz = S(1) / z, x = p_c.x() * iz, y = p_c.y() * iz;
+  Status st = Status::ok;
+  if (!is_finite(x) || !is_finite(y) || z != z)
+    st = Status::non_finite_input;
+  else if (!(z >= min_interaction_depth<S>()) || !is_finite(z) || !is_finite(iz))
+    st = Status::invalid_depth;
   Eigen::Matrix<S, 2, 6> l;
-  const Status st = point_interaction(p_c.x() / p_c.z(), p_c.y() / p_c.z(), p_c.z(), l);
+  if (st == Status::ok) {
+    point_rows(x, y, iz, l);
+    if (!all_finite(l)) st = Status::non_finite_input;  // x², xy or x/Z overflowed
+  }
   if (st != Status::ok) {
     rows.setZero();
     return st;
@@ -48,6 +58,28 @@ Status camera_rows(const Pose<S>& c_T_s, const Mat6<S>& c_V_s, const Vec3<S>& p_
                        l(i, 2) * c_V_s(2, 3 + j) + l(i, 3) * c_V_s(3, 3 + j) +
                        l(i, 4) * c_V_s(4, 3 + j) + l(i, 5) * c_V_s(5, 3 + j);
     }
+  }
+  return Status::ok;
+}
+
+/// `stereo_point_interaction` of N finite points on a finite rig, the cameras' velocity twists
+/// given.
+template <class S, int N>
+Status stereo_rows(const StereoRig<S>& rig, const Mat6<S>& l_V_s, const Mat6<S>& r_V_s,
+                   const Points<S, N>& p_sensor, Eigen::Matrix<S, 4 * N, 6>& l) noexcept {
+  Eigen::Matrix<S, 2, 6> rows;
+  for (int i = 0; i < N; ++i) {
+    const Vec3<S> p = p_sensor.col(i);
+    Status st = detail::camera_rows(rig.left_T_sensor, l_V_s, p, rows);
+    if (st == Status::ok) {
+      l.template middleRows<2>(4 * i) = rows;
+      st = detail::camera_rows(rig.right_T_sensor, r_V_s, p, rows);
+    }
+    if (st != Status::ok) {
+      l.setZero();
+      return st;
+    }
+    l.template middleRows<2>(4 * i + 2) = rows;
   }
   return Status::ok;
 }
@@ -87,23 +119,8 @@ Status stereo_point_interaction(const StereoRig<S>& rig, const Points<S, N>& p_s
     l.setZero();
     return Status::non_finite_input;
   }
-  const Mat6<S> l_V_s = velocity_twist(rig.left_T_sensor);
-  const Mat6<S> r_V_s = velocity_twist(rig.right_T_sensor);
-  Eigen::Matrix<S, 2, 6> rows;
-  for (int i = 0; i < N; ++i) {
-    const Vec3<S> p = p_sensor.col(i);
-    Status st = detail::camera_rows(rig.left_T_sensor, l_V_s, p, rows);
-    if (st == Status::ok) {
-      l.template middleRows<2>(4 * i) = rows;
-      st = detail::camera_rows(rig.right_T_sensor, r_V_s, p, rows);
-    }
-    if (st != Status::ok) {
-      l.setZero();
-      return st;
-    }
-    l.template middleRows<2>(4 * i + 2) = rows;
-  }
-  return Status::ok;
+  return detail::stereo_rows(rig, velocity_twist(rig.left_T_sensor),
+                             velocity_twist(rig.right_T_sensor), p_sensor, l);
 }
 
 /// The parallel rig's closed form (eq 2.45) from the measured normalized features of one

@@ -75,6 +75,12 @@ struct StereoPoints : Feature<StereoPoints<S, N>> {
   Status interaction(const depth::Triangulated& d, const Eigen::Matrix<S, 4 * N, 1>& s,
                      const std::array<bool, static_cast<std::size_t>(N)>& used,
                      Eigen::Matrix<S, 4 * N, 6>& l) const noexcept {
+    // The rig is checked and its optical centres formed once for all N points.
+    const parallax::detail::RayOrigins<S> origins = parallax::detail::ray_origins(rig);
+    if (origins.status != Status::ok) {
+      l.setZero();
+      return origins.status == Status::non_finite_input ? origins.status : Status::invalid_depth;
+    }
     Points<S, N> p;
     for (int i = 0; i < N; ++i) {
       if (!used[i]) {
@@ -82,15 +88,16 @@ struct StereoPoints : Feature<StereoPoints<S, N>> {
         continue;
       }
       Vec3<S> pi;
-      const Status st = d.point(rig, Vec2<S>(s.template segment<2>(4 * i)),
+      const Status st = d.point(rig, origins, Vec2<S>(s.template segment<2>(4 * i)),
                                 Vec2<S>(s.template segment<2>(4 * i + 2)), pi);
       if (st != Status::ok) {
         l.setZero();
         return st;
       }
-      p.col(i) = pi;
+      p.col(i) = pi;  // finite: triangulation refuses a non-finite point
     }
-    const Status st = stereo_point_interaction<S, N>(rig, p, l);
+    const Status st = parallax::detail::stereo_rows<S, N>(rig, velocity_twist(rig.left_T_sensor),
+                                                          velocity_twist(rig.right_T_sensor), p, l);
     for (int i = 0; i < N; ++i)
       if (!used[i]) l.template middleRows<4>(4 * i).setZero();
     return st;

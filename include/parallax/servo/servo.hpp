@@ -223,15 +223,26 @@ class Servo {
     if (n_used < kPoints)
       for (int i = 0; i < kPoints; ++i)
         if (!used_[i]) group_rows(st.interaction, i).setZero();
-    st.pinv = config_.pinv.compute(st.interaction, st.pseudo_inverse);
+    const S dt = have_last_ ? t_now - last_update_ : S(0);
+    const control::LawInput<S, kDim> in{st.error, st.interaction, st.pseudo_inverse,
+                                        dt,       st.twist,       st.target_velocity};
+    Twist<S> cmd;
+    if constexpr (control::has_feature_velocity<Law, S, kDim>::value) {
+      // v = L̂⁺ r without forming L̂⁺; state() forms it when asked. A failure below resets
+      // the law's memory, so advancing it first changes nothing.
+      const Eigen::Matrix<S, kDim, 1> r = config_.law.feature_velocity(in, memory_);
+      st.pinv = pinv::solve(config_.pinv, st.interaction, r, cmd);
+      pinv_pending_ = true;
+    } else {
+      st.pinv = config_.pinv.compute(st.interaction, st.pseudo_inverse);
+      pinv_pending_ = false;
+    }
     if (st.pinv.status == Status::non_finite_input ||
         (st.pinv.status == Status::degenerate && !(st.pinv.damping > S(0)))) {
       return fail(st.pinv.status, twist);
     }
-    const S dt = have_last_ ? t_now - last_update_ : S(0);
-    const control::LawInput<S, kDim> in{st.error, st.interaction, st.pseudo_inverse,
-                                        dt,       st.twist,       st.target_velocity};
-    const Twist<S> cmd = config_.law.compute(in, memory_);
+    if constexpr (!control::has_feature_velocity<Law, S, kDim>::value)
+      cmd = config_.law.compute(in, memory_);
     if (!all_finite(cmd)) return fail(Status::non_finite_input, twist);
     twist = cmd;
     st.twist = cmd;
@@ -255,8 +266,16 @@ class Servo {
     return Status::ok;
   }
 
-  /// Everything the last `update` computed.
-  const ServoState<S, kDim, kMeasurementDim>& state() const noexcept { return state_; }
+  /// Everything the last `update` computed. L̂⁺ (`pseudo_inverse`) is formed here, on the
+  /// first call after an `update` whose law applies L̂⁺ by a solve (control::LawInput): a
+  /// servo that never asks for it never pays for it. Not safe to call from two threads at once.
+  const ServoState<S, kDim, kMeasurementDim>& state() const noexcept {
+    if (pinv_pending_) {
+      (void)config_.pinv.compute(state_.interaction, state_.pseudo_inverse);
+      pinv_pending_ = false;
+    }
+    return state_;
+  }
   const Config& config() const noexcept { return config_; }
   const PredictorRuntime& predictor() const noexcept { return predictor_; }
   /// L* at the desired features (zero unless the choice needs it).
@@ -339,7 +358,9 @@ class Servo {
   Config config_;
   PredictorRuntime predictor_;
   typename Law::template Memory<S, kDim> memory_;
-  ServoState<S, kDim, kMeasurementDim> state_;
+  mutable ServoState<S, kDim, kMeasurementDim> state_;
+  mutable bool pinv_pending_ =
+      false;  ///< state_.pseudo_inverse not yet formed for state_.interaction
   Eigen::Matrix<S, kDim, 6> current_l_ = Eigen::Matrix<S, kDim, 6>::Zero();
   Eigen::Matrix<S, kDim, 6> desired_l_ = Eigen::Matrix<S, kDim, 6>::Zero();
   Measurement desired_m_ = Measurement::Zero();
