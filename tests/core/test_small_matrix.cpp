@@ -10,15 +10,15 @@
 
 namespace {
 
-using parallax::detail::cholesky_in_place;
 using parallax::detail::gram_nt;
 using parallax::detail::gram_tn;
-using parallax::detail::lower_inverse;
+using parallax::detail::ldlt_in_place;
 using parallax::detail::mul;
 using parallax::detail::mul_nt;
 using parallax::detail::mul_tn;
 using parallax::detail::symmetric_eigen;
 using parallax::detail::thin_svd;
+using parallax::detail::unit_lower_inverse;
 
 template <class S, int K>
 Eigen::Matrix<S, K, K> random_orthogonal(std::mt19937_64& gen) {
@@ -170,36 +170,43 @@ TEST(SmallMatrix, JacobiEigenOfDiagonalAndZeroMatrices) {
   EXPECT_EQ(lambda, d.diagonal());
 }
 
-TEST(SmallMatrix, CholeskyAndTriangularInverseOfSpdMatrices) {
+TEST(SmallMatrix, LdltAndUnitTriangularInverseOfSpdMatrices) {
   std::mt19937_64 gen(5);
   std::normal_distribution<double> n(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
     Eigen::Matrix<double, 9, 6> a;
     for (int i = 0; i < a.size(); ++i) a(i) = n(gen);
     const Eigen::Matrix<double, 6, 6> g = a.transpose() * a;  // SPD with probability 1
-    Eigen::Matrix<double, 6, 6> c = g;
-    ASSERT_TRUE(cholesky_in_place(c));
-    EXPECT_TRUE(c.isLowerTriangular());
-    EXPECT_LE((c * c.transpose() - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
-    Eigen::Matrix<double, 6, 6> ci;
-    lower_inverse(c, ci);
-    EXPECT_TRUE(ci.isLowerTriangular());
-    EXPECT_LE((ci * c - Eigen::Matrix<double, 6, 6>::Identity()).cwiseAbs().maxCoeff(), 1e-10);
+    Eigen::Matrix<double, 6, 6> f = g;
+    Eigen::Matrix<double, 6, 1> inv_d;
+    ASSERT_TRUE(ldlt_in_place(f, inv_d));
+    Eigen::Matrix<double, 6, 6> l = Eigen::Matrix<double, 6, 6>::Identity();
+    for (int j = 0; j < 6; ++j)
+      for (int i = j + 1; i < 6; ++i) l(i, j) = f(i, j);
+    const Eigen::Matrix<double, 6, 6> d = inv_d.cwiseInverse().asDiagonal();
+    EXPECT_LE((l * d * l.transpose() - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
+    EXPECT_TRUE((inv_d.array() > 0).all());
+    Eigen::Matrix<double, 6, 6> li;
+    unit_lower_inverse(f, li);  // reads only the strict lower triangle
+    EXPECT_TRUE(li.isLowerTriangular());
+    EXPECT_EQ(li.diagonal(), (Eigen::Matrix<double, 6, 1>::Ones()));
+    EXPECT_LE((li * l - Eigen::Matrix<double, 6, 6>::Identity()).cwiseAbs().maxCoeff(), 1e-10);
   }
 }
 
-TEST(SmallMatrix, CholeskyRefusesIndefiniteSingularAndNonFinite) {
+TEST(SmallMatrix, LdltRefusesIndefiniteSingularAndNonFinite) {
   Eigen::Matrix<double, 3, 3> m;
+  Eigen::Matrix<double, 3, 1> inv_d;
   m << 1, 2, 0, 2, 1, 0, 0, 0, 1;  // eigenvalues 3, −1, 1
-  EXPECT_FALSE(cholesky_in_place(m));
+  EXPECT_FALSE(ldlt_in_place(m, inv_d));
   m << 1, 1, 0, 1, 1, 0, 0, 0, 1;  // singular
-  EXPECT_FALSE(cholesky_in_place(m));
+  EXPECT_FALSE(ldlt_in_place(m, inv_d));
   m = Eigen::Matrix<double, 3, 3>::Identity();
   m(1, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(cholesky_in_place(m));
+  EXPECT_FALSE(ldlt_in_place(m, inv_d));
   m = Eigen::Matrix<double, 3, 3>::Identity();
   m(2, 2) = std::numeric_limits<double>::infinity();
-  EXPECT_FALSE(cholesky_in_place(m));
+  EXPECT_FALSE(ldlt_in_place(m, inv_d));
 }
 
 TEST(SmallMatrix, ProductsMatchTheirDefinitions) {

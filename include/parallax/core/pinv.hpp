@@ -497,16 +497,17 @@ class NormalEquations {
 
 /// The servo's default: `DampedLeastSquares(damping, activation)` computed cheaply.
 ///
-/// The fast path forms the Gram matrix G = AᵀA (AAᵀ for a wide A), factors it by Cholesky and
-/// inverts it, A⁺ = G⁻¹Aᵀ — the exact Moore–Penrose pseudo-inverse of a full-rank A. It is
-/// taken only when a certificate proves σ_min ≥ `activation`: G⁻¹ is symmetric positive
-/// definite, so trace(G⁻¹) = Σ 1/σ_i² ≥ 1/σ_min², hence σ_min ≥ 1/√trace(G⁻¹) (and σ_min is at
-/// most √K times that bound). Where the certificate fails (near a singularity, a rank loss, a
-/// failed factorization) it hands over to `DampedLeastSquares(damping, activation, threshold)`,
-/// which finds σ_min exactly by an eigen-decomposition and ramps the damping in. So the output
-/// is, to rounding, always that of the adaptive DLS — exact where σ_min ≥ activation, bounded
-/// by max(1/ε, 1/(2 μ_max √(1 − μ_max²/ε²))) everywhere — at the cost of a Cholesky instead of an
-/// eigen-decomposition on well-conditioned tasks.
+/// The fast path forms the Gram matrix G = AᵀA (AAᵀ for a wide A), factors it as G = L D Lᵀ
+/// (a Cholesky factorization without square roots) and inverts it, A⁺ = G⁻¹Aᵀ — the exact
+/// Moore–Penrose pseudo-inverse of a full-rank A. It is taken only when a certificate proves σ_min
+/// ≥ `activation`: G⁻¹ is symmetric positive definite, so trace(G⁻¹) = Σ 1/σ_i² ≥ 1/σ_min², hence
+/// σ_min ≥ 1/√trace(G⁻¹) (and σ_min is at most √K times that bound). Where the certificate fails
+/// (near a singularity, a rank loss, a failed factorization) it hands over to
+/// `DampedLeastSquares(damping, activation, threshold)`, which finds σ_min exactly by an
+/// eigen-decomposition and ramps the damping in. So the output is, to rounding, always that of the
+/// adaptive DLS — exact where σ_min ≥ activation, bounded by max(1/ε, 1/(2 μ_max √(1 − μ_max²/ε²)))
+/// everywhere — at the cost of an LDLᵀ instead of an eigen-decomposition on well-conditioned tasks.
+/// `solve` applies A⁺ to a vector without forming it.
 ///
 /// On the fast path `Info` carries bounds, never optimistic ones: `sigma_min` = 1/√trace(G⁻¹)
 /// ≤ σ_min, `sigma_max` = √trace(G) ≥ σ_max, `condition` = their ratio, within [κ, K κ].
@@ -532,7 +533,7 @@ class Guarded {
   }
 
   /// x = A⁺ r for a tall A without forming A⁺ — what a law needs, since every v = L̂⁺ r: on
-  /// the fast path C⁻ᵀ (C⁻¹ (Aᵀ r)) with the C⁻¹ the certificate forms anyway (2K² + RK
+  /// the fast path L⁻ᵀ D⁻¹ L⁻¹ (Aᵀ r) with the L⁻¹ the certificate forms anyway (2K² + RK
   /// products instead of the K²R of A⁺ itself). The same A⁺ as `compute` applied in another
   /// order, so equal to rounding, with the same `Info`; the range check reads the Gram
   /// diagonal instead of a pass over A (detail::gram_in_safe_range).
@@ -541,40 +542,44 @@ class Guarded {
                 Eigen::Matrix<S, C, 1>& x) const noexcept {
     Eigen::Matrix<S, C, C> gram;
     if (!detail::safe_tall_gram(a, gram)) return detail::solve_by_forming(*this, a, r, x);
-    Eigen::Matrix<S, C, C> ci;
+    Eigen::Matrix<S, C, C> li;
+    Eigen::Matrix<S, C, 1> inv_d;
     Info<S> info;
-    if (!certify(gram, 0, ci, info)) return fallback_.solve_with_gram(a, gram, r, x);
+    if (!certify(gram, 0, li, inv_d, info)) return fallback_.solve_with_gram(a, gram, r, x);
     Eigen::Matrix<S, C, 1> y, z;
     parallax::detail::mul_tn(a, r, y);  // Aᵀ r
-    for (int i = 0; i < C; ++i) {       // z = C⁻¹ y (lower triangular)
-      S sum = S(0);
-      for (int k = 0; k <= i; ++k) sum += ci(i, k) * y(k);
-      z(i) = sum;
+    for (int i = 0; i < C; ++i) {       // z = D⁻¹ L⁻¹ y (L⁻¹ unit lower triangular)
+      S sum = y(i);
+      for (int k = 0; k < i; ++k) sum += li(i, k) * y(k);
+      z(i) = sum * inv_d(i);
     }
-    for (int i = 0; i < C; ++i) {  // x = C⁻ᵀ z (upper triangular)
-      S sum = S(0);
-      for (int k = i; k < C; ++k) sum += ci(k, i) * z(k);
+    for (int i = 0; i < C; ++i) {  // x = L⁻ᵀ z
+      S sum = z(i);
+      for (int k = i + 1; k < C; ++k) sum += li(k, i) * z(k);
       x(i) = sum;
     }
     return info;
   }
 
  private:
-  /// The fast path's test on the Gram matrix of Â (A = 2^e Â): true, with C⁻¹ (G = C Cᵀ) and
-  /// the bounds in `info`, when σ_min ≥ ε is proven.
+  /// The fast path's test on the Gram matrix of Â (A = 2^e Â): true, with the factors of
+  /// G⁻¹ = L⁻ᵀ D⁻¹ L⁻¹ (G = L D Lᵀ; `li` = L⁻¹, `inv_d` = D⁻¹) and the bounds in `info`, when
+  /// σ_min ≥ ε is proven.
   template <class S, int K>
-  bool certify(const Eigen::Matrix<S, K, K>& gram, int e, Eigen::Matrix<S, K, K>& ci,
-               Info<S>& info) const noexcept {
-    // G = C Cᵀ (C lower triangular), C⁻¹ by forward substitution, G⁻¹ = C⁻ᵀ C⁻¹ and
-    // trace(G⁻¹) = ‖C⁻¹‖²_F — by hand (parallax::detail): Eigen's LLT and its triangular
-    // solve take blocked paths that are slower at 6 × 6 and cost seconds to compile.
-    Eigen::Matrix<S, K, K> c = gram;
-    if (!parallax::detail::cholesky_in_place(c)) return false;
-    parallax::detail::lower_inverse(c, ci);
+  bool certify(const Eigen::Matrix<S, K, K>& gram, int e, Eigen::Matrix<S, K, K>& li,
+               Eigen::Matrix<S, K, 1>& inv_d, Info<S>& info) const noexcept {
+    // G = L D Lᵀ, L⁻¹ by forward substitution, and trace(G⁻¹) = Σ_i (1/D_i) ‖row i of L⁻¹‖²
+    // — by hand (parallax::detail): Eigen's LDLT and its triangular solve take blocked,
+    // pivoting paths that are slower at 6 × 6 and cost seconds to compile.
+    Eigen::Matrix<S, K, K> l = gram;
+    if (!parallax::detail::ldlt_in_place(l, inv_d)) return false;
+    parallax::detail::unit_lower_inverse(l, li);
     S tr_inv = S(0), tr = S(0);
-    for (int j = 0; j < K; ++j) {
-      tr += gram(j, j);
-      for (int i = j; i < K; ++i) tr_inv += ci(i, j) * ci(i, j);
+    for (int i = 0; i < K; ++i) {
+      tr += gram(i, i);
+      S row = S(0);
+      for (int j = 0; j <= i; ++j) row += li(i, j) * li(i, j);
+      tr_inv += inv_d(i) * row;
     }
     if (!(tr_inv > S(0) && std::isfinite(tr_inv) && std::isfinite(tr))) return false;
     const S rel = detail::gram_rank_cut<S>(fallback_.threshold());
@@ -605,11 +610,17 @@ class Guarded {
     } else {
       parallax::detail::gram_nt(a, gram);
     }
-    Eigen::Matrix<S, K, K> ci;
+    Eigen::Matrix<S, K, K> li;
+    Eigen::Matrix<S, K, 1> inv_d;
     Info<S> info;
-    if (!certify(gram, e, ci, info)) return fallback_.impl(a, e, a_pinv);
-    Eigen::Matrix<S, K, K> inv;
-    parallax::detail::gram_tn(ci, inv);  // G⁻¹ = C⁻ᵀ C⁻¹
+    if (!certify(gram, e, li, inv_d, info)) return fallback_.impl(a, e, a_pinv);
+    Eigen::Matrix<S, K, K> inv;  // G⁻¹ = L⁻ᵀ D⁻¹ L⁻¹, symmetric: each pair once
+    for (int j = 0; j < K; ++j)
+      for (int i = j; i < K; ++i) {
+        S sum = S(0);
+        for (int k = i; k < K; ++k) sum += li(k, i) * inv_d(k) * li(k, j);
+        inv(i, j) = inv(j, i) = sum;
+      }
     if constexpr (kTall) {
       parallax::detail::mul_nt(inv, a, a_pinv);
     } else {

@@ -1,6 +1,6 @@
 /// @file
 /// Small dense kernels for fixed-size symmetric matrices (K ≤ ~12), written as plain runtime
-/// loops: a Cholesky factorization, the inverse of its triangular factor, and a cyclic Jacobi
+/// loops: an LDLᵀ factorization, the inverse of its triangular factor, and a cyclic Jacobi
 /// eigen-decomposition. Not public API. They exist for build cost (docs/performance.md,
 /// "Build cost"): Eigen's `LLT` and `SelfAdjointEigenSolver` at 6 × 6 cost 1–6 s of compile
 /// time per translation unit through their blocked, expression-template paths, while these
@@ -15,45 +15,46 @@
 
 namespace parallax::detail {
 
-/// In-place Cholesky `G = C Cᵀ` of a symmetric matrix (only its lower triangle is read); on
-/// return the lower triangle holds C and the strict upper triangle is zero. False (and `g`
-/// unspecified) when a pivot is not positive and finite, i.e. G is not numerically positive
+/// In-place LDLᵀ factorization `G = L D Lᵀ` (L unit lower triangular, D diagonal) of a
+/// symmetric matrix, only its lower triangle read: on return the strict lower triangle of `g`
+/// holds L and `inv_d` the reciprocals 1/D_j. No square roots, so each column waits on one
+/// division only (a Cholesky factor waits on a square root and a division). False (`g`
+/// unspecified) when a pivot is not positive and finite: G is not numerically positive
 /// definite.
 template <class S, int K>
-bool cholesky_in_place(Eigen::Matrix<S, K, K>& g) noexcept {
+bool ldlt_in_place(Eigen::Matrix<S, K, K>& g, Eigen::Matrix<S, K, 1>& inv_d) noexcept {
+  S d[K];
   for (int j = 0; j < K; ++j) {
-    S d = g(j, j);
-    for (int k = 0; k < j; ++k) d -= g(j, k) * g(j, k);
-    if (!(d > S(0)) || !is_finite(d)) return false;
-    const S c = std::sqrt(d);
-    g(j, j) = c;
-    const S ic = S(1) / c;
-    for (int i = j + 1; i < K; ++i) {
-      S s = g(i, j);
-      for (int k = 0; k < j; ++k) s -= g(i, k) * g(j, k);
-      g(i, j) = s * ic;
+    S w[K];  // L(j, k) D_k
+    S dj = g(j, j);
+    for (int k = 0; k < j; ++k) {
+      w[k] = g(j, k) * d[k];
+      dj -= g(j, k) * w[k];
     }
-    for (int i = 0; i < j; ++i) g(i, j) = S(0);
+    if (!(dj > S(0)) || !is_finite(dj)) return false;
+    d[j] = dj;
+    const S inv = S(1) / dj;
+    inv_d(j) = inv;
+    for (int i = j + 1; i < K; ++i) {
+      S sum = g(i, j);
+      for (int k = 0; k < j; ++k) sum -= g(i, k) * w[k];
+      g(i, j) = sum * inv;
+    }
   }
   return true;
 }
 
-/// The inverse of a lower-triangular matrix with a non-zero diagonal, by forward substitution
-/// column by column (`ci` lower triangular).
+/// The inverse of the unit lower-triangular factor `l` of `ldlt_in_place` (its strict lower
+/// triangle read): `li` unit lower triangular, by forward substitution row by row — no
+/// division; the entries of a row depend only on the rows above.
 template <class S, int K>
-void lower_inverse(const Eigen::Matrix<S, K, K>& c, Eigen::Matrix<S, K, K>& ci) noexcept {
-  ci.setZero();
-  // K divisions, not K(K+1)/2: each row multiplies by its diagonal's reciprocal (a division
-  // costs several multiplications).
-  // Row by row: the entries of one row depend only on the rows above, not on each other, so
-  // their sums run side by side instead of as one chain per column (the same sums, in the
-  // same order, as column by column).
-  for (int j = 0; j < K; ++j) ci(j, j) = S(1) / c(j, j);
+void unit_lower_inverse(const Eigen::Matrix<S, K, K>& l, Eigen::Matrix<S, K, K>& li) noexcept {
+  li.setIdentity();
   for (int i = 1; i < K; ++i) {
     for (int j = 0; j < i; ++j) {
-      S sum = S(0);
-      for (int k = j; k < i; ++k) sum += c(i, k) * ci(k, j);
-      ci(i, j) = -sum * ci(i, i);
+      S sum = l(i, j);
+      for (int k = j + 1; k < i; ++k) sum += l(i, k) * li(k, j);
+      li(i, j) = -sum;
     }
   }
 }
