@@ -18,6 +18,7 @@ option(PARALLAX_BUILD_BENCHMARKS "Build the Parallax Google Benchmark programs" 
 option(PARALLAX_INSTALL "Generate Parallax's install and export rules" ${PROJECT_IS_TOP_LEVEL})
 option(PARALLAX_BUILD_FUZZERS "Build the libFuzzer targets of the decoders (clang only)" OFF)
 option(PARALLAX_SANITIZE "Build tests, examples and benchmarks with ASan + UBSan" OFF)
+option(PARALLAX_BUILD_PYTHON "Build the parallax Python module where pybind11 is found" ${PROJECT_IS_TOP_LEVEL})
 if(PARALLAX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
@@ -122,6 +123,12 @@ add_library(parallax_warnings INTERFACE)
 target_compile_options(parallax_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
 
+# The Python module (python/; not in the sanitizer pass, whose runtime a Python process lacks).
+# Before the install rules: the .deb depends on python3-numpy when it carries the module.
+if(PARALLAX_BUILD_PYTHON AND NOT PARALLAX_SANITIZE)
+  add_subdirectory(python)
+endif()
+
 if(PARALLAX_INSTALL)
   include(CMakePackageConfigHelpers)
   install(TARGETS parallax EXPORT parallaxTargets)
@@ -180,6 +187,9 @@ if(PARALLAX_INSTALL)
   endif()
   if(TARGET parallax_ros2)
     string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", cyclonedds-dev")
+  endif()
+  if(TARGET parallax_python)
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3, python3-numpy")
   endif()
   if(TARGET parallax_opencv)
     set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopencv-dev")

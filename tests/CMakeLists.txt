@@ -280,3 +280,34 @@ if(TARGET parallax_catch_runs)
   parallax_add_test(test_catch catch/test_catch.cpp)
   target_link_libraries(test_catch PRIVATE parallax_catch_runs)
 endif()
+
+# The Python module (python/, pytest): the same numbers as the C++ library, to the bit, against
+# reference.cpp run on the same inputs; independent checks; errors as exceptions. Not added
+# without the module or without python3-pytest (configure says so).
+if(PARALLAX_PYTHON_PATH)
+  execute_process(COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -c "import pytest, numpy"
+                  RESULT_VARIABLE parallax_have_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(parallax_have_pytest EQUAL 0)
+    add_executable(parallax_python_reference python/reference.cpp)
+    target_link_libraries(parallax_python_reference PRIVATE parallax parallax_warnings)
+    add_test(NAME python_bindings
+             COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_bindings PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PARALLAX_PYTHON_PATH};PARALLAX_PYTHON_REFERENCE=$<TARGET_FILE:parallax_python_reference>")
+    # The Python examples run as a user would run them (the plot only with python3-matplotlib).
+    execute_process(COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -c "import matplotlib"
+                    RESULT_VARIABLE parallax_have_matplotlib OUTPUT_QUIET ERROR_QUIET)
+    set(parallax_ibvs_plot)
+    if(parallax_have_matplotlib EQUAL 0)
+      set(parallax_ibvs_plot ${CMAKE_CURRENT_BINARY_DIR}/ibvs_classic.png)
+    endif()
+    add_test(NAME example_python_ibvs_classic
+             COMMAND ${PARALLAX_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/ibvs_classic.py
+                     ${parallax_ibvs_plot})
+    set_tests_properties(example_python_ibvs_classic PROPERTIES ENVIRONMENT
+                         "PYTHONPATH=${PARALLAX_PYTHON_PATH}")
+  else()
+    message(STATUS "parallax: python3-pytest or python3-numpy not found: the Python module's tests are not run")
+  endif()
+endif()

@@ -1,0 +1,43 @@
+"""Parallax: stereo image-based visual servoing, from Python.
+
+The C++ library (header-only, on Eigen) bound with pybind11; numpy arrays in and out. The
+numbers are the C++ numbers: every call runs the same C++ code on the same doubles.
+See docs/python.md.
+"""
+
+from ._parallax import *  # noqa: F401,F403
+from ._parallax import __version__  # noqa: F401
+from . import _parallax
+
+__all__ = [name for name in dir(_parallax) if not name.startswith("_")] + [
+    "MonoServo",
+    "StereoServo",
+]
+
+
+def _servo(prefix, desired, rows_per_point, kwargs):
+    n = len(desired) // rows_per_point
+    if len(desired) % rows_per_point or not 3 <= n <= 8:
+        raise ValueError(
+            f"parallax: desired must hold {rows_per_point} numbers per point for 3 to 8 "
+            f"points, got {len(desired)}"
+        )
+    return getattr(_parallax, f"{prefix}{n}")(desired=desired, **kwargs)
+
+
+def MonoServo(desired, **kwargs):
+    """A mono image-point servo for 3-8 points, chosen by the length of `desired` (2 per point).
+
+    Keywords (all optional): depth [m], gain (λ [1/s], or (at_zero, at_infinity, slope)),
+    stale_timeout [s], min_points, max_feature, damping, activation.
+    """
+    return _servo("MonoServo", desired, 2, kwargs)
+
+
+def StereoServo(desired, rig, **kwargs):
+    """A stereo image-point servo for 3-8 points, chosen by the length of `desired` (4 per point).
+
+    Keywords: rig (StereoRig), and optionally min_depth [m], max_residual and those of MonoServo
+    but depth.
+    """
+    return _servo("StereoServo", desired, 4, dict(kwargs, rig=rig))

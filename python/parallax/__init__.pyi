@@ -1,0 +1,111 @@
+# Type stubs of the parallax Python module (docs/python.md). Arrays are numpy float64 arrays;
+# shapes are in the comments.
+import enum
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+Array = npt.NDArray[np.float64]
+
+class Status(enum.Enum):
+    ok = 0
+    invalid_depth = 1
+    degenerate = 2
+    non_finite_input = 3
+    saturated = 4
+    stale_input = 5
+    outlier = 6
+    not_converged = 7
+    behind_camera = 8
+    outside_image = 9
+    invalid_argument = 10
+
+class BrownConrady:
+    k1: float; k2: float; p1: float; p2: float; k3: float; k4: float; k5: float; k6: float
+    s1: float; s2: float; s3: float; s4: float; tau_x: float; tau_y: float
+    def __init__(self, k1: float = ..., k2: float = ..., p1: float = ..., p2: float = ...,
+                 k3: float = ..., k4: float = ..., k5: float = ..., k6: float = ...,
+                 s1: float = ..., s2: float = ..., s3: float = ..., s4: float = ...,
+                 tau_x: float = ..., tau_y: float = ...) -> None: ...
+
+class Equidistant:
+    k1: float; k2: float; k3: float; k4: float
+    def __init__(self, k1: float = ..., k2: float = ..., k3: float = ...,
+                 k4: float = ...) -> None: ...
+
+class Projection:
+    uv: Array  # (2,) pixel [px]
+    xy: Array  # (2,) ideal normalized point
+    status: Status
+
+class PinholeCamera:
+    fx: float; fy: float; cx: float; cy: float; width: int; height: int
+    distortion: Optional[BrownConrady]
+    fisheye: Optional[Equidistant]
+    def __init__(self, fx: float, fy: float, cx: float, cy: float, width: int = ...,
+                 height: int = ..., distortion: Optional[BrownConrady] = ...,
+                 fisheye: Optional[Equidistant] = ...) -> None: ...
+    def project(self, p_camera: ArrayLike, min_depth: float = ...) -> Projection: ...
+    def to_normalized(self, uv: ArrayLike) -> Tuple[Array, Status]: ...
+    def to_pixel(self, xy: ArrayLike) -> Array: ...
+    @staticmethod
+    def logitech_c270() -> "PinholeCamera": ...
+
+class StereoRig:
+    left_T_sensor: Array   # (4, 4)
+    right_T_sensor: Array  # (4, 4)
+    def __init__(self, left_T_sensor: ArrayLike, right_T_sensor: ArrayLike) -> None: ...
+    @staticmethod
+    def parallel(baseline: float) -> "StereoRig": ...
+    @staticmethod
+    def verged(baseline: float, theta: float) -> "StereoRig": ...
+    def baseline(self) -> float: ...
+    def project(self, p_sensor: ArrayLike, min_depth: float = ...) -> Tuple[Array, Status]: ...
+
+class Triangulation:
+    point: Array  # (3,) in {S} [m]
+    valid: bool
+    status: Status
+    residual: float
+
+def point_interaction(x: float, y: float, Z: float) -> Tuple[Array, Status]: ...  # (2, 6)
+def stereo_point_interaction(rig: StereoRig, p_sensor: ArrayLike) -> Tuple[Array, Status]: ...
+def triangulate(rig: StereoRig, xy_left: ArrayLike, xy_right: ArrayLike,
+                min_depth: float = ..., max_residual: float = ...) -> Triangulation: ...
+
+Gain = Union[float, Tuple[float, float, float]]
+
+class _Servo:
+    points: int
+    dim: int
+    def observe(self, t_capture: float, measurement: ArrayLike,
+                valid: Optional[Sequence[bool]] = ...) -> Status: ...
+    def update(self, t_now: float) -> Tuple[Status, Array]: ...  # twist (6,)
+    def set_desired(self, desired: ArrayLike) -> Status: ...
+    @property
+    def state(self) -> dict: ...
+
+class MonoServo3(_Servo): ...
+class MonoServo4(_Servo): ...
+class MonoServo5(_Servo): ...
+class MonoServo6(_Servo): ...
+class MonoServo7(_Servo): ...
+class MonoServo8(_Servo): ...
+class StereoServo3(_Servo): ...
+class StereoServo4(_Servo): ...
+class StereoServo5(_Servo): ...
+class StereoServo6(_Servo): ...
+class StereoServo7(_Servo): ...
+class StereoServo8(_Servo): ...
+
+def MonoServo(desired: ArrayLike, *, depth: float = ..., gain: Gain = ...,
+              stale_timeout: float = ..., min_points: Optional[int] = ...,
+              max_feature: float = ..., damping: float = ..., activation: float = ...) -> _Servo: ...
+def StereoServo(desired: ArrayLike, rig: StereoRig, *, min_depth: float = ...,
+                max_residual: float = ..., gain: Gain = ..., stale_timeout: float = ...,
+                min_points: Optional[int] = ..., max_feature: float = ..., damping: float = ...,
+                activation: float = ...) -> _Servo: ...

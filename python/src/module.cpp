@@ -1,0 +1,30 @@
+/// @file
+/// The `parallax._parallax` extension module: the Status enum and the registration of every
+/// unit (geometry.cpp and the servo units of servo_units.hpp). docs/python.md describes the API.
+#include "module.hpp"
+
+#include "parallax/version.hpp"
+
+PYBIND11_MODULE(_parallax, m) {
+  namespace py = pybind11;
+  using parallax::Status;
+  m.doc() = "Parallax: stereo image-based visual servoing (C++ header-only library on Eigen)";
+  m.attr("__version__") = PARALLAX_VERSION_STRING;
+  py::enum_<Status>(m, "Status", "The outcome of a real-time call (parallax::Status).")
+      .value("ok", Status::ok)
+      .value("invalid_depth", Status::invalid_depth)
+      .value("degenerate", Status::degenerate)
+      .value("non_finite_input", Status::non_finite_input)
+      .value("saturated", Status::saturated)
+      .value("stale_input", Status::stale_input)
+      .value("outlier", Status::outlier)
+      .value("not_converged", Status::not_converged)
+      .value("behind_camera", Status::behind_camera)
+      .value("outside_image", Status::outside_image)
+      .value("invalid_argument", Status::invalid_argument);
+  parallax::python::bind_geometry(m);
+  parallax::python::bind_mono_servos_3_5(m);
+  parallax::python::bind_mono_servos_6_8(m);
+  parallax::python::bind_stereo_servos_3_5(m);
+  parallax::python::bind_stereo_servos_6_8(m);
+}

@@ -1,0 +1,41 @@
+/// @file
+/// The pieces of the `parallax` Python module that its units share. Eigen ↔ numpy goes through
+/// pybind11/eigen.h: fixed-size results are returned as new numpy arrays (a copy of at most a
+/// few hundred doubles); inputs are read from any numpy array of the right shape (a copy when
+/// its dtype or strides differ from Eigen's column-major double layout).
+#pragma once
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "parallax/core/types.hpp"
+
+namespace parallax::python {
+
+namespace py = pybind11;
+
+void bind_geometry(py::module_& m);
+void bind_mono_servos_3_5(py::module_& m);
+void bind_mono_servos_6_8(py::module_& m);
+void bind_stereo_servos_3_5(py::module_& m);
+void bind_stereo_servos_6_8(py::module_& m);
+
+/// Reads a 1-D numpy array (or sequence) of exactly `n` numbers; ValueError naming `what`
+/// otherwise.
+template <int N>
+Eigen::Matrix<double, N, 1> vector_of(const py::handle& h, const char* what) {
+  const py::array_t<double, py::array::forcecast> a =
+      py::array_t<double, py::array::forcecast>::ensure(h);
+  if (!a || a.ndim() != 1 || a.shape(0) != N)
+    throw py::value_error(std::string("parallax: ") + what + " must be a 1-D array of " +
+                          std::to_string(N) + " numbers");
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v(i) = a.at(i);
+  return v;
+}
+
+}  // namespace parallax::python

@@ -1,0 +1,13 @@
+/// @file
+/// `StereoServo6` … `StereoServo8` (servo_units.hpp).
+#include "servo_units.hpp"
+
+namespace parallax::python {
+
+void bind_stereo_servos_6_8(py::module_& m) {
+  bind_stereo<6>(m);
+  bind_stereo<7>(m);
+  bind_stereo<8>(m);
+}
+
+}  // namespace parallax::python

@@ -1,0 +1,110 @@
+// The C++ side of the Python bindings' equality test (test_parallax.py): the same calls on the
+// same literal inputs, printed as hexadecimal floats (exact) one per line, "name value ...".
+// The inputs are decimal literals, which C++ and Python round to the same doubles, and the
+// servo's measurements are formed by the same IEEE operations on both sides.
+#include <cstdio>
+
+#include "parallax/camera/pinhole.hpp"
+#include "parallax/camera/stereo_rig.hpp"
+#include "parallax/depth/triangulation.hpp"
+#include "parallax/interaction/point.hpp"
+#include "parallax/interaction/stereo.hpp"
+#include "parallax/servo/servo.hpp"
+
+namespace {
+
+using namespace parallax;
+
+template <class M>
+void print(const char* name, const M& m) {
+  std::printf("%s", name);
+  for (Eigen::Index j = 0; j < m.cols(); ++j)  // column-major, as numpy's order='F'
+    for (Eigen::Index i = 0; i < m.rows(); ++i) std::printf(" %a", static_cast<double>(m(i, j)));
+  std::printf("\n");
+}
+
+void print_status(const char* name, Status s) { std::printf("%s %d\n", name, static_cast<int>(s)); }
+
+}  // namespace
+
+int main() {
+  PinholeCamera<double> cam;
+  cam.fx = 812.5, cam.fy = 807.25, cam.cx = 321.5, cam.cy = 238.75, cam.width = 640;
+  cam.height = 480;
+  BrownConrady<double> d;
+  d.k1 = -0.21, d.k2 = 0.083, d.p1 = 0.0011, d.p2 = -0.0007, d.k3 = -0.012;
+  cam.distortion = d;
+  const Projection<double> pr = cam.project(Vec3<double>(0.031, -0.022, 0.47));
+  print("project.uv", pr.uv);
+  print("project.xy", pr.xy);
+  print_status("project.status", pr.status);
+  Vec2<double> xy;
+  print_status("to_normalized.status", cam.to_normalized(Vec2<double>(401.25, 190.5), xy));
+  print("to_normalized.xy", xy);
+  print("to_pixel", cam.to_pixel(Vec2<double>(0.12, -0.07)));
+
+  const StereoRig<double> rig = StereoRig<double>::verged(0.11, 0.5235987755982988);
+  print("rig.left", rig.left_T_sensor.matrix());
+  print("rig.right", rig.right_T_sensor.matrix());
+  Vec4<double> s;
+  print_status("rig.project.status", rig.project(Vec3<double>(0.013, -0.021, 0.29), s));
+  print("rig.project", s);
+  const Triangulation<double> t =
+      triangulate(rig, Vec2<double>(-0.3, 0.07), Vec2<double>(0.39, 0.071), 1e-6, 0.05);
+  print("triangulate.point", t.point);
+  print("triangulate.residual", Eigen::Matrix<double, 1, 1>(t.residual));
+  print_status("triangulate.status", t.status);
+  Eigen::Matrix<double, 2, 6> l2;
+  print_status("point_interaction.status", point_interaction(0.13, -0.08, 0.61, l2));
+  print("point_interaction", l2);
+  Eigen::Matrix<double, 4, 6> l4;
+  print_status("stereo_point_interaction.status",
+               stereo_point_interaction(rig, Vec3<double>(0.013, -0.021, 0.29), l4));
+  print("stereo_point_interaction", l4);
+
+  // A mono servo on 4 points and a stereo servo on 3, 20 steps on measurements that move by a
+  // fixed step: m_k = m0 + k · δ.
+  {
+    using ServoT = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;
+    ServoT::Config c;
+    c.depth.z = 0.8;
+    c.law.gain = control::Gain::constant(0.7);
+    c.desired << -0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1;
+    ServoT servo(c);
+    Eigen::Matrix<double, 8, 1> m0, delta;
+    m0 << -0.13, -0.08, 0.09, -0.12, 0.12, 0.07, -0.11, 0.13;
+    delta << 0.001, 0.0005, -0.0007, 0.0011, 0.0003, -0.0009, 0.0002, 0.0004;
+    for (int k = 0; k < 20; ++k) {
+      const double time = k * 0.01;
+      const Eigen::Matrix<double, 8, 1> m = m0 + double(k) * delta;
+      (void)servo.observe(time, m);
+      Twist<double> v;
+      print_status("mono.status", servo.update(time, v));
+      print("mono.twist", v);
+    }
+    print("mono.pseudo_inverse", servo.state().pseudo_inverse);
+  }
+  {
+    using ServoT = servo::Servo<servo::StereoPoints<double, 3>, depth::Triangulated>;
+    ServoT::Config c;
+    c.features.rig = rig;
+    c.law.gain = control::Gain::adaptive(1.2, 0.4, 9.0);
+    Points<double, 3> goal;
+    goal << -0.02, 0.02, 0.0, -0.015, -0.015, 0.02, 0.1, 0.1, 0.1;
+    (void)rig.project(goal, c.desired);
+    ServoT servo(c);
+    Points<double, 3> p0;
+    p0 << -0.03, 0.025, 0.004, -0.02, -0.01, 0.026, 0.13, 0.125, 0.14;
+    Eigen::Matrix<double, 12, 1> m0;
+    (void)rig.project(p0, m0);
+    for (int k = 0; k < 20; ++k) {
+      const double time = k * 0.01;
+      const Eigen::Matrix<double, 12, 1> m = m0 * (1.0 + k * 0.002);
+      (void)servo.observe(time, m);
+      Twist<double> v;
+      print_status("stereo.status", servo.update(time, v));
+      print("stereo.twist", v);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,241 @@
+"""The parallax Python module against the C++ library and against independent references.
+
+Run by ctest (tests/CMakeLists.txt) with PYTHONPATH at the built module and
+PARALLAX_PYTHON_REFERENCE at the C++ program tests/python/reference.cpp, whose output is the
+C++ side of every equality below: the same calls on the same inputs, to the last bit.
+"""
+
+import ast
+import math
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import parallax as px
+
+
+# ---------------------------------------------------------------- the C++ side, to the bit
+
+
+@pytest.fixture(scope="module")
+def cpp():
+    exe = os.environ.get("PARALLAX_PYTHON_REFERENCE")
+    if not exe:
+        pytest.skip("PARALLAX_PYTHON_REFERENCE is not set (ctest sets it)")
+    out = subprocess.run([exe], check=True, capture_output=True, text=True).stdout
+    table = {}
+    for line in out.splitlines():
+        name, *values = line.split()
+        if name.endswith("status"):
+            table.setdefault(name, []).append(px.Status(int(values[0])))
+        else:
+            table.setdefault(name, []).append(np.array([float.fromhex(v) for v in values]))
+    return table
+
+
+def same_bits(python_value, cpp_value):
+    a = np.asarray(python_value, dtype=float).flatten(order="F")
+    assert a.shape == cpp_value.shape
+    assert a.tobytes() == cpp_value.tobytes(), f"{a} != {cpp_value}"
+
+
+def camera():
+    return px.PinholeCamera(
+        fx=812.5, fy=807.25, cx=321.5, cy=238.75, width=640, height=480,
+        distortion=px.BrownConrady(k1=-0.21, k2=0.083, p1=0.0011, p2=-0.0007, k3=-0.012))
+
+
+def rig():
+    return px.StereoRig.verged(0.11, 0.5235987755982988)
+
+
+def test_camera_is_the_cpp_camera(cpp):
+    pr = camera().project(np.array([0.031, -0.022, 0.47]))
+    same_bits(pr.uv, cpp["project.uv"][0])
+    same_bits(pr.xy, cpp["project.xy"][0])
+    assert pr.status == cpp["project.status"][0] == px.Status.ok
+    xy, st = camera().to_normalized(np.array([401.25, 190.5]))
+    same_bits(xy, cpp["to_normalized.xy"][0])
+    assert st == cpp["to_normalized.status"][0]
+    same_bits(camera().to_pixel(np.array([0.12, -0.07])), cpp["to_pixel"][0])
+
+
+def test_rig_triangulation_and_interaction_are_the_cpp_ones(cpp):
+    r = rig()
+    same_bits(r.left_T_sensor, cpp["rig.left"][0])
+    same_bits(r.right_T_sensor, cpp["rig.right"][0])
+    s, st = r.project(np.array([0.013, -0.021, 0.29]))
+    same_bits(s, cpp["rig.project"][0])
+    assert st == cpp["rig.project.status"][0]
+    t = px.triangulate(r, np.array([-0.3, 0.07]), np.array([0.39, 0.071]), 1e-6, 0.05)
+    same_bits(t.point, cpp["triangulate.point"][0])
+    same_bits([t.residual], cpp["triangulate.residual"][0])
+    assert t.status == cpp["triangulate.status"][0]
+    l2, st = px.point_interaction(0.13, -0.08, 0.61)
+    same_bits(l2, cpp["point_interaction"][0])
+    assert st == cpp["point_interaction.status"][0]
+    l4, st = px.stereo_point_interaction(r, np.array([0.013, -0.021, 0.29]))
+    same_bits(l4, cpp["stereo_point_interaction"][0])
+    assert st == cpp["stereo_point_interaction.status"][0]
+
+
+def test_servos_give_the_cpp_twists_to_the_bit(cpp):
+    mono = px.MonoServo(desired=np.array([-0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1]),
+                        depth=0.8, gain=0.7)
+    m0 = np.array([-0.13, -0.08, 0.09, -0.12, 0.12, 0.07, -0.11, 0.13])
+    delta = np.array([0.001, 0.0005, -0.0007, 0.0011, 0.0003, -0.0009, 0.0002, 0.0004])
+    for k in range(20):
+        t = k * 0.01
+        assert mono.observe(t, m0 + float(k) * delta) == px.Status.ok
+        st, v = mono.update(t)
+        assert st == cpp["mono.status"][k]
+        same_bits(v, cpp["mono.twist"][k])
+    same_bits(mono.state["pseudo_inverse"], cpp["mono.pseudo_inverse"][0])
+
+    r = rig()
+    goal = np.array([[-0.02, 0.02, 0.0], [-0.015, -0.015, 0.02], [0.1, 0.1, 0.1]])
+    p0 = np.array([[-0.03, 0.025, 0.004], [-0.02, -0.01, 0.026], [0.13, 0.125, 0.14]])
+    desired = np.concatenate([r.project(goal[:, i])[0] for i in range(3)])
+    m0 = np.concatenate([r.project(p0[:, i])[0] for i in range(3)])
+    stereo = px.StereoServo(desired, rig=r, gain=(1.2, 0.4, 9.0))
+    assert type(stereo).__name__ == "StereoServo3"
+    for k in range(20):
+        t = k * 0.01
+        stereo.observe(t, m0 * (1.0 + k * 0.002))
+        st, v = stereo.update(t)
+        assert st == cpp["stereo.status"][k]
+        same_bits(v, cpp["stereo.twist"][k])
+
+
+# ---------------------------------------------------------------- independent references
+
+
+def test_point_interaction_is_the_derivative_of_the_projection():
+    # ṡ = L (v, ω) for a camera moving with twist (v, ω) in its own frame: a point P in the
+    # camera frame moves as Ṗ = −v − ω × P. Finite differences of x = X/Z, y = Y/Z.
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        p = np.array([rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.3, 2.0)])
+        l, st = px.point_interaction(p[0] / p[2], p[1] / p[2], p[2])
+        assert st == px.Status.ok
+        twist = rng.normal(size=6)
+        h = 1e-7
+        def xy(q):
+            return q[:2] / q[2]
+        dp = -twist[:3] - np.cross(twist[3:], p)
+        numeric = (xy(p + h * dp) - xy(p - h * dp)) / (2 * h)
+        np.testing.assert_allclose(l @ twist, numeric, rtol=1e-6, atol=1e-8)
+
+
+def test_triangulation_recovers_the_point():
+    r = rig()
+    for p in ([0.0, 0.0, 0.3], [0.05, -0.03, 0.2], [-0.04, 0.02, 0.6]):
+        s, st = r.project(np.array(p))
+        assert st == px.Status.ok
+        t = px.triangulate(r, s[:2], s[2:])
+        assert t.valid and t.status == px.Status.ok
+        np.testing.assert_allclose(t.point, p, atol=1e-12)
+
+
+def test_the_classic_ibvs_converges():
+    # Corke's classic: a camera servos 4 points to a goal view; the pose is integrated here
+    # in numpy (the exponential of the twist held over dt), independently of the library.
+    target = np.array([[-0.1, 0.1, 0.1, -0.1], [-0.1, -0.1, 0.1, 0.1], [0.0, 0.0, 0.0, 0.0]])
+
+    def features(rot, pos):  # camera pose in the world: P_c = Rᵀ (P_w − pos)
+        pc = rot.T @ (target - pos[:, None])
+        return (pc[:2] / pc[2]).flatten(order="F")
+
+    def expm(w):
+        th = np.linalg.norm(w)
+        k = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+        if th < 1e-12:
+            return np.eye(3) + k
+        return np.eye(3) + math.sin(th) / th * k + (1 - math.cos(th)) / th**2 * k @ k
+
+    goal = features(np.eye(3), np.array([0.0, 0.0, -1.0]))
+    servo = px.MonoServo(desired=goal, depth=1.0, gain=0.8)
+    rot = expm(np.array([0.05, -0.1, 0.3]))
+    pos = np.array([0.1, -0.05, -1.4])
+    dt = 0.02
+    for k in range(500):
+        s = features(rot, pos)
+        assert servo.observe(k * dt, s) == px.Status.ok
+        st, v = servo.update(k * dt)
+        assert st == px.Status.ok
+        pos = pos + rot @ v[:3] * dt
+        rot = rot @ expm(v[3:] * dt)
+    err = np.abs(features(rot, pos) - goal).max()
+    assert err < 1e-4, err
+    np.testing.assert_allclose(pos, [0.0, 0.0, -1.0], atol=1e-3)
+
+
+# ---------------------------------------------------------------- errors and statuses
+
+
+def test_status_is_the_cpp_enum():
+    names = ["ok", "invalid_depth", "degenerate", "non_finite_input", "saturated",
+             "stale_input", "outlier", "not_converged", "behind_camera", "outside_image",
+             "invalid_argument"]
+    assert [px.Status(i).name for i in range(len(names))] == names
+
+
+def test_bad_input_raises_with_the_cpp_message():
+    with pytest.raises(ValueError, match="fx and fy must be finite and > 0"):
+        px.PinholeCamera(fx=0.0, fy=1.0, cx=0.0, cy=0.0)
+    with pytest.raises(ValueError, match="set distortion or fisheye, not both"):
+        px.PinholeCamera(fx=1.0, fy=1.0, cx=0.0, cy=0.0, distortion=px.BrownConrady(),
+                         fisheye=px.Equidistant())
+    with pytest.raises(ValueError, match="baseline"):
+        px.StereoRig.parallel(0.0)
+    with pytest.raises(ValueError, match="gain at zero error must be finite and > 0"):
+        px.MonoServo(desired=np.zeros(8), gain=-0.5)
+    with pytest.raises(ValueError, match="min_points must be in"):
+        px.MonoServo(desired=np.zeros(8), min_points=9)
+    with pytest.raises(ValueError, match="desired must be a 1-D array of 8 numbers"):
+        px.MonoServo4(desired=np.zeros(7))
+    with pytest.raises(ValueError, match="3 to 8 points"):
+        px.MonoServo(desired=np.zeros(18))
+    with pytest.raises(TypeError, match="unknown servo argument 'dept'"):
+        px.MonoServo(desired=np.zeros(8), dept=1.0)
+    with pytest.raises(TypeError, match="needs rig="):
+        px.StereoServo4(desired=np.zeros(16))
+    servo = px.MonoServo(desired=np.zeros(8))
+    with pytest.raises(ValueError, match="one flag per image point"):
+        servo.observe(0.0, np.zeros(8), valid=[True] * 3)
+
+
+def test_non_finite_input_gives_a_status_and_a_zero_twist():
+    servo = px.MonoServo(desired=np.array([-0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1]))
+    st, v = servo.update(0.0)
+    assert st == px.Status.stale_input and not v.any()
+    m = np.array([-0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, np.nan])
+    servo.observe(0.0, m)
+    st, v = servo.update(0.0)
+    assert st != px.Status.ok and not v.any() and np.isfinite(v).all()
+    l, st = px.point_interaction(0.1, 0.1, -1.0)
+    assert st == px.Status.invalid_depth and not l.any()
+
+
+def test_arrays_of_other_dtypes_and_strides_are_read():
+    r = rig()
+    p = np.array([[0.013, 9.0], [-0.021, 9.0], [0.29, 9.0]])[:, 0]  # a strided view
+    s1, _ = r.project(p)
+    s2, _ = r.project(np.array([0.013, -0.021, 0.29]))
+    assert s1.tobytes() == s2.tobytes()
+    l_int, _ = px.point_interaction(0, 0, 1)  # ints are converted
+    np.testing.assert_array_equal(l_int[0], [-1, 0, 0, 0, -1, 0])
+
+
+def test_the_stubs_name_every_public_name_of_the_module():
+    stubs = pathlib.Path(px.__file__).with_name("__init__.pyi")
+    tree = ast.parse(stubs.read_text())
+    declared = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    declared |= {t.id for n in tree.body if isinstance(n, (ast.Assign, ast.AnnAssign))
+                 for t in (n.targets if isinstance(n, ast.Assign) else [n.target])
+                 if isinstance(t, ast.Name)}
+    public = {n for n in px.__all__}
+    assert public - declared == set()
