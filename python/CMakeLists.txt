@@ -19,7 +19,9 @@ message(STATUS "parallax: pybind11 ${pybind11_VERSION} and Python ${Python3_VERS
 # NO_EXTRAS: no link-time optimization, so the link is not one more serial compile.
 pybind11_add_module(parallax_python MODULE NO_EXTRAS src/module.cpp src/geometry.cpp
                     src/servo_mono_3_5.cpp src/servo_mono_6_8.cpp src/servo_stereo_3_5.cpp
-                    src/servo_stereo_6_8.cpp)
+                    src/servo_stereo_6_8.cpp src/servo_tracking_mono_ff.cpp
+                    src/servo_tracking_mono_pi.cpp src/servo_tracking_stereo_ff.cpp
+                    src/servo_tracking_stereo_pi.cpp)
 target_link_libraries(parallax_python PRIVATE parallax parallax_warnings)
 set(PARALLAX_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/parallax)
 set_target_properties(parallax_python PROPERTIES OUTPUT_NAME _parallax

@@ -298,15 +298,17 @@ if(PARALLAX_PYTHON_PATH)
     # The Python examples run as a user would run them (the plot only with python3-matplotlib).
     execute_process(COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -c "import matplotlib"
                     RESULT_VARIABLE parallax_have_matplotlib OUTPUT_QUIET ERROR_QUIET)
-    set(parallax_ibvs_plot)
-    if(parallax_have_matplotlib EQUAL 0)
-      set(parallax_ibvs_plot ${CMAKE_CURRENT_BINARY_DIR}/ibvs_classic.png)
-    endif()
-    add_test(NAME example_python_ibvs_classic
-             COMMAND ${PARALLAX_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/ibvs_classic.py
-                     ${parallax_ibvs_plot})
-    set_tests_properties(example_python_ibvs_classic PROPERTIES ENVIRONMENT
-                         "PYTHONPATH=${PARALLAX_PYTHON_PATH}")
+    foreach(example ibvs_classic stereo_tracking)
+      set(plot)
+      if(parallax_have_matplotlib EQUAL 0)
+        set(plot ${CMAKE_CURRENT_BINARY_DIR}/${example}.png)
+      endif()
+      add_test(NAME example_python_${example}
+               COMMAND ${PARALLAX_PYTHON_EXECUTABLE}
+                       ${PROJECT_SOURCE_DIR}/examples/python/${example}.py ${plot})
+      set_tests_properties(example_python_${example} PROPERTIES
+                           ENVIRONMENT "PYTHONPATH=${PARALLAX_PYTHON_PATH}")
+    endforeach()
   else()
     message(STATUS "parallax: python3-pytest or python3-numpy not found: the Python module's tests are not run")
   endif()

@@ -27,4 +27,8 @@ PYBIND11_MODULE(_parallax, m) {
   parallax::python::bind_mono_servos_6_8(m);
   parallax::python::bind_stereo_servos_3_5(m);
   parallax::python::bind_stereo_servos_6_8(m);
+  parallax::python::bind_mono_tracking_servo_ff(m);
+  parallax::python::bind_mono_tracking_servo_pi(m);
+  parallax::python::bind_stereo_tracking_servo_ff(m);
+  parallax::python::bind_stereo_tracking_servo_pi(m);
 }

@@ -23,6 +23,10 @@ void bind_mono_servos_3_5(py::module_& m);
 void bind_mono_servos_6_8(py::module_& m);
 void bind_stereo_servos_3_5(py::module_& m);
 void bind_stereo_servos_6_8(py::module_& m);
+void bind_mono_tracking_servo_ff(py::module_& m);
+void bind_mono_tracking_servo_pi(py::module_& m);
+void bind_stereo_tracking_servo_ff(py::module_& m);
+void bind_stereo_tracking_servo_pi(py::module_& m);
 
 /// Reads a 1-D numpy array (or sequence) of exactly `n` numbers; ValueError naming `what`
 /// otherwise.

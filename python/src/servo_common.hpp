@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "module.hpp"
 #include "parallax/servo/servo.hpp"
@@ -102,13 +104,17 @@ void bind_servo(py::module_& m, const char* name, const char* doc, Configure con
 }
 
 /// Rejects keyword arguments a servo did not use, naming them.
-inline void refuse_unknown(const py::kwargs& rest, std::initializer_list<const char*> known) {
+template <class Keys>
+void refuse_unknown(const py::kwargs& rest, const Keys& known) {
   for (const auto& item : rest) {
     const std::string key = py::str(item.first);
     bool ok = false;
     for (const char* k : known) ok = ok || key == k;
     if (!ok) throw py::type_error("parallax: unknown servo argument '" + key + "'");
   }
+}
+inline void refuse_unknown(const py::kwargs& rest, std::initializer_list<const char*> known) {
+  refuse_unknown<std::initializer_list<const char*>>(rest, known);
 }
 
 }  // namespace parallax::python

@@ -3,13 +3,19 @@
 /// depth Z, thesis eq 2.21) and `StereoServoN` (N points seen by a calibrated stereo rig, depth by
 /// triangulation, thesis eqs 2.47–2.50, 2.78–2.82), for N = 3 … 8. Each of the units
 /// servo_mono_*.cpp and servo_stereo_*.cpp registers three of them, so that no unit costs more to
-/// compile than the heaviest program (docs/performance.md).
+/// compile than the heaviest program (docs/performance.md). The tracking servos (4 points, a
+/// constant-velocity Kalman filter per image point, two laws) are in servo_tracking_*.cpp, one
+/// per unit.
 #pragma once
 
+#include <initializer_list>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "parallax/camera/stereo_rig.hpp"
+#include "parallax/predict/kalman.hpp"
 #include "servo_common.hpp"
 
 namespace parallax::python {
@@ -43,6 +49,78 @@ void bind_stereo(py::module_& m) {
         if (rest.contains("max_residual"))
           c.depth.max_residual = rest["max_residual"].cast<double>();
       });
+}
+
+/// The predictor of the tracking servos: a constant-velocity Kalman filter per image point
+/// (predict::Bank), with the ego-motion input; from the keywords `acceleration` (its white
+/// acceleration σ [normalized units/s²]), `measurement_sigma`, `initial_variance`,
+/// `max_missing_frames`, `ego_motion` and `integrate_ego_motion`.
+using TrackingBank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>;
+
+template <class Config>
+void configure_tracking(Config& c, const py::kwargs& rest) {
+  c.predictor.model = predict::ConstantVelocity<double>(
+      rest.contains("acceleration") ? rest["acceleration"].cast<double>() : 0.05);
+  if (rest.contains("measurement_sigma"))
+    c.predictor.config.measurement_sigma = rest["measurement_sigma"].cast<double>();
+  else
+    c.predictor.config.measurement_sigma = 0.005;  // ≈ 4 px at f = 800 px
+  if (rest.contains("initial_variance"))
+    c.predictor.config.initial_variance = rest["initial_variance"].cast<double>();
+  else
+    c.predictor.config.initial_variance = 1e-4;
+  if (rest.contains("max_missing_frames"))
+    c.predictor.max_missing_frames = rest["max_missing_frames"].cast<int>();
+  if (rest.contains("ego_motion")) c.predictor.ego_motion = rest["ego_motion"].cast<bool>();
+  if (rest.contains("integrate_ego_motion"))
+    c.integrate_ego_motion = rest["integrate_ego_motion"].cast<bool>();
+  c.predictor.config.validate();
+}
+
+constexpr std::initializer_list<const char*> kTrackingKeys = {
+    "acceleration", "measurement_sigma",    "initial_variance", "max_missing_frames",
+    "ego_motion",   "integrate_ego_motion", "integral_gain",    "max_integral"};
+
+/// The law's own keywords: the integral law's `integral_gain` and `max_integral`.
+template <class Law>
+void configure_law(Law& law, const py::kwargs& rest) {
+  if constexpr (std::is_same_v<Law, control::ProportionalIntegral>) {
+    if (rest.contains("integral_gain")) law.integral_gain = rest["integral_gain"].cast<double>();
+    if (rest.contains("max_integral")) law.max_integral = rest["max_integral"].cast<double>();
+  } else if (rest.contains("integral_gain") || rest.contains("max_integral")) {
+    throw py::type_error("parallax: integral_gain and max_integral are the integral law's");
+  }
+}
+
+template <class Law>
+void bind_mono_tracking(py::module_& m, const char* name, const char* doc) {
+  using ServoT = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current,
+                              TrackingBank, Law>;
+  bind_servo<ServoT>(m, name, doc, [](typename ServoT::Config& c, const py::kwargs& rest) {
+    std::vector<const char*> keys(kTrackingKeys);
+    keys.push_back("depth");
+    refuse_unknown(rest, keys);
+    if (rest.contains("depth")) c.depth.z = rest["depth"].cast<double>();
+    configure_tracking(c, rest);
+    configure_law(c.law, rest);
+  });
+}
+
+template <class Law>
+void bind_stereo_tracking(py::module_& m, const char* name, const char* doc) {
+  using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated,
+                              interaction::Current, TrackingBank, Law>;
+  bind_servo<ServoT>(m, name, doc, [](typename ServoT::Config& c, const py::kwargs& rest) {
+    std::vector<const char*> keys(kTrackingKeys);
+    keys.insert(keys.end(), {"rig", "min_depth", "max_residual"});
+    refuse_unknown(rest, keys);
+    if (!rest.contains("rig")) throw py::type_error("parallax: a stereo servo needs rig=");
+    c.features.rig = rest["rig"].cast<StereoRig<double>>();
+    if (rest.contains("min_depth")) c.depth.min_depth = rest["min_depth"].cast<double>();
+    if (rest.contains("max_residual")) c.depth.max_residual = rest["max_residual"].cast<double>();
+    configure_tracking(c, rest);
+    configure_law(c.law, rest);
+  });
 }
 
 }  // namespace parallax::python

@@ -9,6 +9,7 @@
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/interaction/point.hpp"
 #include "parallax/interaction/stereo.hpp"
+#include "parallax/predict/kalman.hpp"
 #include "parallax/servo/servo.hpp"
 
 namespace {
@@ -105,6 +106,37 @@ int main() {
       print_status("stereo.status", servo.update(time, v));
       print("stereo.twist", v);
     }
+  }
+  // The stereo tracking servo: a constant-velocity KF bank (σ_a 0.05, σ 0.005, P0 1e-4) and
+  // the predictor feed-forward law at λ = 0.9, on 4 points that drift: m_k = m0 + k · δ.
+  {
+    using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>;
+    using ServoT = servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated,
+                                interaction::Current, Bank, control::PredictorFeedForward>;
+    ServoT::Config c;
+    c.features.rig = rig;
+    c.law.gain = control::Gain::constant(0.9);
+    c.predictor.model = predict::ConstantVelocity<double>(0.05);
+    c.predictor.config.measurement_sigma = 0.005;
+    c.predictor.config.initial_variance = 1e-4;
+    Points<double, 4> goal;
+    goal << -0.02, 0.02, 0.02, -0.02, -0.02, -0.02, 0.02, 0.02, 0.1, 0.1, 0.1, 0.1;
+    (void)rig.project(goal, c.desired);
+    ServoT servo(c);
+    Points<double, 4> p0 = goal;
+    p0.row(2).array() = 0.12;
+    Eigen::Matrix<double, 16, 1> m0;
+    (void)rig.project(p0, m0);
+    Eigen::Matrix<double, 16, 1> delta = Eigen::Matrix<double, 16, 1>::Constant(0.0004);
+    for (int k = 0; k < 20; ++k) {
+      const double time = k * 0.01;
+      const Eigen::Matrix<double, 16, 1> m = m0 + double(k) * delta;
+      (void)servo.observe(time, m);
+      Twist<double> v;
+      print_status("tracking.status", servo.update(time, v));
+      print("tracking.twist", v);
+    }
+    print("tracking.target_velocity", servo.state().target_velocity);
   }
   return 0;
 }

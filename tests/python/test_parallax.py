@@ -110,6 +110,34 @@ def test_servos_give_the_cpp_twists_to_the_bit(cpp):
         same_bits(v, cpp["stereo.twist"][k])
 
 
+def test_the_tracking_servo_gives_the_cpp_twists_to_the_bit(cpp):
+    r = rig()
+    goal = np.array([[-0.02, 0.02, 0.02, -0.02], [-0.02, -0.02, 0.02, 0.02], [0.1] * 4])
+    p0 = goal.copy()
+    p0[2] = 0.12
+    desired = np.concatenate([r.project(goal[:, i])[0] for i in range(4)])
+    m0 = np.concatenate([r.project(p0[:, i])[0] for i in range(4)])
+    servo = px.StereoTrackingServo4(desired=desired, rig=r, gain=0.9, acceleration=0.05,
+                                    measurement_sigma=0.005, initial_variance=1e-4)
+    delta = np.full(16, 0.0004)
+    for k in range(20):
+        t = k * 0.01
+        servo.observe(t, m0 + float(k) * delta)
+        st, v = servo.update(t)
+        assert st == cpp["tracking.status"][k]
+        same_bits(v, cpp["tracking.twist"][k])
+    same_bits(servo.state["target_velocity"], cpp["tracking.target_velocity"][0])
+
+
+def expm(w):
+    """exp([w]x) by Rodrigues' formula."""
+    th = np.linalg.norm(w)
+    k = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    if th < 1e-12:
+        return np.eye(3) + k
+    return np.eye(3) + math.sin(th) / th * k + (1 - math.cos(th)) / th**2 * k @ k
+
+
 # ---------------------------------------------------------------- independent references
 
 
@@ -149,13 +177,6 @@ def test_the_classic_ibvs_converges():
         pc = rot.T @ (target - pos[:, None])
         return (pc[:2] / pc[2]).flatten(order="F")
 
-    def expm(w):
-        th = np.linalg.norm(w)
-        k = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-        if th < 1e-12:
-            return np.eye(3) + k
-        return np.eye(3) + math.sin(th) / th * k + (1 - math.cos(th)) / th**2 * k @ k
-
     goal = features(np.eye(3), np.array([0.0, 0.0, -1.0]))
     servo = px.MonoServo(desired=goal, depth=1.0, gain=0.8)
     rot = expm(np.array([0.05, -0.1, 0.3]))
@@ -171,6 +192,41 @@ def test_the_classic_ibvs_converges():
     err = np.abs(features(rot, pos) - goal).max()
     assert err < 1e-4, err
     np.testing.assert_allclose(pos, [0.0, 0.0, -1.0], atol=1e-3)
+
+
+def test_the_tracking_servo_follows_a_moving_target_the_plain_servo_lags():
+    # One deterministic case (no noise): a target sliding at 2 cm/s across the view of a
+    # stereo rig whose sensor pose is integrated in numpy. The plain servo's steady lag is the
+    # target's speed over λ; the tracking servo's feed-forward of the KF velocity removes it.
+    r = rig()
+    square = np.array([[-0.02, 0.02, 0.02, -0.02], [-0.02, -0.02, 0.02, 0.02], [0.0] * 4])
+    goal_depth = 0.15
+
+    def measure(target_offset, rot, pos):  # the sensor's pose (rot, pos) in the world
+        pts = rot.T @ (square + target_offset[:, None] - pos[:, None])
+        pts[2] += goal_depth
+        return np.concatenate([r.project(pts[:, i])[0] for i in range(4)])
+
+    desired = measure(np.zeros(3), np.eye(3), np.zeros(3))
+    lags = {}
+    for name, servo in (
+            ("plain", px.StereoServo(desired, rig=r, gain=1.0)),
+            ("tracking", px.StereoTrackingServo4(desired=desired, rig=r, gain=1.0))):
+        rot, pos = np.eye(3), np.zeros(3)
+        dt, speed = 0.01, np.array([0.02, 0.0, 0.0])
+        worst = 0.0
+        for k in range(800):
+            t = k * dt
+            servo.observe(t, measure(speed * t, rot, pos))
+            st, v = servo.update(t)
+            assert st == px.Status.ok, (name, k, st)
+            pos = pos + rot @ v[:3] * dt
+            rot = rot @ expm(v[3:] * dt)
+            if t > 6.0:  # the feature error, in normalized units, of the last 2 s
+                worst = max(worst, np.abs(servo.state["error"]).max())
+        lags[name] = worst
+    assert lags["plain"] > 0.05, lags  # a lag of ≈ speed / λ = 2 cm at 15 cm: ≈ 0.13
+    assert lags["tracking"] < 0.1 * lags["plain"], lags
 
 
 # ---------------------------------------------------------------- errors and statuses
@@ -203,6 +259,12 @@ def test_bad_input_raises_with_the_cpp_message():
         px.MonoServo(desired=np.zeros(8), dept=1.0)
     with pytest.raises(TypeError, match="needs rig="):
         px.StereoServo4(desired=np.zeros(16))
+    with pytest.raises(TypeError, match="the integral law's"):
+        px.MonoTrackingServo4(desired=np.zeros(8), integral_gain=0.1)
+    with pytest.raises(ValueError, match="integral_gain must be finite and >= 0"):
+        px.MonoTrackingServoPI4(desired=np.zeros(8), integral_gain=-1.0)
+    with pytest.raises(ValueError, match="measurement_sigma"):
+        px.MonoTrackingServo4(desired=np.zeros(8), measurement_sigma=-1.0)
     servo = px.MonoServo(desired=np.zeros(8))
     with pytest.raises(ValueError, match="one flag per image point"):
         servo.observe(0.0, np.zeros(8), valid=[True] * 3)
