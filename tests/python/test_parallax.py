@@ -282,6 +282,19 @@ def test_non_finite_input_gives_a_status_and_a_zero_twist():
     assert st == px.Status.invalid_depth and not l.any()
 
 
+def test_a_rig_from_its_poses_is_the_same_rig():
+    r = rig()
+    again = px.StereoRig(r.left_T_sensor, r.right_T_sensor)
+    p = np.array([0.013, -0.021, 0.29])
+    assert r.project(p)[0].tobytes() == again.project(p)[0].tobytes()
+    bad = r.left_T_sensor.copy()
+    bad[3, 0] = 1.0
+    with pytest.raises(ValueError, match="last row 0 0 0 1"):
+        px.StereoRig(bad, r.right_T_sensor)
+    with pytest.raises(ValueError):  # coincident centres: the C++ validation's message
+        px.StereoRig(np.eye(4), np.eye(4))
+
+
 def test_arrays_of_other_dtypes_and_strides_are_read():
     r = rig()
     p = np.array([[0.013, 9.0], [-0.021, 9.0], [0.29, 9.0]])[:, 0]  # a strided view
