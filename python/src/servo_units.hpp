@@ -20,6 +20,23 @@
 
 namespace parallax::python {
 
+/// The feature keywords of a mono servo: `depth`, the fixed Z [m] of every point.
+constexpr std::initializer_list<const char*> kMonoKeys = {"depth"};
+template <class Config>
+void configure_mono(Config& c, const py::kwargs& rest) {
+  if (rest.contains("depth")) c.depth.z = rest["depth"].cast<double>();
+}
+
+/// The feature keywords of a stereo servo: `rig` (required), `min_depth`, `max_residual`.
+constexpr std::initializer_list<const char*> kStereoKeys = {"rig", "min_depth", "max_residual"};
+template <class Config>
+void configure_stereo(Config& c, const py::kwargs& rest) {
+  if (!rest.contains("rig")) throw py::type_error("parallax: a stereo servo needs rig=");
+  c.features.rig = rest["rig"].cast<StereoRig<double>>();
+  if (rest.contains("min_depth")) c.depth.min_depth = rest["min_depth"].cast<double>();
+  if (rest.contains("max_residual")) c.depth.max_residual = rest["max_residual"].cast<double>();
+}
+
 template <int N>
 void bind_mono(py::module_& m) {
   using ServoT = servo::Servo<servo::MonoPoints<double, N>, depth::Fixed>;
@@ -28,8 +45,8 @@ void bind_mono(py::module_& m) {
                      "A servo on mono image points (default policies); keyword 'depth': the "
                      "fixed Z [m] of every point (default 1).",
                      [](typename ServoT::Config& c, const py::kwargs& rest) {
-                       refuse_unknown(rest, {"depth"});
-                       if (rest.contains("depth")) c.depth.z = rest["depth"].cast<double>();
+                       refuse_unknown(rest, kMonoKeys);
+                       configure_mono(c, rest);
                      });
 }
 
@@ -42,12 +59,8 @@ void bind_stereo(py::module_& m) {
       "A servo on stereo image points (default policies); keywords 'rig' (StereoRig, required), "
       "'min_depth' [m] (0.01) and 'max_residual' (0.05) of the triangulation.",
       [](typename ServoT::Config& c, const py::kwargs& rest) {
-        refuse_unknown(rest, {"rig", "min_depth", "max_residual"});
-        if (!rest.contains("rig")) throw py::type_error("parallax: a stereo servo needs rig=");
-        c.features.rig = rest["rig"].cast<StereoRig<double>>();
-        if (rest.contains("min_depth")) c.depth.min_depth = rest["min_depth"].cast<double>();
-        if (rest.contains("max_residual"))
-          c.depth.max_residual = rest["max_residual"].cast<double>();
+        refuse_unknown(rest, kStereoKeys);
+        configure_stereo(c, rest);
       });
 }
 
@@ -98,9 +111,9 @@ void bind_mono_tracking(py::module_& m, const char* name, const char* doc) {
                               TrackingBank, Law>;
   bind_servo<ServoT>(m, name, doc, [](typename ServoT::Config& c, const py::kwargs& rest) {
     std::vector<const char*> keys(kTrackingKeys);
-    keys.push_back("depth");
+    keys.insert(keys.end(), kMonoKeys);
     refuse_unknown(rest, keys);
-    if (rest.contains("depth")) c.depth.z = rest["depth"].cast<double>();
+    configure_mono(c, rest);
     configure_tracking(c, rest);
     configure_law(c.law, rest);
   });
@@ -112,12 +125,9 @@ void bind_stereo_tracking(py::module_& m, const char* name, const char* doc) {
                               interaction::Current, TrackingBank, Law>;
   bind_servo<ServoT>(m, name, doc, [](typename ServoT::Config& c, const py::kwargs& rest) {
     std::vector<const char*> keys(kTrackingKeys);
-    keys.insert(keys.end(), {"rig", "min_depth", "max_residual"});
+    keys.insert(keys.end(), kStereoKeys);
     refuse_unknown(rest, keys);
-    if (!rest.contains("rig")) throw py::type_error("parallax: a stereo servo needs rig=");
-    c.features.rig = rest["rig"].cast<StereoRig<double>>();
-    if (rest.contains("min_depth")) c.depth.min_depth = rest["min_depth"].cast<double>();
-    if (rest.contains("max_residual")) c.depth.max_residual = rest["max_residual"].cast<double>();
+    configure_stereo(c, rest);
     configure_tracking(c, rest);
     configure_law(c.law, rest);
   });

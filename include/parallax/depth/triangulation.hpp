@@ -150,9 +150,6 @@ Triangulation<S> invalid(Status st) noexcept {
   return t;
 }
 
-}  // namespace detail
-
-namespace detail {
 /// `triangulate` from its midpoint.
 template <class S>
 Triangulation<S> triangulate_from(const Midpoint<S>& m, S max_residual) noexcept {

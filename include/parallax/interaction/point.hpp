@@ -38,6 +38,26 @@ void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
   l(1, 4) = -x * y;
   l(1, 5) = -x;
 }
+
+/// `point_interaction` with 1/Z given (`inverse_depth`, the caller's own 1/Z, e.g. one it
+/// also divided X and Y by): the same checks, statuses and rows.
+template <class S>
+Status checked_point_rows(S x, S y, S Z, S inverse_depth, Eigen::Matrix<S, 2, 6>& l) noexcept {
+  if (!is_finite(x) || !is_finite(y) || Z != Z) {
+    l.setZero();
+    return Status::non_finite_input;
+  }
+  if (!(Z >= min_interaction_depth<S>()) || !is_finite(Z) || !is_finite(inverse_depth)) {
+    l.setZero();
+    return Status::invalid_depth;
+  }
+  point_rows(x, y, inverse_depth, l);
+  if (!all_finite(l)) {  // 1/Z is finite: x², xy or x/Z overflowed — the feature is too large
+    l.setZero();
+    return Status::non_finite_input;
+  }
+  return Status::ok;
+}
 }  // namespace detail
 
 /// `L` of eq 2.21 written into `l` (see the value-returning overload below), with `l` zero
@@ -47,21 +67,7 @@ void point_rows(S x, S y, S inverse_depth, Dst&& l) noexcept {
 /// also Z ≤ 0 and denormal Z, whose 1/Z would overflow or swamp the rows) and Z = +inf.
 template <class S>
 Status point_interaction(S x, S y, S Z, Eigen::Matrix<S, 2, 6>& l) noexcept {
-  if (!is_finite(x) || !is_finite(y) || Z != Z) {
-    l.setZero();
-    return Status::non_finite_input;
-  }
-  const S iz = S(1) / Z;
-  if (!(Z >= min_interaction_depth<S>()) || !is_finite(Z) || !is_finite(iz)) {
-    l.setZero();
-    return Status::invalid_depth;
-  }
-  detail::point_rows(x, y, iz, l);
-  if (!all_finite(l)) {  // 1/Z is finite: x², xy or x/Z overflowed — the feature is too large
-    l.setZero();
-    return Status::non_finite_input;
-  }
-  return Status::ok;
+  return detail::checked_point_rows(x, y, Z, S(1) / Z, l);
 }
 
 /// `L` with `[ẋ, ẏ] = L · (v, ω)`, the twist of the camera in its own frame, for a point at

@@ -34,17 +34,9 @@ Status camera_rows(const Pose<S>& c_T_s, const Mat6<S>& c_V_s, const Vec3<S>& p_
     return Status::behind_camera;
   }
   // point_interaction(X/Z, Y/Z, Z) with one division: x = X · (1/Z).
-  const S z = p_c.z(), iz = S(1) / z, x = p_c.x() * iz, y = p_c.y() * iz;
-  Status st = Status::ok;
-  if (!is_finite(x) || !is_finite(y) || z != z)
-    st = Status::non_finite_input;
-  else if (!(z >= min_interaction_depth<S>()) || !is_finite(z) || !is_finite(iz))
-    st = Status::invalid_depth;
+  const S iz = S(1) / p_c.z();
   Eigen::Matrix<S, 2, 6> l;
-  if (st == Status::ok) {
-    point_rows(x, y, iz, l);
-    if (!all_finite(l)) st = Status::non_finite_input;  // x², xy or x/Z overflowed
-  }
+  const Status st = checked_point_rows(p_c.x() * iz, p_c.y() * iz, p_c.z(), iz, l);
   if (st != Status::ok) {
     rows.setZero();
     return st;

@@ -227,7 +227,7 @@ class Servo {
     const control::LawInput<S, kDim> in{st.error, st.interaction, st.pseudo_inverse,
                                         dt,       st.twist,       st.target_velocity};
     Twist<S> cmd;
-    if constexpr (control::has_feature_velocity<Law, S, kDim>::value) {
+    if constexpr (kLawSolves) {
       // v = L̂⁺ r without forming L̂⁺; state() forms it when asked. A failure below resets
       // the law's memory, so advancing it first changes nothing.
       const Eigen::Matrix<S, kDim, 1> r = config_.law.feature_velocity(in, memory_);
@@ -241,8 +241,7 @@ class Servo {
         (st.pinv.status == Status::degenerate && !(st.pinv.damping > S(0)))) {
       return fail(st.pinv.status, twist);
     }
-    if constexpr (!control::has_feature_velocity<Law, S, kDim>::value)
-      cmd = config_.law.compute(in, memory_);
+    if constexpr (!kLawSolves) cmd = config_.law.compute(in, memory_);
     if (!all_finite(cmd)) return fail(Status::non_finite_input, twist);
     twist = cmd;
     st.twist = cmd;
@@ -358,9 +357,11 @@ class Servo {
   Config config_;
   PredictorRuntime predictor_;
   typename Law::template Memory<S, kDim> memory_;
+  /// The law gives a feature velocity, which the host applies L̂⁺ to by a solve (LawInput).
+  static constexpr bool kLawSolves = control::has_feature_velocity<Law, S, kDim>::value;
   mutable ServoState<S, kDim, kMeasurementDim> state_;
-  mutable bool pinv_pending_ =
-      false;  ///< state_.pseudo_inverse not yet formed for state_.interaction
+  /// state_.pseudo_inverse is not yet formed for state_.interaction (state() forms it).
+  mutable bool pinv_pending_ = false;
   Eigen::Matrix<S, kDim, 6> current_l_ = Eigen::Matrix<S, kDim, 6>::Zero();
   Eigen::Matrix<S, kDim, 6> desired_l_ = Eigen::Matrix<S, kDim, 6>::Zero();
   Measurement desired_m_ = Measurement::Zero();
