@@ -216,9 +216,8 @@ int main(int argc, char** argv) {
       // "ca" and "imm" are the catch program's own banks (constant acceleration, the IMM);
       // the rest are the thesis application's predictors by their names.
       const bool ca = p == "ca", imm = p == "imm";
-      const auto pr = ca || imm ? std::optional<Predictor>(Predictor::kf)
-                                : by_name(p, {Predictor::raw, Predictor::kf, Predictor::rls,
-                                              Predictor::ekf, Predictor::ukf});
+      const auto pr =
+          ca || imm ? std::optional<Predictor>(thesis::Kf::id) : thesis::ThesisPredictors::find(p);
       if (!pr) {
         std::fprintf(stderr, "parallax_catch: --predictors: unknown predictor %s\n", p.c_str());
         return 2;

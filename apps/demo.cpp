@@ -146,6 +146,13 @@ ThesisSetup setup_of(Setting s, const Options& o) {
   return r;
 }
 
+/// The moving-target predictors the demo runs, as type lists (thesis/predictors.hpp): Table
+/// 4.1's three under the PI law in both settings; in the parallax setting, beyond the thesis,
+/// more under the PI law and some under the predictor feed-forward law.
+using Table41Predictors = PredictorList<Kf, Ekf, Rls>;
+using MorePiPredictors = PredictorList<Ukf>;
+using FeedForwardPredictors = PredictorList<Kf>;
+
 /// One run to do.
 struct Job {
   Setting setting;
@@ -212,15 +219,11 @@ struct ThesisRow {
   double conv, w0, v0, track;
 };
 const ThesisRow kTable41[] = {
-    {Camera::mono, Predictor::kf, 4.3, 18, 160, 612},
-    {Camera::mono, Predictor::ekf, 5, 12, 106, 402},
-    {Camera::mono, Predictor::rls, 5.1, 20, 193, 651},
-    {Camera::parallel, Predictor::kf, 3.5, 4, 28, 36},
-    {Camera::parallel, Predictor::ekf, 2.5, 5, 35, 18},
-    {Camera::parallel, Predictor::rls, 3.6, 11, 127, 124},
-    {Camera::verged, Predictor::kf, 6.3, 9, 105, 130},
-    {Camera::verged, Predictor::ekf, 5.8, 9, 90, 121},
-    {Camera::verged, Predictor::rls, 7, 12, 122, 188},
+    {Camera::mono, Kf::id, 4.3, 18, 160, 612},   {Camera::mono, Ekf::id, 5, 12, 106, 402},
+    {Camera::mono, Rls::id, 5.1, 20, 193, 651},  {Camera::parallel, Kf::id, 3.5, 4, 28, 36},
+    {Camera::parallel, Ekf::id, 2.5, 5, 35, 18}, {Camera::parallel, Rls::id, 3.6, 11, 127, 124},
+    {Camera::verged, Kf::id, 6.3, 9, 105, 130},  {Camera::verged, Ekf::id, 5.8, 9, 90, 121},
+    {Camera::verged, Rls::id, 7, 12, 122, 188},
 };
 
 const ThesisRow* thesis_row(const Job& j) {
@@ -272,14 +275,13 @@ int main(int argc, char** argv) {
     for (int k = 0; k < o.seeds; ++k) {
       const unsigned seed = o.first_seed + static_cast<unsigned>(k);
       for (Camera c : cameras)
-        jobs.push_back(
-            {s, Task::fixed, c, Predictor::raw, MovingLaw::integral, seed, k == 0, {}, {}});
-      std::vector<std::pair<Predictor, MovingLaw>> cases = {{Predictor::kf, MovingLaw::integral},
-                                                            {Predictor::ekf, MovingLaw::integral},
-                                                            {Predictor::rls, MovingLaw::integral}};
+        jobs.push_back({s, Task::fixed, c, Raw::id, MovingLaw::integral, seed, k == 0, {}, {}});
+      std::vector<std::pair<Predictor, MovingLaw>> cases;
+      for (Predictor p : Table41Predictors::ids()) cases.push_back({p, MovingLaw::integral});
       if (s == Setting::parallax) {
-        cases.push_back({Predictor::ukf, MovingLaw::integral});
-        cases.push_back({Predictor::kf, MovingLaw::predictor_feedforward});
+        for (Predictor p : MorePiPredictors::ids()) cases.push_back({p, MovingLaw::integral});
+        for (Predictor p : FeedForwardPredictors::ids())
+          cases.push_back({p, MovingLaw::predictor_feedforward});
       }
       for (const auto& [p, l] : cases)
         for (Camera c : cameras) jobs.push_back({s, Task::moving, c, p, l, seed, k == 0, {}, {}});

@@ -47,8 +47,8 @@ const char* task_name(Task t) { return t == Task::fixed ? "fixed" : "moving"; }
 void add_jobs(std::vector<PixelJob>& jobs, Setting s, unsigned seed, double error_deg) {
   for (Feed f : {Feed::exact, Feed::pixels}) {
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-      jobs.push_back({s, Task::fixed, c, Predictor::raw, f, 0.0, true, seed, {}, {}});
-    for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls})
+      jobs.push_back({s, Task::fixed, c, Raw::id, f, 0.0, true, seed, {}, {}});
+    for (Predictor p : Table52Predictors::ids())
       for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
         jobs.push_back({s, Task::moving, c, p, f, 0.0, true, seed, {}, {}});
     if (error_deg > 0)
@@ -58,7 +58,7 @@ void add_jobs(std::vector<PixelJob>& jobs, Setting s, unsigned seed, double erro
             jobs.push_back({s,
                             t,
                             c,
-                            t == Task::fixed ? Predictor::raw : Predictor::ekf,
+                            t == Task::fixed ? Raw::id : Ekf::id,
                             f,
                             error_deg,
                             taught,
@@ -232,8 +232,7 @@ int run_from_pixels(const PixelOptions& o) {
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
       for (const PixelJob& h : jobs)
         if (h.setting == s && h.seed == o.first_seed && h.task == Task::moving &&
-            h.error_deg == 0 && h.feed == Feed::exact && h.camera == c &&
-            h.predictor == Predictor::kf) {
+            h.error_deg == 0 && h.feed == Feed::exact && h.camera == c && h.predictor == Kf::id) {
           PixelJob hp = h;
           hp.feed = Feed::pixels;
           std::printf(" %s %.1f / %.1f | %.1f / %.1f;", to_string(c),
@@ -274,8 +273,8 @@ int run_from_pixels(const PixelOptions& o) {
           to_string(s), o.calibration_error_deg);
       for (const PixelJob& h : jobs) {
         if (h.setting != s || h.seed != o.first_seed || h.camera == Camera::mono) continue;
-        const bool wanted = (h.task == Task::fixed && h.predictor == Predictor::raw) ||
-                            (h.task == Task::moving && h.predictor == Predictor::ekf);
+        const bool wanted = (h.task == Task::fixed && h.predictor == Raw::id) ||
+                            (h.task == Task::moving && h.predictor == Ekf::id);
         if (!wanted || (h.error_deg == 0 && !h.taught)) continue;
         const Stats w = over_seeds(jobs, h, wz);
         cal << to_string(s) << "," << task_name(h.task) << "," << to_string(h.camera) << ","

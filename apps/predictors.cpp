@@ -51,8 +51,8 @@ int main(int argc, char** argv) {
   }
   for (const ImagePath& path : paths) {
     const PredictionRun run = run_prediction(path, setup);
-    for (int p = 0; p < 5; ++p) {
-      const char* name = to_string(static_cast<Predictor>(p));
+    for (std::size_t p = 0; p < run.predictors.size(); ++p) {
+      const char* name = to_string(run.predictors[p]);
       std::printf("%-10s %-5s %10.3f %10.3f\n", path.name.c_str(), name, run.score[p].rms,
                   run.score[p].max);
       if (summary)
@@ -68,16 +68,15 @@ int main(int argc, char** argv) {
         return 1;
       }
       std::fprintf(f, "t_arrival,t_target,true_x,true_y,meas_x,meas_y");
-      for (int p = 0; p < 5; ++p) {
-        const char* n = to_string(static_cast<Predictor>(p));
+      for (const Predictor p : run.predictors) {
+        const char* n = to_string(p);
         std::fprintf(f, ",%s_x,%s_y", n, n);
       }
       std::fprintf(f, "\n");
       for (const PredictionSample& s : run.trace) {
         std::fprintf(f, "%.6f,%.6f,%.4f,%.4f,%.4f,%.4f", s.t_arrival, s.t_target, s.truth.x(),
                      s.truth.y(), s.measurement.x(), s.measurement.y());
-        for (int p = 0; p < 5; ++p)
-          std::fprintf(f, ",%.4f,%.4f", s.forecast[p].x(), s.forecast[p].y());
+        for (const auto& q : s.forecast) std::fprintf(f, ",%.4f,%.4f", q.x(), q.y());
         std::fprintf(f, "\n");
       }
       std::fclose(f);

@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   cam.quantize = true;
   const thesis::ArmModel arm;
   const thesis::ThesisRun run =
-      thesis::run_thesis_moving(thesis::Camera::parallel, thesis::Predictor::kf,
+      thesis::run_thesis_moving(thesis::Camera::parallel, thesis::Kf::id,
                                 thesis::MovingLaw::integral, setup, {}, cam, arm, true, 1);
   std::vector<double> t;
   std::vector<io::JointCommandWriter::Joints> qdot;

@@ -309,8 +309,8 @@ double grasp_error_mm(const lab::Scene& scene, const thesis::ArmModel::Joints& q
 
 int run_reference(const Options& o) {
   const thesis::PixelRun r = thesis::run_pixel_experiment(
-      thesis::Setting::parallax, thesis::Task::moving, thesis::Camera::verged,
-      thesis::Predictor::ekf, thesis::Feed::pixels, static_cast<unsigned>(o.seed));
+      thesis::Setting::parallax, thesis::Task::moving, thesis::Camera::verged, thesis::Ekf::id,
+      thesis::Feed::pixels, static_cast<unsigned>(o.seed));
   const thesis::Metrics& m = r.run.metrics;
   std::printf(
       "parallax_vision (in-process reference, seed %d): grasp error %.2f mm (%s); max tracking "

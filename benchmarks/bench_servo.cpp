@@ -115,7 +115,7 @@ void BM_ClosedLoop10s(benchmark::State& state) {
   double grasp = 0;
   for (auto _ : state) {
     const thesis::ThesisRun r = thesis::run_thesis_moving(
-        camera, thesis::Predictor::kf, thesis::MovingLaw::integral, setup, {}, cam);
+        camera, thesis::Kf::id, thesis::MovingLaw::integral, setup, {}, cam);
     grasp += r.metrics.grasp_error_mm;
     benchmark::DoNotOptimize(grasp);
   }

@@ -117,7 +117,8 @@ endif()
 # library code they drive runs there in ClosedLoop.*, Render.*, the NoAllocation* and
 # HostileProperty.* tests and the filters' tests.
 if(NOT PARALLAX_SANITIZE)
-  parallax_add_test(test_sim_thesis sim/test_thesis.cpp sim/test_pixel_loop.cpp)
+  parallax_add_test(test_sim_thesis sim/test_thesis.cpp sim/test_pixel_loop.cpp
+                    sim/test_thesis_predictors.cpp)
   parallax_add_test(test_predict_thesis predict/test_prediction_experiment.cpp)
   target_link_libraries(test_sim_thesis PRIVATE parallax_thesis)
   target_link_libraries(test_predict_thesis PRIVATE parallax_thesis)

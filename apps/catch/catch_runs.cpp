@@ -19,7 +19,7 @@ Case default_case(Camera sensor) {
   Case c;
   c.sensor = sensor;
   c.name = "default";
-  c.predictor = Predictor::kf;
+  c.predictor = Kf::id;
   c.law = MovingLaw::predictor_feedforward;
   // Mono servos at a constant depth (Z*) and lag more: the gentler tuning holds there
   // (docs/catching.md, "The default configuration").

@@ -16,6 +16,7 @@
 namespace parallax::catching {
 
 using thesis::Camera;
+using thesis::Kf;
 using thesis::MovingLaw;
 using thesis::Predictor;
 using thesis::Setting;
@@ -25,7 +26,7 @@ using thesis::Setting;
 struct Case {
   Camera sensor = Camera::verged;
   std::string name = "default";
-  Predictor predictor = Predictor::kf;
+  Predictor predictor = Kf::id;
   MovingLaw law = MovingLaw::predictor_feedforward;
   /// The KF's white-acceleration σ [px/s²] of this case (0: the setting's, or the plan's
   /// override).

@@ -1,6 +1,6 @@
 // The thesis's §4.2 runs (libparallax_thesis): the fixed-target runs, the moving-target
-// dispatch, and the moving runs without a predictor. The other predictors' runs are in
-// experiments_<predictor>.cpp, one unit each, so that they compile in parallel.
+// runs by predictor id, and the runs without a predictor (`Raw`). The other predictors'
+// runs are in experiments_<predictor>.cpp, one unit each, so that they compile in parallel.
 #include "thesis/experiments_impl.hpp"
 
 namespace parallax::thesis {
@@ -44,30 +44,15 @@ ThesisRun run_moving_scenario(Camera c, Predictor p, MovingLaw l, const Scenario
                               const ThesisSetup& setup, const PredictorTuning& tuning,
                               const CameraModel& cam, const ArmModel& arm, bool keep_trace,
                               int trace_every) {
-  const detail::MovingArgs args{c, l, sc, setup, tuning, cam, arm, keep_trace, trace_every};
-  ThesisRun run;
-  switch (p) {
-    case Predictor::kf:
-      run = detail::moving_kf(args);
-      break;
-    case Predictor::rls:
-      run = detail::moving_rls(args);
-      break;
-    case Predictor::ekf:
-      run = detail::moving_ekf(args);
-      break;
-    case Predictor::ukf:
-      run = detail::moving_ukf(args);
-      break;
-    case Predictor::raw:
-      run = detail::moving_raw(args);
-      break;
-  }
-  run.predictor = p;
-  run.law = to_string(l);
-  return run;
+  return run_listed(p, {c, l, sc, setup, tuning, cam, arm, keep_trace, trace_every});
 }
 
-ThesisRun detail::moving_raw(const MovingArgs& a) { return moving_with(a, predict::None{}); }
+ThesisRun Raw::moving(const detail::MovingArgs& a) {
+  return detail::moving_with(a, predict::None{});
+}
+
+std::vector<Vec2<double>> Raw::forecasts(const ForecastInput& in, const PredictionSetup&) {
+  return in.measurements;
+}
 
 }  // namespace parallax::thesis

@@ -1,13 +1,13 @@
 /// @file
 /// Part of the thesis application (apps/thesis/, not installed): the thesis's own scene,
-/// 4 points, `double`, the DENSO arm and closed lists of its predictors and laws live here,
-/// beside the programs that use them, not in the library.
+/// 4 points, `double`, the DENSO arm, its laws and its predictors (thesis/predictors.hpp)
+/// live here, beside the programs that use them, not in the library.
 /// The runs of thesis §4.2 on the closed-loop simulator, shared by `parallax_demo`, the tests
 /// and the benchmarks: the fixed-target comparison (P law, eq 4.4) and the moving-target grasp
 /// (PI law, eq 4.5, with a KF, EKF or RLS predictor bank; and, beyond the thesis, a UKF bank
 /// and the predictor feed-forward law). Not on the control path. Declarations only: the runs are
-/// compiled once into libparallax_thesis (experiments_*.cpp, one unit per predictor), so a
-/// program that includes this header does not instantiate every servo.
+/// compiled once into libparallax_thesis (experiments_*.cpp, one unit per predictor type), so
+/// a program that includes this header does not instantiate every servo.
 #pragma once
 
 #include <string>
@@ -30,7 +30,7 @@ struct ThesisRun {
   Setting setting = Setting::parallax;
   unsigned seed = 1;  ///< the pixel-noise seed
   Camera camera = Camera::mono;
-  Predictor predictor = Predictor::raw;
+  Predictor predictor = Raw::id;
   std::string law;
   Metrics metrics;
   double depth_m = 0;  ///< the mono servo's constant depth [m] (0 for stereo: triangulated)
@@ -98,9 +98,10 @@ inline double desired_depth(const Scenario& sc) {
 ThesisRun run_thesis_fixed(Camera c, const ThesisSetup& setup = {}, const CameraModel& cam = {},
                            const ArmModel& arm = {}, bool keep_trace = false, int trace_every = 20);
 
-/// Thesis §4.2.2 with sensor `c`, predictor `p` (kf, ekf, rls, ukf; raw = none) and law `l`
-/// (PI at λ = `setup.moving_gain`, μ_I = `setup.integral_gain`; or the predictor feed-forward
-/// at the same λ).
+/// Thesis §4.2.2 with sensor `c`, predictor `p` (one of `ThesisPredictors`: kf, ekf, rls,
+/// ukf; raw = none) and law `l` (PI at λ = `setup.moving_gain`, μ_I = `setup.integral_gain`;
+/// or the predictor feed-forward at the same λ). std::invalid_argument for a predictor that
+/// is not in the list.
 ThesisRun run_thesis_moving(Camera c, Predictor p, MovingLaw l, const ThesisSetup& setup = {},
                             const PredictorTuning& tuning = {}, const CameraModel& cam = {},
                             const ArmModel& arm = {}, bool keep_trace = false,
@@ -118,5 +119,30 @@ ThesisRun run_moving_scenario(Camera c, Predictor p, MovingLaw l, const Scenario
                               const ThesisSetup& setup, const PredictorTuning& tuning,
                               const CameraModel& cam, const ArmModel& arm = {},
                               bool keep_trace = false, int trace_every = 20);
+
+namespace detail {
+/// What every moving-target run takes, bundled for the per-predictor units.
+struct MovingArgs {
+  Camera camera;
+  MovingLaw law;
+  const Scenario& scenario;
+  const ThesisSetup& setup;
+  const PredictorTuning& tuning;
+  const CameraModel& cam;
+  const ArmModel& arm;
+  bool keep_trace;
+  int trace_every;
+};
+}  // namespace detail
+
+/// `run_moving_scenario` with a predictor of `List`, chosen by its id (no list of cases to
+/// keep: the list is the type's). std::invalid_argument naming the list for any other id.
+template <class List = ThesisPredictors>
+ThesisRun run_listed(Predictor p, const detail::MovingArgs& args) {
+  ThesisRun run = List::visit(p, [&](auto policy) { return decltype(policy)::moving(args); });
+  run.predictor = p;
+  run.law = to_string(args.law);
+  return run;
+}
 
 }  // namespace parallax::thesis

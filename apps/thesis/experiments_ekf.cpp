@@ -1,14 +1,15 @@
-// The thesis's §4.2.2 moving-target runs with the coordinated-turn EKF bank (libparallax_thesis;
-// one predictor per unit).
+// The coordinated-turn EKF predictor (`Ekf`, libparallax_thesis; one predictor per unit): its
+// §4.2.2 moving-target runs and its forecasts of the prediction experiment.
 #include "thesis/experiments_impl.hpp"
 
 namespace parallax::thesis {
 
-ThesisRun detail::moving_ekf(const MovingArgs& a) {
-  using namespace parallax::predict;
-  const double f = a.cam.camera.fx;
-  return moving_with(a, make_bank<ExtendedKalmanFilter<CoordinatedTurn<double>>>(
-                            turn_model(a), a.tuning, f, a.setup.ego_motion));
+ThesisRun Ekf::moving(const detail::MovingArgs& a) {
+  return detail::moving_turn<predict::ExtendedKalmanFilter>(a);
+}
+
+std::vector<Vec2<double>> Ekf::forecasts(const ForecastInput& in, const PredictionSetup& s) {
+  return detail::turn_forecasts<predict::ExtendedKalmanFilter>(in, s);
 }
 
 }  // namespace parallax::thesis

@@ -1,6 +1,7 @@
 /// @file
 /// Internal to libparallax_thesis: the templates behind `run_thesis_fixed` and
-/// `run_thesis_moving`. Each experiments_<predictor>.cpp instantiates them for one predictor.
+/// `run_thesis_moving`. Each experiments_<predictor>.cpp instantiates them for one predictor
+/// (the policy types of thesis/predictors.hpp).
 #pragma once
 
 #include "parallax/predict/ekf.hpp"
@@ -8,6 +9,7 @@
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"
 #include "thesis/experiments.hpp"
+#include "thesis/prediction_experiment.hpp"
 
 namespace parallax::thesis {
 
@@ -77,19 +79,6 @@ ThesisRun run_with(Camera c, Task task, const Scenario& sc, const Pred& pred, co
 }  // namespace detail
 
 namespace detail {
-/// What every moving-target run takes, bundled for the per-predictor units.
-struct MovingArgs {
-  Camera camera;
-  MovingLaw law;
-  const Scenario& scenario;
-  const ThesisSetup& setup;
-  const PredictorTuning& tuning;
-  const CameraModel& cam;
-  const ArmModel& arm;
-  bool keep_trace;
-  int trace_every;
-};
-
 /// The moving-target run with predictor `pred` under either law.
 template <class Pred>
 ThesisRun moving_with(const MovingArgs& a, const Pred& pred) {
@@ -113,6 +102,22 @@ inline predict::CoordinatedTurn<double> turn_model(const MovingArgs& a) {
                                           a.tuning.ct_angular_accel);
 }
 
+/// The moving-target run with coordinated-turn filter `Filter` (the EKF's and UKF's units).
+template <template <class> class Filter>
+ThesisRun moving_turn(const MovingArgs& a) {
+  const double f = a.cam.camera.fx;
+  return moving_with(a, make_bank<Filter<predict::CoordinatedTurn<double>>>(turn_model(a), a.tuning,
+                                                                            f, a.setup.ego_motion));
+}
+
+/// The prediction experiment's forecasts of coordinated-turn filter `Filter`.
+template <template <class> class Filter>
+std::vector<Vec2<double>> turn_forecasts(const ForecastInput& in, const PredictionSetup& s) {
+  Filter<predict::CoordinatedTurn<double>> filter(
+      predict::CoordinatedTurn<double>(s.ct_linear_accel, s.ct_angular_accel), forecast_config(s));
+  return forecasts_of(filter, in);
+}
+
 /// The thesis's KF model as written (`PredictorTuning::kf_thesis_q`): constant velocity with
 /// the fixed process noise of eq 4.6, Q = diag(1/4, 1/4, 1, 1)·1e-2 in pixels (eq 3.13 at
 /// a = 0.1, ΔT = 1 s) added every frame whatever the frame period, scaled by 1/f² to the
@@ -129,13 +134,6 @@ struct ThesisConstantVelocity : predict::ConstantVelocity<double> {
     return q;
   }
 };
-
-// One per predictor, each defined in its own unit (experiments_<name>.cpp).
-ThesisRun moving_raw(const MovingArgs& a);
-ThesisRun moving_kf(const MovingArgs& a);
-ThesisRun moving_rls(const MovingArgs& a);
-ThesisRun moving_ekf(const MovingArgs& a);
-ThesisRun moving_ukf(const MovingArgs& a);
 }  // namespace detail
 
 }  // namespace parallax::thesis

@@ -1,14 +1,15 @@
-// The thesis's §4.2.2 moving-target runs with the coordinated-turn UKF bank (libparallax_thesis;
-// one predictor per unit).
+// The coordinated-turn UKF predictor (`Ukf`, libparallax_thesis; one predictor per unit): its
+// §4.2.2 moving-target runs and its forecasts of the prediction experiment.
 #include "thesis/experiments_impl.hpp"
 
 namespace parallax::thesis {
 
-ThesisRun detail::moving_ukf(const MovingArgs& a) {
-  using namespace parallax::predict;
-  const double f = a.cam.camera.fx;
-  return moving_with(a, make_bank<UnscentedKalmanFilter<CoordinatedTurn<double>>>(
-                            turn_model(a), a.tuning, f, a.setup.ego_motion));
+ThesisRun Ukf::moving(const detail::MovingArgs& a) {
+  return detail::moving_turn<predict::UnscentedKalmanFilter>(a);
+}
+
+std::vector<Vec2<double>> Ukf::forecasts(const ForecastInput& in, const PredictionSetup& s) {
+  return detail::turn_forecasts<predict::UnscentedKalmanFilter>(in, s);
 }
 
 }  // namespace parallax::thesis

@@ -156,9 +156,9 @@ PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed 
   if (task == Task::fixed) {
     r.run = run_fixed_scenario(c, sc, setup, cam, arm, keep_trace, trace_every);
   } else {
-    if (p != Predictor::kf && p != Predictor::ekf && p != Predictor::rls)
-      throw std::invalid_argument(
-          "parallax::sim::run_pixel_experiment: the moving task takes kf, ekf or rls");
+    if (!Table52Predictors::find(p.name()))
+      throw std::invalid_argument("parallax::sim::run_pixel_experiment: the moving task: " +
+                                  Table52Predictors::unknown(p));
     r.run = run_moving_scenario(c, p, MovingLaw::integral, sc, setup, tuning, cam, arm, keep_trace,
                                 trace_every);
   }
@@ -170,12 +170,9 @@ PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed 
 
 const Table52Row* table_5_2(Camera c, Predictor p) {
   static const Table52Row rows[] = {
-      {Camera::mono, Predictor::kf, 8.8, 101, 42, 91},
-      {Camera::mono, Predictor::ekf, 6.5, 94, 32, 26},
-      {Camera::mono, Predictor::rls, 11.8, 109, 45, 110},
-      {Camera::verged, Predictor::kf, 7.2, 39, 19, 77},
-      {Camera::verged, Predictor::ekf, 5.5, 31, 15, 11},
-      {Camera::verged, Predictor::rls, 10, 41, 21, 108},
+      {Camera::mono, Kf::id, 8.8, 101, 42, 91},    {Camera::mono, Ekf::id, 6.5, 94, 32, 26},
+      {Camera::mono, Rls::id, 11.8, 109, 45, 110}, {Camera::verged, Kf::id, 7.2, 39, 19, 77},
+      {Camera::verged, Ekf::id, 5.5, 31, 15, 11},  {Camera::verged, Rls::id, 10, 41, 21, 108},
   };
   for (const Table52Row& r : rows)
     if (r.camera == c && r.predictor == p) return &r;

@@ -92,8 +92,12 @@ Scenario pixel_scenario(Task task, const PixelSetup& px, const ThesisSetup& setu
 double pixel_grasp_distance(Task task, const PixelSetup& px, const ThesisSetup& setup,
                             const CameraModel& cam);
 
-/// One run: `task` with sensor `c`, predictor `p` (moving task: kf, ekf, rls; the fixed task
-/// takes none), fed by `feed`, in setting `s`, pixel-noise / motion seed `seed`.
+/// The predictors of thesis Table 5.2 (§5.6.2), the ones the moving pixel experiment runs.
+using Table52Predictors = PredictorList<Kf, Ekf, Rls>;
+
+/// One run: `task` with sensor `c`, predictor `p` (moving task: one of `Table52Predictors`;
+/// the fixed task takes none), fed by `feed`, in setting `s`, pixel-noise / motion seed
+/// `seed`.
 PixelRun run_pixel_experiment(Setting s, Task task, Camera c, Predictor p, Feed feed, unsigned seed,
                               const PixelSetup& px = {}, bool keep_trace = false,
                               int trace_every = 20);

@@ -8,8 +8,10 @@
 /// after the measurement arrives. Not on the control path: it allocates freely.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
 #include "parallax/predict/ukf.hpp"
+#include "thesis/predictors.hpp"
 
 namespace parallax::thesis {
 
@@ -95,24 +98,6 @@ inline ImagePath manoeuvre_path(unsigned seed, double duration = 20) {
   return path;
 }
 
-/// The predictors compared, each with its tuning (documented in docs/estimation.md).
-enum class Predictor { raw, kf, rls, ekf, ukf };
-inline const char* to_string(Predictor p) {
-  switch (p) {
-    case Predictor::raw:
-      return "raw";
-    case Predictor::kf:
-      return "kf";
-    case Predictor::rls:
-      return "rls";
-    case Predictor::ekf:
-      return "ekf";
-    case Predictor::ukf:
-      return "ukf";
-  }
-  return "?";
-}
-
 /// Settings of one experiment.
 struct PredictionSetup {
   double frame_rate = 30;  ///< [Hz]
@@ -130,11 +115,11 @@ struct PredictionSetup {
 };
 
 /// One step of a trace: arrival time, truth at the forecast time, the measurement used, and
-/// each predictor's forecast.
+/// each predictor's forecast (in the order of the run's list).
 struct PredictionSample {
   double t_arrival, t_target;
   Vec2<double> truth, measurement;
-  Vec2<double> forecast[5];
+  std::vector<Vec2<double>> forecast;
 };
 
 /// Errors of one predictor on one path [px].
@@ -145,12 +130,89 @@ struct PredictionScore {
 
 struct PredictionRun {
   std::vector<PredictionSample> trace;
-  PredictionScore score[5];  ///< indexed by Predictor
+  std::vector<Predictor> predictors;   ///< the run's list, in order
+  std::vector<PredictionScore> score;  ///< one per entry of `predictors`
+  /// The score of `p`; std::invalid_argument if `p` was not in the run.
+  const PredictionScore& score_of(Predictor p) const {
+    for (std::size_t i = 0; i < predictors.size(); ++i)
+      if (predictors[i] == p) return score[i];
+    throw std::invalid_argument(std::string("predictor '") + p.name() + "' was not in this run");
+  }
 };
 
-/// Runs all five predictors on `path`. The measurement of frame k is the truth at t_k plus
-/// Gaussian noise; it arrives at t_k + latency, when each filter (which has seen frames
-/// 0…k) forecasts the position at arrival + horizon.
-PredictionRun run_prediction(const ImagePath& path, const PredictionSetup& setup);
+namespace detail {
+/// The filter configuration of the prediction experiment: the thesis's, with the setup's
+/// measurement noise and gate.
+inline predict::FilterConfig<double> forecast_config(const PredictionSetup& setup) {
+  predict::FilterConfig<double> cfg = predict::thesis_config<double>();
+  cfg.measurement_sigma = setup.noise_px;
+  cfg.gate = setup.gate;
+  return cfg;
+}
+
+/// Runs `filter` over the measurements: reset on the first, then predict a frame and update
+/// on each; after each, the position `in.lookahead` ahead.
+template <class Filter>
+std::vector<Vec2<double>> forecasts_of(Filter& filter, const ForecastInput& in) {
+  std::vector<Vec2<double>> out;
+  out.reserve(in.measurements.size());
+  for (std::size_t k = 0; k < in.measurements.size(); ++k) {
+    if (k == 0) {
+      filter.reset(in.measurements[k]);
+    } else {
+      filter.predict(in.frame_period);
+      filter.update(in.measurements[k]);
+    }
+    out.push_back(filter.position_ahead(in.lookahead));
+  }
+  return out;
+}
+}  // namespace detail
+
+/// Runs the predictors of `List` on `path`. The measurement of frame k is the truth at t_k
+/// plus Gaussian noise; it arrives at t_k + latency, when each filter (which has seen frames
+/// 0…k) forecasts the position at arrival + horizon. Each predictor's forecasts come from
+/// its own unit (`P::forecasts`), so this template instantiates no filter.
+template <class List = ThesisPredictors>
+PredictionRun run_prediction(const ImagePath& path, const PredictionSetup& setup) {
+  std::mt19937_64 gen(setup.seed);
+  std::normal_distribution<double> noise(0.0, setup.noise_px);
+  ForecastInput in;
+  in.frame_period = 1.0 / setup.frame_rate;
+  in.lookahead = (setup.latency_frames + setup.horizon_frames) * in.frame_period;
+  std::vector<double> tk;
+  for (int k = 0;; ++k) {
+    const double t = k * in.frame_period;
+    if (t + in.lookahead > path.duration()) break;
+    in.measurements.push_back(path.at(t) + Vec2<double>(noise(gen), noise(gen)));
+    tk.push_back(t);
+  }
+  PredictionRun run;
+  run.predictors = List::ids();
+  std::vector<std::vector<Vec2<double>>> forecasts;
+  List::for_each([&](auto p) { forecasts.push_back(decltype(p)::forecasts(in, setup)); });
+  run.score.resize(run.predictors.size());
+  std::vector<double> sq(run.predictors.size(), 0.0);
+  for (std::size_t k = 0; k < tk.size(); ++k) {
+    PredictionSample s;
+    s.t_arrival = tk[k] + setup.latency_frames * in.frame_period;
+    s.t_target = tk[k] + in.lookahead;
+    s.truth = path.at(s.t_target);
+    s.measurement = in.measurements[k];
+    for (std::size_t i = 0; i < forecasts.size(); ++i) {
+      s.forecast.push_back(forecasts[i][k]);
+      if (tk[k] >= setup.warmup_s) {
+        const double e = (forecasts[i][k] - s.truth).norm();
+        sq[i] += e * e;
+        run.score[i].max = std::max(run.score[i].max, e);
+        ++run.score[i].count;
+      }
+    }
+    run.trace.push_back(std::move(s));
+  }
+  for (std::size_t i = 0; i < run.score.size(); ++i)
+    run.score[i].rms = run.score[i].count ? std::sqrt(sq[i] / run.score[i].count) : 0.0;
+  return run;
+}
 
 }  // namespace parallax::thesis

@@ -44,12 +44,10 @@ TEST(Imm, OneCycleIsTheTextbookCycle) {
   pair.second_sojourn = 0.25;
   Imm imm(pair, unit_noise());
   // Bring the two models apart: a steady motion, then a turn.
-  double t = 0;
   Vec2<double> z(100, 200);
   imm.reset(z);
   for (int k = 1; k <= 12; ++k) {
     const double dt = 0.03 + 0.002 * (k % 3);
-    t += dt;
     const Vec2<double> vel = k < 9 ? Vec2<double>(80, -40) : Vec2<double>(-60, 90);
     z += vel * dt + Vec2<double>(ptest::gaussian(1), ptest::gaussian(1));
     ASSERT_EQ(imm.predict(dt, Vec2<double>(5, -3)), Status::ok);

@@ -8,17 +8,17 @@ namespace {
 
 using namespace parallax::thesis;
 
-double rms(const PredictionRun& r, Predictor p) { return r.score[static_cast<int>(p)].rms; }
+double rms(const PredictionRun& r, Predictor p) { return r.score_of(p).rms; }
 
 TEST(PredictionExperiment, OnTheSinusoidKfRlsAndEkfBeatTheRawMeasurement) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     PredictionSetup setup;
     setup.seed = seed;
     const PredictionRun r = run_prediction(sinusoid_path(), setup);
-    EXPECT_LT(rms(r, Predictor::kf), rms(r, Predictor::raw)) << seed;
-    EXPECT_LT(rms(r, Predictor::rls), rms(r, Predictor::raw)) << seed;
-    EXPECT_LT(rms(r, Predictor::ekf), rms(r, Predictor::raw)) << seed;
-    EXPECT_LT(rms(r, Predictor::ukf), rms(r, Predictor::raw)) << seed;
+    EXPECT_LT(rms(r, Kf::id), rms(r, Raw::id)) << seed;
+    EXPECT_LT(rms(r, Rls::id), rms(r, Raw::id)) << seed;
+    EXPECT_LT(rms(r, Ekf::id), rms(r, Raw::id)) << seed;
+    EXPECT_LT(rms(r, Ukf::id), rms(r, Raw::id)) << seed;
   }
 }
 
@@ -27,8 +27,8 @@ TEST(PredictionExperiment, OnTheCircleTheEkfBeatsTheKf) {
     PredictionSetup setup;
     setup.seed = seed;
     const PredictionRun r = run_prediction(circle_path(), setup);
-    EXPECT_LT(rms(r, Predictor::ekf), rms(r, Predictor::kf)) << seed;
-    EXPECT_LT(rms(r, Predictor::ukf), rms(r, Predictor::kf)) << seed;
+    EXPECT_LT(rms(r, Ekf::id), rms(r, Kf::id)) << seed;
+    EXPECT_LT(rms(r, Ukf::id), rms(r, Kf::id)) << seed;
   }
 }
 
@@ -39,7 +39,7 @@ TEST(PredictionExperiment, RawErrorIsTheNoisePlusTheMotionOverTheLookahead) {
   const PredictionRun r = run_prediction(sinusoid_path(), setup);
   const double noise = std::sqrt(2.0) * setup.noise_px;
   const double motion = 32.0 * 2 / 30;  // 2 cm/s at 0.5 m and 800 px: 32 px/s, 2 frames
-  EXPECT_NEAR(rms(r, Predictor::raw), std::hypot(noise, motion), 0.6);
+  EXPECT_NEAR(rms(r, Raw::id), std::hypot(noise, motion), 0.6);
 }
 
 }  // namespace

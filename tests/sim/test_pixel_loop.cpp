@@ -142,9 +142,9 @@ TEST(TrueRig, EqualToTheCalibrationChangesNothingAndTurnedItMovesTheGoalOnlyForA
 // is missed, and the tracking error differs from the exact run's by less than 1 px.
 TEST(PixelLoop, StereoEkfGraspsFromRenderedImagesBesideExactProjections) {
   const PixelRun img = run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged,
-                                            Predictor::ekf, Feed::pixels, 1);
+                                            Ekf::id, Feed::pixels, 1);
   const PixelRun exact = run_pixel_experiment(Setting::parallax, Task::moving, Camera::verged,
-                                              Predictor::ekf, Feed::exact, 1);
+                                              Ekf::id, Feed::exact, 1);
   EXPECT_TRUE(img.run.metrics.grasped);
   EXPECT_TRUE(exact.run.metrics.grasped);
   EXPECT_EQ(img.front_end.images, 2 * (15 * 30 + 1));
@@ -167,11 +167,11 @@ TEST(PixelLoop, DarkImagesStopTheRgbServoAndNotTheHsvOne) {
   PixelSetup px;
   px.render.gain = 0.6;
   px.method = vision::ColorMethod::rgb;
-  const PixelRun rgb = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono,
-                                            Predictor::raw, Feed::pixels, 1, px);
+  const PixelRun rgb = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono, Raw::id,
+                                            Feed::pixels, 1, px);
   px.method = vision::ColorMethod::hsv;
-  const PixelRun hsv = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono,
-                                            Predictor::raw, Feed::pixels, 1, px);
+  const PixelRun hsv = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::mono, Raw::id,
+                                            Feed::pixels, 1, px);
   EXPECT_EQ(rgb.run.metrics.lost_point_frames, 20 * 30 + 1);
   EXPECT_FALSE(rgb.run.metrics.grasped);
   EXPECT_TRUE(std::isinf(rgb.run.metrics.convergence_time_s));
@@ -180,7 +180,7 @@ TEST(PixelLoop, DarkImagesStopTheRgbServoAndNotTheHsvOne) {
 }
 
 /// The §5.6.2 verged run (exact feed, parallax setting) with calibration error `deg`.
-Metrics calibrated_run(double deg, bool taught, unsigned seed, Predictor p = Predictor::ekf) {
+Metrics calibrated_run(double deg, bool taught, unsigned seed, Predictor p = Ekf::id) {
   PixelSetup px;
   px.calibration_error_deg = deg;
   px.taught_desired = taught;
@@ -207,10 +207,10 @@ TEST(PixelClaims, ARigCalibrationErrorLeavesNoSteadyWzButMovesAModelSStarsGrasp)
   }
   int missed = 0, taught_as_perfect = 0;
   for (unsigned seed = 1; seed <= 10; ++seed) {
-    const double perfect = calibrated_run(0, true, seed, Predictor::kf).grasp_error_mm;
-    missed += calibrated_run(2, false, seed, Predictor::kf).grasp_error_mm > 15 ? 1 : 0;
+    const double perfect = calibrated_run(0, true, seed, Kf::id).grasp_error_mm;
+    missed += calibrated_run(2, false, seed, Kf::id).grasp_error_mm > 15 ? 1 : 0;
     taught_as_perfect +=
-        std::abs(calibrated_run(2, true, seed, Predictor::kf).grasp_error_mm - perfect) < 2 ? 1 : 0;
+        std::abs(calibrated_run(2, true, seed, Kf::id).grasp_error_mm - perfect) < 2 ? 1 : 0;
   }
   EXPECT_GE(missed, 9);
   EXPECT_GE(taught_as_perfect, 9);
@@ -219,7 +219,7 @@ TEST(PixelClaims, ARigCalibrationErrorLeavesNoSteadyWzButMovesAModelSStarsGrasp)
   PixelSetup px;
   px.calibration_error_deg = 5;
   const PixelRun fixed = run_pixel_experiment(Setting::parallax, Task::fixed, Camera::verged,
-                                              Predictor::raw, Feed::exact, 1, px);
+                                              Raw::id, Feed::exact, 1, px);
   EXPECT_LT(std::abs(fixed.run.metrics.steady_twist(5)) * 180 / M_PI, 0.02);
   EXPECT_TRUE(fixed.run.metrics.grasped);
 }

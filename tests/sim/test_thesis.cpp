@@ -113,7 +113,7 @@ TEST(ThesisScenarios, EverySettingRunsEveryPredictor) {
   for (Setting s : {Setting::thesis, Setting::parallax}) {
     ThesisSetup setup = setup_for(s);
     setup.moving_duration = 1.5;
-    for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
+    for (Predictor p : {Kf::id, Ekf::id, Rls::id, Ukf::id}) {
       const ThesisRun r = run_thesis_moving(Camera::verged, p, MovingLaw::integral, setup,
                                             tuning_for(s), demo_camera());
       EXPECT_TRUE(std::isfinite(r.metrics.max_tracking_error_px))
@@ -270,7 +270,7 @@ TEST(ThesisClaims, ParallaxSettingFixedTargetMonoAtZStarIsFirst) {
 // mono does not (a count); the EKF tracks better than the KF and the RLS on both rigs.
 TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnStereo) {
   std::map<Predictor, Runs> by;
-  for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls}) {
+  for (Predictor p : {Kf::id, Ekf::id, Rls::id}) {
     by[p] = moving_runs(Setting::thesis, p, MovingLaw::integral);
     check_sane(by[p], true);
     const Runs& r = by[p];
@@ -295,12 +295,10 @@ TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnSter
     // The EKF against the better of the KF and the RLS in each seed.
     expect_ordered(
         std::string("ekf_best_on_") + to_string(c),
+        [&](unsigned s) { return by[Ekf::id].at(s).at(c).max_tracking_error_after_start_px; },
         [&](unsigned s) {
-          return by[Predictor::ekf].at(s).at(c).max_tracking_error_after_start_px;
-        },
-        [&](unsigned s) {
-          return std::min(by[Predictor::kf].at(s).at(c).max_tracking_error_after_start_px,
-                          by[Predictor::rls].at(s).at(c).max_tracking_error_after_start_px);
+          return std::min(by[Kf::id].at(s).at(c).max_tracking_error_after_start_px,
+                          by[Rls::id].at(s).at(c).max_tracking_error_after_start_px);
         });
   }
 }
@@ -313,7 +311,7 @@ TEST(ThesisClaims, ThesisSettingMovingTargetStereoTracksBetterAndEkfIsBestOnSter
 // sensor.
 TEST(ThesisClaims, ParallaxSettingMovingTarget) {
   std::map<Predictor, Runs> by;
-  for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
+  for (Predictor p : {Kf::id, Ekf::id, Rls::id, Ukf::id}) {
     by[p] = moving_runs(Setting::parallax, p, MovingLaw::integral);
     check_sane(by[p]);
     for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
@@ -330,27 +328,25 @@ TEST(ThesisClaims, ParallaxSettingMovingTarget) {
     return [&by, p, c](unsigned s) { return by[p].at(s).at(c).convergence_time_s; };
   };
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
-    expect_ordered(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c),
-                   after(Predictor::ekf, c), [&](unsigned s) {
-                     return std::min(after(Predictor::kf, c)(s), after(Predictor::rls, c)(s));
-                   });
+    expect_ordered(std::string("ekf_better_than_kf_and_rls_on_") + to_string(c), after(Ekf::id, c),
+                   [&](unsigned s) { return std::min(after(Kf::id, c)(s), after(Rls::id, c)(s)); });
   for (Camera c : {Camera::parallel, Camera::verged}) {
-    for (Predictor p : {Predictor::ekf, Predictor::ukf})
+    for (Predictor p : {Ekf::id, Ukf::id})
       expect_ordered(
           std::string(to_string(c)) + "_" + to_string(p) + "_tracks_better_than_mono_after_start",
           after(p, c), after(p, Camera::mono));
-    for (Predictor p : {Predictor::kf, Predictor::rls})
+    for (Predictor p : {Kf::id, Rls::id})
       expect_ordered(std::string("mono_") + to_string(p) + "_tracks_better_than_" + to_string(c),
                      after(p, Camera::mono), after(p, c));
-    for (Predictor p : {Predictor::kf, Predictor::ekf, Predictor::rls, Predictor::ukf}) {
+    for (Predictor p : {Kf::id, Ekf::id, Rls::id, Ukf::id}) {
       const std::string pc = std::string(to_string(p)) + "_" + to_string(c);
       expect_ordered("mono_whole_run_below_" + pc, whole(p, Camera::mono), whole(p, c));
       expect_ordered("mono_within_5px_before_" + pc, first(p, Camera::mono), first(p, c));
     }
   }
-  const Runs ff = moving_runs(Setting::parallax, Predictor::kf, MovingLaw::predictor_feedforward);
+  const Runs ff = moving_runs(Setting::parallax, Kf::id, MovingLaw::predictor_feedforward);
   check_sane(ff);
-  const Runs& pi = by[Predictor::kf];
+  const Runs& pi = by[Kf::id];
   for (Camera c : {Camera::mono, Camera::parallel, Camera::verged}) {
     // A run that never converges has time +inf: two such runs tie, and are dropped.
     expect_ordered(
