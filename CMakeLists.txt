@@ -121,7 +121,9 @@ endif()
 # Warnings for the project's own targets (never imposed on consumers).
 add_library(parallax_warnings INTERFACE)
 target_compile_options(parallax_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>)
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Werror>
+  # GoogleTest's TYPED_TEST_SUITE(Name, Types) leaves its variadic argument empty.
+  $<$<CXX_COMPILER_ID:Clang,AppleClang>:-Wno-gnu-zero-variadic-macro-arguments>)
 
 # The Python module (python/; not in the sanitizer pass, whose runtime a Python process lacks).
 # Before the install rules: the .deb depends on python3-numpy when it carries the module.
