@@ -1,11 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Eigen, GoogleTest and the standard headers every test includes, parsed once for all the
+# test executables (a precompiled header the others reuse) instead of once per unit: CI's
+# two builds of the tests are its longest stages. The header self-containment check below
+# does not use it. PARALLAX_TEST_PCH=OFF builds the tests without it.
+option(PARALLAX_TEST_PCH "Build the tests with one shared precompiled header" ON)
+if(PARALLAX_TEST_PCH)
+  add_library(parallax_test_pch OBJECT pch/pch.cpp)
+  target_link_libraries(parallax_test_pch PRIVATE parallax::parallax parallax_warnings GTest::gtest)
+  target_precompile_headers(parallax_test_pch PRIVATE <Eigen/Core> <Eigen/Dense> <Eigen/Geometry>
+                            <gtest/gtest.h> <algorithm> <array> <cmath> <string> <vector>)
+endif()
+
 # One executable per area keeps the build parallel and the link count low.
 function(parallax_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE parallax::parallax parallax_warnings GTest::gtest
                         GTest::gtest_main)
+  if(PARALLAX_TEST_PCH AND NOT name STREQUAL "test_allocation")  # it builds Eigen otherwise
+    target_precompile_headers(${name} REUSE_FROM parallax_test_pch)
+  endif()
   # apps/: the thesis application (apps/thesis/) that test_sim_thesis and test_predict_thesis check
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/apps)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
