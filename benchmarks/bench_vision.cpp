@@ -15,10 +15,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "parallax/sim/render.hpp"
 #include "parallax/vision/markers.hpp"
+#include "parallax/vision/pnm.hpp"
 #ifdef PARALLAX_HAVE_APRILTAG
 #include <algorithm>
 #include <cmath>
@@ -99,6 +101,28 @@ void BM_Detect_Parallax(benchmark::State& state) {
   state.SetLabel(std::to_string(f.width) + "x" + std::to_string(f.height));
 }
 BENCHMARK(BM_Detect_Parallax)->Arg(0)->Arg(2)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The same detector (default markers, HSV) on the image file named by PARALLAX_BENCH_IMAGE (a
+// PPM), registered only when that is set: benchmarks/python_overhead.py times the Python
+// binding on the same file against it.
+void BM_Detect_ParallaxOnFile(benchmark::State& state, const std::string& path) {
+  const Image image = read_pnm(path);
+  MarkerDetector det(image.width, image.height, default_markers());
+  const ImageView v = image.view();
+  if (det.detect(v) != Status::ok) state.SkipWithError("the detector did not take the image");
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(det.detect(v));
+    benchmark::DoNotOptimize(det.blobs().data());
+  }
+  state.SetLabel(std::to_string(image.width) + "x" + std::to_string(image.height));
+}
+const bool g_file_benchmark = [] {
+  if (const char* path = std::getenv("PARALLAX_BENCH_IMAGE"))
+    benchmark::RegisterBenchmark("BM_Detect_ParallaxOnFile", BM_Detect_ParallaxOnFile,
+                                 std::string(path))
+        ->Unit(benchmark::kMicrosecond);
+  return true;
+}();
 
 #ifdef PARALLAX_HAVE_APRILTAG
 /// A 640 × 480 grey frame with four tag36h11 tags (ids 0–3), each the library's own drawing of

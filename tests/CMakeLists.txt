@@ -325,6 +325,12 @@ if(PARALLAX_PYTHON_PATH)
       set_tests_properties(example_python_${example} PROPERTIES
                            ENVIRONMENT "PYTHONPATH=${PARALLAX_PYTHON_PATH}")
     endforeach()
+    # The detector on an image file (drawn by PIL when none is given; skipped without PIL).
+    add_test(NAME example_python_detect_markers
+             COMMAND ${PARALLAX_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/detect_markers.py
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/detect_markers.png)
+    set_tests_properties(example_python_detect_markers PROPERTIES
+                         ENVIRONMENT "PYTHONPATH=${PARALLAX_PYTHON_PATH}" SKIP_RETURN_CODE 77)
   else()
     message(STATUS "parallax: python3-pytest or python3-numpy not found: the Python module's tests are not run")
   endif()

@@ -79,6 +79,37 @@ def triangulate(rig: StereoRig, xy_left: ArrayLike, xy_right: ArrayLike,
 
 Gain = Union[float, Tuple[float, float, float]]
 
+class MarkerColor:
+    name: str
+    rgb: Tuple[int, int, int]
+    rgb_tolerance: int
+    hue_tolerance_deg: float
+    min_saturation: float
+    min_value: float
+    def __init__(self, name: str, r: int, g: int, b: int, rgb_tolerance: int = ...,
+                 hue_tolerance_deg: float = ..., min_saturation: float = ...,
+                 min_value: float = ...) -> None: ...
+
+def default_markers() -> list[MarkerColor]: ...
+
+class Blob:
+    found: bool
+    u: float; v: float; u_weighted: float; v_weighted: float
+    area: int
+    box: Tuple[int, int, int, int]  # u_min, v_min, u_max, v_max (inclusive)
+
+class MarkerDetector:
+    blobs: list[Blob]
+    colors: list[MarkerColor]
+    method: str
+    def __init__(self, max_width: int, max_height: int,
+                 colors: Optional[Sequence[MarkerColor]] = ..., method: str = ...,
+                 min_area: int = ..., max_labels: int = ...) -> None: ...
+    # image: (H, W, 3) uint8 RGB or BGR, or (H, W) uint8 grey; read in place when each row's
+    # pixels are contiguous. Releases the GIL.
+    def detect(self, image: npt.NDArray[np.uint8], format: str = ...) -> Status: ...
+    def centroids(self, weighted: bool = ...) -> Array: ...  # (N, 2), NaN where not found
+
 class _Servo:
     points: int
     dim: int

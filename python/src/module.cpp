@@ -1,6 +1,7 @@
 /// @file
 /// The `parallax._parallax` extension module: the Status enum and the registration of every
-/// unit (geometry.cpp and the servo units of servo_units.hpp). docs/python.md describes the API.
+/// unit (geometry.cpp, vision.cpp and the servo units of servo_units.hpp). docs/python.md describes
+/// the API.
 #include "module.hpp"
 
 #include "parallax/version.hpp"
@@ -23,6 +24,7 @@ PYBIND11_MODULE(_parallax, m) {
       .value("outside_image", Status::outside_image)
       .value("invalid_argument", Status::invalid_argument);
   parallax::python::bind_geometry(m);
+  parallax::python::bind_vision(m);
   parallax::python::bind_mono_servos_3_5(m);
   parallax::python::bind_mono_servos_6_8(m);
   parallax::python::bind_stereo_servos_3_5(m);

@@ -19,6 +19,7 @@ namespace parallax::python {
 namespace py = pybind11;
 
 void bind_geometry(py::module_& m);
+void bind_vision(py::module_& m);
 void bind_mono_servos_3_5(py::module_& m);
 void bind_mono_servos_6_8(py::module_& m);
 void bind_stereo_servos_3_5(py::module_& m);

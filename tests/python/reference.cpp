@@ -11,6 +11,8 @@
 #include "parallax/interaction/stereo.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/servo/servo.hpp"
+#include "parallax/vision/markers.hpp"
+#include "parallax/vision/pnm.hpp"
 
 namespace {
 
@@ -26,9 +28,29 @@ void print(const char* name, const M& m) {
 
 void print_status(const char* name, Status s) { std::printf("%s %d\n", name, static_cast<int>(s)); }
 
+/// The marker detector (default markers, both colour tests) on the image file `path`.
+void detect(const char* path) {
+  const vision::Image image = vision::read_pnm(path);
+  for (vision::ColorMethod method : {vision::ColorMethod::hsv, vision::ColorMethod::rgb}) {
+    vision::DetectorConfig cfg;
+    cfg.method = method;
+    vision::MarkerDetector det(image.width, image.height, vision::default_markers(), cfg);
+    const std::string m = to_string(method);
+    print_status(("detect." + m + ".status").c_str(), det.detect(image.view()));
+    for (const vision::Blob& b : det.blobs())
+      print(("detect." + m + ".blob").c_str(),
+            Eigen::Matrix<double, 5, 1>(b.u, b.v, b.u_weighted, b.v_weighted, double(b.area)));
+  }
+}
+
 }  // namespace
 
-int main() {
+// With an image file (PPM) as argument: the detector's results on it; without: the rest.
+int main(int argc, char** argv) {
+  if (argc > 1) {
+    detect(argv[1]);
+    return 0;
+  }
   PinholeCamera<double> cam;
   cam.fx = 812.5, cam.fy = 807.25, cam.cx = 321.5, cam.cy = 238.75, cam.width = 640;
   cam.height = 480;

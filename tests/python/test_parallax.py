@@ -314,3 +314,138 @@ def test_the_stubs_name_every_public_name_of_the_module():
                  if isinstance(t, ast.Name)}
     public = {n for n in px.__all__}
     assert public - declared == set()
+
+
+# ---------------------------------------------------------------- the marker detector
+
+# Four discs of the default colours drawn by PIL (another tool), at known centres, on a
+# noisy grey background; PIL writes the file, the C++ reference and Python read it.
+DISCS = [((200.0, 150.0), (255, 0, 0)), ((420.0, 140.0), (0, 255, 0)),
+         ((430.0, 330.0), (0, 0, 255)), ((190.0, 340.0), (255, 255, 0))]
+
+
+@pytest.fixture(scope="module")
+def marker_image(tmp_path_factory):
+    pil = pytest.importorskip("PIL.Image", reason="python3-pil draws the test image")
+    from PIL import ImageDraw
+    rng = np.random.default_rng(5)
+    background = np.clip(110 + rng.normal(0, 4, (480, 640, 3)), 0, 255).astype(np.uint8)
+    img = pil.fromarray(background, "RGB")
+    draw = ImageDraw.Draw(img)
+    for (u, v), colour in DISCS:
+        draw.ellipse([u - 18, v - 18, u + 18, v + 18], fill=colour)
+    path = tmp_path_factory.mktemp("markers") / "discs.ppm"
+    img.save(path)
+    return path, np.asarray(pil.open(path).convert("RGB"))
+
+
+def cpp_detect(path):
+    exe = os.environ.get("PARALLAX_PYTHON_REFERENCE")
+    if not exe:
+        pytest.skip("PARALLAX_PYTHON_REFERENCE is not set (ctest sets it)")
+    out = subprocess.run([exe, str(path)], check=True, capture_output=True, text=True).stdout
+    table = {}
+    for line in out.splitlines():
+        name, *values = line.split()
+        table.setdefault(name, []).append(
+            int(values[0]) if name.endswith("status") else [float.fromhex(v) for v in values])
+    return table
+
+
+def python_blobs(det):
+    return [[b.u, b.v, b.u_weighted, b.v_weighted, float(b.area)] for b in det.blobs]
+
+
+@pytest.mark.parametrize("method", ["hsv", "rgb"])
+def test_the_detector_gives_the_cpp_blobs_to_the_bit(marker_image, method):
+    path, image = marker_image
+    cpp = cpp_detect(path)
+    det = px.MarkerDetector(640, 480, method=method)
+    assert det.detect(image) == px.Status(cpp[f"detect.{method}.status"][0]) == px.Status.ok
+    got = np.array(python_blobs(det))
+    want = np.array(cpp[f"detect.{method}.blob"])
+    assert got.tobytes() == want.tobytes(), f"{got} != {want}"
+
+
+def test_the_detector_finds_the_discs_pil_drew(marker_image):
+    _, image = marker_image
+    det = px.MarkerDetector(640, 480)
+    assert det.detect(image) == px.Status.ok
+    assert all(b.found for b in det.blobs)
+    truth = np.array([c for c, _ in DISCS])
+    np.testing.assert_allclose(det.centroids(), truth, atol=0.25)
+    np.testing.assert_allclose(det.centroids(weighted=True), truth, atol=0.25)
+    area = math.pi * 18.5 ** 2
+    assert all(abs(b.area - area) < 0.1 * area for b in det.blobs)
+
+
+def test_the_detector_reads_crops_bgr_and_grey_views(marker_image):
+    _, image = marker_image
+    det = px.MarkerDetector(640, 480)
+    det.detect(image)
+    full = det.centroids()
+    crop = image[40:440, 60:600]  # rows keep the full image's stride: read in place
+    assert not crop.flags.c_contiguous
+    assert det.detect(crop) == px.Status.ok
+    np.testing.assert_allclose(det.centroids() + [60, 40], full, rtol=0, atol=1e-9)
+    bgr = image[:, :, ::-1]  # a reversed channel axis: copied once
+    assert det.detect(bgr, format="bgr") == px.Status.ok
+    assert det.centroids().tobytes() == full.tobytes()
+    assert det.detect(np.ascontiguousarray(bgr), format="bgr") == px.Status.ok
+    assert det.centroids().tobytes() == full.tobytes()
+    grey = np.ascontiguousarray(image[:, :, 1])
+    assert det.detect(grey) == px.Status.ok  # no colour: nothing found
+    assert not any(b.found for b in det.blobs)
+    assert np.isnan(det.centroids()).all()
+
+
+def test_the_detector_refuses_bad_images_by_name():
+    det = px.MarkerDetector(64, 48)
+    with pytest.raises(TypeError, match="uint8"):
+        det.detect(np.zeros((48, 64, 3)))
+    with pytest.raises(ValueError, match="4 channels"):
+        det.detect(np.zeros((48, 64, 4), np.uint8))
+    with pytest.raises(ValueError, match="'rgb' or 'bgr'"):
+        det.detect(np.zeros((48, 64, 3), np.uint8), format="hsv")
+    # Larger than the detector's size: the C++ status, and no marker.
+    assert det.detect(np.zeros((49, 64, 3), np.uint8)) == px.Status.invalid_argument
+    assert not any(b.found for b in det.blobs)
+    with pytest.raises(ValueError, match="image size must be in"):
+        px.MarkerDetector(0, 48)
+    with pytest.raises(ValueError, match="r, g and b"):
+        px.MarkerColor("bad", 300, 0, 0)
+    with pytest.raises(ValueError, match="grey colour has no hue"):
+        px.MarkerColor("grey", 9, 9, 9)
+    with pytest.raises(ValueError, match="method must be"):
+        px.MarkerDetector(64, 48, method="lab")
+
+
+def test_detect_releases_the_gil_and_refuses_a_second_caller():
+    # While one thread detects on a large frame without the GIL, the main thread runs, and
+    # its own call on the same detector is refused; with the GIL held there would be no
+    # overlap and no refusal.
+    import threading
+    det = px.MarkerDetector(2000, 2000)
+    frame = np.full((2000, 2000, 3), 120, np.uint8)
+    frame[::7, 100:1900] = (255, 0, 0)  # 286 red stripes
+    refused = []
+    done = threading.Event()
+
+    def worker():
+        for _ in range(40):
+            try:
+                det.detect(frame)
+            except RuntimeError:
+                refused.append("worker")
+        done.set()
+
+    t = threading.Thread(target=worker)
+    t.start()
+    while not done.is_set():
+        try:
+            det.detect(frame[:8, :8])
+        except RuntimeError as e:
+            assert "another thread" in str(e)
+            refused.append("main")
+    t.join()
+    assert refused, "no call overlapped another: the GIL was held during detect"
