@@ -18,11 +18,18 @@ message(STATUS "parallax: pybind11 ${pybind11_VERSION} and Python ${Python3_VERS
 # One unit per group of bindings, so that no unit costs more than the heaviest program's;
 # NO_EXTRAS: no link-time optimization, so the link is not one more serial compile.
 pybind11_add_module(parallax_python MODULE NO_EXTRAS src/module.cpp src/geometry.cpp src/vision.cpp
+                    src/robots.cpp
                     src/servo_mono_3_5.cpp src/servo_mono_6_8.cpp src/servo_stereo_3_5.cpp
                     src/servo_stereo_6_8.cpp src/servo_tracking_mono_ff.cpp
                     src/servo_tracking_mono_pi.cpp src/servo_tracking_stereo_ff.cpp
                     src/servo_tracking_stereo_pi.cpp)
 target_link_libraries(parallax_python PRIVATE parallax parallax_warnings)
+# Robots from URDF (parallax.load_urdf) where the urdf component is built.
+if(TARGET parallax::urdf)
+  target_sources(parallax_python PRIVATE src/urdf.cpp)
+  target_link_libraries(parallax_python PRIVATE parallax::urdf)
+  target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_URDF)
+endif()
 set(PARALLAX_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/parallax)
 set_target_properties(parallax_python PROPERTIES OUTPUT_NAME _parallax
                       LIBRARY_OUTPUT_DIRECTORY ${PARALLAX_PYTHON_DIR})

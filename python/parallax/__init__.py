@@ -12,6 +12,7 @@ from . import _parallax
 __all__ = [name for name in dir(_parallax) if not name.startswith("_")] + [
     "MonoServo",
     "StereoServo",
+    "SerialChain",
 ]
 
 
@@ -41,3 +42,15 @@ def StereoServo(desired, rig, **kwargs):
     but depth.
     """
     return _servo("StereoServo", desired, 4, dict(kwargs, rig=rig))
+
+
+def SerialChain(dh, lower, upper, max_velocity):
+    """A revolute serial chain in standard DH form, 6 or 7 joints by the rows of `dh`.
+
+    dh: N x 4 rows (offset, d, a, alpha) [rad, m, m, rad]; lower, upper [rad] and
+    max_velocity [rad/s]: N numbers each. ValueError naming the joint for a bad value.
+    """
+    n = len(dh)
+    if n not in (6, 7):
+        raise ValueError(f"parallax: SerialChain takes 6 or 7 DH rows, got {n}")
+    return getattr(_parallax, f"SerialChain{n}")(dh, lower, upper, max_velocity)

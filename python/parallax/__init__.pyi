@@ -110,6 +110,52 @@ class MarkerDetector:
     def detect(self, image: npt.NDArray[np.uint8], format: str = ...) -> Status: ...
     def centroids(self, weighted: bool = ...) -> Array: ...  # (N, 2), NaN where not found
 
+class _SerialChain:
+    joints: int
+    lower: Array
+    upper: Array
+    max_velocity: Array
+    dh: Array  # (N, 4): offset, d, a, alpha
+    def __init__(self, dh: ArrayLike, lower: ArrayLike, upper: ArrayLike,
+                 max_velocity: ArrayLike) -> None: ...
+    def forward(self, q: ArrayLike) -> Tuple[Array, Status]: ...  # (4, 4)
+    def jacobian_base(self, q: ArrayLike) -> Tuple[Array, Status]: ...  # (6, N)
+    def jacobian_flange(self, q: ArrayLike) -> Tuple[Array, Status]: ...  # (6, N)
+    def within_limits(self, q: ArrayLike) -> bool: ...
+    def set_max_velocity(self, joint: int, velocity: float) -> None: ...
+
+class SerialChain6(_SerialChain): ...
+class SerialChain7(_SerialChain): ...
+
+def SerialChain(dh: ArrayLike, lower: ArrayLike, upper: ArrayLike,
+                max_velocity: ArrayLike) -> _SerialChain: ...
+def denso_vp6242() -> SerialChain6: ...
+def puma_260() -> SerialChain6: ...
+def thesis_flange_T_sensor() -> Array: ...  # (4, 4)
+
+has_urdf: bool  # load_urdf and UrdfChain exist only when True
+
+class UrdfError(RuntimeError): ...
+
+class UrdfJoint:
+    name: str
+    type: str  # "revolute", "continuous" or "prismatic"
+    origin: Array  # (4, 4)
+    axis: Array  # (3,)
+    lower: float
+    upper: float
+    max_velocity: float
+
+class UrdfChain:
+    joints: int
+    joint_list: list[UrdfJoint]
+    tip_offset: Array  # (4, 4)
+    def forward(self, q: ArrayLike) -> Tuple[Array, Status]: ...  # (4, 4)
+    def jacobian_base(self, q: ArrayLike) -> Tuple[Array, Status]: ...  # (6, joints)
+    def jacobian_tip(self, q: ArrayLike) -> Tuple[Array, Status]: ...  # (6, joints)
+
+def load_urdf(path: str, base_link: str, tip_link: str) -> UrdfChain: ...
+
 class _Servo:
     points: int
     dim: int

@@ -1,6 +1,7 @@
 /// @file
 /// The `parallax._parallax` extension module: the Status enum and the registration of every
-/// unit (geometry.cpp, vision.cpp and the servo units of servo_units.hpp). docs/python.md describes
+/// unit (geometry.cpp, vision.cpp, robots.cpp, urdf.cpp where built, and the servo units of
+/// servo_units.hpp). docs/python.md describes
 /// the API.
 #include "module.hpp"
 
@@ -25,6 +26,11 @@ PYBIND11_MODULE(_parallax, m) {
       .value("invalid_argument", Status::invalid_argument);
   parallax::python::bind_geometry(m);
   parallax::python::bind_vision(m);
+  parallax::python::bind_robots(m);
+  m.attr("has_urdf") = false;  // robots from URDF: the module built with parallax::urdf
+#ifdef PARALLAX_PYTHON_HAVE_URDF
+  parallax::python::bind_urdf(m);
+#endif
   parallax::python::bind_mono_servos_3_5(m);
   parallax::python::bind_mono_servos_6_8(m);
   parallax::python::bind_stereo_servos_3_5(m);

@@ -20,6 +20,10 @@ namespace py = pybind11;
 
 void bind_geometry(py::module_& m);
 void bind_vision(py::module_& m);
+void bind_robots(py::module_& m);
+#ifdef PARALLAX_PYTHON_HAVE_URDF
+void bind_urdf(py::module_& m);
+#endif
 void bind_mono_servos_3_5(py::module_& m);
 void bind_mono_servos_6_8(py::module_& m);
 void bind_stereo_servos_3_5(py::module_& m);

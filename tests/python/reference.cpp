@@ -2,7 +2,9 @@
 // same literal inputs, printed as hexadecimal floats (exact) one per line, "name value ...".
 // The inputs are decimal literals, which C++ and Python round to the same doubles, and the
 // servo's measurements are formed by the same IEEE operations on both sides.
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
@@ -10,6 +12,8 @@
 #include "parallax/interaction/point.hpp"
 #include "parallax/interaction/stereo.hpp"
 #include "parallax/predict/kalman.hpp"
+#include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/robot/puma_260.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/vision/markers.hpp"
 #include "parallax/vision/pnm.hpp"
@@ -159,6 +163,33 @@ int main(int argc, char** argv) {
       print("tracking.twist", v);
     }
     print("tracking.target_velocity", servo.state().target_velocity);
+  }
+  {
+    // The robots: forward kinematics and both Jacobians at a joint vector inside the limits,
+    // and the statuses of one outside them and one with a NaN.
+    const robot::SerialChain<double, 6> denso = robot::denso_vp6242<double>();
+    const robot::SerialChain<double, 6> puma = robot::puma_260<double>();
+    Eigen::Matrix<double, 6, 1> q;
+    q << 0.1, -0.3, 1.2, 0.4, -0.5, 0.6;
+    for (const auto* chain : {&denso, &puma}) {
+      const char* name = chain == &denso ? "denso" : "puma";
+      Pose<double> pose;
+      Eigen::Matrix<double, 6, 6> j;
+      print_status((std::string(name) + ".forward.status").c_str(), chain->forward(q, pose));
+      print((std::string(name) + ".forward").c_str(), pose.matrix());
+      print_status((std::string(name) + ".jacobian_base.status").c_str(),
+                   chain->jacobian_base(q, j));
+      print((std::string(name) + ".jacobian_base").c_str(), j);
+      print_status((std::string(name) + ".jacobian_flange.status").c_str(),
+                   chain->jacobian_flange(q, j));
+      print((std::string(name) + ".jacobian_flange").c_str(), j);
+    }
+    Eigen::Matrix<double, 6, 1> outside = q;
+    outside(2) = 0.1;  // J3 below its 20°
+    Pose<double> pose;
+    print_status("denso.outside.status", denso.forward(outside, pose));
+    outside(2) = std::nan("");
+    print_status("denso.nan.status", denso.forward(outside, pose));
   }
   return 0;
 }

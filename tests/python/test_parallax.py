@@ -449,3 +449,127 @@ def test_detect_releases_the_gil_and_refuses_a_second_caller():
             refused.append("main")
     t.join()
     assert refused, "no call overlapped another: the GIL was held during detect"
+
+
+# ---------------------------------------------------------------- robots
+
+Q = np.array([0.1, -0.3, 1.2, 0.4, -0.5, 0.6])
+ROBOTS = pathlib.Path(__file__).resolve().parents[2] / "robots"
+SHARED_URDF = pathlib.Path(__file__).resolve().parents[3] / "shared" / "real" / "urdf"
+
+
+def test_robots_are_the_cpp_robots(cpp):
+    for name, chain in (("denso", px.denso_vp6242()), ("puma", px.puma_260())):
+        pose, st = chain.forward(Q)
+        assert st == cpp[f"{name}.forward.status"][0] == px.Status.ok
+        same_bits(pose, cpp[f"{name}.forward"][0])
+        for frame in ("base", "flange"):
+            j, st = getattr(chain, f"jacobian_{frame}")(Q)
+            assert st == cpp[f"{name}.jacobian_{frame}.status"][0]
+            same_bits(j, cpp[f"{name}.jacobian_{frame}"][0])
+    outside = Q.copy()
+    outside[2] = 0.1
+    pose, st = px.denso_vp6242().forward(outside)
+    assert st == cpp["denso.outside.status"][0] == px.Status.invalid_argument
+    np.testing.assert_array_equal(pose, np.eye(4))
+    outside[2] = np.nan
+    j, st = px.denso_vp6242().jacobian_base(outside)
+    assert st == cpp["denso.nan.status"][0] == px.Status.non_finite_input
+    np.testing.assert_array_equal(j, np.zeros((6, 6)))
+
+
+def rotation_log(r):
+    """The rotation vector of a rotation matrix (angle < pi)."""
+    angle = math.acos(max(-1.0, min(1.0, (np.trace(r) - 1) / 2)))
+    if angle < 1e-12:
+        return np.zeros(3)
+    return angle / (2 * math.sin(angle)) * np.array(
+        [r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+
+
+def numeric_jacobian(forward, q, h=1e-6):
+    """Central differences of the flange's position and orientation, in the base frame."""
+    j = np.zeros((6, len(q)))
+    for i in range(len(q)):
+        dq = np.zeros(len(q))
+        dq[i] = h
+        a, _ = forward(q + dq)
+        b, _ = forward(q - dq)
+        j[:3, i] = (a[:3, 3] - b[:3, 3]) / (2 * h)
+        j[3:, i] = rotation_log(a[:3, :3] @ b[:3, :3].T) / (2 * h)
+    return j
+
+
+def test_the_jacobians_are_the_derivatives_of_the_kinematics():
+    chain7 = px.SerialChain(  # a 7-joint arm of the caller's, Panda-like DH
+        [[0, 0.333, 0, -math.pi / 2], [0, 0, 0, math.pi / 2], [0, 0.316, 0.0825, math.pi / 2],
+         [0, 0, -0.0825, -math.pi / 2], [0, 0.384, 0, math.pi / 2], [0, 0, 0.088, math.pi / 2],
+         [0, 0.107, 0, 0]],
+        lower=[-2.9] * 7, upper=[2.9] * 7, max_velocity=[2.0] * 7)
+    assert isinstance(chain7, px.SerialChain7) and chain7.joints == 7
+    q7 = np.array([0.2, -0.4, 0.3, -1.9, 0.1, 1.6, 0.5])
+    for chain, q in ((px.denso_vp6242(), Q), (px.puma_260(), Q), (chain7, q7)):
+        j, st = chain.jacobian_base(q)
+        assert st == px.Status.ok
+        np.testing.assert_allclose(j, numeric_jacobian(chain.forward, q), atol=1e-8)
+        # The flange-frame Jacobian is the base one rotated into the flange: [R' 0; 0 R'].
+        pose, _ = chain.forward(q)
+        jf, _ = chain.jacobian_flange(q)
+        rt = pose[:3, :3].T
+        np.testing.assert_allclose(jf, np.vstack([rt @ j[:3], rt @ j[3:]]), atol=1e-12)
+
+
+def test_robot_errors_name_what_was_wrong():
+    with pytest.raises(ValueError, match="q must be a 1-D array of 6"):
+        px.denso_vp6242().forward([0.0] * 5)
+    with pytest.raises(ValueError, match="6 or 7 DH rows"):
+        px.SerialChain([[0, 0, 0, 0]] * 3, [0] * 3, [1] * 3, [1] * 3)
+    with pytest.raises(ValueError, match="joint 2: position limits"):
+        px.SerialChain([[0, 0.1, 0, 0]] * 6, [-1, 1, -1, -1, -1, -1], [1, 0, 1, 1, 1, 1], [1] * 6)
+    with pytest.raises(ValueError, match="joint 3: max velocity"):
+        px.denso_vp6242().set_max_velocity(2, -1.0)
+    chain = px.denso_vp6242()
+    chain.set_max_velocity(0, 2.5)
+    assert chain.max_velocity[0] == 2.5
+    np.testing.assert_allclose(chain.dh[1], [-math.pi / 2, 0, 0.210, 0])
+    assert chain.within_limits(Q) and not chain.within_limits(Q + [0, 0, 3, 0, 0, 0])
+
+
+@pytest.mark.skipif(not px.has_urdf, reason="the module was built without the urdf component")
+def test_the_denso_urdf_is_the_dh_preset():
+    urdf = px.load_urdf(str(ROBOTS / "denso_vp6242.urdf"), "base_link", "link6")
+    dh = px.denso_vp6242()
+    assert urdf.joints == 6
+    assert [j.name for j in urdf.joint_list] == [f"joint{i}" for i in range(1, 7)]
+    np.testing.assert_allclose([j.lower for j in urdf.joint_list], dh.lower, atol=1e-15)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        q = rng.uniform(dh.lower, dh.upper)
+        a, sa = urdf.forward(q)
+        b, sb = dh.forward(q)
+        assert sa == sb == px.Status.ok
+        np.testing.assert_allclose(a, b, atol=1e-12)
+        np.testing.assert_allclose(urdf.jacobian_base(q)[0], dh.jacobian_base(q)[0], atol=1e-12)
+    with pytest.raises(px.UrdfError, match="no link named 'hand'"):
+        px.load_urdf(str(ROBOTS / "denso_vp6242.urdf"), "base_link", "hand")
+    with pytest.raises(px.UrdfError, match="no such file"):
+        px.load_urdf(str(ROBOTS / "missing.urdf"), "base_link", "link6")
+    with pytest.raises(ValueError, match="q must be a 1-D array of 6"):
+        urdf.forward([0.0] * 7)
+    _, st = urdf.forward([0.0] * 6)  # J3 = 0 is below its 20°
+    assert st == px.Status.invalid_argument
+
+
+@pytest.mark.skipif(not px.has_urdf, reason="the module was built without the urdf component")
+def test_a_real_urdf_panda_has_the_jacobian_of_its_kinematics():
+    path = SHARED_URDF / "panda.urdf"
+    if not path.exists():
+        pytest.skip(f"{path} not here (the shared real files are not checked out)")
+    panda = px.load_urdf(str(path), "panda_link0", "panda_link8")
+    assert panda.joints == 7
+    q = np.array([0.2, -0.4, 0.3, -1.9, 0.1, 1.6, 0.5])
+    j, st = panda.jacobian_base(q)
+    assert st == px.Status.ok
+    np.testing.assert_allclose(j, numeric_jacobian(panda.forward, q), atol=1e-8)
+    pose, _ = panda.forward(np.zeros(7) + [0, 0, 0, -1.5, 0, 1.5, 0])
+    assert pose[2, 3] > 0.3  # the flange above the base
