@@ -13,6 +13,7 @@ __all__ = [name for name in dir(_parallax) if not name.startswith("_")] + [
     "MonoServo",
     "StereoServo",
     "SerialChain",
+    "JointLimits",
 ]
 
 
@@ -54,3 +55,14 @@ def SerialChain(dh, lower, upper, max_velocity):
     if n not in (6, 7):
         raise ValueError(f"parallax: SerialChain takes 6 or 7 DH rows, got {n}")
     return getattr(_parallax, f"SerialChain{n}")(dh, lower, upper, max_velocity)
+
+
+def JointLimits(lower, upper, max_velocity, max_acceleration):
+    """Joint speed, acceleration and position limits of 6 or 7 joints, by the length of `lower`.
+
+    [rad, rad/s, rad/s^2]; ValueError with the C++ message for a bad value.
+    """
+    n = len(lower)
+    if n not in (6, 7):
+        raise ValueError(f"parallax: JointLimits takes 6 or 7 joints, got {n}")
+    return getattr(_parallax, f"JointLimits{n}")(lower, upper, max_velocity, max_acceleration)

@@ -133,6 +133,39 @@ def denso_vp6242() -> SerialChain6: ...
 def puma_260() -> SerialChain6: ...
 def thesis_flange_T_sensor() -> Array: ...  # (4, 4)
 
+def twist_to_joints(chain: _SerialChain, q: ArrayLike, flange_T_sensor: ArrayLike,
+                    twist: ArrayLike, damping: float = ...,
+                    activation: float = ...) -> Tuple[Array, Status]: ...  # (N,)
+
+class TwistLimits:
+    max_linear: float
+    max_angular: float
+    max_axis: Array  # (6,)
+    max_linear_acceleration: float
+    max_angular_acceleration: float
+    def __init__(self, max_linear: float = ..., max_angular: float = ...,
+                 max_axis: Optional[ArrayLike] = ..., max_linear_acceleration: float = ...,
+                 max_angular_acceleration: float = ...) -> None: ...
+    def saturate(self, twist: ArrayLike) -> Tuple[Array, Status]: ...
+    def limit(self, twist: ArrayLike, previous: ArrayLike, dt: float) -> Tuple[Array, Status]: ...
+
+class _JointLimits:
+    lower: Array
+    upper: Array
+    max_velocity: Array
+    max_acceleration: Array
+    def __init__(self, lower: ArrayLike, upper: ArrayLike, max_velocity: ArrayLike,
+                 max_acceleration: ArrayLike) -> None: ...
+    def within(self, q: ArrayLike) -> bool: ...
+    def limit(self, q: ArrayLike, qdot: ArrayLike, previous: ArrayLike,
+              dt: float) -> Tuple[Array, Status]: ...
+
+class JointLimits6(_JointLimits): ...
+class JointLimits7(_JointLimits): ...
+
+def JointLimits(lower: ArrayLike, upper: ArrayLike, max_velocity: ArrayLike,
+                max_acceleration: ArrayLike) -> _JointLimits: ...
+
 has_urdf: bool  # load_urdf and UrdfChain exist only when True
 
 class UrdfError(RuntimeError): ...

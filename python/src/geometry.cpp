@@ -22,15 +22,6 @@ using Rig = StereoRig<double>;
 
 Eigen::Matrix4d matrix_of(const Pose<double>& p) { return p.matrix(); }
 
-Pose<double> pose_of(const Eigen::Matrix4d& m, const char* what) {
-  if (!m.allFinite() || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() != 0)
-    throw py::value_error(std::string("parallax: ") + what +
-                          " must be a finite 4 x 4 rigid transform with last row 0 0 0 1");
-  Pose<double> p;
-  p.matrix() = m;
-  return p;
-}
-
 }  // namespace
 
 void bind_geometry(py::module_& m) {

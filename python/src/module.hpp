@@ -21,6 +21,7 @@ namespace py = pybind11;
 void bind_geometry(py::module_& m);
 void bind_vision(py::module_& m);
 void bind_robots(py::module_& m);
+void bind_limits(py::module_& m);
 #ifdef PARALLAX_PYTHON_HAVE_URDF
 void bind_urdf(py::module_& m);
 #endif
@@ -45,6 +46,16 @@ Eigen::Matrix<double, N, 1> vector_of(const py::handle& h, const char* what) {
   Eigen::Matrix<double, N, 1> v;
   for (int i = 0; i < N; ++i) v(i) = a.at(i);
   return v;
+}
+
+/// A pose from a 4 x 4 matrix; ValueError naming `what` unless finite with last row 0 0 0 1.
+inline Pose<double> pose_of(const Eigen::Matrix4d& m, const char* what) {
+  if (!m.allFinite() || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() != 0)
+    throw py::value_error(std::string("parallax: ") + what +
+                          " must be a finite 4 x 4 rigid transform with last row 0 0 0 1");
+  Pose<double> p;
+  p.matrix() = m;
+  return p;
 }
 
 }  // namespace parallax::python

@@ -9,6 +9,7 @@
 
 #include "module.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/robot/joint_space.hpp"
 #include "parallax/robot/puma_260.hpp"
 #include "parallax/robot/serial_chain.hpp"
 
@@ -86,6 +87,24 @@ void bind_chain(py::module_& m, const char* name) {
           "N x 4 rows (offset, d, a, alpha)")
       .def("set_max_velocity", &C::set_max_velocity, py::arg("joint"), py::arg("velocity"),
            "Joint `joint`'s (0-based) speed limit [rad/s]; ValueError unless finite and > 0.");
+  m.def(
+      "twist_to_joints",
+      [](const C& chain, const py::handle& q, const Eigen::Matrix4d& flange_T_sensor,
+         const py::handle& twist, double damping, double activation) {
+        const Pose<double> f = pose_of(flange_T_sensor, "flange_T_sensor");
+        const pinv::DampedLeastSquares dls(damping, activation);
+        typename C::Joints qdot;
+        const Status st = robot::twist_to_joints(
+            chain, vector_of<N>(q, "q"), f, Twist<double>(vector_of<6>(twist, "twist")), dls, qdot);
+        return py::make_tuple(qdot, st);
+      },
+      py::arg("chain"), py::arg("q"), py::arg("flange_T_sensor"), py::arg("twist"),
+      py::arg("damping") = 1e-2, py::arg("activation") = 2e-2,
+      "The joint velocities of a sensor twist: qdot = J_flange^+ V(flange <- sensor) twist with "
+      "a damped least-squares inverse (damping mu_max, on below sigma_min = activation; the "
+      "defaults are the simulator's): "
+      "(qdot, Status): ok, saturated (damped near a singularity), non_finite_input or "
+      "invalid_argument (q outside the limits); qdot = 0 unless ok or saturated.");
 }
 
 }  // namespace

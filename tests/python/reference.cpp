@@ -8,11 +8,14 @@
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
+#include "parallax/control/limits.hpp"
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/interaction/point.hpp"
 #include "parallax/interaction/stereo.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
+#include "parallax/robot/joint_limits.hpp"
+#include "parallax/robot/joint_space.hpp"
 #include "parallax/robot/puma_260.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/vision/markers.hpp"
@@ -190,6 +193,34 @@ int main(int argc, char** argv) {
     print_status("denso.outside.status", denso.forward(outside, pose));
     outside(2) = std::nan("");
     print_status("denso.nan.status", denso.forward(outside, pose));
+
+    // A sensor twist to joint velocities through the thesis's hand-eye pose (the
+    // simulator's damped least squares), then the joint limits, then the twist limits.
+    Twist<double> v;
+    v << 0.05, -0.02, 0.03, 0.1, -0.2, 0.15;
+    Eigen::Matrix<double, 6, 1> qdot;
+    print_status("twist_to_joints.status",
+                 robot::twist_to_joints(denso, q, robot::thesis_flange_T_sensor<double>(), v,
+                                        pinv::DampedLeastSquares(1e-2, 2e-2), qdot));
+    print("twist_to_joints", qdot);
+    robot::JointLimits<double, 6> jl;
+    jl.lower = denso.lower();
+    jl.upper = denso.upper();
+    jl.max_velocity = Eigen::Matrix<double, 6, 1>::Constant(0.3);
+    jl.max_acceleration = Eigen::Matrix<double, 6, 1>::Constant(2.0);
+    Eigen::Matrix<double, 6, 1> out;
+    const Eigen::Matrix<double, 6, 1> previous = Eigen::Matrix<double, 6, 1>::Constant(0.01);
+    print_status("joint_limits.status", jl.limit(q, qdot, previous, 0.008, out));
+    print("joint_limits", out);
+    control::TwistLimits<double> tl;
+    tl.max_linear = 0.04;
+    tl.max_linear_acceleration = 0.5;
+    Twist<double> w = v;
+    print_status("twist_limits.saturate.status", tl.saturate(w));
+    print("twist_limits.saturate", w);
+    w = v;
+    print_status("twist_limits.limit.status", tl.limit(w, Twist<double>::Zero(), 0.01));
+    print("twist_limits.limit", w);
   }
   return 0;
 }

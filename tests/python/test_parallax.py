@@ -573,3 +573,66 @@ def test_a_real_urdf_panda_has_the_jacobian_of_its_kinematics():
     np.testing.assert_allclose(j, numeric_jacobian(panda.forward, q), atol=1e-8)
     pose, _ = panda.forward(np.zeros(7) + [0, 0, 0, -1.5, 0, 1.5, 0])
     assert pose[2, 3] > 0.3  # the flange above the base
+
+
+# ---------------------------------------------------------------- twist to joints, limits
+
+V = np.array([0.05, -0.02, 0.03, 0.1, -0.2, 0.15])
+
+
+def test_twist_to_joints_and_the_limits_are_the_cpp_ones(cpp):
+    denso = px.denso_vp6242()
+    qdot, st = px.twist_to_joints(denso, Q, px.thesis_flange_T_sensor(), V)
+    assert st == cpp["twist_to_joints.status"][0]
+    same_bits(qdot, cpp["twist_to_joints"][0])
+    jl = px.JointLimits(denso.lower, denso.upper, [0.3] * 6, [2.0] * 6)
+    out, st = jl.limit(Q, qdot, [0.01] * 6, 0.008)
+    assert st == cpp["joint_limits.status"][0]
+    same_bits(out, cpp["joint_limits"][0])
+    tl = px.TwistLimits(max_linear=0.04, max_linear_acceleration=0.5)
+    w, st = tl.saturate(V)
+    assert st == cpp["twist_limits.saturate.status"][0] == px.Status.saturated
+    same_bits(w, cpp["twist_limits.saturate"][0])
+    w, st = tl.limit(V, np.zeros(6), 0.01)
+    assert st == cpp["twist_limits.limit.status"][0]
+    same_bits(w, cpp["twist_limits.limit"][0])
+
+
+def test_the_joint_velocities_move_the_sensor_by_the_twist():
+    # J_flange qdot is the twist carried to the flange: the sensor moves by the twist asked.
+    denso = px.denso_vp6242()
+    f_t_s = px.thesis_flange_T_sensor()
+    qdot, st = px.twist_to_joints(denso, Q, f_t_s, V, damping=0.0)
+    assert st == px.Status.ok
+    h = 1e-6
+    a, _ = denso.forward(Q + h * qdot)
+    b, _ = denso.forward(Q - h * qdot)
+    sa, sb = a @ f_t_s, b @ f_t_s  # the sensor's pose in the base frame
+    r = b[:3, :3] @ f_t_s[:3, :3]
+    v_sensor = r.T @ (sa[:3, 3] - sb[:3, 3]) / (2 * h)
+    w_sensor = r.T @ rotation_log(sa[:3, :3] @ sb[:3, :3].T) / (2 * h)
+    np.testing.assert_allclose(np.concatenate([v_sensor, w_sensor]), V, atol=1e-7)
+
+
+def test_the_limits_keep_direction_and_stop_at_the_position_limit():
+    tl = px.TwistLimits(max_linear=0.04)
+    w, st = tl.saturate(V)
+    assert st == px.Status.saturated
+    assert abs(np.linalg.norm(w[:3]) - 0.04) < 1e-15
+    np.testing.assert_allclose(w / np.linalg.norm(w), V / np.linalg.norm(V), atol=1e-15)
+    w, st = tl.saturate([np.nan, 0, 0, 0, 0, 0])
+    assert st == px.Status.non_finite_input and not w.any()
+    # A joint driven at its upper limit brakes and stops there, within its acceleration.
+    jl = px.JointLimits([-1.0] * 6, [1.0] * 6, [0.5] * 6, [2.0] * 6)
+    q, sent, dt = np.zeros(6), np.zeros(6), 0.01
+    for _ in range(800):
+        out, _ = jl.limit(q, np.full(6, 0.5), sent, dt)
+        assert np.all(np.abs(out - sent) <= 2.0 * dt + 1e-12)
+        q, sent = q + out * dt, out
+    assert np.all(q <= 1.0 + 1e-12) and np.all(q > 0.99)
+    with pytest.raises(ValueError, match="max_acceleration must be finite and > 0"):
+        px.JointLimits([-1.0] * 6, [1.0] * 6, [0.5] * 6, [0.0] * 6)
+    with pytest.raises(ValueError, match="max_linear and max_angular must be > 0"):
+        px.TwistLimits(max_linear=0)
+    with pytest.raises(ValueError, match="twist must be a 1-D array of 6"):
+        tl.saturate([0.0] * 5)
