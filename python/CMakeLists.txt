@@ -18,7 +18,7 @@ message(STATUS "parallax: pybind11 ${pybind11_VERSION} and Python ${Python3_VERS
 # One unit per group of bindings, so that no unit costs more than the heaviest program's;
 # NO_EXTRAS: no link-time optimization, so the link is not one more serial compile.
 pybind11_add_module(parallax_python MODULE NO_EXTRAS src/module.cpp src/geometry.cpp src/vision.cpp
-                    src/robots.cpp src/limits.cpp
+                    src/robots.cpp src/limits.cpp src/filters.cpp src/filters_ct.cpp
                     src/servo_mono_3_5.cpp src/servo_mono_6_8.cpp src/servo_stereo_3_5.cpp
                     src/servo_stereo_6_8.cpp src/servo_tracking_mono_ff.cpp
                     src/servo_tracking_mono_pi.cpp src/servo_tracking_stereo_ff.cpp

@@ -1,6 +1,7 @@
 /// @file
 /// The `parallax._parallax` extension module: the Status enum and the registration of every
-/// unit (geometry.cpp, vision.cpp, robots.cpp, limits.cpp, urdf.cpp where built, and the servo
+/// unit (geometry.cpp, vision.cpp, robots.cpp, limits.cpp, filters.cpp, filters_ct.cpp,
+/// urdf.cpp where built, and the servo
 /// units of servo_units.hpp). docs/python.md describes the API.
 #include "module.hpp"
 
@@ -27,6 +28,8 @@ PYBIND11_MODULE(_parallax, m) {
   parallax::python::bind_vision(m);
   parallax::python::bind_robots(m);
   parallax::python::bind_limits(m);
+  parallax::python::bind_linear_filters(m);
+  parallax::python::bind_turn_filters(m);
   m.attr("has_urdf") = false;  // robots from URDF: the module built with parallax::urdf
 #ifdef PARALLAX_PYTHON_HAVE_URDF
   parallax::python::bind_urdf(m);

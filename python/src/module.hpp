@@ -22,6 +22,8 @@ void bind_geometry(py::module_& m);
 void bind_vision(py::module_& m);
 void bind_robots(py::module_& m);
 void bind_limits(py::module_& m);
+void bind_linear_filters(py::module_& m);
+void bind_turn_filters(py::module_& m);
 #ifdef PARALLAX_PYTHON_HAVE_URDF
 void bind_urdf(py::module_& m);
 #endif

@@ -12,7 +12,11 @@
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/interaction/point.hpp"
 #include "parallax/interaction/stereo.hpp"
+#include "parallax/predict/ekf.hpp"
+#include "parallax/predict/imm.hpp"
 #include "parallax/predict/kalman.hpp"
+#include "parallax/predict/rls.hpp"
+#include "parallax/predict/ukf.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_limits.hpp"
 #include "parallax/robot/joint_space.hpp"
@@ -34,6 +38,29 @@ void print(const char* name, const M& m) {
 }
 
 void print_status(const char* name, Status s) { std::printf("%s %d\n", name, static_cast<int>(s)); }
+
+/// A filter over 30 frames of a curving track, z_k = (100 + 30 t + 2 t^2, 200 - 20 t + k mod
+/// 3) at t = 0.033 k (exact in both languages), with an ego-motion of (0.5, -0.25) per step,
+/// printed under `name`: each step's statuses and forecast, then the final estimate.
+template <class F>
+void run_filter(const char* name, F f) {
+  const std::string n = name;
+  for (int k = 0; k < 30; ++k) {
+    const double t = 0.033 * k;
+    const Vec2<double> z(100 + 30 * t + 2 * t * t, 200 - 20 * t + (k % 3));
+    if (k == 0) {
+      print_status((n + ".reset.status").c_str(), f.reset(z));
+      continue;
+    }
+    print_status((n + ".predict.status").c_str(), f.predict(0.033, Vec2<double>(0.5, -0.25)));
+    print_status((n + ".update.status").c_str(), f.update(z));
+    print((n + ".ahead").c_str(), f.position_ahead(0.05, Vec2<double>(0.5, -0.25)));
+  }
+  print((n + ".state").c_str(), typename F::State(f.state()));
+  print((n + ".covariance").c_str(), typename F::Covariance(f.covariance()));
+  print((n + ".velocity").c_str(), f.velocity());
+  print((n + ".nis").c_str(), Eigen::Matrix<double, 1, 1>(f.nis()));
+}
 
 /// The marker detector (default markers, both colour tests) on the image file `path`.
 void detect(const char* path) {
@@ -166,6 +193,29 @@ int main(int argc, char** argv) {
       print("tracking.twist", v);
     }
     print("tracking.target_velocity", servo.state().target_velocity);
+  }
+  {
+    // The filters, each with a configuration of its own.
+    using namespace predict;
+    FilterConfig<double> c;
+    c.measurement_sigma = 1.5;
+    c.initial_variance = 400;
+    run_filter("kf_cv", KalmanFilter<ConstantVelocity<double>>(ConstantVelocity<double>(40), c));
+    run_filter("kf_ca",
+               KalmanFilter<ConstantAcceleration<double>>(ConstantAcceleration<double>(300), c));
+    FilterConfig<double> r = c;
+    r.forgetting = 0.9;
+    run_filter("rls",
+               RecursiveLeastSquares<ConstantVelocity<double>>(ConstantVelocity<double>(1.0), r));
+    run_filter("ekf",
+               ExtendedKalmanFilter<CoordinatedTurn<double>>(CoordinatedTurn<double>(50, 2.0), c));
+    FilterConfig<double> u = c;
+    u.ukf_alpha = 0.5;
+    run_filter("ukf",
+               UnscentedKalmanFilter<CoordinatedTurn<double>>(CoordinatedTurn<double>(50, 2.0), u));
+    ModelPair<ConstantVelocity<double>> pair = manoeuvring_pair(20.0, 400.0);
+    pair.first_sojourn = 1.5;
+    run_filter("imm", ImmFilter<ConstantVelocity<double>>(pair, c));
   }
   {
     // The robots: forward kinematics and both Jacobians at a joint vector inside the limits,

@@ -636,3 +636,80 @@ def test_the_limits_keep_direction_and_stop_at_the_position_limit():
         px.TwistLimits(max_linear=0)
     with pytest.raises(ValueError, match="twist must be a 1-D array of 6"):
         tl.saturate([0.0] * 5)
+
+
+# ---------------------------------------------------------------- the filters
+
+
+def run_filter(f, table, name):
+    """reference.cpp's run_filter: 30 frames of a curving track with an ego-motion."""
+    ego = [0.5, -0.25]
+    for k in range(30):
+        t = 0.033 * k
+        z = [100 + 30 * t + 2 * t * t, 200 - 20 * t + (k % 3)]
+        if k == 0:
+            assert f.reset(z) == table[f"{name}.reset.status"][0]
+            continue
+        assert f.predict(0.033, ego) == table[f"{name}.predict.status"][k - 1]
+        assert f.update(z) == table[f"{name}.update.status"][k - 1]
+        same_bits(f.position_ahead(0.05, ego), table[f"{name}.ahead"][k - 1])
+    same_bits(f.state, table[f"{name}.state"][0])
+    same_bits(f.covariance, table[f"{name}.covariance"][0])
+    same_bits(f.velocity, table[f"{name}.velocity"][0])
+    same_bits([f.nis], table[f"{name}.nis"][0])
+
+
+def test_the_filters_are_the_cpp_filters(cpp):
+    c = dict(measurement_sigma=1.5, initial_variance=400)
+    run_filter(px.KalmanFilterCV(40, **c), cpp, "kf_cv")
+    run_filter(px.KalmanFilterCA(300, **c), cpp, "kf_ca")
+    run_filter(px.RecursiveLeastSquaresCV(0.9, **c), cpp, "rls")
+    run_filter(px.ExtendedKalmanFilterCT(50, 2.0, **c), cpp, "ekf")
+    run_filter(px.UnscentedKalmanFilterCT(50, 2.0, ukf_alpha=0.5, **c), cpp, "ukf")
+    run_filter(px.ImmFilterCV(20.0, 400.0, quiet_sojourn=1.5, **c), cpp, "imm")
+
+
+def test_the_filters_track_a_known_motion():
+    # Constant velocity (40, -25) px/s with 1 px noise: every filter's velocity and forecast
+    # come to the truth; the IMM settles in its quiet model.
+    rng = np.random.default_rng(11)
+    filters = [px.KalmanFilterCV(5, measurement_sigma=1), px.KalmanFilterCA(5, measurement_sigma=1),
+               px.RecursiveLeastSquaresCV(0.95, measurement_sigma=1),
+               px.ExtendedKalmanFilterCT(5, 0.1, measurement_sigma=1),
+               px.UnscentedKalmanFilterCT(5, 0.1, measurement_sigma=1),
+               px.ImmFilterCV(5, 500, measurement_sigma=1)]
+    v = np.array([40.0, -25.0])
+    for f in filters:
+        for k in range(150):
+            z = np.array([300.0, 200.0]) + v * 0.02 * k + rng.normal(0, 1, 2)
+            if k == 0:
+                f.reset(z)
+            else:
+                assert f.predict(0.02) == px.Status.ok
+                f.update(z)
+        truth_ahead = np.array([300.0, 200.0]) + v * (0.02 * 149 + 0.1)
+        np.testing.assert_allclose(f.velocity, v, atol=6, err_msg=type(f).__name__)
+        np.testing.assert_allclose(f.position_ahead(0.1), truth_ahead, atol=3,
+                                   err_msg=type(f).__name__)
+    assert filters[-1].probability(0) > 0.5
+    assert abs(filters[-1].probability(0) + filters[-1].probability(1) - 1) < 1e-12
+
+
+def test_filter_errors_name_what_was_wrong():
+    with pytest.raises(ValueError, match="measurement_sigma must be finite and > 0"):
+        px.KalmanFilterCV(measurement_sigma=-1)
+    with pytest.raises(ValueError, match="forgetting must be in"):
+        px.RecursiveLeastSquaresCV(1.5)
+    with pytest.raises(ValueError, match="acceleration"):
+        px.KalmanFilterCV(-3)
+    with pytest.raises(ValueError, match="first_sojourn must be finite and > 0"):
+        px.ImmFilterCV(5, 50, quiet_sojourn=0)
+    with pytest.raises(TypeError, match="unknown filter keyword 'sigma'"):
+        px.KalmanFilterCV(sigma=2)
+    f = px.KalmanFilterCV()
+    f.reset([1.0, 2.0])
+    assert f.predict(-0.1) == px.Status.invalid_argument
+    assert f.update([np.nan, 0.0]) == px.Status.non_finite_input
+    assert np.isfinite(f.state).all()
+    with pytest.raises(ValueError, match="z must be a 1-D array of 2"):
+        f.update([1.0, 2.0, 3.0])
