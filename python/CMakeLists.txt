@@ -30,6 +30,12 @@ if(TARGET parallax::urdf)
   target_link_libraries(parallax_python PRIVATE parallax::urdf)
   target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_URDF)
 endif()
+# Calibration files (parallax.load_camera, …) where the calib component is built.
+if(TARGET parallax::calib)
+  target_sources(parallax_python PRIVATE src/calib.cpp)
+  target_link_libraries(parallax_python PRIVATE parallax::calib)
+  target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_CALIB)
+endif()
 set(PARALLAX_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/parallax)
 set_target_properties(parallax_python PROPERTIES OUTPUT_NAME _parallax
                       LIBRARY_OUTPUT_DIRECTORY ${PARALLAX_PYTHON_DIR})

@@ -713,3 +713,90 @@ def test_filter_errors_name_what_was_wrong():
     assert np.isfinite(f.state).all()
     with pytest.raises(ValueError, match="z must be a 1-D array of 2"):
         f.update([1.0, 2.0, 3.0])
+
+
+# ---------------------------------------------------------------- calibration files
+
+SHARED_CALIB = pathlib.Path(__file__).resolve().parents[3] / "shared" / "real" / "calib"
+needs_calib = pytest.mark.skipif(not px.has_calib,
+                                 reason="the module was built without the calib component")
+
+
+def camera_numbers(c):
+    d = c.distortion
+    return [c.fx, c.fy, c.cx, c.cy, c.width, c.height, d.k1, d.k2, d.p1, d.p2, d.k3, d.k4, d.k5,
+            d.k6]
+
+
+@needs_calib
+def test_a_saved_camera_and_pair_load_back_to_the_bit(tmp_path):
+    cam = px.PinholeCamera(fx=812.5, fy=807.25, cx=321.5, cy=238.75, width=640, height=480,
+                           distortion=px.BrownConrady(k1=-0.21, k2=0.083, p1=0.0011, p2=-0.0007,
+                                                      k3=-0.012, k4=0.001, k5=0.0002, k6=-3e-5))
+    for fmt in ("ros", "opencv"):
+        path = tmp_path / f"camera_{fmt}.yaml"
+        px.save_camera(str(path), cam, format=fmt, name="left")
+        assert camera_numbers(px.load_camera(str(path))) == camera_numbers(cam)
+    pair = px.StereoCalibration(cam, cam, px.StereoRig.verged(0.11, 0.5235987755982988))
+    px.save_stereo(str(tmp_path / "stereo.yaml"), pair)
+    back = px.load_stereo(str(tmp_path / "stereo.yaml"))
+    assert camera_numbers(back.right) == camera_numbers(cam)
+    np.testing.assert_allclose(back.rig.right_T_sensor @ np.linalg.inv(back.rig.left_T_sensor),
+                               pair.rig.right_T_sensor @ np.linalg.inv(pair.rig.left_T_sensor),
+                               atol=1e-12)
+
+
+@needs_calib
+def test_calibration_errors_name_the_file_and_the_key(tmp_path):
+    missing = tmp_path / "none.yaml"
+    with pytest.raises(px.CalibFileError, match="none.yaml"):
+        px.load_camera(str(missing))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("image_width: 640\nimage_height: 480\n")
+    with pytest.raises(px.CalibFileError, match="camera_matrix"):
+        px.load_camera(str(bad))
+    with pytest.raises(ValueError, match="'ros' or 'opencv'"):
+        px.save_camera(str(tmp_path / "x.yaml"), px.PinholeCamera(800, 800, 320, 240),
+                       format="json")
+
+
+@needs_calib
+def test_the_ros_stereo_pair_others_wrote_reads_as_yaml_says():
+    left, right = SHARED_CALIB / "ps4eye_left.yaml", SHARED_CALIB / "ps4eye_right.yaml"
+    if not left.exists():
+        pytest.skip(f"{left} not here (the shared real files are not checked out)")
+    yaml = pytest.importorskip("yaml", reason="PyYAML reads the files independently")
+    s = px.load_stereo_ros(str(left), str(right))
+    raw_l = yaml.safe_load(left.read_text())
+    raw_r = yaml.safe_load(right.read_text())
+    k = raw_l["camera_matrix"]["data"]
+    assert [s.left.fx, s.left.cx, s.left.fy, s.left.cy] == [k[0], k[2], k[4], k[5]]
+    assert (s.left.width, s.left.height) == (raw_l["image_width"], raw_l["image_height"])
+    d = raw_r["distortion_coefficients"]["data"]
+    r = s.right.distortion
+    assert [r.k1, r.k2, r.p1, r.p2, r.k3] == d
+    p = raw_r["projection_matrix"]["data"]  # Tx = -f' B (ROS CameraInfo)
+    right_from_left = s.rig.right_T_sensor @ np.linalg.inv(s.rig.left_T_sensor)
+    assert abs(np.linalg.norm(right_from_left[:3, 3]) - (-p[3] / p[0])) < 1e-9
+
+
+@needs_calib
+def test_the_opencv_stereo_pair_others_wrote_reads_as_opencv_reads_it():
+    intr = SHARED_CALIB / "thedarkphoenix_hexapod_intrinsics.yml"
+    extr = SHARED_CALIB / "thedarkphoenix_hexapod_extrinsics.yml"
+    if not intr.exists():
+        pytest.skip(f"{intr} not here (the shared real files are not checked out)")
+    cv2 = pytest.importorskip("cv2", reason="python3-opencv reads the files independently")
+    square = 0.025  # T is in chessboard squares; say one is 25 mm
+    s = px.load_stereo_opencv(str(intr), str(extr), metres_per_unit=square)
+    fs = cv2.FileStorage(str(intr), cv2.FILE_STORAGE_READ)
+    m1, d2 = fs.getNode("M1").mat(), fs.getNode("D2").mat().flatten()
+    fs = cv2.FileStorage(str(extr), cv2.FILE_STORAGE_READ)
+    rot, t = fs.getNode("R").mat(), fs.getNode("T").mat().flatten()
+    assert [s.left.fx, s.left.fy, s.left.cx, s.left.cy] == [m1[0, 0], m1[1, 1], m1[0, 2],
+                                                            m1[1, 2]]
+    r = s.right.distortion
+    assert [r.k1, r.k2, r.p1, r.p2, r.k3, r.k4, r.k5, r.k6] == list(d2[:8])
+    right_from_left = s.rig.right_T_sensor @ np.linalg.inv(s.rig.left_T_sensor)
+    np.testing.assert_allclose(right_from_left[:3, 3], t * square, atol=1e-9)
+    np.testing.assert_allclose(right_from_left[:3, :3], rot, atol=1e-6)
