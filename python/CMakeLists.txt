@@ -36,6 +36,12 @@ if(TARGET parallax::calib)
   target_link_libraries(parallax_python PRIVATE parallax::calib)
   target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_CALIB)
 endif()
+# AprilTags (parallax.TagDetector) where the apriltag component is built.
+if(TARGET parallax::apriltag)
+  target_sources(parallax_python PRIVATE src/apriltag.cpp)
+  target_link_libraries(parallax_python PRIVATE parallax::apriltag)
+  target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_APRILTAG)
+endif()
 set(PARALLAX_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/parallax)
 set_target_properties(parallax_python PROPERTIES OUTPUT_NAME _parallax
                       LIBRARY_OUTPUT_DIRECTORY ${PARALLAX_PYTHON_DIR})

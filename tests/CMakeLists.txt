@@ -310,7 +310,10 @@ if(PARALLAX_PYTHON_PATH)
              COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python_bindings PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${PARALLAX_PYTHON_PATH};PARALLAX_PYTHON_REFERENCE=$<TARGET_FILE:parallax_python_reference>")
+      "PYTHONPATH=${PARALLAX_PYTHON_PATH};PARALLAX_PYTHON_REFERENCE=$<TARGET_FILE:parallax_python_reference>;PARALLAX_APRILTAG_DIR=${CMAKE_CURRENT_BINARY_DIR}/apriltag")
+    if(TARGET parallax::apriltag)  # the tag images drawn and detected by python3-apriltag
+      set_tests_properties(python_bindings PROPERTIES FIXTURES_REQUIRED apriltag_images)
+    endif()
     # The Python examples run as a user would run them (the plot only with python3-matplotlib).
     execute_process(COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -c "import matplotlib"
                     RESULT_VARIABLE parallax_have_matplotlib OUTPUT_QUIET ERROR_QUIET)

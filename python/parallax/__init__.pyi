@@ -110,6 +110,24 @@ class MarkerDetector:
     def detect(self, image: npt.NDArray[np.uint8], format: str = ...) -> Status: ...
     def centroids(self, weighted: bool = ...) -> Array: ...  # (N, 2), NaN where not found
 
+has_apriltag: bool  # TagDetector exists only when True
+
+class TagDetection:
+    id: int
+    hamming: int
+    decision_margin: float
+    center: Array  # (2,)
+    corners: Array  # (4, 2): bottom-left, bottom-right, top-right, top-left as printed
+
+class TagDetector:
+    detections: list[TagDetection]
+    dropped: int
+    def __init__(self, family: str = ..., decimate: float = ..., sigma: float = ...,
+                 refine_edges: bool = ..., decode_sharpening: float = ..., threads: int = ...,
+                 max_hamming: int = ..., max_tags: int = ...) -> None: ...
+    # image: (H, W) uint8 grey or (H, W, 3) uint8 RGB / BGR. Releases the GIL.
+    def detect(self, image: npt.NDArray[np.uint8], format: str = ...) -> Status: ...
+
 class _SerialChain:
     joints: int
     lower: Array

@@ -1,7 +1,7 @@
 /// @file
 /// The `parallax._parallax` extension module: the Status enum and the registration of every
 /// unit (geometry.cpp, vision.cpp, robots.cpp, limits.cpp, filters.cpp, filters_ct.cpp,
-/// urdf.cpp and calib.cpp where built, and the servo
+/// urdf.cpp, calib.cpp and apriltag.cpp where built, and the servo
 /// units of servo_units.hpp). docs/python.md describes the API.
 #include "module.hpp"
 
@@ -37,6 +37,10 @@ PYBIND11_MODULE(_parallax, m) {
   m.attr("has_calib") = false;  // calibration files: the module built with parallax::calib
 #ifdef PARALLAX_PYTHON_HAVE_CALIB
   parallax::python::bind_calib(m);
+#endif
+  m.attr("has_apriltag") = false;  // AprilTags: the module built with parallax::apriltag
+#ifdef PARALLAX_PYTHON_HAVE_APRILTAG
+  parallax::python::bind_apriltag(m);
 #endif
   parallax::python::bind_mono_servos_3_5(m);
   parallax::python::bind_mono_servos_6_8(m);

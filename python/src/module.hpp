@@ -30,6 +30,9 @@ void bind_urdf(py::module_& m);
 #ifdef PARALLAX_PYTHON_HAVE_CALIB
 void bind_calib(py::module_& m);
 #endif
+#ifdef PARALLAX_PYTHON_HAVE_APRILTAG
+void bind_apriltag(py::module_& m);
+#endif
 void bind_mono_servos_3_5(py::module_& m);
 void bind_mono_servos_6_8(py::module_& m);
 void bind_stereo_servos_3_5(py::module_& m);

@@ -1,16 +1,15 @@
 /// @file
 /// Python bindings of the colour-marker detector (thesis §5.5, eqs 5.1–5.2;
 /// parallax/vision/markers.hpp) on numpy images. An H × W × 3 uint8 array (RGB, or BGR as
-/// OpenCV's cv2 gives) or an H × W grey one is read in place when each row's pixels are
-/// contiguous (a crop or a row step is fine: the row stride is honoured); any other layout
-/// is copied once into a packed buffer. `detect` releases the GIL while it runs.
+/// OpenCV's cv2 gives) or an H × W grey one (numpy_image.hpp: read in place when each row's
+/// pixels are packed, else copied once). `detect` releases the GIL while it runs.
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "module.hpp"
+#include "numpy_image.hpp"
 #include "parallax/vision/markers.hpp"
 
 namespace parallax::python {
@@ -19,17 +18,8 @@ namespace {
 
 using vision::Blob;
 using vision::ColorMethod;
-using vision::ImageView;
 using vision::MarkerColor;
 using vision::MarkerDetector;
-using vision::PixelFormat;
-
-PixelFormat format_of(const std::string& name, int ndim) {
-  if (ndim == 2) return PixelFormat::gray8;
-  if (name == "rgb") return PixelFormat::rgb8;
-  if (name == "bgr") return PixelFormat::bgr8;
-  throw py::value_error("parallax: format must be 'rgb' or 'bgr', got '" + name + "'");
-}
 
 /// The detector and a flag that refuses a second `detect` on it from another thread while
 /// the first runs without the GIL.
@@ -40,47 +30,10 @@ struct PyDetector {
       : detector(w, h, std::move(colors), cfg) {}
 
   Status detect(const py::array& image, const std::string& format) {
-    if (image.dtype().kind() != 'u' || image.itemsize() != 1)
-      throw py::type_error("parallax: the image must be a numpy uint8 array, got dtype " +
-                           std::string(py::str(image.dtype())));
-    const int nd = static_cast<int>(image.ndim());
-    if (!(nd == 2 || (nd == 3 && image.shape(2) == 3)))
-      throw py::value_error(
-          "parallax: the image must be H x W x 3 (RGB or BGR) or H x W (grey), got " +
-          std::to_string(nd) + " dimension(s)" +
-          (nd == 3 ? " with " + std::to_string(image.shape(2)) + " channels" : std::string()));
-    const PixelFormat f = format_of(format, nd);
-    const int channels = nd == 3 ? 3 : 1;
-    const py::ssize_t h = image.shape(0), w = image.shape(1);
-    if (h <= 0 || w <= 0 || h > (1 << 15) || w > (1 << 15))
-      throw py::value_error("parallax: the image size must be in [1, 32768], got " +
-                            std::to_string(w) + " x " + std::to_string(h));
-    // In place when a row's pixels are packed and rows go forward; otherwise one copy.
-    const bool in_place = image.strides(1) == channels && (nd == 2 || image.strides(2) == 1) &&
-                          image.strides(0) >= static_cast<py::ssize_t>(w) * channels;
-    py::array packed;
-    const std::uint8_t* data;
-    py::ssize_t stride;
-    if (in_place) {
-      data = static_cast<const std::uint8_t*>(image.data());
-      stride = image.strides(0);
-    } else {
-      packed = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(image);
-      data = static_cast<const std::uint8_t*>(packed.data());
-      stride = static_cast<py::ssize_t>(w) * channels;
-    }
-    const ImageView view{data, static_cast<int>(w), static_cast<int>(h), stride, f};
-    if (busy.exchange(true))
-      throw std::runtime_error(
-          "parallax: MarkerDetector.detect is already running on this detector in another "
-          "thread; use one detector per thread");
-    Status s;
-    {
-      py::gil_scoped_release release;
-      s = detector.detect(view);
-    }
-    busy = false;
-    return s;
+    const NumpyImage img = numpy_image(image, format);
+    OneCaller one(busy, "MarkerDetector.detect");
+    py::gil_scoped_release release;
+    return detector.detect(img.view);
   }
 
   /// N × 2 float64: (u, v) of each colour's marker [px], NaN where not found.

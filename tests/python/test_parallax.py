@@ -800,3 +800,60 @@ def test_the_opencv_stereo_pair_others_wrote_reads_as_opencv_reads_it():
     right_from_left = s.rig.right_T_sensor @ np.linalg.inv(s.rig.left_T_sensor)
     np.testing.assert_allclose(right_from_left[:3, 3], t * square, atol=1e-9)
     np.testing.assert_allclose(right_from_left[:3, :3], rot, atol=1e-6)
+
+
+# ---------------------------------------------------------------- AprilTags
+
+needs_apriltag = pytest.mark.skipif(not px.has_apriltag,
+                                    reason="the module was built without the apriltag component")
+
+
+def tag_image(name):
+    """A tag image of the apriltag_images fixture (tests/vision/apriltag_images.py) and
+    python3-apriltag's detections of it: {(id, corner 0-3 or 4 = centre): (u, v)}."""
+    folder = pathlib.Path(os.environ.get("PARALLAX_APRILTAG_DIR", "/nonexistent"))
+    if not (folder / f"{name}.pgm").exists():
+        pytest.skip(f"no tag images in {folder} (python3-apriltag or python3-opencv missing?)")
+    pil = pytest.importorskip("PIL.Image", reason="python3-pil reads the PGM")
+    image = np.asarray(pil.open(folder / f"{name}.pgm"))
+    python = {}
+    for line in (folder / f"{name}_python.csv").read_text().splitlines()[1:]:
+        tag, corner, u, v = line.split(",")
+        python[(int(tag), 4 if corner == "c" else int(corner))] = (float(u), float(v))
+    return image, python
+
+
+@needs_apriltag
+@pytest.mark.parametrize("name", ["one_tag", "four_tags"])
+def test_tags_are_where_python3_apriltag_finds_them(name):
+    image, python = tag_image(name)
+    det = px.TagDetector(decimate=1.0, sigma=0.0, refine_edges=True, max_hamming=1)
+    assert det.detect(image) == px.Status.ok
+    ours = {}
+    for t in det.detections:
+        for k in range(4):
+            ours[(t.id, k)] = t.corners[k]
+        ours[(t.id, 4)] = t.center
+    assert set(ours) == set(python)
+    # python3-apriltag's pixel centres are at +0.5 (docs/vision.md); its file has 9 decimals.
+    worst = max(np.hypot(*(ours[k] - np.array(python[k]) + 0.5)) for k in python)
+    assert worst < 1e-6
+    # The same grey as RGB (equal channels: BT.601 luma gives it back), read in place.
+    rgb = np.repeat(image[:, :, None], 3, axis=2)
+    assert det.detect(rgb) == px.Status.ok
+    assert sorted(t.id for t in det.detections) == sorted({k[0] for k in python})
+
+
+@needs_apriltag
+def test_the_tag_detector_refuses_bad_parameters_by_name():
+    with pytest.raises(ValueError, match="unknown tag family 'tag99'"):
+        px.TagDetector(family="tag99")
+    with pytest.raises(ValueError, match="decimate must be"):
+        px.TagDetector(decimate=0.5)
+    with pytest.raises(ValueError, match="max_hamming must be in"):
+        px.TagDetector(max_hamming=3)
+    with pytest.raises(TypeError, match="uint8"):
+        px.TagDetector().detect(np.zeros((48, 64), np.float32))
+    det = px.TagDetector()
+    assert det.detect(np.full((48, 64), 128, np.uint8)) == px.Status.ok
+    assert det.detections == [] and det.dropped == 0
