@@ -45,16 +45,20 @@ def StereoServo(desired, rig, **kwargs):
     return _servo("StereoServo", desired, 4, dict(kwargs, rig=rig))
 
 
+def _by_joints(prefix, n, what):
+    """The bound class `prefix`6 or `prefix`7 for n joints; ValueError naming `what` else."""
+    if n not in (6, 7):
+        raise ValueError(f"parallax: {prefix} takes 6 or 7 {what}, got {n}")
+    return getattr(_parallax, f"{prefix}{n}")
+
+
 def SerialChain(dh, lower, upper, max_velocity):
     """A revolute serial chain in standard DH form, 6 or 7 joints by the rows of `dh`.
 
     dh: N x 4 rows (offset, d, a, alpha) [rad, m, m, rad]; lower, upper [rad] and
     max_velocity [rad/s]: N numbers each. ValueError naming the joint for a bad value.
     """
-    n = len(dh)
-    if n not in (6, 7):
-        raise ValueError(f"parallax: SerialChain takes 6 or 7 DH rows, got {n}")
-    return getattr(_parallax, f"SerialChain{n}")(dh, lower, upper, max_velocity)
+    return _by_joints("SerialChain", len(dh), "DH rows")(dh, lower, upper, max_velocity)
 
 
 def JointLimits(lower, upper, max_velocity, max_acceleration):
@@ -62,7 +66,5 @@ def JointLimits(lower, upper, max_velocity, max_acceleration):
 
     [rad, rad/s, rad/s^2]; ValueError with the C++ message for a bad value.
     """
-    n = len(lower)
-    if n not in (6, 7):
-        raise ValueError(f"parallax: JointLimits takes 6 or 7 joints, got {n}")
-    return getattr(_parallax, f"JointLimits{n}")(lower, upper, max_velocity, max_acceleration)
+    return _by_joints("JointLimits", len(lower), "joints")(lower, upper, max_velocity,
+                                                          max_acceleration)
