@@ -5,12 +5,16 @@
 # the reference hold across machines; absolute seconds do not. docs/performance.md keeps the
 # table and the targets.
 #
-# Usage: bash scripts/build_cost.sh [--repeat N] [--check] [--units LIST]
+# Usage: bash scripts/build_cost.sh [--repeat N] [--check] [--units LIST] [--build DIR]
 #   --repeat N   compile every unit N times, interleaved, keeping each one's smallest CPU
 #                time (default 1)
-#   --check      exit 1 if a target is missed (it is a benchmark: CI does not run it)
+#   --check      exit 1 if a target is missed or a unit does not compile (it is a
+#                benchmark: CI does not run it)
 #   --units LIST comma-separated subset: reference,umbrella,mono,stereo,kf_pi,examples
 #                (examples: every examples/*.cpp and apps/*.cpp)
+#   --build DIR  a configured build directory: its generated ROS 2 message headers
+#                (DIR/ros2) let the units on the ros2 component compile; without it
+#                those units are listed as skipped
 # Environment: CXX (default g++), CXXFLAGS (default "-std=c++17 -O2").
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +23,7 @@ source scripts/deps.sh
 usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
 repeat=1
 check=0
+build_dir=""
 units="reference,umbrella,mono,stereo,kf_pi,examples"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -27,6 +32,8 @@ while [ $# -gt 0 ]; do
     --check) check=1; shift ;;
     --units) [ $# -ge 2 ] || { echo "build_cost.sh: --units needs a value" >&2; exit 2; }
              units="$2"; shift 2 ;;
+    --build) [ $# -ge 2 ] || { echo "build_cost.sh: --build needs a value" >&2; exit 2; }
+             build_dir="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "build_cost.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -39,6 +46,10 @@ cxx="${CXX:-g++}"
 read -r -a flags <<< "${CXXFLAGS:--std=c++17 -O2}"
 eigen_inc=/usr/include/eigen3
 inc=(-Iinclude -Iapps -I"$eigen_inc")
+if [ -n "$build_dir" ]; then
+  [ -d "$build_dir/ros2" ] || { echo "build_cost.sh: $build_dir/ros2 does not exist (configure with Cyclone DDS first)" >&2; exit 2; }
+  inc+=(-I"$build_dir/ros2")
+fi
 
 # name|source|cpu target (× reference, empty: none)|memory target [MB]
 list=()
@@ -51,10 +62,20 @@ if [[ ",$units," == *",examples,"* ]]; then
   for f in examples/*.cpp apps/*.cpp; do list+=("$f|$f|2|1000"); done
 fi
 
-measure() {  # source -> "cpu_s rss_mb" of one compile
-  local out
-  out=$( { /usr/bin/time -f "%U %M" "$cxx" "${flags[@]}" "${inc[@]}" -c "$1" -o /dev/null; } 2>&1 >/dev/null | tail -n 1)
+measure() {  # source -> "cpu_s rss_mb" of one compile, or "failed <first error>"
+  local out log
+  log=$(mktemp)
+  if ! { /usr/bin/time -o "$log.time" -f "%U %M" "$cxx" "${flags[@]}" "${inc[@]}" -c "$1" -o /dev/null; } 2>"$log"; then
+    echo "failed $(grep -m1 'error' "$log" || head -n 1 "$log")"
+    rm -f "$log" "$log.time"
+    return
+  fi
+  out=$(tail -n 1 "$log.time")
+  rm -f "$log" "$log.time"
   awk -v c="${out% *}" -v r="${out#* }" 'BEGIN{printf "%.2f %.0f", c, r/1024}'
+}
+needs_build() {  # source -> true if it includes the ros2 component and no --build was given
+  [ -z "$build_dir" ] && grep -q '#include <parallax/ros2/' "$1"
 }
 
 echo "parallax build cost: $("$cxx" --version | head -n 1), flags: ${flags[*]}, best of $repeat"
@@ -68,10 +89,16 @@ for entry in "${list[@]}"; do
   IFS='|' read -r _ src _ _ <<< "$entry"
   [ "$src" = "$ref_src" ] || srcs+=("$src")
 done
-declare -A best_cpu best_rss
+declare -A best_cpu best_rss failed
 for ((r = 0; r < repeat; r++)); do
   for src in "${srcs[@]}"; do
+    needs_build "$src" && continue
+    [ -z "${failed[$src]:-}" ] || continue
     read -r cpu rss <<< "$(measure "$src")"
+    if [ "$cpu" = failed ]; then
+      failed[$src]="$rss"
+      continue
+    fi
     if [ -z "${best_cpu[$src]:-}" ] || awk -v a="$cpu" -v b="${best_cpu[$src]}" 'BEGIN{exit !(a<b)}'; then
       best_cpu[$src]="$cpu"
       best_rss[$src]="$rss"
@@ -83,6 +110,15 @@ printf '| unit | CPU [s] | × reference | peak RSS [MB] | target | |\n|---|---|-
 missed=0
 for entry in "${list[@]}"; do
   IFS='|' read -r name src cpu_target mem_target <<< "$entry"
+  if needs_build "$src"; then
+    printf '| %s | | | | | skipped: needs --build DIR (generated ROS 2 headers) |\n' "$name"
+    continue
+  fi
+  if [ -n "${failed[$src]:-}" ]; then
+    printf '| %s | | | | | **did not compile**: %s |\n' "$name" "${failed[$src]}"
+    missed=1
+    continue
+  fi
   cpu="${best_cpu[$src]}"
   rss="${best_rss[$src]}"
   ratio=$(awk -v c="$cpu" -v r="$ref_cpu" 'BEGIN{printf "%.2f", c / r}')
@@ -100,6 +136,6 @@ for entry in "${list[@]}"; do
   printf '| %s | %s | %s | %s | %s | %s |\n' "$name" "$cpu" "$ratio" "$rss" "$target" "$verdict"
 done
 if [ "$check" = 1 ] && [ "$missed" = 1 ]; then
-  echo "build_cost.sh: a target was missed" >&2
+  echo "build_cost.sh: a target was missed or a unit did not compile" >&2
   exit 1
 fi
