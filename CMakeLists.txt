@@ -125,6 +125,15 @@ target_compile_options(parallax_warnings INTERFACE
   # GoogleTest's TYPED_TEST_SUITE(Name, Types) leaves its variadic argument empty.
   $<$<CXX_COMPILER_ID:Clang,AppleClang>:-Wno-gnu-zero-variadic-macro-arguments>)
 
+# The thesis application (apps/thesis/, apps/catch/), shared by the programs, tests,
+# benchmarks and the Python module's catch runs; the sanitizer pass's tests do not use it
+# (tests/CMakeLists.txt).
+if(PARALLAX_BUILD_APPS OR PARALLAX_BUILD_BENCHMARKS OR (PARALLAX_BUILD_TESTS AND NOT PARALLAX_SANITIZE))
+  set(PARALLAX_BUILD_THESIS ON)
+else()
+  set(PARALLAX_BUILD_THESIS OFF)
+endif()
+
 # The Python module (python/; not in the sanitizer pass, whose runtime a Python process lacks).
 # Before the install rules: the .deb depends on python3-numpy when it carries the module.
 if(PARALLAX_BUILD_PYTHON AND NOT PARALLAX_SANITIZE)
@@ -217,9 +226,7 @@ if(PARALLAX_BUILD_TESTS)
   endif()
 endif()
 
-# The thesis application (apps/thesis/), shared by the programs, tests and benchmarks; the
-# sanitizer pass's tests do not use it (tests/CMakeLists.txt).
-if(PARALLAX_BUILD_APPS OR PARALLAX_BUILD_BENCHMARKS OR (PARALLAX_BUILD_TESTS AND NOT PARALLAX_SANITIZE))
+if(PARALLAX_BUILD_THESIS)
   add_subdirectory(apps/thesis)
   add_subdirectory(apps/catch)
 endif()

@@ -17,14 +17,6 @@ namespace {
 using namespace parallax;
 using namespace parallax::catching;
 
-/// The value of `choices` whose `to_string` is `name`, if any.
-template <class E>
-std::optional<E> by_name(const std::string& name, std::initializer_list<E> choices) {
-  for (E e : choices)
-    if (name == thesis::to_string(e)) return e;
-  return std::nullopt;
-}
-
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -201,53 +193,19 @@ int main(int argc, char** argv) {
     plan.shard = static_cast<int>(k);
     plan.shards = static_cast<int>(n);
   }
-  for (const std::string& s : split_list(sensors)) {
-    const auto c = by_name(s, {Camera::mono, Camera::parallel, Camera::verged});
-    if (!c) {
-      std::fprintf(stderr, "parallax_catch: --sensors: unknown sensor %s\n", s.c_str());
-      return 2;
-    }
-    for (const std::string& p : split_list(predictors)) {
-      if (p == "default") {
-        plan.cases.push_back(default_case(*c));
-        if (gain_per_rate >= 0) plan.cases.back().gain_per_frame_rate = gain_per_rate;
-        continue;
-      }
-      // "ca" and "imm" are the catch program's own banks (constant acceleration, the IMM);
-      // the rest are the thesis application's predictors by their names.
-      const bool ca = p == "ca", imm = p == "imm";
-      const auto pr =
-          ca || imm ? std::optional<Predictor>(thesis::Kf::id) : thesis::ThesisPredictors::find(p);
-      if (!pr) {
-        std::fprintf(stderr, "parallax_catch: --predictors: unknown predictor %s\n", p.c_str());
-        return 2;
-      }
-      for (const std::string& l : split_list(laws)) {
-        if (l != "pi" && l != "ff" && l != "predictor_ff") {
-          std::fprintf(stderr, "parallax_catch: --laws: unknown law %s\n", l.c_str());
-          return 2;
-        }
-        // "imm" is the default configuration with the IMM bank in place of the CV KF (its
-        // gain, its bound by the frame rate, its latency compensation); the others run with
-        // the setting's parameters.
-        Case k = imm ? default_case(*c) : Case();
-        k.sensor = *c;
-        k.name = p;
-        k.predictor = *pr;
-        k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
-        k.own_bank = ca    ? Case::OwnBank::constant_acceleration
-                     : imm ? Case::OwnBank::imm
-                           : Case::OwnBank::none;
-        if (ca && jerk > 0) k.jerk_px = jerk;
-        if (imm) k.imm_quiet_px = k.kf_accel_px;  // the default KF's σ_a as the quiet model's
-        if (imm_quiet > 0) k.imm_quiet_px = imm_quiet;
-        if (imm_manoeuvre > 0) k.imm_manoeuvre_px = imm_manoeuvre;
-        if (imm_sojourn[0] > 0) k.imm_sojourn_s[0] = imm_sojourn[0];
-        if (imm_sojourn[1] > 0) k.imm_sojourn_s[1] = imm_sojourn[1];
-        if (!imm || gain_per_rate >= 0) k.gain_per_frame_rate = std::max(0.0, gain_per_rate);
-        plan.cases.push_back(k);
-      }
-    }
+  CaseOptions case_options;
+  case_options.gain_per_rate = gain_per_rate;
+  case_options.jerk = jerk;
+  case_options.imm_quiet = imm_quiet;
+  case_options.imm_manoeuvre = imm_manoeuvre;
+  case_options.imm_sojourn[0] = imm_sojourn[0];
+  case_options.imm_sojourn[1] = imm_sojourn[1];
+  try {
+    plan.cases =
+        make_cases(split_list(sensors), split_list(predictors), split_list(laws), case_options);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "parallax_catch: %s\n", e.what());
+    return 2;
   }
   if (plan.cases.empty()) {
     std::fprintf(stderr, "parallax_catch: no case (empty --sensors or --predictors)\n");

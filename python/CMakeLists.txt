@@ -18,9 +18,11 @@ message(STATUS "parallax: pybind11 ${pybind11_VERSION} and Python ${Python3_VERS
 # One unit per group of bindings, so that no unit costs more than the heaviest program's;
 # NO_EXTRAS: no link-time optimization, so the link is not one more serial compile.
 pybind11_add_module(parallax_python MODULE NO_EXTRAS src/module.cpp src/geometry.cpp src/vision.cpp
-                    src/robots.cpp src/limits.cpp src/filters.cpp src/filters_ct.cpp
+                    src/robots.cpp src/limits.cpp src/filters.cpp src/filters_ct.cpp src/filters_imm.cpp
                     src/servo_mono_3_5.cpp src/servo_mono_6_8.cpp src/servo_stereo_3_5.cpp
-                    src/servo_stereo_6_8.cpp src/servo_tracking_mono_ff.cpp
+                    src/servo_stereo_6_8.cpp src/servo_point3d_3.cpp
+                    src/servo_point3d_4.cpp src/servo_point3d_5.cpp src/servo_point3d_6.cpp
+                    src/servo_point3d_7.cpp src/servo_point3d_8.cpp src/servo_tracking_mono_ff.cpp
                     src/servo_tracking_mono_pi.cpp src/servo_tracking_stereo_ff.cpp
                     src/servo_tracking_stereo_pi.cpp)
 target_link_libraries(parallax_python PRIVATE parallax parallax_warnings)
@@ -41,6 +43,14 @@ if(TARGET parallax::apriltag)
   target_sources(parallax_python PRIVATE src/apriltag.cpp)
   target_link_libraries(parallax_python PRIVATE parallax::apriltag)
   target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_APRILTAG)
+endif()
+# The catch Monte Carlo (parallax.catch_run, catch_plan) where the thesis application is built:
+# its static libraries, compiled position-independent for the module (apps/thesis/).
+if(PARALLAX_BUILD_THESIS)
+  target_sources(parallax_python PRIVATE src/catch.cpp)
+  target_link_libraries(parallax_python PRIVATE parallax_catch_runs)
+  target_compile_definitions(parallax_python PRIVATE PARALLAX_PYTHON_HAVE_CATCH)
+  set(PARALLAX_THESIS_PIC ON PARENT_SCOPE)
 endif()
 set(PARALLAX_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/parallax)
 set_target_properties(parallax_python PROPERTIES OUTPUT_NAME _parallax

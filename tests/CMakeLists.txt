@@ -306,6 +306,10 @@ if(PARALLAX_PYTHON_PATH)
   if(parallax_have_pytest EQUAL 0)
     add_executable(parallax_python_reference python/reference.cpp)
     target_link_libraries(parallax_python_reference PRIVATE parallax parallax_warnings)
+    if(PARALLAX_BUILD_THESIS)  # the catch runs (parallax.catch_run)
+      target_link_libraries(parallax_python_reference PRIVATE parallax_catch_runs)
+      target_compile_definitions(parallax_python_reference PRIVATE PARALLAX_REFERENCE_CATCH)
+    endif()
     add_test(NAME python_bindings
              COMMAND ${PARALLAX_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -32,6 +33,55 @@ Case default_case(Camera sensor) {
   c.gain_per_frame_rate = 0.2;  // λ ≤ 0.2 × frame rate: 3 s⁻¹ at 15 Hz
   c.integrate_ego_motion = true;
   return c;
+}
+
+std::vector<Case> make_cases(const std::vector<std::string>& sensors,
+                             const std::vector<std::string>& predictors,
+                             const std::vector<std::string>& laws, const CaseOptions& o) {
+  std::vector<Case> cases;
+  for (const std::string& s : sensors) {
+    std::optional<Camera> sensor;
+    for (Camera c : {Camera::mono, Camera::parallel, Camera::verged})
+      if (s == thesis::to_string(c)) sensor = c;
+    if (!sensor) throw std::invalid_argument("--sensors: unknown sensor " + s);
+    for (const std::string& p : predictors) {
+      if (p == "default") {
+        cases.push_back(default_case(*sensor));
+        if (o.gain_per_rate >= 0) cases.back().gain_per_frame_rate = o.gain_per_rate;
+        continue;
+      }
+      // "ca" and "imm" are the catch program's own banks (constant acceleration, the IMM);
+      // the rest are the thesis application's predictors by their names.
+      const bool ca = p == "ca", imm = p == "imm";
+      const auto pr =
+          ca || imm ? std::optional<Predictor>(thesis::Kf::id) : thesis::ThesisPredictors::find(p);
+      if (!pr) throw std::invalid_argument("--predictors: unknown predictor " + p);
+      for (const std::string& l : laws) {
+        if (l != "pi" && l != "ff" && l != "predictor_ff")
+          throw std::invalid_argument("--laws: unknown law " + l);
+        // "imm" is the default configuration with the IMM bank in place of the CV KF (its
+        // gain, its bound by the frame rate, its latency compensation); the others run with
+        // the setting's parameters.
+        Case k = imm ? default_case(*sensor) : Case();
+        k.sensor = *sensor;
+        k.name = p;
+        k.predictor = *pr;
+        k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
+        k.own_bank = ca    ? Case::OwnBank::constant_acceleration
+                     : imm ? Case::OwnBank::imm
+                           : Case::OwnBank::none;
+        if (ca && o.jerk > 0) k.jerk_px = o.jerk;
+        if (imm) k.imm_quiet_px = k.kf_accel_px;  // the default KF's σ_a as the quiet model's
+        if (o.imm_quiet > 0) k.imm_quiet_px = o.imm_quiet;
+        if (o.imm_manoeuvre > 0) k.imm_manoeuvre_px = o.imm_manoeuvre;
+        if (o.imm_sojourn[0] > 0) k.imm_sojourn_s[0] = o.imm_sojourn[0];
+        if (o.imm_sojourn[1] > 0) k.imm_sojourn_s[1] = o.imm_sojourn[1];
+        if (!imm || o.gain_per_rate >= 0) k.gain_per_frame_rate = std::max(0.0, o.gain_per_rate);
+        cases.push_back(k);
+      }
+    }
+  }
+  return cases;
 }
 
 sim::ArmModel arm_of(const Plan& plan) {
@@ -236,36 +286,80 @@ std::vector<RunResult> run_plan(const Plan& plan, const std::function<void(int, 
   return out;
 }
 
+void for_each_column(const RunResult& r, ColumnSink& out) {
+  const sim::ScenarioDraw& d = r.draw;
+  const sim::Metrics& m = r.metrics;
+  out.integer("scenario", r.scenario);
+  out.integer("seed", d.seed);
+  out.text("sensor", thesis::to_string(r.c.sensor));
+  out.text("predictor", r.c.name);
+  out.text("law", thesis::to_string(r.c.law));
+  out.text("path", r.recorded ? "recorded" : sim::to_string(d.path));
+  out.number("speed_mps", d.speed_mps);
+  out.number("latency_s", d.latency_s());
+  out.number("frame_rate_hz", d.frame_rate_hz);
+  out.number("jitter_s", d.jitter_s);
+  out.number("start_distance_m", d.start_distance_m);
+  out.number("start_x_m", d.start_x_m);
+  out.number("start_y_m", d.start_y_m);
+  out.number("start_roll_deg", d.start_roll_deg);
+  out.number("start_tilt_deg", d.start_tilt_deg);
+  out.number("target_side_m", d.target_side_m);
+  out.number("noise_px", d.noise_px);
+  out.number("render_noise", d.render_noise);
+  out.number("blur_px", d.blur_px);
+  out.number("gradient", d.gradient);
+  out.integer("occluded_marker", d.occluded_marker);
+  out.number("occlusion_from_s", d.occlusion_from_s);
+  out.number("occlusion_to_s", d.occlusion_to_s);
+  out.number("drop_probability", d.drop_probability);
+  out.text("feed", r.from_pixels ? "pixels" : "exact");
+  out.text("setting", thesis::to_string(r.setting));
+  out.integer("grasped", m.caught ? 1 : 0);
+  out.number("grasp_error_m", m.catch_error_mm / 1000);
+  out.number("grasp_error_deg", m.catch_error_deg);
+  out.number("time_to_grasp_s", m.catch_time_s);
+  out.number("track_p50_px", m.track_p50_px);
+  out.number("track_p95_px", m.track_p95_px);
+  out.number("track_max_px", m.track_max_px);
+  out.number("feature_p50_px", m.feature_p50_px);
+  out.number("feature_p95_px", m.feature_p95_px);
+  out.number("feature_max_px", m.feature_max_px);
+  out.integer("lost_point_frames", m.lost_point_frames);
+  out.integer("dropped_frames", m.dropped_frames);
+  out.integer("stopped_cycles", m.stopped_cycles);
+  out.number("time_at_limit_s", m.limit_events * 1e-3);
+  out.number("final_error_m", m.grasp_error_mm / 1000);
+  out.text("final_status", to_string(m.final_status));
+}
+
 std::string runs_header() {
-  return "scenario,seed,sensor,predictor,law,path,speed_mps,latency_s,frame_rate_hz,jitter_s,"
-         "start_distance_m,start_x_m,start_y_m,start_roll_deg,start_tilt_deg,target_side_m,"
-         "noise_px,render_noise,blur_px,gradient,occluded_marker,occlusion_from_s,occlusion_to_s,"
-         "drop_probability,feed,setting,grasped,grasp_error_m,grasp_error_deg,time_to_grasp_s,"
-         "track_p50_px,track_p95_px,track_max_px,feature_p50_px,feature_p95_px,feature_max_px,"
-         "lost_point_frames,dropped_frames,stopped_cycles,time_at_limit_s,final_error_m,"
-         "final_status";
+  struct Names final : ColumnSink {
+    std::string line;
+    void add(const char* name) { line += (line.empty() ? "" : ",") + std::string(name); }
+    void number(const char* name, double) override { add(name); }
+    void integer(const char* name, long) override { add(name); }
+    void text(const char* name, const std::string&) override { add(name); }
+  } names;
+  for_each_column(RunResult(), names);
+  return names.line;
 }
 
 std::string format_row(const RunResult& r) {
-  const sim::ScenarioDraw& d = r.draw;
-  const sim::Metrics& m = r.metrics;
-  std::ostringstream o;
-  o << r.scenario << ',' << d.seed << ',' << thesis::to_string(r.c.sensor) << ',' << r.c.name << ','
-    << thesis::to_string(r.c.law) << ',' << (r.recorded ? "recorded" : sim::to_string(d.path))
-    << ',' << num(d.speed_mps) << ',' << num(d.latency_s()) << ',' << num(d.frame_rate_hz) << ','
-    << num(d.jitter_s) << ',' << num(d.start_distance_m) << ',' << num(d.start_x_m) << ','
-    << num(d.start_y_m) << ',' << num(d.start_roll_deg) << ',' << num(d.start_tilt_deg) << ','
-    << num(d.target_side_m) << ',' << num(d.noise_px) << ',' << num(d.render_noise) << ','
-    << num(d.blur_px) << ',' << num(d.gradient) << ',' << d.occluded_marker << ','
-    << num(d.occlusion_from_s) << ',' << num(d.occlusion_to_s) << ',' << num(d.drop_probability)
-    << ',' << (r.from_pixels ? "pixels" : "exact") << ',' << thesis::to_string(r.setting) << ','
-    << (m.caught ? 1 : 0) << ',' << num(m.catch_error_mm / 1000) << ',' << num(m.catch_error_deg)
-    << ',' << num(m.catch_time_s) << ',' << num(m.track_p50_px) << ',' << num(m.track_p95_px) << ','
-    << num(m.track_max_px) << ',' << num(m.feature_p50_px) << ',' << num(m.feature_p95_px) << ','
-    << num(m.feature_max_px) << ',' << m.lost_point_frames << ',' << m.dropped_frames << ','
-    << m.stopped_cycles << ',' << num(m.limit_events * 1e-3) << ',' << num(m.grasp_error_mm / 1000)
-    << ',' << to_string(m.final_status);
-  return o.str();
+  struct Row final : ColumnSink {
+    std::string line;
+    bool first = true;
+    void add(const std::string& v) {
+      if (!first) line += ',';
+      first = false;
+      line += v;
+    }
+    void number(const char*, double v) override { add(num(v)); }
+    void integer(const char*, long v) override { add(std::to_string(v)); }
+    void text(const char*, const std::string& v) override { add(v); }
+  } row;
+  for_each_column(r, row);
+  return row.line;
 }
 
 void wilson(long k, long n, double z, double& lo, double& hi) {

@@ -76,6 +76,23 @@ thesis::ThesisRun run_imm(const Case& c, const sim::Scenario& sc, const thesis::
 /// other seeds.
 Case default_case(Camera sensor);
 
+/// parallax_catch's options for building cases (0 or −1: the case's own).
+struct CaseOptions {
+  double gain_per_rate = -1;  ///< λ at most this × the frame rate (−1: the case's own; 0: none)
+  double jerk = 0;            ///< the constant-acceleration KF's white-jerk σ [px/s³]
+  double imm_quiet = 0, imm_manoeuvre = 0;  ///< the IMM's white-acceleration σ [px/s²]
+  double imm_sojourn[2] = {0, 0};           ///< the IMM's mean sojourns: quiet, manoeuvring [s]
+};
+
+/// The cases of every sensor (mono, parallel, verged) × predictor × law, by name: predictor
+/// "default" is `default_case` (it has its own law), "ca" and "imm" the catch's own banks, any
+/// other the thesis application's predictor of that name, each with every law of `laws` (pi,
+/// ff). Throws std::invalid_argument naming the first unknown name and the list it is in.
+std::vector<Case> make_cases(const std::vector<std::string>& sensors,
+                             const std::vector<std::string>& predictors,
+                             const std::vector<std::string>& laws,
+                             const CaseOptions& options = CaseOptions());
+
 /// What a Monte Carlo runs.
 struct Plan {
   sim::ScenarioSpace space;
@@ -133,6 +150,18 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
 /// a lock).
 std::vector<RunResult> run_plan(const Plan& plan,
                                 const std::function<void(int, int)>& progress = nullptr);
+
+/// Receives a run's columns, in runs.csv's order, by name and kind (a number is written with
+/// six significant digits in runs.csv; `nan` and `inf` as such).
+struct ColumnSink {
+  virtual ~ColumnSink() = default;
+  virtual void number(const char* name, double value) = 0;
+  virtual void integer(const char* name, long value) = 0;
+  virtual void text(const char* name, const std::string& value) = 0;
+};
+/// Hands every column of `r` to `out`: the one list of columns behind runs.csv (and the
+/// Python module's rows).
+void for_each_column(const RunResult& r, ColumnSink& out);
 
 /// The header of runs.csv and one row of it.
 std::string runs_header();

@@ -8,3 +8,7 @@ file(GLOB parallax_thesis_predictor_units CONFIGURE_DEPENDS
 add_library(parallax_thesis STATIC experiments.cpp ${parallax_thesis_predictor_units} pixels.cpp)
 target_include_directories(parallax_thesis PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(parallax_thesis PUBLIC parallax::parallax PRIVATE parallax_warnings)
+# Position-independent where the Python module links it (python/: parallax.catch_run).
+if(PARALLAX_THESIS_PIC)
+  set_target_properties(parallax_thesis PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

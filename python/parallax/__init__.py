@@ -12,6 +12,7 @@ from . import _parallax
 __all__ = [name for name in dir(_parallax) if not name.startswith("_")] + [
     "MonoServo",
     "StereoServo",
+    "StereoPoint3DServo",
     "SerialChain",
     "JointLimits",
 ]
@@ -43,6 +44,16 @@ def StereoServo(desired, rig, **kwargs):
     but depth.
     """
     return _servo("StereoServo", desired, 4, dict(kwargs, rig=rig))
+
+
+def StereoPoint3DServo(desired, rig, **kwargs):
+    """A servo on 3-8 points triangulated by a stereo rig, s = (X, Y, Z) [m] per point in the
+    sensor frame, chosen by the length of `desired` (3 per point). `observe` takes the stereo
+    image points (4 normalized numbers per point), as StereoServo's does.
+
+    Keywords: those of StereoServo.
+    """
+    return _servo("StereoPoint3DServo", desired, 3, dict(kwargs, rig=rig))
 
 
 def _by_joints(prefix, n, what):

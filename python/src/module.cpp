@@ -30,6 +30,7 @@ PYBIND11_MODULE(_parallax, m) {
   parallax::python::bind_limits(m);
   parallax::python::bind_linear_filters(m);
   parallax::python::bind_turn_filters(m);
+  parallax::python::bind_imm_filter(m);
   m.attr("has_urdf") = false;  // robots from URDF: the module built with parallax::urdf
 #ifdef PARALLAX_PYTHON_HAVE_URDF
   parallax::python::bind_urdf(m);
@@ -42,10 +43,20 @@ PYBIND11_MODULE(_parallax, m) {
 #ifdef PARALLAX_PYTHON_HAVE_APRILTAG
   parallax::python::bind_apriltag(m);
 #endif
+  m.attr("has_catch") = false;  // the catch Monte Carlo: the module built with apps/catch
+#ifdef PARALLAX_PYTHON_HAVE_CATCH
+  parallax::python::bind_catch(m);
+#endif
   parallax::python::bind_mono_servos_3_5(m);
   parallax::python::bind_mono_servos_6_8(m);
   parallax::python::bind_stereo_servos_3_5(m);
   parallax::python::bind_stereo_servos_6_8(m);
+  parallax::python::bind_point3d_servo_3(m);
+  parallax::python::bind_point3d_servo_4(m);
+  parallax::python::bind_point3d_servo_5(m);
+  parallax::python::bind_point3d_servo_6(m);
+  parallax::python::bind_point3d_servo_7(m);
+  parallax::python::bind_point3d_servo_8(m);
   parallax::python::bind_mono_tracking_servo_ff(m);
   parallax::python::bind_mono_tracking_servo_pi(m);
   parallax::python::bind_stereo_tracking_servo_ff(m);

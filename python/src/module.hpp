@@ -24,6 +24,7 @@ void bind_robots(py::module_& m);
 void bind_limits(py::module_& m);
 void bind_linear_filters(py::module_& m);
 void bind_turn_filters(py::module_& m);
+void bind_imm_filter(py::module_& m);
 #ifdef PARALLAX_PYTHON_HAVE_URDF
 void bind_urdf(py::module_& m);
 #endif
@@ -33,10 +34,19 @@ void bind_calib(py::module_& m);
 #ifdef PARALLAX_PYTHON_HAVE_APRILTAG
 void bind_apriltag(py::module_& m);
 #endif
+#ifdef PARALLAX_PYTHON_HAVE_CATCH
+void bind_catch(py::module_& m);
+#endif
 void bind_mono_servos_3_5(py::module_& m);
 void bind_mono_servos_6_8(py::module_& m);
 void bind_stereo_servos_3_5(py::module_& m);
 void bind_stereo_servos_6_8(py::module_& m);
+void bind_point3d_servo_3(py::module_& m);
+void bind_point3d_servo_4(py::module_& m);
+void bind_point3d_servo_5(py::module_& m);
+void bind_point3d_servo_6(py::module_& m);
+void bind_point3d_servo_7(py::module_& m);
+void bind_point3d_servo_8(py::module_& m);
 void bind_mono_tracking_servo_ff(py::module_& m);
 void bind_mono_tracking_servo_pi(py::module_& m);
 void bind_stereo_tracking_servo_ff(py::module_& m);

@@ -1,7 +1,8 @@
 /// @file
 /// The servo classes of the Python module: `MonoServoN` (N points seen by one camera at a fixed
 /// depth Z, thesis eq 2.21) and `StereoServoN` (N points seen by a calibrated stereo rig, depth by
-/// triangulation, thesis eqs 2.47–2.50, 2.78–2.82), for N = 3 … 8. Each of the units
+/// triangulation, thesis eqs 2.47–2.50, 2.78–2.82) and `StereoPoint3DServoN` (the N points
+/// triangulated, s = P in the sensor frame), for N = 3 … 8. Each of the units
 /// servo_mono_*.cpp and servo_stereo_*.cpp registers three of them, so that no unit costs more to
 /// compile than the heaviest program (docs/performance.md). The tracking servos (4 points, a
 /// constant-velocity Kalman filter per image point, two laws) are in servo_tracking_*.cpp, one
@@ -16,6 +17,7 @@
 
 #include "parallax/camera/stereo_rig.hpp"
 #include "parallax/predict/kalman.hpp"
+#include "parallax/servo/stereo_point_3d.hpp"
 #include "servo_common.hpp"
 
 namespace parallax::python {
@@ -58,6 +60,22 @@ void bind_stereo(py::module_& m) {
       m, name.c_str(),
       "A servo on stereo image points (default policies); keywords 'rig' (StereoRig, required), "
       "'min_depth' [m] (0.01) and 'max_residual' (0.05) of the triangulation.",
+      [](typename ServoT::Config& c, const py::kwargs& rest) {
+        refuse_unknown(rest, kStereoKeys);
+        configure_stereo(c, rest);
+      });
+}
+
+template <int N>
+void bind_stereo_3d(py::module_& m) {
+  using ServoT = servo::Servo<servo::StereoPoints3D<double, N>, depth::Triangulated>;
+  const std::string name = "StereoPoint3DServo" + std::to_string(N);
+  bind_servo<ServoT>(
+      m, name.c_str(),
+      "A servo on N points triangulated by a calibrated stereo rig, s = P = (X, Y, Z) [m] per "
+      "point in the sensor frame, L = [-I [P]x] (the 3-D point feature; default policies). "
+      "observe() takes the stereo image points, (x_l, y_l, x_r, y_r) normalized per point. "
+      "Keywords as StereoServoN: 'rig' (required), 'min_depth', 'max_residual'.",
       [](typename ServoT::Config& c, const py::kwargs& rest) {
         refuse_unknown(rest, kStereoKeys);
         configure_stereo(c, rest);

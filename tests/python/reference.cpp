@@ -22,8 +22,14 @@
 #include "parallax/robot/joint_space.hpp"
 #include "parallax/robot/puma_260.hpp"
 #include "parallax/servo/servo.hpp"
+#include "parallax/servo/stereo_point_3d.hpp"
 #include "parallax/vision/markers.hpp"
 #include "parallax/vision/pnm.hpp"
+#ifdef PARALLAX_REFERENCE_CATCH
+#include <vector>
+
+#include "catch/catch_runs.hpp"
+#endif
 
 namespace {
 
@@ -77,10 +83,44 @@ void detect(const char* path) {
   }
 }
 
+#ifdef PARALLAX_REFERENCE_CATCH
+/// The catch run of test_parallax.py: scenario 2 with the verged rig, the thesis's KF and the
+/// integral law, 3 s; its row's numbers and its trace.
+void catch_run() {
+  catching::Plan plan;
+  plan.scenarios = 3;
+  plan.space.duration = 3;
+  plan.cases = catching::make_cases({"verged"}, {"kf"}, {"pi"});
+  const sim::ScenarioDraw d = catching::scenario_draw(plan, 2);
+  std::vector<sim::TraceRow> trace;
+  const catching::RunResult r = catching::run_one(plan, 2, d, plan.cases[0], &trace);
+  const sim::Metrics& m = r.metrics;
+  print("catch.row",
+        Eigen::Matrix<double, 6, 1>(d.speed_mps, m.catch_error_mm / 1000, m.catch_error_deg,
+                                    m.track_p95_px, m.feature_p95_px, m.grasp_error_mm / 1000));
+  print_status("catch.final_status", m.final_status);
+  for (const sim::TraceRow& row : trace) {
+    print("catch.t", Eigen::Matrix<double, 1, 1>(row.t));
+    print("catch.q", row.q);
+    print("catch.twist", row.twist);
+    print("catch.predicted_px", row.predicted_px);
+  }
+}
+#endif
+
 }  // namespace
 
-// With an image file (PPM) as argument: the detector's results on it; without: the rest.
+// With an image file (PPM) as argument: the detector's results on it; with "catch": the catch
+// run; without: the rest.
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "catch") {
+#ifdef PARALLAX_REFERENCE_CATCH
+    catch_run();
+    return 0;
+#else
+    return 77;  // built without the catch runs
+#endif
+  }
   if (argc > 1) {
     detect(argv[1]);
     return 0;
@@ -162,6 +202,29 @@ int main(int argc, char** argv) {
       print_status("stereo.status", servo.update(time, v));
       print("stereo.twist", v);
     }
+  }
+  // The 3-D point servo: 4 points triangulated, s = P, λ = 0.8, on points that drift.
+  {
+    using ServoT = servo::Servo<servo::StereoPoints3D<double, 4>, depth::Triangulated>;
+    ServoT::Config c;
+    c.features.rig = rig;
+    c.law.gain = control::Gain::constant(0.8);
+    Points<double, 4> goal, p0;
+    goal << -0.02, 0.02, 0.02, -0.02, -0.02, -0.02, 0.02, 0.02, 0.2, 0.2, 0.2, 0.2;
+    p0 << -0.03, 0.025, 0.03, -0.01, -0.02, -0.01, 0.026, 0.03, 0.23, 0.22, 0.25, 0.24;
+    for (int i = 0; i < 4; ++i) c.desired.segment<3>(3 * i) = goal.col(i);
+    ServoT servo(c);
+    Eigen::Matrix<double, 16, 1> m0;
+    (void)rig.project(p0, m0);
+    for (int k = 0; k < 20; ++k) {
+      const double time = k * 0.01;
+      (void)servo.observe(time, m0 * (1.0 + k * 0.002));
+      Twist<double> v;
+      print_status("point3d.status", servo.update(time, v));
+      print("point3d.twist", v);
+    }
+    print("point3d.features", servo.state().features);
+    print("point3d.interaction", servo.state().interaction);
   }
   // The stereo tracking servo: a constant-velocity KF bank (σ_a 0.05, σ 0.005, P0 1e-4) and
   // the predictor feed-forward law at λ = 0.9, on 4 points that drift: m_k = m0 + k · δ.

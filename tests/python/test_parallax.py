@@ -9,6 +9,7 @@ import ast
 import math
 import os
 import pathlib
+import re
 import subprocess
 
 import numpy as np
@@ -166,6 +167,39 @@ def test_triangulation_recovers_the_point():
         t = px.triangulate(r, s[:2], s[2:])
         assert t.valid and t.status == px.Status.ok
         np.testing.assert_allclose(t.point, p, atol=1e-12)
+
+
+def test_the_point3d_servo_gives_the_cpp_twists_to_the_bit(cpp):
+    r = rig()
+    goal = np.array([[-0.02, 0.02, 0.02, -0.02], [-0.02, -0.02, 0.02, 0.02], [0.2] * 4])
+    p0 = np.array([[-0.03, 0.025, 0.03, -0.01], [-0.02, -0.01, 0.026, 0.03],
+                   [0.23, 0.22, 0.25, 0.24]])
+    servo = px.StereoPoint3DServo(goal.flatten(order="F"), rig=r, gain=0.8)
+    assert type(servo).__name__ == "StereoPoint3DServo4" and servo.dim == 12
+    m0 = np.concatenate([r.project(p0[:, i])[0] for i in range(4)])
+    for k in range(20):
+        servo.observe(k * 0.01, m0 * (1.0 + k * 0.002))
+        st, v = servo.update(k * 0.01)
+        assert st == cpp["point3d.status"][k]
+        same_bits(v, cpp["point3d.twist"][k])
+    same_bits(servo.state["features"], cpp["point3d.features"][0])
+    same_bits(servo.state["interaction"], cpp["point3d.interaction"][0])
+
+
+def test_the_point3d_interaction_is_the_motion_of_a_point_at_rest():
+    # L = [-I [P]x]: for a point at rest and the sensor's twist (v, w), dP/dt = -v - w x P.
+    r = rig()
+    goal = np.array([[-0.02, 0.02, 0.0], [-0.015, -0.015, 0.02], [0.2, 0.2, 0.21]])
+    servo = px.StereoPoint3DServo(goal.flatten(order="F"), rig=r)
+    p = np.array([[-0.03, 0.025, 0.004], [-0.02, -0.01, 0.026], [0.23, 0.225, 0.24]])
+    servo.observe(0.0, np.concatenate([r.project(p[:, i])[0] for i in range(3)]))
+    assert servo.update(0.0)[0] == px.Status.ok
+    L, s = servo.state["interaction"], servo.state["features"]
+    np.testing.assert_allclose(s, p.flatten(order="F"), atol=1e-12)
+    twist = np.array([0.01, -0.02, 0.015, 0.2, -0.1, 0.3])
+    for i in range(3):
+        dp = -twist[:3] - np.cross(twist[3:], p[:, i])
+        np.testing.assert_allclose(L[3 * i:3 * i + 3] @ twist, dp, atol=1e-12)
 
 
 def test_the_classic_ibvs_converges():
@@ -857,3 +891,118 @@ def test_the_tag_detector_refuses_bad_parameters_by_name():
     det = px.TagDetector()
     assert det.detect(np.full((48, 64), 128, np.uint8)) == px.Status.ok
     assert det.detections == [] and det.dropped == 0
+
+
+# ---------------------------------------------------------------- the catch Monte Carlo
+
+needs_catch = pytest.mark.skipif(not px.has_catch, reason="built without the catch runs")
+
+
+@pytest.fixture(scope="module")
+def cpp_catch():
+    exe = os.environ.get("PARALLAX_PYTHON_REFERENCE")
+    if not exe:
+        pytest.skip("PARALLAX_PYTHON_REFERENCE is not set (ctest sets it)")
+    done = subprocess.run([exe, "catch"], capture_output=True, text=True)
+    if done.returncode == 77:
+        pytest.skip("the C++ reference was built without the catch runs")
+    done.check_returncode()
+    table = {}
+    for line in done.stdout.splitlines():
+        name, *values = line.split()
+        table.setdefault(name, []).append(np.array([float.fromhex(v) for v in values])
+                                          if not name.endswith("status") else int(values[0]))
+    return table
+
+
+@needs_catch
+def test_a_catch_run_is_the_cpp_run(cpp_catch):
+    row, trace = px.catch_run(2, "verged", "kf", "pi", duration=3)
+    names = ("speed_mps", "grasp_error_m", "grasp_error_deg", "track_p95_px", "feature_p95_px",
+             "final_error_m")
+    same_bits([row[n] for n in names], cpp_catch["catch.row"][0])
+    assert px.Status.__members__[row["final_status"]] == px.Status(cpp_catch["catch.final_status"][0])
+    assert (row["scenario"], row["seed"], row["sensor"], row["predictor"], row["law"]) == (
+        2, 3, "verged", "kf", "pi")
+    assert len(trace["t"]) == len(cpp_catch["catch.t"]) > 100
+    same_bits(trace["t"], np.concatenate(cpp_catch["catch.t"]))
+    for key in ("q", "twist", "predicted_px"):
+        same_bits(trace[key].T, np.concatenate(cpp_catch[f"catch.{key}"]))
+    assert trace["features_px"].shape == (len(trace["t"]), 16)  # 4 points, left and right
+    assert trace["sensor_position"].shape == (len(trace["t"]), 3)
+    assert set(np.unique(trace["status"])) <= {int(s) for s in px.Status.__members__.values()}
+
+
+@needs_catch
+def test_a_catch_plan_has_the_rows_of_its_runs():
+    cols = px.catch_plan(2, "verged", ["default", "kf"], "pi", duration=2, jobs=2)
+    assert list(cols["predictor"]) == ["default", "kf", "default", "kf"]
+    assert list(cols["law"]) == ["predictor_ff", "pi", "predictor_ff", "pi"]
+    assert cols["scenario"].dtype == np.int64 and cols["grasp_error_m"].dtype == np.float64
+    for i, (scenario, predictor) in enumerate(zip(cols["scenario"], cols["predictor"])):
+        row, trace = px.catch_run(int(scenario), "verged", str(predictor),
+                                  None if predictor == "default" else "pi", duration=2,
+                                  trace=False)
+        assert trace is None
+        assert list(row) == list(cols)  # runs.csv's columns, in its order
+        for name, column in cols.items():
+            assert same_value(row[name], column[i]), name
+    one_job = px.catch_plan(2, "verged", ["default", "kf"], "pi", duration=2, jobs=1)
+    for name in cols:
+        assert all(same_value(a, b) for a, b in zip(cols[name], one_job[name])), name
+
+
+def same_value(a, b):
+    """Equal, NaN included (a run without a catch has NaN and inf columns)."""
+    if isinstance(a, float):
+        return np.float64(a).tobytes() == np.float64(b).tobytes()
+    return a == b
+
+
+@needs_catch
+def test_catch_errors_name_what_was_wrong(tmp_path):
+    with pytest.raises(ValueError, match="unknown sensor bogus"):
+        px.catch_run(0, "bogus")
+    with pytest.raises(ValueError, match="unknown predictor xx"):
+        px.catch_plan(1, "mono", "xx")
+    with pytest.raises(ValueError, match="unknown law q"):
+        px.catch_run(0, "mono", "kf", "q")
+    with pytest.raises(ValueError, match="its own law"):
+        px.catch_run(0, "mono", "default", "pi")
+    with pytest.raises(ValueError, match="setting"):
+        px.catch_run(0, setting="ours")
+    with pytest.raises(ValueError, match="duration"):
+        px.catch_run(0, duration=-1)
+    with pytest.raises(TypeError, match="sensors"):
+        px.catch_plan(1, 3)
+    bad = tmp_path / "path.csv"
+    bad.write_text("t,x,y,z,qx,qy,qz,qw\n0,0,0,0.4,0,0,0,1\nzero,0,0,0.4,0,0,0,1\n")
+    with pytest.raises(ValueError, match=re.escape(f"{bad}:3")):
+        px.catch_run(0, trajectory=bad)
+
+
+@needs_catch
+def test_a_catch_run_releases_the_gil():
+    # The main thread keeps taking time stamps while a worker runs; with the GIL held during
+    # the run there would be none inside it but at its edges.
+    import threading
+    import time
+    span = {}
+    stamps = []
+
+    def worker():
+        span["from"] = time.monotonic()
+        px.catch_plan(6, "verged", jobs=1)
+        span["to"] = time.monotonic()
+
+    t = threading.Thread(target=worker)
+    t.start()
+    while t.is_alive():
+        stamps.append(time.monotonic())
+    t.join()
+    inside = [s for s in stamps if span["from"] < s < span["to"]]
+    length = span["to"] - span["from"]
+    assert length > 0.1
+    assert inside and max(inside) - min(inside) > 0.5 * length, (
+        f"the main thread ran {max(inside, default=0) - min(inside, default=0):.3f} s of "
+        f"the run's {length:.3f} s")
