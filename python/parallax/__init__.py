@@ -12,6 +12,8 @@ from . import _parallax
 __all__ = [name for name in dir(_parallax) if not name.startswith("_")] + [
     "MonoServo",
     "StereoServo",
+    "MonoTrackingServo",
+    "StereoTrackingServo",
     "StereoPoint3DServo",
     "SerialChain",
     "JointLimits",
@@ -44,6 +46,26 @@ def StereoServo(desired, rig, **kwargs):
     but depth.
     """
     return _servo("StereoServo", desired, 4, dict(kwargs, rig=rig))
+
+
+def MonoTrackingServo(desired, **kwargs):
+    """A mono tracking servo for 3-8 points, chosen by the length of `desired` (2 per point): a
+    constant-velocity Kalman filter per image point and the law chosen by `law`
+    ("predictor_feed_forward", the default; "integral"; "feed_forward", eq 2.9; "proportional").
+
+    Keywords: those of MonoServo, the filters' (acceleration, measurement_sigma,
+    initial_variance, max_missing_frames, ego_motion, integrate_ego_motion) and the law's
+    (integral_gain, max_integral for "integral"; smoothing for "feed_forward").
+    """
+    return _servo("MonoTrackingServo", desired, 2, kwargs)
+
+
+def StereoTrackingServo(desired, rig, **kwargs):
+    """A stereo tracking servo for 3-8 points, chosen by the length of `desired` (4 per point).
+
+    Keywords: rig (StereoRig), min_depth, max_residual, and those of MonoTrackingServo but depth.
+    """
+    return _servo("StereoTrackingServo", desired, 4, dict(kwargs, rig=rig))
 
 
 def StereoPoint3DServo(desired, rig, **kwargs):

@@ -5,7 +5,21 @@
 /// units of servo_units.hpp). docs/python.md describes the API.
 #include "module.hpp"
 
+#include <utility>
+
 #include "parallax/version.hpp"
+
+namespace parallax::python {
+namespace {
+/// The classes of one generated unit per point count N (module.hpp).
+template <int... N>
+void bind_per_point_count(py::module_& m, std::integer_sequence<int, N...>) {
+  (bind_point3d_servo<N>(m), ...);
+  (bind_mono_tracking_servo<N>(m), ...);
+  (bind_stereo_tracking_servo<N>(m), ...);
+}
+}  // namespace
+}  // namespace parallax::python
 
 PYBIND11_MODULE(_parallax, m) {
   namespace py = pybind11;
@@ -49,16 +63,8 @@ PYBIND11_MODULE(_parallax, m) {
 #endif
   parallax::python::bind_mono_servos_3_5(m);
   parallax::python::bind_mono_servos_6_8(m);
-  parallax::python::bind_stereo_servos_3_5(m);
-  parallax::python::bind_stereo_servos_6_8(m);
-  parallax::python::bind_point3d_servo_3(m);
-  parallax::python::bind_point3d_servo_4(m);
-  parallax::python::bind_point3d_servo_5(m);
-  parallax::python::bind_point3d_servo_6(m);
-  parallax::python::bind_point3d_servo_7(m);
-  parallax::python::bind_point3d_servo_8(m);
-  parallax::python::bind_mono_tracking_servo_ff(m);
-  parallax::python::bind_mono_tracking_servo_pi(m);
-  parallax::python::bind_stereo_tracking_servo_ff(m);
-  parallax::python::bind_stereo_tracking_servo_pi(m);
+  parallax::python::bind_stereo_servos_3_4(m);
+  parallax::python::bind_stereo_servos_5_6(m);
+  parallax::python::bind_stereo_servos_7_8(m);
+  parallax::python::bind_per_point_count(m, std::integer_sequence<int, 3, 4, 5, 6, 7, 8>());
 }

@@ -39,18 +39,17 @@ void bind_catch(py::module_& m);
 #endif
 void bind_mono_servos_3_5(py::module_& m);
 void bind_mono_servos_6_8(py::module_& m);
-void bind_stereo_servos_3_5(py::module_& m);
-void bind_stereo_servos_6_8(py::module_& m);
-void bind_point3d_servo_3(py::module_& m);
-void bind_point3d_servo_4(py::module_& m);
-void bind_point3d_servo_5(py::module_& m);
-void bind_point3d_servo_6(py::module_& m);
-void bind_point3d_servo_7(py::module_& m);
-void bind_point3d_servo_8(py::module_& m);
-void bind_mono_tracking_servo_ff(py::module_& m);
-void bind_mono_tracking_servo_pi(py::module_& m);
-void bind_stereo_tracking_servo_ff(py::module_& m);
-void bind_stereo_tracking_servo_pi(py::module_& m);
+void bind_stereo_servos_3_4(py::module_& m);
+void bind_stereo_servos_5_6(py::module_& m);
+void bind_stereo_servos_7_8(py::module_& m);
+/// One class per unit, N = 3 … 8: each unit python/CMakeLists.txt generates explicitly
+/// instantiates one of these (servo_units.hpp) for one N.
+template <int N>
+void bind_point3d_servo(py::module_& m);
+template <int N>
+void bind_mono_tracking_servo(py::module_& m);
+template <int N>
+void bind_stereo_tracking_servo(py::module_& m);
 
 /// Reads a 1-D numpy array (or sequence) of exactly `n` numbers; ValueError naming `what`
 /// otherwise.

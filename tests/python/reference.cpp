@@ -203,6 +203,33 @@ int main(int argc, char** argv) {
       print("stereo.twist", v);
     }
   }
+  // A 6-point mono tracking servo with eq 2.9's feed-forward law (smoothing 0.05 s) at
+  // λ = 0.8, Z = 0.6 m, and the tracking servos' bank (σ_a 0.05, σ 0.005, P0 1e-4).
+  {
+    using Bank = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>;
+    using ServoT = servo::Servo<servo::MonoPoints<double, 6>, depth::Fixed, interaction::Current,
+                                Bank, control::FeedForward>;
+    ServoT::Config c;
+    c.depth.z = 0.6;
+    c.law.gain = control::Gain::constant(0.8);
+    c.law.smoothing = 0.05;
+    c.predictor.model = predict::ConstantVelocity<double>(0.05);
+    c.predictor.config.measurement_sigma = 0.005;
+    c.predictor.config.initial_variance = 1e-4;
+    c.desired << -0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1, 0.0, -0.12, 0.0, 0.12;
+    ServoT servo(c);
+    const Eigen::Matrix<double, 12, 1> m0 =
+        c.desired * 1.2 + Eigen::Matrix<double, 12, 1>::Constant(0.01);
+    Eigen::Matrix<double, 12, 1> delta;
+    for (int i = 0; i < 12; ++i) delta(i) = i * 0.0002 - 0.0011;
+    for (int k = 0; k < 20; ++k) {
+      const double time = k * 0.01;
+      (void)servo.observe(time, m0 + double(k) * delta);
+      Twist<double> v;
+      print_status("ff6.status", servo.update(time, v));
+      print("ff6.twist", v);
+    }
+  }
   // The 3-D point servo: 4 points triangulated, s = P, λ = 0.8, on points that drift.
   {
     using ServoT = servo::Servo<servo::StereoPoints3D<double, 4>, depth::Triangulated>;

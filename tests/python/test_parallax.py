@@ -130,6 +130,20 @@ def test_the_tracking_servo_gives_the_cpp_twists_to_the_bit(cpp):
     same_bits(servo.state["target_velocity"], cpp["tracking.target_velocity"][0])
 
 
+def test_a_tracking_servo_of_6_points_with_eq_2_9_is_the_cpp_one(cpp):
+    desired = np.array([-0.1, -0.1, 0.1, -0.1, 0.1, 0.1, -0.1, 0.1, 0.0, -0.12, 0.0, 0.12])
+    m0 = desired * 1.2 + 0.01
+    delta = np.arange(12) * 0.0002 - 0.0011
+    servo = px.MonoTrackingServo(desired, depth=0.6, gain=0.8, law="feed_forward",
+                                 smoothing=0.05, acceleration=0.05)
+    assert type(servo).__name__ == "MonoTrackingServo6"
+    for k in range(20):
+        servo.observe(k * 0.01, m0 + float(k) * delta)
+        st, v = servo.update(k * 0.01)
+        assert st == cpp["ff6.status"][k]
+        same_bits(v, cpp["ff6.twist"][k])
+
+
 def expm(w):
     """exp([w]x) by Rodrigues' formula."""
     th = np.linalg.norm(w)
@@ -245,7 +259,13 @@ def test_the_tracking_servo_follows_a_moving_target_the_plain_servo_lags():
     lags = {}
     for name, servo in (
             ("plain", px.StereoServo(desired, rig=r, gain=1.0)),
-            ("tracking", px.StereoTrackingServo4(desired=desired, rig=r, gain=1.0))):
+            ("tracking", px.StereoTrackingServo4(desired=desired, rig=r, gain=1.0)),
+            ("feed_forward", px.StereoTrackingServo(desired, rig=r, gain=1.0,
+                                                    law="feed_forward")),
+            ("integral", px.StereoTrackingServo(desired, rig=r, gain=1.0, law="integral",
+                                                integral_gain=0.5)),
+            ("proportional", px.StereoTrackingServo(desired, rig=r, gain=1.0,
+                                                    law="proportional"))):
         rot, pos = np.eye(3), np.zeros(3)
         dt, speed = 0.01, np.array([0.02, 0.0, 0.0])
         worst = 0.0
@@ -261,6 +281,11 @@ def test_the_tracking_servo_follows_a_moving_target_the_plain_servo_lags():
         lags[name] = worst
     assert lags["plain"] > 0.05, lags  # a lag of ≈ speed / λ = 2 cm at 15 cm: ≈ 0.13
     assert lags["tracking"] < 0.1 * lags["plain"], lags
+    # Eq 2.9's estimate of ∂e/∂t and the integral (eqs 2.7 + 2.8) remove the lag too; the
+    # proportional law with the filters lags as the plain servo does.
+    assert lags["feed_forward"] < 0.1 * lags["plain"], lags
+    assert lags["integral"] < 0.1 * lags["plain"], lags
+    assert abs(lags["proportional"] - lags["plain"]) < 0.1 * lags["plain"], lags
 
 
 # ---------------------------------------------------------------- errors and statuses
@@ -296,7 +321,13 @@ def test_bad_input_raises_with_the_cpp_message():
     with pytest.raises(TypeError, match="the integral law's"):
         px.MonoTrackingServo4(desired=np.zeros(8), integral_gain=0.1)
     with pytest.raises(ValueError, match="integral_gain must be finite and >= 0"):
-        px.MonoTrackingServoPI4(desired=np.zeros(8), integral_gain=-1.0)
+        px.MonoTrackingServo4(desired=np.zeros(8), law="integral", integral_gain=-1.0)
+    with pytest.raises(TypeError, match="the feed_forward law's"):
+        px.MonoTrackingServo(np.zeros(12), law="integral", smoothing=0.1)
+    with pytest.raises(ValueError, match="smoothing must be finite and >= 0"):
+        px.StereoTrackingServo(np.zeros(12), rig=rig(), law="feed_forward", smoothing=-1.0)
+    with pytest.raises(ValueError, match="unknown law 'pid'"):
+        px.MonoTrackingServo(np.zeros(6), law="pid")
     with pytest.raises(ValueError, match="measurement_sigma"):
         px.MonoTrackingServo4(desired=np.zeros(8), measurement_sigma=-1.0)
     servo = px.MonoServo(desired=np.zeros(8))

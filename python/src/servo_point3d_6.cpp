@@ -1,9 +1,0 @@
-/// @file
-/// `StereoPoint3DServo6` (servo_units.hpp); one per unit (build cost).
-#include "servo_units.hpp"
-
-namespace parallax::python {
-
-void bind_point3d_servo_6(py::module_& m) { bind_stereo_3d<6>(m); }
-
-}  // namespace parallax::python
