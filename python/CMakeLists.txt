@@ -19,6 +19,7 @@ message(STATUS "parallax: pybind11 ${pybind11_VERSION} and Python ${Python3_VERS
 # NO_EXTRAS: no link-time optimization, so the link is not one more serial compile.
 pybind11_add_module(parallax_python MODULE NO_EXTRAS src/module.cpp src/geometry.cpp src/vision.cpp
                     src/robots.cpp src/limits.cpp src/filters.cpp src/filters_ct.cpp src/filters_imm.cpp
+                    src/bank.cpp src/bank_linear.cpp src/bank_turn.cpp src/bank_imm.cpp
                     src/servo_mono_3_5.cpp src/servo_mono_6_8.cpp src/servo_stereo_3_4.cpp
                     src/servo_stereo_5_6.cpp src/servo_stereo_7_8.cpp)
 target_link_libraries(parallax_python PRIVATE parallax parallax_warnings)

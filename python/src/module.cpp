@@ -45,6 +45,7 @@ PYBIND11_MODULE(_parallax, m) {
   parallax::python::bind_linear_filters(m);
   parallax::python::bind_turn_filters(m);
   parallax::python::bind_imm_filter(m);
+  parallax::python::bind_feature_bank(m);
   m.attr("has_urdf") = false;  // robots from URDF: the module built with parallax::urdf
 #ifdef PARALLAX_PYTHON_HAVE_URDF
   parallax::python::bind_urdf(m);

@@ -25,6 +25,7 @@ void bind_limits(py::module_& m);
 void bind_linear_filters(py::module_& m);
 void bind_turn_filters(py::module_& m);
 void bind_imm_filter(py::module_& m);
+void bind_feature_bank(py::module_& m);
 #ifdef PARALLAX_PYTHON_HAVE_URDF
 void bind_urdf(py::module_& m);
 #endif

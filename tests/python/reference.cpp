@@ -2,6 +2,7 @@
 // same literal inputs, printed as hexadecimal floats (exact) one per line, "name value ...".
 // The inputs are decimal literals, which C++ and Python round to the same doubles, and the
 // servo's measurements are formed by the same IEEE operations on both sides.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -13,6 +14,7 @@
 #include "parallax/interaction/point.hpp"
 #include "parallax/interaction/stereo.hpp"
 #include "parallax/predict/ekf.hpp"
+#include "parallax/predict/feature_bank.hpp"
 #include "parallax/predict/imm.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
@@ -229,6 +231,36 @@ int main(int argc, char** argv) {
       print_status("ff6.status", servo.update(time, v));
       print("ff6.twist", v);
     }
+  }
+  // A bank of 3 constant-velocity KFs (σ_a 0.1, σ 0.5, P0 4, lost after 3 missing frames):
+  // 25 frames at t = 0.04 k with the ego-motion (0.3, -0.2) on every point; point 1 unseen
+  // in frames 5-9.
+  {
+    using F = predict::KalmanFilter<predict::ConstantVelocity<double>>;
+    predict::FilterConfig<double> cfg;
+    cfg.measurement_sigma = 0.5;
+    cfg.initial_variance = 4;
+    predict::FeatureBank<F, 3> bank(predict::ConstantVelocity<double>(0.1), cfg, 3);
+    Eigen::Matrix<double, 2, 3> ego;
+    ego << 0.3, 0.3, 0.3, -0.2, -0.2, -0.2;
+    for (int k = 0; k < 25; ++k) {
+      const double t = 0.04 * k;
+      Eigen::Matrix<double, 2, 3> z;
+      for (int i = 0; i < 3; ++i) {
+        z(0, i) = 10 * i + 5 * t + (k % 2) * 0.1;
+        z(1, i) = -3 * i + 2 * t * t;
+      }
+      const std::array<bool, 3> valid{true, !(k >= 5 && k < 10), true};
+      if (k == 0)
+        print_status("bank.reset.status", bank.reset(t, z, valid));
+      else
+        print_status("bank.observe.status", bank.observe(t, z, valid, ego));
+      print("bank.ahead", bank.positions_at(t + 0.05, ego));
+      print("bank.missing", Eigen::Vector3d(bank.frames_missing(0), bank.frames_missing(1),
+                                            bank.frames_missing(2)));
+      for (int i = 0; i < 3; ++i) print_status("bank.point.status", bank.point_status(i));
+    }
+    print("bank.velocities", bank.velocities());
   }
   // The 3-D point servo: 4 points triangulated, s = P, λ = 0.8, on points that drift.
   {

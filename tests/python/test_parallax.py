@@ -780,6 +780,77 @@ def test_filter_errors_name_what_was_wrong():
         f.update([1.0, 2.0, 3.0])
 
 
+# ---------------------------------------------------------------- the feature bank
+
+
+def test_a_feature_bank_is_the_cpp_bank(cpp):
+    proto = px.KalmanFilterCV(acceleration=0.1, measurement_sigma=0.5, initial_variance=4.0)
+    bank = px.FeatureBank(proto, 3, max_missing_frames=3)
+    ego = np.array([[0.3] * 3, [-0.2] * 3])
+    points = []
+    for k in range(25):
+        t = 0.04 * k
+        z = np.array([[10 * i + 5 * t + (k % 2) * 0.1 for i in range(3)],
+                      [-3 * i + 2 * t * t for i in range(3)]])
+        valid = [True, not 5 <= k < 10, True]
+        st = bank.reset(t, z, valid) if k == 0 else bank.observe(t, z, valid, ego)
+        assert st == cpp["bank.reset.status" if k == 0 else "bank.observe.status"][max(k - 1, 0)]
+        same_bits(bank.positions_at(t + 0.05, ego), cpp["bank.ahead"][k])
+        same_bits([bank.frames_missing(i) for i in range(3)], cpp["bank.missing"][k])
+        points += [bank.point_status(i) for i in range(3)]
+    assert points == cpp["bank.point.status"]
+    same_bits(bank.velocities, cpp["bank.velocities"][0])
+    assert bank.lost(1) is False and bank.tracked_count == 3  # back since frame 10
+
+
+@pytest.mark.parametrize("make", [
+    lambda: px.KalmanFilterCV(acceleration=0.1),
+    lambda: px.KalmanFilterCA(jerk=1.0),
+    lambda: px.RecursiveLeastSquaresCV(forgetting=0.95),
+    lambda: px.ExtendedKalmanFilterCT(),
+    lambda: px.UnscentedKalmanFilterCT(),
+    lambda: px.ImmFilterCV(0.05, 2.0)])
+def test_each_point_of_a_bank_is_its_filter_run_alone(make):
+    # The bank predicts every point by the frame interval with its ego-motion and updates it;
+    # the same calls on lone filters give the same bits.
+    bank, alone = px.FeatureBank(make(), 2), [make(), make()]
+    ego = np.array([[0.2, -0.1], [0.05, 0.3]])
+    for k in range(30):
+        t = 0.033 * k
+        z = np.array([[1 + 2 * t, -1 + t * t], [0.5 - t, 3 * t]])
+        if k == 0:
+            assert bank.reset(t, z) == px.Status.ok
+            for i in range(2):
+                alone[i].reset(z[:, i])
+            continue
+        assert bank.observe(t, z, ego=ego) == px.Status.ok
+        for i in range(2):
+            alone[i].predict(0.033 * k - 0.033 * (k - 1), ego[:, i])
+            assert alone[i].update(z[:, i]) == bank.point_status(i)
+    for i in range(2):
+        same_bits(bank.velocities[:, i], alone[i].velocity)
+        same_bits(bank.filter(i).state, alone[i].state)
+        same_bits(bank.positions_at(1.0, ego)[:, i], alone[i].position_ahead(1.0 - bank.time,
+                                                                             ego[:, i]))
+
+
+def test_bank_errors_name_what_was_wrong():
+    with pytest.raises(ValueError, match="1 to 8 points"):
+        px.FeatureBank(px.KalmanFilterCV(), 9)
+    with pytest.raises(TypeError, match="image-point filter.*not str"):
+        px.FeatureBank("kf", 2)
+    with pytest.raises(ValueError, match="max_missing_frames must be >= 0"):
+        px.FeatureBank(px.KalmanFilterCV(), 2, max_missing_frames=-1)
+    bank = px.FeatureBank(px.KalmanFilterCV(), 2)
+    with pytest.raises(ValueError, match=r"z0 must be \(2, 2\), not \(2, 3\)"):
+        bank.reset(0.0, np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="one flag per point"):
+        bank.reset(0.0, np.zeros((2, 2)), [True])
+    with pytest.raises(IndexError, match="point 2 of a bank of 2"):
+        bank.lost(2)
+    assert bank.reset(float("nan"), np.zeros((2, 2))) == px.Status.invalid_argument
+
+
 # ---------------------------------------------------------------- calibration files
 
 SHARED_CALIB = pathlib.Path(__file__).resolve().parents[3] / "shared" / "real" / "calib"
