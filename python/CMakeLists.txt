@@ -39,7 +39,18 @@ template void bind_${kind}_servo<${n}>(py::module_& m);
     target_sources(parallax_python PRIVATE ${unit})
   endforeach()
 endforeach()
-target_include_directories(parallax_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(parallax_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The docstrings, from the headers' /// comments (docstrings.py; PARALLAX_DOC in module.hpp).
+file(GLOB_RECURSE parallax_python_doc_headers CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/include/parallax/*.hpp)
+set(parallax_python_docstrings ${CMAKE_CURRENT_BINARY_DIR}/generated/docstrings.hpp)
+add_custom_command(OUTPUT ${parallax_python_docstrings}
+                   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docstrings.py
+                           ${parallax_python_docstrings} ${parallax_python_doc_headers}
+                   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/docstrings.py ${parallax_python_doc_headers}
+                   COMMENT "parallax: the Python docstrings from the headers' /// comments")
+target_sources(parallax_python PRIVATE ${parallax_python_docstrings})
 # pybind11 and Eigen, parsed once for all the units instead of once per unit.
 option(PARALLAX_PYTHON_PCH "Build the Python module with a precompiled header" ON)
 if(PARALLAX_PYTHON_PCH)

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "docstrings.hpp"
 #include "numpy_image.hpp"
 
 namespace parallax::python {
@@ -34,12 +35,12 @@ struct PyTagDetector {
 }  // namespace
 
 void bind_apriltag(py::module_& m) {
-  py::class_<TagDetection>(m, "TagDetection",
-                           "One tag [px], the centre of the top-left pixel at (0, 0) (the "
-                           "AprilTag library's half-pixel offset taken out).")
+  py::class_<TagDetection>(m, "TagDetection", PARALLAX_DOC(parallax__vision__TagDetection))
       .def_readonly("id", &TagDetection::id)
-      .def_readonly("hamming", &TagDetection::hamming, "bits corrected")
-      .def_readonly("decision_margin", &TagDetection::decision_margin)
+      .def_readonly("hamming", &TagDetection::hamming,
+                    PARALLAX_DOC(parallax__vision__TagDetection__hamming))
+      .def_readonly("decision_margin", &TagDetection::decision_margin,
+                    PARALLAX_DOC(parallax__vision__TagDetection__decision_margin))
       .def_readonly("center", &TagDetection::center)
       .def_property_readonly(
           "corners",
@@ -51,7 +52,7 @@ void bind_apriltag(py::module_& m) {
           "4 x 2: the black border's bottom-left, bottom-right, top-right and top-left corner "
           "as printed (the library's order)");
 
-  py::class_<PyTagDetector>(m, "TagDetector", "The AprilTag detector over one tag family.")
+  py::class_<PyTagDetector>(m, "TagDetector", PARALLAX_DOC(parallax__vision__TagDetector))
       .def(py::init([](const std::string& family, float decimate, float sigma, bool refine_edges,
                        double decode_sharpening, int threads, int max_hamming, int max_tags) {
              TagDetectorConfig c;
@@ -75,12 +76,13 @@ void bind_apriltag(py::module_& m) {
            py::arg("refine_edges") = true, py::arg("decode_sharpening") = 0.25,
            py::arg("threads") = 1, py::arg("max_hamming") = 1, py::arg("max_tags") = 64)
       .def("detect", &PyTagDetector::detect, py::arg("image"), py::arg("format") = "rgb",
-           "Detects the tags in `image` (H x W grey, or H x W x 3 RGB or BGR uint8, turned grey "
-           "by BT.601 luma). Status.ok (see `detections`) or Status.degenerate (the library "
-           "returned nothing). Releases the GIL.")
+           doc_with(PARALLAX_DOC(parallax__vision__TagDetector__detect),
+                    "image is H x W grey, or H x W x 3 RGB or BGR uint8 (turned grey by BT.601 "
+                    "luma). Releases the GIL.")
+               .c_str())
       .def_property_readonly(
           "detections", [](const PyTagDetector& d) { return d.detector->detections(); },
-          "The tags of the last detect, in the library's order.")
+          PARALLAX_DOC(parallax__vision__TagDetector__detections))
       .def_property_readonly(
           "dropped", [](const PyTagDetector& d) { return d.detector->dropped(); },
           "tags of the last detect beyond max_tags, not kept");

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bank_common.hpp"
+#include "docstrings.hpp"
 
 namespace parallax::python {
 namespace {
@@ -50,10 +51,11 @@ int index_of(const AnyBank& b, int i) {
 void bind_feature_bank(py::module_& m) {
   py::class_<AnyBank>(
       m, "FeatureBank",
-      "N = 1 ... 8 image-point filters of one type on a shared clock (predict::FeatureBank): "
-      "each point is predicted to every frame's capture time and updated where it was seen; a "
-      "point unseen for more than max_missing_frames frames is lost (still predicted). Made "
-      "from a filter object as the prototype: its model and FilterConfig, not its state.")
+      doc_with(PARALLAX_DOC(parallax__predict__FeatureBank),
+               "N = 1 ... 8 points of any of the six filter classes, made from a filter object "
+               "as the prototype (its model and FilterConfig, not its state). Image points are "
+               "(2, N) arrays, one point per column.")
+          .c_str())
       .def(py::init([](const py::handle& filter, int points, int max_missing_frames) {
              if (points < 1 || points > kMaxBankPoints)
                throw py::value_error("parallax: a FeatureBank has 1 to 8 points, not " +
@@ -77,8 +79,7 @@ void bind_feature_bank(py::module_& m) {
             return b.reset(t, points_of(b, z0, "z0"), mask_of(b, valid));
           },
           py::arg("t"), py::arg("z0"), py::arg("valid") = py::none(),
-          "Starts every point at z0 (2, N) captured at t [s]; points not valid start lost. "
-          "Status.")
+          PARALLAX_DOC(parallax__predict__FeatureBank__reset))
       .def(
           "observe",
           [](AnyBank& b, double t, const py::handle& z, const py::handle& valid,
@@ -86,32 +87,33 @@ void bind_feature_bank(py::module_& m) {
             return b.observe(t, points_of(b, z, "z"), mask_of(b, valid), ego_of(b, ego));
           },
           py::arg("t"), py::arg("z"), py::arg("valid") = py::none(), py::arg("ego") = py::none(),
-          "The frame captured at t [s]: each filter predicted to t with its ego-motion image "
-          "velocity ego[:, i] [units/s], then updated where valid. Status (stale_input for a "
-          "frame older than the last; per point: point_status(i)).")
+          PARALLAX_DOC(parallax__predict__FeatureBank__observe))
       .def(
           "positions_at",
           [](const AnyBank& b, double t, const py::handle& ego) {
             return b.positions_at(t, ego_of(b, ego));
           },
           py::arg("t"), py::arg("ego") = py::none(),
-          "The predicted positions (2, N) at t [s], the camera expected to keep causing ego.")
+          PARALLAX_DOC(parallax__predict__FeatureBank__positions_at))
       .def_property_readonly("velocities", &AnyBank::velocities,
-                             "the targets' own image velocities (2, N) [units/s]")
-      .def_property_readonly("time", &AnyBank::time, "the last frame's capture time [s]")
+                             PARALLAX_DOC(parallax__predict__FeatureBank__velocities))
+      .def_property_readonly("time", &AnyBank::time,
+                             PARALLAX_DOC(parallax__predict__FeatureBank__time))
       .def_property_readonly("tracked_count", &AnyBank::tracked_count,
-                             "how many points are not lost")
+                             PARALLAX_DOC(parallax__predict__FeatureBank__tracked_count))
       .def(
           "frames_missing",
-          [](const AnyBank& b, int i) { return b.frames_missing(index_of(b, i)); }, py::arg("i"))
+          [](const AnyBank& b, int i) { return b.frames_missing(index_of(b, i)); }, py::arg("i"),
+          PARALLAX_DOC(parallax__predict__FeatureBank__frames_missing))
       .def(
           "missing", [](const AnyBank& b, int i) { return b.missing(index_of(b, i)); },
-          py::arg("i"))
+          py::arg("i"), PARALLAX_DOC(parallax__predict__FeatureBank__missing))
       .def(
-          "lost", [](const AnyBank& b, int i) { return b.lost(index_of(b, i)); }, py::arg("i"))
+          "lost", [](const AnyBank& b, int i) { return b.lost(index_of(b, i)); }, py::arg("i"),
+          PARALLAX_DOC(parallax__predict__FeatureBank__lost))
       .def(
           "point_status", [](const AnyBank& b, int i) { return b.point_status(index_of(b, i)); },
-          py::arg("i"), "point i's outcome in the last frame")
+          py::arg("i"), PARALLAX_DOC(parallax__predict__FeatureBank__point_status))
       .def(
           "filter", [](const AnyBank& b, int i) { return b.filter(index_of(b, i)); }, py::arg("i"),
           "a copy of point i's filter");

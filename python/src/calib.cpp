@@ -7,6 +7,7 @@
 /// which names the file, the key and the problem.
 #include <string>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 #include "parallax/calib/files.hpp"
 
@@ -26,7 +27,7 @@ void bind_calib(py::module_& m) {
   py::register_exception<calib::FileError>(m, "CalibFileError", PyExc_RuntimeError);
 
   py::class_<calib::StereoCalibration>(m, "StereoCalibration",
-                                       "A calibrated pair: each camera's intrinsics and the rig.")
+                                       PARALLAX_DOC(parallax__calib__StereoCalibration))
       .def(py::init([](const PinholeCamera<double>& left, const PinholeCamera<double>& right,
                        const StereoRig<double>& rig) {
              return calib::StereoCalibration{left, right, rig};
@@ -37,29 +38,31 @@ void bind_calib(py::module_& m) {
       .def_readonly("rig", &calib::StereoCalibration::rig);
 
   m.def("load_camera", &calib::load_camera, py::arg("path"),
-        "A camera from a ROS camera_info or OpenCV FileStorage YAML (plumb_bob, "
-        "rational_polynomial or equidistant; OpenCV's 4-14 coefficients).");
+        doc_with(PARALLAX_DOC(parallax__calib__load_camera),
+                 "CalibFileError names the file, "
+                 "the key and the problem.")
+            .c_str());
   m.def(
       "save_camera",
       [](const std::string& path, const PinholeCamera<double>& camera, const std::string& format,
          const std::string& name) { calib::save_camera(path, camera, format_of(format), name); },
       py::arg("path"), py::arg("camera"), py::arg("format") = "ros", py::arg("name") = "camera",
-      "Writes the camera as a ROS camera_info ('ros') or OpenCV ('opencv') YAML with 17 "
-      "digits: load_camera gives back the same doubles.");
+      doc_with(PARALLAX_DOC(parallax__calib__save_camera), "format is 'ros' or 'opencv'.").c_str());
   m.def("load_stereo", py::overload_cast<const std::string&, double>(&calib::load_stereo),
         py::arg("path"), py::arg("metres_per_unit") = 1.0,
-        "A stereo pair from one OpenCV stereo YAML (K1 D1 K2 D2 R T); metres_per_unit: what "
-        "one unit of T is in metres (OpenCV writes T in chessboard squares).");
+        doc_with(PARALLAX_DOC(parallax__calib__load_stereo),
+                 "load_stereo(path) is the one-file form; load_stereo_opencv the two-file one.")
+            .c_str());
   m.def("load_stereo_opencv",
         py::overload_cast<const std::string&, const std::string&, double>(&calib::load_stereo),
         py::arg("intrinsics_path"), py::arg("extrinsics_path"), py::arg("metres_per_unit") = 1.0,
-        "A stereo pair from the intrinsics.yml and extrinsics.yml of OpenCV's stereo_calib "
-        "sample.");
+        doc_with(PARALLAX_DOC(parallax__calib__load_stereo),
+                 "load_stereo_opencv(intrinsics_path, extrinsics_path) is the two-file form.")
+            .c_str());
   m.def("load_stereo_ros", &calib::load_stereo_ros, py::arg("left_path"), py::arg("right_path"),
-        "A stereo pair from the left and right camera_info files of ROS's camera_calibration.");
+        PARALLAX_DOC(parallax__calib__load_stereo_ros));
   m.def("save_stereo", &calib::save_stereo, py::arg("path"), py::arg("calibration"),
-        "Writes OpenCV's stereo YAML (K1 D1 K2 D2 R T, T in metres); load_stereo gives it "
-        "back.");
+        PARALLAX_DOC(parallax__calib__save_stereo));
   m.attr("has_calib") = true;
 }
 

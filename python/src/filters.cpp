@@ -4,6 +4,7 @@
 /// (`KalmanFilterCA`), and recursive least squares over constant velocity
 /// (`RecursiveLeastSquaresCV`, eqs 3.16–3.20). Keywords beyond the model's are
 /// `FilterConfig`'s (filters_common.hpp).
+#include "docstrings.hpp"
 #include "filters_common.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
@@ -18,9 +19,11 @@ void bind_linear_filters(py::module_& m) {
   using Rls = predict::RecursiveLeastSquares<ConstantVelocity<double>>;
 
   py::class_<Cv> cv(m, "KalmanFilterCV",
-                    "Kalman filter of one image point over constant velocity with white "
-                    "acceleration `acceleration` [units/s^2] (thesis eqs 3.10-3.15; erratum 11: "
-                    "the full discrete Q). Keywords: FilterConfig's.");
+                    doc_with(PARALLAX_DOC(parallax__predict__KalmanFilter),
+                             "over constant velocity with white acceleration `acceleration` "
+                             "[units/s^2] (thesis eqs 3.10-3.15; erratum 11: the full discrete "
+                             "Q). Keywords: FilterConfig's.")
+                        .c_str());
   cv.def(py::init([](double acceleration, const py::kwargs& kw) {
            return Cv(ConstantVelocity<double>(acceleration), filter_config(kw));
          }),
@@ -28,8 +31,10 @@ void bind_linear_filters(py::module_& m) {
   bind_filter_methods<Cv>(cv);
 
   py::class_<Ca> ca(m, "KalmanFilterCA",
-                    "Kalman filter of one image point over constant acceleration with white "
-                    "jerk `jerk` [units/s^3]. Keywords: FilterConfig's.");
+                    doc_with(PARALLAX_DOC(parallax__predict__KalmanFilter),
+                             "over constant acceleration with white jerk `jerk` [units/s^3]. "
+                             "Keywords: FilterConfig's.")
+                        .c_str());
   ca.def(py::init([](double jerk, const py::kwargs& kw) {
            return Ca(ConstantAcceleration<double>(jerk), filter_config(kw));
          }),
@@ -37,9 +42,10 @@ void bind_linear_filters(py::module_& m) {
   bind_filter_methods<Ca>(ca);
 
   py::class_<Rls> rls(m, "RecursiveLeastSquaresCV",
-                      "Recursive least squares of one image point over constant velocity "
-                      "(thesis eqs 3.16-3.20), forgetting factor `forgetting` in (0, 1] (1: the "
-                      "thesis's). Keywords: FilterConfig's.");
+                      doc_with(PARALLAX_DOC(parallax__predict__RecursiveLeastSquares),
+                               "over constant velocity, forgetting factor `forgetting` in (0, 1] "
+                               "(1: the thesis's). Keywords: FilterConfig's.")
+                          .c_str());
   rls.def(py::init([](double forgetting, py::kwargs kw) {
             kw["forgetting"] = forgetting;
             return Rls(ConstantVelocity<double>(1.0), filter_config(kw));

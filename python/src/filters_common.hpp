@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 #include "parallax/predict/filter.hpp"
 
@@ -54,39 +55,59 @@ inline predict::FilterConfig<double> filter_config(const py::kwargs& kw) {
   return c;
 }
 
-/// The methods every image-point filter `F` has (GaussianFilter and ImmFilter alike).
+/// The docstrings of the shared methods: GaussianFilter's or ImmFilter's comments.
+struct FilterDocs {
+  const char *reset, *predict, *update, *position, *velocity, *position_ahead, *diverged,
+      *initializing;
+};
+inline constexpr FilterDocs kGaussianFilterDocs{
+    PARALLAX_DOC(parallax__predict__GaussianFilter__reset),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__predict),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__update),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__position),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__velocity),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__position_ahead),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__diverged),
+    PARALLAX_DOC(parallax__predict__GaussianFilter__initializing)};
+inline constexpr FilterDocs kImmFilterDocs{
+    PARALLAX_DOC(parallax__predict__ImmFilter__reset),
+    PARALLAX_DOC(parallax__predict__ImmFilter__predict),
+    PARALLAX_DOC(parallax__predict__ImmFilter__update),
+    PARALLAX_DOC(parallax__predict__ImmFilter__position),
+    PARALLAX_DOC(parallax__predict__ImmFilter__velocity),
+    PARALLAX_DOC(parallax__predict__ImmFilter__position_ahead),
+    PARALLAX_DOC(parallax__predict__ImmFilter__diverged),
+    PARALLAX_DOC(parallax__predict__ImmFilter__initializing)};
+
+/// The methods every image-point filter `F` has (GaussianFilter and ImmFilter alike), with
+/// the docstrings `docs`.
 template <class F, class Class>
-Class& bind_filter_methods(Class& c) {
+Class& bind_filter_methods(Class& c, const FilterDocs& docs = kGaussianFilterDocs) {
   using V2 = Vec2<double>;
   c.def(
        "reset", [](F& f, const py::handle& z) { return f.reset(vector_of<2>(z, "z")); },
-       py::arg("z"),
-       "Starts from one measurement [image units]; the next update sets the velocity from two "
-       "points. Status.")
+       py::arg("z"), docs.reset)
       .def(
           "predict",
           [](F& f, double dt, const py::handle& ego) {
             return f.predict(dt, ego.is_none() ? V2(V2::Zero()) : V2(vector_of<2>(ego, "ego")));
           },
-          py::arg("dt"), py::arg("ego") = py::none(),
-          "Propagates dt [s], the image moving by `ego` meanwhile (the camera's own motion). "
-          "Status: ok, invalid_argument (dt out of [min_dt, max_dt]), stale_input (coasted "
-          "out), non_finite_input.")
+          py::arg("dt"), py::arg("ego") = py::none(), docs.predict)
       .def(
           "update", [](F& f, const py::handle& z) { return f.update(vector_of<2>(z, "z")); },
-          py::arg("z"), "Fuses a measurement. Status: ok, outlier (gated out), ….")
+          py::arg("z"), docs.update)
       // Lambdas, not member pointers: the members are the filters' bases'.
-      .def_property_readonly("position", [](const F& f) { return V2(f.position()); })
       .def_property_readonly(
-          "velocity", [](const F& f) { return V2(f.velocity()); },
-          "the target's own image velocity (ego-motion excluded)")
+          "position", [](const F& f) { return V2(f.position()); }, docs.position)
+      .def_property_readonly(
+          "velocity", [](const F& f) { return V2(f.velocity()); }, docs.velocity)
       .def(
           "position_ahead",
           [](const F& f, double tau, const py::handle& ego) {
             return f.position_ahead(tau,
                                     ego.is_none() ? V2(V2::Zero()) : V2(vector_of<2>(ego, "ego")));
           },
-          py::arg("tau"), py::arg("ego") = py::none(), "The position tau [s] ahead.")
+          py::arg("tau"), py::arg("ego") = py::none(), docs.position_ahead)
       .def_property_readonly("state", [](const F& f) { return typename F::State(f.state()); })
       .def_property_readonly("covariance",
                              [](const F& f) { return typename F::Covariance(f.covariance()); })
@@ -94,8 +115,10 @@ Class& bind_filter_methods(Class& c) {
           "nis", [](const F& f) { return f.nis(); },
           "the last update's normalized innovation squared")
       .def_property_readonly("reinitializations", [](const F& f) { return f.reinitializations(); })
-      .def_property_readonly("diverged", [](const F& f) { return f.diverged(); })
-      .def_property_readonly("initializing", [](const F& f) { return f.initializing(); });
+      .def_property_readonly(
+          "diverged", [](const F& f) { return f.diverged(); }, docs.diverged)
+      .def_property_readonly(
+          "initializing", [](const F& f) { return f.initializing(); }, docs.initializing);
   return c;
 }
 

@@ -3,6 +3,7 @@
 /// filters over the coordinated turn (`ExtendedKalmanFilterCT`, thesis eqs 3.21–3.29;
 /// `UnscentedKalmanFilterCT`). Keywords beyond the model's are `FilterConfig`'s
 /// (filters_common.hpp). The IMM is in filters_imm.cpp (build cost: one unit each).
+#include "docstrings.hpp"
 #include "filters_common.hpp"
 #include "parallax/predict/ekf.hpp"
 #include "parallax/predict/ukf.hpp"
@@ -16,9 +17,11 @@ void bind_turn_filters(py::module_& m) {
   const double ten_deg = 10 * 3.14159265358979323846 / 180;
 
   py::class_<Ekf> ekf(m, "ExtendedKalmanFilterCT",
-                      "Extended Kalman filter of one image point over the coordinated turn "
-                      "(thesis eqs 3.21-3.29): linear and angular acceleration sigmas [units/s^2, "
-                      "rad/s^2]. Keywords: FilterConfig's.");
+                      doc_with(PARALLAX_DOC(parallax__predict__ExtendedKalmanFilter),
+                               "over the coordinated turn (thesis eqs 3.21-3.29): linear and "
+                               "angular acceleration sigmas [units/s^2, rad/s^2]. Keywords: "
+                               "FilterConfig's.")
+                          .c_str());
   ekf.def(py::init([](double linear, double angular, const py::kwargs& kw) {
             return Ekf(CoordinatedTurn<double>(linear, angular), filter_config(kw));
           }),
@@ -26,8 +29,10 @@ void bind_turn_filters(py::module_& m) {
   bind_filter_methods<Ekf>(ekf);
 
   py::class_<Ukf> ukf(m, "UnscentedKalmanFilterCT",
-                      "Unscented Kalman filter of one image point over the coordinated turn "
-                      "(sigma points: ukf_alpha, ukf_beta, ukf_kappa). Keywords: FilterConfig's.");
+                      doc_with(PARALLAX_DOC(parallax__predict__UnscentedKalmanFilter),
+                               "over the coordinated turn (sigma points: ukf_alpha, ukf_beta, "
+                               "ukf_kappa). Keywords: FilterConfig's.")
+                          .c_str());
   ukf.def(py::init([](double linear, double angular, const py::kwargs& kw) {
             return Ukf(CoordinatedTurn<double>(linear, angular), filter_config(kw));
           }),

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/camera/stereo_rig.hpp"
@@ -25,9 +26,7 @@ Eigen::Matrix4d matrix_of(const Pose<double>& p) { return p.matrix(); }
 }  // namespace
 
 void bind_geometry(py::module_& m) {
-  py::class_<BrownConrady<double>>(m, "BrownConrady",
-                                   "OpenCV's lens distortion model (k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 "
-                                   "s3 s4 tau_x tau_y), on normalized coordinates.")
+  py::class_<BrownConrady<double>>(m, "BrownConrady", PARALLAX_DOC(parallax__BrownConrady))
       .def(py::init([](double k1, double k2, double p1, double p2, double k3, double k4, double k5,
                        double k6, double s1, double s2, double s3, double s4, double tau_x,
                        double tau_y) {
@@ -56,8 +55,7 @@ void bind_geometry(py::module_& m) {
       .def_readwrite("tau_x", &BrownConrady<double>::tau_x)
       .def_readwrite("tau_y", &BrownConrady<double>::tau_y);
 
-  py::class_<Equidistant<double>>(m, "Equidistant",
-                                  "The fisheye (equidistant) model of OpenCV's cv::fisheye.")
+  py::class_<Equidistant<double>>(m, "Equidistant", PARALLAX_DOC(parallax__Equidistant))
       .def(py::init([](double k1, double k2, double k3, double k4) {
              Equidistant<double> d;
              d.k1 = k1, d.k2 = k2, d.k3 = k3, d.k4 = k4;
@@ -69,16 +67,15 @@ void bind_geometry(py::module_& m) {
       .def_readwrite("k3", &Equidistant<double>::k3)
       .def_readwrite("k4", &Equidistant<double>::k4);
 
-  py::class_<Projection<double>>(m, "Projection",
-                                 "A projected point: pixel, ideal normalized "
-                                 "point and status.")
-      .def_readonly("uv", &Projection<double>::uv)
-      .def_readonly("xy", &Projection<double>::xy)
+  py::class_<Projection<double>>(m, "Projection", PARALLAX_DOC(parallax__Projection))
+      .def_readonly("uv", &Projection<double>::uv, PARALLAX_DOC(parallax__Projection__uv))
+      .def_readonly("xy", &Projection<double>::xy, PARALLAX_DOC(parallax__Projection__xy))
       .def_readonly("status", &Projection<double>::status);
 
   py::class_<Camera>(m, "PinholeCamera",
-                     "A pinhole camera [px], optionally with OpenCV's distortion or its fisheye "
-                     "model (not both). The constructor validates (ValueError).")
+                     doc_with(PARALLAX_DOC(parallax__PinholeCamera),
+                              "the constructor validates (ValueError naming the parameter).")
+                         .c_str())
       .def(py::init([](double fx, double fy, double cx, double cy, int width, int height,
                        std::optional<BrownConrady<double>> distortion,
                        std::optional<Equidistant<double>> fisheye) {
@@ -92,16 +89,17 @@ void bind_geometry(py::module_& m) {
            py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"), py::arg("width") = 0,
            py::arg("height") = 0, py::arg("distortion") = py::none(),
            py::arg("fisheye") = py::none())
-      .def_readonly("fx", &Camera::fx)
-      .def_readonly("fy", &Camera::fy)
-      .def_readonly("cx", &Camera::cx)
-      .def_readonly("cy", &Camera::cy)
-      .def_readonly("width", &Camera::width)
-      .def_readonly("height", &Camera::height)
-      .def_readonly("distortion", &Camera::distortion)
-      .def_readonly("fisheye", &Camera::fisheye)
+      .def_readonly("fx", &Camera::fx, PARALLAX_DOC(parallax__PinholeCamera__fx))
+      .def_readonly("fy", &Camera::fy, PARALLAX_DOC(parallax__PinholeCamera__fy))
+      .def_readonly("cx", &Camera::cx, PARALLAX_DOC(parallax__PinholeCamera__cx))
+      .def_readonly("cy", &Camera::cy, PARALLAX_DOC(parallax__PinholeCamera__cy))
+      .def_readonly("width", &Camera::width, PARALLAX_DOC(parallax__PinholeCamera__width))
+      .def_readonly("height", &Camera::height, PARALLAX_DOC(parallax__PinholeCamera__height))
+      .def_readonly("distortion", &Camera::distortion,
+                    PARALLAX_DOC(parallax__PinholeCamera__distortion))
+      .def_readonly("fisheye", &Camera::fisheye, PARALLAX_DOC(parallax__PinholeCamera__fisheye))
       .def("project", &Camera::project, py::arg("p_camera"), py::arg("min_depth") = 1e-6,
-           "Projects a point in the camera frame [m] (Projection).")
+           PARALLAX_DOC(parallax__PinholeCamera__project))
       .def(
           "to_normalized",
           [](const Camera& c, const Vec2<double>& uv) {
@@ -109,30 +107,30 @@ void bind_geometry(py::module_& m) {
             const Status st = c.to_normalized(uv, xy);
             return py::make_tuple(xy, st);
           },
-          py::arg("uv"), "Pixel → ideal normalized point, undistorted: (xy, Status).")
+          py::arg("uv"),
+          doc_with(PARALLAX_DOC(parallax__PinholeCamera__to_normalized), "returns (xy, Status).")
+              .c_str())
       .def(
           "to_pixel", [](const Camera& c, const Vec2<double>& xy) { return c.to_pixel(xy); },
-          py::arg("xy"), "Ideal normalized point → pixel (distorted).")
+          py::arg("xy"), PARALLAX_DOC(parallax__PinholeCamera__to_pixel))
       .def_static("logitech_c270", &Camera::logitech_c270,
-                  "The thesis's Logitech C270 at 1280 x 720.");
+                  PARALLAX_DOC(parallax__PinholeCamera__logitech_c270));
 
-  py::class_<Rig>(
-      m, "StereoRig",
-      "A calibrated stereo rig: each camera's pose c_T_sensor from the sensor frame {S}.")
+  py::class_<Rig>(m, "StereoRig", PARALLAX_DOC(parallax__StereoRig))
       .def(py::init([](const Eigen::Matrix4d& left, const Eigen::Matrix4d& right) {
              return Rig::from_extrinsics(pose_of(left, "left_T_sensor"),
                                          pose_of(right, "right_T_sensor"));
            }),
            py::arg("left_T_sensor"), py::arg("right_T_sensor"))
       .def_static("parallel", &Rig::parallel, py::arg("baseline"),
-                  "The parallel rig of baseline b [m] (thesis §2.4).")
+                  PARALLAX_DOC(parallax__StereoRig__parallel))
       .def_static("verged", py::overload_cast<double, double>(&Rig::verged), py::arg("baseline"),
-                  py::arg("theta"), "The verged rig, each camera turned by θ [rad] (thesis §2.5).")
+                  py::arg("theta"), PARALLAX_DOC(parallax__StereoRig__verged))
       .def_property_readonly("left_T_sensor",
                              [](const Rig& r) { return matrix_of(r.left_T_sensor); })
       .def_property_readonly("right_T_sensor",
                              [](const Rig& r) { return matrix_of(r.right_T_sensor); })
-      .def("baseline", &Rig::baseline, "The distance between the optical centres [m].")
+      .def("baseline", &Rig::baseline, PARALLAX_DOC(parallax__StereoRig__baseline))
       .def(
           "project",
           [](const Rig& r, const Vec3<double>& p, double min_depth) {
@@ -141,7 +139,7 @@ void bind_geometry(py::module_& m) {
             return py::make_tuple(s, st);
           },
           py::arg("p_sensor"), py::arg("min_depth") = 1e-6,
-          "A point in {S} [m] → its normalized features [x_l, y_l, x_r, y_r]: (s, Status).");
+          doc_with(PARALLAX_DOC(parallax__StereoRig__project), "returns (s, Status).").c_str());
 
   m.def(
       "point_interaction",
@@ -151,8 +149,7 @@ void bind_geometry(py::module_& m) {
         return py::make_tuple(l, st);
       },
       py::arg("x"), py::arg("y"), py::arg("Z"),
-      "The 2 x 6 interaction matrix of a normalized image point at depth Z (thesis eq 2.21), "
-      "with respect to the camera's twist (v, ω): (L, Status).");
+      doc_with(PARALLAX_DOC(parallax__point_interaction), "returns (L, Status).").c_str());
   m.def(
       "stereo_point_interaction",
       [](const Rig& rig, const Vec3<double>& p) {
@@ -161,14 +158,15 @@ void bind_geometry(py::module_& m) {
         return py::make_tuple(l, st);
       },
       py::arg("rig"), py::arg("p_sensor"),
-      "The 4 x 6 interaction matrix of a point in {S} seen by both cameras, with respect to the "
-      "twist of {S} (thesis eqs 2.47–2.50, errata 2 and 5): (L, Status).");
+      doc_with(PARALLAX_DOC(parallax__stereo_point_interaction), "returns (L, Status).").c_str());
 
-  py::class_<Triangulation<double>>(m, "Triangulation", "A triangulated point in {S} [m].")
+  py::class_<Triangulation<double>>(m, "Triangulation", PARALLAX_DOC(parallax__Triangulation))
       .def_readonly("point", &Triangulation<double>::point)
       .def_readonly("valid", &Triangulation<double>::valid)
-      .def_readonly("status", &Triangulation<double>::status)
-      .def_readonly("residual", &Triangulation<double>::residual);
+      .def_readonly("status", &Triangulation<double>::status,
+                    PARALLAX_DOC(parallax__Triangulation__status))
+      .def_readonly("residual", &Triangulation<double>::residual,
+                    PARALLAX_DOC(parallax__Triangulation__residual));
   m.def(
       "triangulate",
       [](const Rig& rig, const Vec2<double>& xy_left, const Vec2<double>& xy_right,
@@ -177,7 +175,7 @@ void bind_geometry(py::module_& m) {
       },
       py::arg("rig"), py::arg("xy_left"), py::arg("xy_right"), py::arg("min_depth") = 1e-6,
       py::arg("max_residual") = std::numeric_limits<double>::infinity(),
-      "The midpoint of the two rays' common perpendicular (parallax::triangulate).");
+      PARALLAX_DOC(parallax__triangulate));
 }
 
 }  // namespace parallax::python

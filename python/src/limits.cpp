@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 #include "parallax/robot/joint_limits.hpp"
 
@@ -21,9 +22,8 @@ template <int N>
 void bind_joint_limits(py::module_& m, const char* name) {
   using L = robot::JointLimits<double, N>;
   py::class_<L>(m, name,
-                ("Joint speed, acceleration and position limits of " + std::to_string(N) +
-                 " joints [rad, rad/s, rad/s^2]: toward a position limit a joint brakes so "
-                 "that it stops there.")
+                doc_with(PARALLAX_DOC(parallax__robot__JointLimits),
+                         (std::to_string(N) + " joints [rad, rad/s, rad/s^2].").c_str())
                     .c_str())
       .def(py::init([](const py::handle& lower, const py::handle& upper,
                        const py::handle& max_velocity, const py::handle& max_acceleration) {
@@ -36,10 +36,12 @@ void bind_joint_limits(py::module_& m, const char* name) {
              return l;
            }),
            py::arg("lower"), py::arg("upper"), py::arg("max_velocity"), py::arg("max_acceleration"))
-      .def_readonly("lower", &L::lower)
-      .def_readonly("upper", &L::upper)
-      .def_readonly("max_velocity", &L::max_velocity)
-      .def_readonly("max_acceleration", &L::max_acceleration)
+      .def_readonly("lower", &L::lower, PARALLAX_DOC(parallax__robot__JointLimits__lower))
+      .def_readonly("upper", &L::upper, PARALLAX_DOC(parallax__robot__JointLimits__upper))
+      .def_readonly("max_velocity", &L::max_velocity,
+                    PARALLAX_DOC(parallax__robot__JointLimits__max_velocity))
+      .def_readonly("max_acceleration", &L::max_acceleration,
+                    PARALLAX_DOC(parallax__robot__JointLimits__max_acceleration))
       .def(
           "within", [](const L& l, const py::handle& q) { return l.within(vector_of<N>(q, "q")); },
           py::arg("q"))
@@ -53,9 +55,8 @@ void bind_joint_limits(py::module_& m, const char* name) {
             return py::make_tuple(out, st);
           },
           py::arg("q"), py::arg("qdot"), py::arg("previous"), py::arg("dt"),
-          "The joint velocity to send from the command qdot at position q, the last one sent "
-          "and the period dt [s]: (qdot_out, Status): ok, saturated, non_finite_input (a "
-          "braking stop) or invalid_argument. Always finite and within max_velocity.");
+          doc_with(PARALLAX_DOC(parallax__robot__JointLimits__limit), "returns (qdot_out, Status).")
+              .c_str());
 }
 
 }  // namespace
@@ -63,9 +64,7 @@ void bind_joint_limits(py::module_& m, const char* name) {
 void bind_limits(py::module_& m) {
   using T = control::TwistLimits<double>;
   const double inf = std::numeric_limits<double>::infinity();
-  py::class_<T>(m, "TwistLimits",
-                "Sensor twist limits [m/s, rad/s, m/s^2, rad/s^2]: saturation scales the whole "
-                "twist, so its direction is kept.")
+  py::class_<T>(m, "TwistLimits", PARALLAX_DOC(parallax__control__TwistLimits))
       .def(py::init([](double max_linear, double max_angular, py::object max_axis,
                        double max_linear_acceleration, double max_angular_acceleration) {
              T t;
@@ -80,11 +79,16 @@ void bind_limits(py::module_& m) {
            py::arg("max_linear") = 0.25, py::arg("max_angular") = 1.0,
            py::arg("max_axis") = py::none(), py::arg("max_linear_acceleration") = inf,
            py::arg("max_angular_acceleration") = inf)
-      .def_readonly("max_linear", &T::max_linear)
-      .def_readonly("max_angular", &T::max_angular)
-      .def_readonly("max_axis", &T::max_axis)
-      .def_readonly("max_linear_acceleration", &T::max_linear_acceleration)
-      .def_readonly("max_angular_acceleration", &T::max_angular_acceleration)
+      .def_readonly("max_linear", &T::max_linear,
+                    PARALLAX_DOC(parallax__control__TwistLimits__max_linear))
+      .def_readonly("max_angular", &T::max_angular,
+                    PARALLAX_DOC(parallax__control__TwistLimits__max_angular))
+      .def_readonly("max_axis", &T::max_axis,
+                    PARALLAX_DOC(parallax__control__TwistLimits__max_axis))
+      .def_readonly("max_linear_acceleration", &T::max_linear_acceleration,
+                    PARALLAX_DOC(parallax__control__TwistLimits__max_linear_acceleration))
+      .def_readonly("max_angular_acceleration", &T::max_angular_acceleration,
+                    PARALLAX_DOC(parallax__control__TwistLimits__max_angular_acceleration))
       .def(
           "saturate",
           [](const T& t, const py::handle& v) {
@@ -93,7 +97,9 @@ void bind_limits(py::module_& m) {
             return py::make_tuple(w, st);
           },
           py::arg("twist"),
-          "(twist_out, Status): ok, saturated (scaled) or non_finite_input (zeroed).")
+          doc_with(PARALLAX_DOC(parallax__control__TwistLimits__saturate),
+                   "returns (twist_out, Status).")
+              .c_str())
       .def(
           "limit",
           [](const T& t, const py::handle& v, const py::handle& previous, double dt) {
@@ -102,7 +108,9 @@ void bind_limits(py::module_& m) {
             return py::make_tuple(w, st);
           },
           py::arg("twist"), py::arg("previous"), py::arg("dt"),
-          "Saturates and limits the change from `previous` over dt [s]: (twist_out, Status).");
+          doc_with(PARALLAX_DOC(parallax__control__TwistLimits__limit),
+                   "returns (twist_out, Status).")
+              .c_str());
   bind_joint_limits<6>(m, "JointLimits6");
   bind_joint_limits<7>(m, "JointLimits7");
 }

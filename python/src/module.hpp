@@ -14,9 +14,20 @@
 
 #include "parallax/core/types.hpp"
 
+/// The docstring of the C++ entity `name`, its qualified name with `::` written `__`
+/// (`parallax__predict__FeatureBank__observe`): its `///` comment in the headers, which
+/// python/docstrings.py writes into docstrings.hpp at build time. A binding whose C++ comment
+/// is gone does not compile.
+#define PARALLAX_DOC(name) ::parallax::python::doc::name
+
 namespace parallax::python {
 
 namespace py = pybind11;
+
+/// A C++ comment followed by what the Python binding adds (its arguments and results).
+inline std::string doc_with(const char* cpp, const char* python) {
+  return std::string(cpp) + "\n\nPython: " + python;
+}
 
 void bind_geometry(py::module_& m);
 void bind_vision(py::module_& m);

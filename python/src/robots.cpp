@@ -7,6 +7,7 @@
 #include <array>
 #include <string>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_space.hpp"
@@ -46,9 +47,10 @@ template <int N>
 void bind_chain(py::module_& m, const char* name) {
   using C = Chain<N>;
   py::class_<C>(m, name,
-                ("A revolute serial chain of " + std::to_string(N) +
-                 " joints in standard DH form (thesis eqs 2.23-2.24 use its Jacobian). The "
-                 "constructor validates (ValueError naming the joint).")
+                doc_with(PARALLAX_DOC(parallax__robot__SerialChain),
+                         (std::to_string(N) + " joints; the constructor validates (ValueError "
+                                              "naming the joint).")
+                             .c_str())
                     .c_str())
       .def(py::init([](const py::handle& dh, const py::handle& lower, const py::handle& upper,
                        const py::handle& max_velocity) {
@@ -64,15 +66,22 @@ void bind_chain(py::module_& m, const char* name) {
             const Status st = c.forward(vector_of<N>(q, "q"), p);
             return py::make_tuple(Eigen::Matrix4d(p.matrix()), st);
           },
-          py::arg("q"), "The flange pose in the base frame, 4 x 4: (pose, Status).")
+          py::arg("q"),
+          doc_with(PARALLAX_DOC(parallax__robot__SerialChain__forward),
+                   "returns (pose 4 x 4, Status).")
+              .c_str())
       .def("jacobian_base", jacobian_with_status<N, &C::jacobian_base>, py::arg("q"),
-           "The geometric Jacobian (v; w) of the flange in the base frame, 6 x N: (J, Status).")
+           doc_with(PARALLAX_DOC(parallax__robot__SerialChain__jacobian_base),
+                    "returns (J 6 x N, Status).")
+               .c_str())
       .def("jacobian_flange", jacobian_with_status<N, &C::jacobian_flange>, py::arg("q"),
-           "The same Jacobian in the flange frame, 6 x N: (J, Status).")
+           doc_with(PARALLAX_DOC(parallax__robot__SerialChain__jacobian_flange),
+                    "returns (J 6 x N, Status).")
+               .c_str())
       .def(
           "within_limits",
           [](const C& c, const py::handle& q) { return c.within_limits(vector_of<N>(q, "q")); },
-          py::arg("q"))
+          py::arg("q"), PARALLAX_DOC(parallax__robot__SerialChain__within_limits))
       .def_property_readonly("lower", &C::lower, "joint position limits [rad]")
       .def_property_readonly("upper", &C::upper, "joint position limits [rad]")
       .def_property_readonly("max_velocity", &C::max_velocity, "joint speed limits [rad/s]")
@@ -100,11 +109,10 @@ void bind_chain(py::module_& m, const char* name) {
       },
       py::arg("chain"), py::arg("q"), py::arg("flange_T_sensor"), py::arg("twist"),
       py::arg("damping") = 1e-2, py::arg("activation") = 2e-2,
-      "The joint velocities of a sensor twist: qdot = J_flange^+ V(flange <- sensor) twist with "
-      "a damped least-squares inverse (damping mu_max, on below sigma_min = activation; the "
-      "defaults are the simulator's): "
-      "(qdot, Status): ok, saturated (damped near a singularity), non_finite_input or "
-      "invalid_argument (q outside the limits); qdot = 0 unless ok or saturated.");
+      doc_with(PARALLAX_DOC(parallax__robot__twist_to_joints),
+               "returns (qdot, Status); damping and activation are the damped least-squares "
+               "inverse's (the defaults are the simulator's).")
+          .c_str());
 }
 
 }  // namespace
@@ -112,14 +120,12 @@ void bind_chain(py::module_& m, const char* name) {
 void bind_robots(py::module_& m) {
   bind_chain<6>(m, "SerialChain6");
   bind_chain<7>(m, "SerialChain7");
-  m.def("denso_vp6242", &robot::denso_vp6242<double>,
-        "The DENSO VP-6242 in the thesis's joint order and limits (erratum 14 for J3).");
-  m.def("puma_260", &robot::puma_260<double>,
-        "The PUMA 260 of thesis Table B.2 (limits +-2 pi, 1 rad/s: set real ones).");
+  m.def("denso_vp6242", &robot::denso_vp6242<double>, PARALLAX_DOC(parallax__robot__denso_vp6242));
+  m.def("puma_260", &robot::puma_260<double>, PARALLAX_DOC(parallax__robot__puma_260));
   m.def(
       "thesis_flange_T_sensor",
       []() { return Eigen::Matrix4d(robot::thesis_flange_T_sensor<double>().matrix()); },
-      "The thesis's hand-eye pose (§4.1), 4 x 4.");
+      doc_with(PARALLAX_DOC(parallax__robot__thesis_flange_T_sensor), "a 4 x 4 array.").c_str());
 }
 
 }  // namespace parallax::python

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 #include "parallax/servo/servo.hpp"
 
@@ -62,7 +63,10 @@ void bind_servo(py::module_& m, const char* name, const char* doc, Configure con
             return s.observe(t, z, mask);
           },
           py::arg("t_capture"), py::arg("measurement"), py::arg("valid") = py::none(),
-          "Feeds the normalized image points of a frame captured at t_capture [s]: Status.")
+          doc_with(PARALLAX_DOC(parallax__servo__Servo__observe),
+                   "measurement is the stacked normalized image points; valid has one flag "
+                   "per image point (default: all).")
+              .c_str())
       .def(
           "update",
           [](ServoT& s, double t) {
@@ -71,13 +75,15 @@ void bind_servo(py::module_& m, const char* name, const char* doc, Configure con
             return py::make_tuple(st, v);
           },
           py::arg("t_now"),
-          "The command at t_now [s]: (Status, twist (v, ω) [m/s, rad/s]); zero unless ok.")
+          doc_with(PARALLAX_DOC(parallax__servo__Servo__update),
+                   "returns (Status, twist (v, w) [m/s, rad/s]).")
+              .c_str())
       .def(
           "set_desired",
           [](ServoT& s, const py::object& d) {
             return s.set_desired(vector_of<kDim>(d, "desired"));
           },
-          py::arg("desired"), "Replaces s*: Status (s* unchanged unless ok).")
+          py::arg("desired"), PARALLAX_DOC(parallax__servo__Servo__set_desired))
       .def_property_readonly(
           "state",
           [](const ServoT& s) {

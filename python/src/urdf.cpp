@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "docstrings.hpp"
 #include "module.hpp"
 
 namespace parallax::python {
@@ -65,8 +66,7 @@ void bind_urdf(py::module_& m) {
       .def_readonly("upper", &UrdfJoint::upper)
       .def_readonly("max_velocity", &UrdfJoint::max_velocity);
 
-  py::class_<UrdfChain>(m, "UrdfChain",
-                        "A serial chain loaded from URDF, with a run-time number of joints.")
+  py::class_<UrdfChain>(m, "UrdfChain", PARALLAX_DOC(parallax__robot__UrdfChain))
       .def_property_readonly("joints", &UrdfChain::joints, "the number of moving joints")
       .def_property_readonly("joint_list",
                              [](const UrdfChain& c) {
@@ -83,15 +83,19 @@ void bind_urdf(py::module_& m) {
             const Status st = c.forward(joints_of(c, q), p);
             return py::make_tuple(Eigen::Matrix4d(p.matrix()), st);
           },
-          py::arg("q"), "The tip pose in the base frame, 4 x 4: (pose, Status).")
+          py::arg("q"),
+          doc_with(PARALLAX_DOC(parallax__robot__UrdfChain__forward),
+                   "returns (pose 4 x 4, Status).")
+              .c_str())
       .def("jacobian_base", jacobian_with_status<&UrdfChain::jacobian_base>, py::arg("q"),
-           "The geometric Jacobian (v; w) at the tip in the base frame: (J, Status).")
+           doc_with(PARALLAX_DOC(parallax__robot__UrdfChain__jacobian_base), "returns (J, Status).")
+               .c_str())
       .def("jacobian_tip", jacobian_with_status<&UrdfChain::jacobian_tip>, py::arg("q"),
-           "The same Jacobian in the tip frame: (J, Status).");
+           doc_with(PARALLAX_DOC(parallax__robot__UrdfChain__jacobian_tip), "returns (J, Status).")
+               .c_str());
 
   m.def("load_urdf", &robot::load_urdf, py::arg("path"), py::arg("base_link"), py::arg("tip_link"),
-        "The chain from base_link to tip_link of the URDF file at path; UrdfError naming the "
-        "file and the joint or link otherwise.");
+        PARALLAX_DOC(parallax__robot__load_urdf));
   m.attr("has_urdf") = true;
 }
 

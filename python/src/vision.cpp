@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "docstrings.hpp"
 #include "numpy_image.hpp"
 #include "parallax/vision/markers.hpp"
 
@@ -59,9 +60,7 @@ ColorMethod method_of(const std::string& name) {
 }  // namespace
 
 void bind_vision(py::module_& m) {
-  py::class_<MarkerColor>(m, "MarkerColor",
-                          "One marker's colour (sRGB) and the tolerances of the RGB test (thesis "
-                          "§5.5.1) and the HSV test (§5.5.2).")
+  py::class_<MarkerColor>(m, "MarkerColor", PARALLAX_DOC(parallax__vision__MarkerColor))
       .def(py::init([](std::string name, int r, int g, int b, int rgb_tolerance,
                        double hue_tolerance_deg, double min_saturation, double min_value) {
              if (r < 0 || r > 255 || g < 0 || g > 255 || b < 0 || b > 255)
@@ -85,31 +84,38 @@ void bind_vision(py::module_& m) {
       .def_readonly("name", &MarkerColor::name)
       .def_property_readonly("rgb",
                              [](const MarkerColor& c) { return py::make_tuple(c.r, c.g, c.b); })
-      .def_readonly("rgb_tolerance", &MarkerColor::rgb_tolerance)
-      .def_readonly("hue_tolerance_deg", &MarkerColor::hue_tolerance_deg)
-      .def_readonly("min_saturation", &MarkerColor::min_saturation)
-      .def_readonly("min_value", &MarkerColor::min_value)
+      .def_readonly("rgb_tolerance", &MarkerColor::rgb_tolerance,
+                    PARALLAX_DOC(parallax__vision__MarkerColor__rgb_tolerance))
+      .def_readonly("hue_tolerance_deg", &MarkerColor::hue_tolerance_deg,
+                    PARALLAX_DOC(parallax__vision__MarkerColor__hue_tolerance_deg))
+      .def_readonly("min_saturation", &MarkerColor::min_saturation,
+                    PARALLAX_DOC(parallax__vision__MarkerColor__min_saturation))
+      .def_readonly("min_value", &MarkerColor::min_value,
+                    PARALLAX_DOC(parallax__vision__MarkerColor__min_value))
       .def("__repr__", [](const MarkerColor& c) {
         return "MarkerColor('" + c.name + "', " + std::to_string(c.r) + ", " + std::to_string(c.g) +
                ", " + std::to_string(c.b) + ")";
       });
   m.def("default_markers", &vision::default_markers,
-        "The default markers in the feature-point order 1-4: red, green, blue, yellow.");
+        PARALLAX_DOC(parallax__vision__default_markers));
 
-  py::class_<Blob>(m, "Blob", "One marker in one image (pixel centre convention of image.hpp).")
+  py::class_<Blob>(m, "Blob", PARALLAX_DOC(parallax__vision__Blob))
       .def_readonly("found", &Blob::found)
-      .def_readonly("u", &Blob::u, "centroid, eq 5.1 [px] (NaN if not found)")
-      .def_readonly("v", &Blob::v, "centroid, eq 5.2 [px] (NaN if not found)")
-      .def_readonly("u_weighted", &Blob::u_weighted, "chroma-weighted centroid [px]")
-      .def_readonly("v_weighted", &Blob::v_weighted, "chroma-weighted centroid [px]")
-      .def_readonly("area", &Blob::area, "pixels in the component")
+      .def_readonly("u", &Blob::u, PARALLAX_DOC(parallax__vision__Blob__u))
+      .def_readonly("v", &Blob::v, PARALLAX_DOC(parallax__vision__Blob__v))
+      .def_readonly("u_weighted", &Blob::u_weighted,
+                    PARALLAX_DOC(parallax__vision__Blob__u_weighted))
+      .def_readonly("v_weighted", &Blob::v_weighted,
+                    PARALLAX_DOC(parallax__vision__Blob__u_weighted))
+      .def_readonly("area", &Blob::area, PARALLAX_DOC(parallax__vision__Blob__area))
       .def_property_readonly(
           "box", [](const Blob& b) { return py::make_tuple(b.u_min, b.v_min, b.u_max, b.v_max); },
           "bounding box (u_min, v_min, u_max, v_max), inclusive [px]");
 
   py::class_<PyDetector>(m, "MarkerDetector",
-                         "Finds one marker per colour (the largest 8-connected component) in "
-                         "images no larger than max_width x max_height (thesis §5.5).")
+                         doc_with(PARALLAX_DOC(parallax__vision__MarkerDetector),
+                                  "images no larger than max_width x max_height.")
+                             .c_str())
       .def(py::init([](int max_width, int max_height, py::object colors, const std::string& method,
                        int min_area, int max_labels) {
              std::vector<MarkerColor> c = colors.is_none()
@@ -124,13 +130,13 @@ void bind_vision(py::module_& m) {
            py::arg("max_width"), py::arg("max_height"), py::arg("colors") = py::none(),
            py::arg("method") = "hsv", py::arg("min_area") = 1, py::arg("max_labels") = 1 << 16)
       .def("detect", &PyDetector::detect, py::arg("image"), py::arg("format") = "rgb",
-           "Detects every marker in `image` (H x W x 3 uint8 RGB or BGR, or H x W grey). "
-           "Status.ok (see `blobs`); Status.invalid_argument for an image larger than the "
-           "detector's size; Status.saturated when the frame needs more than max_labels "
-           "labels. Releases the GIL.")
+           doc_with(PARALLAX_DOC(parallax__vision__MarkerDetector__detect),
+                    "image is H x W x 3 uint8 RGB or BGR (format='rgb' or 'bgr'), or H x W "
+                    "grey; read in place when each row's pixels are packed. Releases the GIL.")
+               .c_str())
       .def_property_readonly(
           "blobs", [](const PyDetector& d) { return d.detector.blobs(); },
-          "The last frame's markers, one per colour in the constructor's order.")
+          PARALLAX_DOC(parallax__vision__MarkerDetector__blobs))
       .def("centroids", &PyDetector::centroids, py::arg("weighted") = false,
            "N x 2 float64 of the last frame's (u, v) per colour [px], NaN where not found; "
            "weighted=True: the chroma-weighted centroids.")

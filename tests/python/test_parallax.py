@@ -11,6 +11,7 @@ import os
 import pathlib
 import re
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -1108,3 +1109,57 @@ def test_a_catch_run_releases_the_gil():
     assert inside and max(inside) - min(inside) > 0.5 * length, (
         f"the main thread ran {max(inside, default=0) - min(inside, default=0):.3f} s of "
         f"the run's {length:.3f} s")
+
+
+# ---------------------------------------------------------------- docstrings
+
+
+def test_the_docstrings_are_the_headers_comments():
+    # Phrases copied by hand from the headers' /// comments.
+    assert px.FeatureBank.observe.__doc__.count("Incorporates the frame captured at `t` [s]")
+    assert "Pinhole intrinsics: `u = fx · x_d + cx`" in px.PinholeCamera.__doc__
+    assert "focal lengths [px]" in px.PinholeCamera.fx.__doc__
+    assert "Computes the command at time `t_now` [s] into `twist`" in px.MonoServo4.update.__doc__
+    assert "Python: returns (Status, twist" in px.MonoServo4.update.__doc__
+    assert "The DENSO VP-6242" in px.denso_vp6242.__doc__
+
+
+def test_the_docstring_generator_reads_scopes_overloads_and_members(tmp_path):
+    header = tmp_path / "h.hpp"
+    header.write_text("""/// @file
+/// Not a declaration's comment.
+#pragma once
+namespace a::b {
+/// A thing.
+template <class S, int N>
+struct Thing {
+  int width = 0, height = 0;  ///< the size [px]
+  /// Moves it; the string "}" does not close a scope.
+  void move(int dx) { const char* s = "{"; (void)s; }
+  /// The first overload.
+  int count() const;
+  /// The second overload.
+  int count(int k) const;
+
+  int undocumented;
+};
+/// Free.
+inline double twice(double x) {
+  /// Inside a function: not collected.
+  return 2 * x;
+}
+}  // namespace a::b
+""", encoding="utf-8")
+    out = tmp_path / "docstrings.hpp"
+    script = pathlib.Path(__file__).resolve().parents[2] / "python" / "docstrings.py"
+    subprocess.run([sys.executable, str(script), str(out), str(header)], check=True)
+    text = out.read_text(encoding="utf-8")
+    entries = dict(re.findall(r"char (\w+)\[\] = R\"doc\((.*?)\)doc\";", text, re.S))
+    assert entries == {
+        "a__b__Thing": "A thing.",
+        "a__b__Thing__width": "the size [px]",
+        "a__b__Thing__height": "the size [px]",
+        "a__b__Thing__move": 'Moves it; the string "}" does not close a scope.',
+        "a__b__Thing__count": "The first overload.\n\nThe second overload.",
+        "a__b__twice": "Free.",
+    }
