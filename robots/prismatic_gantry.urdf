@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- A gantry with prismatic joints (issue 13's test of prismatic and continuous joints and
+<!-- A gantry with prismatic joints (the tests of prismatic and continuous joints and
      fixed ones folded in): x rail, continuous turret, a z slide downwards, a tilted wrist.
      Written by this project. -->
 <robot name="prismatic_gantry">

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- A 7-joint redundant arm for Parallax's tests and examples (issue 13): an anthropomorphic
+<!-- A 7-joint redundant arm for Parallax's tests and examples: an anthropomorphic
      layout (shoulder z-y-z, elbow -y, wrist z-y and a tilted last axis), 1.1 m reach, written
      by this project. Not a real product. The tip is tool0, 5 cm beyond the last joint. -->
 <robot name="seven_dof_arm">
