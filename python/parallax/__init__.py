@@ -34,7 +34,9 @@ def MonoServo(desired, **kwargs):
     """A mono image-point servo for 3-8 points, chosen by the length of `desired` (2 per point).
 
     Keywords (all optional): depth [m], gain (λ [1/s], or (at_zero, at_infinity, slope)),
-    stale_timeout [s], min_points, max_feature, damping, activation.
+    stale_timeout [s], min_points, max_feature, damping, activation, and law: "proportional"
+    (default, eq 2.4), "integral" (eqs 2.7 + 2.8; integral_gain, max_integral) or
+    "feed_forward" (eqs 2.7 + 2.9; smoothing).
     """
     return _servo("MonoServo", desired, 2, kwargs)
 

@@ -319,13 +319,17 @@ class StereoTrackingServo6(_Servo): ...
 class StereoTrackingServo7(_Servo): ...
 class StereoTrackingServo8(_Servo): ...
 
+# law: "proportional" (default), "integral" (eqs 2.7 + 2.8), "feed_forward" (eq 2.9)
 def MonoServo(desired: ArrayLike, *, depth: float = ..., gain: Gain = ...,
               stale_timeout: float = ..., min_points: Optional[int] = ...,
-              max_feature: float = ..., damping: float = ..., activation: float = ...) -> _Servo: ...
+              max_feature: float = ..., damping: float = ..., activation: float = ...,
+              law: str = ..., integral_gain: float = ..., max_integral: float = ...,
+              smoothing: float = ...) -> _Servo: ...
 def StereoServo(desired: ArrayLike, rig: StereoRig, *, min_depth: float = ...,
                 max_residual: float = ..., gain: Gain = ..., stale_timeout: float = ...,
                 min_points: Optional[int] = ..., max_feature: float = ..., damping: float = ...,
-                activation: float = ...) -> _Servo: ...
+                activation: float = ..., law: str = ..., integral_gain: float = ...,
+                max_integral: float = ..., smoothing: float = ...) -> _Servo: ...
 # law: "predictor_feed_forward" (default), "integral", "feed_forward" (eq 2.9), "proportional"
 def MonoTrackingServo(desired: ArrayLike, *, law: str = ..., depth: float = ...,
                       gain: Gain = ..., acceleration: float = ...,
@@ -349,7 +353,9 @@ def StereoTrackingServo(desired: ArrayLike, rig: StereoRig, *, law: str = ...,
 def StereoPoint3DServo(desired: ArrayLike, rig: StereoRig, *, min_depth: float = ...,
                        max_residual: float = ..., gain: Gain = ..., stale_timeout: float = ...,
                        min_points: Optional[int] = ..., max_feature: float = ...,
-                       damping: float = ..., activation: float = ...) -> _Servo: ...
+                       damping: float = ..., activation: float = ..., law: str = ...,
+                       integral_gain: float = ..., max_integral: float = ...,
+                       smoothing: float = ...) -> _Servo: ...
 
 has_catch: bool  # catch_run and catch_plan exist only when True
 

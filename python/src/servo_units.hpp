@@ -41,46 +41,99 @@ void configure_stereo(Config& c, const py::kwargs& rest) {
   if (rest.contains("max_residual")) c.depth.max_residual = rest["max_residual"].cast<double>();
 }
 
+/// The law keywords: `law` (a LawChoice name, default "predictor_feed_forward"), and the
+/// integral law's `integral_gain` and `max_integral` or the feed-forward law's `smoothing`;
+/// a keyword of another law than the chosen one is a TypeError naming it.
+inline void configure_law(LawChoice& law, const py::kwargs& rest) {
+  if (rest.contains("law")) {
+    const auto name = rest["law"].cast<std::string>();
+    if (!LawChoice::kind_of(name, law.kind))
+      throw py::value_error("parallax: unknown law '" + name +
+                            "' (proportional, integral, feed_forward, predictor_feed_forward)");
+  }
+  if (law.kind != LawChoice::Kind::integral)
+    for (const char* key : {"integral_gain", "max_integral"})
+      if (rest.contains(key))
+        throw py::type_error(std::string("parallax: ") + key +
+                             " is the integral law's (law='integral')");
+  if (law.kind != LawChoice::Kind::feed_forward && rest.contains("smoothing"))
+    throw py::type_error("parallax: smoothing is the feed_forward law's (law='feed_forward')");
+  if (rest.contains("integral_gain")) law.integral_gain = rest["integral_gain"].cast<double>();
+  if (rest.contains("max_integral")) law.max_integral = rest["max_integral"].cast<double>();
+  if (rest.contains("smoothing")) law.smoothing = rest["smoothing"].cast<double>();
+}
+
+/// The law keywords of the servos without a predictor: `law` (proportional by default) and
+/// the chosen law's own (configure_law).
+constexpr std::initializer_list<const char*> kLawKeys = {"law", "integral_gain", "max_integral",
+                                                         "smoothing"};
+
+/// The servos without a predictor: the law proportional unless `law` names another.
+template <class Config>
+void configure_plain_law(Config& c, const py::kwargs& rest) {
+  c.law.kind = LawChoice::Kind::proportional;
+  configure_law(c.law, rest);
+  if (c.law.kind == LawChoice::Kind::predictor_feed_forward)
+    throw py::value_error(
+        "parallax: law 'predictor_feed_forward' needs a predictor: use MonoTrackingServo or "
+        "StereoTrackingServo");
+}
+
 template <int N>
 void bind_mono(py::module_& m) {
-  using ServoT = servo::Servo<servo::MonoPoints<double, N>, depth::Fixed>;
+  using ServoT = servo::Servo<servo::MonoPoints<double, N>, depth::Fixed, interaction::Current,
+                              predict::None, LawChoice>;
   const std::string name = "MonoServo" + std::to_string(N);
   bind_servo<ServoT>(m, name.c_str(),
-                     "A servo on mono image points (default policies); keyword 'depth': the "
-                     "fixed Z [m] of every point (default 1).",
+                     "A servo on mono image points (L at the current features, no predictor); "
+                     "keyword 'depth': the fixed Z [m] of every point (default 1); 'law': "
+                     "'proportional' (default, eq 2.4), 'integral' (eqs 2.7 + 2.8), "
+                     "'feed_forward' (eqs 2.7 + 2.9) with their keywords.",
                      [](typename ServoT::Config& c, const py::kwargs& rest) {
-                       refuse_unknown(rest, kMonoKeys);
+                       std::vector<const char*> keys(kMonoKeys);
+                       keys.insert(keys.end(), kLawKeys);
+                       refuse_unknown(rest, keys);
                        configure_mono(c, rest);
+                       configure_plain_law(c, rest);
                      });
 }
 
 template <int N>
 void bind_stereo(py::module_& m) {
-  using ServoT = servo::Servo<servo::StereoPoints<double, N>, depth::Triangulated>;
+  using ServoT = servo::Servo<servo::StereoPoints<double, N>, depth::Triangulated,
+                              interaction::Current, predict::None, LawChoice>;
   const std::string name = "StereoServo" + std::to_string(N);
   bind_servo<ServoT>(
       m, name.c_str(),
-      "A servo on stereo image points (default policies); keywords 'rig' (StereoRig, required), "
-      "'min_depth' [m] (0.01) and 'max_residual' (0.05) of the triangulation.",
+      "A servo on stereo image points (L at the current features, no predictor); keywords "
+      "'rig' (StereoRig, required), 'min_depth' [m] (0.01) and 'max_residual' (0.05) of the "
+      "triangulation, and 'law' as MonoServoN's.",
       [](typename ServoT::Config& c, const py::kwargs& rest) {
-        refuse_unknown(rest, kStereoKeys);
+        std::vector<const char*> keys(kStereoKeys);
+        keys.insert(keys.end(), kLawKeys);
+        refuse_unknown(rest, keys);
         configure_stereo(c, rest);
+        configure_plain_law(c, rest);
       });
 }
 
 template <int N>
 void bind_point3d_servo(py::module_& m) {
-  using ServoT = servo::Servo<servo::StereoPoints3D<double, N>, depth::Triangulated>;
+  using ServoT = servo::Servo<servo::StereoPoints3D<double, N>, depth::Triangulated,
+                              interaction::Current, predict::None, LawChoice>;
   const std::string name = "StereoPoint3DServo" + std::to_string(N);
   bind_servo<ServoT>(
       m, name.c_str(),
       "A servo on N points triangulated by a calibrated stereo rig, s = P = (X, Y, Z) [m] per "
-      "point in the sensor frame, L = [-I [P]x] (the 3-D point feature; default policies). "
+      "point in the sensor frame, L = [-I [P]x] (the 3-D point feature; no predictor). "
       "observe() takes the stereo image points, (x_l, y_l, x_r, y_r) normalized per point. "
-      "Keywords as StereoServoN: 'rig' (required), 'min_depth', 'max_residual'.",
+      "Keywords as StereoServoN: 'rig' (required), 'min_depth', 'max_residual', 'law'.",
       [](typename ServoT::Config& c, const py::kwargs& rest) {
-        refuse_unknown(rest, kStereoKeys);
+        std::vector<const char*> keys(kStereoKeys);
+        keys.insert(keys.end(), kLawKeys);
+        refuse_unknown(rest, keys);
         configure_stereo(c, rest);
+        configure_plain_law(c, rest);
       });
 }
 
@@ -120,28 +173,6 @@ constexpr std::initializer_list<const char*> kTrackingKeys = {"acceleration",
                                                               "integral_gain",
                                                               "max_integral",
                                                               "smoothing"};
-
-/// The law keywords: `law` (a LawChoice name, default "predictor_feed_forward"), and the
-/// integral law's `integral_gain` and `max_integral` or the feed-forward law's `smoothing`;
-/// a keyword of another law than the chosen one is a TypeError naming it.
-inline void configure_law(LawChoice& law, const py::kwargs& rest) {
-  if (rest.contains("law")) {
-    const auto name = rest["law"].cast<std::string>();
-    if (!LawChoice::kind_of(name, law.kind))
-      throw py::value_error("parallax: unknown law '" + name +
-                            "' (proportional, integral, feed_forward, predictor_feed_forward)");
-  }
-  if (law.kind != LawChoice::Kind::integral)
-    for (const char* key : {"integral_gain", "max_integral"})
-      if (rest.contains(key))
-        throw py::type_error(std::string("parallax: ") + key +
-                             " is the integral law's (law='integral')");
-  if (law.kind != LawChoice::Kind::feed_forward && rest.contains("smoothing"))
-    throw py::type_error("parallax: smoothing is the feed_forward law's (law='feed_forward')");
-  if (rest.contains("integral_gain")) law.integral_gain = rest["integral_gain"].cast<double>();
-  if (rest.contains("max_integral")) law.max_integral = rest["max_integral"].cast<double>();
-  if (rest.contains("smoothing")) law.smoothing = rest["smoothing"].cast<double>();
-}
 
 constexpr const char* kTrackingDoc =
     " that tracks a moving target: a constant-velocity Kalman filter per image point (with the "

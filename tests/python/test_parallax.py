@@ -266,7 +266,9 @@ def test_the_tracking_servo_follows_a_moving_target_the_plain_servo_lags():
             ("integral", px.StereoTrackingServo(desired, rig=r, gain=1.0, law="integral",
                                                 integral_gain=0.5)),
             ("proportional", px.StereoTrackingServo(desired, rig=r, gain=1.0,
-                                                    law="proportional"))):
+                                                    law="proportional")),
+            ("plain_integral", px.StereoServo(desired, rig=r, gain=1.0, law="integral",
+                                              integral_gain=0.5))):
         rot, pos = np.eye(3), np.zeros(3)
         dt, speed = 0.01, np.array([0.02, 0.0, 0.0])
         worst = 0.0
@@ -287,6 +289,7 @@ def test_the_tracking_servo_follows_a_moving_target_the_plain_servo_lags():
     assert lags["feed_forward"] < 0.1 * lags["plain"], lags
     assert lags["integral"] < 0.1 * lags["plain"], lags
     assert abs(lags["proportional"] - lags["plain"]) < 0.1 * lags["plain"], lags
+    assert lags["plain_integral"] < 0.1 * lags["plain"], lags  # the law without a filter
 
 
 # ---------------------------------------------------------------- errors and statuses
@@ -329,6 +332,10 @@ def test_bad_input_raises_with_the_cpp_message():
         px.StereoTrackingServo(np.zeros(12), rig=rig(), law="feed_forward", smoothing=-1.0)
     with pytest.raises(ValueError, match="unknown law 'pid'"):
         px.MonoTrackingServo(np.zeros(6), law="pid")
+    with pytest.raises(ValueError, match="needs a predictor"):
+        px.MonoServo(np.zeros(8), law="predictor_feed_forward")
+    with pytest.raises(TypeError, match="the integral law's"):
+        px.StereoServo(np.zeros(12), rig=rig(), integral_gain=0.1)
     with pytest.raises(ValueError, match="measurement_sigma"):
         px.MonoTrackingServo4(desired=np.zeros(8), measurement_sigma=-1.0)
     servo = px.MonoServo(desired=np.zeros(8))
