@@ -62,20 +62,21 @@ if [[ ",$units," == *",examples,"* ]]; then
   for f in examples/*.cpp apps/*.cpp; do list+=("$f|$f|2|1000"); done
 fi
 
-measure() {  # source -> "cpu_s rss_mb" of one compile, or "failed <first error>"
-  local out log
+measure() {  # source -> "cpu_s rss_mb" of one compile, "failed <first error>", or "skipped"
+  local out log      # when it misses a generated ROS 2 message header and no --build was given
   log=$(mktemp)
   if ! { /usr/bin/time -o "$log.time" -f "%U %M" "$cxx" "${flags[@]}" "${inc[@]}" -c "$1" -o /dev/null; } 2>"$log"; then
-    echo "failed $(grep -m1 'error' "$log" || head -n 1 "$log")"
+    if [ -z "$build_dir" ] && grep -qE 'fatal error: [a-z_]+/msg/[A-Za-z0-9_]+\.h: No such file' "$log"; then
+      echo "skipped -"
+    else
+      echo "failed $(grep -m1 'error' "$log" || head -n 1 "$log")"
+    fi
     rm -f "$log" "$log.time"
     return
   fi
   out=$(tail -n 1 "$log.time")
   rm -f "$log" "$log.time"
   awk -v c="${out% *}" -v r="${out#* }" 'BEGIN{printf "%.2f %.0f", c, r/1024}'
-}
-needs_build() {  # source -> true if it includes the ros2 component and no --build was given
-  [ -z "$build_dir" ] && grep -q '#include <parallax/ros2/' "$1"
 }
 
 echo "parallax build cost: $("$cxx" --version | head -n 1), flags: ${flags[*]}, best of $repeat"
@@ -89,12 +90,15 @@ for entry in "${list[@]}"; do
   IFS='|' read -r _ src _ _ <<< "$entry"
   [ "$src" = "$ref_src" ] || srcs+=("$src")
 done
-declare -A best_cpu best_rss failed
+declare -A best_cpu best_rss failed skipped
 for ((r = 0; r < repeat; r++)); do
   for src in "${srcs[@]}"; do
-    needs_build "$src" && continue
-    [ -z "${failed[$src]:-}" ] || continue
+    [ -z "${failed[$src]:-}${skipped[$src]:-}" ] || continue
     read -r cpu rss <<< "$(measure "$src")"
+    if [ "$cpu" = skipped ]; then
+      skipped[$src]=1
+      continue
+    fi
     if [ "$cpu" = failed ]; then
       failed[$src]="$rss"
       continue
@@ -110,7 +114,7 @@ printf '| unit | CPU [s] | × reference | peak RSS [MB] | target | |\n|---|---|-
 missed=0
 for entry in "${list[@]}"; do
   IFS='|' read -r name src cpu_target mem_target <<< "$entry"
-  if needs_build "$src"; then
+  if [ -n "${skipped[$src]:-}" ]; then
     printf '| %s | | | | | skipped: needs --build DIR (generated ROS 2 headers) |\n' "$name"
     continue
   fi
