@@ -79,6 +79,16 @@ void configure_plain_law(Config& c, const py::kwargs& rest) {
         "StereoTrackingServo");
 }
 
+/// The keywords of a stereo servo without a predictor (StereoServoN, StereoPoint3DServoN).
+template <class Config>
+void configure_plain_stereo(Config& c, const py::kwargs& rest) {
+  std::vector<const char*> keys(kStereoKeys);
+  keys.insert(keys.end(), kLawKeys);
+  refuse_unknown(rest, keys);
+  configure_stereo(c, rest);
+  configure_plain_law(c, rest);
+}
+
 template <int N>
 void bind_mono(py::module_& m) {
   using ServoT = servo::Servo<servo::MonoPoints<double, N>, depth::Fixed, interaction::Current,
@@ -108,13 +118,7 @@ void bind_stereo(py::module_& m) {
       "A servo on stereo image points (L at the current features, no predictor); keywords "
       "'rig' (StereoRig, required), 'min_depth' [m] (0.01) and 'max_residual' (0.05) of the "
       "triangulation, and 'law' as MonoServoN's.",
-      [](typename ServoT::Config& c, const py::kwargs& rest) {
-        std::vector<const char*> keys(kStereoKeys);
-        keys.insert(keys.end(), kLawKeys);
-        refuse_unknown(rest, keys);
-        configure_stereo(c, rest);
-        configure_plain_law(c, rest);
-      });
+      configure_plain_stereo<typename ServoT::Config>);
 }
 
 template <int N>
@@ -128,13 +132,7 @@ void bind_point3d_servo(py::module_& m) {
       "point in the sensor frame, L = [-I [P]x] (the 3-D point feature; no predictor). "
       "observe() takes the stereo image points, (x_l, y_l, x_r, y_r) normalized per point. "
       "Keywords as StereoServoN: 'rig' (required), 'min_depth', 'max_residual', 'law'.",
-      [](typename ServoT::Config& c, const py::kwargs& rest) {
-        std::vector<const char*> keys(kStereoKeys);
-        keys.insert(keys.end(), kLawKeys);
-        refuse_unknown(rest, keys);
-        configure_stereo(c, rest);
-        configure_plain_law(c, rest);
-      });
+      configure_plain_stereo<typename ServoT::Config>);
 }
 
 /// The predictor of the tracking servos: a constant-velocity Kalman filter per image point
