@@ -108,9 +108,9 @@ int main(int argc, char** argv) {
   cli.text("--shard", &shard, "K/N", "run only scenarios i with i mod N = K - 1");
   cli.text("--out", &out_dir, "DIR", "where runs.csv and summary.csv go (parents created)");
   cli.text("--sensors", &sensors, "LIST", "of mono, parallel, verged");
-  cli.text(
-      "--predictors", &predictors, "LIST",
-      "of default, raw, kf, ca, imm, rls, ekf, ukf (each but default with every law of --laws)");
+  cli.text("--predictors", &predictors, "LIST",
+           "of default, default_cv, raw, kf, ca, imm, imm_turn, rls, ekf, ukf (each but the "
+           "defaults with every law of --laws)");
   cli.text("--laws", &laws, "LIST", "of pi, ff (predictor feed-forward)");
   cli.number("--duration", &duration, "(0, 600]", "s", "length of every run");
   cli.flag("--vary-camera", &vary_camera,
@@ -132,13 +132,17 @@ int main(int argc, char** argv) {
              "the constant-acceleration KF's white-jerk sigma (0: 5000)");
   double imm_quiet = 0, imm_manoeuvre = 0, imm_sojourn[2] = {0, 0};
   cli.number("--imm-quiet", &imm_quiet, "[0, 1e7]", "px/s^2",
-             "the IMM's quiet white-acceleration sigma (0: the default KF's, 1000; mono 500)");
+             "the IMMs' quiet white-acceleration sigma (0: the default's, 1000; mono 500; from "
+             "images 30000)");
   cli.number("--imm-manoeuvre", &imm_manoeuvre, "[0, 1e7]", "px/s^2",
              "the IMM's manoeuvring white-acceleration sigma (0: 5000)");
   cli.number("--imm-quiet-sojourn", &imm_sojourn[0], "[0, 1000]", "s",
-             "mean time in the IMM's quiet regime (0: 2)");
+             "mean time in the IMM's quiet (imm_turn: straight) regime (0: 2)");
   cli.number("--imm-manoeuvre-sojourn", &imm_sojourn[1], "[0, 1000]", "s",
-             "mean time in the IMM's manoeuvring regime (0: 0.1)");
+             "mean time in the IMM's manoeuvring (imm_turn: turning) regime (0: 0.1; imm_turn 2)");
+  double imm_turn = 0;
+  cli.number("--imm-turn", &imm_turn, "[0, 1e4]", "rad/s^2",
+             "imm_turn: the turning model's turn-rate acceleration sigma (0: 10)");
   cli.number("--joint-speed", &plan.joint_speed, "[0, 100]", "rad/s",
              "the arm's joint speed limit on every joint (0: the arm model's, 1)");
   cli.number("--joint-accel", &plan.joint_accel, "[0, 10000]", "rad/s^2",
@@ -200,6 +204,7 @@ int main(int argc, char** argv) {
   case_options.imm_manoeuvre = imm_manoeuvre;
   case_options.imm_sojourn[0] = imm_sojourn[0];
   case_options.imm_sojourn[1] = imm_sojourn[1];
+  case_options.imm_turn = imm_turn;
   try {
     plan.cases =
         make_cases(split_list(sensors), split_list(predictors), split_list(laws), case_options);

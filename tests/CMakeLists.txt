@@ -113,7 +113,7 @@ if(NOT PARALLAX_SANITIZE)
 endif()
 
 parallax_add_test(test_predict predict/test_consistency.cpp predict/test_filters.cpp predict/test_imm.cpp
-                  predict/test_feature_bank.cpp)
+                  predict/test_turn.cpp predict/test_feature_bank.cpp)
 parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.cpp)
 parallax_add_test(test_control control/test_limits.cpp)
 parallax_add_test(test_servo servo/test_servo.cpp servo/test_servo_partial.cpp

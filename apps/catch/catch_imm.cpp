@@ -1,9 +1,8 @@
 // The catch Monte Carlo's IMM bank (one unit: it instantiates the servos of its own filter):
 // predict::ImmFilter over a quiet and a manoeuvring constant-velocity model, added beside the
 // thesis application without editing it (docs/extending.md).
-#include "catch/catch_runs.hpp"
+#include "catch/own_bank.hpp"
 #include "parallax/predict/imm.hpp"
-#include "thesis/experiments_impl.hpp"
 
 namespace parallax::catching {
 
@@ -16,12 +15,7 @@ thesis::ThesisRun run_imm(const Case& c, const sim::Scenario& sc, const thesis::
       predict::manoeuvring_pair(c.imm_quiet_px / f, c.imm_manoeuvre_px / f);
   pair.first_sojourn = c.imm_sojourn_s[0];
   pair.second_sojourn = c.imm_sojourn_s[1];
-  const thesis::detail::MovingArgs args{c.sensor, c.law, sc,         setup, tuning,
-                                        cam,      arm,   keep_trace, 10};
-  thesis::ThesisRun run = thesis::detail::moving_with(
-      args, thesis::detail::make_bank<Filter>(pair, tuning, f, setup.ego_motion));
-  run.law = thesis::to_string(c.law);
-  return run;
+  return run_own_bank<Filter>(c, pair, sc, setup, tuning, cam, arm, keep_trace);
 }
 
 }  // namespace parallax::catching

@@ -16,10 +16,10 @@
 
 namespace parallax::catching {
 
-Case default_case(Camera sensor) {
+Case default_cv_case(Camera sensor) {
   Case c;
   c.sensor = sensor;
-  c.name = "default";
+  c.name = "default_cv";
   c.predictor = Kf::id;
   c.law = MovingLaw::predictor_feedforward;
   // Mono servos at a constant depth (Z*) and lag more: the gentler tuning holds there
@@ -35,6 +35,17 @@ Case default_case(Camera sensor) {
   return c;
 }
 
+Case default_case(Camera sensor) {
+  // The CV configuration with the turning IMM in place of the CV KF, at the KF's σ_a: it
+  // catches the circles the CV KF lags on (docs/catching.md, failure class 3).
+  Case c = default_cv_case(sensor);
+  c.name = "default";
+  c.own_bank = Case::OwnBank::imm_turn;
+  c.imm_quiet_px = c.kf_accel_px;
+  c.imm_quiet_px_from_pixels = c.kf_accel_px_from_pixels;
+  return c;
+}
+
 std::vector<Case> make_cases(const std::vector<std::string>& sensors,
                              const std::vector<std::string>& predictors,
                              const std::vector<std::string>& laws, const CaseOptions& o) {
@@ -45,14 +56,19 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
       if (s == thesis::to_string(c)) sensor = c;
     if (!sensor) throw std::invalid_argument("--sensors: unknown sensor " + s);
     for (const std::string& p : predictors) {
-      if (p == "default") {
-        cases.push_back(default_case(*sensor));
-        if (o.gain_per_rate >= 0) cases.back().gain_per_frame_rate = o.gain_per_rate;
+      if (p == "default" || p == "default_cv") {
+        cases.push_back(p == "default" ? default_case(*sensor) : default_cv_case(*sensor));
+        Case& k = cases.back();
+        if (o.gain_per_rate >= 0) k.gain_per_frame_rate = o.gain_per_rate;
+        if (o.imm_quiet > 0) k.imm_quiet_px = k.imm_quiet_px_from_pixels = o.imm_quiet;
+        if (o.imm_sojourn[0] > 0) k.imm_turn_sojourn_s[0] = o.imm_sojourn[0];
+        if (o.imm_sojourn[1] > 0) k.imm_turn_sojourn_s[1] = o.imm_sojourn[1];
+        if (o.imm_turn > 0) k.imm_turn_rad = o.imm_turn;
         continue;
       }
-      // "ca" and "imm" are the catch program's own banks (constant acceleration, the IMM);
-      // the rest are the thesis application's predictors by their names.
-      const bool ca = p == "ca", imm = p == "imm";
+      // "ca", "imm" and "imm_turn" are the catch program's own banks (constant acceleration,
+      // the IMMs); the rest are the thesis application's predictors by their names.
+      const bool ca = p == "ca", turn = p == "imm_turn", imm = p == "imm" || turn;
       const auto pr =
           ca || imm ? std::optional<Predictor>(thesis::Kf::id) : thesis::ThesisPredictors::find(p);
       if (!pr) throw std::invalid_argument("--predictors: unknown predictor " + p);
@@ -67,15 +83,21 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
         k.name = p;
         k.predictor = *pr;
         k.law = l == "pi" ? MovingLaw::integral : MovingLaw::predictor_feedforward;
-        k.own_bank = ca    ? Case::OwnBank::constant_acceleration
-                     : imm ? Case::OwnBank::imm
-                           : Case::OwnBank::none;
+        k.own_bank = ca     ? Case::OwnBank::constant_acceleration
+                     : turn ? Case::OwnBank::imm_turn
+                     : imm  ? Case::OwnBank::imm
+                            : Case::OwnBank::none;
         if (ca && o.jerk > 0) k.jerk_px = o.jerk;
-        if (imm) k.imm_quiet_px = k.kf_accel_px;  // the default KF's σ_a as the quiet model's
-        if (o.imm_quiet > 0) k.imm_quiet_px = o.imm_quiet;
+        if (imm) {  // the default KF's σ_a as the quiet model's
+          k.imm_quiet_px = k.kf_accel_px;
+          if (turn) k.imm_quiet_px_from_pixels = k.kf_accel_px_from_pixels;
+        }
+        if (o.imm_quiet > 0) k.imm_quiet_px = k.imm_quiet_px_from_pixels = o.imm_quiet;
         if (o.imm_manoeuvre > 0) k.imm_manoeuvre_px = o.imm_manoeuvre;
-        if (o.imm_sojourn[0] > 0) k.imm_sojourn_s[0] = o.imm_sojourn[0];
-        if (o.imm_sojourn[1] > 0) k.imm_sojourn_s[1] = o.imm_sojourn[1];
+        double* sojourn = turn ? k.imm_turn_sojourn_s : k.imm_sojourn_s;
+        if (o.imm_sojourn[0] > 0) sojourn[0] = o.imm_sojourn[0];
+        if (o.imm_sojourn[1] > 0) sojourn[1] = o.imm_sojourn[1];
+        if (o.imm_turn > 0) k.imm_turn_rad = o.imm_turn;
         if (!imm || o.gain_per_rate >= 0) k.gain_per_frame_rate = std::max(0.0, o.gain_per_rate);
         cases.push_back(k);
       }
@@ -224,10 +246,15 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
     cam.front_end = front_end.get();
   }
   const bool keep = trace != nullptr;
+  Case own = c;  // the bank's own parameters for this feed
+  if (plan.from_pixels && c.imm_quiet_px_from_pixels > 0)
+    own.imm_quiet_px = c.imm_quiet_px_from_pixels;
   thesis::ThesisRun run = c.own_bank == Case::OwnBank::constant_acceleration
                               ? run_constant_acceleration(c, sc, setup, tuning, cam, arm, keep)
                           : c.own_bank == Case::OwnBank::imm
-                              ? run_imm(c, sc, setup, tuning, cam, arm, keep)
+                              ? run_imm(own, sc, setup, tuning, cam, arm, keep)
+                          : c.own_bank == Case::OwnBank::imm_turn
+                              ? run_imm_turn(own, sc, setup, tuning, cam, arm, keep)
                               : thesis::run_moving_scenario(c.sensor, c.predictor, c.law, sc, setup,
                                                             tuning, cam, arm, keep, 10);
   if (trace) *trace = std::move(run.trace);

@@ -49,11 +49,19 @@ struct Case {
     /// the IMM of a quiet and a manoeuvring CV model (predict::ImmFilter), white-acceleration
     /// σ `imm_quiet_px` and `imm_manoeuvre_px` [px/s²], mean sojourns `imm_sojourn_s`
     imm,
+    /// the IMM of a straight and a turning model of one state (predict::CartesianTurn):
+    /// white-acceleration σ `imm_quiet_px` [px/s²] in both, the turn rate's σ
+    /// `imm_turn_rad` [rad/s²], mean sojourns `imm_turn_sojourn_s`
+    imm_turn,
   } own_bank = OwnBank::none;
-  double jerk_px = 5000;                 ///< [px/s³]
-  double imm_quiet_px = 1000;            ///< [px/s²]
-  double imm_manoeuvre_px = 5000;        ///< [px/s²]
-  double imm_sojourn_s[2] = {2.0, 0.1};  ///< quiet, manoeuvring [s]
+  double jerk_px = 5000;       ///< [px/s³]
+  double imm_quiet_px = 1000;  ///< [px/s²]
+  /// The same when the features come from rendered images (0: `imm_quiet_px`).
+  double imm_quiet_px_from_pixels = 0;
+  double imm_manoeuvre_px = 5000;             ///< [px/s²]
+  double imm_sojourn_s[2] = {2.0, 0.1};       ///< quiet, manoeuvring [s]
+  double imm_turn_rad = 10;                   ///< [rad/s²]
+  double imm_turn_sojourn_s[2] = {2.0, 2.0};  ///< straight, turning [s]
 };
 
 /// A run of case `c` (with `c.own_bank` constant_acceleration) on `sc` (catch_ca.cpp).
@@ -66,15 +74,23 @@ thesis::ThesisRun run_constant_acceleration(const Case& c, const sim::Scenario& 
 thesis::ThesisRun run_imm(const Case& c, const sim::Scenario& sc, const thesis::ThesisSetup& setup,
                           const thesis::PredictorTuning& tuning, const sim::CameraModel& cam,
                           const sim::ArmModel& arm, bool keep_trace);
+/// A run of case `c` (with `c.own_bank` imm_turn) on `sc` (catch_imm_turn.cpp).
+thesis::ThesisRun run_imm_turn(const Case& c, const sim::Scenario& sc,
+                               const thesis::ThesisSetup& setup,
+                               const thesis::PredictorTuning& tuning, const sim::CameraModel& cam,
+                               const sim::ArmModel& arm, bool keep_trace);
 
 /// The default configuration of a sensor: what parallax_catch runs with no case flags. The
-/// constant-velocity KF bank (with the ego-motion input, integrated over the frame's age) at
-/// σ_a = 1000 px/s² and the predictor feed-forward law at λ = 6 s⁻¹ (mono: 500 px/s², 3 s⁻¹),
-/// λ at most 0.2 × the frame rate. The stereo KF's σ_a follows the noise of the feed: 30 000
-/// px/s² from rendered images, whose detector is far more precise than the exact feed's
-/// 0–0.5 px noise. docs/catching.md gives the sweeps they were chosen from and their checks on
-/// other seeds.
+/// IMM bank of a straight and a turning model (predict::turning_pair; the ego-motion input,
+/// integrated over the frame's age) at σ_a = 1000 px/s² and σ_α = 10 rad/s², and the
+/// predictor feed-forward law at λ = 6 s⁻¹ (mono: 500 px/s², 3 s⁻¹), λ at most 0.2 × the
+/// frame rate. The stereo σ_a follows the noise of the feed: 30 000 px/s² from rendered
+/// images, whose detector is far more precise than the exact feed's 0–0.5 px noise.
+/// docs/catching.md gives the sweeps they were chosen from and their checks on other seeds.
 Case default_case(Camera sensor);
+/// The default configuration before the turning IMM ("default_cv"): the same with one
+/// constant-velocity KF per point in place of the IMM.
+Case default_cv_case(Camera sensor);
 
 /// parallax_catch's options for building cases (0 or −1: the case's own).
 struct CaseOptions {
@@ -82,10 +98,13 @@ struct CaseOptions {
   double jerk = 0;            ///< the constant-acceleration KF's white-jerk σ [px/s³]
   double imm_quiet = 0, imm_manoeuvre = 0;  ///< the IMM's white-acceleration σ [px/s²]
   double imm_sojourn[2] = {0, 0};           ///< the IMM's mean sojourns: quiet, manoeuvring [s]
+  double imm_turn = 0;  ///< the turning IMM's turn-rate acceleration σ [rad/s²]
 };
 
 /// The cases of every sensor (mono, parallel, verged) × predictor × law, by name: predictor
-/// "default" is `default_case` (it has its own law), "ca" and "imm" the catch's own banks, any
+/// "default" is `default_case` and "default_cv" `default_cv_case` (they have their own law),
+/// "ca", "imm" and "imm_turn" the catch's own banks (the IMMs with the default configuration's
+/// gain and latency compensation), any
 /// other the thesis application's predictor of that name, each with every law of `laws` (pi,
 /// ff). Throws std::invalid_argument naming the first unknown name and the list it is in.
 std::vector<Case> make_cases(const std::vector<std::string>& sensors,

@@ -36,6 +36,7 @@
 #include "parallax/predict/imm.hpp"
 #include "parallax/predict/kalman.hpp"
 #include "parallax/predict/rls.hpp"
+#include "parallax/predict/turn.hpp"
 #include "parallax/predict/ukf.hpp"
 #include "parallax/robot/denso_vp6242.hpp"
 #include "parallax/robot/joint_limits.hpp"

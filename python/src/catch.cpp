@@ -140,10 +140,10 @@ void bind_catch(py::module_& m) {
          const py::object& duration, const py::object& speed_max, const py::object& trajectory,
          bool trace) {
         if (scenario < 0) throw py::value_error("parallax: scenario must be >= 0");
-        if (predictor == "default" && !law.is_none())
+        if ((predictor == "default" || predictor == "default_cv") && !law.is_none())
           throw py::value_error(
-              "parallax: the default configuration has its own law (predictor_ff); give law= "
-              "only with another predictor");
+              "parallax: the default configurations have their own law (predictor_ff); give "
+              "law= only with another predictor");
         const std::string law_name = law.is_none() ? "pi" : law.cast<std::string>();
         Plan plan =
             plan_of(scenario + 1, setting, from_pixels, seed_base, duration, speed_max, trajectory);
@@ -166,8 +166,9 @@ void bind_catch(py::module_& m) {
       py::arg("speed_max") = py::none(), py::arg("trajectory") = py::none(),
       py::arg("trace") = true,
       "One run of parallax_catch: scenario `scenario` (seed seed_base + scenario) of the scenario "
-      "space with one sensor (mono, parallel, verged), predictor (default, raw, kf, ca, imm, rls, "
-      "ekf, ukf) and law (pi, ff; not with 'default'). Returns (row, trace): row has runs.csv's "
+      "space with one sensor (mono, parallel, verged), predictor (default, default_cv, raw, kf, "
+      "ca, imm, imm_turn, rls, ekf, ukf) and law (pi, ff; not with the defaults). Returns (row, "
+      "trace): row has runs.csv's "
       "columns by name (full doubles), trace a dict of numpy arrays (t, q, sensor_position, "
       "twist, features_px, predicted_px, error_px, status, visible; every 10 ms) or None. The "
       "GIL is released during the run.");

@@ -21,6 +21,7 @@ TYPED_TEST(NoAllocationPredict, PredictorsAndTheFeatureBank) {
   ExtendedKalmanFilter<CoordinatedTurn<S>> ekf;
   UnscentedKalmanFilter<CoordinatedTurn<S>> ukf;
   ImmFilter<ConstantVelocity<S>> imm(manoeuvring_pair(S(100), S(5000)));
+  ImmFilter<CartesianTurn<S>> turn(turning_pair(S(100), S(10)));
   FeatureBank<ImmFilter<ConstantVelocity<S>>, 4> imm_bank(manoeuvring_pair(S(100), S(5000)));
   FeatureBank<ExtendedKalmanFilter<CoordinatedTurn<S>>, 8> bank;
   typename decltype(bank)::Mask mask;
@@ -43,6 +44,7 @@ TYPED_TEST(NoAllocationPredict, PredictorsAndTheFeatureBank) {
       step(ekf);
       step(ukf);
       step(imm);
+      step(turn);
       (void)imm.update(Vec2<S>(S(1e30), S(0)));  // an outlier: rejection path
       (void)kf.update(Vec2<S>(std::numeric_limits<S>::quiet_NaN(), S(0)));  // rejection path
       z.row(0).array() += S(1);

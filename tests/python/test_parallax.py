@@ -1077,8 +1077,9 @@ def test_catch_errors_name_what_was_wrong(tmp_path):
         px.catch_plan(1, "mono", "xx")
     with pytest.raises(ValueError, match="unknown law q"):
         px.catch_run(0, "mono", "kf", "q")
-    with pytest.raises(ValueError, match="its own law"):
-        px.catch_run(0, "mono", "default", "pi")
+    for default in ("default", "default_cv"):
+        with pytest.raises(ValueError, match="their own law"):
+            px.catch_run(0, "mono", default, "pi")
     with pytest.raises(ValueError, match="setting"):
         px.catch_run(0, setting="ours")
     with pytest.raises(ValueError, match="duration"):

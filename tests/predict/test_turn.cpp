@@ -1,0 +1,207 @@
+// The Cartesian coordinated turn (predict/turn.hpp): its motion against a circle written from
+// its centre and radius, its Jacobian against central differences on both sides of the series
+// switch, and the IMM of a straight and a turning model against synthetic ground truth (a
+// straight run, then a circle) beside the IMM of two constant-velocity models.
+#include <cmath>
+#include <string>
+
+#include "parallax/predict/feature_bank.hpp"
+#include "parallax/predict/turn.hpp"
+#include "predict_util.hpp"
+
+namespace {
+
+using namespace parallax::predict;
+using parallax::Status;
+using parallax::Vec2;
+using Ct = CartesianTurn<double>;
+using State = Ct::State;
+
+FilterConfig<double> unit_noise() {
+  FilterConfig<double> c;
+  c.measurement_sigma = 1;
+  return c;
+}
+
+TEST(CartesianTurn, PropagatesAlongTheCircleOfItsRateAndSpeed) {
+  // A point at angle φ on a circle of centre (cx, cy) and radius r, moving counter-clockwise
+  // at ω: its position and velocity after k steps are those of angle φ + kωΔT.
+  const double cx = 40, cy = -25, r = 80, w = 1.7, phi0 = 0.4, dt = 1.0 / 30;
+  auto on_circle = [&](double phi) {
+    State s;
+    s << cx + r * std::cos(phi), cy + r * std::sin(phi), -r * w * std::sin(phi),
+        r * w * std::cos(phi), w;
+    return s;
+  };
+  const Ct ct(1, 1);
+  State s = on_circle(phi0);
+  for (int k = 1; k <= 90; ++k) s = ct.propagate(s, dt);
+  EXPECT_LT((s - on_circle(phi0 + 90 * w * dt)).norm(), 1e-9);
+  // ω = 0 and the straight member: the straight line, and the straight member drops ω.
+  State line;
+  line << 3, 4, 50, -20, 0;
+  const State moved = ct.propagate(line, 0.5);
+  EXPECT_NEAR(moved(0), 28, 1e-12);
+  EXPECT_NEAR(moved(1), -6, 1e-12);
+  const Ct straight(1, 1, false);
+  State turning = on_circle(phi0);
+  const State st = straight.propagate(turning, dt);
+  EXPECT_NEAR(st(0), turning(0) + turning(2) * dt, 1e-12);
+  EXPECT_NEAR(st(3), turning(3), 1e-12);
+  EXPECT_EQ(st(4), 0.0);
+}
+
+TEST(CartesianTurn, JacobianMatchesCentralDifferencesOnBothSidesOfTheSeries) {
+  const double dt = 1.0 / 30;
+  // ωΔT = 0, 2e-4, 9.9e-4 (series), 1.01e-3 and 0.1 (closed form), both signs.
+  for (const double w : {0.0, 0.006, -0.0297, 0.0303, -3.0, 3.0}) {
+    for (const bool turns : {true, false}) {
+      const Ct ct(1, 1, turns);
+      State x;
+      x << 12, -7, 60, 35, w;
+      const Ct::Covariance f = ct.jacobian(x, dt);
+      for (int j = 0; j < 5; ++j) {
+        const double h = 1e-6;
+        State xp = x, xm = x;
+        xp(j) += h;
+        xm(j) -= h;
+        const State d = (ct.propagate(xp, dt) - ct.propagate(xm, dt)) / (2 * h);
+        for (int i = 0; i < 5; ++i)
+          EXPECT_NEAR(f(i, j), d(i), 1e-6 * (1 + std::abs(d(i))))
+              << "w " << w << " turns " << turns << " d" << i << "/d" << j;
+      }
+    }
+  }
+  // The series and the closed form meet at the switch: across it the motion changes by its
+  // ω-derivative times the step in ω, to second order.
+  State lo, hi;
+  lo << 0, 0, 60, 35, 0.999e-3 / dt;
+  hi << 0, 0, 60, 35, 1.001e-3 / dt;
+  const Ct ct(1, 1);
+  const State step = ct.propagate(hi, dt) - ct.propagate(lo, dt);
+  const State first_order = ct.jacobian(lo, dt).col(4) * (hi(4) - lo(4));
+  EXPECT_LT((step - first_order).norm(), 1e-12 + 1e-6 * first_order.norm());
+}
+
+/// A target that runs straight for `straight_s`, then circles at `rate` [rad/s] at the same
+/// speed; measured at 30 Hz with σ = 1. Returns the rms error of the one-frame-ahead
+/// position forecast over the circle part (after its first 0.5 s) and over the straight part
+/// (after 1 s). A measurement may fail the gate (`outlier`): 1 in 1000 of the noise alone
+/// does, and more where the circle begins.
+template <class F>
+void run_turn(F& filter, unsigned seed, double rate, double& circle_rms, double& straight_rms) {
+  ptest::rng().seed(seed);
+  const double dt = 1.0 / 30, speed = 150, straight_s = 3;
+  Vec2<double> p(100, 200), v(speed, 0);
+  (void)filter.reset(p);
+  double sc = 0, ss = 0;
+  int nc = 0, ns = 0;
+  for (int k = 1; k <= 180; ++k) {
+    const double t = k * dt;
+    if (t > straight_s) {  // along the arc: the chord is (v + v₁) ΔT tan(a/2) / a
+      const double a = rate * dt, c = std::cos(a), s = std::sin(a);
+      const Vec2<double> v1(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+      p += (v + v1) * (dt * std::tan(a / 2) / a);
+      v = v1;
+    } else {
+      p += v * dt;
+    }
+    const Vec2<double> forecast = filter.position_ahead(dt);
+    if (k > 1) {
+      const double e2 = (forecast - p).squaredNorm();
+      if (t > straight_s + 0.5) {
+        sc += e2;
+        ++nc;
+      } else if (t > 1 && t <= straight_s) {
+        ss += e2;
+        ++ns;
+      }
+    }
+    ASSERT_EQ(filter.predict(dt), Status::ok);
+    const Status st = filter.update(p + Vec2<double>(ptest::gaussian(1), ptest::gaussian(1)));
+    ASSERT_TRUE(st == Status::ok || st == Status::outlier) << k;
+  }
+  circle_rms = std::sqrt(sc / nc);
+  straight_rms = std::sqrt(ss / ns);
+}
+
+TEST(CartesianTurn, TheTurningImmFollowsACircleCloserThanTheConstantVelocityImm) {
+  // Paired over 20 seeds; 17 or more wins of 20 has one-sided sign-test p = 0.0013.
+  int circle_wins = 0, straight_near = 0;
+  double turn_c = 0, cv_c = 0, turn_s = 0, cv_s = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    ImmFilter<Ct> turning(turning_pair(30.0, 10.0), unit_noise());
+    ImmFilter<ConstantVelocity<double>> cv(manoeuvring_pair(30.0, 3000.0), unit_noise());
+    double tc = 0, ts = 0, cc = 0, cs = 0;
+    run_turn(turning, seed, 2.0, tc, ts);
+    run_turn(cv, seed, 2.0, cc, cs);
+    circle_wins += tc < cc;
+    straight_near += ts < 1.25 * cs;
+    turn_c += tc;
+    cv_c += cc;
+    turn_s += ts;
+    cv_s += cs;
+  }
+  EXPECT_GE(circle_wins, 17);
+  EXPECT_EQ(straight_near, 20);  // on the straight part within 25 % of the CV IMM, every seed
+  std::printf(
+      "one-frame forecast rms over 20 seeds [px]: circle: turning IMM %.2f, CV IMM %.2f; "
+      "straight: %.2f, %.2f\n",
+      turn_c / 20, cv_c / 20, turn_s / 20, cv_s / 20);
+}
+
+TEST(CartesianTurn, TheTurnModelHoldsTheCircleAndItsRate) {
+  ImmFilter<Ct> imm(turning_pair(30.0, 10.0), unit_noise());
+  double c = 0, s = 0;
+  run_turn(imm, 3, 2.0, c, s);
+  EXPECT_GT(imm.probability(1), 0.8);            // on the circle: the turning model
+  EXPECT_NEAR(imm.model_state(1)(4), 2.0, 0.3);  // its rate, 2 rad/s
+  EXPECT_NEAR(imm.velocity().norm(), 150, 10);   // the speed, px/s
+  EXPECT_NEAR(imm.probability(0) + imm.probability(1), 1.0, 1e-12);
+}
+
+TEST(CartesianTurn, RefusesBadParametersNamingThem) {
+  for (const double bad : {0.0, -1.0, std::nan("")}) {
+    try {
+      Ct ct(bad, 1);
+      ADD_FAILURE() << "accepted acceleration " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("CartesianTurn: acceleration"), std::string::npos);
+    }
+    try {
+      Ct ct(1, bad);
+      ADD_FAILURE() << "accepted turn_acceleration " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("CartesianTurn: turn_acceleration"), std::string::npos);
+    }
+  }
+}
+
+TEST(CartesianTurn, RunsInTheBankAndNeverGoesNonFinite) {
+  using Imm = ImmFilter<Ct>;
+  FeatureBank<Imm, 2> bank(turning_pair(30.0, 10.0), unit_noise());
+  Eigen::Matrix<double, 2, 2> z;
+  z << 0, 10, 0, 0;
+  const FeatureBank<Imm, 2>::Mask all{true, true};
+  for (int k = 0; k <= 10; ++k) {
+    EXPECT_EQ(bank.observe(k * 0.1, z, all), Status::ok);
+    z.row(0).array() += 5;  // 50 px/s
+  }
+  EXPECT_NEAR(bank.velocities()(0, 1), 50, 1);
+  // A still point (u = 0), then coasting until lost: finite throughout.
+  Imm f(turning_pair(30.0, 10.0), unit_noise());
+  (void)f.reset(Vec2<double>(5, 5));
+  for (int k = 0; k < 20; ++k) {
+    (void)f.predict(1.0 / 30);
+    (void)f.update(Vec2<double>(5, 5));
+  }
+  for (int k = 0; k < 2000; ++k) {
+    (void)f.predict(1.0 / 30);
+    ASSERT_TRUE(f.position().allFinite());
+    ASSERT_TRUE(f.velocity().allFinite());
+  }
+  EXPECT_EQ(f.update(Vec2<double>(6, 5)), Status::ok);  // coasted out: starts again here
+  EXPECT_TRUE(f.position().allFinite());
+}
+
+}  // namespace
