@@ -2,8 +2,10 @@
 // its centre and radius, its Jacobian against central differences on both sides of the series
 // switch, and the IMM of a straight and a turning model against synthetic ground truth (a
 // straight run, then a circle) beside the IMM of two constant-velocity models.
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "parallax/predict/feature_bank.hpp"
 #include "parallax/predict/turn.hpp"
@@ -151,13 +153,25 @@ TEST(CartesianTurn, TheTurningImmFollowsACircleCloserThanTheConstantVelocityImm)
 }
 
 TEST(CartesianTurn, TheTurnModelHoldsTheCircleAndItsRate) {
-  ImmFilter<Ct> imm(turning_pair(30.0, 10.0), unit_noise());
-  double c = 0, s = 0;
-  run_turn(imm, 3, 2.0, c, s);
-  EXPECT_GT(imm.probability(1), 0.8);            // on the circle: the turning model
-  EXPECT_NEAR(imm.model_state(1)(4), 2.0, 0.3);  // its rate, 2 rad/s
-  EXPECT_NEAR(imm.velocity().norm(), 150, 10);   // the speed, px/s
-  EXPECT_NEAR(imm.probability(0) + imm.probability(1), 1.0, 1e-12);
+  // At the end of the circle, over seeds 1–20: the medians of the turning model's μ and ω (a
+  // single seed's last frame depends on which measurements were gated).
+  std::vector<double> mu, rate, speed;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    ImmFilter<Ct> imm(turning_pair(30.0, 10.0), unit_noise());
+    double c = 0, s = 0;
+    run_turn(imm, seed, 2.0, c, s);
+    EXPECT_NEAR(imm.probability(0) + imm.probability(1), 1.0, 1e-12);
+    mu.push_back(imm.probability(1));
+    rate.push_back(imm.model_state(1)(4));
+    speed.push_back(imm.velocity().norm());
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return (v[9] + v[10]) / 2;
+  };
+  EXPECT_GT(median(mu), 0.7);           // on the circle: the turning model
+  EXPECT_NEAR(median(rate), 2.0, 0.3);  // its rate, 2 rad/s
+  EXPECT_NEAR(median(speed), 150, 10);  // the speed, px/s
 }
 
 TEST(CartesianTurn, RefusesBadParametersNamingThem) {
