@@ -46,6 +46,19 @@ Case default_case(Camera sensor) {
   return c;
 }
 
+namespace {
+/// The IMM options of `o` on case `k`: the quiet σ (both feeds), the manoeuvring σ, the sojourns
+/// of the turning IMM's regimes (`turning`) or of the CV IMM's, and the turn rate's σ.
+void apply_imm_options(const CaseOptions& o, bool turning, Case& k) {
+  if (o.imm_quiet > 0) k.imm_quiet_px = k.imm_quiet_px_from_pixels = o.imm_quiet;
+  if (o.imm_manoeuvre > 0) k.imm_manoeuvre_px = o.imm_manoeuvre;
+  double* sojourn = turning ? k.imm_turn_sojourn_s : k.imm_sojourn_s;
+  if (o.imm_sojourn[0] > 0) sojourn[0] = o.imm_sojourn[0];
+  if (o.imm_sojourn[1] > 0) sojourn[1] = o.imm_sojourn[1];
+  if (o.imm_turn > 0) k.imm_turn_rad = o.imm_turn;
+}
+}  // namespace
+
 std::vector<Case> make_cases(const std::vector<std::string>& sensors,
                              const std::vector<std::string>& predictors,
                              const std::vector<std::string>& laws, const CaseOptions& o) {
@@ -60,10 +73,7 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
         cases.push_back(p == "default" ? default_case(*sensor) : default_cv_case(*sensor));
         Case& k = cases.back();
         if (o.gain_per_rate >= 0) k.gain_per_frame_rate = o.gain_per_rate;
-        if (o.imm_quiet > 0) k.imm_quiet_px = k.imm_quiet_px_from_pixels = o.imm_quiet;
-        if (o.imm_sojourn[0] > 0) k.imm_turn_sojourn_s[0] = o.imm_sojourn[0];
-        if (o.imm_sojourn[1] > 0) k.imm_turn_sojourn_s[1] = o.imm_sojourn[1];
-        if (o.imm_turn > 0) k.imm_turn_rad = o.imm_turn;
+        apply_imm_options(o, true, k);
         continue;
       }
       // "ca", "imm" and "imm_turn" are the catch program's own banks (constant acceleration,
@@ -92,12 +102,7 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
           k.imm_quiet_px = k.kf_accel_px;
           if (turn) k.imm_quiet_px_from_pixels = k.kf_accel_px_from_pixels;
         }
-        if (o.imm_quiet > 0) k.imm_quiet_px = k.imm_quiet_px_from_pixels = o.imm_quiet;
-        if (o.imm_manoeuvre > 0) k.imm_manoeuvre_px = o.imm_manoeuvre;
-        double* sojourn = turn ? k.imm_turn_sojourn_s : k.imm_sojourn_s;
-        if (o.imm_sojourn[0] > 0) sojourn[0] = o.imm_sojourn[0];
-        if (o.imm_sojourn[1] > 0) sojourn[1] = o.imm_sojourn[1];
-        if (o.imm_turn > 0) k.imm_turn_rad = o.imm_turn;
+        apply_imm_options(o, turn, k);
         if (!imm || o.gain_per_rate >= 0) k.gain_per_frame_rate = std::max(0.0, o.gain_per_rate);
         cases.push_back(k);
       }
