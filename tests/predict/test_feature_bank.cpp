@@ -74,11 +74,56 @@ TEST(FeatureBank, OccludedPointsKeepBeingPredictedAndAreFlagged) {
   for (int k = 0; k < 5; ++k) step(some);
   EXPECT_TRUE(bank.lost(2));  // 13 frames > 10
   EXPECT_EQ(bank.tracked_count(), 6);
-  // It comes back: restarted at its new measurement, then tracked again.
+  // It comes back on its prediction: its track goes on, velocity and all.
+  step(all);
+  EXPECT_FALSE(bank.lost(2));
+  EXPECT_EQ(bank.point_status(2), Status::ok);
+  EXPECT_NEAR(bank.velocities()(0, 2), 30.0, 3.0);
   for (int k = 0; k < 30; ++k) step(all);
   EXPECT_FALSE(bank.lost(2));
   EXPECT_EQ(bank.frames_missing(2), 0);
   EXPECT_LT((bank.positions_at(t).col(2) - truth(t).col(2)).norm(), 2.0);
+}
+
+// A point lost for longer than max_missing_frames that comes back where its coasted filter
+// expects it continues its track: its velocity is known at once. One that comes back outside
+// the filter's gate (another blob, or the point moved otherwise) starts again there, at rest,
+// and says so (outlier). A restart at rest would give the servo's feed-forward one point
+// standing still for its first frames.
+TEST(FeatureBank, ALostPointBackOnItsPredictionContinuesItsTrack) {
+  for (const double jump : {0.0, 200.0}) {
+    Bank bank = make_bank(0);  // lost as soon as a frame misses it
+    Bank::Mask all, some;
+    all.fill(true);
+    some = all;
+    some[4] = false;
+    double t = 0;
+    bank.observe(t, truth(t), all);
+    for (int k = 0; k < 60; ++k) {
+      t += 1.0 / 30;
+      bank.observe(t, truth(t), all);
+    }
+    for (int k = 0; k < 15; ++k) {  // half a second unseen
+      t += 1.0 / 30;
+      bank.observe(t, truth(t), some);
+      EXPECT_TRUE(bank.lost(4));
+    }
+    t += 1.0 / 30;
+    Bank::ImagePoints z = truth(t);
+    z(0, 4) += jump;
+    ASSERT_EQ(bank.observe(t, z, all), Status::ok);
+    EXPECT_FALSE(bank.lost(4));
+    if (jump == 0) {
+      EXPECT_EQ(bank.point_status(4), Status::ok);
+      EXPECT_NEAR(bank.velocities()(0, 4), 30.0, 1.0);
+      EXPECT_NEAR(bank.velocities()(1, 4), -20.0, 1.0);
+      EXPECT_EQ(bank.filter(4).reinitializations(), 0);
+    } else {
+      EXPECT_EQ(bank.point_status(4), Status::outlier);
+      EXPECT_EQ(bank.velocities().col(4), Eigen::Vector2d::Zero());
+      EXPECT_EQ(bank.positions_at(t).col(4), z.col(4));
+    }
+  }
 }
 
 TEST(FeatureBank, RejectsFramesOutOfOrderAndNonFiniteInput) {

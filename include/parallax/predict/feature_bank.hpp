@@ -2,7 +2,8 @@
 /// A bank of identical per-point predictors for the N image points of a target (N points for
 /// mono, 2N for a stereo pair), updated at the camera rate with variable dt and queried at
 /// any time ahead — to compensate the vision latency and to run the controller faster than
-/// the camera. Points missing from a frame (occlusion) keep being predicted and are flagged.
+/// the camera. Points missing from a frame (occlusion) keep being predicted and are flagged;
+/// one that comes back within its filter's gate of that prediction continues its track.
 #pragma once
 
 #include <array>
@@ -49,9 +50,11 @@ class FeatureBank {
       if (valid[i] && filters_[i].reset(z) == Status::ok) {
         missing_[i] = 0;
         status_[i] = Status::ok;
+        bridged_[i] = true;
       } else {
         missing_[i] = max_missing_ + 1;
         status_[i] = Status::degenerate;
+        bridged_[i] = false;
       }
     }
     return Status::ok;
@@ -78,7 +81,10 @@ class FeatureBank {
       Status gap = Status::ok;
       if (advance) {
         const Status ps = filters_[i].predict(dt, Vec2<S>(ego.col(i)));
-        if (ps != Status::ok) status_[i] = ps;
+        if (ps != Status::ok) {
+          status_[i] = ps;
+          bridged_[i] = false;  // not propagated to now: its prediction is of another time
+        }
         // Not propagated (a gap beyond max_dt, a step that would overflow): what it holds is
         // of another time, so the point starts again at its next measurement.
         if (ps != Status::ok && ps != Status::stale_input) {
@@ -92,11 +98,21 @@ class FeatureBank {
         status_[i] = valid[i] ? Status::non_finite_input : Status::stale_input;
         continue;
       }
-      if (missing_[i] > max_missing_) {  // lost (or never seen): start again here
+      if (missing_[i] > max_missing_) {  // lost (or never seen)
+        // Propagated all along and back within the gate of its prediction: the same point,
+        // and its velocity holds what the frames before the gap said. A restart would begin
+        // it at rest and give the servo a wrong feed-forward for its first frames.
+        const Status resumed = bridged_[i] ? filters_[i].update(zi) : Status::ok;
+        if (bridged_[i] && resumed == Status::ok) {
+          status_[i] = Status::ok;
+          missing_[i] = 0;
+          continue;
+        }
         filters_[i].reset(zi);
-        // Restarted because the gap could not be bridged: say so (the point holds the
-        // measurement, its velocity is lost), not ok.
-        status_[i] = gap;
+        // Restarted because the gap could not be bridged, or the point came back outside the
+        // gate: say so (the point holds the measurement, its velocity is lost).
+        status_[i] = gap != Status::ok ? gap : resumed;
+        bridged_[i] = true;
         missing_[i] = 0;
         continue;
       } else {
@@ -130,7 +146,8 @@ class FeatureBank {
   int frames_missing(int i) const noexcept { return missing_[i]; }
   /// True when point i was not measured in the last frame (occluded, invalid or an outlier).
   bool missing(int i) const noexcept { return missing_[i] > 0; }
-  /// True when point i has been missing for more than `max_missing_frames`.
+  /// True when point i has been missing for more than `max_missing_frames` (still predicted;
+  /// its next measurement continues the track if it lies within the filter's gate).
   bool lost(int i) const noexcept { return missing_[i] > max_missing_; }
   /// How many points are not lost.
   int tracked_count() const noexcept {
@@ -139,8 +156,9 @@ class FeatureBank {
     return n;
   }
   /// The outcome of point i in the last frame: ok, the update's status, stale_input (not
-  /// measured), non_finite_input, or the prediction's failure (invalid_argument for a gap
-  /// beyond `max_dt`) when the point had to start again from its measurement.
+  /// measured), non_finite_input, or, when a lost point had to start again from its
+  /// measurement, the prediction's failure (invalid_argument for a gap beyond `max_dt`) or
+  /// the refused update (outlier: it came back outside the gate of its prediction).
   Status point_status(int i) const noexcept { return status_[i]; }
   const F& filter(int i) const noexcept { return filters_[i]; }
 
@@ -148,6 +166,7 @@ class FeatureBank {
   std::array<F, N> filters_;
   std::array<int, N> missing_;
   std::array<Status, N> status_;
+  std::array<bool, N> bridged_{};  ///< propagated to the bank's time since its last start
   int max_missing_;
   S time_ = S(0);
   bool started_ = false;
