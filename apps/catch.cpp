@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   cli.flag("--vary-camera", &vary_camera,
            "draw the frame rate from 15/30/60 Hz and the latency from 0-3 frames with jitter "
            "(default: 30 Hz, one frame)");
-  double frame_rate = 0, noise_max = -1;
+  double frame_rate = 0, noise_max = -1, occlusion = -1;
   int latency_frames = -1;
   cli.number("--frame-rate", &frame_rate, "[0, 1000]", "Hz",
              "every camera at this rate (0: 30 Hz, or drawn with --vary-camera)");
@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
               "every camera this many frames late, no jitter (-1: 1, or drawn with --vary-camera)");
   cli.number("--noise-max", &noise_max, "[-1, 100]", "px",
              "exact feed: pixel noise sigma drawn in [0, PX] (-1: 0.5)");
+  cli.number("--occlusion", &occlusion, "[-1, 1]", "",
+             "the probability that a scenario hides one marker for 0.3-1.0 s (-1: 0.25)");
   bool no_ego = false;
   double jerk = 0, gain_per_rate = -1;
   cli.number("--gain-per-rate", &gain_per_rate, "[-1, 100]", "",
@@ -182,6 +184,7 @@ int main(int argc, char** argv) {
     plan.space.jitter_max_frames = 0;
   }
   if (noise_max >= 0) plan.space.noise_px_max = noise_max;
+  if (occlusion >= 0) plan.space.occlusion_probability = occlusion;
   {
     const auto slash = shard.find('/');
     char* e1 = nullptr;

@@ -32,6 +32,9 @@ Case default_cv_case(Camera sensor) {
   c.gain = sensor == Camera::mono ? 3 : 6;
   c.gain_per_frame_rate = 0.2;  // λ ≤ 0.2 × frame rate: 3 s⁻¹ at 15 Hz
   c.integrate_ego_motion = true;
+  // A point the cameras miss leaves e and L̂ at once: acting on its prediction while it is
+  // hidden drifts the arm with the prediction's error (docs/catching.md, failure class 8).
+  c.max_missing_frames = 0;
   return c;
 }
 
@@ -181,6 +184,47 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
+bool grasp_within_reach(const sim::Scenario& sc, const sim::ArmModel& arm_model, double half_width,
+                        double margin_rad) {
+  using Joints = sim::ArmModel::Joints;
+  const auto& arm = arm_model.arm;
+  const Pose<double> w_T_grasp0 = arm.forward(arm_model.q0) * arm_model.flange_T_sensor *
+                                  sc.sensor_T_target0 * sc.target_T_grasp;
+  // Newton steps on the sensor's pose error, each joint step by damped least squares (the
+  // loop's own mapping); a step out of the position limits is a failure.
+  const auto solve = [&](const Vec3<double>& at, Joints& q) {
+    for (int it = 0; it < 100; ++it) {
+      const Pose<double> w_T_s = arm.forward(q) * arm_model.flange_T_sensor;
+      const Mat3<double> s_R_w = w_T_s.linear().transpose();
+      const Eigen::AngleAxisd turn(s_R_w * w_T_grasp0.linear());
+      Twist<double> v;
+      v << s_R_w * (w_T_grasp0.translation() + at - w_T_s.translation()),
+          turn.angle() * turn.axis();
+      if (v.norm() < 1e-6) return true;
+      Joints qd;
+      if (robot::twist_to_joints(arm, q, arm_model.flange_T_sensor, v, arm_model.dls, qd) !=
+          Status::ok)
+        return false;
+      q += qd;
+    }
+    return false;
+  };
+  const auto clear = [&](const Joints& q) {
+    return ((q - arm.lower()).array() >= margin_rad).all() &&
+           ((arm.upper() - q).array() >= margin_rad).all();
+  };
+  Joints centre = arm_model.q0;
+  if (!solve(Vec3<double>::Zero(), centre) || !clear(centre)) return false;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b) {
+      if (a == 0 && b == 0) continue;
+      Joints q = centre;  // walked out from the centre, as the arm follows the target
+      for (int k = 1; k <= 10; ++k)
+        if (!solve(Vec3<double>(a, b, 0) * (half_width * k / 10), q) || !clear(q)) return false;
+    }
+  return true;
+}
+
 sim::ScenarioDraw scenario_draw(const Plan& plan, int i) {
   const unsigned seed = plan.seed_base + static_cast<unsigned>(i);
   sim::ScenarioDraw d = sim::draw(plan.space, seed);
@@ -189,22 +233,28 @@ sim::ScenarioDraw scenario_draw(const Plan& plan, int i) {
     const thesis::PixelSetup px = pixel_setup_of(d);
     const thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
     const sim::CameraModel cam = thesis::pixel_camera(px, d.seed);
+    bool fits = false;
     try {
-      (void)thesis::pixel_scenario(thesis::Task::moving, px, setup, cam, arm, d.seed);
-      return d;
+      const sim::Scenario sc =
+          thesis::pixel_scenario(thesis::Task::moving, px, setup, cam, arm, d.seed);
+      // A recorded trajectory goes where it goes; a drawn path must stay where the arm can
+      // hold the grasp pose, or the run tests the arm's reach and not the servo.
+      fits = plan.trajectory || grasp_within_reach(sc, arm, plan.space.half_width);
     } catch (const std::invalid_argument&) {
-      // Some sensor does not see every marker at this start: draw the start pose again.
-      const sim::ScenarioDraw again =
-          sim::draw(plan.space, seed + 7919u * static_cast<unsigned>(k));
-      d.start_distance_m = again.start_distance_m;
-      d.start_x_m = again.start_x_m;
-      d.start_y_m = again.start_y_m;
-      d.start_roll_deg = again.start_roll_deg;
-      d.start_tilt_deg = again.start_tilt_deg;
+      // Some sensor does not see every marker at this start.
     }
+    if (fits) return d;
+    // Draw the start pose again.
+    const sim::ScenarioDraw again = sim::draw(plan.space, seed + 7919u * static_cast<unsigned>(k));
+    d.start_distance_m = again.start_distance_m;
+    d.start_x_m = again.start_x_m;
+    d.start_y_m = again.start_y_m;
+    d.start_roll_deg = again.start_roll_deg;
+    d.start_tilt_deg = again.start_tilt_deg;
   }
   throw std::invalid_argument(
-      "parallax_catch: no start pose of the scenario space lets every sensor see every marker");
+      "parallax_catch: no start pose of the scenario space lets every sensor see every marker "
+      "with the whole path square within the arm's reach");
 }
 
 RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, const Case& c,

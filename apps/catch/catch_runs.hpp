@@ -88,6 +88,14 @@ thesis::ThesisRun run_imm_turn(const Case& c, const sim::Scenario& sc,
 /// images, whose detector is far more precise than the exact feed's 0–0.5 px noise.
 /// docs/catching.md gives the sweeps they were chosen from and their checks on other seeds.
 Case default_case(Camera sensor);
+
+/// Whether the arm can hold the grasp pose of `sc` wherever a drawn path can take the target:
+/// at the centre, the corners and the side midpoints of the square of `half_width` [m] around
+/// its start in the base's x–y plane, each reached by small steps from the start configuration
+/// (the corners walked out from the centre), every joint at least `margin_rad` from its
+/// position limits. `scenario_draw` draws the start pose again until it holds.
+bool grasp_within_reach(const sim::Scenario& sc, const sim::ArmModel& arm, double half_width,
+                        double margin_rad = 0.05);
 /// The default configuration before the turning IMM ("default_cv"): the same with one
 /// constant-velocity KF per point in place of the IMM.
 Case default_cv_case(Camera sensor);

@@ -91,6 +91,39 @@ TEST(Catch, RecordedTrajectoryFileDrivesAGrasp) {
   std::remove(file.c_str());
 }
 
+// The reach check on the thesis arm: a target 35 cm ahead with the grasp 20 cm from it is
+// within reach over the whole ±10 cm path square; the same target 35 cm farther is not, nor is
+// the near one when every joint must keep 1 rad from its limits.
+TEST(Catch, TheReachCheckTellsAReachableSceneFromOneBeyondTheArm) {
+  const sim::ArmModel arm;
+  sim::Scenario sc;
+  sc.sensor_T_target0 = Pose<double>::Identity();
+  sc.sensor_T_target0.translation() = Vec3<double>(0, 0, 0.35);
+  sc.target_T_grasp = Pose<double>::Identity();
+  sc.target_T_grasp.translation() = Vec3<double>(0, 0, -0.2);
+  EXPECT_TRUE(grasp_within_reach(sc, arm, 0.1));
+  EXPECT_FALSE(grasp_within_reach(sc, arm, 0.1, 1.0));
+  sim::Scenario far = sc;
+  far.sensor_T_target0.translation().z() = 0.7;
+  EXPECT_FALSE(grasp_within_reach(far, arm, 0.1));
+}
+
+// Every drawn scene passes it: scenario_draw draws the start pose again where the path square
+// leaves the reach, and some of the first 100 seeds need that.
+TEST(Catch, DrawnScenesStayWithinTheArmsReach) {
+  Plan plan;
+  int redrawn = 0;
+  for (int i = 0; i < 100; ++i) {
+    const sim::ScenarioDraw first = sim::draw(plan.space, plan.seed_base + i);
+    const sim::ScenarioDraw d = scenario_draw(plan, i);
+    if (d.start_distance_m != first.start_distance_m) ++redrawn;
+    EXPECT_EQ(d.path, first.path);  // only the start pose is drawn again
+    EXPECT_EQ(d.speed_mps, first.speed_mps);
+  }
+  EXPECT_GT(redrawn, 0);
+  EXPECT_LT(redrawn, 50);
+}
+
 TEST(Catch, MergeRefusesMissingAndOverlappingShards) {
   namespace fs = std::filesystem;
   const fs::path root = fs::path(::testing::TempDir()) / "parallax_catch_merge";
