@@ -98,6 +98,65 @@ TEST(ServoPartial, StereoPointSeenByOneCameraOnlyIsLeftOut) {
   EXPECT_LT((v4 - v3).norm(), 1e-10 * v3.norm());
 }
 
+// prefer_measured_points: with a KF bank, a point missing from the last frame (predicted,
+// not yet lost) is left out while min_points others were measured; the twist is then the
+// one without it. With two of four missing and min_points 3, the predictions stand in.
+TEST(ServoPartial, PreferMeasuredPointsLeavesAPredictedPointOutWhileEnoughAreMeasured) {
+  using Kf = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>;
+  using Mono4Kf = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed, interaction::Current, Kf,
+                               control::Proportional, pinv::DampedLeastSquares>;
+  const Points<double, 4> pts = ptest::square_target();
+  const Pose<double> goal = ptest::view(0.3, 0.0, 0.0, 0.0);
+  const Eigen::Matrix<double, 8, 1> sd = ptest::mono_features(goal, pts);
+  const Pose<double> now = ptest::view(0.5, 0.3, 0.02, -0.01, 0.1);
+  const Eigen::Matrix<double, 8, 1> s = ptest::mono_features(now, pts);
+  const auto run = [&](bool prefer, const std::array<bool, 4>& last, Twist<double>& v) {
+    Mono4Kf::Config c;
+    c.depth.z = 0.4;
+    c.desired = sd;
+    c.min_points = 3;
+    c.prefer_measured_points = prefer;
+    c.pinv = pinv::DampedLeastSquares(0.0);
+    c.predictor.config.measurement_sigma = 1e-3;  // the filters sit on the still points
+    c.predictor.ego_motion = false;
+    Mono4Kf servo(c);
+    const std::array<bool, 4> all = {true, true, true, true};
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(servo.observe(0.1 * k, s, all), Status::ok);
+    Eigen::Matrix<double, 8, 1> moved = s;
+    for (int i = 0; i < 4; ++i)
+      if (!last[i]) moved.segment<2>(2 * i) += Eigen::Vector2d(0.05, -0.03);  // would be wrong
+    EXPECT_EQ(servo.observe(0.5, moved, last), Status::ok);
+    const Status st = servo.update(0.5, v);
+    return std::make_pair(st, servo.state().interaction);
+  };
+  const std::array<bool, 4> one_missing = {true, true, false, true};
+  Twist<double> v_prefer, v_all, v_three;
+  const auto [st_p, l_p] = run(true, one_missing, v_prefer);
+  const auto [st_a, l_a] = run(false, one_missing, v_all);
+  ASSERT_EQ(st_p, Status::ok);
+  ASSERT_EQ(st_a, Status::ok);
+  EXPECT_EQ(l_p.middleRows<2>(4).norm(), 0.0);  // left out
+  EXPECT_GT(l_a.middleRows<2>(4).norm(), 0.1);  // its prediction used
+  // Left out, the twist is the 3-point servo's on the measured three.
+  Mono3::Config c3;
+  c3.depth.z = 0.4;
+  c3.pinv = pinv::DampedLeastSquares(0.0);
+  const int keep[3] = {0, 1, 3};
+  c3.desired = pick<2, 4>(sd, keep);
+  Mono3 servo3(c3);
+  ASSERT_EQ(servo3.observe(0.0, pick<2, 4>(s, keep)), Status::ok);
+  ASSERT_EQ(servo3.update(0.0, v_three), Status::ok);
+  EXPECT_LT((v_prefer - v_three).norm(), 1e-6 * v_three.norm());
+  EXPECT_GT((v_all - v_three).norm(), 1e-4 * v_three.norm());
+  // Two missing: only two measured, fewer than min_points: the predictions stand in.
+  const std::array<bool, 4> two_missing = {true, false, false, true};
+  Twist<double> v2;
+  const auto [st_2, l_2] = run(true, two_missing, v2);
+  ASSERT_EQ(st_2, Status::ok);
+  EXPECT_GT(l_2.middleRows<2>(2).norm(), 0.1);
+  EXPECT_GT(l_2.middleRows<2>(4).norm(), 0.1);
+}
+
 TEST(ServoPartial, FewerThanMinPointsStopsAndTheDefaultStopsOnAnyLoss) {
   const Points<double, 4> pts = ptest::square_target();
   const auto s = ptest::mono_features(ptest::view(0.5, 0.1, 0, 0), pts);

@@ -22,6 +22,17 @@
 
 namespace parallax::servo {
 
+namespace detail {
+/// Whether a predictor runtime says which points it did not measure in the last frame
+/// (`missing(i)`, as `predict::FeatureBank`); one that does not has every point not lost
+/// measured.
+template <class P, class = void>
+struct HasMissing : std::false_type {};
+template <class P>
+struct HasMissing<P, std::void_t<decltype(std::declval<const P&>().missing(0))>> : std::true_type {
+};
+}  // namespace detail
+
 /// What the host computed in its last `update`, for callers that log, plot or add terms.
 /// M rows of s; K rows of the measurement (K = M for image points).
 template <class S, int M, int K = M>
@@ -103,6 +114,12 @@ class Servo {
     /// lost points are left out of e and L̂ (the thesis keeps "at least 3 feature points in
     /// view", §4.2.2). In [min(3, N), N]; the default N stops as soon as any point is lost.
     int min_points = Features::kGroups;
+    /// true: while at least `min_points` points were measured in the last frame, a point
+    /// the predictor is only predicting (missing, not yet lost) is left out of e and L̂ too;
+    /// predictions stand in only to keep `min_points` points. A hidden point's prediction
+    /// drifts when the target changes its motion, and the servo would follow the drift.
+    /// false: every point not lost is used, predicted or measured.
+    bool prefer_measured_points = false;
     /// The largest |normalized coordinate| of a measured image point the servo acts on (100:
     /// 89.4° off the optical axis, beyond any lens). A larger one — e.g. x = 1e100, finite,
     /// whose L̂ spans 200 decades — gives outside_image and a zero twist instead of a
@@ -180,11 +197,23 @@ class Servo {
         t_now < last_capture_ - S(config_.stale_timeout)) {
       return fail(Status::stale_input, twist);
     }
-    int n_used = 0;
+    int n_used = 0, n_measured = 0;
+    GroupMask measured{};
     for (int i = 0; i < kPoints; ++i) {
       used_[i] = true;
-      for (int j = 0; j < kCameras; ++j) used_[i] = used_[i] && !predictor_.lost(kCameras * i + j);
+      measured[i] = true;
+      for (int j = 0; j < kCameras; ++j) {
+        used_[i] = used_[i] && !predictor_.lost(kCameras * i + j);
+        if constexpr (detail::HasMissing<PredictorRuntime>::value)
+          measured[i] = measured[i] && !predictor_.missing(kCameras * i + j);
+      }
+      measured[i] = measured[i] && used_[i];
       n_used += used_[i] ? 1 : 0;
+      n_measured += measured[i] ? 1 : 0;
+    }
+    if (config_.prefer_measured_points && n_measured < n_used && n_measured >= config_.min_points) {
+      used_ = measured;
+      n_used = n_measured;
     }
     if (n_used < config_.min_points) return fail(Status::degenerate, twist);
     const ImagePoints p = predictor_.positions_at(t_now, ego_over(t_now));
