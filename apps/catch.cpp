@@ -160,6 +160,9 @@ int main(int argc, char** argv) {
               "case's own)");
   cli.integer("--integrate-ego", &plan.integrate_ego_motion, "[-1, 1]",
               "latency compensation by the executed motion: 1 on, 0 off, -1 the case's own");
+  cli.integer("--prefer-measured", &plan.prefer_measured_points, "[-1, 1]",
+              "leave a point missing from the last frame out while 3 others were measured: 1 "
+              "on, 0 off, -1 the case's own");
   cli.integer("--jobs", &jobs, "[0, 256]", "worker threads (0: one per core)");
   cli.integer("--trace", &trace_scenario, "[-1, 1000000]",
               "also write DIR/trace_<scenario>_<sensor>_<predictor>_<law>.csv of this scenario "

@@ -32,9 +32,10 @@ Case default_cv_case(Camera sensor) {
   c.gain = sensor == Camera::mono ? 3 : 6;
   c.gain_per_frame_rate = 0.2;  // λ ≤ 0.2 × frame rate: 3 s⁻¹ at 15 Hz
   c.integrate_ego_motion = true;
-  // A point the cameras miss leaves e and L̂ at once: acting on its prediction while it is
-  // hidden drifts the arm with the prediction's error (docs/catching.md, failure class 8).
-  c.max_missing_frames = 0;
+  // A point the cameras miss leaves e and L̂ at once while 3 others are seen: acting on its
+  // prediction while it is hidden drifts the arm with the prediction's error
+  // (docs/catching.md, failure class 8). Below 3, the predictions carry the servo on.
+  c.prefer_measured_points = true;
   return c;
 }
 
@@ -277,6 +278,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   if (!plan.ego_motion) setup.ego_motion = false;
   setup.integrate_ego_motion =
       plan.integrate_ego_motion < 0 ? c.integrate_ego_motion : plan.integrate_ego_motion == 1;
+  setup.prefer_measured_points =
+      plan.prefer_measured_points < 0 ? c.prefer_measured_points : plan.prefer_measured_points == 1;
   // The features' age just before a frame arrives is the latency, its jitter and a frame
   // period (two, if one is dropped): the servo waits that long, with a frame of margin, before
   // it calls them stale (the servo's own 0.25 s stops a 15 Hz camera with 3 frames of

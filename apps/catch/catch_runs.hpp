@@ -39,6 +39,9 @@ struct Case {
   /// slower loop).
   double gain_per_frame_rate = 0;
   int max_missing_frames = -1;  ///< the bank's (−1: the setting's, 15)
+  /// The servo's `prefer_measured_points`: a point missing from the last frame is left out
+  /// while 3 others were measured, and predicted in only below that.
+  bool prefer_measured_points = false;
   /// The filters' measurement σ [px] (R = σ² I; 0: the setting's, 5 px as the thesis's R = 25).
   double measurement_sigma_px = 0;
   /// Instead of `predictor`, a bank the thesis application does not have (`OwnBank`).
@@ -140,6 +143,9 @@ struct Plan {
   /// The servo's latency compensation by the executed motion (`integrate_ego_motion`):
   /// 1 on, 0 off, −1 the case's own (on for the default configuration).
   int integrate_ego_motion = -1;
+  /// The servo's `prefer_measured_points`: 1 on, 0 off, −1 the case's own (on for the
+  /// defaults).
+  int prefer_measured_points = -1;
   int max_missing_frames = -1;      ///< overrides every case's (−1: none)
   double measurement_sigma_px = 0;  ///< overrides every case's filter σ [px] (0: none)
   /// The simulated arm's joint speed limit [rad/s] on every joint and acceleration limit

@@ -31,8 +31,7 @@ predict::Bank<F> make_bank(const typename F::Model& model, const PredictorTuning
 template <class Features, class Depth, class Pred, class Law>
 ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const Depth& depth,
                   const Pred& pred, const Law& law, const CameraModel& cam, const ArmModel& arm,
-                  bool keep_trace, int trace_every, double stale_timeout,
-                  bool integrate_ego_motion) {
+                  bool keep_trace, int trace_every, const ThesisSetup& setup) {
   // Constant-damping DLS (μ = 0.01), the policy docs/results.md was measured with.
   using ServoT =
       servo::Servo<Features, Depth, interaction::Current, Pred, Law, pinv::DampedLeastSquares>;
@@ -43,8 +42,9 @@ ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const 
   cfg.law = law;
   cfg.desired = desired_features<ServoT>(cfg, cam, sc);
   cfg.min_points = 3;  // the thesis goes on with "at least 3 feature points in view" (§4.2.2)
-  cfg.stale_timeout = stale_timeout;
-  cfg.integrate_ego_motion = integrate_ego_motion;
+  cfg.stale_timeout = setup.stale_timeout;
+  cfg.integrate_ego_motion = setup.integrate_ego_motion;
+  cfg.prefer_measured_points = setup.prefer_measured_points;
   ServoT servo(cfg);
   ThesisRun run;
   run.camera = c;
@@ -66,14 +66,14 @@ ThesisRun run_with(Camera c, Task task, const Scenario& sc, const Pred& pred, co
     depth::Fixed d;
     d.z = setup.mono_depth > 0 ? setup.mono_depth : desired_depth(sc);
     ThesisRun r = run_one(c, sc, servo::MonoPoints<double, 4>{}, d, pred, law, cam, arm, keep_trace,
-                          trace_every, setup.stale_timeout, setup.integrate_ego_motion);
+                          trace_every, setup);
     r.depth_m = d.z;
     return r;
   }
   servo::StereoPoints<double, 4> f;
   f.rig = rig_for(c, setup, task);
   return run_one(c, sc, f, depth::Triangulated{}, pred, law, cam, arm, keep_trace, trace_every,
-                 setup.stale_timeout, setup.integrate_ego_motion);
+                 setup);
 }
 
 }  // namespace detail

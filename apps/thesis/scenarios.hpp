@@ -98,6 +98,8 @@ struct ThesisSetup {
   double stale_timeout = 0.25;
   /// The servo's `integrate_ego_motion` (latency compensation by the executed motion).
   bool integrate_ego_motion = false;
+  /// The servo's `prefer_measured_points` (a predicted point left out while 3 are measured).
+  bool prefer_measured_points = false;
 };
 
 /// Which rig a task uses.
