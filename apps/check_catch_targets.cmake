@@ -1,7 +1,7 @@
 # The catch targets this servo meets, asserted on 200 scenarios per stereo rig (seeds 1-200,
 # target speeds 0-5 cm/s, exact projections + noise, 30 Hz, one frame of latency; the default
 # configuration). Measured at this size: 200/200 grasps per rig, tracking error median of the
-# runs' p50 0.56 px, p95 over the runs' p95 3.7 px (docs/catching.md).
+# runs' p50 0.55 px, p95 over the runs' p95 3.7-3.8 px (docs/catching.md).
 # - grasps >= 196/200: the threshold is 4 below the measured count. If the true rate were
 #   99.5 %, 5 or more misses in 200 have probability 0.0036 (binomial), so the test fails
 #   by chance that rarely; a servo change that costs 2 % of the grasps fails it.
@@ -10,7 +10,8 @@
 # With -DFROM_PIXELS=ON -DSCENARIOS=16 -DMIN_GRASPED=15: the same from rendered images on 16
 # scenarios a rig (the default from images; measured 16/16 a rig, tracking p50 0.06 px and
 # p95 0.6-0.7 px). 15/16: for a true rate of 99.5 %, 2 or more misses in 16 have probability
-# 0.0028.
+# 0.0028. From images the feature error target is asserted too: the 95th percentile over the
+# runs of their feature p95 <= 5 px (measured 2.9 and 3.1 px at this size).
 if(NOT DEFINED SCENARIOS)
   set(SCENARIOS 200)
 endif()
@@ -33,13 +34,14 @@ foreach(rig parallel verged)
   foreach(line IN LISTS lines)
     # sensor,predictor,law,speed_band,runs,grasped,grasp_rate,ci_low,ci_high,track_p50_px,
     # track_p95_px,feature_p95_px,misses,misses_reported_ok
-    if(line MATCHES "^${rig},default,[a-z_]+,all,([0-9]+),([0-9]+),[^,]+,[^,]+,[^,]+,([^,]+),([^,]+),[^,]+,([0-9]+),([0-9]+)$")
+    if(line MATCHES "^${rig},default,[a-z_]+,all,([0-9]+),([0-9]+),[^,]+,[^,]+,[^,]+,([^,]+),([^,]+),([^,]+),([0-9]+),([0-9]+)$")
       set(found TRUE)
       set(runs ${CMAKE_MATCH_1})
       set(grasped ${CMAKE_MATCH_2})
       set(p50 ${CMAKE_MATCH_3})
       set(p95 ${CMAKE_MATCH_4})
-      set(misses_ok ${CMAKE_MATCH_6})
+      set(feature_p95 ${CMAKE_MATCH_5})
+      set(misses_ok ${CMAKE_MATCH_7})
       if(NOT runs EQUAL SCENARIOS OR grasped LESS MIN_GRASPED)
         message(FATAL_ERROR
                 "${rig}: ${grasped}/${runs} grasps, the target is >= ${MIN_GRASPED}/${SCENARIOS}")
@@ -50,10 +52,14 @@ foreach(rig parallel verged)
       if(p95 GREATER 5)
         message(FATAL_ERROR "${rig}: tracking error p95 ${p95} px, the target is <= 5 px")
       endif()
+      if(FROM_PIXELS AND feature_p95 GREATER 5)
+        message(FATAL_ERROR "${rig}: feature error p95 ${feature_p95} px, the target is <= 5 px")
+      endif()
       if(NOT misses_ok EQUAL 0)
         message(FATAL_ERROR "${rig}: ${misses_ok} runs ended > 20 mm off with status ok")
       endif()
-      message(STATUS "${rig}: ${grasped}/${runs} grasps, tracking p50 ${p50} px, p95 ${p95} px")
+      message(STATUS "${rig}: ${grasped}/${runs} grasps, tracking p50 ${p50} px, p95 ${p95} px, "
+                     "feature p95 ${feature_p95} px")
     endif()
   endforeach()
   if(NOT found)
