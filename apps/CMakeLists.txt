@@ -101,11 +101,10 @@ if(PARALLAX_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_targets_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_targets.cmake)
   set_tests_properties(example_catch_targets PROPERTIES PROCESSORS 2)
-  # The same from rendered images, on 16 scenarios a rig (≈ 140 s of CPU).
+  # The same from rendered images, on 200 scenarios a rig (≈ 300 s of CPU).
   add_test(NAME example_catch_targets_pixels
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_targets_pixels_out -DFROM_PIXELS=ON
-                   -DSCENARIOS=16 -DMIN_GRASPED=15
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_targets.cmake)
   set_tests_properties(example_catch_targets_pixels PROPERTIES PROCESSORS 2)
   add_test(NAME example_stream_receive

@@ -1,17 +1,17 @@
 # The catch targets this servo meets, asserted on 200 scenarios per stereo rig (seeds 1-200,
-# target speeds 0-5 cm/s, exact projections + noise, 30 Hz, one frame of latency; the default
-# configuration). Measured at this size: 200/200 grasps per rig, tracking error median of the
-# runs' p50 0.55 px, p95 over the runs' p95 3.7-3.8 px (docs/catching.md).
+# target speeds 0-5 cm/s, 30 Hz, one frame of latency; the default configuration), from exact
+# projections + noise, or with -DFROM_PIXELS=ON from rendered images (the targets' own feed).
+# Measured at this size: 200/200 grasps per rig on both feeds; exact projections: tracking
+# error median of the runs' p50 0.55 px, p95 over the runs' p95 3.7-3.8 px; from images:
+# 0.062 px and 0.80 px, feature p95 4.74 px (parallel) and 4.68 px (verged)
+# (docs/catching.md).
 # - grasps >= 196/200: the threshold is 4 below the measured count. If the true rate were
 #   99.5 %, 5 or more misses in 200 have probability 0.0036 (binomial), so the test fails
 #   by chance that rarely; a servo change that costs 2 % of the grasps fails it.
 # - tracking error median of p50 <= 2 px and p95 <= 5 px (the targets), with no miss
 #   reported ok.
-# With -DFROM_PIXELS=ON -DSCENARIOS=16 -DMIN_GRASPED=15: the same from rendered images on 16
-# scenarios a rig (the default from images; measured 16/16 a rig, tracking p50 0.06 px and
-# p95 0.6-0.7 px). 15/16: for a true rate of 99.5 %, 2 or more misses in 16 have probability
-# 0.0028. From images the feature error target is asserted too: the 95th percentile over the
-# runs of their feature p95 <= 5 px (measured 2.9 and 3.1 px at this size).
+# - from images, the feature error target too: the 95th percentile over the runs of their
+#   feature p95 <= 5 px. The bound is the target itself, not a margin below a measured value.
 if(NOT DEFINED SCENARIOS)
   set(SCENARIOS 200)
 endif()

@@ -4,6 +4,7 @@
 // marker; noise, blur and an occluder do what they say.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -160,4 +161,94 @@ TEST(MarkerRenderer, NoiseHasTheStatedSigmaAndIsFreshEveryFrame) {
   EXPECT_NEAR(sum / n, 100.0, 0.05);
   // Rounding to integers adds 1/12 grey level² of variance.
   EXPECT_NEAR(std::sqrt(sq / n - 1.0 / 12), 6.0, 0.12);
+}
+
+namespace {
+
+/// The separable Gaussian of σ `s` (taps to ⌈3σ⌉, edges clamped) of one channel of `img`,
+/// over the whole image: the reference the renderer's blur around the discs is checked on.
+std::vector<double> whole_image_blur(const parallax::vision::Image& img, int ch, double s) {
+  const int r = static_cast<int>(std::ceil(3 * s)), w = img.width, h = img.height;
+  std::vector<double> k(static_cast<std::size_t>(2 * r + 1)), rows(std::size_t(w) * h),
+      out(rows.size());
+  double sum = 0;
+  for (int i = -r; i <= r; ++i) sum += k[std::size_t(i + r)] = std::exp(-0.5 * i * i / (s * s));
+  for (double& x : k) x /= sum;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double a = 0;
+      for (int i = -r; i <= r; ++i)
+        a += k[std::size_t(i + r)] * img.view().row(v)[3 * std::clamp(u + i, 0, w - 1) + ch];
+      rows[std::size_t(v) * w + u] = a;
+    }
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      double a = 0;
+      for (int i = -r; i <= r; ++i)
+        a += k[std::size_t(i + r)] * rows[std::size_t(std::clamp(v + i, 0, h - 1)) * w + u];
+      out[std::size_t(v) * w + u] = a;
+    }
+  return out;
+}
+
+/// The largest difference [grey levels] between `blurred` and the whole-image blur of `sharp`.
+double worst_against_whole_blur(const parallax::vision::Image& sharp,
+                                const parallax::vision::Image& blurred, double s) {
+  double worst = 0;
+  for (int ch = 0; ch < 3; ++ch) {
+    const std::vector<double> ref = whole_image_blur(sharp, ch, s);
+    for (std::size_t k = 0; k < ref.size(); ++k)
+      worst = std::max(worst, std::abs(ref[k] - blurred.pixels[3 * k + std::size_t(ch)]));
+  }
+  return worst;
+}
+
+}  // namespace
+
+// The renderer blurs only around what it drew (the background is blurred once): each frame
+// of a target moving across the image, with an occluder, is the whole-image blur of the
+// unblurred frame (to 1 grey level: the reference blurs the rounded frame), and the same
+// bytes as a renderer made for that one frame (nothing of the last frame stays behind).
+TEST(MarkerRenderer, ABlurredFrameIsTheWholeImageBlurAndKeepsNothingOfTheLastOne) {
+  const PinholeCamera<double> cam = PinholeCamera<double>::logitech_c270();
+  RenderConfig sharp;
+  sharp.occluder_u0 = 300;
+  sharp.occluder_u1 = 340;
+  sharp.occluder_v0 = 200;
+  sharp.occluder_v1 = 260;
+  RenderConfig blurred = sharp;
+  blurred.blur_sigma_px = 1.7;
+  MarkerRenderer a(cam.width, cam.height, sharp), b(cam.width, cam.height, blurred);
+  Image ia(cam.width, cam.height, PixelFormat::rgb8), ib(cam.width, cam.height, PixelFormat::rgb8),
+      fresh(cam.width, cam.height, PixelFormat::rgb8);
+  std::vector<RenderedMarker> drawn;
+  int far_from_background = 0;
+  for (int frame = 0; frame < 6; ++frame) {
+    Pose<double> pose = Pose<double>::Identity();
+    pose.translation() = Vec3<double>(-0.05 + 0.02 * frame, 0.02 * (frame % 3 - 1), 0.25);
+    const std::vector<Marker> markers = square_markers(0.06, 0.006 + 0.002 * frame);
+    a.render(cam, pose, markers, ia);
+    b.render(cam, pose, markers, ib, &drawn);
+    MarkerRenderer once(cam.width, cam.height, blurred);
+    once.render(cam, pose, markers, fresh);
+    EXPECT_EQ(ib.pixels, fresh.pixels) << "frame " << frame;
+    EXPECT_LE(worst_against_whole_blur(ia, ib, blurred.blur_sigma_px), 1.0) << "frame " << frame;
+    for (const RenderedMarker& m : drawn) far_from_background += m.visible;
+  }
+  EXPECT_EQ(far_from_background, 24);  // every disc was in the image: the test saw them
+  // On a flat white background the occluder's frame has whole grey levels before the blur, so
+  // the reference is exact and each pixel is it rounded (to 0.5): a blur cut short by one tap
+  // around the occluder (0.0044 of 195 grey levels) would fail this.
+  RenderConfig flat = blurred;
+  flat.texture = 0;
+  flat.background = 255;
+  flat.blur_sigma_px = 1.0;
+  RenderConfig flat_sharp = flat;
+  flat_sharp.blur_sigma_px = 0;
+  MarkerRenderer c(cam.width, cam.height, flat), d(cam.width, cam.height, flat_sharp);
+  c.render(cam, Pose<double>::Identity(), {}, ib);
+  d.render(cam, Pose<double>::Identity(), {}, ia);
+  const double worst = worst_against_whole_blur(ia, ib, flat.blur_sigma_px);
+  EXPECT_LE(worst, 0.5 + 1e-9);
+  EXPECT_GT(worst, 0.1);  // the blur made fractions: the rounding bound was tested
 }

@@ -263,3 +263,62 @@ TEST(MarkerDetector, BadViewsAndTooManyLabelsGiveAStatusAndNoMarker) {
 }
 
 }  // namespace
+
+// The HSV detector skips the pixels that fail every colour's floors eight at a time: a red
+// run that starts at the first column or ends at the last, in rows of every width from 1 to
+// 40, is found whole; and on images of random pixels, none touching another, a colour is
+// found exactly when its own test (ColorTest) passes some pixel.
+TEST(MarkerDetector, TheHsvScreenSkipsNoMarkerPixelAtAnyRowWidth) {
+  for (int w = 1; w <= 40; ++w)
+    for (int len : {1, 3, 9}) {
+      if (len > w) continue;
+      for (bool at_end : {false, true}) {
+        Image img(w, 3, PixelFormat::rgb8, 120);
+        const int u0 = at_end ? w - len : 0;
+        for (int u = u0; u < u0 + len; ++u) {
+          std::uint8_t* p = img.row(1) + 3 * u;
+          p[0] = 250;
+          p[1] = 10;
+          p[2] = 20;
+        }
+        MarkerDetector::Config cfg;
+        cfg.min_area = 1;
+        MarkerDetector det(w, 3, default_markers(), cfg);
+        ASSERT_EQ(det.detect(img.view()), Status::ok);
+        const Blob& b = det.blobs()[0];
+        ASSERT_TRUE(b.found) << "width " << w << " run " << len << (at_end ? " at end" : "");
+        EXPECT_EQ(b.area, len);
+        EXPECT_DOUBLE_EQ(b.u, u0 + (len - 1) / 2.0);
+      }
+    }
+  // Random colours on every other pixel of every other row (no two touch): each colour's
+  // blob is one pixel, found exactly when the colour's own test passes somewhere.
+  std::mt19937_64 gen(5);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const std::vector<MarkerColor> colors = default_markers();
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 17 + trial, h = 11;
+    Image img(w, h, PixelFormat::rgb8, 128);
+    std::vector<int> passes(colors.size(), 0);
+    for (int v = 0; v < h; v += 2)
+      for (int u = 0; u < w; u += 2) {
+        std::uint8_t* p = img.row(v) + 3 * u;
+        for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(byte(gen));
+        for (std::size_t c = 0; c < colors.size(); ++c)
+          if (ColorTest(colors[c], ColorMethod::hsv)(p[0], p[1], p[2])) {
+            ++passes[c];
+            break;  // a pixel goes to the first colour it passes
+          }
+      }
+    MarkerDetector::Config cfg;
+    cfg.min_area = 1;
+    MarkerDetector det(w, h, colors, cfg);
+    ASSERT_EQ(det.detect(img.view()), Status::ok);
+    for (std::size_t c = 0; c < colors.size(); ++c) {
+      EXPECT_EQ(det.blobs()[c].found, passes[c] > 0) << "trial " << trial << " colour " << c;
+      if (passes[c] > 0) {
+        EXPECT_EQ(det.blobs()[c].area, 1);
+      }
+    }
+  }
+}

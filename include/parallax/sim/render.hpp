@@ -8,7 +8,10 @@
 /// Ground truth: each marker's disc is centred on the projection of its centre (with the
 /// camera's distortion), radius f·ρ/Z for a marker of radius ρ at depth Z: the detector's
 /// error against `RenderedMarker::uv` is the whole front end's. Allocation-free per frame
-/// after construction (the blur's buffer is sized there); not noexcept (it is a simulator).
+/// after construction (its buffers are sized there: six of width × height × 3 doubles with a
+/// blur, three without); not noexcept (it is a simulator). With a blur, a frame costs the
+/// noise pass over the image plus a blur around each drawn disc: the background is blurred
+/// once, at construction.
 #pragma once
 
 #include <algorithm>
@@ -125,6 +128,14 @@ class MarkerRenderer {
         double* p = &background_[3 * (static_cast<std::size_t>(v) * width_ + u)];
         p[0] = p[1] = p[2] = g;
       }
+    std::copy(background_.begin(), background_.end(), work_.begin());
+    dirty_.reserve(16);
+    // The lighting gradient's factor per column.
+    light_.resize(static_cast<std::size_t>(width_));
+    const double du = width_ > 1 ? 1.0 / (width_ - 1) : 0.0;
+    for (int u = 0; u < width_; ++u)
+      light_[static_cast<std::size_t>(u)] = 1 + config_.gradient * (0.5 - u * du);
+    blurred_dirty_.reserve(16);
     const double s = config_.blur_sigma_px;
     if (s > 0) {
       const int r = static_cast<int>(std::ceil(3 * s));
@@ -133,6 +144,15 @@ class MarkerRenderer {
       for (int k = -r; k <= r; ++k)
         sum += kernel_[static_cast<std::size_t>(k + r)] = std::exp(-0.5 * k * k / (s * s));
       for (double& w : kernel_) w /= sum;
+      // The background blurred once, both passes kept: a frame re-blurs only around what it
+      // drew (the blur is linear and local, so elsewhere the result is the background's).
+      const Box all{0, 0, width_ - 1, height_ - 1};
+      background_rows_.resize(work_.size());
+      blur_pass(all, background_, background_rows_, true);
+      background_blurred_.resize(work_.size());
+      blur_pass(all, background_rows_, background_blurred_, false);
+      tmp_ = background_rows_;
+      blurred_ = background_blurred_;
     }
   }
 
@@ -149,7 +169,9 @@ class MarkerRenderer {
       throw std::invalid_argument(
           "parallax::sim::MarkerRenderer: the output image must be width x height rgb8");
     if (drawn) drawn->resize(markers.size());
-    std::copy(background_.begin(), background_.end(), work_.begin());  // the same every frame
+    // work_ is the background again: put it back where the last frame drew.
+    for (const Box& b : dirty_) restore(b, background_, work_);
+    dirty_.clear();
     // Markers, far to near (a nearer one covers a farther one).
     order_.resize(markers.size());
     for (std::size_t i = 0; i < markers.size(); ++i) order_[i] = i;
@@ -174,30 +196,40 @@ class MarkerRenderer {
       if (drawn) (*drawn)[i] = rm;
     }
     // Occluder.
-    for (int v = std::max(0, config_.occluder_v0); v < std::min(height_, config_.occluder_v1); ++v)
-      for (int u = std::max(0, config_.occluder_u0); u < std::min(width_, config_.occluder_u1);
-           ++u) {
-        double* p = &work_[3 * (static_cast<std::size_t>(v) * width_ + u)];
-        p[0] = p[1] = p[2] = 60;
-      }
+    const Box occluder{std::max(0, config_.occluder_u0), std::max(0, config_.occluder_v0),
+                       std::min(width_, config_.occluder_u1) - 1,
+                       std::min(height_, config_.occluder_v1) - 1};
+    if (occluder.u1 >= occluder.u0 && occluder.v1 >= occluder.v0) {
+      for (int v = occluder.v0; v <= occluder.v1; ++v)
+        for (int u = occluder.u0; u <= occluder.u1; ++u) {
+          double* p = &work_[3 * (static_cast<std::size_t>(v) * width_ + u)];
+          p[0] = p[1] = p[2] = 60;
+        }
+      dirty_.push_back(occluder);
+    }
     if (!kernel_.empty()) blur();
+    const std::vector<double>& image = kernel_.empty() ? work_ : blurred_;
     // Noise: a Gaussian sample per channel, picked at random (xorshift64*) from a table of
     // 65 536 N(0, 1) draws made at construction (shifted and scaled to mean 0, σ 1); a frame costs
     // O(pixels) with no call to the logarithm (a closed loop renders tens of thousands of frames).
-    const double gain = config_.gain, sigma = config_.noise, slope = config_.gradient;
-    const double du = width_ > 1 ? 1.0 / (width_ - 1) : 0.0;
-    for (std::size_t k = 0; k < work_.size(); ++k) {
-      double x = work_[k] * gain;
-      if (slope > 0) x *= 1 + slope * (0.5 - static_cast<double>((k / 3) % width_) * du);
-      if (sigma > 0) {
-        rng_ ^= rng_ >> 12;
-        rng_ ^= rng_ << 25;
-        rng_ ^= rng_ >> 27;
-        x += sigma * noise_table_[static_cast<std::size_t>((rng_ * 0x2545F4914F6CDD1DULL) >> 48)];
-      }
-      // Clamped to [0, 255], then rounded half up (the same as lround there).
-      out.pixels[k] = static_cast<std::uint8_t>(std::min(255.0, std::max(0.0, x)) + 0.5);
-    }
+    const double gain = config_.gain, sigma = config_.noise;
+    const bool lit = config_.gradient > 0;
+    std::size_t k = 0;
+    for (int v = 0; v < height_; ++v)
+      for (int u = 0; u < width_; ++u)
+        for (int ch = 0; ch < 3; ++ch, ++k) {
+          double x = image[k] * gain;
+          if (lit) x *= light_[static_cast<std::size_t>(u)];
+          if (sigma > 0) {
+            rng_ ^= rng_ >> 12;
+            rng_ ^= rng_ << 25;
+            rng_ ^= rng_ >> 27;
+            x += sigma *
+                 noise_table_[static_cast<std::size_t>((rng_ * 0x2545F4914F6CDD1DULL) >> 48)];
+          }
+          // Clamped to [0, 255], then rounded half up (the same as lround there).
+          out.pixels[k] = static_cast<std::uint8_t>(std::min(255.0, std::max(0.0, x)) + 0.5);
+        }
   }
 
   /// Both images of a stereo rig: the target at `sensor_T_target` in {S}.
@@ -220,7 +252,9 @@ class MarkerRenderer {
     const int u1 = std::min(width_ - 1, static_cast<int>(std::ceil(c.x() + r + 1)));
     const int v0 = std::max(0, static_cast<int>(std::floor(c.y() - r - 1)));
     const int v1 = std::min(height_ - 1, static_cast<int>(std::ceil(c.y() + r + 1)));
+    if (u1 < u0 || v1 < v0) return false;
     bool any = false;
+    dirty_.push_back(Box{u0, v0, u1, v1});
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
         const double d = std::hypot(u - c.x(), v - c.y());
@@ -235,31 +269,70 @@ class MarkerRenderer {
     return any;
   }
 
-  /// Separable Gaussian blur of work_, edges clamped.
+  /// A pixel box, bounds included.
+  struct Box {
+    int u0, v0, u1, v1;
+  };
+
+  /// `b` grown by `du`, `dv` pixels and cut to the image.
+  Box grown(const Box& b, int du, int dv) const noexcept {
+    return Box{std::max(0, b.u0 - du), std::max(0, b.v0 - dv), std::min(width_ - 1, b.u1 + du),
+               std::min(height_ - 1, b.v1 + dv)};
+  }
+
+  void restore(const Box& b, const std::vector<double>& from, std::vector<double>& to) const {
+    for (int v = b.v0; v <= b.v1; ++v) {
+      const std::size_t k0 = 3 * (static_cast<std::size_t>(v) * width_ + b.u0);
+      const std::size_t k1 = 3 * (static_cast<std::size_t>(v) * width_ + b.u1 + 1);
+      std::copy(from.begin() + static_cast<std::ptrdiff_t>(k0),
+                from.begin() + static_cast<std::ptrdiff_t>(k1),
+                to.begin() + static_cast<std::ptrdiff_t>(k0));
+    }
+  }
+
+  /// The Gaussian along each row (`along_rows`) or column of `src` into `dst`, over box `b`;
+  /// edges clamped.
+  void blur_pass(const Box& b, const std::vector<double>& src, std::vector<double>& dst,
+                 bool along_rows) const {
+    const int r = static_cast<int>(kernel_.size() / 2);
+    for (int v = b.v0; v <= b.v1; ++v)
+      for (int u = b.u0; u <= b.u1; ++u)
+        for (int ch = 0; ch < 3; ++ch) {
+          double acc = 0;
+          for (int k = -r; k <= r; ++k) {
+            const int uu = along_rows ? std::min(width_ - 1, std::max(0, u + k)) : u;
+            const int vv = along_rows ? v : std::min(height_ - 1, std::max(0, v + k));
+            acc += kernel_[static_cast<std::size_t>(k + r)] *
+                   src[3 * (static_cast<std::size_t>(vv) * width_ + uu) + ch];
+          }
+          dst[3 * (static_cast<std::size_t>(v) * width_ + u) + ch] = acc;
+        }
+  }
+
+  /// The separable Gaussian blur of work_ (edges clamped) into blurred_, computed only where
+  /// it differs from the blurred background: a row pass changes tmp_ within r columns of a
+  /// drawn box, the column pass then changes blurred_ within r pixels of it. The sums are the
+  /// same as a whole-image blur's, term for term. The last frame's grown boxes are put back
+  /// to the background's first.
   void blur() {
     const int r = static_cast<int>(kernel_.size() / 2);
-    for (int pass = 0; pass < 2; ++pass) {
-      const std::vector<double>& src = pass == 0 ? work_ : tmp_;
-      std::vector<double>& dst = pass == 0 ? tmp_ : work_;
-      for (int v = 0; v < height_; ++v)
-        for (int u = 0; u < width_; ++u)
-          for (int ch = 0; ch < 3; ++ch) {
-            double acc = 0;
-            for (int k = -r; k <= r; ++k) {
-              const int uu = pass == 0 ? std::min(width_ - 1, std::max(0, u + k)) : u;
-              const int vv = pass == 1 ? std::min(height_ - 1, std::max(0, v + k)) : v;
-              acc += kernel_[static_cast<std::size_t>(k + r)] *
-                     src[3 * (static_cast<std::size_t>(vv) * width_ + uu) + ch];
-            }
-            dst[3 * (static_cast<std::size_t>(v) * width_ + u) + ch] = acc;
-          }
+    for (const Box& b : blurred_dirty_) {
+      restore(grown(b, r, 0), background_rows_, tmp_);
+      restore(grown(b, r, r), background_blurred_, blurred_);
     }
+    blurred_dirty_ = dirty_;
+    for (const Box& b : dirty_) blur_pass(grown(b, r, 0), work_, tmp_, true);
+    for (const Box& b : dirty_) blur_pass(grown(b, r, r), tmp_, blurred_, false);
   }
 
   int width_, height_;
   RenderConfig config_;
   std::mt19937_64 gen_;
-  std::vector<double> work_, tmp_, background_, kernel_, depth_, noise_table_;
+  /// work_: this frame before the blur (the background where nothing was drawn); tmp_: its
+  /// row pass; blurred_: the blurred frame; the background_* ones: the same with nothing drawn.
+  std::vector<double> work_, tmp_, blurred_, background_, background_rows_, background_blurred_;
+  std::vector<double> kernel_, depth_, noise_table_, light_;
+  std::vector<Box> dirty_, blurred_dirty_;  ///< boxes drawn this frame, and blurred last frame
   std::uint64_t rng_ = 1;
   std::vector<std::size_t> order_;
 };

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -79,6 +80,7 @@ class MarkerDetector {
     }
     // A row holds at most one run per pixel (colours alternating without a gap).
     prev_.resize(static_cast<std::size_t>(max_width) + 1);
+    candidate_.resize(static_cast<std::size_t>(max_width));
     cur_.resize(static_cast<std::size_t>(max_width) + 1);
     labels_.resize(static_cast<std::size_t>(config_.max_labels));
     blobs_.resize(colors_.size());
@@ -104,8 +106,17 @@ class MarkerDetector {
       const std::uint8_t* p = image.row(v);
       int n_cur = 0, u = 0;
       int k0 = 0;  // the first run of the row above that a run from here on can still touch
+      const bool screened = screen_row(p, image.width);
       // Runs of one class along the row.
       while (u < image.width) {
+        if (screened) {  // past the pixels that fail every floor, eight at a time
+          std::uint64_t word;
+          while (u + 8 <= image.width &&
+                 (std::memcpy(&word, &candidate_[static_cast<std::size_t>(u)], 8), word == 0))
+            u += 8;
+          while (u < image.width && !candidate_[static_cast<std::size_t>(u)]) ++u;
+          if (u >= image.width) break;
+        }
         const std::uint8_t* q = p + 3 * u;
         const int cls = classify(q[ri], q[1], q[bi]);
         if (cls == 0) {
@@ -203,6 +214,26 @@ class MarkerDetector {
     int v_min = std::numeric_limits<int>::max(), v_max = -1;
   };
 
+  /// HSV: marks in candidate_ the pixels of row `p` that pass the loosest value and
+  /// saturation floors (the others pass no colour), in one branch-free pass the compiler can
+  /// vectorise; false (nothing marked) for the RGB test, which has no common floor.
+  bool screen_row(const std::uint8_t* __restrict p, int width) noexcept {
+    if (config_.method != ColorMethod::hsv) return false;
+    const int vf = value_floor_, sf = saturation_floor_;
+    std::uint8_t* __restrict c = candidate_.data();
+    for (int u = 0; u < width; ++u) {
+      const int r = p[3 * u], g = p[3 * u + 1], b = p[3 * u + 2];
+      // max and min by sign masks, not compares: a compiler turns std::max of noisy bytes
+      // into a branch, which the grey background mispredicts every other pixel.
+      const int d = r - g, s = d & (d >> 31);  // s = min(r − g, 0)
+      const int hi = r - s, lo = g + s;        // max(r, g), min(r, g)
+      const int e = hi - b, f = lo - b;
+      const int mx = hi - (e & (e >> 31)), mn = b + (f & (f >> 31));
+      c[u] = static_cast<std::uint8_t>((mx >= vf) & ((mx - mn) * 1000 >= sf * mx) & (mx != mn));
+    }
+    return true;
+  }
+
   /// 0 for no marker, else 1 + the first colour the pixel passes. For HSV the pixel's max,
   /// min and hue are computed once for all colours (the hue only if some colour's value and
   /// saturation floors pass: never for the grey background).
@@ -212,10 +243,12 @@ class MarkerDetector {
         if (tests_[c].rgb_passes(r, g, b)) return static_cast<int>(c) + 1;
       return 0;
     }
-    const int mx = r > g ? (r > b ? r : b) : (g > b ? g : b);
-    const int mn = r < g ? (r < b ? r : b) : (g < b ? g : b);
-    // The background fails every colour's value or saturation floor: one test for all.
-    if (mx < value_floor_ || (mx - mn) * 1000 < saturation_floor_ * mx || mx == mn) return 0;
+    // Branch-free max, min and floor test (on a noisy grey background a branch per pixel is
+    // mispredicted about half the time): the background fails every colour's value or
+    // saturation floor, one test for all.
+    const int mx = std::max(std::max(r, g), b);
+    const int mn = std::min(std::min(r, g), b);
+    if ((mx < value_floor_) | ((mx - mn) * 1000 < saturation_floor_ * mx) | (mx == mn)) return 0;
     int hue = -1;
     auto lazy_hue = [&] {
       if (hue < 0) hue = hue_decidegrees(r, g, b);
@@ -299,6 +332,7 @@ class MarkerDetector {
   int max_width_, max_height_;
   int value_floor_ = 0, saturation_floor_ = 0;  ///< the loosest HSV floors of all colours
   std::vector<Run> prev_, cur_;
+  std::vector<std::uint8_t> candidate_;  ///< per pixel of a row: passes the HSV floors
   std::vector<Label> labels_;
   std::vector<Blob> blobs_;
   std::vector<int> best_;
