@@ -31,6 +31,12 @@ Case default_cv_case(Camera sensor) {
   c.kf_accel_px_from_pixels = sensor == Camera::mono ? 0 : 30000;
   c.gain = sensor == Camera::mono ? 3 : 6;
   c.gain_per_frame_rate = 0.2;  // λ ≤ 0.2 × frame rate: 3 s⁻¹ at 15 Hz
+  // From images, with features that clean, a faster loop lags less at the abrupt turns
+  // (docs/catching.md, failure class 6): 14 s⁻¹ at 30 and 60 Hz, 7 s⁻¹ at 15 Hz.
+  if (sensor != Camera::mono) {
+    c.gain_from_pixels = 14;
+    c.gain_per_frame_rate_from_pixels = 0.47;
+  }
   c.integrate_ego_motion = true;
   // A point the cameras miss leaves e and L̂ at once while 3 others are seen: acting on its
   // prediction while it is hidden drifts the arm with the prediction's error
@@ -76,7 +82,10 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
       if (p == "default" || p == "default_cv") {
         cases.push_back(p == "default" ? default_case(*sensor) : default_cv_case(*sensor));
         Case& k = cases.back();
-        if (o.gain_per_rate >= 0) k.gain_per_frame_rate = o.gain_per_rate;
+        if (o.gain_per_rate >= 0) {  // on both feeds
+          k.gain_per_frame_rate = o.gain_per_rate;
+          k.gain_per_frame_rate_from_pixels = 0;
+        }
         apply_imm_options(o, true, k);
         continue;
       }
@@ -107,7 +116,10 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
           if (turn) k.imm_quiet_px_from_pixels = k.kf_accel_px_from_pixels;
         }
         apply_imm_options(o, turn, k);
-        if (!imm || o.gain_per_rate >= 0) k.gain_per_frame_rate = std::max(0.0, o.gain_per_rate);
+        if (!imm || o.gain_per_rate >= 0) {
+          k.gain_per_frame_rate = std::max(0.0, o.gain_per_rate);
+          k.gain_per_frame_rate_from_pixels = 0;
+        }
         cases.push_back(k);
       }
     }
@@ -258,15 +270,24 @@ sim::ScenarioDraw scenario_draw(const Plan& plan, int i) {
       "with the whole path square within the arm's reach");
 }
 
+double moving_gain(const Plan& plan, const Case& c, double frame_rate_hz, double setting_gain) {
+  if (plan.gain > 0) return plan.gain;
+  const bool images = plan.from_pixels;
+  const double gain = images && c.gain_from_pixels > 0 ? c.gain_from_pixels : c.gain;
+  const double per_rate = images && c.gain_per_frame_rate_from_pixels > 0
+                              ? c.gain_per_frame_rate_from_pixels
+                              : c.gain_per_frame_rate;
+  double lambda = gain > 0 ? gain : setting_gain;
+  if (per_rate > 0) lambda = std::min(lambda, per_rate * frame_rate_hz);
+  return lambda;
+}
+
 RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, const Case& c,
                   std::vector<sim::TraceRow>* trace) {
   const thesis::PixelSetup px = pixel_setup_of(d);
   thesis::ThesisSetup setup = thesis::pixel_thesis_setup(plan.setting, px);
   thesis::PredictorTuning tuning = thesis::tuning_for(plan.setting);
-  if (c.gain > 0) setup.moving_gain = c.gain;
-  if (c.gain_per_frame_rate > 0)
-    setup.moving_gain = std::min(setup.moving_gain, c.gain_per_frame_rate * d.frame_rate_hz);
-  if (plan.gain > 0) setup.moving_gain = plan.gain;
+  setup.moving_gain = moving_gain(plan, c, d.frame_rate_hz, setup.moving_gain);
   if (c.kf_accel_px > 0) tuning.kf_acceleration_px = c.kf_accel_px;
   if (plan.from_pixels && c.kf_accel_px_from_pixels > 0)
     tuning.kf_acceleration_px = c.kf_accel_px_from_pixels;

@@ -38,6 +38,9 @@ struct Case {
   /// If > 0, λ is at most this × the camera's frame rate (features refreshed less often need a
   /// slower loop).
   double gain_per_frame_rate = 0;
+  /// The same two when the features come from rendered images (0: `gain`,
+  /// `gain_per_frame_rate`).
+  double gain_from_pixels = 0, gain_per_frame_rate_from_pixels = 0;
   int max_missing_frames = -1;  ///< the bank's (−1: the setting's, 15)
   /// The servo's `prefer_measured_points`: a point missing from the last frame is left out
   /// while 3 others were measured, and predicted in only below that.
@@ -173,6 +176,11 @@ struct RunResult {
 /// The scenario drawn for index `i` (seed = seed_base + i), its start pose redrawn (seed +
 /// 7919·k, k = 1, 2, …) until every sensor sees every marker at the start.
 sim::ScenarioDraw scenario_draw(const Plan& plan, int i);
+
+/// λ of case `c` in `plan` for a camera at `frame_rate_hz`: `--gain` if given, else the
+/// case's own for the plan's feed (`setting_gain` if it has none), at most its bound × the
+/// frame rate.
+double moving_gain(const Plan& plan, const Case& c, double frame_rate_hz, double setting_gain);
 
 /// Runs one scenario with one case (thread-safe: everything is local).
 RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, const Case& c,

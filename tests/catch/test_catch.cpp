@@ -164,3 +164,36 @@ TEST(Catch, MergeRefusesMissingAndOverlappingShards) {
 }
 
 }  // namespace
+
+namespace {
+
+// The default servo's λ: 6 s⁻¹ from exact projections, at most 0.2 × the frame rate (3 at
+// 15 Hz); from rendered images 14 s⁻¹, at most 0.47 × the frame rate (7.05 at 15 Hz); mono 3
+// on both feeds. `--gain-per-rate` bounds both feeds alike, and `--gain` overrides them all.
+TEST(Catch, TheDefaultGainFollowsTheFeedAndTheFrameRate) {
+  using parallax::thesis::Camera;
+  const std::vector<Case> stereo = make_cases({"parallel", "verged", "mono"}, {"default"}, {});
+  ASSERT_EQ(stereo.size(), 3u);
+  Plan exact, images;
+  images.from_pixels = true;
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_DOUBLE_EQ(moving_gain(exact, stereo[k], 30, 1), 6);
+    EXPECT_DOUBLE_EQ(moving_gain(exact, stereo[k], 15, 1), 3);
+    EXPECT_DOUBLE_EQ(moving_gain(images, stereo[k], 30, 1), 14);
+    EXPECT_DOUBLE_EQ(moving_gain(images, stereo[k], 60, 1), 14);
+    EXPECT_NEAR(moving_gain(images, stereo[k], 15, 1), 7.05, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(moving_gain(exact, stereo[2], 30, 1), 3);
+  EXPECT_DOUBLE_EQ(moving_gain(images, stereo[2], 30, 1), 3);
+  CaseOptions bound;
+  bound.gain_per_rate = 0.1;
+  const std::vector<Case> bounded = make_cases({"verged"}, {"default"}, {}, bound);
+  EXPECT_DOUBLE_EQ(moving_gain(exact, bounded[0], 30, 1), 3);
+  EXPECT_DOUBLE_EQ(moving_gain(images, bounded[0], 30, 1), 3);
+  images.gain = 9;
+  EXPECT_DOUBLE_EQ(moving_gain(images, stereo[0], 15, 1), 9);
+  // A case with no gain of its own takes the setting's.
+  EXPECT_DOUBLE_EQ(moving_gain(exact, make_cases({"verged"}, {"kf"}, {"pi"})[0], 30, 2.5), 2.5);
+}
+
+}  // namespace
