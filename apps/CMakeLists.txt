@@ -101,7 +101,7 @@ if(PARALLAX_BUILD_TESTS)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_targets_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_targets.cmake)
   set_tests_properties(example_catch_targets PROPERTIES PROCESSORS 2)
-  # The same from rendered images, on 200 scenarios a rig (≈ 300 s of CPU).
+  # The same from rendered images, on 200 scenarios a rig (≈ 310 s of CPU).
   add_test(NAME example_catch_targets_pixels
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_targets_pixels_out -DFROM_PIXELS=ON
