@@ -61,21 +61,32 @@ def envelope(ax, groups, key, edges, scale, label):
 
 
 def traces(out, files):
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    """Feature and tracking errors against time, and the sensor's displacement since the
+    feature error first fell below 5 px (the servo had settled): what the arm did while the
+    features said how well it did."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     for f in files:
         with open(f) as fh:
             rows = list(csv.DictReader(fh))
         t = [float(r["t"]) for r in rows]
         name = os.path.basename(f)[len("trace_"):-len(".csv")]
-        axes[0].plot(t, [float(r["feature_error_px"]) for r in rows], lw=0.8, label=name)
+        fe = [float(r["feature_error_px"]) for r in rows]
+        axes[0].plot(t, fe, lw=0.8, label=name)
         axes[1].plot(t, [float(r["tracking_error_px"]) for r in rows], lw=0.8, label=name)
+        settled = next((i for i, e in enumerate(fe) if e < 5), None)
+        if settled is not None:
+            p0 = [float(rows[settled][k]) for k in "xyz"]
+            d = [1000 * math.dist([float(r[k]) for k in "xyz"], p0) for r in rows[settled:]]
+            axes[2].plot(t[settled:], d, lw=0.8, label=name)
     axes[0].set_ylabel("feature error |s - s*| [px]")
     axes[1].set_ylabel("tracking error [px]")
-    axes[1].set_xlabel("t [s]")
-    for ax in axes:
+    axes[2].set_ylabel("sensor moved since\nsettled [mm]")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes[:2]:
         ax.axhline(5, color="grey", ls=":", lw=1)
         ax.set_yscale("log")
         ax.set_ylim(0.1, 200)
+    for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()

@@ -1,13 +1,17 @@
 // The Cartesian coordinated turn (predict/turn.hpp): its motion against a circle written from
 // its centre and radius, its Jacobian against central differences on both sides of the series
 // switch, and the IMM of a straight and a turning model against synthetic ground truth (a
-// straight run, then a circle) beside the IMM of two constant-velocity models.
+// straight run, then a circle) beside the IMM of two constant-velocity models, and the UKF
+// over it against the UKF over the thesis's heading and speed on a still point.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "parallax/predict/feature_bank.hpp"
+#include "parallax/predict/filters.hpp"
 #include "parallax/predict/turn.hpp"
 #include "predict_util.hpp"
 
@@ -219,3 +223,75 @@ TEST(CartesianTurn, RunsInTheBankAndNeverGoesNonFinite) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The one-frame forecast of `f` on a still point at the origin, measured at 30 Hz with
+/// N(0, 0.5²) px noise per coordinate (R σ 5 px, P0 100, the parallax setting's): the rms of
+/// the forecast [px] and its largest mean per coordinate (the bias) over frames 151–450.
+template <class F>
+void still_point(F f, unsigned seed, double& rms, double& bias) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> noise(0, 0.5);
+  double sx = 0, sy = 0, sq = 0;
+  int m = 0;
+  for (int k = 0; k < 450; ++k) {
+    if (k > 0) {
+      ASSERT_EQ(f.predict(1.0 / 30), Status::ok);
+    }
+    ASSERT_EQ(f.update(Vec2<double>(noise(gen), noise(gen))), Status::ok);
+    if (k <= 150) continue;
+    const Vec2<double> p = f.position_ahead(1.0 / 30);
+    sx += p.x();
+    sy += p.y();
+    sq += p.squaredNorm();
+    ++m;
+  }
+  rms = std::sqrt(sq / m);
+  bias = std::max(std::abs(sx / m), std::abs(sy / m));
+}
+
+}  // namespace
+
+// A still target, the commonest case a servo meets, against its ground truth (the origin).
+// Over the Cartesian velocity of CartesianTurn the UKF forecasts it as closely as the CV KF
+// (rms ≤ 0.45 px, bias ≤ 0.2 px on average over 20 seeds; the noise is 0.5 px). Over the
+// thesis's heading and speed (CoordinatedTurn) it does not: at rest the heading is
+// unobservable, the speed's variance grows and its sigma points move the position, and the
+// UKF over CartesianTurn is the closer in ≥ 17 of 20 paired seeds (one-sided sign test p =
+// 0.0013). The EKF over CoordinatedTurn holds it too (≤ 0.45 px): it linearizes at the
+// mean, where the speed's term vanishes. Measured: 0.34 against 1.35 px rms, the EKF 0.19 px,
+// the CV KF 0.29 px (docs/estimation.md, "A still target and the heading state").
+TEST(CartesianTurn, TheUnscentedFilterHoldsAStillPointWhereTheHeadingModelWanders) {
+  FilterConfig<double> c;
+  c.measurement_sigma = 5;
+  c.initial_variance = 100;
+  double cart_rms = 0, cart_bias = 0, polar_rms = 0, kf_rms = 0, ekf_rms = 0;
+  int closer = 0;
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    double r1 = 0, b1 = 0, r2 = 0, b2 = 0, r3 = 0, b3 = 0, r4 = 0, b4 = 0;
+    still_point(UnscentedKalmanFilter<Ct>(Ct(50, 2.0), c), seed, r1, b1);
+    still_point(UnscentedKalmanFilter<CoordinatedTurn<double>>(CoordinatedTurn<double>(50, 2.0), c),
+                seed, r2, b2);
+    still_point(KalmanFilter<ConstantVelocity<double>>(ConstantVelocity<double>(100), c), seed, r3,
+                b3);
+    still_point(ExtendedKalmanFilter<CoordinatedTurn<double>>(CoordinatedTurn<double>(50, 2.0), c),
+                seed, r4, b4);
+    cart_rms += r1 / 20;
+    cart_bias += b1 / 20;
+    polar_rms += r2 / 20;
+    kf_rms += r3 / 20;
+    ekf_rms += r4 / 20;
+    closer += r1 < r2;
+  }
+  EXPECT_LE(cart_rms, 0.45);
+  EXPECT_LE(cart_bias, 0.2);
+  EXPECT_LE(cart_rms, 1.6 * kf_rms);
+  EXPECT_GE(closer, 17);
+  EXPECT_LE(ekf_rms, 0.45);
+  std::printf(
+      "still point, one-frame forecast rms over 20 seeds [px]: UKF CartesianTurn %.2f, "
+      "UKF CoordinatedTurn %.2f, EKF CoordinatedTurn %.2f, CV KF %.2f; CartesianTurn "
+      "closer in %d of 20\n",
+      cart_rms, polar_rms, ekf_rms, kf_rms, closer);
+}
