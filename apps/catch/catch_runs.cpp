@@ -57,6 +57,12 @@ Case default_case(Camera sensor) {
 }
 
 namespace {
+/// λ of case `k` at most `per_rate` × the frame rate on both feeds (0: no bound).
+void bound_gain_by_rate(Case& k, double per_rate) {
+  k.gain_per_frame_rate = per_rate;
+  k.gain_per_frame_rate_from_pixels = 0;
+}
+
 /// The IMM options of `o` on case `k`: the quiet σ (both feeds), the manoeuvring σ, the sojourns
 /// of the turning IMM's regimes (`turning`) or of the CV IMM's, and the turn rate's σ.
 void apply_imm_options(const CaseOptions& o, bool turning, Case& k) {
@@ -82,10 +88,7 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
       if (p == "default" || p == "default_cv") {
         cases.push_back(p == "default" ? default_case(*sensor) : default_cv_case(*sensor));
         Case& k = cases.back();
-        if (o.gain_per_rate >= 0) {  // on both feeds
-          k.gain_per_frame_rate = o.gain_per_rate;
-          k.gain_per_frame_rate_from_pixels = 0;
-        }
+        if (o.gain_per_rate >= 0) bound_gain_by_rate(k, o.gain_per_rate);
         apply_imm_options(o, true, k);
         continue;
       }
@@ -116,10 +119,7 @@ std::vector<Case> make_cases(const std::vector<std::string>& sensors,
           if (turn) k.imm_quiet_px_from_pixels = k.kf_accel_px_from_pixels;
         }
         apply_imm_options(o, turn, k);
-        if (!imm || o.gain_per_rate >= 0) {
-          k.gain_per_frame_rate = std::max(0.0, o.gain_per_rate);
-          k.gain_per_frame_rate_from_pixels = 0;
-        }
+        if (!imm || o.gain_per_rate >= 0) bound_gain_by_rate(k, std::max(0.0, o.gain_per_rate));
         cases.push_back(k);
       }
     }

@@ -9,7 +9,7 @@
 /// camera's distortion), radius f·ρ/Z for a marker of radius ρ at depth Z: the detector's
 /// error against `RenderedMarker::uv` is the whole front end's. Allocation-free per frame
 /// after construction (its buffers are sized there: six of width × height × 3 doubles with a
-/// blur, three without); not noexcept (it is a simulator). With a blur, a frame costs the
+/// blur, two without); not noexcept (it is a simulator). With a blur, a frame costs the
 /// noise pass over the image plus a blur around each drawn disc: the background is blurred
 /// once, at construction.
 #pragma once
@@ -119,7 +119,6 @@ class MarkerRenderer {
         0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(config_.seed) * 0xD1B54A32D192ED03ULL);
     if (rng_ == 0) rng_ = 1;  // xorshift's one fixed point
     work_.resize(static_cast<std::size_t>(width) * height * 3);
-    tmp_.resize(work_.size());
     background_.resize(work_.size());
     for (int v = 0; v < height_; ++v)
       for (int u = 0; u < width_; ++u) {

@@ -214,22 +214,31 @@ class MarkerDetector {
     int v_min = std::numeric_limits<int>::max(), v_max = -1;
   };
 
-  /// HSV: marks in candidate_ the pixels of row `p` that pass the loosest value and
-  /// saturation floors (the others pass no colour), in one branch-free pass the compiler can
-  /// vectorise; false (nothing marked) for the RGB test, which has no common floor.
+  /// max(r, g, b) and, in `mn`, min(r, g, b), by sign masks rather than compares: a compiler
+  /// turns std::max of noisy bytes into a branch, which the grey background mispredicts every
+  /// other pixel.
+  static int max_min(int r, int g, int b, int& mn) noexcept {
+    const int d = r - g, s = d & (d >> 31);  // s = min(r − g, 0)
+    const int hi = r - s, lo = g + s;        // max(r, g), min(r, g)
+    const int e = hi - b, f = lo - b;
+    mn = b + (f & (f >> 31));
+    return hi - (e & (e >> 31));
+  }
+  /// 1 when a pixel of this max and min passes the loosest HSV value and saturation floors of
+  /// all colours (a pixel that fails them passes no colour), else 0; branch-free.
+  int above_floors(int mx, int mn) const noexcept {
+    return (mx >= value_floor_) & ((mx - mn) * 1000 >= saturation_floor_ * mx) & (mx != mn);
+  }
+
+  /// HSV: marks in candidate_ the pixels of row `p` that pass `above_floors`, in one
+  /// branch-free pass; false (nothing marked) for the RGB test, which has no common floor.
   bool screen_row(const std::uint8_t* __restrict p, int width) noexcept {
     if (config_.method != ColorMethod::hsv) return false;
-    const int vf = value_floor_, sf = saturation_floor_;
     std::uint8_t* __restrict c = candidate_.data();
     for (int u = 0; u < width; ++u) {
-      const int r = p[3 * u], g = p[3 * u + 1], b = p[3 * u + 2];
-      // max and min by sign masks, not compares: a compiler turns std::max of noisy bytes
-      // into a branch, which the grey background mispredicts every other pixel.
-      const int d = r - g, s = d & (d >> 31);  // s = min(r − g, 0)
-      const int hi = r - s, lo = g + s;        // max(r, g), min(r, g)
-      const int e = hi - b, f = lo - b;
-      const int mx = hi - (e & (e >> 31)), mn = b + (f & (f >> 31));
-      c[u] = static_cast<std::uint8_t>((mx >= vf) & ((mx - mn) * 1000 >= sf * mx) & (mx != mn));
+      int mn;
+      const int mx = max_min(p[3 * u], p[3 * u + 1], p[3 * u + 2], mn);
+      c[u] = static_cast<std::uint8_t>(above_floors(mx, mn));
     }
     return true;
   }
@@ -243,12 +252,10 @@ class MarkerDetector {
         if (tests_[c].rgb_passes(r, g, b)) return static_cast<int>(c) + 1;
       return 0;
     }
-    // Branch-free max, min and floor test (on a noisy grey background a branch per pixel is
-    // mispredicted about half the time): the background fails every colour's value or
-    // saturation floor, one test for all.
-    const int mx = std::max(std::max(r, g), b);
-    const int mn = std::min(std::min(r, g), b);
-    if ((mx < value_floor_) | ((mx - mn) * 1000 < saturation_floor_ * mx) | (mx == mn)) return 0;
+    // The background fails every colour's value or saturation floor: one test for all.
+    int mn;
+    const int mx = max_min(r, g, b, mn);
+    if (!above_floors(mx, mn)) return 0;
     int hue = -1;
     auto lazy_hue = [&] {
       if (hue < 0) hue = hue_decidegrees(r, g, b);
