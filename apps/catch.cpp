@@ -28,26 +28,41 @@ std::vector<std::string> split_list(const std::string& s) {
 
 /// A run's trace: per row the time, the larger feature error |s − s*| and tracking error over
 /// the image points [px] (true pixels), the points in view, the servo's status, the sensor's
-/// speed [m/s] and position in the base [m].
-bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trace) {
+/// speed [m/s] and position in the base [m]; then how far the forecasts of one camera's points
+/// disagree (the largest |d_i − mean d| over its points, d = predicted − true [px]: a shift of
+/// every point alike counts nothing) and the sensor's distance [mm] and angle [deg] from the
+/// grasp pose. `cameras`: 1 (mono) or 2 (stereo, whose image points alternate left, right).
+bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trace, int cameras) {
   std::FILE* f = std::fopen(name.c_str(), "w");
   if (!f) {
     std::fprintf(stderr, "parallax_catch: cannot write %s\n", name.c_str());
     return false;
   }
-  std::fprintf(f, "t,feature_error_px,tracking_error_px,visible,status,speed_mps,x,y,z\n");
+  std::fprintf(f,
+               "t,feature_error_px,tracking_error_px,visible,status,speed_mps,x,y,z,"
+               "prediction_spread_px,grasp_error_mm,grasp_error_deg\n");
   for (const sim::TraceRow& r : trace) {
-    double fe = 0, te = 0;
-    for (Eigen::Index i = 0; i + 1 < r.features_px.size(); i += 2) {
-      const Eigen::Vector2d truth = r.features_px.segment<2>(i);
-      const Eigen::Vector2d pred = r.predicted_px.segment<2>(i);
-      const Eigen::Vector2d err = r.error_px.segment<2>(i);  // predicted − desired
-      fe = std::max(fe, (err - (pred - truth)).norm());
-      te = std::max(te, (pred - truth).norm());
+    double fe = 0, te = 0, spread = 0;
+    const Eigen::Index points = r.features_px.size() / 2;
+    for (int cam = 0; cam < cameras; ++cam) {
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      int n = 0;
+      for (Eigen::Index p = cam; p < points; p += cameras, ++n)
+        mean += r.predicted_px.segment<2>(2 * p) - r.features_px.segment<2>(2 * p);
+      if (n > 0) mean /= n;
+      for (Eigen::Index p = cam; p < points; p += cameras) {
+        const Eigen::Vector2d truth = r.features_px.segment<2>(2 * p);
+        const Eigen::Vector2d pred = r.predicted_px.segment<2>(2 * p);
+        const Eigen::Vector2d err = r.error_px.segment<2>(2 * p);  // predicted − desired
+        fe = std::max(fe, (err - (pred - truth)).norm());
+        te = std::max(te, (pred - truth).norm());
+        spread = std::max(spread, (pred - truth - mean).norm());
+      }
     }
-    std::fprintf(f, "%.3f,%.4f,%.4f,%d,%s,%.5f,%.5f,%.5f,%.5f\n", r.t, fe, te, r.visible,
-                 to_string(r.status), r.twist.head<3>().norm(), r.sensor_position.x(),
-                 r.sensor_position.y(), r.sensor_position.z());
+    std::fprintf(f, "%.3f,%.4f,%.4f,%d,%s,%.5f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f\n", r.t, fe, te,
+                 r.visible, to_string(r.status), r.twist.head<3>().norm(), r.sensor_position.x(),
+                 r.sensor_position.y(), r.sensor_position.z(), spread, r.grasp_error_mm,
+                 r.grasp_error_deg);
   }
   return std::fclose(f) == 0;
 }
@@ -152,6 +167,11 @@ int main(int argc, char** argv) {
   cli.number("--sigma", &plan.measurement_sigma_px, "[0, 100]", "px",
              "the filters' measurement sigma, R = sigma^2 I (0: the case's own)");
   cli.number("--gain", &plan.gain, "[0, 100]", "1/s", "lambda of the laws (0: the setting's)");
+  cli.number("--ct-accel", &plan.ct_accel_px, "[0, 1e6]", "px/s^2",
+             "ekf, ukf: the coordinated turn's acceleration sigma along the heading (0: the "
+             "setting's)");
+  cli.number("--ct-turn", &plan.ct_turn_rad, "[0, 1e4]", "rad/s^2",
+             "ekf, ukf: the coordinated turn's turn-rate acceleration sigma (0: the setting's)");
   cli.number("--kf-accel", &plan.kf_accel_px, "[0, 1e6]", "px/s^2",
              "the KF's white-acceleration sigma (0: the setting's)");
   cli.flag("--no-ego-motion", &no_ego, "the predictors get no ego-motion input");
@@ -259,7 +279,7 @@ int main(int argc, char** argv) {
       const std::string name = out_dir + "/trace_" + std::to_string(trace_scenario) + "_" +
                                thesis::to_string(c.sensor) + "_" + c.name + "_" +
                                thesis::to_string(c.law) + ".csv";
-      if (!write_trace(name, trace)) return 1;
+      if (!write_trace(name, trace, c.sensor == Camera::mono ? 1 : 2)) return 1;
     }
   }
   if (!write_outputs(out_dir, runs_header(), rows)) return 1;

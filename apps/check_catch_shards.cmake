@@ -1,9 +1,10 @@
 # parallax_catch --shard 1/2 and --shard 2/2, then merge, against one run of the same
 # scenarios: runs.csv and summary.csv equal byte for byte; and the names scripts use: the
-# columns of runs.csv and summary.csv, one row per scenario and case, predictor = default.
+# columns of runs.csv and summary.csv, one row per scenario and case, predictor = default; and
+# the columns of a trace (--trace), one row every 10 ms.
 file(REMOVE_RECURSE ${OUT})
 set(args --scenarios 5 --seed-base 11 --duration 6 --speed-max 0.1)
-execute_process(COMMAND ${EXE} ${args} --out ${OUT}/one RESULT_VARIABLE rc)
+execute_process(COMMAND ${EXE} ${args} --trace 4 --out ${OUT}/one RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "parallax_catch (one run) failed: ${rc}")
 endif()
@@ -30,6 +31,21 @@ file(READ ${OUT}/one/runs.csv one)
 if(s1 STREQUAL one)
   message(FATAL_ERROR "shard 1/2 holds every scenario: the shards did not split the run")
 endif()
+foreach(sensor mono parallel verged)
+  set(trace ${OUT}/one/trace_4_${sensor}_default_predictor_ff.csv)
+  if(NOT EXISTS ${trace})
+    message(FATAL_ERROR "--trace 4 wrote no ${trace}")
+  endif()
+  file(STRINGS ${trace} trace_lines)
+  list(GET trace_lines 0 trace_header)
+  if(NOT trace_header STREQUAL "t,feature_error_px,tracking_error_px,visible,status,speed_mps,x,y,z,prediction_spread_px,grasp_error_mm,grasp_error_deg")
+    message(FATAL_ERROR "${trace}: unexpected header ${trace_header}")
+  endif()
+  list(LENGTH trace_lines n)
+  if(NOT n EQUAL 602)  # header + 0, 10, ..., 6000 ms
+    message(FATAL_ERROR "${trace}: expected 601 rows, got ${n} lines")
+  endif()
+endforeach()
 file(STRINGS ${OUT}/one/runs.csv lines)
 list(GET lines 0 header)
 foreach(col scenario seed sensor predictor law path speed_mps latency_s grasped grasp_error_m

@@ -6,7 +6,8 @@ and predictor) and the CDFs of the tracking and feature error p95 over runs.
     /usr/bin/python3 scripts/plot_catch.py DIR   # reads DIR/runs.csv, writes DIR/figures/
 
 and, for the traces parallax_catch --trace writes (DIR/trace_*.csv), one figure of their
-feature and tracking errors against time:
+feature and tracking errors, the spread of the forecasts and the sensor's motion and grasp error
+against time:
 
     /usr/bin/python3 scripts/plot_catch.py --trace OUT.png TRACE.csv...
 """
@@ -61,10 +62,11 @@ def envelope(ax, groups, key, edges, scale, label):
 
 
 def traces(out, files):
-    """Feature and tracking errors against time, and the sensor's displacement since the
-    feature error first fell below 5 px (the servo had settled): what the arm did while the
+    """Feature and tracking errors against time, how far the forecasts of one camera's points
+    disagree, the sensor's displacement since the feature error first fell below 5 px (the
+    servo had settled), and its distance from the grasp pose: what the arm did while the
     features said how well it did."""
-    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    fig, axes = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
     for f in files:
         with open(f) as fh:
             rows = list(csv.DictReader(fh))
@@ -73,19 +75,25 @@ def traces(out, files):
         fe = [float(r["feature_error_px"]) for r in rows]
         axes[0].plot(t, fe, lw=0.8, label=name)
         axes[1].plot(t, [float(r["tracking_error_px"]) for r in rows], lw=0.8, label=name)
+        axes[2].plot(t, [float(r["prediction_spread_px"]) for r in rows], lw=0.8, label=name)
         settled = next((i for i, e in enumerate(fe) if e < 5), None)
         if settled is not None:
             p0 = [float(rows[settled][k]) for k in "xyz"]
             d = [1000 * math.dist([float(r[k]) for k in "xyz"], p0) for r in rows[settled:]]
-            axes[2].plot(t[settled:], d, lw=0.8, label=name)
+            axes[3].plot(t[settled:], d, lw=0.8, label=name)
+        axes[4].plot(t, [float(r["grasp_error_mm"]) for r in rows], lw=0.8, label=name)
     axes[0].set_ylabel("feature error |s - s*| [px]")
     axes[1].set_ylabel("tracking error [px]")
-    axes[2].set_ylabel("sensor moved since\nsettled [mm]")
-    axes[2].set_xlabel("t [s]")
-    for ax in axes[:2]:
+    axes[2].set_ylabel("forecasts' spread\nover one image [px]")
+    axes[3].set_ylabel("sensor moved since\nsettled [mm]")
+    axes[4].set_ylabel("from the grasp\npose [mm]")
+    axes[4].set_xlabel("t [s]")
+    for ax in axes[:3]:
         ax.axhline(5, color="grey", ls=":", lw=1)
         ax.set_yscale("log")
-        ax.set_ylim(0.1, 200)
+        ax.set_ylim(0.01 if ax is axes[2] else 0.1, 200)
+    axes[4].axhline(5, color="grey", ls=":", lw=1)
+    axes[4].set_yscale("log")
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)

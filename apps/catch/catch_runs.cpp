@@ -296,6 +296,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   if (plan.kf_accel_px > 0) tuning.kf_acceleration_px = plan.kf_accel_px;
   if (c.measurement_sigma_px > 0) tuning.measurement_sigma_px = c.measurement_sigma_px;
   if (plan.measurement_sigma_px > 0) tuning.measurement_sigma_px = plan.measurement_sigma_px;
+  if (plan.ct_accel_px > 0) tuning.ct_linear_accel_px = plan.ct_accel_px;
+  if (plan.ct_turn_rad > 0) tuning.ct_angular_accel = plan.ct_turn_rad;
   if (!plan.ego_motion) setup.ego_motion = false;
   setup.integrate_ego_motion =
       plan.integrate_ego_motion < 0 ? c.integrate_ego_motion : plan.integrate_ego_motion == 1;

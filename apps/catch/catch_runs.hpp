@@ -151,6 +151,9 @@ struct Plan {
   int prefer_measured_points = -1;
   int max_missing_frames = -1;      ///< overrides every case's (−1: none)
   double measurement_sigma_px = 0;  ///< overrides every case's filter σ [px] (0: none)
+  /// Overrides of the coordinated-turn EKF's and UKF's (the thesis's heading model) process
+  /// noise: σ_a along the heading [px/s²] and σ_α of the turn rate [rad/s²] (0: the setting's).
+  double ct_accel_px = 0, ct_turn_rad = 0;
   /// The simulated arm's joint speed limit [rad/s] on every joint and acceleration limit
   /// [rad/s²] (0: the arm model's, 1 rad/s and 8 rad/s²): what-ifs for a faster arm.
   double joint_speed = 0, joint_accel = 0;

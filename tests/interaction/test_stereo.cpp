@@ -1,3 +1,5 @@
+#include <cstdio>
+
 #include "parallax/interaction/stereo.hpp"
 #include "test_util.hpp"
 
@@ -167,3 +169,46 @@ TEST(StereoInteraction, BadPointsGiveZeroAndAStatus) {
 }
 
 }  // namespace
+
+// What a stereo servo sees worst: orbiting the target. The verged rig (12 cm, 15°, the
+// catch's), a 3.76 cm square at 0.26 m. Orbiting the square's centre by 5° about the sensor's
+// y axis (the sensor moves 22.7 mm and turns 5°) changes the features by at most 0.81 px
+// (f = 408.7 px, the C270's); the same shift without the turn by 35.8 px. The two orbit
+// directions hold the two smallest singular values of L, about 240× below the largest (in
+// px per m and per rad): a pixel of the wrong shape in s is centimetres of orbit in L⁺ e
+// (docs/catching.md, failure class 10).
+TEST(StereoInteraction, OrbitingTheTargetIsWhatTheRigSeesWorst) {
+  const auto rig = StereoRig<double>::verged(0.12, 15 * M_PI / 180);
+  const double f = 408.7, half = 0.0376 / 2, z = 0.26;
+  Eigen::Matrix<double, 3, 4> p;
+  p << -half, half, -half, half, -half, -half, half, half, z, z, z, z;
+  const auto features = [&](const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+    Eigen::Matrix<double, 3, 4> moved = r.transpose() * (p.colwise() - t);
+    Eigen::Matrix<double, 16, 1> s;
+    EXPECT_EQ(rig.project(moved, s), Status::ok);
+    return Eigen::Matrix<double, 16, 1>(f * s);
+  };
+  const auto s0 = features(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+  const Eigen::Vector3d centre(0, 0, z), t = centre - r * centre;
+  const double orbit = (features(r, t) - s0).cwiseAbs().maxCoeff();
+  const double shift = (features(Eigen::Matrix3d::Identity(), t) - s0).cwiseAbs().maxCoeff();
+  EXPECT_NEAR(t.norm(), 0.0227, 0.0001);
+  EXPECT_LT(orbit, 1.0);
+  EXPECT_GT(shift, 30.0);
+  Eigen::Matrix<double, 16, 6> l;
+  ASSERT_EQ(parallax::stereo_point_interaction(rig, p, l), Status::ok);
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 16, 6>> svd(f * l, Eigen::ComputeFullV);
+  const auto sv = svd.singularValues();
+  EXPECT_GT(sv(0) / sv(5), 200);
+  EXPECT_GT(sv(3) / sv(4), 5);   // the two orbits stand apart from the other four
+  for (int k = 4; k < 6; ++k) {  // each an orbit: |v| / |ω| ≈ z, v ⟂ the axis it turns about
+    const Eigen::Vector3d v = svd.matrixV().col(k).head<3>(), w = svd.matrixV().col(k).tail<3>();
+    EXPECT_NEAR(v.norm() / w.norm(), z, 0.02);
+    EXPECT_LT(std::abs(w.z()), 0.01 * w.norm());
+  }
+  std::printf(
+      "orbit 5 deg: %.2f px, the same shift: %.1f px; singular values of L [px per m or rad]: "
+      "%.0f %.0f %.0f %.0f %.1f %.1f\n",
+      orbit, shift, sv(0), sv(1), sv(2), sv(3), sv(4), sv(5));
+}

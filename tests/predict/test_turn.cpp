@@ -295,3 +295,119 @@ TEST(CartesianTurn, TheUnscentedFilterHoldsAStillPointWhereTheHeadingModelWander
       "closer in %d of 20\n",
       cart_rms, polar_rms, ekf_rms, kf_rms, closer);
 }
+
+namespace {
+
+// The four corners of a 54 px square, one filter each, as a servo's bank holds them: still
+// for 2 s, then moving together at 10 px/s along x for 1 s (a target that starts to move,
+// or a slow one that turns). Noise σ `noise` px, 30 Hz. Returns the largest point-to-point
+// disagreement of their forecasts two frames ahead (a frame of latency and one of horizon)
+// after the start: max over frames and points of |e_i − mean_j e_j|, e the forecast error.
+template <class Filter>
+double start_spread(const Filter& prototype, unsigned seed, double noise) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> n(0, noise);
+  const double dt = 1.0 / 30;
+  const Vec2<double> corners[4] = {{-27, -27}, {27, -27}, {-27, 27}, {27, 27}};
+  std::vector<Filter> f(4, prototype);
+  double spread = 0;
+  for (int k = 0; k < 90; ++k) {
+    const double moved = k < 60 ? 0.0 : 10.0 * (k - 60) * dt;
+    Vec2<double> e[4], mean = Vec2<double>::Zero();
+    for (int i = 0; i < 4; ++i) {
+      const Vec2<double> z = corners[i] + Vec2<double>(moved + n(gen), n(gen));
+      if (k > 0) {
+        EXPECT_EQ(f[i].predict(dt), Status::ok);
+      }
+      EXPECT_EQ(f[i].update(z), Status::ok);
+      e[i] = f[i].position_ahead(2 * dt) - corners[i] -
+             Vec2<double>(k < 58 ? 0.0 : 10.0 * (k + 2 - 60) * dt, 0);
+      mean += e[i] / 4;
+    }
+    if (k < 60) continue;
+    for (const auto& ei : e) spread = std::max(spread, (ei - mean).norm());
+  }
+  return spread;
+}
+
+}  // namespace
+
+// Why the thesis's coordinated-turn EKF swings the arm (docs/catching.md, failure class 10):
+// one target's points, moving together, get forecasts that disagree. While the target is
+// still, each point's heading is unobservable and the noise sets it, differently in each
+// filter. When the target starts to move (or turns), a point whose heading lies along the new
+// motion follows by its speed alone, and one whose heading lies across must turn it first,
+// which the model does slowly. Over the Cartesian velocity of CartesianTurn every filter
+// follows alike. Same σ_a and σ_α, the parallax setting's (50 px/s², 2 rad/s²) and the
+// default's (1000 px/s², 10 rad/s²); noise 0.05 px, R σ 5 px; 20 seeds.
+TEST(CartesianTurn, ThePointsOfOneTargetAgreeWhereTheHeadingModelSplitsThem) {
+  FilterConfig<double> c;
+  c.measurement_sigma = 5;
+  c.initial_variance = 100;
+  const double sigmas[2][2] = {{50, 2.0}, {1000, 10}};
+  for (const auto& s : sigmas) {
+    std::vector<double> heading, cartesian;
+    int larger = 0;
+    for (unsigned seed = 0; seed < 20; ++seed) {
+      heading.push_back(start_spread(
+          ExtendedKalmanFilter<CoordinatedTurn<double>>(CoordinatedTurn<double>(s[0], s[1]), c),
+          seed, 0.05));
+      cartesian.push_back(start_spread(ExtendedKalmanFilter<Ct>(Ct(s[0], s[1]), c), seed, 0.05));
+      larger += heading.back() > cartesian.back();
+    }
+    std::sort(heading.begin(), heading.end());
+    std::sort(cartesian.begin(), cartesian.end());
+    const double h50 = (heading[9] + heading[10]) / 2, c50 = (cartesian[9] + cartesian[10]) / 2;
+    std::printf(
+        "sigma %g px/s^2, %g rad/s^2: point-to-point spread after the start, median [max] over "
+        "20 seeds: heading EKF %.3f [%.3f] px, Cartesian EKF %.3f [%.3f] px; heading larger in "
+        "%d of 20\n",
+        s[0], s[1], h50, heading.back(), c50, cartesian.back(), larger);
+    EXPECT_GE(larger, 18);  // one-sided sign test p = 2.0e-4
+    EXPECT_GE(h50, 5 * c50);
+    EXPECT_LE(cartesian.back(), 0.3);
+  }
+}
+
+// The turning IMM held in its turning model (a straight sojourn of 1 ms, a turning one of
+// 1000 s): parallax_catch's case for a filter of the turning CartesianTurn alone
+// (`--predictors imm_turn --imm-quiet-sojourn 0.001 --imm-manoeuvre-sojourn 1000`,
+// docs/catching.md, failure class 10). On the same measurements as one EKF over the turning
+// model (still for 1 s, then abrupt turns at 30 px/s, noise 0.5 px, 30 Hz), the turning
+// model's probability stays above 0.9999 from the third frame on (the first two start the
+// track at the prior), and the forecasts two frames ahead stay within 1 px of the EKF's
+// (measured: 0.41 px at most). Close, not equal.
+TEST(CartesianTurn, TheImmCanBeHeldInItsTurningModel) {
+  FilterConfig<double> c;
+  c.measurement_sigma = 5;
+  c.initial_variance = 100;
+  ModelPair<Ct> pair = turning_pair(50.0, 2.0);
+  pair.first_sojourn = 0.001;
+  pair.second_sojourn = 1000;
+  ImmFilter<Ct> imm(pair, c);
+  ExtendedKalmanFilter<Ct> ekf(Ct(50.0, 2.0, true), c);
+  std::mt19937 gen(7);
+  std::normal_distribution<double> n(0, 0.5);
+  const double dt = 1.0 / 30;
+  Vec2<double> p = Vec2<double>::Zero(), v(30, 0);
+  double worst = 0, least_turning = 1;
+  for (int k = 0; k < 300; ++k) {
+    if (k >= 30) p += v * dt;
+    if (k % 40 == 39) v = Eigen::Rotation2Dd(k % 80 == 39 ? 1.4 : -2.1) * v;  // abrupt turns
+    const Vec2<double> z = p + Vec2<double>(n(gen), n(gen));
+    if (k > 0) {
+      ASSERT_EQ(imm.predict(dt), Status::ok);
+      ASSERT_EQ(ekf.predict(dt), Status::ok);
+    }
+    ASSERT_EQ(imm.update(z), Status::ok);
+    ASSERT_EQ(ekf.update(z), Status::ok);
+    if (k >= 2) least_turning = std::min(least_turning, imm.probability(1));
+    worst = std::max(worst, (imm.position_ahead(2 * dt) - ekf.position_ahead(2 * dt)).norm());
+  }
+  std::printf(
+      "IMM held in its turning model: least turning probability %.6f; largest forecast "
+      "difference from the turning EKF %.3f px\n",
+      least_turning, worst);
+  EXPECT_GE(least_turning, 0.9999);
+  EXPECT_LE(worst, 1.0);
+}

@@ -1041,6 +1041,9 @@ def test_a_catch_run_is_the_cpp_run(cpp_catch):
     assert trace["features_px"].shape == (len(trace["t"]), 16)  # 4 points, left and right
     assert trace["sensor_position"].shape == (len(trace["t"]), 3)
     assert set(np.unique(trace["status"])) <= {int(s) for s in px.Status.__members__.values()}
+    # The trace's grasp error is the run's: its last sample is the run's last cycle.
+    assert trace["grasp_error_mm"][-1] == pytest.approx(1000 * row["final_error_m"], rel=1e-12)
+    assert trace["grasp_error_deg"].shape == (len(trace["t"]),)
 
 
 @needs_catch

@@ -343,7 +343,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
       trace->push_back({t, Eigen::VectorXd(q), w_T_s.translation(), v, px_true,
                         detail::to_pixels<M>(cam, Vec(servo.state().measurement)),
                         detail::to_pixels<M>(cam, Vec(servo.state().measurement)) - desired_px, st,
-                        static_cast<int>(std::count(visible.begin(), visible.end(), true))});
+                        static_cast<int>(std::count(visible.begin(), visible.end(), true)),
+                        grasp_mm, grasp_deg});
     }
   }
   m.rms_tracking_error_px = tracked ? std::sqrt(sq_sum / tracked) : 0;

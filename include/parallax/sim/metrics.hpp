@@ -70,6 +70,8 @@ struct TraceRow {
   Eigen::VectorXd error_px;      ///< e in pixels
   Status status = Status::ok;    ///< the servo's answer this cycle
   int visible = 0;               ///< image points in view
+  /// The sensor against the target-relative grasp pose: distance [mm] and angle [deg].
+  double grasp_error_mm = 0, grasp_error_deg = 0;
 };
 
 }  // namespace parallax::sim
