@@ -9,7 +9,9 @@ and, for the traces parallax_catch --trace writes (DIR/trace_*.csv), one figure 
 feature and tracking errors, the spread of the forecasts and the sensor's motion and grasp error
 against time:
 
-    /usr/bin/python3 scripts/plot_catch.py --trace OUT.png TRACE.csv...
+    /usr/bin/python3 scripts/plot_catch.py --trace OUT.png [LABEL=]TRACE.csv...
+
+(a LABEL= before a file names its line in the legend; by default the file's name does).
 """
 import csv
 import math
@@ -68,10 +70,13 @@ def traces(out, files):
     features said how well it did."""
     fig, axes = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
     for f in files:
+        name = None
+        if "=" in f and not os.path.exists(f):  # LABEL=FILE: the legend says LABEL
+            name, f = f.split("=", 1)
         with open(f) as fh:
             rows = list(csv.DictReader(fh))
         t = [float(r["t"]) for r in rows]
-        name = os.path.basename(f)[len("trace_"):-len(".csv")]
+        name = name or os.path.basename(f)[len("trace_"):-len(".csv")]
         fe = [float(r["feature_error_px"]) for r in rows]
         axes[0].plot(t, fe, lw=0.8, label=name)
         axes[1].plot(t, [float(r["tracking_error_px"]) for r in rows], lw=0.8, label=name)

@@ -307,7 +307,9 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   // period (two, if one is dropped): the servo waits that long, with a frame of margin, before
   // it calls them stale (the servo's own 0.25 s stops a 15 Hz camera with 3 frames of
   // latency between every two frames).
-  setup.stale_timeout = std::max(0.25, d.latency_s() + d.jitter_s + 3 / d.frame_rate_hz);
+  setup.stale_timeout = plan.stale_timeout > 0
+                            ? plan.stale_timeout
+                            : std::max(0.25, d.latency_s() + d.jitter_s + 3 / d.frame_rate_hz);
   const sim::ArmModel arm = arm_of(plan);
   sim::CameraModel cam = thesis::pixel_camera(px, d.seed);
   if (c.sensor != Camera::mono) cam.true_rig = thesis::true_rig(c.sensor, px);

@@ -154,6 +154,9 @@ struct Plan {
   /// Overrides of the coordinated-turn EKF's and UKF's (the thesis's heading model) process
   /// noise: σ_a along the heading [px/s²] and σ_α of the turn rate [rad/s²] (0: the setting's).
   double ct_accel_px = 0, ct_turn_rad = 0;
+  /// The servo's `stale_timeout` [s] for every case (0: from the camera, max(0.25 s, latency
+  /// + jitter + 3 frame periods); the servo's own default is 0.25 s).
+  double stale_timeout = 0;
   /// The simulated arm's joint speed limit [rad/s] on every joint and acceleration limit
   /// [rad/s²] (0: the arm model's, 1 rad/s and 8 rad/s²): what-ifs for a faster arm.
   double joint_speed = 0, joint_accel = 0;
