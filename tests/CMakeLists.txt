@@ -36,11 +36,18 @@ parallax_add_test(test_depth depth/test_triangulation.cpp depth/test_fixed.cpp)
 
 # The allocation test defines EIGEN_RUNTIME_NO_MALLOC and needs Eigen's assertions on.
 parallax_add_test(test_nonfinite test_nonfinite.cpp)
-parallax_add_test(test_allocation test_allocation.cpp allocation/new_counter.cpp allocation/test_alloc_geometry.cpp
-                  allocation/test_alloc_predict.cpp allocation/test_alloc_servo.cpp
-                  allocation/test_alloc_vision.cpp allocation/test_alloc_bcap.cpp)
-target_compile_options(test_allocation PRIVATE -UNDEBUG)
-target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+# The sanitizer pass (PARALLAX_SANITIZE, .ci/run) leaves it to the main build (CI's 30 minutes:
+# without the precompiled header it is the costliest unit set there, ≈ 120 s of CPU). What it
+# counts is operator new, which the sanitizers do not check; the paths it drives run under
+# them in the Servo*, Filters*, Hostile*, Render*, Marker* and Bcap* tests.
+if(NOT PARALLAX_SANITIZE)
+  parallax_add_test(test_allocation test_allocation.cpp allocation/new_counter.cpp
+                    allocation/test_alloc_geometry.cpp allocation/test_alloc_predict.cpp
+                    allocation/test_alloc_servo.cpp allocation/test_alloc_vision.cpp
+                    allocation/test_alloc_bcap.cpp)
+  target_compile_options(test_allocation PRIVATE -UNDEBUG)
+  target_compile_definitions(test_allocation PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
 
 # Compile-only and packaging checks: the header self-containment check and the consumer
 # projects (their own, unsanitized builds). They prove nothing more under the sanitizers, so
@@ -129,8 +136,8 @@ endif()
 # The thesis application's runs (apps/thesis, libparallax_thesis): the §4.2 and §5.6
 # experiments, their claims over seeds and the prediction experiment. The sanitizer pass
 # (PARALLAX_SANITIZE, .ci/run) leaves them to the main build (CI's 30 minutes): the
-# library code they drive runs there in ClosedLoop.*, Render.*, the NoAllocation* and
-# HostileProperty.* tests and the filters' tests.
+# library code they drive runs there in ClosedLoop.*, Render.*, the HostileProperty.* tests
+# and the filters' tests.
 if(NOT PARALLAX_SANITIZE)
   parallax_add_test(test_sim_thesis sim/test_thesis.cpp sim/test_pixel_loop.cpp
                     sim/test_thesis_predictors.cpp)

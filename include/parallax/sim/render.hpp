@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -118,6 +119,24 @@ class MarkerRenderer {
     rng_ =
         0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(config_.seed) * 0xD1B54A32D192ED03ULL);
     if (rng_ == 0) rng_ = 1;  // xorshift's one fixed point
+    // xorshift's step as a 64 × 64 matrix over GF(2) (column b: the step of bit b alone), raised
+    // to the power of a quarter frame's draws by squaring: the noise lanes' jump.
+    {
+      Gf2 step, power;
+      for (int b = 0; b < 64; ++b) {
+        std::uint64_t x = std::uint64_t(1) << b;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        step[static_cast<std::size_t>(b)] = x;
+        power[static_cast<std::size_t>(b)] = std::uint64_t(1) << b;  // the identity
+      }
+      for (std::size_t e = static_cast<std::size_t>(width) * height * 3 / 4; e > 0; e >>= 1) {
+        if (e & 1) power = times(step, power);
+        step = times(step, step);
+      }
+      jump_ = power;
+    }
     work_.resize(static_cast<std::size_t>(width) * height * 3);
     background_.resize(work_.size());
     for (int v = 0; v < height_; ++v)
@@ -134,6 +153,8 @@ class MarkerRenderer {
     const double du = width_ > 1 ? 1.0 / (width_ - 1) : 0.0;
     for (int u = 0; u < width_; ++u)
       light_[static_cast<std::size_t>(u)] = 1 + config_.gradient * (0.5 - u * du);
+    light3_.resize(3 * light_.size());
+    for (std::size_t k = 0; k < light3_.size(); ++k) light3_[k] = light_[k / 3];
     blurred_dirty_.reserve(16);
     const double s = config_.blur_sigma_px;
     if (s > 0) {
@@ -211,24 +232,54 @@ class MarkerRenderer {
     // Noise: a Gaussian sample per channel, picked at random (xorshift64*) from a table of
     // 65 536 N(0, 1) draws made at construction (shifted and scaled to mean 0, σ 1); a frame costs
     // O(pixels) with no call to the logarithm (a closed loop renders tens of thousands of frames).
+    // The one stream of draws is walked in four lanes at once, each from its own quarter of the
+    // frame: lane j starts where the stream stands after j quarters (`jump_`, xorshift being
+    // linear over GF(2)), so every sample is the one a single walk would give it, and the lanes
+    // do not wait on one another.
     const double gain = config_.gain, sigma = config_.noise;
     const bool lit = config_.gradient > 0;
-    std::size_t k = 0;
-    for (int v = 0; v < height_; ++v)
-      for (int u = 0; u < width_; ++u)
-        for (int ch = 0; ch < 3; ++ch, ++k) {
-          double x = image[k] * gain;
-          if (lit) x *= light_[static_cast<std::size_t>(u)];
-          if (sigma > 0) {
-            rng_ ^= rng_ >> 12;
-            rng_ ^= rng_ << 25;
-            rng_ ^= rng_ >> 27;
-            x += sigma *
-                 noise_table_[static_cast<std::size_t>((rng_ * 0x2545F4914F6CDD1DULL) >> 48)];
-          }
-          // Clamped to [0, 255], then rounded half up (the same as lround there).
-          out.pixels[k] = static_cast<std::uint8_t>(std::min(255.0, std::max(0.0, x)) + 0.5);
-        }
+    const std::size_t n = image.size(), row = 3 * static_cast<std::size_t>(width_);
+    const double* const in = image.data();
+    const double* const light = light3_.data();  // the gradient's factor per sample of a row
+    const double* const table = noise_table_.data();
+    std::uint8_t* const dst = out.pixels.data();
+    const auto shade = [=](std::size_t k, std::size_t column, double z) noexcept {
+      double x = in[k] * gain;
+      if (lit) x *= light[column];
+      x += sigma * z;
+      // Clamped to [0, 255], then rounded half up (the same as lround there).
+      x = x < 0.0 ? 0.0 : x;
+      x = x > 255.0 ? 255.0 : x;
+      dst[k] = static_cast<std::uint8_t>(x + 0.5);
+    };
+    if (!(sigma > 0)) {
+      for (std::size_t k = 0, c = 0; k < n; ++k, c = c + 1 == row ? 0 : c + 1) shade(k, c, 0.0);
+      return;
+    }
+    const auto step = [table](std::uint64_t& x) noexcept {
+      x ^= x >> 12;
+      x ^= x << 25;
+      x ^= x >> 27;
+      return table[static_cast<std::size_t>((x * 0x2545F4914F6CDD1DULL) >> 48)];
+    };
+    const std::size_t q = n / 4;
+    std::uint64_t s0 = rng_, s1 = jump(s0), s2 = jump(s1), s3 = jump(s2);
+    std::size_t c0 = 0, c1 = q % row, c2 = (2 * q) % row, c3 = (3 * q) % row;
+    for (std::size_t i = 0; i < q; ++i) {
+      shade(i, c0, step(s0));
+      shade(q + i, c1, step(s1));
+      shade(2 * q + i, c2, step(s2));
+      shade(3 * q + i, c3, step(s3));
+      c0 = c0 + 1 == row ? 0 : c0 + 1;
+      c1 = c1 + 1 == row ? 0 : c1 + 1;
+      c2 = c2 + 1 == row ? 0 : c2 + 1;
+      c3 = c3 + 1 == row ? 0 : c3 + 1;
+    }
+    for (std::size_t k = 4 * q; k < n; ++k) {  // the rest, lane 3 going on
+      shade(k, c3, step(s3));
+      c3 = c3 + 1 == row ? 0 : c3 + 1;
+    }
+    rng_ = s3;
   }
 
   /// Both images of a stereo rig: the target at `sensor_T_target` in {S}.
@@ -330,9 +381,23 @@ class MarkerRenderer {
   /// work_: this frame before the blur (the background where nothing was drawn); tmp_: its
   /// row pass; blurred_: the blurred frame; the background_* ones: the same with nothing drawn.
   std::vector<double> work_, tmp_, blurred_, background_, background_rows_, background_blurred_;
-  std::vector<double> kernel_, depth_, noise_table_, light_;
+  std::vector<double> kernel_, depth_, noise_table_, light_, light3_;
   std::vector<Box> dirty_, blurred_dirty_;  ///< boxes drawn this frame, and blurred last frame
   std::uint64_t rng_ = 1;
+  using Gf2 = std::array<std::uint64_t, 64>;  ///< a 64 × 64 matrix over GF(2), by columns
+  Gf2 jump_{};                                ///< xorshift's step to the power n / 4
+  static std::uint64_t apply(const Gf2& m, std::uint64_t x) noexcept {
+    std::uint64_t y = 0;
+    for (int b = 0; b < 64; ++b)
+      if ((x >> b) & 1) y ^= m[static_cast<std::size_t>(b)];
+    return y;
+  }
+  static Gf2 times(const Gf2& a, const Gf2& b) noexcept {  // a · b
+    Gf2 c;
+    for (std::size_t j = 0; j < 64; ++j) c[j] = apply(a, b[j]);
+    return c;
+  }
+  std::uint64_t jump(std::uint64_t x) const noexcept { return apply(jump_, x); }
   std::vector<std::size_t> order_;
 };
 
