@@ -51,12 +51,11 @@ bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trac
         mean += r.predicted_px.segment<2>(2 * p) - r.features_px.segment<2>(2 * p);
       if (n > 0) mean /= n;
       for (Eigen::Index p = cam; p < points; p += cameras) {
-        const Eigen::Vector2d truth = r.features_px.segment<2>(2 * p);
-        const Eigen::Vector2d pred = r.predicted_px.segment<2>(2 * p);
-        const Eigen::Vector2d err = r.error_px.segment<2>(2 * p);  // predicted − desired
-        fe = std::max(fe, (err - (pred - truth)).norm());
-        te = std::max(te, (pred - truth).norm());
-        spread = std::max(spread, (pred - truth - mean).norm());
+        const Eigen::Vector2d d =  // predicted − true
+            r.predicted_px.segment<2>(2 * p) - r.features_px.segment<2>(2 * p);
+        fe = std::max(fe, (r.error_px.segment<2>(2 * p) - d).norm());  // error: predicted − s*
+        te = std::max(te, d.norm());
+        spread = std::max(spread, (d - mean).norm());
       }
     }
     std::fprintf(f, "%.3f,%.4f,%.4f,%d,%s,%.5f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f\n", r.t, fe, te,

@@ -115,21 +115,12 @@ class MarkerRenderer {
       for (double x : noise_table_) sq += (x - mean) * (x - mean);
       const double scale = 1 / std::sqrt(sq / static_cast<double>(noise_table_.size()));
       for (double& x : noise_table_) x = (x - mean) * scale;  // mean 0, σ 1 exactly
-    }
-    rng_ =
-        0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(config_.seed) * 0xD1B54A32D192ED03ULL);
-    if (rng_ == 0) rng_ = 1;  // xorshift's one fixed point
-    // xorshift's step as a 64 × 64 matrix over GF(2) (column b: the step of bit b alone), raised
-    // to the power of a quarter frame's draws by squaring: the noise lanes' jump.
-    {
+      // xorshift's step as a 64 × 64 matrix over GF(2) (column b: the step of bit b alone),
+      // raised to the power of a quarter frame's draws by squaring: the noise lanes' jump.
       Gf2 step, power;
-      for (int b = 0; b < 64; ++b) {
-        std::uint64_t x = std::uint64_t(1) << b;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        step[static_cast<std::size_t>(b)] = x;
-        power[static_cast<std::size_t>(b)] = std::uint64_t(1) << b;  // the identity
+      for (std::size_t b = 0; b < 64; ++b) {
+        step[b] = xorshift(std::uint64_t(1) << b);
+        power[b] = std::uint64_t(1) << b;  // the identity
       }
       for (std::size_t e = static_cast<std::size_t>(width) * height * 3 / 4; e > 0; e >>= 1) {
         if (e & 1) power = times(step, power);
@@ -137,6 +128,9 @@ class MarkerRenderer {
       }
       jump_ = power;
     }
+    rng_ =
+        0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(config_.seed) * 0xD1B54A32D192ED03ULL);
+    if (rng_ == 0) rng_ = 1;  // xorshift's one fixed point
     work_.resize(static_cast<std::size_t>(width) * height * 3);
     background_.resize(work_.size());
     for (int v = 0; v < height_; ++v)
@@ -148,13 +142,11 @@ class MarkerRenderer {
       }
     std::copy(background_.begin(), background_.end(), work_.begin());
     dirty_.reserve(16);
-    // The lighting gradient's factor per column.
-    light_.resize(static_cast<std::size_t>(width_));
+    // The lighting gradient's factor per sample of a row (a pixel's three channels alike).
+    light3_.resize(3 * static_cast<std::size_t>(width_));
     const double du = width_ > 1 ? 1.0 / (width_ - 1) : 0.0;
-    for (int u = 0; u < width_; ++u)
-      light_[static_cast<std::size_t>(u)] = 1 + config_.gradient * (0.5 - u * du);
-    light3_.resize(3 * light_.size());
-    for (std::size_t k = 0; k < light3_.size(); ++k) light3_[k] = light_[k / 3];
+    for (std::size_t k = 0; k < light3_.size(); ++k)
+      light3_[k] = 1 + config_.gradient * (0.5 - static_cast<int>(k / 3) * du);
     blurred_dirty_.reserve(16);
     const double s = config_.blur_sigma_px;
     if (s > 0) {
@@ -257,9 +249,7 @@ class MarkerRenderer {
       return;
     }
     const auto step = [table](std::uint64_t& x) noexcept {
-      x ^= x >> 12;
-      x ^= x << 25;
-      x ^= x >> 27;
+      x = xorshift(x);
       return table[static_cast<std::size_t>((x * 0x2545F4914F6CDD1DULL) >> 48)];
     };
     const std::size_t q = n / 4;
@@ -381,9 +371,16 @@ class MarkerRenderer {
   /// work_: this frame before the blur (the background where nothing was drawn); tmp_: its
   /// row pass; blurred_: the blurred frame; the background_* ones: the same with nothing drawn.
   std::vector<double> work_, tmp_, blurred_, background_, background_rows_, background_blurred_;
-  std::vector<double> kernel_, depth_, noise_table_, light_, light3_;
+  std::vector<double> kernel_, depth_, noise_table_, light3_;
   std::vector<Box> dirty_, blurred_dirty_;  ///< boxes drawn this frame, and blurred last frame
   std::uint64_t rng_ = 1;
+  /// xorshift64's step (the state; the draw is x · 0x2545F4914F6CDD1D, its top 16 bits).
+  static std::uint64_t xorshift(std::uint64_t x) noexcept {
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    return x;
+  }
   using Gf2 = std::array<std::uint64_t, 64>;  ///< a 64 × 64 matrix over GF(2), by columns
   Gf2 jump_{};                                ///< xorshift's step to the power n / 4
   static std::uint64_t apply(const Gf2& m, std::uint64_t x) noexcept {
