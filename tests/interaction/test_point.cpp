@@ -1,3 +1,7 @@
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <cstdio>
+
 #include "parallax/interaction/point.hpp"
 #include "test_util.hpp"
 
@@ -78,3 +82,53 @@ TEST(PointInteraction, BadDepthOrNonFiniteGivesZeroAndAStatus) {
 }
 
 }  // namespace
+
+// What one camera sees worst, beside the stereo rig's (test_stereo.cpp): the same 3.76 cm
+// square at 0.26 m, the camera at the sensor's origin, f = 408.7 px. Orbiting the square's
+// centre by 5° (the sensor moves 22.7 mm and turns 5°) changes the four points by 0.30 px,
+// against the verged rig's 0.81 px; the same shift without the turn by 35.9 px. With the turn
+// left free, the two weakest directions of translation cost 16.4 px per metre: 20 mm is a
+// third of a pixel, under the exact feed's detection noise (σ up to 0.5 px). So a mono run can
+// end 20 mm from its grasp with an image that matches s* to its noise, and the servo, which
+// has only that image, says ok (docs/catching.md, failure class 5).
+TEST(PointInteraction, TwentyMillimetresOfOrbitAreAThirdOfAPixelToOneCamera) {
+  const double f = 408.7, half = 0.0376 / 2, z = 0.26;
+  Eigen::Matrix<double, 3, 4> p;
+  p << -half, half, -half, half, -half, -half, half, half, z, z, z, z;
+  const auto features = [&](const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+    const Eigen::Matrix<double, 3, 4> moved = r.transpose() * (p.colwise() - t);
+    Eigen::Matrix<double, 8, 1> s;
+    for (int i = 0; i < 4; ++i) s.segment<2>(2 * i) = f * moved.col(i).hnormalized();
+    return s;
+  };
+  const auto s0 = features(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+  const Eigen::Vector3d centre(0, 0, z), t = centre - r * centre;
+  const double orbit = (features(r, t) - s0).cwiseAbs().maxCoeff();
+  const double shift = (features(Eigen::Matrix3d::Identity(), t) - s0).cwiseAbs().maxCoeff();
+  EXPECT_NEAR(t.norm(), 0.0227, 0.0001);
+  EXPECT_LT(orbit, 0.35);
+  EXPECT_GT(shift, 30.0);
+  Eigen::Matrix<double, 8, 6> l;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d x = p.col(i).hnormalized();
+    Eigen::Matrix<double, 2, 6> li;
+    ASSERT_EQ(parallax::point_interaction(x.x(), x.y(), z, li), Status::ok);
+    l.middleRows<2>(2 * i) = li;
+  }
+  l *= f;
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 8, 6>> svd(l);
+  EXPECT_GT(svd.singularValues()(0) / svd.singularValues()(5), 600);
+  // Translation with the turn free: project the translation columns off the rotation's span.
+  const Eigen::Matrix<double, 8, 3> lw = l.rightCols<3>();
+  const Eigen::Matrix<double, 8, 8> off = Eigen::Matrix<double, 8, 8>::Identity() -
+                                          lw * lw.completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::Vector3d per_m =
+      Eigen::JacobiSVD<Eigen::Matrix<double, 8, 3>>(off * l.leftCols<3>()).singularValues();
+  EXPECT_LT(per_m(2) * 0.020, 0.5);  // 20 mm, under the noise
+  EXPECT_GT(per_m(0) * 0.020, 5.0);  // along the axis: the scale of the square, seen
+  std::printf(
+      "orbit 5 deg: %.2f px, the same shift: %.1f px; translation, turn free: %.1f %.1f "
+      "%.1f px per m\n",
+      orbit, shift, per_m(0), per_m(1), per_m(2));
+}
