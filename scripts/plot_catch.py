@@ -11,6 +11,11 @@ against time:
 
     /usr/bin/python3 scripts/plot_catch.py --trace OUT.png [LABEL=]TRACE.csv...
 
+and one figure of what the arm does: the feature error, the image points in view, the
+sensor's speed and its distance and angle from the grasp pose, with the catch's tolerances:
+
+    /usr/bin/python3 scripts/plot_catch.py --motion OUT.png [LABEL=]TRACE.csv...
+
 (a LABEL= before a file names its line in the legend; by default the file's name does).
 """
 import csv
@@ -63,6 +68,47 @@ def envelope(ax, groups, key, edges, scale, label):
     ax.legend(fontsize=7)
 
 
+def read_trace(f):
+    """(legend name, rows) of a LABEL=FILE or FILE argument."""
+    name = None
+    if "=" in f and not os.path.exists(f):  # LABEL=FILE: the legend says LABEL
+        name, f = f.split("=", 1)
+    with open(f) as fh:
+        rows = list(csv.DictReader(fh))
+    return name or os.path.basename(f)[len("trace_"):-len(".csv")], rows
+
+
+def motion(out, files):
+    """The feature error, the image points in view, the sensor's speed, and its distance and
+    angle from the grasp pose against time, with the catch's 5 mm and 2 degrees: how the arm
+    moves while the image says how well it does."""
+    fig, axes = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
+    for f in files:
+        name, rows = read_trace(f)
+        t = [float(r["t"]) for r in rows]
+        for ax, key, scale in ((axes[0], "feature_error_px", 1), (axes[1], "visible", 1),
+                               (axes[2], "speed_mps", 1000), (axes[3], "grasp_error_mm", 1),
+                               (axes[4], "grasp_error_deg", 1)):
+            ax.plot(t, [scale * float(r[key]) for r in rows], lw=0.8, label=name)
+    axes[0].set_ylabel("feature error |s - s*| [px]")
+    axes[1].set_ylabel("image points\nin view")
+    axes[2].set_ylabel("sensor speed [mm/s]")
+    axes[3].set_ylabel("from the grasp\npose [mm]")
+    axes[4].set_ylabel("angle from the\ngrasp pose [deg]")
+    axes[4].set_xlabel("t [s]")
+    for ax, tol in ((axes[0], 5), (axes[3], 5), (axes[4], 2)):
+        ax.axhline(tol, color="grey", ls=":", lw=1)
+        ax.set_yscale("log")
+    axes[2].set_yscale("log")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    print(f"plot_catch: {out}")
+    return 0
+
+
 def traces(out, files):
     """Feature and tracking errors against time, how far the forecasts of one camera's points
     disagree, the sensor's displacement since the feature error first fell below 5 px (the
@@ -70,13 +116,8 @@ def traces(out, files):
     features said how well it did."""
     fig, axes = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
     for f in files:
-        name = None
-        if "=" in f and not os.path.exists(f):  # LABEL=FILE: the legend says LABEL
-            name, f = f.split("=", 1)
-        with open(f) as fh:
-            rows = list(csv.DictReader(fh))
+        name, rows = read_trace(f)
         t = [float(r["t"]) for r in rows]
-        name = name or os.path.basename(f)[len("trace_"):-len(".csv")]
         fe = [float(r["feature_error_px"]) for r in rows]
         axes[0].plot(t, fe, lw=0.8, label=name)
         axes[1].plot(t, [float(r["tracking_error_px"]) for r in rows], lw=0.8, label=name)
@@ -111,6 +152,8 @@ def traces(out, files):
 def main():
     if len(sys.argv) >= 4 and sys.argv[1] == "--trace":
         return traces(sys.argv[2], sys.argv[3:])
+    if len(sys.argv) >= 4 and sys.argv[1] == "--motion":
+        return motion(sys.argv[2], sys.argv[3:])
     if len(sys.argv) != 2:
         print(__doc__)
         return 2
