@@ -78,6 +78,17 @@ def read_trace(f):
     return name or os.path.basename(f)[len("trace_"):-len(".csv")], rows
 
 
+def save_panels(fig, axes, out):
+    """Grid and legend on every panel, then the figure to OUT."""
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    print(f"plot_catch: {out}")
+    return 0
+
+
 def motion(out, files):
     """The feature error, the image points in view, the sensor's speed, and its distance and
     angle from the grasp pose against time, with the catch's 5 mm and 2 degrees: how the arm
@@ -100,13 +111,7 @@ def motion(out, files):
         ax.axhline(tol, color="grey", ls=":", lw=1)
         ax.set_yscale("log")
     axes[2].set_yscale("log")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    print(f"plot_catch: {out}")
-    return 0
+    return save_panels(fig, axes, out)
 
 
 def traces(out, files):
@@ -140,13 +145,7 @@ def traces(out, files):
         ax.set_ylim(0.01 if ax is axes[2] else 0.1, 200)
     axes[4].axhline(5, color="grey", ls=":", lw=1)
     axes[4].set_yscale("log")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    print(f"plot_catch: {out}")
-    return 0
+    return save_panels(fig, axes, out)
 
 
 def main():
