@@ -31,7 +31,8 @@ std::vector<std::string> split_list(const std::string& s) {
 /// speed [m/s] and position in the base [m]; then how far the forecasts of one camera's points
 /// disagree (the largest |d_i − mean d| over its points, d = predicted − true [px]: a shift of
 /// every point alike counts nothing) and the sensor's distance [mm] and angle [deg] from the
-/// grasp pose. `cameras`: 1 (mono) or 2 (stereo, whose image points alternate left, right).
+/// grasp pose, and whether a joint limit cut the command (0/1). `cameras`: 1 (mono) or 2 (stereo,
+/// whose image points alternate left, right).
 bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trace, int cameras) {
   std::FILE* f = std::fopen(name.c_str(), "w");
   if (!f) {
@@ -40,7 +41,7 @@ bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trac
   }
   std::fprintf(f,
                "t,feature_error_px,tracking_error_px,visible,status,speed_mps,x,y,z,"
-               "prediction_spread_px,grasp_error_mm,grasp_error_deg\n");
+               "prediction_spread_px,grasp_error_mm,grasp_error_deg,limited\n");
   for (const sim::TraceRow& r : trace) {
     double fe = 0, te = 0, spread = 0;
     const Eigen::Index points = r.features_px.size() / 2;
@@ -58,10 +59,10 @@ bool write_trace(const std::string& name, const std::vector<sim::TraceRow>& trac
         spread = std::max(spread, (d - mean).norm());
       }
     }
-    std::fprintf(f, "%.3f,%.4f,%.4f,%d,%s,%.5f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f\n", r.t, fe, te,
+    std::fprintf(f, "%.3f,%.4f,%.4f,%d,%s,%.5f,%.5f,%.5f,%.5f,%.4f,%.3f,%.3f,%d\n", r.t, fe, te,
                  r.visible, to_string(r.status), r.twist.head<3>().norm(), r.sensor_position.x(),
                  r.sensor_position.y(), r.sensor_position.z(), spread, r.grasp_error_mm,
-                 r.grasp_error_deg);
+                 r.grasp_error_deg, r.limited ? 1 : 0);
   }
   return std::fclose(f) == 0;
 }

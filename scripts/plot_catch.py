@@ -11,8 +11,9 @@ against time:
 
     /usr/bin/python3 scripts/plot_catch.py --trace OUT.png [LABEL=]TRACE.csv...
 
-and one figure of what the arm does: the feature error, the image points in view, the
-sensor's speed and its distance and angle from the grasp pose, with the catch's tolerances:
+and one figure of what the arm does: the feature error, the image points in view, how often
+a joint limit acts, the sensor's speed and its distance and angle from the grasp pose, with
+the catch's tolerances:
 
     /usr/bin/python3 scripts/plot_catch.py --motion OUT.png [LABEL=]TRACE.csv...
 
@@ -27,6 +28,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 
 def wilson(k, n, z=1.96):
@@ -79,10 +81,10 @@ def read_trace(f):
 
 
 def save_panels(fig, axes, out):
-    """Grid and legend on every panel, then the figure to OUT."""
+    """A grid on every panel, the legend on the first, then the figure to OUT."""
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    axes[0].legend(fontsize=7)  # the same lines in every panel
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     print(f"plot_catch: {out}")
@@ -90,27 +92,34 @@ def save_panels(fig, axes, out):
 
 
 def motion(out, files):
-    """The feature error, the image points in view, the sensor's speed, and its distance and
-    angle from the grasp pose against time, with the catch's 5 mm and 2 degrees: how the arm
-    moves while the image says how well it does."""
-    fig, axes = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
+    """The feature error, the image points in view, how often a joint limit acts, the sensor's
+    speed, and its distance and angle from the grasp pose against time, with the catch's 5 mm
+    and 2 degrees: how the arm moves while the image says how well it does."""
+    fig, axes = plt.subplots(6, 1, figsize=(8, 11.5), sharex=True)
     for f in files:
         name, rows = read_trace(f)
         t = [float(r["t"]) for r in rows]
         for ax, key, scale in ((axes[0], "feature_error_px", 1), (axes[1], "visible", 1),
-                               (axes[2], "speed_mps", 1000), (axes[3], "grasp_error_mm", 1),
-                               (axes[4], "grasp_error_deg", 1)):
+                               (axes[3], "speed_mps", 1000), (axes[4], "grasp_error_mm", 1),
+                               (axes[5], "grasp_error_deg", 1)):
             ax.plot(t, [scale * float(r[key]) for r in rows], lw=0.8, label=name)
+        if "limited" in rows[0]:  # the fraction of the last 20 samples (0.2 s) at a limit
+            lim = [int(r["limited"]) for r in rows]
+            axes[2].plot(t, [sum(lim[max(0, i - 19):i + 1]) / min(i + 1, 20)
+                             for i in range(len(lim))], lw=0.8, label=name)
     axes[0].set_ylabel("feature error |s - s*| [px]")
     axes[1].set_ylabel("image points\nin view")
-    axes[2].set_ylabel("sensor speed [mm/s]")
-    axes[3].set_ylabel("from the grasp\npose [mm]")
-    axes[4].set_ylabel("angle from the\ngrasp pose [deg]")
-    axes[4].set_xlabel("t [s]")
-    for ax, tol in ((axes[0], 5), (axes[3], 5), (axes[4], 2)):
+    axes[2].set_ylabel("a joint limit acts\n(fraction of 0.2 s)")
+    axes[3].set_ylabel("sensor speed [mm/s]")
+    axes[4].set_ylabel("from the grasp\npose [mm]")
+    axes[5].set_ylabel("angle from the\ngrasp pose [deg]")
+    axes[5].set_xlabel("t [s]")
+    for ax, tol in ((axes[0], 5), (axes[4], 5), (axes[5], 2)):
         ax.axhline(tol, color="grey", ls=":", lw=1)
         ax.set_yscale("log")
-    axes[2].set_yscale("log")
+    axes[3].set_yscale("log")
+    axes[3].yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    axes[2].set_ylim(-0.05, 1.05)
     return save_panels(fig, axes, out)
 
 

@@ -361,7 +361,8 @@ has_catch: bool  # catch_run and catch_plan exist only when True
 
 # parallax_catch (docs/catching.md). row: runs.csv's columns by name; trace: t (T,), q (T, 6),
 # sensor_position (T, 3), twist (T, 6), features_px / predicted_px / error_px (T, M),
-# status / visible (T,) int. Both release the GIL.
+# status / visible (T,) int, grasp_error_mm / grasp_error_deg (T,) float, limited (T,) bool.
+# Both release the GIL.
 def catch_run(scenario: int = ..., sensor: str = ..., predictor: str = ...,
               law: Optional[str] = ..., *, from_pixels: bool = ..., setting: str = ...,
               seed_base: int = ..., duration: Optional[float] = ...,

@@ -96,7 +96,8 @@ Plan plan_of(int scenarios, const std::string& setting, bool from_pixels, unsign
 
 /// A trace (sim::TraceRow every 10 control cycles) as a dict of numpy arrays, one row per
 /// sample: t (T,), q (T, 6), sensor_position (T, 3), twist (T, 6), features_px,
-/// predicted_px and error_px (T, M), status, visible, grasp_error_mm and grasp_error_deg (T,).
+/// predicted_px and error_px (T, M), status, visible, grasp_error_mm, grasp_error_deg and
+/// limited (T,).
 py::dict trace_arrays(const std::vector<sim::TraceRow>& trace) {
   const auto rows = static_cast<py::ssize_t>(trace.size());
   const auto width = [&](auto member) {
@@ -112,12 +113,14 @@ py::dict trace_arrays(const std::vector<sim::TraceRow>& trace) {
   py::array_t<double> t(rows);
   py::array_t<double> grasp_mm(rows), grasp_deg(rows);
   py::array_t<int> status(rows), visible(rows);
+  py::array_t<bool> limited(rows);
   for (py::ssize_t i = 0; i < rows; ++i) {
     t.mutable_at(i) = trace[i].t;
     grasp_mm.mutable_at(i) = trace[i].grasp_error_mm;
     grasp_deg.mutable_at(i) = trace[i].grasp_error_deg;
     status.mutable_at(i) = static_cast<int>(trace[i].status);
     visible.mutable_at(i) = trace[i].visible;
+    limited.mutable_at(i) = trace[i].limited;
   }
   py::dict d;
   d["t"] = t;
@@ -131,6 +134,7 @@ py::dict trace_arrays(const std::vector<sim::TraceRow>& trace) {
   d["visible"] = visible;
   d["grasp_error_mm"] = grasp_mm;
   d["grasp_error_deg"] = grasp_deg;
+  d["limited"] = limited;
   return d;
 }
 
@@ -176,7 +180,7 @@ void bind_catch(py::module_& m) {
       "trace): row has runs.csv's "
       "columns by name (full doubles), trace a dict of numpy arrays (t, q, sensor_position, "
       "twist, features_px, predicted_px, error_px, status, visible, grasp_error_mm, "
-      "grasp_error_deg; every 10 ms) or None. The "
+      "grasp_error_deg, limited; every 10 ms) or None. The "
       "GIL is released during the run.");
   m.def(
       "catch_plan",

@@ -1044,6 +1044,9 @@ def test_a_catch_run_is_the_cpp_run(cpp_catch):
     # The trace's grasp error is the run's: its last sample is the run's last cycle.
     assert trace["grasp_error_mm"][-1] == pytest.approx(1000 * row["final_error_m"], rel=1e-12)
     assert trace["grasp_error_deg"].shape == (len(trace["t"]),)
+    assert trace["limited"].dtype == np.bool_ and trace["limited"].shape == (len(trace["t"]),)
+    if row["time_at_limit_s"] == 0:
+        assert not trace["limited"].any()
 
 
 @needs_catch

@@ -329,7 +329,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     Joints qd_cmd;
     (void)robot::twist_to_joints(arm, q, arm_model.flange_T_sensor, v, arm_model.dls, qd_cmd);
     Joints qd_out;
-    if (limits.limit(q, qd_cmd, qd, dt, qd_out) != Status::ok) ++m.limit_events;
+    const bool limited = limits.limit(q, qd_cmd, qd, dt, qd_out) != Status::ok;
+    if (limited) ++m.limit_events;
     qd = qd_out;
     // What the sensor really does this cycle (after the twist and joint limits): the
     // predictors' ego-motion input.
@@ -344,7 +345,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
                         detail::to_pixels<M>(cam, Vec(servo.state().measurement)),
                         detail::to_pixels<M>(cam, Vec(servo.state().measurement)) - desired_px, st,
                         static_cast<int>(std::count(visible.begin(), visible.end(), true)),
-                        grasp_mm, grasp_deg});
+                        grasp_mm, grasp_deg, limited});
     }
   }
   m.rms_tracking_error_px = tracked ? std::sqrt(sq_sum / tracked) : 0;

@@ -72,6 +72,8 @@ struct TraceRow {
   int visible = 0;               ///< image points in view
   /// The sensor against the target-relative grasp pose: distance [mm] and angle [deg].
   double grasp_error_mm = 0, grasp_error_deg = 0;
+  /// A joint limit (position, speed or acceleration) cut the arm's command this cycle.
+  bool limited = false;
 };
 
 }  // namespace parallax::sim
