@@ -167,6 +167,9 @@ int main(int argc, char** argv) {
   cli.number("--sigma", &plan.measurement_sigma_px, "[0, 100]", "px",
              "the filters' measurement sigma, R = sigma^2 I (0: the case's own)");
   cli.number("--gain", &plan.gain, "[0, 100]", "1/s", "lambda of the laws (0: the setting's)");
+  cli.number("--damping", &plan.damping, "[0, 10]", "",
+             "mu of the servo's damped pseudo-inverse, in L's units (0: the case's own; the "
+             "defaults' 0.04, else 0.01)");
   cli.number("--stale-timeout", &plan.stale_timeout, "[0, 10]", "s",
              "features older than this stop the servo (0: from the camera, max(0.25 s, latency + "
              "jitter + 3 frame periods))");

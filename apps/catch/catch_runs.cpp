@@ -42,6 +42,10 @@ Case default_cv_case(Camera sensor) {
   // prediction while it is hidden drifts the arm with the prediction's error
   // (docs/catching.md, failure class 8). Below 3, the predictions carry the servo on.
   c.prefer_measured_points = true;
+  // The detection noise moves each filter's velocity; through the weakly seen orbit
+  // directions of L̂⁺ that keeps the arm moving even on a still target. A damped inverse there
+  // holds it still (docs/catching.md, failure class 11).
+  c.damping = 0.04;
   return c;
 }
 
@@ -299,6 +303,8 @@ RunResult run_one(const Plan& plan, int scenario, const sim::ScenarioDraw& d, co
   if (plan.ct_accel_px > 0) tuning.ct_linear_accel_px = plan.ct_accel_px;
   if (plan.ct_turn_rad > 0) tuning.ct_angular_accel = plan.ct_turn_rad;
   if (!plan.ego_motion) setup.ego_motion = false;
+  if (c.damping > 0) setup.damping = c.damping;
+  if (plan.damping > 0) setup.damping = plan.damping;
   setup.integrate_ego_motion =
       plan.integrate_ego_motion < 0 ? c.integrate_ego_motion : plan.integrate_ego_motion == 1;
   setup.prefer_measured_points =

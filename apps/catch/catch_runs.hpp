@@ -47,6 +47,8 @@ struct Case {
   bool prefer_measured_points = false;
   /// The filters' measurement σ [px] (R = σ² I; 0: the setting's, 5 px as the thesis's R = 25).
   double measurement_sigma_px = 0;
+  /// μ of the servo's damped pseudo-inverse (0: the setting's, 0.01).
+  double damping = 0;
   /// Instead of `predictor`, a bank the thesis application does not have (`OwnBank`).
   enum class OwnBank {
     none,
@@ -151,6 +153,7 @@ struct Plan {
   int prefer_measured_points = -1;
   int max_missing_frames = -1;      ///< overrides every case's (−1: none)
   double measurement_sigma_px = 0;  ///< overrides every case's filter σ [px] (0: none)
+  double damping = 0;               ///< overrides every case's pseudo-inverse μ (0: none)
   /// Overrides of the coordinated-turn EKF's and UKF's (the thesis's heading model) process
   /// noise: σ_a along the heading [px/s²] and σ_α of the turn rate [rad/s²] (0: the setting's).
   double ct_accel_px = 0, ct_turn_rad = 0;

@@ -32,7 +32,8 @@ template <class Features, class Depth, class Pred, class Law>
 ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const Depth& depth,
                   const Pred& pred, const Law& law, const CameraModel& cam, const ArmModel& arm,
                   bool keep_trace, int trace_every, const ThesisSetup& setup) {
-  // Constant-damping DLS (μ = 0.01), the policy docs/results.md was measured with.
+  // Constant-damping DLS (μ = `setup.damping`, 0.01 in the thesis's tables and
+  // docs/results.md).
   using ServoT =
       servo::Servo<Features, Depth, interaction::Current, Pred, Law, pinv::DampedLeastSquares>;
   typename ServoT::Config cfg;
@@ -40,6 +41,7 @@ ThesisRun run_one(Camera c, const Scenario& sc, const Features& features, const 
   cfg.depth = depth;
   cfg.predictor = pred;
   cfg.law = law;
+  cfg.pinv = pinv::DampedLeastSquares(setup.damping);
   cfg.desired = desired_features<ServoT>(cfg, cam, sc);
   cfg.min_points = 3;  // the thesis goes on with "at least 3 feature points in view" (§4.2.2)
   cfg.stale_timeout = setup.stale_timeout;

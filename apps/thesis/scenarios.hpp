@@ -100,6 +100,9 @@ struct ThesisSetup {
   bool integrate_ego_motion = false;
   /// The servo's `prefer_measured_points` (a predicted point left out while 3 are measured).
   bool prefer_measured_points = false;
+  /// μ of the servo's constant-damping pseudo-inverse, pinv::DampedLeastSquares (in the units
+  /// of L̂'s singular values: normalized image coordinates per m and per rad).
+  double damping = 0.01;
 };
 
 /// Which rig a task uses.
