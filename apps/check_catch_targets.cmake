@@ -3,7 +3,7 @@
 # projections + noise, or with -DFROM_PIXELS=ON from rendered images (the targets' own feed).
 # Measured at this size: 200/200 grasps per rig on both feeds; exact projections: tracking
 # error median of the runs' p50 0.55 px, p95 over the runs' p95 3.7-3.8 px; from images:
-# 0.062-0.063 px and 0.80-0.81 px, feature p95 4.09 px (parallel) and 3.98 px (verged)
+# 0.061-0.062 px and 0.80-0.81 px, feature p95 3.83 px (parallel) and 3.84 px (verged)
 # (docs/catching.md).
 # - grasps >= 196/200: the threshold is 4 below the measured count. If the true rate were
 #   99.5 %, 5 or more misses in 200 have probability 0.0036 (binomial), so the test fails
