@@ -95,6 +95,14 @@ if(PARALLAX_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/catch_out
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_catch_shards.cmake)
+  # scripts/plot_catch.py's figures from a short run (skipped without python3-matplotlib).
+  if(PARALLAX_PYTHON3)
+    add_test(NAME example_plot_catch
+             COMMAND ${PARALLAX_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_catch.py
+                     $<TARGET_FILE:parallax_catch> ${PROJECT_SOURCE_DIR}/scripts/plot_catch.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/plot_catch_out)
+    set_tests_properties(example_plot_catch PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
   # The catch targets the default servo meets, on 200 scenarios a rig (≈ 30 s of CPU).
   add_test(NAME example_catch_targets
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:parallax_catch>
