@@ -25,6 +25,9 @@ parallax_require_packages cyclonedds-dev cyclonedds-tools ||
   echo "parallax: cyclonedds-dev could not be installed; parallax::ros2 and its tests are skipped" >&2
 parallax_require_packages python3-opencv ||
   echo "parallax: python3-opencv could not be installed; the tests on OpenCV-written files will be skipped" >&2
+# python3-matplotlib draws the catch figures (example_plot_catch).
+parallax_require_packages python3-matplotlib ||
+  echo "parallax: python3-matplotlib could not be installed; the figure test will be skipped" >&2
 # pybind11 and the Python headers: the Python module (parallax); python3-pytest runs its tests.
 parallax_require_packages pybind11-dev python3-dev python3-pytest python3-numpy ||
   echo "parallax: pybind11-dev could not be installed; the Python module and its tests are skipped" >&2
