@@ -120,4 +120,30 @@ double rel_err(const A& a, const B& b) {
   return (a - b).norm() / b.norm();
 }
 
+/// The catch's orbit probe: a 3.76 cm square (`square`, sensor frame [m]) at 0.26 m, and the
+/// sensor orbiting the square's centre by 5° about its own y axis (it moves by `t`, 22.7 mm,
+/// and turns 5°) against the same shift without the turn. `view(points)` gives the features
+/// [px] of the square's points in the sensor frame; `orbit` and `shift` are the largest
+/// feature changes [px] the two motions make.
+struct OrbitProbe {
+  static constexpr double half = 0.0376 / 2, z = 0.26;
+  Eigen::Matrix<double, 3, 4> square;
+  Eigen::Vector3d t;
+  double orbit = 0, shift = 0;
+
+  template <class View>
+  explicit OrbitProbe(const View& view) {
+    square << -half, half, -half, half, -half, -half, half, half, z, z, z, z;
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+    const Eigen::Vector3d centre(0, 0, z);
+    t = centre - r * centre;
+    const auto moved = [&](const Eigen::Matrix3d& rot) {
+      return Eigen::Matrix<double, 3, 4>(rot.transpose() * (square.colwise() - t));
+    };
+    const auto s0 = view(square);
+    orbit = (view(moved(r)) - s0).cwiseAbs().maxCoeff();
+    shift = (view(moved(Eigen::Matrix3d::Identity())) - s0).cwiseAbs().maxCoeff();
+  }
+};
+
 }  // namespace ptest

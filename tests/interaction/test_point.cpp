@@ -92,21 +92,15 @@ TEST(PointInteraction, BadDepthOrNonFiniteGivesZeroAndAStatus) {
 // end 20 mm from its grasp with an image that matches s* to its noise, and the servo, which
 // has only that image, says ok (docs/catching.md, failure class 5).
 TEST(PointInteraction, TwentyMillimetresOfOrbitAreAThirdOfAPixelToOneCamera) {
-  const double f = 408.7, half = 0.0376 / 2, z = 0.26;
-  Eigen::Matrix<double, 3, 4> p;
-  p << -half, half, -half, half, -half, -half, half, half, z, z, z, z;
-  const auto features = [&](const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
-    const Eigen::Matrix<double, 3, 4> moved = r.transpose() * (p.colwise() - t);
+  const double f = 408.7, z = ptest::OrbitProbe::z;
+  const ptest::OrbitProbe probe([&](const Eigen::Matrix<double, 3, 4>& points) {
     Eigen::Matrix<double, 8, 1> s;
-    for (int i = 0; i < 4; ++i) s.segment<2>(2 * i) = f * moved.col(i).hnormalized();
+    for (int i = 0; i < 4; ++i) s.segment<2>(2 * i) = f * points.col(i).hnormalized();
     return s;
-  };
-  const auto s0 = features(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
-  const Eigen::Vector3d centre(0, 0, z), t = centre - r * centre;
-  const double orbit = (features(r, t) - s0).cwiseAbs().maxCoeff();
-  const double shift = (features(Eigen::Matrix3d::Identity(), t) - s0).cwiseAbs().maxCoeff();
-  EXPECT_NEAR(t.norm(), 0.0227, 0.0001);
+  });
+  const auto& p = probe.square;
+  const double orbit = probe.orbit, shift = probe.shift;
+  EXPECT_NEAR(probe.t.norm(), 0.0227, 0.0001);
   EXPECT_LT(orbit, 0.35);
   EXPECT_GT(shift, 30.0);
   Eigen::Matrix<double, 8, 6> l;

@@ -179,21 +179,15 @@ TEST(StereoInteraction, BadPointsGiveZeroAndAStatus) {
 // (docs/catching.md, failure class 10).
 TEST(StereoInteraction, OrbitingTheTargetIsWhatTheRigSeesWorst) {
   const auto rig = StereoRig<double>::verged(0.12, 15 * M_PI / 180);
-  const double f = 408.7, half = 0.0376 / 2, z = 0.26;
-  Eigen::Matrix<double, 3, 4> p;
-  p << -half, half, -half, half, -half, -half, half, half, z, z, z, z;
-  const auto features = [&](const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
-    Eigen::Matrix<double, 3, 4> moved = r.transpose() * (p.colwise() - t);
+  const double f = 408.7, z = ptest::OrbitProbe::z;
+  const ptest::OrbitProbe probe([&](const Eigen::Matrix<double, 3, 4>& points) {
     Eigen::Matrix<double, 16, 1> s;
-    EXPECT_EQ(rig.project(moved, s), Status::ok);
+    EXPECT_EQ(rig.project(points, s), Status::ok);
     return Eigen::Matrix<double, 16, 1>(f * s);
-  };
-  const auto s0 = features(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
-  const Eigen::Vector3d centre(0, 0, z), t = centre - r * centre;
-  const double orbit = (features(r, t) - s0).cwiseAbs().maxCoeff();
-  const double shift = (features(Eigen::Matrix3d::Identity(), t) - s0).cwiseAbs().maxCoeff();
-  EXPECT_NEAR(t.norm(), 0.0227, 0.0001);
+  });
+  const auto& p = probe.square;
+  const double orbit = probe.orbit, shift = probe.shift;
+  EXPECT_NEAR(probe.t.norm(), 0.0227, 0.0001);
   EXPECT_LT(orbit, 1.0);
   EXPECT_GT(shift, 30.0);
   Eigen::Matrix<double, 16, 6> l;
