@@ -37,8 +37,14 @@ endif()
 # The servo as a ROS 2 node: needs both the ROS 2 and the calibration-file components.
 if(TARGET parallax::ros2 AND TARGET parallax::calib)
   parallax_add_app(parallax_servo_node servo_node.cpp)
-  target_sources(parallax_servo_node PRIVATE servo_node_banks.cpp)
-  target_link_libraries(parallax_servo_node PRIVATE parallax::ros2 parallax::calib)
+  target_sources(parallax_servo_node PRIVATE servo_node_banks.cpp servo_node_input.cpp
+                                             servo_node_output.cpp)
+  find_package(Threads REQUIRED)  # the image thread
+  target_link_libraries(parallax_servo_node PRIVATE parallax::ros2 parallax::calib Threads::Threads)
+  if(TARGET parallax::urdf)  # output.robot: a URDF file
+    target_link_libraries(parallax_servo_node PRIVATE parallax::urdf)
+    target_compile_definitions(parallax_servo_node PRIVATE PARALLAX_HAVE_URDF=1)
+  endif()
 else()
   message(STATUS "parallax: parallax_servo_node needs Cyclone DDS and yaml-cpp: not built")
 endif()

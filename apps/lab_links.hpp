@@ -10,10 +10,13 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <parallax/camera/pinhole.hpp>
 #include <parallax/io/feature_channel.hpp>
+#include <parallax/vision/image.hpp>
 #include <stdexcept>
 #include <string>
 #ifdef PARALLAX_HAVE_ROS2
+#include <parallax/ros2/convert.hpp>
 #include <parallax/ros2/graph.hpp>
 #include <parallax/ros2/lab_topics.hpp>
 #endif
@@ -106,6 +109,13 @@ class VisionLinks {
   virtual int drain_joints(double q[6]) = 0;
   /// As `RobotLinks::problems`.
   virtual std::string problems() const { return ""; }
+  /// DDS with `publish_images` only: copies a frame pair's images in, captured at
+  /// `capture_ns` (monotonic), for `send_images`.
+  virtual void stage_images(const vision::ImageView& /*left*/, const vision::ImageView& /*right*/,
+                            std::int64_t /*capture_ns*/) {}
+  /// Publishes the staged pair on /left/image_raw and /right/image_raw with each camera's
+  /// /left/camera_info and /right/camera_info, as a ROS 2 stereo camera driver does.
+  virtual void send_images() {}
 };
 
 class UdpVisionLinks : public VisionLinks {
@@ -238,12 +248,56 @@ class DdsVisionLinks : public VisionLinks {
   std::string problems() const override {
     return joined({features_.writer().mismatch(), joints_.mismatch()});
   }
+  /// Also publish each frame pair's images and camera_info (sensor-data QoS, as camera
+  /// drivers do), the cameras' frames `left_camera` and `right_camera`.
+  void publish_images(const PinholeCamera<double>& left, const PinholeCamera<double>& right,
+                      vision::PixelFormat format) {
+    images_ = std::make_unique<Images>(node_, left, right, format);
+    graph_.add(images_->image_out[0]);
+    graph_.add(images_->image_out[1]);
+    graph_.add(images_->info_out[0]);
+    graph_.add(images_->info_out[1]);
+    (void)graph_.publish();
+  }
+  void stage_images(const vision::ImageView& left, const vision::ImageView& right,
+                    std::int64_t capture_ns) override {
+    if (!images_) return;
+    const std::int64_t stamp = capture_ns + ros2::system_minus_monotonic_ns();
+    images_->staged = images_->image[0].set(left, stamp) && images_->image[1].set(right, stamp);
+    images_->info[0].set_stamp(stamp);
+    images_->info[1].set_stamp(stamp);
+  }
+  void send_images() override {
+    if (!images_ || !images_->staged) return;
+    for (int k = 0; k < 2; ++k) {
+      (void)images_->info_out[k].write(images_->info[k].msg());
+      (void)images_->image_out[k].write(images_->image[k].msg());
+    }
+    images_->staged = false;
+  }
 
  private:
+  struct Images {
+    Images(ros2::Participant& node, const PinholeCamera<double>& left,
+           const PinholeCamera<double>& right, vision::PixelFormat format)
+        : image{{left.width, left.height, format, "left_camera"},
+                {right.width, right.height, format, "right_camera"}},
+          info{{left, "left_camera"}, {right, "right_camera"}},
+          image_out{{node, "/left/image_raw", ros2::Qos::sensor_data()},
+                    {node, "/right/image_raw", ros2::Qos::sensor_data()}},
+          info_out{{node, "/left/camera_info", ros2::Qos::sensor_data()},
+                   {node, "/right/camera_info", ros2::Qos::sensor_data()}} {}
+    ros2::ImageSample image[2];
+    ros2::CameraInfoSample info[2];
+    ros2::Writer<ros2::msg::Image> image_out[2];
+    ros2::Writer<ros2::msg::CameraInfo> info_out[2];
+    bool staged = false;
+  };
   ros2::Participant node_;
   ros2::FeaturePublisher features_;
   ros2::Reader<ros2::msg::JointState> joints_;
   ros2::NodeGraphEntry graph_;
+  std::unique_ptr<Images> images_;
 };
 #endif
 
@@ -259,14 +313,24 @@ inline std::unique_ptr<RobotLinks> robot_links(const std::string& transport,
   return std::make_unique<UdpRobotLinks>(host, feature_port, joint_port);
 }
 
+/// `images` (DDS only): also publish each frame pair's images of cameras `left` and `right`.
 inline std::unique_ptr<VisionLinks> vision_links(const std::string& transport,
                                                  const std::string& host, int feature_port,
-                                                 int joint_port) {
+                                                 int joint_port, bool images = false,
+                                                 const PinholeCamera<double>* left = nullptr,
+                                                 const PinholeCamera<double>* right = nullptr) {
 #ifdef PARALLAX_HAVE_ROS2
-  if (use_dds(transport)) return std::make_unique<DdsVisionLinks>();
+  if (use_dds(transport)) {
+    auto links = std::make_unique<DdsVisionLinks>();
+    if (images) links->publish_images(*left, *right, vision::PixelFormat::rgb8);
+    return links;
+  }
 #else
   (void)use_dds(transport);
+  (void)left;
+  (void)right;
 #endif
+  if (images) throw std::invalid_argument("--publish-images needs --transport dds");
   return std::make_unique<UdpVisionLinks>(host, feature_port, joint_port);
 }
 

@@ -117,8 +117,11 @@ FromParams read_params(const Options& o, const lab::Scene& scene) {
 }
 
 /// --write-params DIR: the scene as files a servo node takes: DIR/lab_stereo.yml (the rig's
-/// calibration, calib::save_stereo) and DIR/servo_node.yaml (the servo parameters this
-/// process runs with, and the goal s* in pixels).
+/// calibration, calib::save_stereo), DIR/servo_node.yaml (the servo parameters this process
+/// runs with, and the goal s* in pixels, reading features) and DIR/servo_node_images.yaml (the
+/// same, reading the cameras' images and finding the scene's markers in them) and
+/// DIR/servo_node_joints.yaml (reading features, commanding the arm's joint velocities), and
+/// DIR/start_joints.txt (the scene's start joints [rad], for a simulated controller).
 int write_params(const Options& o) {
 #ifdef PARALLAX_ROBOT_PARAMS
   const lab::Scene scene(static_cast<unsigned>(o.seed));
@@ -153,17 +156,47 @@ int write_params(const Options& o) {
       "\n  max_angular_acceleration: " + num(l.max_angular_acceleration) +
       "\nrig:\n  calibration: lab_stereo.yml\ntopics:\n  twist: /parallax/twist\n"
       "  status: /parallax/status\n  features: /parallax/features\n  joint_states: "
-      "/joint_states\nframes:\n  twist: parallax_sensor\ngoal:\n  desired_px:\n";
+      "/joint_states\n";
+  std::string rest = "frames:\n  twist: parallax_sensor\ngoal:\n  desired_px:\n";
   const double* d = servo.desired_px();
   for (int i = 0; i < 4; ++i)
-    y += "    - [" + num(d[4 * i]) + ", " + num(d[4 * i + 1]) + ", " + num(d[4 * i + 2]) + ", " +
-         num(d[4 * i + 3]) + "]\n";
-  const std::string path = o.write_params + "/servo_node.yaml";
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr || std::fputs(y.c_str(), f) < 0 || std::fclose(f) != 0)
-    throw std::runtime_error("cannot write " + path);
-  std::printf("parallax_robot: wrote %s/lab_stereo.yml and %s\n", o.write_params.c_str(),
-              path.c_str());
+    rest += "    - [" + num(d[4 * i]) + ", " + num(d[4 * i + 1]) + ", " + num(d[4 * i + 2]) + ", " +
+            num(d[4 * i + 3]) + "]\n";
+  const auto save = [&](const std::string& name, const std::string& text) {
+    const std::string path = o.write_params + "/" + name;
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (f == nullptr || std::fputs(text.c_str(), f) < 0 || std::fclose(f) != 0)
+      throw std::runtime_error("cannot write " + path);
+  };
+  const std::string twist_out = "output:\n  kind: twist\n";
+  save("servo_node.yaml", y + rest + "input:\n  kind: features\n" + twist_out);
+  // the images of parallax_vision --publish-images, paired within half a frame period
+  save("servo_node_images.yaml",
+       y +
+           "  left_image: /left/image_raw\n  right_image: /right/image_raw\n"
+           "  left_camera_info: /left/camera_info\n  right_camera_info: /right/camera_info\n" +
+           rest + "input:\n  kind: images\n  markers: default\n  pairing_tolerance_s: " +
+           num(0.5 / scene.cam.frame_rate) + "\n" + twist_out);
+  // the arm's joint velocities for a ros2_control velocity controller, at its joint states
+  const Eigen::Quaterniond fq(scene.arm.flange_T_sensor.linear());
+  const Vec3<double> ft = scene.arm.flange_T_sensor.translation();
+  std::string names;
+  for (const std::string& n : lab::kJointNames) names += (names.empty() ? "" : ", ") + n;
+  save("servo_node_joints.yaml",
+       y + "  joint_commands: /forward_velocity_controller/commands\n" + rest +
+           "input:\n  kind: features\noutput:\n  kind: joint_velocities\n  robot: "
+           "denso_vp6242\n  joint_names: [" +
+           names + "]\n  flange_T_sensor: [" + num(ft.x()) + ", " + num(ft.y()) + ", " +
+           num(ft.z()) + ", " + num(fq.x()) + ", " + num(fq.y()) + ", " + num(fq.z()) + ", " +
+           num(fq.w()) + "]\n  damping: 0.01\n  joint_state_timeout_s: 0.1\n");
+  // where the arm starts, for a simulated controller (ros2_peer velocity-controller)
+  std::string q0;
+  for (int i = 0; i < 6; ++i) q0 += (i > 0 ? " " : "") + num(scene.arm.q0(i));
+  save("start_joints.txt", q0 + "\n");
+  std::printf(
+      "parallax_robot: wrote %s/lab_stereo.yml, servo_node.yaml, servo_node_images.yaml, "
+      "servo_node_joints.yaml and start_joints.txt\n",
+      o.write_params.c_str());
   return 0;
 #else
   (void)o;

@@ -18,9 +18,13 @@
 #include <parallax/ros2/lab_topics.hpp>
 #include <parallax/servo/image_points.hpp>
 #include <parallax/servo/servo.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "cli.hpp"
+#include "feature_csv.hpp"
+#include "servo_node_input.hpp"
+#include "servo_node_output.hpp"
 
 namespace servo_node {
 
@@ -29,6 +33,7 @@ using namespace parallax;
 struct Options {
   std::string params;
   double duration = 0;
+  std::string log_features;  ///< CSV of every frame the servo took ("": none)
 };
 
 using Features = servo::StereoPoints<double, 4>;
@@ -84,12 +89,16 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
   limits.validate();
 
   ros2::Participant node;
-  ros2::FeatureSubscriber features(node, p.topics.features,
-                                   static_cast<std::int64_t>(1e9 * p.stale_timeout_s));
+  const std::unique_ptr<FeatureInput> input = make_input(node, p);
+  FeatureInput& features = *input;
+  // --log-features: the capture time monotonic (a file written from the control loop)
+  lab::FeatureCsv log(o.log_features, "--log-features", "capture_ns");
   ros2::Writer<ros2::msg::TwistStamped> twist_out(node, p.topics.twist);
   ros2::Writer<ros2::msg::ServoStatus> status_out(node, p.topics.status);
+  const std::unique_ptr<JointOutput> joints_out = make_joint_output(node, p);
   ros2::NodeGraphEntry graph(node, "parallax_servo_node");
-  graph.add(features.reader());
+  features.add_to(graph);
+  if (joints_out) joints_out->add_to(graph);
   graph.add(twist_out);
   graph.add(status_out);
   (void)graph.publish();
@@ -103,11 +112,16 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
   io::PeriodicLoop loop(static_cast<std::int64_t>(std::llround(1e9 * dt)));
   const std::int64_t start = io::monotonic_ns();
   const auto seconds = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - start); };
+  const std::string in = p.input == calib::ServoParams::Input::images
+                             ? "images on " + p.topics.left_image + " and " + p.topics.right_image +
+                                   " (camera_info " + p.topics.left_camera_info + ", " +
+                                   p.topics.right_camera_info + "; markers " + p.markers_file + ")"
+                             : "features on " + p.topics.features;
   std::printf(
       "parallax_servo_node: %s: %g Hz, %s law (gain %g, integral %g), filter %s, watchdog %g s; "
-      "features on %s, twist on %s (%s), status on %s; DDS domain %d\n",
+      "%s, twist on %s (%s), status on %s; DDS domain %d\n",
       o.params.c_str(), p.rate_hz, to_string(p.law), p.gain, p.integral_gain, to_string(p.filter),
-      p.stale_timeout_s, p.topics.features.c_str(), p.topics.twist.c_str(), p.twist_frame.c_str(),
+      p.stale_timeout_s, in.c_str(), p.topics.twist.c_str(), p.twist_frame.c_str(),
       p.topics.status.c_str(), node.domain());
   std::fflush(stdout);
   Twist<double> last = Twist<double>::Zero();
@@ -120,8 +134,9 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
   for (long k = 0; !cli::stop_requested(); ++k) {
     const std::int64_t now = loop.wait();
     if (o.duration > 0 && seconds(now) > o.duration) break;
-    if (features.poll(now) > 0) {
+    if (features.poll(now) > 0) {  // capture time monotonic
       const io::framed::StereoPixels& f = features.latest();
+      log.write(f, 0);
       double px[4][4];
       bool l[4], r[4];
       for (std::size_t i = 0; i < 4; ++i) {
@@ -133,18 +148,24 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
       typename ServoT::Mask valid;
       (void)features_of<ServoT>(p.rig, px, l, r, s, valid);
       capture = static_cast<std::int64_t>(f.capture_ns);
-      // the features' own stamp (ROS time), one conversion per frame: every twist computed
-      // from this frame carries the same stamp
-      stamp = capture + ros2::system_minus_monotonic_ns();
+      // the frame's own header stamp (ROS time), as received: every twist computed from
+      // this frame carries it exactly
+      stamp = features.latest_stamp_ns();
       (void)servo.observe(seconds(capture), s, valid);
       points_seen = 0;
       for (std::size_t i = 0; i < 4; ++i) points_seen += (l[i] && r[i]) ? 1u : 0u;
     }
     Twist<double> v;
-    const Status st = servo.update(seconds(now), v);
+    Status st = servo.update(seconds(now), v);
     (void)limits.limit(v, last, dt);
     last = v;
-    (void)servo.set_executed_twist(v);  // no joint feedback: the command counts as executed
+    Twist<double> executed = v;  // without joint output, the command counts as executed
+    if (joints_out) {
+      // the joints' velocities at the measured joints; what they make is what was executed
+      const Status js = joints_out->command(v, now, executed);
+      if (st == Status::ok && js != Status::ok) st = js;
+    }
+    (void)servo.set_executed_twist(executed);
     twist.set(v, stamp);
     published += twist_out.write(twist.msg()) ? 1 : 0;
     ++cycles;
@@ -163,13 +184,12 @@ int run(const Options& o, const calib::ServoParams& p, const Predictor& predicto
   }
   const io::JitterStats j = loop.stats();
   std::printf(
-      "parallax_servo_node: %ld cycles (%ld ok), %ld twists published; features accepted %ld, "
-      "rejected %ld late, %ld duplicate, %ld reordered, %ld malformed; wake-up lateness p50 %.0f "
-      "us, p99 %.0f us\n",
-      cycles, ok_cycles, published, features.accepted(), features.rejected(io::Rejection::late),
-      features.rejected(io::Rejection::duplicate), features.rejected(io::Rejection::reordered),
-      features.rejected(io::Rejection::malformed), j.p50_us, j.p99_us);
-  const std::string problems = features.reader().mismatch() + twist_out.mismatch();
+      "parallax_servo_node: %ld cycles (%ld ok), %ld twists published; %s; wake-up lateness p50 "
+      "%.0f us, p99 %.0f us\n",
+      cycles, ok_cycles, published, features.summary().c_str(), j.p50_us, j.p99_us);
+  if (joints_out) std::printf("parallax_servo_node: %s\n", joints_out->summary().c_str());
+  const std::string problems =
+      features.problems() + twist_out.mismatch() + (joints_out ? joints_out->problems() : "");
   if (!problems.empty()) std::printf("parallax_servo_node: links: %s\n", problems.c_str());
   return cli::exit_code(0);
 }

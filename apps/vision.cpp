@@ -9,7 +9,7 @@
 //   parallax_vision [--host H] [--feature-port P] [--joint-port P] [--truth-port P] [--seed N]
 //                   [--epoch-file F] [--duration S] [--source SOURCE] [--target markers|apriltag]
 //                   [--family F] [--tags IDS] [--record DIR] [--log-sent FILE]
-//                   [--transport udp|dds]
+//                   [--transport udp|dds] [--publish-images]
 //   parallax_vision --reference [--seed N]    the same scene in one process (run_pixel_experiment)
 //
 // --source render (the default) renders the scene from the joints; a recorded or live stereo
@@ -21,7 +21,9 @@
 // markers, --tags naming the four points: "0,1,2,3" the centres of those tags (the default),
 // "corners:ID" one tag's corners. --record DIR writes the rendered frames as such a recording.
 // --transport dds sends the features on /parallax/features and reads the joints on
-// /joint_states (ROS 2 topics over DDS, lab_links.hpp); the exact pixels stay on UDP.
+// /joint_states (ROS 2 topics over DDS, lab_links.hpp); the exact pixels stay on UDP. With
+// --publish-images it also publishes each rendered pair as a ROS 2 stereo camera driver would
+// (sensor_msgs/Image rgb8 and CameraInfo per camera, sensor-data QoS), at the features' time.
 //
 // The scene: apps/lab_scene.hpp (§5.6 moving target, verged C270 rig, parallax setting).
 #include <sys/stat.h>
@@ -42,6 +44,7 @@
 #endif
 
 #include "cli.hpp"
+#include "feature_csv.hpp"
 #include "lab_links.hpp"
 #include "lab_scene.hpp"
 
@@ -54,41 +57,9 @@ struct Options {
   int feature_port = 47700, joint_port = 47701, truth_port = 47702;
   int seed = 1;
   double duration = 0;  // 0: the scenario's
-  bool reference = false;
+  bool reference = false, publish_images = false;
   std::string source = "render", target = "markers", family = "tag36h11", tags = "0,1,2,3", record,
               log_sent;
-};
-
-/// --log-sent FILE: every feature message sent, as CSV (world time of capture [ns], then per
-/// point left u, v, right u, v [px] and the two valid flags).
-class SentLog {
- public:
-  explicit SentLog(const std::string& path) {
-    if (path.empty()) return;
-    f_ = std::fopen(path.c_str(), "w");
-    if (f_ == nullptr) throw std::runtime_error("--log-sent: cannot write " + path);
-    std::fprintf(f_, "capture_world_ns");
-    for (int i = 0; i < 4; ++i)
-      std::fprintf(f_, ",lu%d,lv%d,ru%d,rv%d,lvalid%d,rvalid%d", i, i, i, i, i, i);
-    std::fprintf(f_, "\n");
-  }
-  ~SentLog() {
-    if (f_ != nullptr) std::fclose(f_);
-  }
-  SentLog(const SentLog&) = delete;
-  SentLog& operator=(const SentLog&) = delete;
-  void write(const io::framed::StereoPixels& m, std::int64_t epoch) {
-    if (f_ == nullptr) return;
-    std::fprintf(f_, "%lld",
-                 static_cast<long long>(static_cast<std::int64_t>(m.capture_ns) - epoch));
-    for (std::size_t i = 0; i < 4; ++i)
-      std::fprintf(f_, ",%.6f,%.6f,%.6f,%.6f,%d,%d", m.px[i][0], m.px[i][1], m.px[i][2], m.px[i][3],
-                   m.left_valid[i] ? 1 : 0, m.right_valid[i] ? 1 : 0);
-    std::fprintf(f_, "\n");
-  }
-
- private:
-  std::FILE* f_ = nullptr;
 };
 
 /// `text` split at commas.
@@ -332,12 +303,13 @@ int run_vision(const Options& o) {
       scene.cam.camera, thesis::square_markers(scene.px.target_side, scene.px.marker_radius),
       render, detector);
   const std::unique_ptr<lab::VisionLinks> links =
-      lab::vision_links(o.transport, o.host, o.feature_port, o.joint_port);
+      lab::vision_links(o.transport, o.host, o.feature_port, o.joint_port, o.publish_images,
+                        &scene.cam.camera, &scene.cam.camera);
   JointsIn joints{*links, scene.arm.q0};
   io::FeatureSender truth(o.host, static_cast<std::uint16_t>(o.truth_port));
   std::unique_ptr<Recorder> recorder;
   if (!o.record.empty()) recorder = std::make_unique<Recorder>(o.record);
-  SentLog sent(o.log_sent);
+  lab::FeatureCsv sent(o.log_sent, "--log-sent", "capture_world_ns");  // world time
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
   long frames = 0, lost_points = 0;
   io::framed::StereoPixels held, held_truth;
@@ -360,6 +332,7 @@ int run_vision(const Options& o) {
     if (t > duration) break;
     if (holding) {  // the frame captured one period ago: one frame of latency
       links->send_features(held, now);
+      links->send_images();  // --publish-images: the same frame's images
       sent.write(held, epoch);
       (void)truth.send(held_truth, now);
       holding = false;
@@ -376,6 +349,7 @@ int run_vision(const Options& o) {
     front_end.measure(t, c_T_t, 2, 4, px, found);
     if (recorder)
       for (int k = 0; k < 2; ++k) recorder->write(k, now - epoch, front_end.image(k));
+    links->stage_images(front_end.image(0).view(), front_end.image(1).view(), now);
     Eigen::Matrix<double, 16, 1> exact;
     std::array<bool, 8> visible;
     sim::detail::view<16, true>(scene.cam, scene.true_rig, s_T_target, scene.sc.target_points,
@@ -428,7 +402,7 @@ int run_replay(const Options& o) {
   const std::unique_ptr<lab::VisionLinks> links =
       lab::vision_links(o.transport, o.host, o.feature_port, o.joint_port);
   JointsIn joints{*links, scene.arm.q0};
-  SentLog sent(o.log_sent);
+  lab::FeatureCsv sent(o.log_sent, "--log-sent", "capture_world_ns");  // world time
   const std::int64_t epoch = lab::world_epoch_ns(o.epoch_file, 500'000'000);
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / scene.cam.frame_rate));
   auto pairer = vision::StereoPairer<vision::Frame>::for_frame_rate(scene.cam.frame_rate);
@@ -586,11 +560,21 @@ int main(int argc, char** argv) {
   cli.text("--transport", &o.transport, "udp|dds",
            "features out and joints in over UDP, or over ROS 2 topics on DDS (domain: "
            "ROS_DOMAIN_ID)");
+  cli.flag("--publish-images", &o.publish_images,
+           "with --transport dds and --source render: also publish each frame pair's images "
+           "and camera_info (/left/image_raw, /left/camera_info, /right/...), as a ROS 2 stereo "
+           "camera driver does");
   if (const int rc = cli.parse(argc, argv); rc >= 0) return rc;
   if (o.source == "render" && o.target != "markers") {
     std::fprintf(stderr,
                  "parallax_vision: the rendered scene has colour markers: --target "
                  "apriltag needs a recorded or live --source\n");
+    return 2;
+  }
+  if (o.publish_images && (o.source != "render" || o.transport != "dds")) {
+    std::fprintf(stderr,
+                 "parallax_vision: --publish-images publishes the rendered frames over DDS: only "
+                 "with --source render and --transport dds\n");
     return 2;
   }
   if (o.source != "render" && !o.record.empty()) {

@@ -228,15 +228,27 @@ if(TARGET parallax::ros2)
     set_tests_properties(ros2_two_processes PROPERTIES TIMEOUT 120
                          ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=62")
   endif()
-  # parallax_servo_node between parallax_vision and a subscriber built from the .msg only.
+  # parallax_servo_node between parallax_vision and a subscriber built from the .msg only:
+  # reading the vision node's features, the cameras' images (parallax_vision
+  # --publish-images, beside a node whose calibration disagrees with their camera_info); and
+  # commanding joint velocities to a simulated ros2_control arm, the loop closed over DDS.
   if(TARGET parallax_servo_node)
-    add_test(NAME example_servo_node
-             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_servo_node.sh
-                     $<TARGET_FILE_DIR:parallax_robot> $<TARGET_FILE:ros2_peer>
-                     ${PROJECT_BINARY_DIR}/apps/servo_node 27647)
-    set_tests_properties(example_servo_node PROPERTIES TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "servo node: passed"
-      ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=68")
+    # name|input|truth port|DDS domain
+    foreach(case_text "servo_node|features|27647|68" "servo_node_images|images|27648|69"
+                      "servo_node_joints|joints|27630|71")
+      string(REPLACE "|" ";" case_fields "${case_text}")
+      list(GET case_fields 0 name)
+      list(GET case_fields 1 input)
+      list(GET case_fields 2 port)
+      list(GET case_fields 3 domain)
+      add_test(NAME example_${name}
+               COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_servo_node.sh
+                       $<TARGET_FILE_DIR:parallax_robot> $<TARGET_FILE:ros2_peer>
+                       ${PROJECT_BINARY_DIR}/apps/${name} ${port} ${input})
+      set_tests_properties(example_${name} PROPERTIES TIMEOUT 120
+        PASS_REGULAR_EXPRESSION "servo node: passed"
+        ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=${domain}")
+    endforeach()
   endif()
   # The lab's three-process grasp, its vision-killed fault and a writer of the wrong type
   # with the features and joints as ROS 2 topics (apps/: the UDP cases are example_lab_*),
@@ -275,6 +287,12 @@ if(TARGET parallax::calib)
   # Hand-eye stations and cv2.calibrateHandEye's solutions of them.
   parallax_tool_fixture(calib_hand_eye_files calib/opencv_hand_eye.py hand_eye_files ${CMAKE_CURRENT_BINARY_DIR}/hand_eye_files)
   target_compile_definitions(test_calib PRIVATE PARALLAX_HAND_EYE_DIR="${CMAKE_CURRENT_BINARY_DIR}/hand_eye_files")
+  # With the ROS 2 component, a real camera_calibration file is also read as the CameraInfo a
+  # driver publishes from it.
+  if(TARGET parallax::ros2)
+    target_link_libraries(test_calib PRIVATE parallax::ros2)
+    target_compile_definitions(test_calib PRIVATE PARALLAX_TEST_ROS2)
+  endif()
   gtest_discover_tests(test_calib DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED "calib_files;hand_eye_files")
 endif()
 # The optional URDF component, where urdfdom is installed (CI installs it). The

@@ -12,9 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "parallax/calib/files.hpp"
 #include "parallax/calib/hand_eye.hpp"
+#ifdef PARALLAX_TEST_ROS2
+#include "parallax/ros2/convert.hpp"
+#endif
 
 namespace {
 
@@ -548,6 +552,58 @@ TEST(CalibRealFiles, ARosCameraCalibrationStereoPair) {
     EXPECT_NEAR(ur.y() / ur.z(), ur_own.y() / ur_own.z(), 1e-3);
   }
 }
+
+#ifdef PARALLAX_TEST_ROS2
+// The same real file as the CameraInfo a ROS driver publishes from it: camera_info_manager
+// copies image_width/height, camera_matrix, distortion_model, distortion_coefficients,
+// rectification_matrix, projection_matrix, binning and roi into sensor_msgs/CameraInfo field
+// by field. ros2::camera_from must give the file's numbers (printed in it) and the camera
+// load_stereo_ros reads.
+TEST(CalibRealFiles, ARosCameraCalibrationFileAsCameraInfo) {
+  REQUIRE_REAL_FILE(left, "calib/ps4eye_left.yaml");
+  REQUIRE_REAL_FILE(right, "calib/ps4eye_right.yaml");
+  const StereoCalibration s = load_stereo_ros(left, right);
+  for (const std::string& path : {left, right}) {
+    const YAML::Node n = YAML::LoadFile(path);
+    ros2::msg::CameraInfo m{};
+    m.width = n["image_width"].as<std::uint32_t>();
+    m.height = n["image_height"].as<std::uint32_t>();
+    std::string model = n["distortion_model"].as<std::string>();
+    m.distortion_model = model.data();
+    std::vector<double> d;
+    for (const YAML::Node& v : n["distortion_coefficients"]["data"]) d.push_back(v.as<double>());
+    m.d = {static_cast<std::uint32_t>(d.size()), static_cast<std::uint32_t>(d.size()), d.data(),
+           false};
+    for (int i = 0; i < 9; ++i) m.k[i] = n["camera_matrix"]["data"][i].as<double>();
+    for (int i = 0; i < 9; ++i) m.r[i] = n["rectification_matrix"]["data"][i].as<double>();
+    for (int i = 0; i < 12; ++i) m.p[i] = n["projection_matrix"]["data"][i].as<double>();
+    m.binning_x = n["binning_x"].as<std::uint32_t>();
+    m.binning_y = n["binning_y"].as<std::uint32_t>();
+    m.roi.x_offset = n["roi"]["x_offset"].as<std::uint32_t>();
+    m.roi.y_offset = n["roi"]["y_offset"].as<std::uint32_t>();
+    m.roi.width = n["roi"]["width"].as<std::uint32_t>();
+    m.roi.height = n["roi"]["height"].as<std::uint32_t>();
+    m.roi.do_rectify = n["roi"]["do_rectify"].as<bool>();
+    PinholeCamera<double> cam;
+    const ros2::SampleCheck c = ros2::camera_from(m, cam);
+    ASSERT_TRUE(c.ok()) << path << ": " << c.what;
+    const PinholeCamera<double>& ref = path == left ? s.left : s.right;
+    EXPECT_EQ(cam.fx, ref.fx);
+    EXPECT_EQ(cam.cy, ref.cy);
+    EXPECT_EQ(cam.width, 640);
+    EXPECT_EQ(cam.height, 400);
+    ASSERT_TRUE(cam.distortion.has_value());
+    EXPECT_EQ(cam.distortion->k2, d[1]);
+    for (const Vec2<double>& xy : {Vec2<double>(0.2, -0.15), Vec2<double>(-0.4, 0.3)})
+      EXPECT_EQ(cam.to_pixel(xy), ref.to_pixel(xy)) << path;
+  }
+  // The left file's own numbers, as printed in it.
+  const YAML::Node n = YAML::LoadFile(left);
+  EXPECT_EQ(n["camera_matrix"]["data"][0].as<double>(), 425.075706);
+  EXPECT_EQ(s.left.fx, 425.075706);
+  EXPECT_EQ(s.left.distortion->p2, 0.001781);
+}
+#endif
 
 // ---- Hand-eye: the stations file, and the solver against cv2.calibrateHandEye ------------
 

@@ -79,6 +79,12 @@ std::string replaced(const std::string& from, const std::string& to, bool with_r
   return s.replace(at, from.size(), to);
 }
 
+std::string replaced_in(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? s : s.replace(at, from.size(), to);
+}
+
 bool have_opencv_stereo() { return std::filesystem::exists(kDir + "/opencv_stereo.yml"); }
 
 TEST(ServoParams, ACompleteFileIsReadWhole) {
@@ -226,6 +232,148 @@ TEST(ServoParams, AnUnreadableRigIsNamedWithItsOwnReason) {
   EXPECT_NE(r.find("no_such_stereo.yml: cannot open the file"), std::string::npos) << r;
   EXPECT_EQ(refusal("{}"), "parallax::calib: FILE: parallax_servo_params: missing");
   EXPECT_NE(refusal("- a\n- b\n").find("not a YAML mapping"), std::string::npos);
+}
+
+// The input a node reads: features, or each camera's images with the markers to find in
+// them, the pairing tolerance and four more topics; each key required with images and
+// refused without.
+TEST(ServoParams, AnInputIsFeaturesOrImagesWithTheirMarkersAndTopics) {
+  ServoParamSections with_input{false, false, true};
+  const std::string image_topics =
+      "  joint_states: /joint_states\n  left_image: /cam/left/image_raw\n"
+      "  right_image: /right/image_raw\n  left_camera_info: /left/camera_info\n"
+      "  right_camera_info: /right/camera_info\n";
+  const auto images = [&](const std::string& input) {
+    return replaced("  joint_states: /joint_states\n", image_topics, false) + input;
+  };
+  const ServoParams f = load_servo_params(
+      write("features.yaml", complete(false) + "input:\n  kind: features\n"), with_input);
+  EXPECT_EQ(f.input, ServoParams::Input::features);
+  EXPECT_TRUE(f.markers.empty());
+  EXPECT_TRUE(f.topics.left_image.empty());
+  const ServoParams i = load_servo_params(
+      write("images.yaml",
+            images("input:\n  kind: images\n  markers: default\n  pairing_tolerance_s: 0.01\n")),
+      with_input);
+  EXPECT_EQ(i.input, ServoParams::Input::images);
+  EXPECT_EQ(i.markers.size(), parallax::vision::default_markers().size());
+  EXPECT_EQ(i.markers[0].r, parallax::vision::default_markers()[0].r);
+  EXPECT_EQ(i.pairing_tolerance_s, 0.01);
+  EXPECT_EQ(i.topics.left_image, "/cam/left/image_raw");
+  EXPECT_EQ(i.topics.right_camera_info, "/right/camera_info");
+  // a marker file, relative to the parameter file
+  write("two_markers.txt", "red 255 0 0\ngreen 0 255 0 40 10 0.5 0.2\n");
+  const ServoParams m = load_servo_params(
+      write("marker_file.yaml", images("input:\n  kind: images\n  markers: two_markers.txt\n"
+                                       "  pairing_tolerance_s: 0.01\n")),
+      with_input);
+  ASSERT_EQ(m.markers.size(), 2u);
+  EXPECT_EQ(m.markers[1].g, 255);
+  // refusals
+  EXPECT_EQ(refusal(complete(false), with_input), "parallax::calib: FILE: input: missing");
+  EXPECT_EQ(refusal(complete(false) + "input:\n  kind: video\n", with_input),
+            "parallax::calib: FILE: input.kind: 'video' is not features or images");
+  EXPECT_EQ(refusal(complete(false) + "input:\n  kind: features\n  markers: default\n", with_input),
+            "parallax::calib: FILE: input.markers: unknown key (input has: kind)");
+  EXPECT_EQ(refusal(images("input:\n  kind: features\n"), with_input),
+            "parallax::calib: FILE: topics.left_image: only with input.kind images");
+  EXPECT_EQ(refusal(complete(false) +
+                        "input:\n  kind: images\n  markers: default\n  pairing_tolerance_s: "
+                        "0.01\n",
+                    with_input),
+            "parallax::calib: FILE: topics.left_image: missing");
+  EXPECT_EQ(refusal(images("input:\n  kind: images\n  markers: default\n"), with_input),
+            "parallax::calib: FILE: input.pairing_tolerance_s: missing");
+  EXPECT_EQ(refusal(images("input:\n  kind: images\n  markers: default\n  "
+                           "pairing_tolerance_s: 0\n"),
+                    with_input),
+            "parallax::calib: FILE: input.pairing_tolerance_s: must be in (0, 1], got 0");
+  const std::string r =
+      refusal(images("input:\n  kind: images\n  markers: none.txt\n  pairing_tolerance_s: 0.01\n"),
+              with_input);
+  EXPECT_NE(r.find("parallax::calib: FILE: input.markers: the markers cannot be read: "),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("none.txt"), std::string::npos) << r;
+  // a program that reads no input refuses the section
+  EXPECT_EQ(refusal(complete(false) + "input:\n  kind: features\n", {false}),
+            "parallax::calib: FILE: input: this program takes no input section (it reads "
+            "features only)");
+}
+
+// The output a node sends: the twist alone, or also the joints' velocities of a named robot
+// at its joint state, with the hand-eye pose, the damping, the timeout and one more topic.
+TEST(ServoParams, AnOutputIsTheTwistOrJointVelocitiesOfANamedRobot) {
+  ServoParamSections with_output{false, false, false, true};
+  const std::string joints =
+      "output:\n  kind: joint_velocities\n  robot: denso_vp6242\n"
+      "  joint_names: [j1, j2, j3, j4, j5, j6]\n"
+      "  flange_T_sensor: [0.01, -0.02, 0.1, 0, 0, 0.7071067811865476, 0.7071067811865476]\n"
+      "  damping: 0.02\n  joint_state_timeout_s: 0.1\n";
+  const auto with_topic = [](const std::string& output) {
+    return replaced("  joint_states: /joint_states\n",
+                    "  joint_states: /joint_states\n  joint_commands: /arm/commands\n", false) +
+           output;
+  };
+  const ServoParams t = load_servo_params(
+      write("twist.yaml", complete(false) + "output:\n  kind: twist\n"), with_output);
+  EXPECT_EQ(t.output, ServoParams::Output::twist);
+  EXPECT_TRUE(t.joint_names.empty());
+  const ServoParams j = load_servo_params(write("joints.yaml", with_topic(joints)), with_output);
+  EXPECT_EQ(j.output, ServoParams::Output::joint_velocities);
+  EXPECT_EQ(j.robot, "denso_vp6242");
+  ASSERT_EQ(j.joint_names.size(), 6u);
+  EXPECT_EQ(j.joint_names[5], "j6");
+  EXPECT_EQ(j.topics.joint_commands, "/arm/commands");
+  EXPECT_EQ(j.damping, 0.02);
+  EXPECT_EQ(j.joint_state_timeout_s, 0.1);
+  // [x y z qx qy qz qw]: 90° about z, then the translation
+  EXPECT_NEAR(j.flange_T_sensor.linear()(0, 1), -1.0, 1e-12);
+  EXPECT_NEAR(j.flange_T_sensor.linear()(1, 0), 1.0, 1e-12);
+  EXPECT_EQ(j.flange_T_sensor.translation().y(), -0.02);
+  // a URDF, relative to the file, with its chain's links
+  const ServoParams u = load_servo_params(
+      write("urdf.yaml", with_topic(replaced_in(joints, "robot: denso_vp6242",
+                                                "robot: arm.urdf\n  base_link: base\n  "
+                                                "tip_link: tool0"))),
+      with_output);
+  EXPECT_EQ(u.robot, kDir + "/scratch_params/arm.urdf");
+  EXPECT_EQ(u.tip_link, "tool0");
+  // refusals
+  EXPECT_EQ(refusal(complete(false), with_output), "parallax::calib: FILE: output: missing");
+  EXPECT_EQ(refusal(complete(false) + "output:\n  kind: velocity\n", with_output),
+            "parallax::calib: FILE: output.kind: 'velocity' is not twist or joint_velocities");
+  EXPECT_EQ(refusal(joints + complete(false), with_output),
+            "parallax::calib: FILE: topics.joint_commands: missing");
+  EXPECT_EQ(refusal(with_topic("output:\n  kind: twist\n"), with_output),
+            "parallax::calib: FILE: topics.joint_commands: only with output.kind "
+            "joint_velocities");
+  EXPECT_EQ(refusal(with_topic(replaced_in(joints, "robot: denso_vp6242", "robot: arm.urdf")),
+                    with_output),
+            "parallax::calib: FILE: output.base_link: missing");
+  EXPECT_EQ(refusal(with_topic(replaced_in(joints, "robot: denso_vp6242",
+                                           "robot: denso_vp6242\n  base_link: b")),
+                    with_output),
+            "parallax::calib: FILE: output.base_link: unknown key (output has: kind, robot, "
+            "joint_names, flange_T_sensor, damping, joint_state_timeout_s)");
+  EXPECT_EQ(refusal(with_topic(replaced_in(joints, "j1, j2", "j2, j2")), with_output),
+            "parallax::calib: FILE: output.joint_names: 'j2' is named twice");
+  EXPECT_EQ(
+      refusal(with_topic(replaced_in(joints, "0.7071067811865476, 0.7071067811865476", "0.7, 0.7")),
+              with_output),
+      "parallax::calib: FILE: output.flange_T_sensor: the quaternion's norm is "
+      "0.9899494936611665, not 1 (within 1e-6)");
+  EXPECT_EQ(
+      refusal(with_topic(replaced_in(joints, "[0.01, -0.02, 0.1, ", "[0.01, 0.1, ")), with_output),
+      "parallax::calib: FILE: output.flange_T_sensor: must be [x, y, z, qx, qy, qz, qw]");
+  EXPECT_EQ(refusal(with_topic(replaced_in(joints, "damping: 0.02", "damping: 0")), with_output),
+            "parallax::calib: FILE: output.damping: must be in (0, 1], got 0");
+  EXPECT_EQ(
+      refusal(with_topic(replaced_in(joints, "  joint_state_timeout_s: 0.1\n", "")), with_output),
+      "parallax::calib: FILE: output.joint_state_timeout_s: missing");
+  EXPECT_EQ(refusal(complete(false) + "output:\n  kind: twist\n", {false}),
+            "parallax::calib: FILE: output: this program takes no output section (it drives "
+            "its own robot)");
 }
 
 }  // namespace

@@ -18,14 +18,30 @@
 //                                         geometry_msgs/msg/TwistStamped.msg (cdr.hpp), not
 //                                         with Parallax's IDL; prints one line per sample.
 //                                         Default QoS, or reliable and transient local.
+//   ros2_peer echo-image TOPIC COUNT      takes COUNT sensor_msgs/Image samples (best effort,
+//                                         as camera drivers publish) as their bytes, decoded
+//                                         with the layout of sensor_msgs/msg/Image.msg; prints
+//                                         the header, size, encoding, step and data length.
+//   ros2_peer velocity-controller COMMANDS STATES SECONDS Q1 … Q6
+//                                         a simulated ros2_control arm with a velocity
+//                                         controller: takes std_msgs/Float64MultiArray joint
+//                                         velocities [rad/s] on COMMANDS (their bytes decoded
+//                                         with the .msg layout), integrates the joints from
+//                                         Q1 … Q6 [rad] at 1 kHz (a command older than 0.1 s
+//                                         counts as zero), and publishes sensor_msgs/JointState
+//                                         (joint_1 … joint_6) on STATES at 500 Hz, for SECONDS;
+//                                         then prints the commands taken and the largest speed.
 //
 // Both give up after 20 s (exit 3). DDS configuration and domain from the environment
 // (CYCLONEDDS_URI, ROS_DOMAIN_ID).
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <parallax/ros2/dds.hpp>
+#include <parallax/ros2/lab_topics.hpp>
 #include <string>
 #include <thread>
 
@@ -75,11 +91,12 @@ int offer(const std::string& topic, int seconds) {
   return 0;
 }
 
-int echo(const std::string& topic, int count, bool transient_local) {
+/// Takes `count` samples of `M` on `topic` as their bytes and prints each as `print` decodes
+/// it from the .msg layout (a cdr::In past the encapsulation header).
+template <class M, class Print>
+int echo_samples(const std::string& topic, const ros2::Qos& qos, int count, Print print) {
   ros2::Participant p;
-  // for the topic; samples taken raw
-  ros2::Reader<ros2::msg::TwistStamped> r(
-      p, topic, transient_local ? history(count) : ros2::Qos::default_profile());
+  ros2::Reader<M> r(p, topic, qos);  // for the topic; samples taken raw
   std::printf("echo: subscribed to %s\n", r.topic().c_str());
   std::fflush(stdout);
   for (int i = 0; i < count; ++i) {
@@ -90,17 +107,9 @@ int echo(const std::string& topic, int count, bool transient_local) {
       return 3;
     }
     try {
-      // geometry_msgs/TwistStamped: std_msgs/Header header {builtin_interfaces/Time stamp
-      // {int32 sec, uint32 nanosec}, string frame_id}; Twist twist {Vector3 linear, angular}
       cdr::In in(b.data(), b.size());
-      const std::int32_t sec = in.i32();
-      const std::uint32_t nsec = in.u32();
-      const std::string frame = in.string();
-      double v[6];
-      for (double& x : v) x = in.f64();
-      std::printf(
-          "twist stamp=%d.%09u frame=%s linear=%.6f,%.6f,%.6f angular=%.6f,%.6f,%.6f bytes=%zu\n",
-          sec, nsec, frame.c_str(), v[0], v[1], v[2], v[3], v[4], v[5], b.size());
+      print(in, b.size());
+      std::fflush(stdout);
     } catch (const std::exception& e) {
       std::printf("echo: undecodable sample: %s\n", e.what());
       return 1;
@@ -109,12 +118,112 @@ int echo(const std::string& topic, int count, bool transient_local) {
   return 0;
 }
 
+int echo(const std::string& topic, int count, bool transient_local) {
+  return echo_samples<ros2::msg::TwistStamped>(
+      topic, transient_local ? history(count) : ros2::Qos::default_profile(), count,
+      [](cdr::In& in, std::size_t bytes) {
+        // geometry_msgs/TwistStamped: std_msgs/Header header {builtin_interfaces/Time stamp
+        // {int32 sec, uint32 nanosec}, string frame_id}; Twist twist {Vector3 linear, angular}
+        const std::int32_t sec = in.i32();
+        const std::uint32_t nsec = in.u32();
+        const std::string frame = in.string();
+        double v[6];
+        for (double& x : v) x = in.f64();
+        std::printf(
+            "twist stamp=%d.%09u frame=%s linear=%.6f,%.6f,%.6f angular=%.6f,%.6f,%.6f "
+            "bytes=%zu\n",
+            sec, nsec, frame.c_str(), v[0], v[1], v[2], v[3], v[4], v[5], bytes);
+      });
+}
+
+int echo_image(const std::string& topic, int count) {
+  return echo_samples<ros2::msg::Image>(
+      topic, ros2::Qos::sensor_data(), count, [](cdr::In& in, std::size_t) {
+        // sensor_msgs/Image: std_msgs/Header header, uint32 height, uint32 width, string
+        // encoding, uint8 is_bigendian, uint32 step, uint8[] data
+        const std::int32_t sec = in.i32();
+        const std::uint32_t nsec = in.u32();
+        const std::string frame = in.string();
+        const std::uint32_t height = in.u32(), width = in.u32();
+        const std::string encoding = in.string();
+        const unsigned big = in.u8();
+        const std::uint32_t step = in.u32();
+        const std::uint32_t n = in.u32();
+        (void)in.octets(n);
+        std::printf(
+            "image stamp=%d.%09u frame=%s size=%ux%u encoding=%s bigendian=%u step=%u "
+            "data=%u\n",
+            sec, nsec, frame.c_str(), width, height, encoding.c_str(), big, step, n);
+      });
+}
+
+int velocity_controller(const std::string& commands, const std::string& states, double seconds,
+                        char** q0) {
+  ros2::Participant p;
+  ros2::Reader<ros2::msg::Float64MultiArray> in(p, commands);  // default QoS: reliable
+  ros2::Writer<ros2::msg::JointState> out(p, states);
+  const std::array<std::string, 6> names = {"joint_1", "joint_2", "joint_3",
+                                            "joint_4", "joint_5", "joint_6"};
+  ros2::JointStateSample<6> state(names);
+  Eigen::Matrix<double, 6, 1> q, qdot = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int i = 0; i < 6; ++i) q(i) = std::atof(q0[i]);
+  std::printf("controller: commands on %s, joint states on %s\n", in.topic().c_str(),
+              out.topic().c_str());
+  std::fflush(stdout);
+  using clock = std::chrono::steady_clock;
+  const clock::time_point start = clock::now();
+  clock::time_point last_command = start, next = start;
+  long taken = 0, nonzero = 0;
+  double fastest = 0;
+  for (long k = 0; clock::now() - start < std::chrono::duration<double>(seconds); ++k) {
+    for (std::vector<std::uint8_t> b = ros2_test::take_bytes(in.handle(), 0.0); !b.empty();
+         b = ros2_test::take_bytes(in.handle(), 0.0)) {
+      // std_msgs/Float64MultiArray: MultiArrayLayout layout {MultiArrayDimension[] dim,
+      // uint32 data_offset}, float64[] data
+      cdr::In c(b.data(), b.size());
+      const std::uint32_t dims = c.u32();
+      (void)c.u32();  // data_offset
+      const std::vector<double> v = c.f64_seq();
+      if (dims != 0 || v.size() != 6) {
+        std::printf("controller: a command with %u dimensions and %zu values\n", dims, v.size());
+        return 1;
+      }
+      for (int i = 0; i < 6; ++i) qdot(i) = v[static_cast<std::size_t>(i)];
+      last_command = clock::now();
+      ++taken;
+      nonzero += qdot.cwiseAbs().maxCoeff() > 0 ? 1 : 0;
+      fastest = std::max(fastest, qdot.cwiseAbs().maxCoeff());
+    }
+    if (clock::now() - last_command > std::chrono::milliseconds(100)) qdot.setZero();
+    q += 1e-3 * qdot;
+    if (k % 2 == 0) {
+      timespec now{};
+      clock_gettime(CLOCK_REALTIME, &now);
+      state.set(q, std::int64_t{now.tv_sec} * 1'000'000'000 + now.tv_nsec);
+      (void)out.write(state.msg());
+    }
+    next += std::chrono::milliseconds(1);
+    std::this_thread::sleep_until(next);
+  }
+  std::printf("controller: %ld commands taken, %ld not zero, largest joint speed %.4f rad/s\n",
+              taken, nonzero, fastest);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 11 && std::strcmp(argv[1], "velocity-controller") == 0) {
+    try {
+      return velocity_controller(argv[2], argv[3], std::atof(argv[4]), argv + 5);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ros2_peer: %s\n", e.what());
+      return 1;
+    }
+  }
   if (argc != 4 && !(argc == 5 && std::strcmp(argv[4], "transient_local") == 0)) {
     std::fprintf(stderr,
-                 "usage: ros2_peer publish-twist|offer-twist|echo-twist TOPIC N "
+                 "usage: ros2_peer publish-twist|offer-twist|echo-twist|echo-image TOPIC N "
                  "[transient_local]\n");
     return 2;
   }
@@ -124,6 +233,7 @@ int main(int argc, char** argv) {
     if (mode == "publish-twist") return publish(argv[2], count);
     if (mode == "echo-twist") return echo(argv[2], count, argc == 5);
     if (mode == "offer-twist") return offer(argv[2], count);
+    if (mode == "echo-image") return echo_image(argv[2], count);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ros2_peer: %s\n", e.what());
     return 1;

@@ -21,6 +21,17 @@ namespace {
 using namespace parallax;
 using ros2_test::wait_for;
 
+PinholeCamera<double> camera_of(double fx, double fy, double cx, double cy, int width, int height) {
+  PinholeCamera<double> c;
+  c.fx = fx;
+  c.fy = fy;
+  c.cx = cx;
+  c.cy = cy;
+  c.width = width;
+  c.height = height;
+  return c;
+}
+
 io::framed::StereoPixels four_points() {
   io::framed::StereoPixels f;
   f.sequence = 41;
@@ -123,10 +134,15 @@ TEST(Ros2Convert, TheCyclicCallsAllocateNothing) {
   const io::framed::StereoPixels f = four_points();
   io::framed::StereoPixels out;
   Twist<double> v = Twist<double>::Constant(0.1);
+  std::vector<std::uint8_t> px(4 * 3 * 3, 9);
+  ros2::ImageSample img(4, 3, vision::PixelFormat::rgb8, "left");
+  ros2::CameraInfoSample info(camera_of(500, 500, 2, 1.5, 4, 3), "left");
   const long before = ptest_alloc::allocation_count().load();
   for (int i = 0; i < 100; ++i) {
     t.set(v, i);
     s.set(f);
+    EXPECT_TRUE(img.set(vision::ImageView::packed(px.data(), 4, 3, vision::PixelFormat::rgb8), i));
+    info.set_stamp(i);
     (void)ros2::stereo_pixels_from(s.msg(), out);
     v += ros2::twist_of(t.msg()) * 1e-3;
   }
@@ -215,13 +231,7 @@ TEST(Ros2Convert, CameraInfoGivesTheCameraOfItsKAndD) {
   double d5[] = {-0.1, 0.02, 0.001, -0.002, 0.003};
   PinholeCamera<double> cam;
   ASSERT_TRUE(ros2::camera_from(c270_info(plumb, d5, 5), cam).ok());
-  PinholeCamera<double> ref;
-  ref.fx = 810.5;
-  ref.fy = 811.25;
-  ref.cx = 319.2;
-  ref.cy = 241.7;
-  ref.width = 640;
-  ref.height = 480;
+  PinholeCamera<double> ref = camera_of(810.5, 811.25, 319.2, 241.7, 640, 480);
   ref.distortion = BrownConrady<double>::from_opencv(d5, 5);
   ref.validate();
   for (const Vec2<double>& xy : {Vec2<double>(0.1, -0.2), Vec2<double>(-0.3, 0.25)}) {
@@ -238,6 +248,85 @@ TEST(Ros2Convert, CameraInfoGivesTheCameraOfItsKAndD) {
   EXPECT_EQ(cam.fisheye->k4, -0.0001);
   ASSERT_TRUE(ros2::camera_from(c270_info(none, nullptr, 0), cam).ok());
   EXPECT_FALSE(cam.distortion.has_value() || cam.fisheye.has_value());
+}
+
+// A camera as a driver would publish its camera_info, through DDS, read back by camera_from:
+// the same camera (K, size, D under each model), and the fields camera_calibration sets.
+TEST(Ros2Convert, ACameraInfoSampleCrossesDdsAndReadsBackAsItsCamera) {
+  const PinholeCamera<double> c = camera_of(812.25, 809.5, 318.75, 244.125, 640, 480);
+  const double d8[] = {-0.2, 0.05, 0.001, -0.002, 0.01, 0.003, -0.004, 0.0005};
+  PinholeCamera<double> plain = c, rational = c, fish = c;
+  rational.distortion = BrownConrady<double>::from_opencv(d8, 8);
+  fish.fisheye = Equidistant<double>{0.1, -0.02, 0.003, -0.0004};
+  ros2::Participant p;
+  ros2::Writer<ros2::msg::CameraInfo> w(p, "/convert/camera_info");
+  ros2::Reader<ros2::msg::CameraInfo> r(p, "/convert/camera_info");
+  ASSERT_TRUE(wait_for([&] { return w.status().matched == 1; }));
+  const char* models[] = {"plumb_bob", "rational_polynomial", "equidistant"};
+  const std::uint32_t lengths[] = {5, 8, 4};
+  int k = 0;
+  for (const PinholeCamera<double>* cam : {&plain, &rational, &fish}) {
+    ros2::CameraInfoSample s(*cam, "left_camera");
+    s.set_stamp(1'700'000'000'500'000'000);
+    ASSERT_TRUE(w.write(s.msg()));
+    ASSERT_TRUE(wait_for([&] { return r.take_latest() == 1; }));
+    const ros2::msg::CameraInfo& m = r.latest();
+    EXPECT_STREQ(m.distortion_model, models[k]);
+    EXPECT_EQ(m.d._length, lengths[k]);
+    EXPECT_STREQ(m.header.frame_id, "left_camera");
+    EXPECT_EQ(m.header.stamp.sec, 1'700'000'000);
+    EXPECT_EQ(m.header.stamp.nanosec, 500'000'000u);
+    EXPECT_EQ(m.k[2], 318.75);
+    EXPECT_EQ(m.k[5], 244.125);
+    EXPECT_EQ(m.r[0] + m.r[4] + m.r[8], 3.0);  // R = I: no rectification
+    EXPECT_EQ(m.p[0], 812.25);
+    EXPECT_EQ(m.p[3], 0.0);  // no baseline term: the camera on its own
+    EXPECT_EQ(m.p[10], 1.0);
+    PinholeCamera<double> back;
+    ASSERT_TRUE(ros2::camera_from(m, back).ok()) << models[k];
+    EXPECT_EQ(back.width, 640);
+    EXPECT_EQ(back.height, 480);
+    for (const Vec2<double>& xy : {Vec2<double>(0.1, -0.2), Vec2<double>(-0.3, 0.25)})
+      EXPECT_EQ(back.to_pixel(xy), cam->to_pixel(xy)) << models[k];
+    ++k;
+  }
+  PinholeCamera<double> tilted = c;
+  const double d14[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.01, 0};
+  tilted.distortion = BrownConrady<double>::from_opencv(d14, 14);
+  EXPECT_THROW(ros2::CameraInfoSample(tilted, "x"), std::invalid_argument);
+}
+
+// An image as a driver would publish it: packed rows whatever the view's stride, through
+// DDS, viewed in place by image_view_of with every byte as set.
+TEST(Ros2Convert, AnImageSamplePacksItsRowsAndCrossesDds) {
+  const int w = 7, h = 5;
+  std::vector<std::uint8_t> strided(static_cast<std::size_t>(h) * 32, 0xEE);
+  for (int v = 0; v < h; ++v)
+    for (int i = 0; i < 3 * w; ++i)
+      strided[static_cast<std::size_t>(32 * v + i)] = static_cast<std::uint8_t>(10 * v + i);
+  const vision::ImageView view{strided.data(), w, h, 32, vision::PixelFormat::bgr8};
+  ros2::ImageSample s(w, h, vision::PixelFormat::bgr8, "right_camera");
+  ASSERT_TRUE(s.set(view, 1'700'000'001'000'000'007));
+  EXPECT_FALSE(s.set(vision::ImageView{strided.data(), w, h, 32, vision::PixelFormat::rgb8}, 0));
+  EXPECT_FALSE(
+      s.set(vision::ImageView{strided.data(), w - 1, h, 32, vision::PixelFormat::bgr8}, 0));
+  ros2::Participant p;
+  ros2::Writer<ros2::msg::Image> wr(p, "/convert/image");
+  ros2::Reader<ros2::msg::Image> rd(p, "/convert/image");
+  ASSERT_TRUE(wait_for([&] { return wr.status().matched == 1; }));
+  ASSERT_TRUE(wr.write(s.msg()));
+  ASSERT_TRUE(wait_for([&] { return rd.take_latest() == 1; }));
+  const ros2::msg::Image& m = rd.latest();
+  EXPECT_STREQ(m.encoding, "bgr8");
+  EXPECT_EQ(m.step, 3u * w);
+  EXPECT_EQ(m.header.stamp.nanosec, 7u);
+  vision::ImageView back;
+  ASSERT_TRUE(ros2::image_view_of(m, back).ok());
+  EXPECT_EQ(back.format, vision::PixelFormat::bgr8);
+  for (int v = 0; v < h; ++v)
+    for (int i = 0; i < 3 * w; ++i)
+      ASSERT_EQ(back.data[back.stride * v + i], 10 * v + i) << "row " << v << " byte " << i;
+  EXPECT_THROW(ros2::ImageSample(0, 4, vision::PixelFormat::rgb8, "x"), std::invalid_argument);
 }
 
 TEST(Ros2Convert, ACameraInfoThatDoesNotFitIsRefusedWhole) {

@@ -10,6 +10,7 @@
 #include <parallax/ros2/lab_topics.hpp>
 #include <string>
 
+#include "allocation/new_counter.hpp"
 #include "ros2/ros2_test_util.hpp"
 
 namespace {
@@ -49,6 +50,8 @@ TEST(Ros2LabTopics, FeaturesCrossInSequenceWithRosTimeOnTheWire) {
               1.0);
   EXPECT_STREQ(raw.latest().header.frame_id, "left_camera_optical_frame");
   EXPECT_EQ(raw.latest().frame_number, 1u);
+  // the stamp as it came, to the nanosecond, for a command computed from these features
+  EXPECT_EQ(sub.latest_stamp_ns(), ros2::to_ns(raw.latest().header.stamp));
 }
 
 TEST(Ros2LabTopics, TheGateRefusesLateAndMalformedSamplesAndCountsThem) {
@@ -97,7 +100,10 @@ TEST(Ros2LabTopics, JointStatesAreReadByNameInAnyOrder) {
   m.name = {4, 4, order, false};
   m.position = {4, 4, pos, false};
   Eigen::Vector3d q = Eigen::Vector3d::Constant(-1);
-  ASSERT_TRUE((ros2::joint_positions_from<3>(m, names, q).ok()));
+  const long before = ptest_alloc::allocation_count().load();
+  const bool taken = ros2::joint_positions_from<3>(m, names, q).ok();
+  EXPECT_EQ(ptest_alloc::allocation_count().load() - before, 0);  // the cyclic check
+  ASSERT_TRUE(taken);
   EXPECT_EQ(q, Eigen::Vector3d(1.0, 2.0, 3.0));
   const auto refused = [&](const ros2::msg::JointState& bad) {
     Eigen::Vector3d r = Eigen::Vector3d::Constant(-1);

@@ -47,10 +47,39 @@
 /// goal:                             # only for a program that reads it (ServoParamSections)
 ///   desired_px:                     # s*: per point [u_left, v_left, u_right, v_right] [px]
 ///     - [150.2, 110.9, 170.3, 111.0]  # 3 … 8 points
+/// input:                            # only for a program that reads it (ServoParamSections)
+///   kind: images                    # features: parallax_msgs/StereoPixels on topics.features
+///                                   # images: each camera's sensor_msgs/Image and CameraInfo
+///   # images only:
+///   markers: default                # the colour markers in point order: default (the lab
+///                                   # scene's) or a marker file (vision/marker_file.hpp),
+///                                   # relative to this file
+///   pairing_tolerance_s: 0.0167     # largest |t_left − t_right| of a stereo pair [s], (0, 1]
+/// # and with input.kind images, four more topics:
+/// #   left_image: /left/image_raw, right_image: /right/image_raw,
+/// #   left_camera_info: /left/camera_info, right_camera_info: /right/camera_info
+/// output:                           # only for a program that reads it (ServoParamSections)
+///   kind: joint_velocities          # twist: the twist on topics.twist alone (MoveIt Servo's
+///                                   # input); joint_velocities: also the joints' velocities
+///                                   # [rad/s] on topics.joint_commands (ros2_control)
+///   # joint_velocities only:
+///   robot: denso_vp6242             # denso_vp6242 or a URDF file, relative to this file
+///   base_link: base_link            # a URDF's chain (with a URDF only)
+///   tip_link: tool0
+///   joint_names: [joint_1, joint_2, joint_3, joint_4, joint_5, joint_6]
+///                                   # the command's order, read by name from joint_states
+///   flange_T_sensor: [0, 0, 0.1, 0, 0, 0, 1]  # the sensor frame in the flange (tip) frame:
+///                                   # x y z [m], then a unit quaternion qx qy qz qw
+///   damping: 0.01                   # μ of the Jacobian's damped least squares, (0, 1],
+///                                   # ramping in below σ_min = 2μ (robot/joint_space.hpp)
+///   joint_state_timeout_s: 0.1      # a joint state older than this stops the arm, (0, 10]
+/// # and with output.kind joint_velocities, one more topic:
+/// #   joint_commands: /forward_velocity_controller/commands
 /// ```
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -58,13 +87,17 @@
 
 #include "parallax/calib/files.hpp"
 #include "parallax/ros2/names.hpp"
+#include "parallax/vision/color.hpp"
+#include "parallax/vision/marker_file.hpp"
 
 namespace parallax::calib {
 
 /// Which optional sections a program reads (the others always are).
 struct ServoParamSections {
-  bool rig = true;    ///< false: the program has its own rig; a `rig` section is refused
-  bool goal = false;  ///< true: the program takes s* from the file; else `goal` is refused
+  bool rig = true;      ///< false: the program has its own rig; a `rig` section is refused
+  bool goal = false;    ///< true: the program takes s* from the file; else `goal` is refused
+  bool input = false;   ///< true: the program takes its input kind from the file (`input`)
+  bool output = false;  ///< true: the program takes its output kind from the file (`output`)
 };
 
 /// The values of a servo parameter file (see the file comment for the keys and ranges).
@@ -95,7 +128,30 @@ struct ServoParams {
 
   struct Topics {
     std::string twist, status, features, joint_states;
+    /// With `Input::images` only.
+    std::string left_image, right_image, left_camera_info, right_camera_info;
+    std::string joint_commands;  ///< with `Output::joint_velocities` only
   } topics;
+
+  /// What the servo sends: `none` when the program reads no `output` section.
+  enum class Output { none, twist, joint_velocities };
+  Output output = Output::none;
+  /// With `Output::joint_velocities`: the robot ("denso_vp6242", or a URDF file as resolved)
+  /// and a URDF's chain, the joints in the command's order, the sensor in the flange frame,
+  /// the inverse's damping and the joint state's timeout [s].
+  std::string robot, base_link, tip_link;
+  std::vector<std::string> joint_names;
+  Pose<double> flange_T_sensor = Pose<double>::Identity();
+  double damping = 0, joint_state_timeout_s = 0;
+
+  /// What the servo reads: `none` when the program reads no `input` section.
+  enum class Input { none, features, images };
+  Input input = Input::none;
+  /// With `Input::images`: the marker colours in point order, and the file they came from
+  /// ("default": `vision::default_markers()`).
+  std::vector<vision::MarkerColor> markers;
+  std::string markers_file;
+  double pairing_tolerance_s = 0;  ///< with `Input::images` [s]
   std::string twist_frame;
 
   /// s* per point: u_left, v_left, u_right, v_right [px] (when the program reads `goal`).
@@ -139,6 +195,13 @@ inline YAML::Node section(const YAML::Node& root, const std::string& path, const
 }
 
 /// `v` with the fewest digits that read back as `v` ("0.8", not "0.80000000000000004").
+/// `file` relative to the directory of the file at `path` (unless absolute).
+inline std::string beside(const std::string& path, const std::string& file) {
+  if (file.empty() || file.front() == '/') return file;
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? file : path.substr(0, slash + 1) + file;
+}
+
 inline std::string shortest(double v) {
   char buf[32];
   if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) {
@@ -179,6 +242,8 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
       "parallax_servo_params", "control", "law", "filter", "limits", "topics", "frames"};
   if (read.rig) top.push_back("rig");
   if (read.goal) top.push_back("goal");
+  if (read.input) top.push_back("input");
+  if (read.output) top.push_back("output");
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
@@ -186,6 +251,10 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
     if (!ok) {
       if (k == "rig") fail(path, k, "this program takes no rig section (it has its own rig)");
       if (k == "goal") fail(path, k, "this program takes no goal section (it has its own goal)");
+      if (k == "input")
+        fail(path, k, "this program takes no input section (it reads features only)");
+      if (k == "output")
+        fail(path, k, "this program takes no output section (it drives its own robot)");
       std::string list;
       for (const std::string& c : top) list += (list.empty() ? "" : ", ") + c;
       fail(path, k, "unknown key (the file has: " + list + ")");
@@ -274,11 +343,8 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
 
   if (read.rig) {
     const YAML::Node rig = detail::section(root, path, "rig", {"calibration"});
-    std::string file = detail::word(rig["calibration"], path, "rig.calibration");
-    if (!file.empty() && file.front() != '/') {
-      const std::size_t slash = path.rfind('/');
-      if (slash != std::string::npos) file = path.substr(0, slash + 1) + file;
-    }
+    const std::string file =
+        detail::beside(path, detail::word(rig["calibration"], path, "rig.calibration"));
     try {
       p.rig = load_stereo(file);
     } catch (const FileError& e) {
@@ -288,8 +354,107 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
     p.has_rig = true;
   }
 
-  const YAML::Node topics =
-      detail::section(root, path, "topics", {"twist", "status", "features", "joint_states"});
+  if (read.input) {
+    const YAML::Node input = detail::need(root, path, "input");
+    const std::string ik = detail::word(input["kind"], path, "input.kind");
+    if (ik == "features")
+      p.input = ServoParams::Input::features;
+    else if (ik == "images")
+      p.input = ServoParams::Input::images;
+    else
+      fail(path, "input.kind", "'" + ik + "' is not features or images");
+    if (p.input == ServoParams::Input::features) {
+      (void)detail::section(root, path, "input", {"kind"});
+    } else {
+      const YAML::Node in =
+          detail::section(root, path, "input", {"kind", "markers", "pairing_tolerance_s"});
+      std::string file = detail::word(in["markers"], path, "input.markers");
+      if (file == "default") {
+        p.markers = vision::default_markers();
+      } else {
+        file = detail::beside(path, file);
+        try {
+          p.markers = vision::read_marker_colors(file);
+        } catch (const vision::MarkerFileError& e) {
+          fail(path, "input.markers", std::string("the markers cannot be read: ") + e.what());
+        }
+      }
+      p.markers_file = file;
+      p.pairing_tolerance_s =
+          detail::in_range(in, path, "input", "pairing_tolerance_s", 0, true, 1);
+    }
+  }
+  if (read.output) {
+    const YAML::Node output = detail::need(root, path, "output");
+    const std::string ok = detail::word(output["kind"], path, "output.kind");
+    if (ok == "twist")
+      p.output = ServoParams::Output::twist;
+    else if (ok == "joint_velocities")
+      p.output = ServoParams::Output::joint_velocities;
+    else
+      fail(path, "output.kind", "'" + ok + "' is not twist or joint_velocities");
+    if (p.output == ServoParams::Output::twist) {
+      (void)detail::section(root, path, "output", {"kind"});
+    } else {
+      const bool urdf = output["robot"] && output["robot"].IsScalar() &&
+                        output["robot"].Scalar() != "denso_vp6242";
+      std::vector<std::string> keys = {
+          "kind", "robot", "joint_names", "flange_T_sensor", "damping", "joint_state_timeout_s"};
+      if (urdf) keys.insert(keys.end(), {"base_link", "tip_link"});
+      const YAML::Node out = detail::section(root, path, "output", keys);
+      p.robot = detail::word(out["robot"], path, "output.robot");
+      if (urdf) {
+        p.robot = detail::beside(path, p.robot);
+        p.base_link = detail::word(out["base_link"], path, "output.base_link");
+        p.tip_link = detail::word(out["tip_link"], path, "output.tip_link");
+      }
+      const YAML::Node names = out["joint_names"];
+      if (!names) fail(path, "output.joint_names", "missing");
+      if (!names.IsSequence() || names.size() < 1 || names.size() > 32)
+        fail(path, "output.joint_names", "must be a list of 1 to 32 joint names");
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string n =
+            detail::word(names[i], path, "output.joint_names[" + std::to_string(i) + "]");
+        for (const std::string& seen : p.joint_names)
+          if (seen == n) fail(path, "output.joint_names", "'" + n + "' is named twice");
+        p.joint_names.push_back(n);
+      }
+      const YAML::Node t = out["flange_T_sensor"];
+      if (!t) fail(path, "output.flange_T_sensor", "missing");
+      if (!t.IsSequence() || t.size() != 7)
+        fail(path, "output.flange_T_sensor", "must be [x, y, z, qx, qy, qz, qw]");
+      double v[7];
+      for (std::size_t i = 0; i < 7; ++i) {
+        v[i] = detail::number(t[i], path, "output.flange_T_sensor");
+        if (!std::isfinite(v[i])) fail(path, "output.flange_T_sensor", "has a non-finite value");
+      }
+      const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+      if (!(std::abs(q.norm() - 1.0) <= 1e-6))
+        fail(path, "output.flange_T_sensor",
+             "the quaternion's norm is " + detail::shortest(q.norm()) + ", not 1 (within 1e-6)");
+      p.flange_T_sensor = Pose<double>::Identity();
+      p.flange_T_sensor.linear() = q.normalized().toRotationMatrix();
+      p.flange_T_sensor.translation() << v[0], v[1], v[2];
+      p.damping = detail::in_range(out, path, "output", "damping", 0, true, 1);
+      p.joint_state_timeout_s =
+          detail::in_range(out, path, "output", "joint_state_timeout_s", 0, true, 10);
+    }
+  }
+  const bool images = p.input == ServoParams::Input::images;
+  const bool joints = p.output == ServoParams::Output::joint_velocities;
+  std::vector<std::string> topic_keys = {"twist", "status", "features", "joint_states"};
+  if (images)
+    topic_keys.insert(topic_keys.end(),
+                      {"left_image", "right_image", "left_camera_info", "right_camera_info"});
+  if (joints) topic_keys.push_back("joint_commands");
+  const bool have_topics = root["topics"] && root["topics"].IsMap();
+  if (!images)
+    for (const char* k : {"left_image", "right_image", "left_camera_info", "right_camera_info"})
+      if (have_topics && root["topics"][k])
+        fail(path, std::string("topics.") + k, "only with input.kind images");
+  if (!joints && have_topics && root["topics"]["joint_commands"])
+    fail(path, "topics.joint_commands", "only with output.kind joint_velocities");
+  const YAML::Node topics = detail::section(root, path, "topics", topic_keys);
   const auto topic = [&](const std::string& name) {
     const std::string t = detail::word(topics[name], path, "topics." + name);
     const std::string why = ros2::topic_name_problem(t);
@@ -300,6 +465,13 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
   p.topics.status = topic("status");
   p.topics.features = topic("features");
   p.topics.joint_states = topic("joint_states");
+  if (images) {
+    p.topics.left_image = topic("left_image");
+    p.topics.right_image = topic("right_image");
+    p.topics.left_camera_info = topic("left_camera_info");
+    p.topics.right_camera_info = topic("right_camera_info");
+  }
+  if (joints) p.topics.joint_commands = topic("joint_commands");
 
   const YAML::Node frames = detail::section(root, path, "frames", {"twist"});
   p.twist_frame = detail::word(frames["twist"], path, "frames.twist");

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "parallax/camera/pinhole.hpp"
 #include "parallax/core/types.hpp"
@@ -209,6 +211,106 @@ inline SampleCheck camera_from(const msg::CameraInfo& m, PinholeCamera<double>& 
   out = cam;
   return {};
 }
+
+/// A `sensor_msgs/Image` with storage for one image of the size and encoding given at
+/// construction (`rgb8`, `bgr8` or `mono8`, rows packed: step = width · channels), as a
+/// camera driver publishes it. `set` copies the pixels in without an allocation.
+class ImageSample {
+ public:
+  ImageSample(int width, int height, vision::PixelFormat format, std::string frame_id)
+      : frame_(std::move(frame_id)) {
+    if (width <= 0 || height <= 0 || width > 32768 || height > 32768)
+      throw std::invalid_argument("parallax::ros2::ImageSample: the size must be in [1, 32768]");
+    encoding_ = format == vision::PixelFormat::rgb8   ? "rgb8"
+                : format == vision::PixelFormat::bgr8 ? "bgr8"
+                                                      : "mono8";
+    format_ = format;
+    const std::size_t step = static_cast<std::size_t>(width) * vision::channels(format);
+    pixels_.assign(step * static_cast<std::size_t>(height), 0);
+    msg_.header.frame_id = frame_.data();
+    msg_.height = static_cast<std::uint32_t>(height);
+    msg_.width = static_cast<std::uint32_t>(width);
+    msg_.encoding = encoding_.data();
+    msg_.is_bigendian = 0;
+    msg_.step = static_cast<std::uint32_t>(step);
+    msg_.data = {static_cast<std::uint32_t>(pixels_.size()),
+                 static_cast<std::uint32_t>(pixels_.size()), pixels_.data(), false};
+  }
+  ImageSample(const ImageSample&) = delete;
+  ImageSample& operator=(const ImageSample&) = delete;
+
+  /// Copies `img` in, stamped `stamp_ns` (its capture time, ROS time). False, and the sample
+  /// unchanged, when `img` has another size or pixel format than the sample's.
+  bool set(const vision::ImageView& img, std::int64_t stamp_ns) noexcept {
+    if (img.data == nullptr || img.width != static_cast<int>(msg_.width) ||
+        img.height != static_cast<int>(msg_.height) || img.format != format_)
+      return false;
+    const std::size_t step = msg_.step;
+    for (int v = 0; v < img.height; ++v)
+      std::memcpy(pixels_.data() + step * static_cast<std::size_t>(v),
+                  img.data + img.stride * static_cast<std::ptrdiff_t>(v), step);
+    msg_.header.stamp = to_time(stamp_ns);
+    return true;
+  }
+  const msg::Image& msg() const noexcept { return msg_; }
+
+ private:
+  std::string frame_, encoding_;
+  vision::PixelFormat format_ = vision::PixelFormat::rgb8;
+  std::vector<std::uint8_t> pixels_;
+  msg::Image msg_{};
+};
+
+/// A `sensor_msgs/CameraInfo` of a camera, as the ROS camera_calibration files hold it: K, D
+/// by its model (`plumb_bob`, `rational_polynomial` or `equidistant`), R the identity and
+/// P = [K | 0] (the camera on its own: a stereo rig's extrinsics are not carried here), no
+/// binning, the full image as the region of interest. `camera_from` reads it back.
+class CameraInfoSample {
+ public:
+  CameraInfoSample(const PinholeCamera<double>& c, std::string frame_id)
+      : frame_(std::move(frame_id)) {
+    if (!c.usable())
+      throw std::invalid_argument("parallax::ros2::CameraInfoSample: unusable intrinsics");
+    int n = 0;
+    if (c.fisheye) {
+      model_ = "equidistant";
+      d_ = {c.fisheye->k1, c.fisheye->k2, c.fisheye->k3, c.fisheye->k4};
+      n = 4;
+    } else {
+      n = c.distortion ? c.distortion->opencv_size() : 5;
+      if (n > 8)
+        throw std::invalid_argument(
+            "parallax::ros2::CameraInfoSample: CameraInfo has no distortion model with "
+            "thin-prism or tilt terms");
+      model_ = n == 8 ? "rational_polynomial" : "plumb_bob";
+      for (int i = 0; i < n; ++i)
+        d_[static_cast<std::size_t>(i)] = c.distortion ? c.distortion->opencv(i) : 0.0;
+    }
+    msg_.header.frame_id = frame_.data();
+    msg_.height = static_cast<std::uint32_t>(c.height);
+    msg_.width = static_cast<std::uint32_t>(c.width);
+    msg_.distortion_model = model_.data();
+    msg_.d = {static_cast<std::uint32_t>(n), static_cast<std::uint32_t>(n), d_.data(), false};
+    const double k[9] = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+    for (int i = 0; i < 9; ++i) {
+      msg_.k[i] = k[i];
+      msg_.r[i] = i % 4 == 0 ? 1.0 : 0.0;
+    }
+    const double p[12] = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+    for (int i = 0; i < 12; ++i) msg_.p[i] = p[i];
+  }
+  CameraInfoSample(const CameraInfoSample&) = delete;
+  CameraInfoSample& operator=(const CameraInfoSample&) = delete;
+
+  /// Stamped `stamp_ns` (ROS time): a driver stamps each camera_info as its image.
+  void set_stamp(std::int64_t stamp_ns) noexcept { msg_.header.stamp = to_time(stamp_ns); }
+  const msg::CameraInfo& msg() const noexcept { return msg_; }
+
+ private:
+  std::string frame_, model_;
+  std::array<double, 8> d_{};
+  msg::CameraInfo msg_{};
+};
 
 /// A `std_msgs/Float64MultiArray` of N joint commands [rad or rad/s] with fixed storage:
 /// ros2_control's `forward_command_controller` reads `data` alone (the layout stays empty).

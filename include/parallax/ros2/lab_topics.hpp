@@ -94,6 +94,7 @@ class FeatureSubscriber {
         continue;
       }
       latest_ = m;
+      latest_stamp_ns_ = stamp;
       ++accepted;
       ++accepted_total_;
     }
@@ -102,6 +103,9 @@ class FeatureSubscriber {
 
   /// The newest accepted feature set, capture time monotonic (valid once `has_features()`).
   const io::framed::StereoPixels& latest() const noexcept { return latest_; }
+  /// The header stamp `latest()` arrived with [ns, ROS time], as sent: a command computed
+  /// from it carries this stamp exactly.
+  std::int64_t latest_stamp_ns() const noexcept { return latest_stamp_ns_; }
   bool has_features() const noexcept { return gate_.has_accepted(); }
   /// Age [s] of the newest accepted features at `now_ns`: `io::SequenceGate::age_s`.
   double age_s(std::int64_t now_ns) const noexcept { return gate_.age_s(now_ns); }
@@ -119,6 +123,7 @@ class FeatureSubscriber {
   Reader<msg::StereoPixels> reader_;
   io::SequenceGate gate_;
   io::framed::StereoPixels latest_{};
+  std::int64_t latest_stamp_ns_ = 0;
   std::array<long, static_cast<std::size_t>(io::Rejection::count_)> rejected_{};
   SampleCheck last_check_{};
   long accepted_total_ = 0;
