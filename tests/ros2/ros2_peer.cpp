@@ -31,6 +31,11 @@
 //                                         counts as zero), and publishes sensor_msgs/JointState
 //                                         (joint_1 … joint_6) on STATES at 500 Hz, for SECONDS;
 //                                         then prints the commands taken and the largest speed.
+//   ros2_peer publish-image IMAGE INFO ENCODING W H SECONDS FX FY CX CY IW IH
+//                                         a camera that publishes a grey W × H image of
+//                                         ENCODING on IMAGE and the CameraInfo of an IW × IH
+//                                         camera (FX FY CX CY) on INFO at 30 Hz, best effort,
+//                                         for SECONDS (the node's refusals of bad images).
 //
 // Both give up after 20 s (exit 3). DDS configuration and domain from the environment
 // (CYCLONEDDS_URI, ROS_DOMAIN_ID).
@@ -44,6 +49,7 @@
 #include <parallax/ros2/lab_topics.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "ros2/cdr.hpp"
 #include "ros2/ros2_test_util.hpp"
@@ -210,9 +216,61 @@ int velocity_controller(const std::string& commands, const std::string& states, 
   return 0;
 }
 
+int publish_image(char** a) {
+  const std::string encoding = a[2];
+  const int w = std::atoi(a[3]), h = std::atoi(a[4]);
+  const double seconds = std::atof(a[5]);
+  ros2::Participant p;
+  ros2::Writer<ros2::msg::Image> image_out(p, a[0], ros2::Qos::sensor_data());
+  ros2::Writer<ros2::msg::CameraInfo> info_out(p, a[1], ros2::Qos::sensor_data());
+  const int channels = encoding == "mono8" ? 1 : 3;
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(w * h * channels), 128);
+  char frame[] = "bad_camera";
+  std::string enc = encoding;
+  ros2::msg::Image m{};
+  m.header.frame_id = frame;
+  m.width = static_cast<std::uint32_t>(w);
+  m.height = static_cast<std::uint32_t>(h);
+  m.encoding = enc.data();
+  m.step = static_cast<std::uint32_t>(w * channels);
+  m.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(),
+            false};
+  ros2::msg::CameraInfo info{};
+  info.header.frame_id = frame;
+  info.width = static_cast<std::uint32_t>(std::atoi(a[10]));
+  info.height = static_cast<std::uint32_t>(std::atoi(a[11]));
+  char model[] = "";
+  info.distortion_model = model;
+  const double k[9] = {
+      std::atof(a[6]), 0, std::atof(a[8]), 0, std::atof(a[7]), std::atof(a[9]), 0, 0, 1};
+  for (int i = 0; i < 9; ++i) info.k[i] = k[i];
+  using clock = std::chrono::steady_clock;
+  const clock::time_point start = clock::now();
+  long sent = 0;
+  while (clock::now() - start < std::chrono::duration<double>(seconds)) {
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    m.header.stamp = info.header.stamp = {static_cast<std::int32_t>(now.tv_sec),
+                                          static_cast<std::uint32_t>(now.tv_nsec)};
+    (void)info_out.write(info);
+    sent += image_out.write(m) ? 1 : 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(33));
+  }
+  std::printf("camera: %ld %s images of %dx%d sent\n", sent, encoding.c_str(), w, h);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 14 && std::strcmp(argv[1], "publish-image") == 0) {
+    try {
+      return publish_image(argv + 2);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ros2_peer: %s\n", e.what());
+      return 1;
+    }
+  }
   if (argc == 11 && std::strcmp(argv[1], "velocity-controller") == 0) {
     try {
       return velocity_controller(argv[2], argv[3], std::atof(argv[4]), argv + 5);

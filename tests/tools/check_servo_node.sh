@@ -16,7 +16,9 @@
 # subscriber decoding sensor_msgs/Image by its .msg layout reads the left images, and every
 # twist's stamp must be one of theirs, to the nanosecond. A second node reads the same images
 # with a rig calibration whose left cx is 8 px off the camera_info: it must refuse the left
-# images naming the reason, take no frame and publish only zero twists.
+# images naming the reason, take no frame and publish only zero twists. A third node reads
+# two cameras of bad images (ROS2_PEER publish-image) whose camera_info agrees: a mono8 left
+# image and a 640 × 480 right one; it must name both refusals and take no frame.
 # joints: the closed loop through ROS 2 topics alone. ROS2_PEER velocity-controller plays a
 # ros2_control arm (joint velocities in, decoded with the .msg layout; /joint_states out,
 # integrated from the scene's start joints); the node reads features and joint states and
@@ -35,7 +37,7 @@ rm -rf "$work"
 mkdir -p "$work"
 fail() {
   echo "FAIL: $*"
-  for f in write node vision peer1 peer2 wrong wrong_peer controller images; do [ -f "$work/$f.txt" ] && { echo "--- $f:"; cat "$work/$f.txt"; }; done
+  for f in write node vision peer1 peer2 wrong wrong_peer bad bad_left bad_right controller images; do [ -f "$work/$f.txt" ] && { echo "--- $f:"; cat "$work/$f.txt"; }; done
   exit 1
 }
 "$bin/parallax_robot" --write-params "$work" > "$work/write.txt" 2>&1 || fail "--write-params failed"
@@ -86,6 +88,21 @@ if [ "$mode" = images ]; then
   "$bin/parallax_servo_node" --params "$work/wrong_node.yaml" --duration 7 \
     --log-features "$work/wrong_taken.csv" > "$work/wrong.txt" 2>&1 &
   wrong=$!
+  # a third node on two cameras of bad images whose camera_info agrees: a mono8 left image
+  # (colour markers need colour) and a 640 × 480 right one (the rig's cameras are 320 × 240)
+  sed -e 's|_image: /|_image: /bad/|' -e 's|_camera_info: /|_camera_info: /bad/|' \
+    -e 's|twist: /parallax/twist|twist: /bad/twist|' -e 's|status: /parallax/status|status: /bad/status|' \
+    "$params" > "$work/bad_node.yaml"
+  # shellcheck disable=SC2046  # K1's fx, fy, cx, cy
+  set -- $(grep -m1 -A4 "^K1:" "$work/lab_stereo.yml" | grep -o "data: .*" | tr -d '[],' |
+    awk '{print $2, $6, $4, $7}')
+  "$bin/parallax_servo_node" --params "$work/bad_node.yaml" --duration 7 \
+    --log-features "$work/bad_taken.csv" > "$work/bad.txt" 2>&1 &
+  bad=$!
+  "$peer" publish-image /bad/left/image_raw /bad/left/camera_info mono8 320 240 4 "$1" "$2" "$3" \
+    "$4" 320 240 > "$work/bad_left.txt" 2>&1 &
+  "$peer" publish-image /bad/right/image_raw /bad/right/camera_info rgb8 640 480 4 "$1" "$2" "$3" \
+    "$4" 320 240 > "$work/bad_right.txt" 2>&1 &
 fi
 "$bin/parallax_servo_node" --params "$params" --duration 7 --log-features "$work/taken.csv" \
   > "$work/node.txt" 2>&1 &
@@ -164,12 +181,23 @@ if [ "$mode" = images ]; then
   [ "$taken" -eq 0 ] || fail "the wrong node took $taken frames from refused images"
   left=$(grep -o "left: [0-9]* images before an agreeing camera_info" "$work/wrong.txt" | awk '{print $2}')
   [ "${left:-0}" -ge 60 ] || fail "the wrong node counted ${left:-0} left images refused (≈ 90 sent)"
+  # the node of bad images
+  wait "$bad" || fail "the bad images' node exit $?"
+  grep -q "left image refused: mono8: colour markers need rgb8 or bgr8" "$work/bad.txt" ||
+    fail "the node did not name the mono8 image's refusal"
+  grep -q "right image refused: an image size other than the rig calibration's" "$work/bad.txt" ||
+    fail "the node did not name the 640 x 480 image's refusal"
+  grep -q "camera_info refused" "$work/bad.txt" && fail "an agreeing camera_info was refused"
+  taken=$(($(wc -l < "$work/bad_taken.csv") - 1))
+  [ "$taken" -eq 0 ] || fail "the bad images' node took $taken frames"
+  bad_counts=$(grep -o "left: [0-9]* images before .*" "$work/bad.txt" | sed "s/; wake-up.*//")
 fi
 echo "servo node ($mode): $(grep -o '[0-9]* cycles.*' "$work/node.txt" | head -n 1)"
 if [ "$mode" = images ]; then
   echo "  $same frames with the vision process's pixels and flags (to 1e-6 px); every twist stamp a left image's"
   echo "  the node with the left cx 8 px off: $(grep "camera_info refused" "$work/wrong.txt" | head -n 1)"
   echo "    $left left images refused, no frame taken, 50 of 50 twists zero"
+  echo "  the node of bad images: $bad_counts"
 fi
 echo "  while features came: 50 twists, $stamps distinct capture stamps, e.g. $(grep '^twist' "$work/peer1.txt" | tail -n 1)"
 echo "  after vision stopped: 20 of 20 twists zero (watchdog)"
