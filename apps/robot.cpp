@@ -171,12 +171,14 @@ int write_params(const Options& o) {
   const std::string twist_out = "output:\n  kind: twist\n";
   save("servo_node.yaml", y + rest + "input:\n  kind: features\n" + twist_out);
   // the images of parallax_vision --publish-images, paired within half a frame period
-  save("servo_node_images.yaml",
-       y +
-           "  left_image: /left/image_raw\n  right_image: /right/image_raw\n"
-           "  left_camera_info: /left/camera_info\n  right_camera_info: /right/camera_info\n" +
-           rest + "input:\n  kind: images\n  markers: default\n  pairing_tolerance_s: " +
-           num(0.5 / scene.cam.frame_rate) + "\n" + twist_out);
+  save(
+      "servo_node_images.yaml",
+      y +
+          "  left_image: /left/image_raw\n  right_image: /right/image_raw\n"
+          "  left_camera_info: /left/camera_info\n  right_camera_info: /right/camera_info\n" +
+          rest +
+          "input:\n  kind: images\n  target: markers\n  markers: default\n  pairing_tolerance_s: " +
+          num(0.5 / scene.cam.frame_rate) + "\n" + twist_out);
   // the arm's joint velocities for a ros2_control velocity controller, at its joint states
   const Eigen::Quaterniond fq(scene.arm.flange_T_sensor.linear());
   const Vec3<double> ft = scene.arm.flange_T_sensor.translation();

@@ -249,6 +249,17 @@ if(TARGET parallax::ros2)
         PASS_REGULAR_EXPRESSION "servo node: passed"
         ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=${domain}")
     endforeach()
+    # AprilTags in mono8 images: a drawn tag image (the apriltag_images fixture) as a stereo
+    # pair; skipped (77) without the drawings.
+    if(TARGET parallax::apriltag)
+      add_test(NAME example_servo_node_apriltag
+               COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/check_servo_node.sh
+                       $<TARGET_FILE_DIR:parallax_robot> $<TARGET_FILE:ros2_peer>
+                       ${PROJECT_BINARY_DIR}/apps/servo_node_apriltag 27631 apriltag)
+      set_tests_properties(example_servo_node_apriltag PROPERTIES TIMEOUT 120
+        SKIP_RETURN_CODE 77 FIXTURES_REQUIRED apriltag_images
+        ENVIRONMENT "${PARALLAX_ROS2_TEST_ENV};ROS_DOMAIN_ID=72;TAG_IMAGES=${CMAKE_CURRENT_BINARY_DIR}/apriltag")
+    endif()
   endif()
   # The lab's three-process grasp, its vision-killed fault and a writer of the wrong type
   # with the features and joints as ROS 2 topics (apps/: the UDP cases are example_lab_*),

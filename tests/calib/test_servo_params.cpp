@@ -252,8 +252,8 @@ TEST(ServoParams, AnInputIsFeaturesOrImagesWithTheirMarkersAndTopics) {
   EXPECT_TRUE(f.markers.empty());
   EXPECT_TRUE(f.topics.left_image.empty());
   const ServoParams i = load_servo_params(
-      write("images.yaml",
-            images("input:\n  kind: images\n  markers: default\n  pairing_tolerance_s: 0.01\n")),
+      write("images.yaml", images("input:\n  kind: images\n  target: markers\n  markers: default\n "
+                                  " pairing_tolerance_s: 0.01\n")),
       with_input);
   EXPECT_EQ(i.input, ServoParams::Input::images);
   EXPECT_EQ(i.markers.size(), parallax::vision::default_markers().size());
@@ -264,8 +264,9 @@ TEST(ServoParams, AnInputIsFeaturesOrImagesWithTheirMarkersAndTopics) {
   // a marker file, relative to the parameter file
   write("two_markers.txt", "red 255 0 0\ngreen 0 255 0 40 10 0.5 0.2\n");
   const ServoParams m = load_servo_params(
-      write("marker_file.yaml", images("input:\n  kind: images\n  markers: two_markers.txt\n"
-                                       "  pairing_tolerance_s: 0.01\n")),
+      write("marker_file.yaml",
+            images("input:\n  kind: images\n  target: markers\n  markers: two_markers.txt\n"
+                   "  pairing_tolerance_s: 0.01\n")),
       with_input);
   ASSERT_EQ(m.markers.size(), 2u);
   EXPECT_EQ(m.markers[1].g, 255);
@@ -277,24 +278,55 @@ TEST(ServoParams, AnInputIsFeaturesOrImagesWithTheirMarkersAndTopics) {
             "parallax::calib: FILE: input.markers: unknown key (input has: kind)");
   EXPECT_EQ(refusal(images("input:\n  kind: features\n"), with_input),
             "parallax::calib: FILE: topics.left_image: only with input.kind images");
-  EXPECT_EQ(refusal(complete(false) +
-                        "input:\n  kind: images\n  markers: default\n  pairing_tolerance_s: "
-                        "0.01\n",
+  EXPECT_EQ(refusal(complete(false) + "input:\n  kind: images\n  target: markers\n  markers: "
+                                      "default\n  pairing_tolerance_s: "
+                                      "0.01\n",
                     with_input),
             "parallax::calib: FILE: topics.left_image: missing");
-  EXPECT_EQ(refusal(images("input:\n  kind: images\n  markers: default\n"), with_input),
+  EXPECT_EQ(refusal(images("input:\n  kind: images\n  target: markers\n  markers: default\n"),
+                    with_input),
             "parallax::calib: FILE: input.pairing_tolerance_s: missing");
-  EXPECT_EQ(refusal(images("input:\n  kind: images\n  markers: default\n  "
+  EXPECT_EQ(refusal(images("input:\n  kind: images\n  target: markers\n  markers: default\n  "
                            "pairing_tolerance_s: 0\n"),
                     with_input),
             "parallax::calib: FILE: input.pairing_tolerance_s: must be in (0, 1], got 0");
-  const std::string r =
-      refusal(images("input:\n  kind: images\n  markers: none.txt\n  pairing_tolerance_s: 0.01\n"),
-              with_input);
+  const std::string r = refusal(images("input:\n  kind: images\n  target: markers\n  markers: "
+                                       "none.txt\n  pairing_tolerance_s: 0.01\n"),
+                                with_input);
   EXPECT_NE(r.find("parallax::calib: FILE: input.markers: the markers cannot be read: "),
             std::string::npos)
       << r;
   EXPECT_NE(r.find("none.txt"), std::string::npos) << r;
+  // AprilTags: the centres of 3 to 8 tags, or one tag's corners
+  const std::string tags =
+      "input:\n  kind: images\n  target: apriltag\n  family: tag36h11\n"
+      "  pairing_tolerance_s: 0.01\n";
+  const ServoParams c =
+      load_servo_params(write("centres.yaml", images(tags + "  tags: [4, 1, 2, 3]\n")), with_input);
+  EXPECT_EQ(c.target, ServoParams::Target::apriltag);
+  EXPECT_EQ(c.tag_family, "tag36h11");
+  EXPECT_EQ(c.tag_ids, (std::vector<int>{4, 1, 2, 3}));
+  EXPECT_EQ(c.tag_corners_of, -1);
+  EXPECT_TRUE(c.markers.empty());
+  const ServoParams one =
+      load_servo_params(write("corners.yaml", images(tags + "  tags: 7\n")), with_input);
+  EXPECT_EQ(one.tag_corners_of, 7);
+  EXPECT_TRUE(one.tag_ids.empty());
+  EXPECT_EQ(refusal(images(tags + "  tags: [1, 2]\n"), with_input),
+            "parallax::calib: FILE: input.tags: must be one tag id (its four corners) or a list "
+            "of 3 to 8 tag ids (their centres)");
+  EXPECT_EQ(refusal(images(tags + "  tags: [1, 2, 1]\n"), with_input),
+            "parallax::calib: FILE: input.tags: tag 1 is named twice");
+  EXPECT_EQ(refusal(images(tags + "  tags: 1.5\n"), with_input),
+            "parallax::calib: FILE: input.tags: a tag id must be a whole number in [0, 65535]");
+  EXPECT_EQ(refusal(images(tags + "  tags: 1\n  markers: default\n"), with_input),
+            "parallax::calib: FILE: input.markers: unknown key (input has: kind, target, "
+            "pairing_tolerance_s, family, tags)");
+  EXPECT_EQ(refusal(images(replaced_in(tags, "tag36h11", "tag99") + "  tags: 1\n"), with_input),
+            "parallax::calib: FILE: input.family: 'tag99' is not tag36h11, tag25h9, tag16h5 or "
+            "tagStandard41h12");
+  EXPECT_EQ(refusal(images("input:\n  kind: images\n  pairing_tolerance_s: 0.01\n"), with_input),
+            "parallax::calib: FILE: input.target: missing");
   // a program that reads no input refuses the section
   EXPECT_EQ(refusal(complete(false) + "input:\n  kind: features\n", {false}),
             "parallax::calib: FILE: input: this program takes no input section (it reads "

@@ -36,6 +36,11 @@
 //                                         ENCODING on IMAGE and the CameraInfo of an IW × IH
 //                                         camera (FX FY CX CY) on INFO at 30 Hz, best effort,
 //                                         for SECONDS (the node's refusals of bad images).
+//   ros2_peer publish-pgm-pair LEFT LEFT_INFO RIGHT RIGHT_INFO FILE SHIFT SECONDS
+//                              FX FY CX CY IW IH
+//                                         a stereo camera: the 8-bit PGM FILE as the left mono8
+//                                         image and, shifted SHIFT pixels left, as the right,
+//                                         both stamped alike with the CameraInfo given, 30 Hz.
 //
 // Both give up after 20 s (exit 3). DDS configuration and domain from the environment
 // (CYCLONEDDS_URI, ROS_DOMAIN_ID).
@@ -45,6 +50,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <memory>
 #include <parallax/ros2/dds.hpp>
 #include <parallax/ros2/lab_topics.hpp>
 #include <string>
@@ -216,56 +223,117 @@ int velocity_controller(const std::string& commands, const std::string& states, 
   return 0;
 }
 
-int publish_image(char** a) {
-  const std::string encoding = a[2];
-  const int w = std::atoi(a[3]), h = std::atoi(a[4]);
-  const double seconds = std::atof(a[5]);
-  ros2::Participant p;
-  ros2::Writer<ros2::msg::Image> image_out(p, a[0], ros2::Qos::sensor_data());
-  ros2::Writer<ros2::msg::CameraInfo> info_out(p, a[1], ros2::Qos::sensor_data());
-  const int channels = encoding == "mono8" ? 1 : 3;
-  std::vector<std::uint8_t> px(static_cast<std::size_t>(w * h * channels), 128);
-  char frame[] = "bad_camera";
-  std::string enc = encoding;
-  ros2::msg::Image m{};
-  m.header.frame_id = frame;
-  m.width = static_cast<std::uint32_t>(w);
-  m.height = static_cast<std::uint32_t>(h);
-  m.encoding = enc.data();
-  m.step = static_cast<std::uint32_t>(w * channels);
-  m.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(),
-            false};
+/// A CameraInfo of an IW × IH camera with K (fx fy cx cy) and no distortion.
+ros2::msg::CameraInfo camera_info(char** k, char* frame, char* model) {
   ros2::msg::CameraInfo info{};
   info.header.frame_id = frame;
-  info.width = static_cast<std::uint32_t>(std::atoi(a[10]));
-  info.height = static_cast<std::uint32_t>(std::atoi(a[11]));
-  char model[] = "";
+  info.width = static_cast<std::uint32_t>(std::atoi(k[4]));
+  info.height = static_cast<std::uint32_t>(std::atoi(k[5]));
   info.distortion_model = model;
-  const double k[9] = {
-      std::atof(a[6]), 0, std::atof(a[8]), 0, std::atof(a[7]), std::atof(a[9]), 0, 0, 1};
-  for (int i = 0; i < 9; ++i) info.k[i] = k[i];
+  const double m[9] = {
+      std::atof(k[0]), 0, std::atof(k[2]), 0, std::atof(k[1]), std::atof(k[3]), 0, 0, 1};
+  for (int i = 0; i < 9; ++i) info.k[i] = m[i];
+  return info;
+}
+
+/// Publishes `images` (one per camera: image topic, info topic, message) at 30 Hz for
+/// `seconds`, all stamped alike each frame, with `info`.
+int publish_frames(ros2::Participant& p, const std::vector<std::array<std::string, 2>>& topics,
+                   std::vector<ros2::msg::Image>& images, ros2::msg::CameraInfo& info,
+                   double seconds) {
+  std::vector<std::unique_ptr<ros2::Writer<ros2::msg::Image>>> image_out;
+  std::vector<std::unique_ptr<ros2::Writer<ros2::msg::CameraInfo>>> info_out;
+  for (const auto& t : topics) {
+    image_out.push_back(
+        std::make_unique<ros2::Writer<ros2::msg::Image>>(p, t[0], ros2::Qos::sensor_data()));
+    info_out.push_back(
+        std::make_unique<ros2::Writer<ros2::msg::CameraInfo>>(p, t[1], ros2::Qos::sensor_data()));
+  }
   using clock = std::chrono::steady_clock;
   const clock::time_point start = clock::now();
   long sent = 0;
   while (clock::now() - start < std::chrono::duration<double>(seconds)) {
     timespec now{};
     clock_gettime(CLOCK_REALTIME, &now);
-    m.header.stamp = info.header.stamp = {static_cast<std::int32_t>(now.tv_sec),
-                                          static_cast<std::uint32_t>(now.tv_nsec)};
-    (void)info_out.write(info);
-    sent += image_out.write(m) ? 1 : 0;
+    info.header.stamp = {static_cast<std::int32_t>(now.tv_sec),
+                         static_cast<std::uint32_t>(now.tv_nsec)};
+    for (std::size_t k = 0; k < images.size(); ++k) {
+      images[k].header.stamp = info.header.stamp;
+      (void)info_out[k]->write(info);
+      sent += image_out[k]->write(images[k]) ? 1 : 0;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(33));
   }
-  std::printf("camera: %ld %s images of %dx%d sent\n", sent, encoding.c_str(), w, h);
+  std::printf("camera: %ld images of %ux%u %s sent\n", sent, images[0].width, images[0].height,
+              images[0].encoding);
   return 0;
+}
+
+ros2::msg::Image image_of(std::vector<std::uint8_t>& px, int w, int h, int channels, char* encoding,
+                          char* frame) {
+  ros2::msg::Image m{};
+  m.header.frame_id = frame;
+  m.width = static_cast<std::uint32_t>(w);
+  m.height = static_cast<std::uint32_t>(h);
+  m.encoding = encoding;
+  m.step = static_cast<std::uint32_t>(w * channels);
+  m.data = {static_cast<std::uint32_t>(px.size()), static_cast<std::uint32_t>(px.size()), px.data(),
+            false};
+  return m;
+}
+
+// publish-image IMAGE INFO ENCODING W H SECONDS FX FY CX CY IW IH
+int publish_image(char** a) {
+  std::string encoding = a[2];
+  const int w = std::atoi(a[3]), h = std::atoi(a[4]);
+  const int channels = encoding == "mono8" ? 1 : 3;
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(w * h * channels), 128);
+  char frame[] = "bad_camera", model[] = "";
+  ros2::Participant p;
+  std::vector<ros2::msg::Image> images = {image_of(px, w, h, channels, encoding.data(), frame)};
+  ros2::msg::CameraInfo info = camera_info(a + 6, frame, model);
+  return publish_frames(p, {{a[0], a[1]}}, images, info, std::atof(a[5]));
+}
+
+// publish-pgm-pair LEFT LEFT_INFO RIGHT RIGHT_INFO FILE SHIFT SECONDS FX FY CX CY IW IH
+int publish_pgm_pair(char** a) {
+  std::ifstream in(a[4], std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0, maxval = 0;
+  in >> magic >> w >> h >> maxval;
+  in.get();
+  if (!in || magic != "P5" || maxval != 255 || w <= 0 || h <= 0) {
+    std::fprintf(stderr, "ros2_peer: %s is not an 8-bit binary PGM\n", a[4]);
+    return 1;
+  }
+  std::vector<std::uint8_t> left(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  in.read(reinterpret_cast<char*>(left.data()), static_cast<std::streamsize>(left.size()));
+  if (!in) {
+    std::fprintf(stderr, "ros2_peer: %s ends early\n", a[4]);
+    return 1;
+  }
+  // the right camera sees the scene SHIFT pixels further left (white where nothing is seen)
+  const int shift = std::atoi(a[5]);
+  std::vector<std::uint8_t> right(left.size(), 255);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u + shift < w; ++u)
+      right[static_cast<std::size_t>(v * w + u)] =
+          left[static_cast<std::size_t>(v * w + u + shift)];
+  char mono[] = "mono8", lf[] = "left_camera", rf[] = "right_camera", model[] = "";
+  ros2::Participant p;
+  std::vector<ros2::msg::Image> images = {image_of(left, w, h, 1, mono, lf),
+                                          image_of(right, w, h, 1, mono, rf)};
+  ros2::msg::CameraInfo info = camera_info(a + 7, lf, model);
+  return publish_frames(p, {{a[0], a[1]}, {a[2], a[3]}}, images, info, std::atof(a[6]));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 14 && std::strcmp(argv[1], "publish-image") == 0) {
+  if ((argc == 14 && std::strcmp(argv[1], "publish-image") == 0) ||
+      (argc == 15 && std::strcmp(argv[1], "publish-pgm-pair") == 0)) {
     try {
-      return publish_image(argv + 2);
+      return argc == 14 ? publish_image(argv + 2) : publish_pgm_pair(argv + 2);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "ros2_peer: %s\n", e.what());
       return 1;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # parallax_servo_node between a vision process and a ROS 2 subscriber, over DDS on loopback:
-#   check_servo_node.sh BIN_DIR ROS2_PEER WORK_DIR TRUTH_PORT [features|images|joints]
+#   check_servo_node.sh BIN_DIR ROS2_PEER WORK_DIR TRUTH_PORT [features|images|joints|apriltag]
 # parallax_robot --write-params writes the lab scene's rig calibration and servo parameters
 # (with its goal); the node runs 7 s on them; parallax_vision --transport dds renders the
 # scene 3 s and publishes its features; ros2_peer (decoding the bytes with the .msg layout)
@@ -27,6 +27,12 @@
 # published commands the controller took, and none faster than the model's 1 rad/s. The
 # controller stops 1.5 s before the node: the node must count at least 1000 cycles without a
 # fresh joint state (its 0.1 s timeout), in which it commands zero.
+# apriltag: the node finds AprilTags in mono8 images. ROS2_PEER publish-pgm-pair publishes a
+# tag image drawn by tests/vision/apriltag_images.py (TAG_IMAGES, the fixture's directory) as
+# the left camera and, 40 px shifted, as the right of a parallel rig; the node takes tag 3's
+# corners as its four points. Every frame it took must have all four points in both images,
+# within 0.25 px of the corners the drawing put there (left) and 40 px to their left (right).
+# Exits 77 (skipped) without the drawings.
 set -u
 bin="$1"
 peer="$2"
@@ -41,6 +47,62 @@ fail() {
   exit 1
 }
 "$bin/parallax_robot" --write-params "$work" > "$work/write.txt" 2>&1 || fail "--write-params failed"
+if [ "$mode" = apriltag ]; then
+  tags="${TAG_IMAGES:-}/four_tags.pgm"
+  truth="${TAG_IMAGES:-}/four_tags_truth.csv"
+  if [ ! -f "$tags" ] || [ ! -f "$truth" ]; then
+    echo "servo node: no tag drawings in '${TAG_IMAGES:-}' (python3-apriltag missing?): skipped"
+    exit 77
+  fi
+  # a parallel rig of two 640 x 480 cameras 0.1 m apart (OpenCV's X_r = R X_l + T)
+  k="[500, 0, 319.5, 0, 500, 239.5, 0, 0, 1]"
+  awk -v k="$k" '
+    /^image_width:/ { print "image_width: 640"; next }
+    /^image_height:/ { print "image_height: 480"; next }
+    /^(K1|K2|D1|D2|R|T):/ { m = $1 }
+    /data:/ {
+      sub(/data: .*/, "data: " (m ~ /K/ ? k : m ~ /D/ ? "[0, 0, 0, 0, 0]" : m == "R:" ? "[1, 0, 0, 0, 1, 0, 0, 0, 1]" : "[-0.1, 0, 0]"))
+    }
+    { print }' "$work/lab_stereo.yml" > "$work/tag_stereo.yml"
+  # s*: tag 3's corners, left, and 40 px to their left, right
+  goal=$(awk -F, '$1 == 3 && $2 != "c" { printf "    - [%s, %s, %s, %s]\n", $3, $4, $3 - 40, $4 }' "$truth")
+  sed -e 's|calibration: lab_stereo.yml|calibration: tag_stereo.yml|' \
+    -e 's|  target: markers|  target: apriltag\n  family: tag36h11\n  tags: 3|' -e '/^  markers: default/d' \
+    -e '/^  desired_px:/q' "$work/servo_node_images.yaml" > "$work/tag_node.yaml"
+  printf "%s\n" "$goal" >> "$work/tag_node.yaml"
+  sed -n '/^input:/,$p' "$work/servo_node_images.yaml" | sed -e 's|  target: markers|  target: apriltag\n  family: tag36h11\n  tags: 3|' \
+    -e '/^  markers: default/d' >> "$work/tag_node.yaml"
+  "$bin/parallax_servo_node" --params "$work/tag_node.yaml" --duration 3.5 \
+    --log-features "$work/taken.csv" > "$work/node.txt" 2>&1 &
+  node=$!
+  sleep 0.3
+  "$peer" publish-pgm-pair /left/image_raw /left/camera_info /right/image_raw /right/camera_info \
+    "$tags" 40 2.5 500 500 319.5 239.5 640 480 > "$work/camera.txt" 2>&1 || fail "the camera failed"
+  wait "$node" || fail "parallax_servo_node exit $?"
+  rows=$(($(wc -l < "$work/taken.csv") - 1))
+  [ "$rows" -ge 30 ] || fail "the node took $rows frames (≈ 75 sent)"
+  worst=$(awk -F, '
+    NR == FNR { if ($1 == 3 && $2 != "c") { tu[$2] = $3; tv[$2] = $4 } next }
+    FNR == 1 { next }
+    {
+      for (i = 0; i < 4; ++i) {
+        c = 2 + 6 * i
+        if ($(c + 4) != 1 || $(c + 5) != 1) { print "point " i " not found"; exit }
+        e[1] = $c - tu[i]; e[2] = $(c + 1) - tv[i]; e[3] = $(c + 2) - (tu[i] - 40); e[4] = $(c + 3) - tv[i]
+        for (j = 1; j <= 4; ++j) { d = e[j] < 0 ? -e[j] : e[j]; if (d > w) w = d }
+      }
+    }
+    END { if (w != "") printf "%.3f\n", w }' "$truth" "$work/taken.csv")
+  case "$worst" in
+    point*) fail "in a frame the node took, $worst" ;;
+  esac
+  awk -v w="$worst" 'BEGIN { exit !(w != "" && w <= 0.25) }' ||
+    fail "a corner the node took is $worst px from the drawn one"
+  echo "servo node (apriltag): $(grep -o '[0-9]* cycles.*' "$work/node.txt" | head -n 1)"
+  echo "  $rows frames of tag 3's corners from mono8 images, at most $worst px from the drawn corners"
+  echo "servo node: passed"
+  exit 0
+fi
 if [ "$mode" = joints ]; then
   # shellcheck disable=SC2046  # six numbers
   "$peer" velocity-controller /forward_velocity_controller/commands /joint_states 16.5 \

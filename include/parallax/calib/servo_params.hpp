@@ -51,10 +51,14 @@
 ///   kind: images                    # features: parallax_msgs/StereoPixels on topics.features
 ///                                   # images: each camera's sensor_msgs/Image and CameraInfo
 ///   # images only:
-///   markers: default                # the colour markers in point order: default (the lab
-///                                   # scene's) or a marker file (vision/marker_file.hpp),
-///                                   # relative to this file
 ///   pairing_tolerance_s: 0.0167     # largest |t_left − t_right| of a stereo pair [s], (0, 1]
+///   target: markers                 # markers | apriltag: what the images show
+///   markers: default                # markers: the colour markers in point order, default
+///                                   # (the lab scene's) or a marker file
+///                                   # (vision/marker_file.hpp), relative to this file
+///   # apriltag:  family: tag36h11   # tag36h11 | tag25h9 | tag16h5 | tagStandard41h12
+///   #            tags: [0, 1, 2, 3] # the points: the centres of 3 … 8 tags, in order; or
+///   #                               # one id, that tag's four corners
 /// # and with input.kind images, four more topics:
 /// #   left_image: /left/image_raw, right_image: /right/image_raw,
 /// #   left_camera_info: /left/camera_info, right_camera_info: /right/camera_info
@@ -149,8 +153,15 @@ struct ServoParams {
   Input input = Input::none;
   /// With `Input::images`: the marker colours in point order, and the file they came from
   /// ("default": `vision::default_markers()`).
-  std::vector<vision::MarkerColor> markers;
+  enum class Target { markers, apriltag };
+  Target target = Target::markers;
+  std::vector<vision::MarkerColor> markers;  ///< with Target::markers
   std::string markers_file;
+  /// With Target::apriltag: the family, and the points: the centres of `tag_ids` in order,
+  /// or (`tag_corners_of` ≥ 0) that tag's four corners in the AprilTag library's order.
+  std::string tag_family;
+  std::vector<int> tag_ids;
+  int tag_corners_of = -1;
   double pairing_tolerance_s = 0;  ///< with `Input::images` [s]
   std::string twist_frame;
 
@@ -366,8 +377,52 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
     if (p.input == ServoParams::Input::features) {
       (void)detail::section(root, path, "input", {"kind"});
     } else {
-      const YAML::Node in =
-          detail::section(root, path, "input", {"kind", "markers", "pairing_tolerance_s"});
+      const YAML::Node target = input["target"];
+      const std::string tk = detail::word(target, path, "input.target");
+      if (tk != "markers" && tk != "apriltag")
+        fail(path, "input.target", "'" + tk + "' is not markers or apriltag");
+      p.target = tk == "markers" ? ServoParams::Target::markers : ServoParams::Target::apriltag;
+      std::vector<std::string> keys = {"kind", "target", "pairing_tolerance_s"};
+      if (p.target == ServoParams::Target::markers)
+        keys.push_back("markers");
+      else
+        keys.insert(keys.end(), {"family", "tags"});
+      const YAML::Node in = detail::section(root, path, "input", keys);
+      p.pairing_tolerance_s =
+          detail::in_range(in, path, "input", "pairing_tolerance_s", 0, true, 1);
+      if (p.target == ServoParams::Target::apriltag) {
+        p.tag_family = detail::word(in["family"], path, "input.family");
+        if (p.tag_family != "tag36h11" && p.tag_family != "tag25h9" && p.tag_family != "tag16h5" &&
+            p.tag_family != "tagStandard41h12")
+          fail(path, "input.family",
+               "'" + p.tag_family + "' is not tag36h11, tag25h9, tag16h5 or tagStandard41h12");
+        const YAML::Node tags = in["tags"];
+        if (!tags) fail(path, "input.tags", "missing");
+        const auto tag_id = [&](const YAML::Node& n) {
+          const double v = detail::number(n, path, "input.tags");
+          if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
+            fail(path, "input.tags", "a tag id must be a whole number in [0, 65535]");
+          return static_cast<int>(v);
+        };
+        if (tags.IsScalar()) {
+          p.tag_corners_of = tag_id(tags);  // one tag's four corners
+        } else if (tags.IsSequence() && tags.size() >= 3 && tags.size() <= 8) {
+          for (std::size_t i = 0; i < tags.size(); ++i) {  // the centres of these tags
+            const int id = tag_id(tags[i]);
+            for (int seen : p.tag_ids)
+              if (seen == id)
+                fail(path, "input.tags", "tag " + std::to_string(id) + " is named twice");
+            p.tag_ids.push_back(id);
+          }
+        } else {
+          fail(path, "input.tags",
+               "must be one tag id (its four corners) or a list of 3 to 8 tag ids (their "
+               "centres)");
+        }
+      }
+    }
+    if (p.input == ServoParams::Input::images && p.target == ServoParams::Target::markers) {
+      const YAML::Node in = root["input"];
       std::string file = detail::word(in["markers"], path, "input.markers");
       if (file == "default") {
         p.markers = vision::default_markers();
@@ -380,8 +435,6 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
         }
       }
       p.markers_file = file;
-      p.pairing_tolerance_s =
-          detail::in_range(in, path, "input", "pairing_tolerance_s", 0, true, 1);
     }
   }
   if (read.output) {
