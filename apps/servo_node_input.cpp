@@ -13,13 +13,11 @@
 #include <parallax/io/feature_channel.hpp>
 #include <parallax/ros2/convert.hpp>
 #include <parallax/ros2/lab_topics.hpp>
-#include <parallax/vision/markers.hpp>
 #include <parallax/vision/stereo_pairing.hpp>
 #include <stdexcept>
 #include <thread>
-#ifdef PARALLAX_HAVE_APRILTAG
-#include <parallax/vision/apriltag.hpp>
-#endif
+
+#include "point_finder.hpp"
 
 namespace servo_node {
 
@@ -65,86 +63,25 @@ struct Detection {
   std::int64_t stamp_ns = 0;  ///< the image's header stamp (ROS time)
 };
 
-/// Finds the four points in one camera's images: the colour markers, or AprilTags.
-class PointFinder {
- public:
-  virtual ~PointFinder() = default;
-  /// Null if `view` can be searched, else why not (static text).
-  virtual const char* refusal(const vision::ImageView& view) const noexcept = 0;
-  /// The points of `view` into `det`; false if the detector refused the image.
-  virtual bool find(const vision::ImageView& view, Detection& det) noexcept = 0;
-};
-
-class MarkerFinder final : public PointFinder {
- public:
-  MarkerFinder(const PinholeCamera<double>& cam, const std::vector<vision::MarkerColor>& markers)
-      : detector_(cam.width, cam.height, markers) {}
-  const char* refusal(const vision::ImageView& view) const noexcept override {
-    return view.format == vision::PixelFormat::gray8 ? "mono8: colour markers need rgb8 or bgr8"
-                                                     : nullptr;
-  }
-  bool find(const vision::ImageView& view, Detection& det) noexcept override {
-    if (detector_.detect(view) != Status::ok) return false;
-    for (std::size_t i = 0; i < 4; ++i) {
-      const vision::Blob& b = detector_.blobs()[i];
-      det.found[i] = b.found && std::isfinite(b.u_weighted) && std::isfinite(b.v_weighted);
-      det.uv[i][0] = b.u_weighted;
-      det.uv[i][1] = b.v_weighted;
-    }
-    return true;
-  }
-
- private:
-  vision::MarkerDetector detector_;
-};
-
-#ifdef PARALLAX_HAVE_APRILTAG
-/// AprilTags in rgb8, bgr8 or mono8 images (the library's detector on a grey copy).
-class TagFinder final : public PointFinder {
- public:
-  explicit TagFinder(const calib::ServoParams& p) : detector_(config(p)) {
-    target_ = p.tag_corners_of >= 0 ? vision::TagTarget<4>::corners(p.tag_corners_of)
-                                    : vision::TagTarget<4>::centres(
-                                          {p.tag_ids[0], p.tag_ids[1], p.tag_ids[2], p.tag_ids[3]});
-  }
-  const char* refusal(const vision::ImageView&) const noexcept override { return nullptr; }
-  bool find(const vision::ImageView& view, Detection& det) noexcept override {
-    if (detector_.detect(view) != Status::ok) return false;
-    PixelPoints<double, 4> px;
-    std::array<bool, 4> found;
-    (void)vision::tag_pixels<4>(detector_.detections(), target_, px, found);
-    for (std::size_t i = 0; i < 4; ++i) {
-      det.found[i] = found[i];
-      det.uv[i][0] = px(0, static_cast<int>(i));
-      det.uv[i][1] = px(1, static_cast<int>(i));
-    }
-    return true;
-  }
-
- private:
-  static vision::TagDetectorConfig config(const calib::ServoParams& p) {
-    vision::TagDetectorConfig c;
-    (void)vision::parse_tag_family(p.tag_family, &c.family);  // the file's family, checked there
-    return c;
-  }
-  vision::TagDetector detector_;
-  vision::TagTarget<4> target_;
-};
-#endif
-
-std::unique_ptr<PointFinder> finder_for(const calib::ServoParams& p,
-                                        const PinholeCamera<double>& cam) {
+/// The points of one camera's images, as the parameter file's input.target says. Throws
+/// std::invalid_argument when the file names other than 4 points.
+lab::PointFinder finder_for(const calib::ServoParams& p) {
   if (p.target == calib::ServoParams::Target::markers) {
     if (p.markers.size() != 4)
       throw std::invalid_argument("input.markers: this node tracks 4 points, " + p.markers_file +
                                   " has " + std::to_string(p.markers.size()) + " markers");
-    return std::make_unique<MarkerFinder>(cam, p.markers);
+    return lab::PointFinder(p.markers, vision::DetectorConfig{});
   }
 #ifdef PARALLAX_HAVE_APRILTAG
   if (p.tag_corners_of < 0 && p.tag_ids.size() != 4)
     throw std::invalid_argument("input.tags: this node tracks 4 points, the file names " +
                                 std::to_string(p.tag_ids.size()) + " tags");
-  return std::make_unique<TagFinder>(p);
+  vision::TagFamily family = vision::TagFamily::tag36h11;  // set by parse_tag_family
+  (void)vision::parse_tag_family(p.tag_family, &family);   // the file's family, checked there
+  return lab::PointFinder(
+      family, p.tag_corners_of >= 0 ? vision::TagTarget<4>::corners(p.tag_corners_of)
+                                    : vision::TagTarget<4>::centres({p.tag_ids[0], p.tag_ids[1],
+                                                                     p.tag_ids[2], p.tag_ids[3]}));
 #else
   throw std::invalid_argument(
       "input.target: apriltag needs the AprilTag component, which this build does not have "
@@ -172,7 +109,7 @@ class ImageTopics final : public FeatureInput {
         info_in_{{node, p.topics.left_camera_info, ros2::Qos::sensor_data()},
                  {node, p.topics.right_camera_info, ros2::Qos::sensor_data()}},
         cameras_{{p.rig.left, p.rig.right}},
-        finders_{{finder_for(p, p.rig.left), finder_for(p, p.rig.right)}},
+        finders_{{finder_for(p), finder_for(p)}},
         pairer_(static_cast<std::int64_t>(std::llround(1e9 * p.pairing_tolerance_s))),
         gate_(static_cast<std::int64_t>(1e9 * p.stale_timeout_s)) {
     thread_ = std::thread([this] { run(); });
@@ -307,14 +244,14 @@ class ImageTopics final : public FeatureInput {
             refuse(k, r, &Refusals::refused, "an image size other than the rig calibration's");
             continue;
           }
-          PointFinder& finder = *finders_[static_cast<std::size_t>(k)];
+          lab::PointFinder& finder = finders_[static_cast<std::size_t>(k)];
           if (const char* why = finder.refusal(view)) {
             refuse(k, r, &Refusals::refused, why);
             continue;
           }
           Detection det;
           det.stamp_ns = ros2::to_ns(m.header.stamp);
-          if (!finder.find(view, det)) {
+          if (!finder.find(view, det.uv, det.found)) {
             refuse(k, r, &Refusals::undetected, "the detector refused the image");
             continue;
           }
@@ -355,7 +292,7 @@ class ImageTopics final : public FeatureInput {
   ros2::Reader<ros2::msg::Image> image_in_[2];
   ros2::Reader<ros2::msg::CameraInfo> info_in_[2];
   std::array<PinholeCamera<double>, 2> cameras_;
-  std::array<std::unique_ptr<PointFinder>, 2> finders_;
+  std::array<lab::PointFinder, 2> finders_;  // each sized at its camera's first image
   vision::StereoPairer<Detection> pairer_;
   std::atomic<bool> stop_{false};
   // what the thread did, for the summary

@@ -47,6 +47,7 @@
 #include "feature_csv.hpp"
 #include "lab_links.hpp"
 #include "lab_scene.hpp"
+#include "point_finder.hpp"
 
 namespace {
 
@@ -123,77 +124,28 @@ class Recorder {
   std::FILE* csv_[2] = {nullptr, nullptr};
 };
 
-/// The four image points of one image: the colour markers of the scene, or AprilTags.
-class PointFinder {
- public:
-  PointFinder(const Options& o, vision::DetectorConfig markers) : markers_cfg_(markers) {
-    tags_ = o.target == "apriltag";
+/// The four image points of each image: the colour markers of the scene, or the AprilTags
+/// --family and --tags name.
+lab::PointFinder point_finder(const Options& o, vision::DetectorConfig markers) {
+  if (o.target != "apriltag") return lab::PointFinder(vision::default_markers(), markers);
 #ifdef PARALLAX_HAVE_APRILTAG
-    if (tags_) {
-      vision::TagDetectorConfig c;
-      if (!vision::parse_tag_family(o.family, &c.family))
-        throw std::invalid_argument("--family: '" + o.family +
-                                    "' is not tag36h11, tag25h9, tag16h5 or tagStandard41h12");
-      tag_detector_ = std::make_unique<vision::TagDetector>(c);
-      if (o.tags.rfind("corners:", 0) == 0) {
-        tag_target_ = vision::TagTarget<4>::corners(std::stoi(o.tags.substr(8)));
-      } else {
-        const std::vector<std::string> ids = split(o.tags);
-        if (ids.size() != 4) throw std::invalid_argument("--tags: four tag ids, or corners:ID");
-        tag_target_ = vision::TagTarget<4>::centres(
-            {std::stoi(ids[0]), std::stoi(ids[1]), std::stoi(ids[2]), std::stoi(ids[3])});
-      }
-    }
+  vision::TagFamily family = vision::TagFamily::tag36h11;  // set by parse_tag_family
+  if (!vision::parse_tag_family(o.family, &family))
+    throw std::invalid_argument("--family: '" + o.family +
+                                "' is not tag36h11, tag25h9, tag16h5 or tagStandard41h12");
+  if (o.tags.rfind("corners:", 0) == 0)
+    return lab::PointFinder(family, vision::TagTarget<4>::corners(std::stoi(o.tags.substr(8))));
+  const std::vector<std::string> ids = split(o.tags);
+  if (ids.size() != 4) throw std::invalid_argument("--tags: four tag ids, or corners:ID");
+  return lab::PointFinder(
+      family, vision::TagTarget<4>::centres(
+                  {std::stoi(ids[0]), std::stoi(ids[1]), std::stoi(ids[2]), std::stoi(ids[3])}));
 #else
-    if (tags_)
-      throw std::invalid_argument(
-          "--target apriltag needs the AprilTag component, which this build does not have "
-          "(Debian: libapriltag-dev)");
+  throw std::invalid_argument(
+      "--target apriltag needs the AprilTag component, which this build does not have "
+      "(Debian: libapriltag-dev)");
 #endif
-  }
-  /// uv[i] and found[i] of point i; false if the image was refused.
-  bool find(const vision::Image& img, double uv[4][2], bool found[4]) {
-    for (int i = 0; i < 4; ++i) found[i] = false;
-#ifdef PARALLAX_HAVE_APRILTAG
-    if (tags_) {
-      if (tag_detector_->detect(img.view()) != Status::ok) return false;
-      PixelPoints<double, 4> px;
-      std::array<bool, 4> f;
-      (void)vision::tag_pixels<4>(tag_detector_->detections(), tag_target_, px, f);
-      for (int i = 0; i < 4; ++i) {
-        found[i] = f[static_cast<std::size_t>(i)];
-        uv[i][0] = px(0, i);
-        uv[i][1] = px(1, i);
-      }
-      return true;
-    }
-#endif
-    if (!markers_ || img.width > max_w_ || img.height > max_h_) {  // sized for the images
-      max_w_ = img.width;
-      max_h_ = img.height;
-      markers_ = std::make_unique<vision::MarkerDetector>(max_w_, max_h_, vision::default_markers(),
-                                                          markers_cfg_);
-    }
-    if (markers_->detect(img.view()) != Status::ok) return false;
-    for (int i = 0; i < 4; ++i) {
-      const vision::Blob& b = markers_->blobs()[static_cast<std::size_t>(i)];
-      found[i] = b.found;
-      uv[i][0] = b.u_weighted;
-      uv[i][1] = b.v_weighted;
-    }
-    return true;
-  }
-
- private:
-  vision::DetectorConfig markers_cfg_;
-  std::unique_ptr<vision::MarkerDetector> markers_;
-  int max_w_ = 0, max_h_ = 0;
-  bool tags_ = false;
-#ifdef PARALLAX_HAVE_APRILTAG
-  std::unique_ptr<vision::TagDetector> tag_detector_;
-  vision::TagTarget<4> tag_target_;
-#endif
-};
+}
 
 /// The two cameras of --source (not render).
 struct StereoSource {
@@ -398,7 +350,7 @@ int run_replay(const Options& o) {
   StereoSource src = open_source(o.source);
   vision::DetectorConfig detector;
   detector.method = scene.px.method;
-  PointFinder finder(o, detector);
+  lab::PointFinder finder = point_finder(o, detector);
   const std::unique_ptr<lab::VisionLinks> links =
       lab::vision_links(o.transport, o.host, o.feature_port, o.joint_port);
   JointsIn joints{*links, scene.arm.q0};
@@ -443,8 +395,8 @@ int run_replay(const Options& o) {
       double uv[2][4][2];
       bool found[2][4];
       const std::int64_t t_pair = io::monotonic_ns();
-      const bool ok_l = finder.find(pair.left.image, uv[0], found[0]);
-      const bool ok_r = finder.find(pair.right.image, uv[1], found[1]);
+      const bool ok_l = finder.find(pair.left.image.view(), uv[0], found[0]);
+      const bool ok_r = finder.find(pair.right.image.view(), uv[1], found[1]);
       const std::int64_t find_ns = io::monotonic_ns() - t_pair;
       find_sum_ns += find_ns;
       find_max_ns = std::max(find_max_ns, find_ns);

@@ -66,12 +66,12 @@ if [ "$mode" = apriltag ]; then
     { print }' "$work/lab_stereo.yml" > "$work/tag_stereo.yml"
   # s*: tag 3's corners, left, and 40 px to their left, right
   goal=$(awk -F, '$1 == 3 && $2 != "c" { printf "    - [%s, %s, %s, %s]\n", $3, $4, $3 - 40, $4 }' "$truth")
-  sed -e 's|calibration: lab_stereo.yml|calibration: tag_stereo.yml|' \
-    -e 's|  target: markers|  target: apriltag\n  family: tag36h11\n  tags: 3|' -e '/^  markers: default/d' \
-    -e '/^  desired_px:/q' "$work/servo_node_images.yaml" > "$work/tag_node.yaml"
-  printf "%s\n" "$goal" >> "$work/tag_node.yaml"
-  sed -n '/^input:/,$p' "$work/servo_node_images.yaml" | sed -e 's|  target: markers|  target: apriltag\n  family: tag36h11\n  tags: 3|' \
-    -e '/^  markers: default/d' >> "$work/tag_node.yaml"
+  awk -v goal="$goal" '
+    /^  calibration:/ { print "  calibration: tag_stereo.yml"; next }
+    /^  target: markers/ { print "  target: apriltag\n  family: tag36h11\n  tags: 3"; next }
+    /^  markers:/ || /^    - \[/ { next }
+    /^  desired_px:/ { print; print goal; next }
+    { print }' "$work/servo_node_images.yaml" > "$work/tag_node.yaml"
   "$bin/parallax_servo_node" --params "$work/tag_node.yaml" --duration 3.5 \
     --log-features "$work/taken.csv" > "$work/node.txt" 2>&1 &
   node=$!
@@ -176,7 +176,7 @@ vision=$!
 if [ "$mode" = images ]; then
   # the left images' stamps around the first twists, as a ROS 2 subscriber sees them
   sleep 0.7
-  "$peer" echo-image /left/image_raw 40 > "$work/images.txt" 2>&1 &
+  "$peer" echo-image /left/image_raw 60 > "$work/images.txt" 2>&1 &
   images=$!
   sleep 1.3
 else

@@ -390,7 +390,20 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
       const YAML::Node in = detail::section(root, path, "input", keys);
       p.pairing_tolerance_s =
           detail::in_range(in, path, "input", "pairing_tolerance_s", 0, true, 1);
-      if (p.target == ServoParams::Target::apriltag) {
+      if (p.target == ServoParams::Target::markers) {
+        std::string file = detail::word(in["markers"], path, "input.markers");
+        if (file == "default") {
+          p.markers = vision::default_markers();
+        } else {
+          file = detail::beside(path, file);
+          try {
+            p.markers = vision::read_marker_colors(file);
+          } catch (const vision::MarkerFileError& e) {
+            fail(path, "input.markers", std::string("the markers cannot be read: ") + e.what());
+          }
+        }
+        p.markers_file = file;
+      } else {
         p.tag_family = detail::word(in["family"], path, "input.family");
         if (p.tag_family != "tag36h11" && p.tag_family != "tag25h9" && p.tag_family != "tag16h5" &&
             p.tag_family != "tagStandard41h12")
@@ -420,21 +433,6 @@ inline ServoParams load_servo_params(const std::string& path, ServoParamSections
                "centres)");
         }
       }
-    }
-    if (p.input == ServoParams::Input::images && p.target == ServoParams::Target::markers) {
-      const YAML::Node in = root["input"];
-      std::string file = detail::word(in["markers"], path, "input.markers");
-      if (file == "default") {
-        p.markers = vision::default_markers();
-      } else {
-        file = detail::beside(path, file);
-        try {
-          p.markers = vision::read_marker_colors(file);
-        } catch (const vision::MarkerFileError& e) {
-          fail(path, "input.markers", std::string("the markers cannot be read: ") + e.what());
-        }
-      }
-      p.markers_file = file;
     }
   }
   if (read.output) {
