@@ -4,7 +4,8 @@ parallax_require_packages() {
   local missing=()
   local pkg
   for pkg in "$@"; do
-    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+    # Compared as a captured string, not piped into grep -q (a race under pipefail).
+    if [[ "$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)" != *"install ok installed"* ]]; then
       missing+=("$pkg")
     fi
   done
