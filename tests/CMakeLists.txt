@@ -125,7 +125,7 @@ parallax_add_test(test_robot robot/test_serial_chain.cpp robot/test_joint_space.
 parallax_add_test(test_control control/test_limits.cpp)
 parallax_add_test(test_servo servo/test_servo.cpp servo/test_servo_partial.cpp
                   servo/test_stereo_point_3d.cpp servo/test_extension.cpp servo/test_ego_history.cpp
-                  servo/test_feature_stack.cpp)
+                  servo/test_feature_stack.cpp servo/test_pose_check.cpp)
 parallax_add_test(test_sim sim/test_target_motion.cpp sim/test_closed_loop.cpp sim/test_render.cpp)
 # Sweeps over seeds (the 160-run feature comparison, ≈ 16 s): left to the main build, not built
 # by the sanitizer pass; the code they run is there in ClosedLoop.*, StereoPoints3D* and

@@ -47,6 +47,7 @@
 #include "parallax/servo/feature.hpp"
 #include "parallax/servo/feature_stack.hpp"
 #include "parallax/servo/image_points.hpp"
+#include "parallax/servo/pose_check.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/servo/stereo_point_3d.hpp"
 #include "parallax/version.hpp"

@@ -154,6 +154,32 @@ TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 
+// The stereo pose check, on every frame: triangulation and the SVD fit on the stack.
+TYPED_TEST(NoAllocationServo, StereoPoseOffset) {
+  using S = TypeParam;
+  using namespace parallax;
+  const StereoRig<S> rig = StereoRig<S>::verged(S(0.08), S(0.17));
+  Points<S, 4> pts;
+  pts << S(-0.02), S(0.02), S(0.02), S(-0.02), S(-0.02), S(-0.02), S(0.02), S(0.02), S(0.3), S(0.3),
+      S(0.31), S(0.3);
+  Eigen::Matrix<S, 16, 1> goal, now;
+  (void)rig.project(pts, goal);
+  std::array<bool, 8> seen;
+  seen.fill(true);
+  S sink = S(0);
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 1000; ++k) {
+      now = goal;
+      now(0) += S(1e-4) * S(k % 7);
+      seen[3] = k % 2 == 0;  // a hidden point every other frame
+      const servo::PoseOffset<S> o = servo::stereo_pose_offset<S, 4>(rig, now, goal, seen);
+      sink += o.distance;
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
 // A stack of stereo image points and triangulated points (the rows differ by group), with a
 // predictor bank and the predictor feed-forward law, lost points included.
 TYPED_TEST(NoAllocationServo, FeatureStackServo) {

@@ -92,6 +92,31 @@ TEST(ClosedLoop, CatchNeedsTheDwellAndTheOrientation) {
   EXPECT_EQ(off.final_status, Status::not_converged);
 }
 
+// A sensor held 6° around the catch scenes' 3.76 cm square from its grasp pose (26 mm away, no
+// image point 5 px off): the feature error alone would end ok; the stereo pose check reads the
+// offset from the frames and ends not_converged. Turned off, the run says ok.
+TEST(ClosedLoop, AnOrbitAwayFromTheGraspIsNotReportedOk) {
+  Scenario sc = fixed_scenario();
+  sc.target_points *= 0.0376 / 0.1;
+  Pose<double> orbit = Pose<double>::Identity();  // about the target's centre, its y axis
+  orbit.linear() = Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry) * orbit;
+  sc.duration = 1;
+  CameraModel cam;
+  cam.noise_px = 0.5;
+  const Metrics m = run<Stereo4>(verged_config(), sc, 1e-6, cam);
+  EXPECT_NEAR(m.grasp_error_mm, 26.2, 0.1);  // 0.25 m · 2 sin 3°
+  EXPECT_LT(m.final_error_px, sc.converged_px);
+  EXPECT_NEAR(m.pose_offset_mm, m.grasp_error_mm, 3.0);
+  EXPECT_EQ(m.final_status, Status::not_converged);
+  RecordProperty("final_error_px", std::to_string(m.final_error_px));
+  RecordProperty("pose_offset_mm", std::to_string(m.pose_offset_mm));
+  sc.pose_check_mm = INFINITY;
+  const Metrics off = run<Stereo4>(verged_config(), sc, 1e-6, cam);
+  EXPECT_EQ(off.final_status, Status::ok);
+  EXPECT_NEAR(off.pose_offset_mm, m.pose_offset_mm, 1e-9);  // still measured, not acted on
+}
+
 // One point hidden for 1 s at 30 Hz: about 30 frames with a lost point; half the frames
 // dropped: the count within a binomial 5σ of half.
 TEST(ClosedLoop, OcclusionAndDroppedFramesAreCounted) {

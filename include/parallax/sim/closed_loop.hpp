@@ -20,6 +20,7 @@
 
 #include "parallax/robot/joint_limits.hpp"
 #include "parallax/robot/joint_space.hpp"
+#include "parallax/servo/pose_check.hpp"
 #include "parallax/servo/servo.hpp"
 #include "parallax/sim/arm_model.hpp"
 #include "parallax/sim/camera_model.hpp"
@@ -189,6 +190,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   Status last_status = Status::ok;
   double last_servo_error_px = 0;
   bool first_command = true;
+  double pose_sum_mm = 0;
+  int pose_frames = 0;
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
@@ -243,6 +246,17 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     }
     while (!pending.empty() && pending.front().release <= t + 1e-12) {
       servo.observe(pending.front().t_capture, pending.front().s, pending.front().valid);
+      if constexpr (ServoT::kStereo && M / 4 >= 3) {
+        if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the pose check's frames
+          const auto po = parallax::servo::stereo_pose_offset<double, M / 4>(
+              parallax::servo::rig_of(servo.config().features), pending.front().s,
+              servo.desired_measurement(), pending.front().valid);
+          if (po.status == Status::ok) {
+            pose_sum_mm += po.distance * 1000;
+            ++pose_frames;
+          }
+        }
+      }
       pending.pop_front();
     }
     Twist<double> v;
@@ -362,8 +376,10 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   m.feature_p50_px = detail::quantile(feature_samples, 0.50);
   m.feature_p95_px = detail::quantile(feature_samples, 0.95);
   m.feature_max_px = detail::quantile(feature_samples, 1.0);
+  if (pose_frames > 0) m.pose_offset_mm = pose_sum_mm / pose_frames;
   m.final_status = last_status;
-  if (last_status == Status::ok && last_servo_error_px > sc.converged_px)
+  if (last_status == Status::ok &&
+      (last_servo_error_px > sc.converged_px || m.pose_offset_mm > sc.pose_check_mm))
     m.final_status = Status::not_converged;
   return m;
 }

@@ -52,10 +52,15 @@ struct Metrics {
   /// target moves: p50, p95, max (0 if there are none).
   double feature_p50_px = 0, feature_p95_px = 0, feature_max_px = 0;
   int dropped_frames = 0;  ///< camera frames lost whole (`CameraModel::drop_probability`)
+  /// A stereo servo's pose offset from the grasp [mm], from the frames it was shown in the last
+  /// `Scenario::grasp_dwell_s` (mean; `servo::stereo_pose_offset`); NaN for mono or with no
+  /// such frame.
+  double pose_offset_mm = NAN;
   /// The servo's last answer; not_converged if that is ok but the servo's own last feature
   /// error (its predicted s − s*, the larger component over the points [px]) is above
-  /// `Scenario::converged_px`: what the servo itself knows, with no ground truth, so that a
-  /// run ending far from the grasp (more than `Scenario::miss_mm`) is not reported ok.
+  /// `Scenario::converged_px`, or `pose_offset_mm` above `Scenario::pose_check_mm`: what the
+  /// servo itself knows, with no ground truth, so that a run ending far from the grasp (more
+  /// than `Scenario::miss_mm`) is not reported ok.
   Status final_status = Status::ok;
 };
 

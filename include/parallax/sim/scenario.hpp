@@ -31,6 +31,13 @@ struct Scenario {
   /// A run that ends farther than this from the grasp pose [mm] is a miss (the catch
   /// Monte Carlo checks that `Metrics::final_status` is then not ok).
   double miss_mm = 20.0;
+  /// A stereo servo with 3 or more points also checks its pose: the sensor's offset from the
+  /// grasp pose, triangulated from each frame the servo was shown and s*
+  /// (`servo::stereo_pose_offset`), averaged over the frames of the last `grasp_dwell_s`. Above
+  /// this [mm] the final status is not_converged even if the feature error is small (an orbit
+  /// about the target, which the image points show as a fraction of a pixel). Infinity turns it
+  /// off.
+  double pose_check_mm = 15.0;
   /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
   /// predictor's start-up (two frames for its first velocity, then its transient).
   double tracking_start_s = 0.5;

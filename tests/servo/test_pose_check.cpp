@@ -1,0 +1,166 @@
+// The stereo pose check: the sensor's pose against its goal from the two views of the points,
+// against the poses the views were made from (goal_T_sensor = goal_T_target · target_T_sensor),
+// for exact views, a hidden point, an orbit the images hardly see, and the inputs it refuses.
+#include <gtest/gtest.h>
+
+#include "parallax/servo/pose_check.hpp"
+#include "test_util.hpp"
+
+namespace {
+
+using namespace parallax;
+using Meas = Eigen::Matrix<double, 16, 1>;
+using Seen = std::array<bool, 8>;
+using Points4 = Eigen::Matrix<double, 3, 4>;
+
+// The 3.76 cm square of the catch scenes, and the same square with one corner 1 cm out of its
+// plane.
+Points4 square(double bump = 0) {
+  Points4 p;
+  const double h = 0.0188;
+  p << -h, h, h, -h, -h, -h, h, h, 0, 0, bump, 0;
+  return p;
+}
+
+Pose<double> random_pose(double z) {
+  Pose<double> p = Pose<double>::Identity();
+  p.linear() = (Eigen::AngleAxisd(ptest::uniform(-0.3, 0.3), Eigen::Vector3d::UnitX()) *
+                Eigen::AngleAxisd(ptest::uniform(-0.3, 0.3), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(ptest::uniform(-0.8, 0.8), Eigen::Vector3d::UnitZ()))
+                   .toRotationMatrix();
+  p.translation() << ptest::uniform(-0.03, 0.03), ptest::uniform(-0.03, 0.03), z;
+  return p;
+}
+
+Meas view(const StereoRig<double>& rig, const Pose<double>& sensor_T_target,
+          const Points4& target) {
+  Points4 p;
+  for (int i = 0; i < 4; ++i) p.col(i) = sensor_T_target * Eigen::Vector3d(target.col(i));
+  Meas m;
+  EXPECT_EQ(rig.project(p, m), Status::ok);
+  return m;
+}
+
+Seen all_seen() {
+  Seen s;
+  s.fill(true);
+  return s;
+}
+
+TEST(StereoPoseOffset, RecoversTheSensorPoseInTheGoalFrameFromExactViews) {
+  for (const StereoRig<double>& rig :
+       {StereoRig<double>::parallel(0.08), StereoRig<double>::verged(0.08, 10 * M_PI / 180)}) {
+    for (int trial = 0; trial < 100; ++trial) {
+      const Points4 target = square(trial % 2 ? 0.01 : 0);
+      const Pose<double> goal_T_target = random_pose(0.26), now_T_target = random_pose(0.4);
+      const Pose<double> expected = goal_T_target * now_T_target.inverse(Eigen::Isometry);
+      const servo::PoseOffset<double> o = servo::stereo_pose_offset<double, 4>(
+          rig, view(rig, now_T_target, target), view(rig, goal_T_target, target), all_seen());
+      ASSERT_EQ(o.status, Status::ok);
+      EXPECT_EQ(o.points, 4);
+      EXPECT_LT((o.goal_T_sensor.matrix() - expected.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_NEAR(o.distance, expected.translation().norm(), 1e-9);
+      EXPECT_NEAR(o.angle, Eigen::AngleAxisd(expected.linear()).angle(), 1e-8);
+    }
+  }
+}
+
+TEST(StereoPoseOffset, AHiddenPointLeavesThreeThatStillGiveThePose) {
+  const StereoRig<double> rig = StereoRig<double>::parallel(0.08);
+  const Pose<double> goal_T_target = random_pose(0.26), now_T_target = random_pose(0.3);
+  Meas now = view(rig, now_T_target, square());
+  Seen seen = all_seen();
+  seen[5] = false;  // point 2's right image; its numbers are garbage
+  now.segment<2>(10) << 7.0, -3.0;
+  const servo::PoseOffset<double> o =
+      servo::stereo_pose_offset<double, 4>(rig, now, view(rig, goal_T_target, square()), seen);
+  ASSERT_EQ(o.status, Status::ok);
+  EXPECT_EQ(o.points, 3);
+  EXPECT_NEAR(o.distance,
+              (goal_T_target * now_T_target.inverse(Eigen::Isometry)).translation().norm(), 1e-9);
+}
+
+// An orbit about the target by 6° at 0.26 m moves the sensor 27 mm while no image point moves
+// by more than a pixel or two (f = 408.7 px); the pose check reads the 27 mm.
+TEST(StereoPoseOffset, AnOrbitTheImagePointsHardlySeeIsSeenInFull) {
+  const StereoRig<double> rig = StereoRig<double>::verged(0.08, 10 * M_PI / 180);
+  Pose<double> goal_T_target = Pose<double>::Identity();
+  goal_T_target.translation() << 0, 0, 0.26;
+  Pose<double> orbit = Pose<double>::Identity();  // about the target's centre, its y axis
+  orbit.linear() = Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Pose<double> now_T_target = goal_T_target * orbit;
+  const Meas goal = view(rig, goal_T_target, square()), now = view(rig, now_T_target, square());
+  const double moved_px = 408.7 * (now - goal).cwiseAbs().maxCoeff();
+  const double moved_mm = (now_T_target.inverse(Eigen::Isometry).translation() -
+                           goal_T_target.inverse(Eigen::Isometry).translation())
+                              .norm() *
+                          1000;
+  EXPECT_LT(moved_px, 2.5);
+  EXPECT_NEAR(moved_mm, 27.2, 0.1);
+  const servo::PoseOffset<double> o =
+      servo::stereo_pose_offset<double, 4>(rig, now, goal, all_seen());
+  ASSERT_EQ(o.status, Status::ok);
+  EXPECT_NEAR(o.distance * 1000, moved_mm, 1e-6);
+  EXPECT_NEAR(o.angle * 180 / M_PI, 6.0, 1e-6);
+}
+
+TEST(StereoPoseOffset, RefusesTooFewPointsALineAndBadInputWithAFiniteAnswer) {
+  const StereoRig<double> rig = StereoRig<double>::parallel(0.08);
+  Pose<double> at = Pose<double>::Identity();
+  at.translation() << 0, 0, 0.3;
+  const Meas goal = view(rig, at, square());
+  const auto finite_and_zero = [](const servo::PoseOffset<double>& o) {
+    return o.goal_T_sensor.matrix().allFinite() && o.distance == 0 && o.angle == 0 && o.points == 0;
+  };
+  Seen two = all_seen();
+  two[0] = two[3] = false;  // point 0's left and point 1's right
+  servo::PoseOffset<double> o = servo::stereo_pose_offset<double, 4>(rig, goal, goal, two);
+  EXPECT_EQ(o.status, Status::degenerate);
+  EXPECT_TRUE(finite_and_zero(o));
+  Points4 line;  // four points on one line: the turn about it is free
+  line << -0.02, 0, 0.01, 0.02, 0, 0, 0, 0, 0, 0, 0, 0;
+  o = servo::stereo_pose_offset<double, 4>(rig, view(rig, at, line), view(rig, at, line),
+                                           all_seen());
+  EXPECT_EQ(o.status, Status::degenerate);
+  EXPECT_TRUE(finite_and_zero(o));
+  Meas bad = goal;
+  bad(6) = std::numeric_limits<double>::quiet_NaN();
+  o = servo::stereo_pose_offset<double, 4>(rig, bad, goal, all_seen());
+  EXPECT_EQ(o.status, Status::non_finite_input);
+  EXPECT_TRUE(finite_and_zero(o));
+  o = servo::stereo_pose_offset<double, 4>(rig, goal, bad, all_seen());  // in s* too
+  EXPECT_EQ(o.status, Status::non_finite_input);
+  Pose<double> behind = at;
+  behind.translation().z() = -0.3;
+  Meas back;  // a point behind both cameras projects with the signs of one in front
+  Points4 p;
+  for (int i = 0; i < 4; ++i) p.col(i) = behind * Eigen::Vector3d(square().col(i));
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d l = rig.left_T_sensor * Eigen::Vector3d(p.col(i));
+    const Eigen::Vector3d r = rig.right_T_sensor * Eigen::Vector3d(p.col(i));
+    back.segment<4>(4 * i) << l.x() / l.z(), l.y() / l.z(), r.x() / r.z(), r.y() / r.z();
+  }
+  o = servo::stereo_pose_offset<double, 4>(rig, back, goal, all_seen());
+  EXPECT_NE(o.status, Status::ok);
+  EXPECT_TRUE(finite_and_zero(o));
+}
+
+TEST(StereoPoseOffset, FloatGivesTheSamePose) {
+  const StereoRig<double> rig = StereoRig<double>::verged(0.08, 10 * M_PI / 180);
+  const Pose<double> goal_T_target = random_pose(0.26), now_T_target = random_pose(0.3);
+  const Meas now = view(rig, now_T_target, square(0.01)),
+             goal = view(rig, goal_T_target, square(0.01));
+  const servo::PoseOffset<double> d =
+      servo::stereo_pose_offset<double, 4>(rig, now, goal, all_seen());
+  StereoRig<float> rf;
+  rf.left_T_sensor = rig.left_T_sensor.cast<float>();
+  rf.right_T_sensor = rig.right_T_sensor.cast<float>();
+  const servo::PoseOffset<float> f = servo::stereo_pose_offset<float, 4>(
+      rf, Eigen::Matrix<float, 16, 1>(now.cast<float>()),
+      Eigen::Matrix<float, 16, 1>(goal.cast<float>()), all_seen());
+  ASSERT_EQ(f.status, Status::ok);
+  EXPECT_NEAR(f.distance, d.distance, 2e-4);  // 0.2 mm
+  EXPECT_NEAR(f.angle, d.angle, 2e-3);
+}
+
+}  // namespace
