@@ -1,14 +1,16 @@
 /// @file
 /// Where the sensor is against its goal pose, from what a stereo rig sees: each point seen now
-/// and at the goal is triangulated, and the rigid motion between the two sets (Kabsch's
-/// least-squares fit) is the sensor's pose in the goal's frame. Its translation is
-/// the distance a gripper at the sensor would be from the grasp.
+/// and at the goal is triangulated (`triangulate`, the midpoint of the rays; eq 2.44 on a
+/// parallel rig), and the rigid motion between the two sets (Kabsch's least-squares fit, which
+/// the thesis does not use) is the sensor's pose in the goal's frame. Its translation is the
+/// distance a gripper at the sensor would be from the grasp.
 ///
 /// The image-feature error cannot tell this for every pose: an orbit about the target moves
 /// the image points by a fraction of a pixel per centimetre (docs/catching.md, failure class 5),
 /// while the triangulated points move by the orbit itself. So a servo that says it converged
-/// can be checked here, and a run that ends away from its grasp says so (`PoseCheck`).
-/// Allocation-free and noexcept; a non-finite or degenerate view gives a status, never NaN.
+/// can be checked here; the simulator does so at the end of a run (`sim::Scenario::
+/// pose_check_mm`). Allocation-free and noexcept; a non-finite or degenerate view gives a
+/// status, never NaN.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -89,16 +91,15 @@ PoseOffset<S> stereo_pose_offset(
   Vec3<S> d = Vec3<S>::Ones();
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < S(0)) d(2) = S(-1);
   const Mat3<S> r = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
-  Eigen::Matrix<S, 4, 4> t = Eigen::Matrix<S, 4, 4>::Identity();
-  t.template block<3, 3>(0, 0) = r;
-  t.template block<3, 1>(0, 3) = c_goal - r * c_now;
-  if (!t.allFinite()) {
+  const Vec3<S> p = c_goal - r * c_now;
+  if (!(r.allFinite() && p.allFinite())) {
     out.status = Status::non_finite_input;
     return out;
   }
-  out.goal_T_sensor.matrix() = t;
-  out.distance = t.template block<3, 1>(0, 3).norm();
-  out.angle = Eigen::AngleAxis<S>(Mat3<S>(t.template block<3, 3>(0, 0))).angle();
+  out.goal_T_sensor.linear() = r;
+  out.goal_T_sensor.translation() = p;
+  out.distance = p.norm();
+  out.angle = Eigen::AngleAxis<S>(r).angle();
   out.points = n;
   out.status = Status::ok;
   return out;
