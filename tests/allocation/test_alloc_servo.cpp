@@ -180,6 +180,29 @@ TYPED_TEST(NoAllocationServo, StereoPoseOffset) {
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 
+// The mono pose check: the Gauss–Newton fit on the stack, a hidden point's frames refused.
+TYPED_TEST(NoAllocationServo, MonoPoseOffset) {
+  using S = TypeParam;
+  using namespace parallax;
+  Eigen::Matrix<S, 8, 1> goal, now;
+  goal << S(-0.07), S(-0.07), S(0.07), S(-0.07), S(0.07), S(0.07), S(-0.07), S(0.07);
+  const Eigen::Matrix<S, 4, 1> z = Eigen::Matrix<S, 4, 1>::Constant(S(0.26));
+  std::array<bool, 4> seen;
+  seen.fill(true);
+  S sink = S(0);
+  const long n = allocations_in([&] {
+    for (int k = 0; k < 1000; ++k) {
+      now = goal * S(1 + 0.01 * (k % 5));
+      now(0) += S(1e-3) * S(k % 7);
+      seen[1] = k % 3 != 0;  // a hidden point (too few) every third frame
+      const servo::PoseOffset<S> o = servo::mono_pose_offset<S, 4>(now, goal, z, seen);
+      sink += o.distance;
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
+}
+
 // A stack of stereo image points and triangulated points (the rows differ by group), with a
 // predictor bank and the predictor feed-forward law, lost points included.
 TYPED_TEST(NoAllocationServo, FeatureStackServo) {

@@ -1,6 +1,7 @@
-// The stereo pose check: the sensor's pose against its goal from the two views of the points,
-// against the poses the views were made from (goal_T_sensor = goal_T_target · target_T_sensor),
-// for exact views, a hidden point, an orbit the images hardly see, and the inputs it refuses.
+// The pose checks: the sensor's pose against its goal from the two views of the points (stereo)
+// or from one camera's view and the goal's depths (mono), against the poses the views were made
+// from (goal_T_sensor = goal_T_target · target_T_sensor), for exact views, a hidden point, an
+// orbit the images hardly see, and the inputs they refuse.
 #include <gtest/gtest.h>
 
 #include "parallax/servo/pose_check.hpp"
@@ -160,6 +161,126 @@ TEST(StereoPoseOffset, FloatGivesTheSamePose) {
       Eigen::Matrix<float, 16, 1>(goal.cast<float>()), all_seen());
   ASSERT_EQ(f.status, Status::ok);
   EXPECT_NEAR(f.distance, d.distance, 2e-4);  // 0.2 mm
+  EXPECT_NEAR(f.angle, d.angle, 2e-3);
+}
+
+using Mono = Eigen::Matrix<double, 8, 1>;
+using MonoSeen = std::array<bool, 4>;
+
+// One camera at the sensor: the normalized view of the target and, for the goal, the depths.
+Mono mono_view(const Pose<double>& sensor_T_target, const Points4& target,
+               Eigen::Vector4d* depths = nullptr) {
+  Mono m;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p = sensor_T_target * Eigen::Vector3d(target.col(i));
+    m.segment<2>(2 * i) << p.x() / p.z(), p.y() / p.z();
+    if (depths) (*depths)(i) = p.z();
+  }
+  return m;
+}
+
+MonoSeen mono_all() { return {true, true, true, true}; }
+
+// The sensor near its goal, as at the end of a servo: up to 3 cm and 0.15 rad about each axis
+// from it (the fit starts at the goal and finds the pose near it).
+Pose<double> near(const Pose<double>& goal_T_target) {
+  Pose<double> d = Pose<double>::Identity();
+  d.linear() = (Eigen::AngleAxisd(ptest::uniform(-0.15, 0.15), Eigen::Vector3d::UnitX()) *
+                Eigen::AngleAxisd(ptest::uniform(-0.15, 0.15), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(ptest::uniform(-0.15, 0.15), Eigen::Vector3d::UnitZ()))
+                   .toRotationMatrix();
+  d.translation() << ptest::uniform(-0.03, 0.03), ptest::uniform(-0.03, 0.03),
+      ptest::uniform(-0.03, 0.03);
+  return d * goal_T_target;
+}
+
+TEST(MonoPoseOffset, RecoversTheSensorPoseInTheGoalFrameFromExactViews) {
+  for (int trial = 0; trial < 100; ++trial) {
+    const Points4 target = square(trial % 2 ? 0.01 : 0);
+    const Pose<double> goal_T_target = random_pose(0.26), now_T_target = near(goal_T_target);
+    const Pose<double> expected = goal_T_target * now_T_target.inverse(Eigen::Isometry);
+    Eigen::Vector4d z;
+    const Mono goal = mono_view(goal_T_target, target, &z);
+    const servo::PoseOffset<double> o =
+        servo::mono_pose_offset<double, 4>(mono_view(now_T_target, target), goal, z, mono_all());
+    ASSERT_EQ(o.status, Status::ok) << "trial " << trial;
+    EXPECT_EQ(o.points, 4);
+    EXPECT_LT((o.goal_T_sensor.matrix() - expected.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_NEAR(o.distance, expected.translation().norm(), 1e-9);
+    EXPECT_NEAR(o.angle, Eigen::AngleAxisd(expected.linear()).angle(), 1e-8);
+  }
+}
+
+// The orbit of the stereo case, to one camera: 27 mm that the points show by about a third of
+// a pixel (f = 408.7 px), read in full from exact points.
+TEST(MonoPoseOffset, AnOrbitOfAThirdOfAPixelIsReadInFullFromExactPoints) {
+  Pose<double> goal_T_target = Pose<double>::Identity();
+  goal_T_target.translation() << 0, 0, 0.26;
+  Pose<double> orbit = Pose<double>::Identity();
+  orbit.linear() = Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Pose<double> now_T_target = goal_T_target * orbit;
+  const Mono goal = mono_view(goal_T_target, square()), now = mono_view(now_T_target, square());
+  EXPECT_LT(408.7 * (now - goal).cwiseAbs().maxCoeff(), 0.6);
+  const servo::PoseOffset<double> o =
+      servo::mono_pose_offset<double, 4>(now, goal, Eigen::Vector4d::Constant(0.26), mono_all());
+  ASSERT_EQ(o.status, Status::ok);
+  EXPECT_NEAR(o.distance * 1000, 27.2, 0.1);
+  EXPECT_NEAR(o.angle * 180 / M_PI, 6.0, 1e-6);
+}
+
+TEST(MonoPoseOffset, RefusesTooFewPointsALineBadDepthAndBadInputWithAFiniteAnswer) {
+  Pose<double> at = Pose<double>::Identity();
+  at.translation() << 0, 0, 0.3;
+  const Mono goal = mono_view(at, square());
+  const Eigen::Vector4d z = Eigen::Vector4d::Constant(0.3);
+  const auto finite_and_zero = [](const servo::PoseOffset<double>& o) {
+    return o.goal_T_sensor.matrix().allFinite() && o.distance == 0 && o.angle == 0 && o.points == 0;
+  };
+  MonoSeen three = mono_all();
+  three[2] = false;
+  servo::PoseOffset<double> o = servo::mono_pose_offset<double, 4>(goal, goal, z, three);
+  EXPECT_EQ(o.status, Status::degenerate);
+  EXPECT_TRUE(finite_and_zero(o));
+  Points4 line;
+  line << -0.02, 0, 0.01, 0.02, 0, 0, 0, 0, 0, 0, 0, 0;
+  o = servo::mono_pose_offset<double, 4>(mono_view(at, line), mono_view(at, line), z, mono_all());
+  EXPECT_EQ(o.status, Status::degenerate);
+  EXPECT_TRUE(finite_and_zero(o));
+  Mono bad = goal;
+  bad(3) = std::numeric_limits<double>::infinity();
+  o = servo::mono_pose_offset<double, 4>(bad, goal, z, mono_all());
+  EXPECT_EQ(o.status, Status::non_finite_input);
+  EXPECT_TRUE(finite_and_zero(o));
+  o = servo::mono_pose_offset<double, 4>(goal, bad, z, mono_all());
+  EXPECT_EQ(o.status, Status::non_finite_input);
+  Eigen::Vector4d bad_z = z;
+  bad_z(1) = 0;
+  o = servo::mono_pose_offset<double, 4>(goal, goal, bad_z, mono_all());
+  EXPECT_EQ(o.status, Status::invalid_depth);
+  EXPECT_TRUE(finite_and_zero(o));
+  bad_z(1) = std::numeric_limits<double>::quiet_NaN();
+  o = servo::mono_pose_offset<double, 4>(goal, goal, bad_z, mono_all());
+  EXPECT_EQ(o.status, Status::non_finite_input);
+  // A view no pose near the goal explains within the iterations: far points, one step.
+  Pose<double> far = at;
+  far.linear() = Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  o = servo::mono_pose_offset<double, 4>(mono_view(far, square()), goal, z, mono_all(), 1);
+  EXPECT_EQ(o.status, Status::not_converged);
+  EXPECT_TRUE(finite_and_zero(o));
+}
+
+TEST(MonoPoseOffset, FloatGivesTheSamePose) {
+  const Pose<double> goal_T_target = random_pose(0.26), now_T_target = near(goal_T_target);
+  Eigen::Vector4d z;
+  const Mono goal = mono_view(goal_T_target, square(0.01), &z),
+             now = mono_view(now_T_target, square(0.01));
+  const servo::PoseOffset<double> d = servo::mono_pose_offset<double, 4>(now, goal, z, mono_all());
+  const servo::PoseOffset<float> f = servo::mono_pose_offset<float, 4>(
+      Eigen::Matrix<float, 8, 1>(now.cast<float>()), Eigen::Matrix<float, 8, 1>(goal.cast<float>()),
+      Eigen::Vector4f(z.cast<float>()), mono_all());
+  ASSERT_EQ(d.status, Status::ok);
+  ASSERT_EQ(f.status, Status::ok);
+  EXPECT_NEAR(f.distance, d.distance, 2e-4);
   EXPECT_NEAR(f.angle, d.angle, 2e-3);
 }
 

@@ -92,16 +92,23 @@ TEST(ClosedLoop, CatchNeedsTheDwellAndTheOrientation) {
   EXPECT_EQ(off.final_status, Status::not_converged);
 }
 
+// The catch scenes' 3.76 cm square, the sensor 6° around it from its grasp pose (about the
+// target's centre, its y axis), for 1 s.
+Scenario orbit_scenario() {
+  Scenario sc = fixed_scenario();
+  sc.target_points *= 0.0376 / 0.1;
+  Pose<double> orbit = Pose<double>::Identity();
+  orbit.linear() = Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry) * orbit;
+  sc.duration = 1;
+  return sc;
+}
+
 // A sensor held 6° around the catch scenes' 3.76 cm square from its grasp pose (26 mm away, no
 // image point 5 px off): the feature error alone would end ok; the stereo pose check reads the
 // offset from the frames and ends not_converged. Turned off, the run says ok.
 TEST(ClosedLoop, AnOrbitAwayFromTheGraspIsNotReportedOk) {
-  Scenario sc = fixed_scenario();
-  sc.target_points *= 0.0376 / 0.1;
-  Pose<double> orbit = Pose<double>::Identity();  // about the target's centre, its y axis
-  orbit.linear() = Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry) * orbit;
-  sc.duration = 1;
+  Scenario sc = orbit_scenario();
   CameraModel cam;
   cam.noise_px = 0.5;
   const Metrics m = run<Stereo4>(verged_config(), sc, 1e-6, cam);
@@ -115,6 +122,35 @@ TEST(ClosedLoop, AnOrbitAwayFromTheGraspIsNotReportedOk) {
   const Metrics off = run<Stereo4>(verged_config(), sc, 1e-6, cam);
   EXPECT_EQ(off.final_status, Status::ok);
   EXPECT_NEAR(off.pose_offset_mm, m.pose_offset_mm, 1e-9);  // still measured, not acted on
+}
+
+// The same orbit seen by one camera at the grasp's depth (Z* = 0.25 m): its points move by
+// about half a pixel, and the mono pose check (the fit of the goal's points at Z* to each frame,
+// averaged over the dwell's frames) still reads the offset through 0.5 px of noise.
+TEST(ClosedLoop, AMonoOrbitAwayFromTheGraspIsNotReportedOk) {
+  using Mono4 = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;
+  Scenario sc = orbit_scenario();
+  CameraModel cam;
+  cam.noise_px = 0.5;
+  Mono4::Config mc;
+  mc.depth.z = 0.25;
+  const Metrics m = run<Mono4>(mc, sc, 1e-6, cam);
+  EXPECT_NEAR(m.grasp_error_mm, 26.2, 0.1);
+  EXPECT_LT(m.final_error_px, sc.converged_px);
+  EXPECT_NEAR(m.pose_offset_mm, m.grasp_error_mm, 8.0);
+  EXPECT_EQ(m.final_status, Status::not_converged);
+  RecordProperty("final_error_px", std::to_string(m.final_error_px));
+  RecordProperty("pose_offset_mm", std::to_string(m.pose_offset_mm));
+  sc.pose_check_mm = INFINITY;
+  const Metrics off = run<Mono4>(mc, sc, 1e-6, cam);
+  EXPECT_EQ(off.final_status, Status::ok);
+  // At the grasp pose itself the check reads the noise only.
+  sc.pose_check_mm = 15;
+  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry);
+  const Metrics at = run<Mono4>(mc, sc, 1e-6, cam);
+  EXPECT_LT(at.pose_offset_mm, 8.0);
+  EXPECT_EQ(at.final_status, Status::ok);
+  RecordProperty("at_grasp_pose_offset_mm", std::to_string(at.pose_offset_mm));
 }
 
 // One point hidden for 1 s at 30 Hz: about 30 frames with a lost point; half the frames

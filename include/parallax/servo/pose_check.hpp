@@ -1,9 +1,11 @@
 /// @file
-/// Where the sensor is against its goal pose, from what a stereo rig sees: each point seen now
-/// and at the goal is triangulated (`triangulate`, the midpoint of the rays; eq 2.44 on a
-/// parallel rig), and the rigid motion between the two sets (Kabsch's least-squares fit, which
-/// the thesis does not use) is the sensor's pose in the goal's frame. Its translation is the
-/// distance a gripper at the sensor would be from the grasp.
+/// Where the sensor is against its goal pose, from what its cameras see. A stereo rig's points
+/// seen now and at the goal are triangulated (`triangulate`, the midpoint of the rays; eq 2.44
+/// on a parallel rig), and the rigid motion between the two sets (Kabsch's least-squares fit,
+/// which the thesis does not use) is the sensor's pose in the goal's frame. One camera's are
+/// fitted instead: the goal's points at their known depths, moved by the pose that reprojects
+/// them onto the view now (Gauss–Newton through eq 2.21). The translation is the distance a
+/// gripper at the sensor would be from the grasp.
 ///
 /// The image-feature error cannot tell this for every pose: an orbit about the target moves
 /// the image points by a fraction of a pixel per centimetre (docs/catching.md, failure class 5),
@@ -13,23 +15,28 @@
 /// status, never NaN.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "parallax/camera/stereo_rig.hpp"
 #include "parallax/core/types.hpp"
 #include "parallax/depth/triangulation.hpp"
+#include "parallax/interaction/point.hpp"
 
 namespace parallax::servo {
 
 /// The sensor's pose against its goal, estimated from the images.
 template <class S>
 struct PoseOffset {
-  /// ok; degenerate with fewer than 3 points seen in both images; the
-  /// triangulation's status for a point it refuses (behind a camera, parallel rays,
-  /// non-finite input), with the rest zero.
+  /// ok; degenerate with too few points (3 seen in both images for stereo, 4 for mono) or
+  /// points on a line; the triangulation's status for a point it refuses (behind a camera,
+  /// parallel rays, non-finite input); for mono, invalid_depth for a goal depth that is not
+  /// finite and > 0, behind_camera for a pose that puts a point behind the camera, and
+  /// not_converged when the fit does not settle. With the rest zero unless ok.
   Status status = Status::degenerate;
   Pose<S> goal_T_sensor = Pose<S>::Identity();  ///< the sensor now, in the goal's frame
   S distance = S(0);                            ///< |translation of goal_T_sensor| [m]
@@ -99,6 +106,99 @@ PoseOffset<S> stereo_pose_offset(
   out.goal_T_sensor.linear() = r;
   out.goal_T_sensor.translation() = p;
   out.distance = p.norm();
+  out.angle = Eigen::AngleAxis<S>(r).angle();
+  out.points = n;
+  out.status = Status::ok;
+  return out;
+}
+
+/// The pose offset of a mono camera's sensor from the view `now` to the view `goal`, both
+/// stacked `[x, y]` per point (ideal normalized coordinates, the layout of `ImagePoints`),
+/// given each point's depth at the goal [m] (a fixed-depth servo's Z* for all). Point i is
+/// used if `seen[i]`; at least 4 points not on one line are needed.
+///
+/// The goal's points, Z*·(x*, y*, 1), are fitted to `now` by Gauss–Newton on the reprojection
+/// error over the six degrees of freedom of the camera, from the goal pose: each step is the
+/// least-squares twist through the points' interaction matrix (eq 2.21) at the current
+/// estimate, as in virtual visual servoing. It starts at the goal, so it finds the pose near
+/// it; a sensor far from its goal (a quarter turn) may give not_converged or a wrong pose.
+///
+/// One camera sees an orbit about the target only as a fraction of a pixel (docs/catching.md,
+/// failure class 5), so its noise is larger than the stereo fit's: average it over frames.
+template <class S, int N>
+PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
+                               const Eigen::Matrix<S, 2 * N, 1>& goal,
+                               const Eigen::Matrix<S, N, 1>& goal_depths,
+                               const std::array<bool, static_cast<std::size_t>(N)>& seen,
+                               int max_iterations = 20) noexcept {
+  static_assert(N >= 4, "parallax::servo::mono_pose_offset: one camera's pose needs 4 points");
+  PoseOffset<S> out;
+  Eigen::Matrix<S, 3, N> p_goal;
+  Eigen::Matrix<S, 2, N> x_now;
+  int n = 0;
+  for (int i = 0; i < N; ++i) {
+    if (!seen[static_cast<std::size_t>(i)]) continue;
+    const S z = goal_depths(i);
+    if (!(now.template segment<2>(2 * i).allFinite() &&
+          goal.template segment<2>(2 * i).allFinite() && std::isfinite(z))) {
+      out.status = Status::non_finite_input;
+      return out;
+    }
+    if (!(z > S(0))) {
+      out.status = Status::invalid_depth;
+      return out;
+    }
+    p_goal.col(n) << z * goal(2 * i), z * goal(2 * i + 1), z;
+    x_now.col(n) = now.template segment<2>(2 * i);
+    ++n;
+  }
+  if (n < 4) return out;  // degenerate
+  // c_R_g, c_t_g: the goal's points in the camera now, p = R P* + t.
+  Mat3<S> r = Mat3<S>::Identity();
+  Vec3<S> t = Vec3<S>::Zero();
+  Eigen::Matrix<S, 2, 6> l;
+  const S tol = S(0.01) * std::sqrt(std::numeric_limits<S>::epsilon());
+  bool settled = false;
+  for (int it = 0; it < max_iterations && !settled; ++it) {
+    Eigen::Matrix<S, 6, 6> h = Eigen::Matrix<S, 6, 6>::Zero();
+    Eigen::Matrix<S, 6, 1> g = Eigen::Matrix<S, 6, 1>::Zero();
+    for (int i = 0; i < n; ++i) {
+      const Vec3<S> p = r * p_goal.col(i) + t;
+      if (!(p.z() > min_interaction_depth<S>())) {
+        out.status = Status::behind_camera;
+        return out;
+      }
+      const S iz = S(1) / p.z();
+      const Vec2<S> x(p.x() * iz, p.y() * iz);
+      parallax::detail::point_rows(x.x(), x.y(), iz, l);
+      h.noalias() += l.transpose() * l;
+      g.noalias() += l.transpose() * (x_now.col(i) - x);
+    }
+    // Points on a line (or too near one) leave a direction free: refused.
+    const Eigen::LDLT<Eigen::Matrix<S, 6, 6>> ldlt(h);
+    const auto d = ldlt.vectorD();
+    if (!(ldlt.info() == Eigen::Success && d.minCoeff() > S(1e-12) * d.maxCoeff())) return out;
+    // The camera's step (v, ω) in its own frame: the points move by p' = exp(ω)ᵀ (p − v).
+    const Eigen::Matrix<S, 6, 1> xi = ldlt.solve(g);
+    if (!xi.allFinite()) {
+      out.status = Status::non_finite_input;
+      return out;
+    }
+    const S turn = xi.template tail<3>().norm();
+    const Mat3<S> step =
+        turn > S(0) ? Mat3<S>(Eigen::AngleAxis<S>(turn, Vec3<S>(xi.template tail<3>() / turn)))
+                    : Mat3<S>::Identity();
+    r = step.transpose() * r;
+    t = step.transpose() * (t - xi.template head<3>());
+    settled = xi.template head<3>().norm() < tol && turn < tol;
+  }
+  if (!settled) {
+    out.status = Status::not_converged;
+    return out;
+  }
+  out.goal_T_sensor.linear() = r.transpose();
+  out.goal_T_sensor.translation() = -(r.transpose() * t);
+  out.distance = t.norm();
   out.angle = Eigen::AngleAxis<S>(r).angle();
   out.points = n;
   out.status = Status::ok;

@@ -190,7 +190,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   Status last_status = Status::ok;
   double last_servo_error_px = 0;
   bool first_command = true;
-  double pose_sum_mm = 0;
+  Vec3<double> pose_sum_mm = Vec3<double>::Zero();
   int pose_frames = 0;
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
   for (long k = 0; k <= steps; ++k) {
@@ -252,7 +252,20 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
               parallax::servo::rig_of(servo.config().features), pending.front().s,
               servo.desired_measurement(), pending.front().valid);
           if (po.status == Status::ok) {
-            pose_sum_mm += po.distance * 1000;
+            pose_sum_mm += po.goal_T_sensor.translation() * 1000;
+            ++pose_frames;
+          }
+        }
+      } else if constexpr (!ServoT::kStereo && M / 2 >= 4 &&
+                           std::is_same_v<std::decay_t<decltype(servo.config().depth)>,
+                                          depth::Fixed>) {
+        if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the same with one camera
+          const auto po = parallax::servo::mono_pose_offset<double, M / 2>(
+              pending.front().s, servo.desired_measurement(),
+              Eigen::Matrix<double, M / 2, 1>::Constant(servo.config().depth.z),
+              pending.front().valid);
+          if (po.status == Status::ok) {
+            pose_sum_mm += po.goal_T_sensor.translation() * 1000;
             ++pose_frames;
           }
         }
@@ -376,7 +389,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   m.feature_p50_px = detail::quantile(feature_samples, 0.50);
   m.feature_p95_px = detail::quantile(feature_samples, 0.95);
   m.feature_max_px = detail::quantile(feature_samples, 1.0);
-  if (pose_frames > 0) m.pose_offset_mm = pose_sum_mm / pose_frames;
+  if (pose_frames > 0) m.pose_offset_mm = pose_sum_mm.norm() / pose_frames;
   m.final_status = last_status;
   if (last_status == Status::ok &&
       (last_servo_error_px > sc.converged_px || m.pose_offset_mm > sc.pose_check_mm))

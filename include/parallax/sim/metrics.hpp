@@ -52,9 +52,10 @@ struct Metrics {
   /// target moves: p50, p95, max (0 if there are none).
   double feature_p50_px = 0, feature_p95_px = 0, feature_max_px = 0;
   int dropped_frames = 0;  ///< camera frames lost whole (`CameraModel::drop_probability`)
-  /// A stereo servo's pose offset from the grasp [mm], from the frames it was shown in the last
-  /// `Scenario::grasp_dwell_s` (mean; `servo::stereo_pose_offset`); NaN for mono or with no
-  /// such frame.
+  /// The servo's pose offset from the grasp [mm], from the frames it was shown in the last
+  /// `Scenario::grasp_dwell_s`: the length of the mean of their offsets (`servo::
+  /// stereo_pose_offset`, or `servo::mono_pose_offset` at a fixed depth with 4 or more points);
+  /// NaN for other servos or with no such frame.
   double pose_offset_mm = NAN;
   /// The servo's last answer; not_converged if that is ok but the servo's own last feature
   /// error (its predicted s − s*, the larger component over the points [px]) is above

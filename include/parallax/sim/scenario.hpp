@@ -31,9 +31,11 @@ struct Scenario {
   /// A run that ends farther than this from the grasp pose [mm] is a miss (the catch
   /// Monte Carlo checks that `Metrics::final_status` is then not ok).
   double miss_mm = 20.0;
-  /// A stereo servo with 3 or more points also checks its pose: the sensor's offset from the
-  /// grasp pose, triangulated from each frame the servo was shown and s*
-  /// (`servo::stereo_pose_offset`), averaged over the frames of the last `grasp_dwell_s`. Above
+  /// The servo also checks its pose: the sensor's offset from the grasp pose, from each frame
+  /// the servo was shown and s* — triangulated for a stereo servo with 3 or more points
+  /// (`servo::stereo_pose_offset`), fitted at the servo's fixed depth Z* for a mono one with 4
+  /// or more (`servo::mono_pose_offset`) — and averaged over the frames of the last
+  /// `grasp_dwell_s` (the mean offset, so that the noise of single frames averages out). Above
   /// this [mm] the final status is not_converged even if the feature error is small (an orbit
   /// about the target, which the image points show as a fraction of a pixel). Infinity turns it
   /// off.
