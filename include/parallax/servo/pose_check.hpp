@@ -15,9 +15,9 @@
 /// status, never NaN.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -112,6 +112,51 @@ PoseOffset<S> stereo_pose_offset(
   return out;
 }
 
+namespace detail {
+
+/// Solves h ξ = g for a symmetric positive definite 6 × 6 h given by its lower triangle
+/// (Cholesky, in place: h's lower triangle becomes the factor, g becomes ξ). False, with h and
+/// g undefined, if a pivot is not above `rel` times h's largest diagonal entry.
+template <class S>
+bool solve_spd6(S (&h)[6][6], S (&g)[6], S rel) noexcept {
+  S largest = S(0);
+  for (int i = 0; i < 6; ++i) largest = std::max(largest, h[i][i]);
+  for (int j = 0; j < 6; ++j) {
+    S d = h[j][j];
+    for (int k = 0; k < j; ++k) d -= h[j][k] * h[j][k];
+    if (!(d > rel * largest)) return false;  // also false for NaN
+    d = std::sqrt(d);
+    h[j][j] = d;
+    for (int i = j + 1; i < 6; ++i) {
+      S e = h[i][j];
+      for (int k = 0; k < j; ++k) e -= h[i][k] * h[j][k];
+      h[i][j] = e / d;
+    }
+  }
+  for (int i = 0; i < 6; ++i) {  // L y = g
+    for (int k = 0; k < i; ++k) g[i] -= h[i][k] * g[k];
+    g[i] /= h[i][i];
+  }
+  for (int i = 5; i >= 0; --i) {  // Lᵀ ξ = y
+    for (int k = i + 1; k < 6; ++k) g[i] -= h[k][i] * g[k];
+    g[i] /= h[i][i];
+  }
+  return true;
+}
+
+/// exp of the rotation vector w (Rodrigues' formula).
+template <class S>
+Mat3<S> rotation_of(const Vec3<S>& w) noexcept {
+  const S angle = w.norm();
+  if (!(angle > S(0))) return Mat3<S>::Identity();
+  const Vec3<S> a = w / angle;
+  Mat3<S> k;
+  k << S(0), -a.z(), a.y(), a.z(), S(0), -a.x(), -a.y(), a.x(), S(0);
+  return Mat3<S>::Identity() + std::sin(angle) * k + (S(1) - std::cos(angle)) * (k * k);
+}
+
+}  // namespace detail
+
 /// The pose offset of a mono camera's sensor from the view `now` to the view `goal`, both
 /// stacked `[x, y]` per point (ideal normalized coordinates, the layout of `ImagePoints`),
 /// given each point's depth at the goal [m] (a fixed-depth servo's Z* for all). Point i is
@@ -156,12 +201,13 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
   // c_R_g, c_t_g: the goal's points in the camera now, p = R P* + t.
   Mat3<S> r = Mat3<S>::Identity();
   Vec3<S> t = Vec3<S>::Zero();
+  // Plain arrays and scalar loops below, not Eigen's decompositions: the fit is instantiated
+  // in every unit that simulates a mono servo, and this keeps its compile time small.
   Eigen::Matrix<S, 2, 6> l;
   const S tol = S(0.01) * std::sqrt(std::numeric_limits<S>::epsilon());
   bool settled = false;
   for (int it = 0; it < max_iterations && !settled; ++it) {
-    Eigen::Matrix<S, 6, 6> h = Eigen::Matrix<S, 6, 6>::Zero();
-    Eigen::Matrix<S, 6, 1> g = Eigen::Matrix<S, 6, 1>::Zero();
+    S h[6][6] = {}, xi[6] = {};  // the normal equations Σ Lᵀ L · ξ = Σ Lᵀ (x − x̂)
     for (int i = 0; i < n; ++i) {
       const Vec3<S> p = r * p_goal.col(i) + t;
       if (!(p.z() > min_interaction_depth<S>())) {
@@ -169,28 +215,26 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
         return out;
       }
       const S iz = S(1) / p.z();
-      const Vec2<S> x(p.x() * iz, p.y() * iz);
-      parallax::detail::point_rows(x.x(), x.y(), iz, l);
-      h.noalias() += l.transpose() * l;
-      g.noalias() += l.transpose() * (x_now.col(i) - x);
+      const S x = p.x() * iz, y = p.y() * iz;
+      parallax::detail::point_rows(x, y, iz, l);
+      const S ex = x_now(0, i) - x, ey = x_now(1, i) - y;
+      for (int a = 0; a < 6; ++a) {
+        xi[a] += l(0, a) * ex + l(1, a) * ey;
+        for (int b = 0; b <= a; ++b) h[a][b] += l(0, a) * l(0, b) + l(1, a) * l(1, b);
+      }
     }
     // Points on a line (or too near one) leave a direction free: refused.
-    const Eigen::LDLT<Eigen::Matrix<S, 6, 6>> ldlt(h);
-    const auto d = ldlt.vectorD();
-    if (!(ldlt.info() == Eigen::Success && d.minCoeff() > S(1e-12) * d.maxCoeff())) return out;
-    // The camera's step (v, ω) in its own frame: the points move by p' = exp(ω)ᵀ (p − v).
-    const Eigen::Matrix<S, 6, 1> xi = ldlt.solve(g);
-    if (!xi.allFinite()) {
+    if (!detail::solve_spd6(h, xi, S(1e-12))) return out;
+    if (!std::isfinite(xi[0] + xi[1] + xi[2] + xi[3] + xi[4] + xi[5])) {
       out.status = Status::non_finite_input;
       return out;
     }
-    const S turn = xi.template tail<3>().norm();
-    const Mat3<S> step =
-        turn > S(0) ? Mat3<S>(Eigen::AngleAxis<S>(turn, Vec3<S>(xi.template tail<3>() / turn)))
-                    : Mat3<S>::Identity();
+    // The camera's step (v, ω) in its own frame: the points move by p' = exp(ω)ᵀ (p − v).
+    const Vec3<S> v(xi[0], xi[1], xi[2]), w(xi[3], xi[4], xi[5]);
+    const Mat3<S> step = detail::rotation_of(w);
     r = step.transpose() * r;
-    t = step.transpose() * (t - xi.template head<3>());
-    settled = xi.template head<3>().norm() < tol && turn < tol;
+    t = step.transpose() * (t - v);
+    settled = v.norm() < tol && w.norm() < tol;
   }
   if (!settled) {
     out.status = Status::not_converged;
@@ -199,7 +243,8 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
   out.goal_T_sensor.linear() = r.transpose();
   out.goal_T_sensor.translation() = -(r.transpose() * t);
   out.distance = t.norm();
-  out.angle = Eigen::AngleAxis<S>(r).angle();
+  const Vec3<S> axis(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  out.angle = std::atan2(axis.norm() / S(2), (r.trace() - S(1)) / S(2));
   out.points = n;
   out.status = Status::ok;
   return out;
