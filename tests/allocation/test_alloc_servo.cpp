@@ -154,7 +154,7 @@ TYPED_TEST(NoAllocationServo, StereoPoints3DServo) {
   EXPECT_TRUE(std::isfinite(static_cast<double>(sink)));
 }
 
-// The stereo pose check, on every frame: triangulation and the SVD fit on the stack.
+// The stereo pose check, on every frame: triangulation and the quaternion fit on the stack.
 TYPED_TEST(NoAllocationServo, StereoPoseOffset) {
   using S = TypeParam;
   using namespace parallax;

@@ -1,11 +1,11 @@
 /// @file
 /// Where the sensor is against its goal pose, from what its cameras see. A stereo rig's points
 /// seen now and at the goal are triangulated (`triangulate`, the midpoint of the rays; eq 2.44
-/// on a parallel rig), and the rigid motion between the two sets (Kabsch's least-squares fit,
-/// which the thesis does not use) is the sensor's pose in the goal's frame. One camera's are
-/// fitted instead: the goal's points at their known depths, moved by the pose that reprojects
-/// them onto the view now (Gauss–Newton through eq 2.21). The translation is the distance a
-/// gripper at the sensor would be from the grasp.
+/// on a parallel rig), and the rigid motion between the two sets (the least-squares fit by
+/// Horn's unit quaternion, which the thesis does not use) is the sensor's pose in the goal's frame.
+/// One camera's are fitted instead: the goal's points at their known depths, moved by the pose that
+/// reprojects them onto the view now (Gauss–Newton through eq 2.21). The translation is the
+/// distance a gripper at the sensor would be from the grasp.
 ///
 /// The image-feature error cannot tell this for every pose: an orbit about the target moves
 /// the image points by a fraction of a pixel per centimetre (docs/catching.md, failure class 5),
@@ -16,7 +16,6 @@
 #pragma once
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -25,6 +24,7 @@
 #include "parallax/camera/stereo_rig.hpp"
 #include "parallax/core/types.hpp"
 #include "parallax/depth/triangulation.hpp"
+#include "parallax/detail/small_matrix.hpp"
 #include "parallax/interaction/point.hpp"
 
 namespace parallax::servo {
@@ -43,6 +43,28 @@ struct PoseOffset {
   S angle = S(0);                               ///< rotation angle of goal_T_sensor [rad]
   int points = 0;                               ///< points used
 };
+
+namespace detail {
+
+/// exp of the rotation vector w (Rodrigues' formula).
+template <class S>
+Mat3<S> rotation_of(const Vec3<S>& w) noexcept {
+  const S angle = w.norm();
+  if (!(angle > S(0))) return Mat3<S>::Identity();
+  const Vec3<S> a = w / angle;
+  Mat3<S> k;
+  k << S(0), -a.z(), a.y(), a.z(), S(0), -a.x(), -a.y(), a.x(), S(0);
+  return Mat3<S>::Identity() + std::sin(angle) * k + (S(1) - std::cos(angle)) * (k * k);
+}
+
+/// The rotation angle of a rotation matrix [rad], in [0, π].
+template <class S>
+S rotation_angle(const Mat3<S>& r) noexcept {
+  const Vec3<S> axis(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  return std::atan2(axis.norm() / S(2), (r.trace() - S(1)) / S(2));
+}
+
+}  // namespace detail
 
 /// The pose offset of a stereo rig's sensor from the view `now` to the view `goal`, both
 /// stacked `[x_l, y_l, x_r, y_r]` per point (ideal normalized coordinates, the layout of
@@ -74,9 +96,11 @@ PoseOffset<S> stereo_pose_offset(
     ++n;
   }
   if (n < 3) return out;  // degenerate
-  // Kabsch's least-squares rotation (the scale-free case of Umeyama's) from the SVD of the
-  // cross-covariance of the centred sets. Written out over the used columns rather than
-  // through Eigen::umeyama, whose float instantiation trips g++ 12's -Warray-bounds.
+  // The least-squares rotation between the centred sets, by Horn's unit quaternion: the
+  // eigenvector of the largest eigenvalue of a symmetric 4 × 4 matrix of their
+  // cross-covariance. It is the same rotation as Kabsch's SVD; detail/small_matrix.hpp's
+  // Jacobi eigensolver is far cheaper to compile than Eigen's SVD, and this is instantiated in
+  // every unit that simulates a stereo servo.
   Vec3<S> c_now = Vec3<S>::Zero(), c_goal = Vec3<S>::Zero();
   for (int i = 0; i < n; ++i) {
     c_now += p_now.col(i);
@@ -84,20 +108,36 @@ PoseOffset<S> stereo_pose_offset(
   }
   c_now /= S(n);
   c_goal /= S(n);
-  Mat3<S> scatter = Mat3<S>::Zero(), cross = Mat3<S>::Zero();
+  Mat3<S> scatter = Mat3<S>::Zero(), m = Mat3<S>::Zero();  // Σ a aᵀ; Σ a bᵀ
   for (int i = 0; i < n; ++i) {
     const Vec3<S> a = p_now.col(i) - c_now, b = p_goal.col(i) - c_goal;
     scatter += a * a.transpose();
-    cross += b * a.transpose();
+    m += a * b.transpose();
   }
   // Points on one line leave the turn about it free: refused, as is a spread that is not
   // finite. The second principal spread must be at least 1e-6 of the first (1e-3 in extent).
-  const Vec3<S> spread = Eigen::JacobiSVD<Mat3<S>>(scatter).singularValues();
-  if (!(spread(1) > S(1e-6) * spread(0))) return out;  // degenerate
-  const Eigen::JacobiSVD<Mat3<S>> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Vec3<S> d = Vec3<S>::Ones();
-  if (svd.matrixU().determinant() * svd.matrixV().determinant() < S(0)) d(2) = S(-1);
-  const Mat3<S> r = svd.matrixU() * d.asDiagonal() * svd.matrixV().transpose();
+  if (!(all_finite(scatter) && all_finite(m))) {
+    out.status = Status::non_finite_input;
+    return out;
+  }
+  Vec3<S> spread;
+  Mat3<S> axes;
+  (void)parallax::detail::symmetric_eigen<S, 3>(scatter, spread, axes);
+  std::sort(spread.data(), spread.data() + 3);
+  if (!(spread(1) > S(1e-6) * spread(2))) return out;  // degenerate
+  Eigen::Matrix<S, 4, 4> h;
+  h << m(0, 0) + m(1, 1) + m(2, 2), m(1, 2) - m(2, 1), m(2, 0) - m(0, 2), m(0, 1) - m(1, 0),
+      m(1, 2) - m(2, 1), m(0, 0) - m(1, 1) - m(2, 2), m(0, 1) + m(1, 0), m(2, 0) + m(0, 2),
+      m(2, 0) - m(0, 2), m(0, 1) + m(1, 0), m(1, 1) - m(0, 0) - m(2, 2), m(1, 2) + m(2, 1),
+      m(0, 1) - m(1, 0), m(2, 0) + m(0, 2), m(1, 2) + m(2, 1), m(2, 2) - m(0, 0) - m(1, 1);
+  Eigen::Matrix<S, 4, 1> lambda;
+  Eigen::Matrix<S, 4, 4> q;
+  (void)parallax::detail::symmetric_eigen<S, 4>(h, lambda, q);
+  int best = 0;
+  for (int k = 1; k < 4; ++k)
+    if (lambda(k) > lambda(best)) best = k;
+  const Eigen::Quaternion<S> turn(q(0, best), q(1, best), q(2, best), q(3, best));
+  const Mat3<S> r = turn.normalized().toRotationMatrix();
   const Vec3<S> p = c_goal - r * c_now;
   if (!(r.allFinite() && p.allFinite())) {
     out.status = Status::non_finite_input;
@@ -106,56 +146,11 @@ PoseOffset<S> stereo_pose_offset(
   out.goal_T_sensor.linear() = r;
   out.goal_T_sensor.translation() = p;
   out.distance = p.norm();
-  out.angle = Eigen::AngleAxis<S>(r).angle();
+  out.angle = detail::rotation_angle(r);
   out.points = n;
   out.status = Status::ok;
   return out;
 }
-
-namespace detail {
-
-/// Solves h ξ = g for a symmetric positive definite 6 × 6 h given by its lower triangle
-/// (Cholesky, in place: h's lower triangle becomes the factor, g becomes ξ). False, with h and
-/// g undefined, if a pivot is not above `rel` times h's largest diagonal entry.
-template <class S>
-bool solve_spd6(S (&h)[6][6], S (&g)[6], S rel) noexcept {
-  S largest = S(0);
-  for (int i = 0; i < 6; ++i) largest = std::max(largest, h[i][i]);
-  for (int j = 0; j < 6; ++j) {
-    S d = h[j][j];
-    for (int k = 0; k < j; ++k) d -= h[j][k] * h[j][k];
-    if (!(d > rel * largest)) return false;  // also false for NaN
-    d = std::sqrt(d);
-    h[j][j] = d;
-    for (int i = j + 1; i < 6; ++i) {
-      S e = h[i][j];
-      for (int k = 0; k < j; ++k) e -= h[i][k] * h[j][k];
-      h[i][j] = e / d;
-    }
-  }
-  for (int i = 0; i < 6; ++i) {  // L y = g
-    for (int k = 0; k < i; ++k) g[i] -= h[i][k] * g[k];
-    g[i] /= h[i][i];
-  }
-  for (int i = 5; i >= 0; --i) {  // Lᵀ ξ = y
-    for (int k = i + 1; k < 6; ++k) g[i] -= h[k][i] * g[k];
-    g[i] /= h[i][i];
-  }
-  return true;
-}
-
-/// exp of the rotation vector w (Rodrigues' formula).
-template <class S>
-Mat3<S> rotation_of(const Vec3<S>& w) noexcept {
-  const S angle = w.norm();
-  if (!(angle > S(0))) return Mat3<S>::Identity();
-  const Vec3<S> a = w / angle;
-  Mat3<S> k;
-  k << S(0), -a.z(), a.y(), a.z(), S(0), -a.x(), -a.y(), a.x(), S(0);
-  return Mat3<S>::Identity() + std::sin(angle) * k + (S(1) - std::cos(angle)) * (k * k);
-}
-
-}  // namespace detail
 
 /// The pose offset of a mono camera's sensor from the view `now` to the view `goal`, both
 /// stacked `[x, y]` per point (ideal normalized coordinates, the layout of `ImagePoints`),
@@ -201,13 +196,15 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
   // c_R_g, c_t_g: the goal's points in the camera now, p = R P* + t.
   Mat3<S> r = Mat3<S>::Identity();
   Vec3<S> t = Vec3<S>::Zero();
-  // Plain arrays and scalar loops below, not Eigen's decompositions: the fit is instantiated
-  // in every unit that simulates a mono servo, and this keeps its compile time small.
+  // Loops and detail/small_matrix.hpp's LDLᵀ, not Eigen's decompositions: the fit is
+  // instantiated in every unit that simulates a mono servo, and this keeps its build cost small.
   Eigen::Matrix<S, 2, 6> l;
   const S tol = S(0.01) * std::sqrt(std::numeric_limits<S>::epsilon());
   bool settled = false;
   for (int it = 0; it < max_iterations && !settled; ++it) {
-    S h[6][6] = {}, xi[6] = {};  // the normal equations Σ Lᵀ L · ξ = Σ Lᵀ (x − x̂)
+    Eigen::Matrix<S, 6, 6> h;  // the normal equations Σ Lᵀ L · ξ = Σ Lᵀ (x − x̂), lower part
+    Eigen::Matrix<S, 6, 1> xi = Eigen::Matrix<S, 6, 1>::Zero();
+    h.setZero();
     for (int i = 0; i < n; ++i) {
       const Vec3<S> p = r * p_goal.col(i) + t;
       if (!(p.z() > min_interaction_depth<S>())) {
@@ -219,18 +216,27 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
       parallax::detail::point_rows(x, y, iz, l);
       const S ex = x_now(0, i) - x, ey = x_now(1, i) - y;
       for (int a = 0; a < 6; ++a) {
-        xi[a] += l(0, a) * ex + l(1, a) * ey;
-        for (int b = 0; b <= a; ++b) h[a][b] += l(0, a) * l(0, b) + l(1, a) * l(1, b);
+        xi(a) += l(0, a) * ex + l(1, a) * ey;
+        for (int b = 0; b <= a; ++b) h(a, b) += l(0, a) * l(0, b) + l(1, a) * l(1, b);
       }
     }
-    // Points on a line (or too near one) leave a direction free: refused.
-    if (!detail::solve_spd6(h, xi, S(1e-12))) return out;
-    if (!std::isfinite(xi[0] + xi[1] + xi[2] + xi[3] + xi[4] + xi[5])) {
+    // Points on a line (or too near one) leave a direction free: refused (a pivot of h's
+    // LDLᵀ below 1e-12 of the largest).
+    Eigen::Matrix<S, 6, 1> inv_d;
+    if (!parallax::detail::ldlt_in_place<S, 6>(h, inv_d) ||
+        !(inv_d.maxCoeff() < S(1e12) * inv_d.minCoeff()))
+      return out;
+    for (int a = 0; a < 6; ++a)  // L y = g, then D z = y, then Lᵀ ξ = z
+      for (int k = 0; k < a; ++k) xi(a) -= h(a, k) * xi(k);
+    for (int a = 0; a < 6; ++a) xi(a) *= inv_d(a);
+    for (int a = 5; a >= 0; --a)
+      for (int k = a + 1; k < 6; ++k) xi(a) -= h(k, a) * xi(k);
+    if (!all_finite(xi)) {
       out.status = Status::non_finite_input;
       return out;
     }
     // The camera's step (v, ω) in its own frame: the points move by p' = exp(ω)ᵀ (p − v).
-    const Vec3<S> v(xi[0], xi[1], xi[2]), w(xi[3], xi[4], xi[5]);
+    const Vec3<S> v = xi.template head<3>(), w = xi.template tail<3>();
     const Mat3<S> step = detail::rotation_of(w);
     r = step.transpose() * r;
     t = step.transpose() * (t - v);
@@ -243,8 +249,7 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
   out.goal_T_sensor.linear() = r.transpose();
   out.goal_T_sensor.translation() = -(r.transpose() * t);
   out.distance = t.norm();
-  const Vec3<S> axis(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
-  out.angle = std::atan2(axis.norm() / S(2), (r.trace() - S(1)) / S(2));
+  out.angle = detail::rotation_angle(r);
   out.points = n;
   out.status = Status::ok;
   return out;
