@@ -22,6 +22,7 @@
 #include <limits>
 
 #include "parallax/camera/stereo_rig.hpp"
+#include "parallax/core/twist.hpp"
 #include "parallax/core/types.hpp"
 #include "parallax/depth/triangulation.hpp"
 #include "parallax/detail/small_matrix.hpp"
@@ -45,17 +46,6 @@ struct PoseOffset {
 };
 
 namespace detail {
-
-/// exp of the rotation vector w (Rodrigues' formula).
-template <class S>
-Mat3<S> rotation_of(const Vec3<S>& w) noexcept {
-  const S angle = w.norm();
-  if (!(angle > S(0))) return Mat3<S>::Identity();
-  const Vec3<S> a = w / angle;
-  Mat3<S> k;
-  k << S(0), -a.z(), a.y(), a.z(), S(0), -a.x(), -a.y(), a.x(), S(0);
-  return Mat3<S>::Identity() + std::sin(angle) * k + (S(1) - std::cos(angle)) * (k * k);
-}
 
 /// The rotation angle of a rotation matrix [rad], in [0, π].
 template <class S>
@@ -139,7 +129,7 @@ PoseOffset<S> stereo_pose_offset(
   const Eigen::Quaternion<S> turn(q(0, best), q(1, best), q(2, best), q(3, best));
   const Mat3<S> r = turn.normalized().toRotationMatrix();
   const Vec3<S> p = c_goal - r * c_now;
-  if (!(r.allFinite() && p.allFinite())) {
+  if (!(all_finite(r) && all_finite(p))) {
     out.status = Status::non_finite_input;
     return out;
   }
@@ -179,8 +169,8 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
   for (int i = 0; i < N; ++i) {
     if (!seen[static_cast<std::size_t>(i)]) continue;
     const S z = goal_depths(i);
-    if (!(now.template segment<2>(2 * i).allFinite() &&
-          goal.template segment<2>(2 * i).allFinite() && std::isfinite(z))) {
+    if (!(all_finite(now.template segment<2>(2 * i)) &&
+          all_finite(goal.template segment<2>(2 * i)) && std::isfinite(z))) {
       out.status = Status::non_finite_input;
       return out;
     }
@@ -237,7 +227,7 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
     }
     // The camera's step (v, ω) in its own frame: the points move by p' = exp(ω)ᵀ (p − v).
     const Vec3<S> v = xi.template head<3>(), w = xi.template tail<3>();
-    const Mat3<S> step = detail::rotation_of(w);
+    const Mat3<S> step = so3_exp(w);
     r = step.transpose() * r;
     t = step.transpose() * (t - v);
     settled = v.norm() < tol && w.norm() < tol;

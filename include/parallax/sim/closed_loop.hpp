@@ -15,6 +15,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -90,6 +91,29 @@ Eigen::Matrix<double, M, 1> to_pixels(const CameraModel& cam,
   for (int i = 0; i < M / 2; ++i)
     px.template segment<2>(2 * i) = cam.camera.to_pixel(Vec2<double>(s.template segment<2>(2 * i)));
   return px;
+}
+
+/// Whether the simulator checks this servo's pose at the end (`Scenario::pose_check_mm`): a
+/// stereo servo with 3 or more points, or a fixed-depth mono one with 4 or more.
+template <class ServoT>
+constexpr bool kChecksPose =
+    ServoT::kStereo ? ServoT::kMeasurementDim / 4 >= 3
+                    : ServoT::kMeasurementDim / 2 >= 4 &&
+                          std::is_same_v<decltype(ServoT::Config::depth), depth::Fixed>;
+
+/// The pose offset from the frame `s` (its points `valid`) to the servo's s*: triangulated
+/// for stereo, fitted at the servo's Z* for mono.
+template <class ServoT, class Vec, class Mask>
+servo::PoseOffset<double> pose_offset(const ServoT& servo, const Vec& s, const Mask& valid) {
+  constexpr int M = ServoT::kMeasurementDim;
+  if constexpr (ServoT::kStereo) {
+    return parallax::servo::stereo_pose_offset<double, M / 4>(
+        parallax::servo::rig_of(servo.config().features), s, servo.desired_measurement(), valid);
+  } else {
+    return parallax::servo::mono_pose_offset<double, M / 2>(
+        s, servo.desired_measurement(),
+        Eigen::Matrix<double, M / 2, 1>::Constant(servo.config().depth.z), valid);
+  }
 }
 
 }  // namespace detail
@@ -246,24 +270,9 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     }
     while (!pending.empty() && pending.front().release <= t + 1e-12) {
       servo.observe(pending.front().t_capture, pending.front().s, pending.front().valid);
-      if constexpr (ServoT::kStereo && M / 4 >= 3) {
+      if constexpr (detail::kChecksPose<ServoT>) {
         if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the pose check's frames
-          const auto po = parallax::servo::stereo_pose_offset<double, M / 4>(
-              parallax::servo::rig_of(servo.config().features), pending.front().s,
-              servo.desired_measurement(), pending.front().valid);
-          if (po.status == Status::ok) {
-            pose_sum_mm += po.goal_T_sensor.translation() * 1000;
-            ++pose_frames;
-          }
-        }
-      } else if constexpr (!ServoT::kStereo && M / 2 >= 4 &&
-                           std::is_same_v<std::decay_t<decltype(servo.config().depth)>,
-                                          depth::Fixed>) {
-        if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the same with one camera
-          const auto po = parallax::servo::mono_pose_offset<double, M / 2>(
-              pending.front().s, servo.desired_measurement(),
-              Eigen::Matrix<double, M / 2, 1>::Constant(servo.config().depth.z),
-              pending.front().valid);
+          const auto po = detail::pose_offset(servo, pending.front().s, pending.front().valid);
           if (po.status == Status::ok) {
             pose_sum_mm += po.goal_T_sensor.translation() * 1000;
             ++pose_frames;
