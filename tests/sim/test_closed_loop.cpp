@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "parallax/predict/feature_bank.hpp"
+#include "parallax/predict/kalman.hpp"
 #include "parallax/sim/closed_loop.hpp"
 
 namespace {
@@ -151,6 +153,43 @@ TEST(ClosedLoop, AMonoOrbitAwayFromTheGraspIsNotReportedOk) {
   EXPECT_LT(at.pose_offset_mm, 8.0);
   EXPECT_EQ(at.final_status, Status::ok);
   RecordProperty("at_grasp_pose_offset_mm", std::to_string(at.pose_offset_mm));
+}
+
+// The target jumps 1 cm sideways at 0.95 s, after the servo has held the grasp pose; the run
+// ends at 1 s. Its filters refuse the two frames that show the jump as outliers and keep
+// predicting s*, so the servo's own error stays small, and two frames of the dwell's ten move
+// the mean pose offset too little for the pose check. The refused newest frame ends it
+// not_converged. Without the jump the same run says ok.
+TEST(ClosedLoop, ANewestFrameTheFiltersRefuseIsNotReportedOk) {
+  using Kf = predict::Bank<predict::KalmanFilter<predict::ConstantVelocity<double>>>;
+  using ServoT =
+      servo::Servo<servo::StereoPoints<double, 4>, depth::Triangulated, interaction::Current, Kf>;
+  Scenario sc = fixed_scenario();
+  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry);
+  sc.duration = 1;
+  ServoT::Config c;
+  c.features.rig = StereoRig<double>::verged(0.11, 30 * M_PI / 180);
+  const double f = CameraModel().camera.fx;  // the filters work in normalized coordinates
+  c.predictor.config.measurement_sigma = 1.0 / f;
+  c.predictor.config.initial_variance = 100 / (f * f);
+  const Metrics still = run<ServoT>(c, sc, 1.0);
+  EXPECT_EQ(still.newest_frame_outliers, 0);
+  EXPECT_LT(still.grasp_error_mm, 0.1);
+  EXPECT_EQ(still.final_status, Status::ok);
+  const ArmModel arm;  // the recorded motion is in the robot base: the target where it starts
+  const Pose<double> w_T_target =
+      arm.arm.forward(arm.q0) * arm.flange_T_sensor * sc.sensor_T_target0;
+  const Vec3<double> at = w_T_target.translation(), jumped = at + Vec3<double>(0.01, 0, 0);
+  const Eigen::Quaterniond q(w_T_target.linear());
+  sc.motion =
+      TargetMotion::recorded({{0.0, at, q}, {0.95, at, q}, {0.951, jumped, q}, {2.0, jumped, q}});
+  const Metrics m = run<ServoT>(c, sc, 1.0);
+  EXPECT_EQ(m.newest_frame_outliers, 8);  // every image point of the newest frame
+  EXPECT_GT(m.grasp_error_mm, 9.0);       // the servo did not follow the jump
+  EXPECT_LT(m.pose_offset_mm, sc.pose_check_mm);
+  EXPECT_EQ(m.final_status, Status::not_converged);
+  RecordProperty("grasp_error_mm", std::to_string(m.grasp_error_mm));
+  RecordProperty("pose_offset_mm", std::to_string(m.pose_offset_mm));
 }
 
 // One point hidden for 1 s at 30 Hz: about 30 frames with a lost point; half the frames

@@ -93,6 +93,27 @@ Eigen::Matrix<double, M, 1> to_pixels(const CameraModel& cam,
   return px;
 }
 
+/// Whether a predictor reports each point's outcome of the last frame, as
+/// `predict::FeatureBank::point_status` does (predict::None does not).
+template <class P, class = void>
+struct ReportsPointStatus : std::false_type {};
+template <class P>
+struct ReportsPointStatus<P, std::void_t<decltype(std::declval<const P&>().point_status(0))>>
+    : std::true_type {};
+
+/// The image points of the frame the servo was just shown that its predictor refused as
+/// outliers (outside its filter's gate); 0 for a predictor that reports none.
+template <class ServoT>
+int refused_points(const ServoT& servo) {
+  using Predictor = std::decay_t<decltype(servo.predictor())>;
+  int refused = 0;
+  if constexpr (ReportsPointStatus<Predictor>::value) {
+    for (int i = 0; i < ServoT::kMeasurementDim / 2; ++i)
+      refused += servo.predictor().point_status(i) == Status::outlier ? 1 : 0;
+  }
+  return refused;
+}
+
 /// Whether the simulator checks this servo's pose at the end (`Scenario::pose_check_mm`): a
 /// stereo servo with 3 or more points, or a fixed-depth mono one with 4 or more.
 template <class ServoT>
@@ -270,6 +291,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     }
     while (!pending.empty() && pending.front().release <= t + 1e-12) {
       servo.observe(pending.front().t_capture, pending.front().s, pending.front().valid);
+      m.newest_frame_outliers = detail::refused_points(servo);
       if constexpr (detail::kChecksPose<ServoT>) {
         if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the pose check's frames
           const auto po = detail::pose_offset(servo, pending.front().s, pending.front().valid);
@@ -401,7 +423,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   if (pose_frames > 0) m.pose_offset_mm = pose_sum_mm.norm() / pose_frames;
   m.final_status = last_status;
   if (last_status == Status::ok &&
-      (last_servo_error_px > sc.converged_px || m.pose_offset_mm > sc.pose_check_mm))
+      (last_servo_error_px > sc.converged_px || m.pose_offset_mm > sc.pose_check_mm ||
+       m.newest_frame_outliers > 0))
     m.final_status = Status::not_converged;
   return m;
 }
