@@ -72,7 +72,9 @@ inline double quantile(std::vector<double>& v, double q) {
 }
 
 /// The angle of a rotation [deg].
-inline double angle_deg(const Mat3<double>& r) { return Eigen::AngleAxisd(r).angle() * 180 / M_PI; }
+inline double angle_deg(const Mat3<double>& r) {
+  return parallax::servo::detail::rotation_angle(r) * 180 / M_PI;
+}
 
 template <int M>
 Eigen::Matrix<double, M, 1> to_normalized(const CameraModel& cam,
@@ -101,7 +103,7 @@ template <class P>
 struct ReportsPointStatus<P, std::void_t<decltype(std::declval<const P&>().point_status(0))>>
     : std::true_type {};
 
-/// The image points of the frame the servo was just shown that its predictor refused as
+/// The image points of the last frame the servo was shown that its predictor refused as
 /// outliers (outside its filter's gate); 0 for a predictor that reports none.
 template <class ServoT>
 int refused_points(const ServoT& servo) {
@@ -291,7 +293,6 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     }
     while (!pending.empty() && pending.front().release <= t + 1e-12) {
       servo.observe(pending.front().t_capture, pending.front().s, pending.front().valid);
-      m.newest_frame_outliers = detail::refused_points(servo);
       if constexpr (detail::kChecksPose<ServoT>) {
         if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the pose check's frames
           const auto po = detail::pose_offset(servo, pending.front().s, pending.front().valid);
@@ -421,6 +422,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   m.feature_p95_px = detail::quantile(feature_samples, 0.95);
   m.feature_max_px = detail::quantile(feature_samples, 1.0);
   if (pose_frames > 0) m.pose_offset_mm = pose_sum_mm.norm() / pose_frames;
+  m.newest_frame_outliers = detail::refused_points(servo);  // of the last frame observed
   m.final_status = last_status;
   if (last_status == Status::ok &&
       (last_servo_error_px > sc.converged_px || m.pose_offset_mm > sc.pose_check_mm ||
