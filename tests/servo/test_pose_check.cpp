@@ -285,3 +285,80 @@ TEST(MonoPoseOffset, FloatGivesTheSamePose) {
 }
 
 }  // namespace
+
+// The fits' translation covariance against the spread of their answers over noisy views:
+// 4000 views of one pose (at most 1 in 1000 of which may not settle), each coordinate with
+// Gaussian noise σ (0.3 px at f = 408.7 px; for one camera 0.05 and 0.1 px, where its flat
+// valley is still linear: at 0.2–0.5 px its fits spread by 1.1–1.4 times the bound), the
+// empirical covariance of the fitted translations against σ² · translation_covariance of the
+// exact view, along its least certain direction and in total; the residuals' mean square per
+// degree of freedom against σ².
+template <class Fit>
+void expect_covariance_matches_spread(const Fit& fit, int coordinates, double tolerance,
+                                      double noise_px = 0.3) {
+  const double sigma = noise_px / 408.7;
+  const servo::PoseOffset<double> exact = fit(0.0);
+  ASSERT_EQ(exact.status, Status::ok);
+  EXPECT_EQ(exact.residual_dof, coordinates - 6);
+  EXPECT_LT(exact.residual_sq, 1e-20);
+  const int trials = 4000;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  double residual = 0;
+  int used = 0, unsettled = 0;
+  for (int k = 0; k < trials; ++k) {
+    const servo::PoseOffset<double> o = fit(sigma);
+    if (o.status == Status::not_converged) {  // a valley Gauss–Newton crawls along
+      ++unsettled;
+      continue;
+    }
+    ASSERT_EQ(o.status, Status::ok) << "view " << k << ": " << to_string(o.status);
+    ++used;
+    const Eigen::Vector3d d = o.goal_T_sensor.translation() - exact.goal_T_sensor.translation();
+    mean += d;
+    second += d * d.transpose();
+    residual += o.residual_sq / o.residual_dof;
+  }
+  EXPECT_LE(unsettled, trials / 1000);
+  mean /= used;
+  const Eigen::Matrix3d spread = second / used - mean * mean.transpose();
+  const Eigen::Matrix3d predicted = sigma * sigma * exact.translation_covariance;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(predicted);
+  const Eigen::Vector3d worst = eig.eigenvectors().col(2);
+  EXPECT_NEAR(worst.dot(spread * worst) / eig.eigenvalues()(2), 1.0, tolerance);
+  EXPECT_NEAR(spread.trace() / predicted.trace(), 1.0, tolerance);
+  EXPECT_NEAR(residual / used / (sigma * sigma), 1.0, 0.1);
+}
+
+TEST(MonoPoseOffset, TheTranslationCovarianceIsTheSpreadOfFitsToNoisyViews) {
+  Pose<double> goal_T_target = Pose<double>::Identity();
+  goal_T_target.translation() << 0.01, -0.005, 0.26;
+  const Pose<double> now_T_target = near(goal_T_target);
+  Eigen::Vector4d z;
+  const Mono goal = mono_view(goal_T_target, square(), &z), now = mono_view(now_T_target, square());
+  for (double px : {0.05, 0.1})
+    expect_covariance_matches_spread(
+        [&](double sigma) {
+          Mono noisy = now;
+          for (int i = 0; i < 8; ++i) noisy(i) += ptest::gaussian(sigma);
+          return servo::mono_pose_offset<double, 4>(noisy, goal, z, mono_all());
+        },
+        8, 0.15, px);
+}
+
+TEST(StereoPoseOffset, TheTranslationCovarianceIsTheSpreadOfFitsToNoisyViews) {
+  for (const StereoRig<double>& rig :
+       {StereoRig<double>::parallel(0.08), StereoRig<double>::verged(0.08, 10 * M_PI / 180)}) {
+    Pose<double> goal_T_target = Pose<double>::Identity();
+    goal_T_target.translation() << 0.04, 0, 0.26;
+    const Pose<double> now_T_target = near(goal_T_target);
+    const Meas goal = view(rig, goal_T_target, square()), now = view(rig, now_T_target, square());
+    expect_covariance_matches_spread(
+        [&](double sigma) {
+          Meas noisy = now;
+          for (int i = 0; i < 16; ++i) noisy(i) += ptest::gaussian(sigma);
+          return servo::stereo_pose_offset<double, 4>(rig, noisy, goal, all_seen());
+        },
+        16, 0.15);
+  }
+}
