@@ -447,6 +447,7 @@ void for_each_column(const RunResult& r, ColumnSink& out) {
   out.number("time_at_limit_s", m.limit_events * 1e-3);
   out.number("final_error_m", m.grasp_error_mm / 1000);
   out.number("pose_offset_m", m.pose_offset_mm / 1000);
+  out.number("pose_offset_sd_m", m.pose_offset_sd_mm / 1000);
   out.integer("newest_frame_outliers", m.newest_frame_outliers);
   out.text("final_status", to_string(m.final_status));
 }

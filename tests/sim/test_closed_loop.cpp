@@ -124,6 +124,11 @@ TEST(ClosedLoop, AnOrbitAwayFromTheGraspIsNotReportedOk) {
   const Metrics off = run<Stereo4>(verged_config(), sc, 1e-6, cam);
   EXPECT_EQ(off.final_status, Status::ok);
   EXPECT_NEAR(off.pose_offset_mm, m.pose_offset_mm, 1e-9);  // still measured, not acted on
+  // Two cameras fix the pose better than one: 1.1 mm here, against 3.7 mm for one camera at
+  // its grasp pose through the same noise (below).
+  EXPECT_GT(m.pose_offset_sd_mm, 0.0);
+  EXPECT_LT(m.pose_offset_sd_mm, 2.0);
+  RecordProperty("pose_offset_sd_mm", std::to_string(m.pose_offset_sd_mm));
 }
 
 // The same orbit seen by one camera at the grasp's depth (Z* = 0.25 m): its points move by
@@ -153,6 +158,34 @@ TEST(ClosedLoop, AMonoOrbitAwayFromTheGraspIsNotReportedOk) {
   EXPECT_LT(at.pose_offset_mm, 8.0);
   EXPECT_EQ(at.final_status, Status::ok);
   RecordProperty("at_grasp_pose_offset_mm", std::to_string(at.pose_offset_mm));
+  EXPECT_GT(at.pose_offset_sd_mm, 0.5);  // the noise the fits' residuals show
+  EXPECT_LT(at.pose_offset_mm + sc.pose_check_sigmas * at.pose_offset_sd_mm, 15.0);
+  RecordProperty("at_grasp_pose_offset_sd_mm", std::to_string(at.pose_offset_sd_mm));
+}
+
+// One camera at its grasp pose through 1 px of noise: the dwell's mean offset reads under the
+// 15 mm, but its own standard deviation (from the fits' covariance and the noise their
+// residuals show) does not let it tell that at three of them, so the run is not reported ok.
+// Checking the offset alone (pose_check_sigmas = 0), the same run says ok.
+TEST(ClosedLoop, AMonoPoseTheImageCannotVouchForIsNotReportedOk) {
+  using Mono4 = servo::Servo<servo::MonoPoints<double, 4>, depth::Fixed>;
+  Scenario sc = orbit_scenario();
+  sc.sensor_T_target0 = sc.target_T_grasp.inverse(Eigen::Isometry);
+  CameraModel cam;
+  cam.noise_px = 1.0;
+  Mono4::Config mc;
+  mc.depth.z = 0.25;
+  const Metrics m = run<Mono4>(mc, sc, 1e-6, cam);
+  EXPECT_LT(m.grasp_error_mm, 0.1);
+  EXPECT_LT(m.pose_offset_mm, sc.pose_check_mm);
+  EXPECT_GT(m.pose_offset_mm + 3 * m.pose_offset_sd_mm, sc.pose_check_mm);
+  EXPECT_EQ(m.final_status, Status::not_converged);
+  RecordProperty("pose_offset_mm", std::to_string(m.pose_offset_mm));
+  RecordProperty("pose_offset_sd_mm", std::to_string(m.pose_offset_sd_mm));
+  sc.pose_check_sigmas = 0;
+  const Metrics off = run<Mono4>(mc, sc, 1e-6, cam);
+  EXPECT_EQ(off.final_status, Status::ok);
+  EXPECT_NEAR(off.pose_offset_sd_mm, m.pose_offset_sd_mm, 1e-9);  // still measured
 }
 
 // The target jumps 1 cm sideways at 0.95 s, after the servo has held the grasp pose; the run

@@ -116,6 +116,21 @@ int refused_points(const ServoT& servo) {
   return refused;
 }
 
+/// The standard deviation of the mean of `frames` pose offsets along its least certain
+/// direction [mm]: the largest eigenvalue of σ̂² Σ C_f / frames², with σ̂² = `residual_sq` /
+/// `dof` the image noise the fits' residuals show and Σ C_f `cov_sum_mm2` the sum of their
+/// unit-noise translation covariances (`servo::PoseOffset::translation_covariance`, in mm²).
+/// 0 with no degree of freedom left over (the noise cannot be told).
+inline double mean_offset_sd(const Mat3<double>& cov_sum_mm2, double residual_sq, int dof,
+                             int frames) noexcept {
+  if (dof <= 0 || frames <= 0 || !all_finite(cov_sum_mm2) || !std::isfinite(residual_sq)) return 0;
+  Vec3<double> lambda;
+  Mat3<double> axes;
+  (void)parallax::detail::symmetric_eigen<double, 3>(cov_sum_mm2, lambda, axes);
+  const double var = residual_sq / dof * lambda.maxCoeff() / (double(frames) * frames);
+  return var > 0 ? std::sqrt(var) : 0;
+}
+
 /// Whether the simulator checks this servo's pose at the end (`Scenario::pose_check_mm`): a
 /// stereo servo with 3 or more points, or a fixed-depth mono one with 4 or more.
 template <class ServoT>
@@ -238,7 +253,9 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   double last_servo_error_px = 0;
   bool first_command = true;
   Vec3<double> pose_sum_mm = Vec3<double>::Zero();
-  int pose_frames = 0;
+  Mat3<double> pose_cov_sum = Mat3<double>::Zero();  // Σ of the fits' unit-noise covariances
+  double pose_residual_sq = 0;
+  int pose_frames = 0, pose_dof = 0;
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
@@ -298,6 +315,9 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
           const auto po = detail::pose_offset(servo, pending.front().s, pending.front().valid);
           if (po.status == Status::ok) {
             pose_sum_mm += po.goal_T_sensor.translation() * 1000;
+            pose_cov_sum += po.translation_covariance * 1e6;
+            pose_residual_sq += po.residual_sq;
+            pose_dof += po.residual_dof;
             ++pose_frames;
           }
         }
@@ -421,11 +441,16 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   m.feature_p50_px = detail::quantile(feature_samples, 0.50);
   m.feature_p95_px = detail::quantile(feature_samples, 0.95);
   m.feature_max_px = detail::quantile(feature_samples, 1.0);
-  if (pose_frames > 0) m.pose_offset_mm = pose_sum_mm.norm() / pose_frames;
+  if (pose_frames > 0) {
+    m.pose_offset_mm = pose_sum_mm.norm() / pose_frames;
+    m.pose_offset_sd_mm =
+        detail::mean_offset_sd(pose_cov_sum, pose_residual_sq, pose_dof, pose_frames);
+  }
   m.newest_frame_outliers = detail::refused_points(servo);  // of the last frame observed
   m.final_status = last_status;
   if (last_status == Status::ok &&
-      (last_servo_error_px > sc.converged_px || m.pose_offset_mm > sc.pose_check_mm ||
+      (last_servo_error_px > sc.converged_px ||
+       m.pose_offset_mm + sc.pose_check_sigmas * m.pose_offset_sd_mm > sc.pose_check_mm ||
        m.newest_frame_outliers > 0))
     m.final_status = Status::not_converged;
   return m;

@@ -57,13 +57,19 @@ struct Metrics {
   /// stereo_pose_offset`, or `servo::mono_pose_offset` at a fixed depth with 4 or more points);
   /// NaN for other servos or with no such frame.
   double pose_offset_mm = NAN;
+  /// How far `pose_offset_mm` can be trusted: the standard deviation [mm] of the mean offset
+  /// along its least certain direction, for the image noise the fits' own residuals show
+  /// (`servo::PoseOffset::translation_covariance`, `residual_sq`); NaN where `pose_offset_mm`
+  /// is.
+  double pose_offset_sd_mm = NAN;
   /// Image points of the newest frame the servo was shown that its predictor refused as
   /// outliers, outside its filter's gate (`predict::FeatureBank::point_status`; 0 for a
   /// predictor that reports none): the newest image contradicts what the servo predicts.
   int newest_frame_outliers = 0;
   /// The servo's last answer; not_converged if that is ok but the servo's own last feature
   /// error (its predicted s − s*, the larger component over the points [px]) is above
-  /// `Scenario::converged_px`, `pose_offset_mm` is above `Scenario::pose_check_mm`, or
+  /// `Scenario::converged_px`, `pose_offset_mm` plus `Scenario::pose_check_sigmas` times
+  /// `pose_offset_sd_mm` is above `Scenario::pose_check_mm`, or
   /// `newest_frame_outliers` is above 0: what the servo itself knows, with no ground truth, so
   /// that a run ending far from the grasp (more than `Scenario::miss_mm`) is not reported ok.
   Status final_status = Status::ok;

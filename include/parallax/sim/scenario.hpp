@@ -40,6 +40,11 @@ struct Scenario {
   /// about the target, which the image points show as a fraction of a pixel). Infinity turns it
   /// off.
   double pose_check_mm = 15.0;
+  /// The pose check asks the offset to be within `pose_check_mm` by this many of its standard
+  /// deviations (`Metrics::pose_offset_sd_mm`, from the image noise the fits' residuals show):
+  /// one camera can hardly tell a tilt and shift of a small target from no offset at all, and
+  /// then cannot vouch for its grasp. 0 checks the offset alone.
+  double pose_check_sigmas = 3.0;
   /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
   /// predictor's start-up (two frames for its first velocity, then its transient).
   double tracking_start_s = 0.5;
