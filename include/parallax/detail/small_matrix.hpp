@@ -44,6 +44,18 @@ bool ldlt_in_place(Eigen::Matrix<S, K, K>& g, Eigen::Matrix<S, K, 1>& inv_d) noe
   return true;
 }
 
+/// Solves G x = b in place from `ldlt_in_place`'s factors (`l`'s strict lower triangle and
+/// `inv_d`): L y = b, then D z = y, then Lᵀ x = z.
+template <class S, int K>
+void ldlt_solve_in_place(const Eigen::Matrix<S, K, K>& l, const Eigen::Matrix<S, K, 1>& inv_d,
+                         Eigen::Matrix<S, K, 1>& x) noexcept {
+  for (int a = 0; a < K; ++a)
+    for (int k = 0; k < a; ++k) x(a) -= l(a, k) * x(k);
+  for (int a = 0; a < K; ++a) x(a) *= inv_d(a);
+  for (int a = K - 1; a >= 0; --a)
+    for (int k = a + 1; k < K; ++k) x(a) -= l(k, a) * x(k);
+}
+
 /// The inverse of the unit lower-triangular factor `l` of `ldlt_in_place` (its strict lower
 /// triangle read): `li` unit lower triangular, by forward substitution row by row — no
 /// division; the entries of a row depend only on the rows above.

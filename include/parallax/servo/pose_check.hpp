@@ -78,22 +78,10 @@ Mat3<S> ldlt_translation_block(const Eigen::Matrix<S, 6, 6>& l,
   Mat3<S> out;
   for (int c = 0; c < 3; ++c) {
     Eigen::Matrix<S, 6, 1> x = Eigen::Matrix<S, 6, 1>::Unit(c);
-    for (int a = 0; a < 6; ++a)  // L y = e_c, then D z = y, then Lᵀ x = z
-      for (int k = 0; k < a; ++k) x(a) -= l(a, k) * x(k);
-    for (int a = 0; a < 6; ++a) x(a) *= inv_d(a);
-    for (int a = 5; a >= 0; --a)
-      for (int k = a + 1; k < 6; ++k) x(a) -= l(k, a) * x(k);
+    parallax::detail::ldlt_solve_in_place<S, 6>(l, inv_d, x);
     out.col(c) = x.template head<3>();
   }
   return S(0.5) * (out + out.transpose());
-}
-
-/// Adds the lower triangle of Lᵀ L for the rows `l` (R × 6) to `h`.
-template <class S, int R>
-void add_normal(const Eigen::Matrix<S, R, 6>& l, Eigen::Matrix<S, 6, 6>& h) noexcept {
-  for (int a = 0; a < 6; ++a)
-    for (int b = 0; b <= a; ++b)
-      for (int r = 0; r < R; ++r) h(a, b) += l(r, a) * l(r, b);
 }
 
 /// Gauss–Newton on the reprojection error over the six degrees of freedom of the sensor, as
@@ -103,8 +91,8 @@ void add_normal(const Eigen::Matrix<S, R, 6>& l, Eigen::Matrix<S, 6, 6>& h) noex
 /// point's D × 6 interaction rows in the sensor's twist and its projection, or returns why it
 /// cannot. Each step is the least-squares twist (v, ω) of the sensor in its own frame, and the
 /// points move by p' = exp(ω)ᵀ (p − v). It stops when the step is below 0.01 √ε of a metre and
-/// a radian (1.5e-10 in double), or when the cost it would still remove, ξᵀ Jᵀ J ξ, is below 1e-6
-/// of the cost: the step is then a thousandth of the fit's own uncertainty along every direction.
+/// a radian (1.5e-10 in double), or when the cost it would still remove, ξᵀ Jᵀ J ξ, is below 1e-4
+/// of the cost: the step is then about 1 % of the fit's own standard deviation.
 /// On ok, `out` gets the pose, its translation covariance and the residual.
 template <class S, int N, int D, class Model>
 void reprojection_fit(const Eigen::Matrix<S, 3, N>& p_goal, const Eigen::Matrix<S, D, N>& x_now,
@@ -145,11 +133,7 @@ void reprojection_fit(const Eigen::Matrix<S, 3, N>& p_goal, const Eigen::Matrix<
       return;
     }
     Eigen::Matrix<S, 6, 1> xi = g;
-    for (int a = 0; a < 6; ++a)  // L y = g, then D z = y, then Lᵀ ξ = z
-      for (int k = 0; k < a; ++k) xi(a) -= h(a, k) * xi(k);
-    for (int a = 0; a < 6; ++a) xi(a) *= inv_d(a);
-    for (int a = 5; a >= 0; --a)
-      for (int k = a + 1; k < 6; ++k) xi(a) -= h(k, a) * xi(k);
+    parallax::detail::ldlt_solve_in_place<S, 6>(h, inv_d, xi);
     if (!all_finite(xi)) {
       out.status = Status::non_finite_input;
       return;
@@ -164,8 +148,8 @@ void reprojection_fit(const Eigen::Matrix<S, 3, N>& p_goal, const Eigen::Matrix<
     out.status = Status::not_converged;
     return;
   }
-  // The step that settled was a thousandth of the uncertainty, so these normal equations are
-  // those at the fit.
+  // The step that settled was about 1 % of the fit's standard deviation, so these normal
+  // equations are those at the fit.
   out.translation_covariance = r.transpose() * ldlt_translation_block(h, inv_d) * r;
   out.residual_sq = residual;
   out.residual_dof = D * n - 6;
@@ -274,8 +258,7 @@ PoseOffset<S> stereo_pose_offset(
         const Status st = stereo_point_interaction(rig, q, rows);
         return st != Status::ok ? st : rig.project(q, x);
       },
-      out);
-  if (out.status != Status::ok) out = PoseOffset<S>{out.status};
+      out);  // on failure only out.status is set
   return out;
 }
 
@@ -332,8 +315,7 @@ PoseOffset<S> mono_pose_offset(const Eigen::Matrix<S, 2 * N, 1>& now,
         parallax::detail::point_rows(x(0), x(1), iz, rows);
         return Status::ok;
       },
-      out);
-  if (out.status != Status::ok) out = PoseOffset<S>{out.status};
+      out);  // on failure only out.status is set
   return out;
 }
 
