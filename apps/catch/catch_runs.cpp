@@ -448,6 +448,8 @@ void for_each_column(const RunResult& r, ColumnSink& out) {
   out.number("final_error_m", m.grasp_error_mm / 1000);
   out.number("pose_offset_m", m.pose_offset_mm / 1000);
   out.number("pose_offset_sd_m", m.pose_offset_sd_mm / 1000);
+  out.number("unseen_s", m.unseen_s);
+  out.number("unseen_motion_m", m.unseen_motion_mm / 1000);
   out.integer("newest_frame_outliers", m.newest_frame_outliers);
   out.text("final_status", to_string(m.final_status));
 }

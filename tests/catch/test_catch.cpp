@@ -167,6 +167,39 @@ TEST(Catch, MergeRefusesMissingAndOverlappingShards) {
 
 namespace {
 
+// The Monte Carlo's two misses the frames could not show (default configuration, exact
+// projections): mono scenario 902 of seeds 1–1000 (a Singer path at 19 cm/s) and verged
+// scenario 948 of seeds 5001–6000 (a line at 15.6 cm/s that turns back at 14.92 s). Both end
+// more than 20 mm off, and their dwell's pose check passes (within 15 mm at three standard
+// deviations). What flags them is the target's possible motion since the newest frame, 66 ms
+// before the end: a turn back at the speed the fits showed.
+TEST(Catch, AMissAfterTheNewestFrameIsNotReportedOk) {
+  using parallax::thesis::Camera;
+  const struct {
+    unsigned seed_base;
+    int scenario;
+    Camera sensor;
+  } misses[] = {{1, 902, Camera::mono}, {5001, 948, Camera::verged}};
+  for (const auto& miss : misses) {
+    Plan plan;
+    plan.seed_base = miss.seed_base;
+    plan.scenarios = miss.scenario + 1;
+    const RunResult r =
+        run_one(plan, miss.scenario, scenario_draw(plan, miss.scenario), default_case(miss.sensor));
+    const sim::Metrics& m = r.metrics;
+    const double bound = m.pose_offset_mm + 3 * m.pose_offset_sd_mm;
+    EXPECT_GT(m.grasp_error_mm, 20.0);
+    EXPECT_LT(bound, 15.0);
+    EXPECT_NEAR(m.unseen_s, 0.066, 0.002);  // a frame's latency and a frame period
+    // A turn back at the path's own speed, as the fits show it (within 20 %).
+    EXPECT_GT(m.unseen_motion_mm, 2 * r.draw.speed_mps * 1000 * m.unseen_s * 0.8);
+    EXPECT_GT(bound + m.unseen_motion_mm, 20.0);
+    EXPECT_EQ(m.final_status, Status::not_converged) << "scenario " << miss.scenario;
+    RecordProperty("unseen_motion_mm_" + std::to_string(miss.scenario),
+                   std::to_string(m.unseen_motion_mm));
+  }
+}
+
 // The default servo's λ: 6 s⁻¹ from exact projections, at most 0.2 × the frame rate (3 at
 // 15 Hz); from rendered images 14 s⁻¹, at most 0.47 × the frame rate (7.05 at 15 Hz); mono 3
 // on both feeds. `--gain-per-rate` bounds both feeds alike, and `--gain` overrides them all.

@@ -225,6 +225,31 @@ TEST(ClosedLoop, ANewestFrameTheFiltersRefuseIsNotReportedOk) {
   RecordProperty("pose_offset_mm", std::to_string(m.pose_offset_mm));
 }
 
+// The seen speed is a least-squares line through the last window's places: 30 Hz samples of a
+// point moving at 100 mm/s along x and 0.5 mm of alternating error give 100 mm/s within the
+// error's slope; after a turn back at 40 mm/s the newest window says 40, the fastest still 100.
+TEST(ClosedLoop, TheSeenSpeedIsTheSlopeOfTheNewestWindow) {
+  sim::detail::SeenSpeed speed(0.3);
+  EXPECT_FALSE(speed.measured());
+  speed.add(0.0, Vec3<double>::Zero());
+  speed.add(1.0 / 30, Vec3<double>(100.0 / 30, 0, 0));
+  EXPECT_FALSE(speed.measured());  // two places, a tenth of the window: no line yet
+  double x = 100.0 / 30;
+  int k = 2;
+  for (; k <= 60; ++k) {
+    x += 100.0 / 30;
+    speed.add(k / 30.0, Vec3<double>(x + (k % 2 ? 0.5 : -0.5), 0, 0));
+  }
+  ASSERT_TRUE(speed.measured());
+  EXPECT_NEAR(speed.now(), 100, 5);
+  for (; k <= 90; ++k) {
+    x -= 40.0 / 30;
+    speed.add(k / 30.0, Vec3<double>(x, 0, 0));
+  }
+  EXPECT_NEAR(speed.now(), 40, 1e-9);
+  EXPECT_NEAR(speed.max(), 100, 5);
+}
+
 // One point hidden for 1 s at 30 Hz: about 30 frames with a lost point; half the frames
 // dropped: the count within a binomial 5σ of half.
 TEST(ClosedLoop, OcclusionAndDroppedFramesAreCounted) {

@@ -131,6 +131,49 @@ inline double mean_offset_sd(const Mat3<double>& cov_sum_mm2, double residual_sq
   return var > 0 ? std::sqrt(var) : 0;
 }
 
+/// The target's speed as the servo's pose fits show it: each fit places the grasp pose in the
+/// base (the sensor's pose at capture, from the arm's own kinematics, times the fitted
+/// offset), and a least-squares line through the places of the last `window` seconds gives a
+/// velocity. `now()` is the newest window's speed, `max()` the fastest window's [mm/s].
+class SeenSpeed {
+ public:
+  explicit SeenSpeed(double window) : window_(window) {}
+  void add(double t, const Vec3<double>& place_mm) {
+    samples_.push_back({t, place_mm});
+    while (samples_.front().t < t - window_ + 1e-9) samples_.pop_front();
+    if (samples_.size() < 3 || t - samples_.front().t < window_ / 2) return;
+    double t_mean = 0;
+    Vec3<double> p_mean = Vec3<double>::Zero();
+    for (const Sample& s : samples_) {
+      t_mean += s.t;
+      p_mean += s.place;
+    }
+    t_mean /= double(samples_.size());
+    p_mean /= double(samples_.size());
+    double stt = 0;
+    Vec3<double> stp = Vec3<double>::Zero();
+    for (const Sample& s : samples_) {
+      stt += (s.t - t_mean) * (s.t - t_mean);
+      stp += (s.t - t_mean) * (s.place - p_mean);
+    }
+    now_ = (stp / stt).norm();
+    max_ = std::max(max_, now_);
+    measured_ = true;
+  }
+  bool measured() const { return measured_; }
+  double now() const { return now_; }
+  double max() const { return max_; }
+
+ private:
+  struct Sample {
+    double t;
+    Vec3<double> place;
+  };
+  double window_, now_ = 0, max_ = 0;
+  bool measured_ = false;
+  std::deque<Sample> samples_;
+};
+
 /// Whether the simulator checks this servo's pose at the end (`Scenario::pose_check_mm`): a
 /// stereo servo with 3 or more points, or a fixed-depth mono one with 4 or more.
 template <class ServoT>
@@ -241,6 +284,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
     double t_capture, release;
     Vec s;
     typename ServoT::Mask valid;
+    Pose<double> w_T_s;  // the sensor's pose at capture (the arm's own kinematics)
   };
   std::deque<Frame> pending;
   Metrics m;
@@ -256,6 +300,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   Mat3<double> pose_cov_sum = Mat3<double>::Zero();  // Σ of the fits' unit-noise covariances
   double pose_residual_sq = 0;
   int pose_frames = 0, pose_dof = 0;
+  double newest_capture = -INFINITY;  // of the frames the servo was shown
+  detail::SeenSpeed seen_speed(sc.grasp_dwell_s);
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
   for (long k = 0; k <= steps; ++k) {
     const double t = k * dt;
@@ -304,22 +350,31 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
       }
       const double delay =
           cam.latency + (cam.latency_jitter > 0 ? cam.latency_jitter * unit(frame_gen) : 0.0);
-      pending.push_back({t, t + delay, detail::to_normalized<M>(cam, px), delivered});
+      pending.push_back({t, t + delay, detail::to_normalized<M>(cam, px), delivered, w_T_s});
       if (std::count(delivered.begin(), delivered.end(), false) > 0) ++m.lost_point_frames;
       next_frame += 1.0 / cam.frame_rate;
     }
     while (!pending.empty() && pending.front().release <= t + 1e-12) {
-      servo.observe(pending.front().t_capture, pending.front().s, pending.front().valid);
+      const Frame& frame = pending.front();
+      servo.observe(frame.t_capture, frame.s, frame.valid);
+      newest_capture = frame.t_capture;
       if constexpr (detail::kChecksPose<ServoT>) {
-        if (t >= sc.duration - sc.grasp_dwell_s - 1e-9) {  // the pose check's frames
-          const auto po = detail::pose_offset(servo, pending.front().s, pending.front().valid);
-          if (po.status == Status::ok) {
+        const bool dwell = t >= sc.duration - sc.grasp_dwell_s - 1e-9;  // the pose check's
+        const bool speed = sc.unseen_motion_check && frame.t_capture >= sc.feature_start_s;
+        if (dwell || speed) {
+          const auto po = detail::pose_offset(servo, frame.s, frame.valid);
+          if (po.status == Status::ok && dwell) {
             pose_sum_mm += po.goal_T_sensor.translation() * 1000;
             pose_cov_sum += po.translation_covariance * 1e6;
             pose_residual_sq += po.residual_sq;
             pose_dof += po.residual_dof;
             ++pose_frames;
           }
+          // The grasp pose's place in the base: the fit, placed by the sensor's pose at capture.
+          if (po.status == Status::ok && sc.unseen_motion_check)
+            seen_speed.add(
+                frame.t_capture,
+                (frame.w_T_s * po.goal_T_sensor.inverse(Eigen::Isometry)).translation() * 1000);
         }
       }
       pending.pop_front();
@@ -447,11 +502,16 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
         detail::mean_offset_sd(pose_cov_sum, pose_residual_sq, pose_dof, pose_frames);
   }
   m.newest_frame_outliers = detail::refused_points(servo);  // of the last frame observed
+  m.unseen_s = std::isfinite(newest_capture) ? sc.duration - newest_capture : sc.duration;
+  // A turn back at the fastest speed seen; part of the pose check (off with it).
+  if (pose_frames > 0 && sc.unseen_motion_check && std::isfinite(sc.pose_check_mm))
+    m.unseen_motion_mm =
+        seen_speed.measured() ? (seen_speed.now() + seen_speed.max()) * m.unseen_s : INFINITY;
+  const double pose_bound_mm = m.pose_offset_mm + sc.pose_check_sigmas * m.pose_offset_sd_mm;
   m.final_status = last_status;
   if (last_status == Status::ok &&
-      (last_servo_error_px > sc.converged_px ||
-       m.pose_offset_mm + sc.pose_check_sigmas * m.pose_offset_sd_mm > sc.pose_check_mm ||
-       m.newest_frame_outliers > 0))
+      (last_servo_error_px > sc.converged_px || pose_bound_mm > sc.pose_check_mm ||
+       pose_bound_mm + m.unseen_motion_mm > sc.miss_mm || m.newest_frame_outliers > 0))
     m.final_status = Status::not_converged;
   return m;
 }

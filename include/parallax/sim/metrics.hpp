@@ -62,6 +62,15 @@ struct Metrics {
   /// (`servo::PoseOffset::translation_covariance`, `residual_sq`); NaN where `pose_offset_mm`
   /// is.
   double pose_offset_sd_mm = NAN;
+  /// The time from the capture of the newest frame the servo was shown to the end of the run
+  /// [s]: what the target did then, no camera has seen.
+  double unseen_s = NAN;
+  /// How far the target may have gone in `unseen_s` beyond where the servo expects it [mm]:
+  /// (the speed its pose fits show in the last `Scenario::grasp_dwell_s` + the fastest such
+  /// speed since `Scenario::feature_start_s`) × `unseen_s`, a turn back at the fastest speed
+  /// seen; infinite if the fits showed no speed. NaN where `pose_offset_mm` is, or with
+  /// `Scenario::unseen_motion_check` or the pose check off.
+  double unseen_motion_mm = NAN;
   /// Image points of the newest frame the servo was shown that its predictor refused as
   /// outliers, outside its filter's gate (`predict::FeatureBank::point_status`; 0 for a
   /// predictor that reports none): the newest image contradicts what the servo predicts.
@@ -69,7 +78,8 @@ struct Metrics {
   /// The servo's last answer; not_converged if that is ok but the servo's own last feature
   /// error (its predicted s − s*, the larger component over the points [px]) is above
   /// `Scenario::converged_px`, `pose_offset_mm` plus `Scenario::pose_check_sigmas` times
-  /// `pose_offset_sd_mm` is above `Scenario::pose_check_mm`, or
+  /// `pose_offset_sd_mm` is above `Scenario::pose_check_mm`, that bound plus
+  /// `unseen_motion_mm` is above `Scenario::miss_mm`, or
   /// `newest_frame_outliers` is above 0: what the servo itself knows, with no ground truth, so
   /// that a run ending far from the grasp (more than `Scenario::miss_mm`) is not reported ok.
   Status final_status = Status::ok;

@@ -45,6 +45,13 @@ struct Scenario {
   /// one camera can hardly tell a tilt and shift of a small target from no offset at all, and
   /// then cannot vouch for its grasp. 0 checks the offset alone.
   double pose_check_sigmas = 3.0;
+  /// The pose check also allows for what no frame showed: the time since the newest frame the
+  /// servo was shown was captured (`Metrics::unseen_s`, a frame's latency and up to a frame
+  /// period). The target may have turned back then at the fastest speed the servo's pose fits
+  /// have shown since `feature_start_s` (`Metrics::unseen_motion_mm`), so the pose check's
+  /// bound plus that must be within `miss_mm`. false (or the pose check off) turns this part
+  /// off.
+  bool unseen_motion_check = true;
   /// `Metrics::max_tracking_error_after_start_px` counts from this time on [s]: past a
   /// predictor's start-up (two frames for its first velocity, then its transient).
   double tracking_start_s = 0.5;
