@@ -111,7 +111,9 @@ TEST(StereoPoseOffset, RefusesTooFewPointsALineAndBadInputWithAFiniteAnswer) {
   at.translation() << 0, 0, 0.3;
   const Meas goal = view(rig, at, square());
   const auto finite_and_zero = [](const servo::PoseOffset<double>& o) {
-    return o.goal_T_sensor.matrix().allFinite() && o.distance == 0 && o.angle == 0 && o.points == 0;
+    return o.goal_T_sensor.matrix().allFinite() && o.distance == 0 && o.angle == 0 &&
+           o.points == 0 && o.translation_covariance.isZero(0) && o.residual_sq == 0 &&
+           o.residual_dof == 0;
   };
   Seen two = all_seen();
   two[0] = two[3] = false;  // point 0's left and point 1's right
@@ -146,6 +148,21 @@ TEST(StereoPoseOffset, RefusesTooFewPointsALineAndBadInputWithAFiniteAnswer) {
   EXPECT_TRUE(finite_and_zero(o));
 }
 
+// A float fit's uncertainty against the double one's: the covariance within 1 % of its size
+// (it is (JᵀJ)⁻¹ of a well-posed view), the same degrees of freedom, and for an exact view a
+// residual near zero in both.
+void expect_same_uncertainty(const servo::PoseOffset<float>& f,
+                             const servo::PoseOffset<double>& d) {
+  const double size = d.translation_covariance.norm();
+  ASSERT_GT(size, 0.0);
+  EXPECT_LT((f.translation_covariance.cast<double>() - d.translation_covariance).norm(),
+            0.01 * size);
+  EXPECT_EQ(f.residual_dof, d.residual_dof);
+  EXPECT_GT(d.residual_dof, 0);
+  EXPECT_LT(d.residual_sq, 1e-20);
+  EXPECT_LT(f.residual_sq, 1e-9f);
+}
+
 TEST(StereoPoseOffset, FloatGivesTheSamePose) {
   const StereoRig<double> rig = StereoRig<double>::verged(0.08, 10 * M_PI / 180);
   const Pose<double> goal_T_target = random_pose(0.26), now_T_target = random_pose(0.3);
@@ -162,6 +179,7 @@ TEST(StereoPoseOffset, FloatGivesTheSamePose) {
   ASSERT_EQ(f.status, Status::ok);
   EXPECT_NEAR(f.distance, d.distance, 2e-4);  // 0.2 mm
   EXPECT_NEAR(f.angle, d.angle, 2e-3);
+  expect_same_uncertainty(f, d);
 }
 
 using Mono = Eigen::Matrix<double, 8, 1>;
@@ -234,7 +252,9 @@ TEST(MonoPoseOffset, RefusesTooFewPointsALineBadDepthAndBadInputWithAFiniteAnswe
   const Mono goal = mono_view(at, square());
   const Eigen::Vector4d z = Eigen::Vector4d::Constant(0.3);
   const auto finite_and_zero = [](const servo::PoseOffset<double>& o) {
-    return o.goal_T_sensor.matrix().allFinite() && o.distance == 0 && o.angle == 0 && o.points == 0;
+    return o.goal_T_sensor.matrix().allFinite() && o.distance == 0 && o.angle == 0 &&
+           o.points == 0 && o.translation_covariance.isZero(0) && o.residual_sq == 0 &&
+           o.residual_dof == 0;
   };
   MonoSeen three = mono_all();
   three[2] = false;
@@ -282,6 +302,7 @@ TEST(MonoPoseOffset, FloatGivesTheSamePose) {
   ASSERT_EQ(f.status, Status::ok);
   EXPECT_NEAR(f.distance, d.distance, 2e-4);
   EXPECT_NEAR(f.angle, d.angle, 2e-3);
+  expect_same_uncertainty(f, d);
 }
 
 }  // namespace
