@@ -301,6 +301,8 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   double pose_residual_sq = 0;
   int pose_frames = 0, pose_dof = 0;
   double newest_capture = -INFINITY;  // of the frames the servo was shown
+  // The allowance for the motion no frame showed is part of the pose check (off with it).
+  const bool unseen_check = sc.unseen_motion_check && std::isfinite(sc.pose_check_mm);
   detail::SeenSpeed seen_speed(sc.grasp_dwell_s);
   const long steps = static_cast<long>(std::llround(sc.duration * sc.control_rate));
   for (long k = 0; k <= steps; ++k) {
@@ -360,7 +362,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
       newest_capture = frame.t_capture;
       if constexpr (detail::kChecksPose<ServoT>) {
         const bool dwell = t >= sc.duration - sc.grasp_dwell_s - 1e-9;  // the pose check's
-        const bool speed = sc.unseen_motion_check && frame.t_capture >= sc.feature_start_s;
+        const bool speed = unseen_check && frame.t_capture >= sc.feature_start_s;
         if (dwell || speed) {
           const auto po = detail::pose_offset(servo, frame.s, frame.valid);
           if (po.status == Status::ok && dwell) {
@@ -371,7 +373,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
             ++pose_frames;
           }
           // The grasp pose's place in the base: the fit, placed by the sensor's pose at capture.
-          if (po.status == Status::ok && sc.unseen_motion_check)
+          if (po.status == Status::ok && unseen_check)
             seen_speed.add(
                 frame.t_capture,
                 (frame.w_T_s * po.goal_T_sensor.inverse(Eigen::Isometry)).translation() * 1000);
@@ -503,8 +505,7 @@ Metrics run_closed_loop(ServoT& servo, const CameraModel& cam, const ArmModelOf<
   }
   m.newest_frame_outliers = detail::refused_points(servo);  // of the last frame observed
   m.unseen_s = std::isfinite(newest_capture) ? sc.duration - newest_capture : sc.duration;
-  // A turn back at the fastest speed seen; part of the pose check (off with it).
-  if (pose_frames > 0 && sc.unseen_motion_check && std::isfinite(sc.pose_check_mm))
+  if (pose_frames > 0 && unseen_check)  // a turn back at the fastest speed seen
     m.unseen_motion_mm =
         seen_speed.measured() ? (seen_speed.now() + seen_speed.max()) * m.unseen_s : INFINITY;
   const double pose_bound_mm = m.pose_offset_mm + sc.pose_check_sigmas * m.pose_offset_sd_mm;
